@@ -1,0 +1,160 @@
+//! The reusable workspace of the algorithms: every buffer they need, allocated once per model.
+
+use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6, Matrix6xX, Vector3, Vector6};
+
+use crate::error::Error;
+use crate::model::Model;
+use crate::spatial::{Force, Inertia, Motion, Placement};
+
+/// Workspace and results of the algorithms for one [`Model`].
+///
+/// Build it once with [`Data::new`]; after that no algorithm of this crate allocates. Results are
+/// read through the accessors; each documents the algorithm that fills it.
+#[derive(Clone, Debug)]
+pub struct Data {
+    nv: usize,
+    joints: usize,
+    /// World placement of each joint frame.
+    pub(crate) omi: Vec<Placement>,
+    /// Spatial velocity of each body, in the world frame (at the world origin).
+    pub(crate) ov: Vec<Motion>,
+    /// Spatial acceleration of each body, in the world frame.
+    pub(crate) oa: Vec<Motion>,
+    /// Velocity-product acceleration `ov_i ×m (S_i q̇_i)` of each joint, world frame.
+    pub(crate) oc: Vec<Motion>,
+    /// Spatial force on each body (RNEA) or articulated bias force (ABA), world frame.
+    pub(crate) of: Vec<Force>,
+    /// Body inertia of each joint in the world frame.
+    pub(crate) oinertia: Vec<Inertia>,
+    /// Composite (CRBA) or articulated (ABA) inertia of each subtree, world frame.
+    pub(crate) oy: Vec<Matrix6<f64>>,
+    /// Inverse of the joint-space articulated inertia `D_i` (top-left nv_i × nv_i block used).
+    pub(crate) dinv: Vec<Matrix6<f64>>,
+    /// ABA's `u_i = τ_i − S_iᵀ p_i`, stacked in v order.
+    pub(crate) u: DVector<f64>,
+    /// ABA's `U_i = I^A_i S_i`, stacked column-wise in v order.
+    pub(crate) ua: Matrix6xX<f64>,
+    /// World-frame joint motion subspaces, one column per velocity coordinate.
+    pub(crate) j: Matrix6xX<f64>,
+    /// Joint-space mass matrix (full, symmetric).
+    pub(crate) m: DMatrix<f64>,
+    /// Joint torques (RNEA and its variants).
+    pub(crate) tau: DVector<f64>,
+    /// Joint accelerations (ABA).
+    pub(crate) ddq: DVector<f64>,
+    /// Centroidal momentum matrix.
+    pub(crate) ag: Matrix6xX<f64>,
+    /// Centroidal momentum `[l; k]`.
+    pub(crate) hg: Vector6<f64>,
+    /// Centroidal drift `(dA_g/dt) v`.
+    pub(crate) dag_v: Vector6<f64>,
+    /// Centre of mass.
+    pub(crate) com: Vector3<f64>,
+    /// Centre-of-mass Jacobian.
+    pub(crate) jcom: Matrix3xX<f64>,
+    /// Mass of the subtree of each joint.
+    pub(crate) subtree_mass: Vec<f64>,
+    /// Mass-weighted centre of mass (`Σ m c`) of the subtree of each joint, world frame.
+    pub(crate) subtree_mc: Vec<Vector3<f64>>,
+}
+
+impl Data {
+    /// Allocates a workspace for `model`.
+    pub fn new(model: &Model) -> Self {
+        let n = model.joints.len();
+        let nv = model.nv;
+        Self {
+            nv,
+            joints: n,
+            omi: vec![Placement::identity(); n],
+            ov: vec![Motion::zero(); n],
+            oa: vec![Motion::zero(); n],
+            oc: vec![Motion::zero(); n],
+            of: vec![Force::zero(); n],
+            oinertia: vec![Inertia::zero(); n],
+            oy: vec![Matrix6::zeros(); n],
+            dinv: vec![Matrix6::zeros(); n],
+            u: DVector::zeros(nv),
+            ua: Matrix6xX::zeros(nv),
+            j: Matrix6xX::zeros(nv),
+            m: DMatrix::zeros(nv, nv),
+            tau: DVector::zeros(nv),
+            ddq: DVector::zeros(nv),
+            ag: Matrix6xX::zeros(nv),
+            hg: Vector6::zeros(),
+            dag_v: Vector6::zeros(),
+            com: Vector3::zeros(),
+            jcom: Matrix3xX::zeros(nv),
+            subtree_mass: vec![0.0; n],
+            subtree_mc: vec![Vector3::zeros(); n],
+        }
+    }
+
+    /// World placement of each joint frame, from the last kinematics pass.
+    pub fn joint_placements(&self) -> &[Placement] {
+        &self.omi
+    }
+
+    /// Spatial velocity of each joint's body at the world origin on world axes, from the last pass
+    /// that took a velocity.
+    pub fn joint_velocities(&self) -> &[Motion] {
+        &self.ov
+    }
+
+    /// The world-frame joint Jacobian: column `k` is the motion of the world-fixed frame
+    /// coinciding with the world frame induced by unit velocity `v_k` (filled by
+    /// [`crate::compute_joint_jacobians`] and every algorithm that runs kinematics).
+    pub fn joint_jacobians(&self) -> &Matrix6xX<f64> {
+        &self.j
+    }
+
+    /// The joint-space mass matrix `M(q)`, full and symmetric (filled by [`crate::crba`]).
+    pub fn mass_matrix(&self) -> &DMatrix<f64> {
+        &self.m
+    }
+
+    /// Generalized forces from the last inverse-dynamics call ([`crate::rnea`],
+    /// [`crate::nonlinear_effects`], [`crate::generalized_gravity`]).
+    pub fn tau(&self) -> &DVector<f64> {
+        &self.tau
+    }
+
+    /// Generalized accelerations from the last [`crate::aba`] call.
+    pub fn ddq(&self) -> &DVector<f64> {
+        &self.ddq
+    }
+
+    /// The centroidal momentum matrix `A_g` (filled by [`crate::ccrba`]).
+    pub fn centroidal_map(&self) -> &Matrix6xX<f64> {
+        &self.ag
+    }
+
+    /// The centroidal momentum `h_g = A_g v = [l; k]` (filled by [`crate::ccrba`]).
+    pub fn centroidal_momentum(&self) -> &Vector6<f64> {
+        &self.hg
+    }
+
+    /// The centroidal drift `(dA_g/dt) v` (filled by [`crate::centroidal_drift`]).
+    pub fn centroidal_drift(&self) -> &Vector6<f64> {
+        &self.dag_v
+    }
+
+    /// The centre of mass in the world frame (filled by [`crate::center_of_mass`],
+    /// [`crate::jacobian_center_of_mass`] and [`crate::ccrba`]).
+    pub fn com(&self) -> &Vector3<f64> {
+        &self.com
+    }
+
+    /// The centre-of-mass Jacobian, world axes (filled by [`crate::jacobian_center_of_mass`]).
+    pub fn com_jacobian(&self) -> &Matrix3xX<f64> {
+        &self.jcom
+    }
+
+    /// Checks that this workspace was built for `model`.
+    pub(crate) fn check(&self, model: &Model) -> Result<(), Error> {
+        if self.nv != model.nv || self.joints != model.joints.len() {
+            return Err(Error::DataModelMismatch);
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,211 @@
+//! The crate's error type: bad input, reported before any computation.
+
+use std::path::PathBuf;
+
+/// Everything that can be wrong with a model description or with an algorithm's input.
+///
+/// Numerical outcomes are not errors: the algorithms of this crate are direct (non-iterative)
+/// and always produce a result for valid input.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The URDF file could not be read.
+    #[error("cannot read URDF file {path:?}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// The text is not well-formed URDF XML (truncated, unbalanced tags, bad numbers, missing attributes).
+    #[error("malformed URDF: {message}")]
+    Xml {
+        /// The parser's message.
+        message: String,
+    },
+    /// A joint has a type that the URDF specification does not define.
+    #[error("unknown joint type in URDF: {message}")]
+    UnknownJointType {
+        /// The parser's message, naming the type.
+        message: String,
+    },
+    /// A joint type that the URDF defines but this crate does not model (floating, planar, spherical).
+    #[error(
+        "joint `{joint}` has unsupported type `{kind}` (supported: revolute, continuous, prismatic, fixed)"
+    )]
+    UnsupportedJointType {
+        /// The joint.
+        joint: String,
+        /// Its type.
+        kind: String,
+    },
+    /// The robot has no links.
+    #[error("the URDF has no links")]
+    NoLinks,
+    /// Two links share a name.
+    #[error("duplicate link name `{name}`")]
+    DuplicateLink {
+        /// The name.
+        name: String,
+    },
+    /// Two joints share a name.
+    #[error("duplicate joint name `{name}`")]
+    DuplicateJoint {
+        /// The name.
+        name: String,
+    },
+    /// A joint refers to a link that does not exist.
+    #[error("joint `{joint}` refers to missing link `{link}`")]
+    MissingLink {
+        /// The joint.
+        joint: String,
+        /// The missing link.
+        link: String,
+    },
+    /// A link is the child of more than one joint.
+    #[error("link `{link}` is the child of several joints (`{first}` and `{second}`)")]
+    MultipleParents {
+        /// The link.
+        link: String,
+        /// One parent joint.
+        first: String,
+        /// Another parent joint.
+        second: String,
+    },
+    /// A joint is its own parent's child.
+    #[error("joint `{joint}` connects link `{link}` to itself")]
+    SelfLoop {
+        /// The joint.
+        joint: String,
+        /// The link.
+        link: String,
+    },
+    /// More than one link has no parent joint.
+    #[error("the URDF has several root links: {roots:?}")]
+    MultipleRoots {
+        /// The parentless links.
+        roots: Vec<String>,
+    },
+    /// Every link has a parent: the joints form a cycle.
+    #[error("the joints form a cycle through link `{link}`")]
+    JointCycle {
+        /// A link on the cycle.
+        link: String,
+    },
+    /// A number in the description is NaN or infinite.
+    #[error("non-finite value in {element} `{name}` ({field})")]
+    NonFiniteValue {
+        /// "link" or "joint".
+        element: &'static str,
+        /// The element's name.
+        name: String,
+        /// The offending field.
+        field: &'static str,
+    },
+    /// A link's mass is negative.
+    #[error("link `{link}` has negative mass {mass}")]
+    NegativeMass {
+        /// The link.
+        link: String,
+        /// Its mass.
+        mass: f64,
+    },
+    /// A link's rotational inertia is not positive semi-definite or violates the triangle
+    /// inequality of principal moments.
+    #[error("link `{link}` has a physically invalid inertia tensor (eigenvalues {eigenvalues:?})")]
+    InvalidInertia {
+        /// The link.
+        link: String,
+        /// The principal moments.
+        eigenvalues: [f64; 3],
+    },
+    /// A moving joint's axis has zero length.
+    #[error("joint `{joint}` has a zero axis")]
+    ZeroAxis {
+        /// The joint.
+        joint: String,
+    },
+    /// A joint's lower position limit exceeds its upper limit.
+    #[error("joint `{joint}` has lower limit {lower} above upper limit {upper}")]
+    InvalidLimits {
+        /// The joint.
+        joint: String,
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
+    /// A floating-base robot whose total mass is not positive.
+    #[error("the robot's total mass is {mass}, which is not positive")]
+    NonPositiveTotalMass {
+        /// The total mass.
+        mass: f64,
+    },
+    /// An input vector or matrix has the wrong size.
+    #[error("{what} has size {actual}, expected {expected}")]
+    DimensionMismatch {
+        /// What was passed.
+        what: &'static str,
+        /// The required size.
+        expected: usize,
+        /// The size given.
+        actual: usize,
+    },
+    /// An input contains NaN or infinity.
+    #[error("{what} contains a non-finite value at index {index}")]
+    NonFiniteInput {
+        /// What was passed.
+        what: &'static str,
+        /// The first offending index.
+        index: usize,
+    },
+    /// A configuration's base quaternion has (nearly) zero norm.
+    #[error("the base quaternion of the configuration has norm {norm}")]
+    DegenerateQuaternion {
+        /// Its norm.
+        norm: f64,
+    },
+    /// The [`crate::Data`] was built for another model.
+    #[error("the Data workspace was built for a different model")]
+    DataModelMismatch,
+    /// No frame of that name.
+    #[error("no frame named `{name}`")]
+    UnknownFrame {
+        /// The name.
+        name: String,
+    },
+    /// No joint of that name.
+    #[error("no joint named `{name}`")]
+    UnknownJoint {
+        /// The name.
+        name: String,
+    },
+    /// The articulated inertia seen by a joint is singular (for instance a revolute joint that
+    /// carries no mass and no rotational inertia), so forward dynamics has no unique answer.
+    #[error("singular articulated inertia at joint `{joint}`")]
+    SingularArticulatedInertia {
+        /// The joint.
+        joint: String,
+    },
+    /// The SRDF could not be read or lacks what was asked for.
+    #[error("SRDF: {message}")]
+    Srdf {
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// Checks a slice's length and that every entry is finite.
+pub(crate) fn check_vector(what: &'static str, x: &[f64], expected: usize) -> Result<(), Error> {
+    if x.len() != expected {
+        return Err(Error::DimensionMismatch {
+            what,
+            expected,
+            actual: x.len(),
+        });
+    }
+    match x.iter().position(|value| !value.is_finite()) {
+        Some(index) => Err(Error::NonFiniteInput { what, index }),
+        None => Ok(()),
+    }
+}

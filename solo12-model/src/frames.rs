@@ -1,0 +1,102 @@
+//! Frame placements and frame Jacobians of a configuration, read after forward kinematics.
+//!
+//! A frame `f` rigidly attached to joint `i` at `iMf` has world placement `oMf = oMi · iMf`. Its
+//! Jacobian maps `v` to the frame's spatial velocity in one of three [`ReferenceFrame`]s. From the
+//! world joint Jacobian columns `(v_O, ω)` (velocity of the world origin point and angular velocity,
+//! world axes) of the joints supporting `i`:
+//! - [`ReferenceFrame::World`]: `(v_O, ω)` as is;
+//! - [`ReferenceFrame::LocalWorldAligned`]: `(v_O + ω × p_f, ω)`, the velocity of the frame's
+//!   origin and the angular velocity on world axes;
+//! - [`ReferenceFrame::Local`]: `(Rᵀ(v_O + ω × p_f), Rᵀ ω)`, the same on the frame's own axes.
+
+use nalgebra::{Matrix6xX, Vector3};
+
+use crate::data::Data;
+use crate::error::Error;
+use crate::model::{FrameId, Model};
+use crate::spatial::Placement;
+
+/// In which frame a Jacobian expresses velocities (Pinocchio's `ReferenceFrame`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReferenceFrame {
+    /// Spatial velocity at the world origin, world axes.
+    World,
+    /// Velocity of the frame origin and angular velocity, frame axes.
+    Local,
+    /// Velocity of the frame origin and angular velocity, world axes.
+    LocalWorldAligned,
+}
+
+/// The kinematics of one configuration: produced by [`crate::forward_kinematics`], it reads frame
+/// placements and Jacobians without recomputing the joints.
+#[derive(Clone, Copy, Debug)]
+pub struct Kinematics<'a> {
+    model: &'a Model,
+    data: &'a Data,
+}
+
+impl<'a> Kinematics<'a> {
+    pub(crate) fn new(model: &'a Model, data: &'a Data) -> Self {
+        Self { model, data }
+    }
+
+    /// World placement `oMi` of joint `joint`.
+    pub fn joint_placement(&self, joint: usize) -> Option<&Placement> {
+        self.data.omi.get(joint)
+    }
+
+    /// World placement `oMf` of a frame.
+    pub fn frame_placement(&self, frame: FrameId) -> Result<Placement, Error> {
+        let f = self.model.frame(frame)?;
+        Ok(match f.joint {
+            Some(i) => self.data.omi[i].compose(&f.placement),
+            None => f.placement,
+        })
+    }
+
+    /// Writes the 6×nv Jacobian of a frame, expressed in `reference`, into `out` (rows: linear
+    /// then angular). Columns of joints that do not move the frame are zero.
+    pub fn frame_jacobian(
+        &self,
+        frame: FrameId,
+        reference: ReferenceFrame,
+        out: &mut Matrix6xX<f64>,
+    ) -> Result<(), Error> {
+        let f = self.model.frame(frame)?;
+        if out.ncols() != self.model.nv {
+            return Err(Error::DimensionMismatch {
+                what: "frame Jacobian columns",
+                expected: self.model.nv,
+                actual: out.ncols(),
+            });
+        }
+        out.fill(0.0);
+        let Some(joint) = f.joint else {
+            return Ok(());
+        };
+        let omf = self.data.omi[joint].compose(&f.placement);
+        let p = omf.translation;
+        let rt = omf.rotation.transpose();
+        for &s in &self.model.supports[joint] {
+            let js = &self.model.joints[s];
+            for k in js.idx_v..js.idx_v + js.kind.nv() {
+                let col = self.data.j.column(k);
+                let v = Vector3::new(col[0], col[1], col[2]);
+                let w = Vector3::new(col[3], col[4], col[5]);
+                let (lin, ang) = match reference {
+                    ReferenceFrame::World => (v, w),
+                    ReferenceFrame::LocalWorldAligned => (v + w.cross(&p), w),
+                    ReferenceFrame::Local => (rt * (v + w.cross(&p)), rt * w),
+                };
+                let mut o = out.column_mut(k);
+                o[0] = lin.x;
+                o[1] = lin.y;
+                o[2] = lin.z;
+                o[3] = ang.x;
+                o[4] = ang.y;
+                o[5] = ang.z;
+            }
+        }
+        Ok(())
+    }
+}

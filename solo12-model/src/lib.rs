@@ -1,0 +1,38 @@
+#![doc = include_str!("../README.md")]
+
+pub mod aba;
+pub mod centroidal;
+pub mod com;
+pub mod configuration;
+pub mod crba;
+mod data;
+mod error;
+pub mod frames;
+pub mod kinematics;
+mod model;
+pub mod rnea;
+pub mod solo12;
+pub mod spatial;
+pub mod srdf;
+pub mod urdf;
+
+pub use aba::aba;
+pub use centroidal::{ccrba, centroidal_drift, centroidal_momentum_rate};
+pub use com::{center_of_mass, jacobian_center_of_mass};
+pub use configuration::{
+    difference, integrate, neutral, normalize, quaternion_to_rpy, random_configuration,
+    rpy_to_quaternion,
+};
+pub use crba::crba;
+pub use data::Data;
+pub use error::Error;
+pub use frames::{Kinematics, ReferenceFrame};
+pub use kinematics::forward_kinematics;
+pub use model::{BaseKind, Frame, FrameId, Joint, JointKind, Model};
+pub use rnea::{generalized_gravity, nonlinear_effects, rnea};
+pub use solo12::Solo12;
+pub use spatial::{Force, Inertia, Motion, Placement};
+pub use urdf::{model_from_file, model_from_str};
+
+/// The linear-algebra crate of this crate's public types.
+pub use nalgebra;

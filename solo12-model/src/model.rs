@@ -1,0 +1,265 @@
+//! The immutable kinematic tree: joints in depth-first order with flat parent indices, the body
+//! inertia carried by each joint, and named frames.
+
+use nalgebra::{DVector, Unit, Vector3};
+
+use crate::error::Error;
+use crate::spatial::{Inertia, Placement};
+
+/// How the tree is attached to the world.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BaseKind {
+    /// The root link is fixed to the world.
+    Fixed,
+    /// The root link moves freely: a free-flyer joint (nq = 7, nv = 6) carries it.
+    Floating,
+}
+
+/// The motion a joint allows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointKind {
+    /// Six degrees of freedom: `q = [x, y, z, qx, qy, qz, qw]` (the base placement in the world),
+    /// `v = [linear; angular]` velocity of the base in the base frame.
+    FreeFlyer,
+    /// Rotation about a unit axis of the joint frame (URDF `revolute` and `continuous`).
+    Revolute {
+        /// The axis in the joint frame.
+        axis: Unit<Vector3<f64>>,
+    },
+    /// Translation along a unit axis of the joint frame.
+    Prismatic {
+        /// The axis in the joint frame.
+        axis: Unit<Vector3<f64>>,
+    },
+}
+
+impl JointKind {
+    /// Number of configuration coordinates.
+    pub fn nq(&self) -> usize {
+        match self {
+            JointKind::FreeFlyer => 7,
+            _ => 1,
+        }
+    }
+
+    /// Number of velocity coordinates.
+    pub fn nv(&self) -> usize {
+        match self {
+            JointKind::FreeFlyer => 6,
+            _ => 1,
+        }
+    }
+}
+
+/// A moving joint and the rigid body it carries (the child link with every link fixed to it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    /// The joint's name (`root_joint` for the free-flyer).
+    pub name: String,
+    /// Its kind.
+    pub kind: JointKind,
+    /// The parent joint, `None` for a joint attached to the world.
+    pub parent: Option<usize>,
+    /// Placement of the joint frame in the parent joint's frame (at zero joint position).
+    pub placement: Placement,
+    /// Index of its first coordinate in `q`.
+    pub idx_q: usize,
+    /// Index of its first coordinate in `v`.
+    pub idx_v: usize,
+    /// Inertia of the carried body in the joint frame.
+    pub inertia: Inertia,
+}
+
+/// Index of a frame in [`Model::frames`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct FrameId(pub usize);
+
+/// A named frame rigidly attached to a joint (or to the world).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// The frame's name (the URDF link name).
+    pub name: String,
+    /// The joint it moves with, `None` when fixed to the world.
+    pub joint: Option<usize>,
+    /// Its placement in the joint frame (or the world).
+    pub placement: Placement,
+}
+
+/// An immutable rigid-body model. Build it with [`crate::urdf`] or [`crate::solo12`]; compute with
+/// a [`crate::Data`] made from it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    pub(crate) name: String,
+    pub(crate) base: BaseKind,
+    pub(crate) joints: Vec<Joint>,
+    pub(crate) frames: Vec<Frame>,
+    pub(crate) nq: usize,
+    pub(crate) nv: usize,
+    pub(crate) gravity: Vector3<f64>,
+    pub(crate) lower_position_limit: DVector<f64>,
+    pub(crate) upper_position_limit: DVector<f64>,
+    pub(crate) effort_limit: DVector<f64>,
+    pub(crate) velocity_limit: DVector<f64>,
+    pub(crate) total_mass: f64,
+    /// Per joint, the joints whose motion moves it (itself included), root first.
+    pub(crate) supports: Vec<Vec<usize>>,
+}
+
+impl Model {
+    /// The robot's name from the URDF.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Whether the base is fixed or floating.
+    pub fn base(&self) -> BaseKind {
+        self.base
+    }
+
+    /// Number of configuration coordinates.
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+
+    /// Number of velocity coordinates.
+    pub fn nv(&self) -> usize {
+        self.nv
+    }
+
+    /// The moving joints in depth-first order (a parent before its children).
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// Every frame (one per URDF link).
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// Gravity in the world frame (default `(0, 0, −9.81)` m/s²).
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    /// Sets gravity.
+    pub fn set_gravity(&mut self, gravity: Vector3<f64>) {
+        self.gravity = gravity;
+    }
+
+    /// Total mass (kg).
+    pub fn total_mass(&self) -> f64 {
+        self.total_mass
+    }
+
+    /// Lower position limits per configuration coordinate (−∞ for the free-flyer).
+    pub fn lower_position_limit(&self) -> &DVector<f64> {
+        &self.lower_position_limit
+    }
+
+    /// Upper position limits per configuration coordinate (+∞ for the free-flyer).
+    pub fn upper_position_limit(&self) -> &DVector<f64> {
+        &self.upper_position_limit
+    }
+
+    /// Effort limits per velocity coordinate (∞ for the free-flyer).
+    pub fn effort_limit(&self) -> &DVector<f64> {
+        &self.effort_limit
+    }
+
+    /// Velocity limits per velocity coordinate (∞ for the free-flyer).
+    pub fn velocity_limit(&self) -> &DVector<f64> {
+        &self.velocity_limit
+    }
+
+    /// Replaces the limits of the named joints: `(name, lower, upper, effort)`.
+    pub fn set_joint_limits(
+        &mut self,
+        name: &str,
+        lower: f64,
+        upper: f64,
+        effort: f64,
+    ) -> Result<(), Error> {
+        let joint = self.joint_index(name)?;
+        let j = &self.joints[joint];
+        if !(lower <= upper) || !effort.is_finite() || effort < 0.0 || j.kind.nq() != 1 {
+            return Err(Error::InvalidLimits {
+                joint: name.to_owned(),
+                lower,
+                upper,
+            });
+        }
+        self.lower_position_limit[j.idx_q] = lower;
+        self.upper_position_limit[j.idx_q] = upper;
+        self.effort_limit[j.idx_v] = effort;
+        Ok(())
+    }
+
+    /// Index in [`Model::joints`] of the joint with this name.
+    pub fn joint_index(&self, name: &str) -> Result<usize, Error> {
+        self.joints
+            .iter()
+            .position(|j| j.name == name)
+            .ok_or_else(|| Error::UnknownJoint {
+                name: name.to_owned(),
+            })
+    }
+
+    /// The frame with this name.
+    pub fn frame_id(&self, name: &str) -> Result<FrameId, Error> {
+        self.frames
+            .iter()
+            .position(|f| f.name == name)
+            .map(FrameId)
+            .ok_or_else(|| Error::UnknownFrame {
+                name: name.to_owned(),
+            })
+    }
+
+    /// The frame of an id, if it belongs to this model.
+    pub fn frame(&self, id: FrameId) -> Result<&Frame, Error> {
+        self.frames.get(id.0).ok_or_else(|| Error::UnknownFrame {
+            name: format!("#{}", id.0),
+        })
+    }
+
+    /// Names of the one-degree-of-freedom joints in `v` order (the actuated joints of a legged robot).
+    pub fn actuated_joint_names(&self) -> Vec<&str> {
+        self.joints
+            .iter()
+            .filter(|j| j.kind != JointKind::FreeFlyer)
+            .map(|j| j.name.as_str())
+            .collect()
+    }
+
+    pub(crate) fn finish(mut self) -> Result<Model, Error> {
+        let mut nq = 0;
+        let mut nv = 0;
+        for j in &mut self.joints {
+            j.idx_q = nq;
+            j.idx_v = nv;
+            nq += j.kind.nq();
+            nv += j.kind.nv();
+        }
+        self.nq = nq;
+        self.nv = nv;
+        self.supports = (0..self.joints.len())
+            .map(|i| {
+                let mut chain = vec![i];
+                let mut cur = self.joints[i].parent;
+                while let Some(p) = cur {
+                    chain.push(p);
+                    cur = self.joints[p].parent;
+                }
+                chain.reverse();
+                chain
+            })
+            .collect();
+        self.total_mass = self.joints.iter().map(|j| j.inertia.mass).sum();
+        if self.base == BaseKind::Floating && !(self.total_mass > 0.0) {
+            return Err(Error::NonPositiveTotalMass {
+                mass: self.total_mass,
+            });
+        }
+        Ok(self)
+    }
+}

@@ -1,0 +1,365 @@
+//! Building a [`Model`] from URDF.
+//!
+//! Parsing is done by `urdf-rs`; this module checks the description (tree structure, finite
+//! numbers, physical inertias, non-zero axes) and builds the kinematic tree:
+//! - every `revolute`, `continuous` and `prismatic` joint becomes a moving joint (a continuous
+//!   joint is a revolute joint with one coordinate and no limits; Pinocchio instead uses two
+//!   coordinates `(cos, sin)` for it);
+//! - every `fixed` joint is merged: the child link's inertia is added to its parent body, and the
+//!   child link keeps its own frame;
+//! - with [`BaseKind::Floating`] a free-flyer joint named `root_joint` carries the root link.
+//!
+//! Joints are numbered depth first from the root, the children of a link taken in the
+//! alphabetical order of their joint names. This is the order Pinocchio's URDF parser produces,
+//! so configuration vectors are interchangeable with Pinocchio's.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use nalgebra::{DVector, Matrix3, SymmetricEigen, Unit, Vector3};
+
+use crate::error::Error;
+use crate::model::{BaseKind, Frame, Joint, JointKind, Model};
+use crate::spatial::{Inertia, Placement};
+
+/// Loads a model from URDF text.
+pub fn model_from_str(urdf: &str, base: BaseKind) -> Result<Model, Error> {
+    let robot = parse(urdf)?;
+    build(&robot, base)
+}
+
+/// Loads a model from a URDF file.
+pub fn model_from_file(path: impl AsRef<Path>, base: BaseKind) -> Result<Model, Error> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    model_from_str(&text, base)
+}
+
+fn parse(urdf: &str) -> Result<urdf_rs::Robot, Error> {
+    // urdf-rs reports an unknown joint type as a deserialisation error naming the variant;
+    // it is a distinct mistake from malformed XML, so it gets its own error.
+    urdf_rs::read_from_string(urdf).map_err(|e| {
+        let message = e.to_string();
+        if message.contains("unknown variant") {
+            Error::UnknownJointType { message }
+        } else {
+            Error::Xml { message }
+        }
+    })
+}
+
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().all(|v| v.is_finite())
+}
+
+fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, Error> {
+    let inertial = &link.inertial;
+    let i = &inertial.inertia;
+    let nonfinite = |field| Error::NonFiniteValue {
+        element: "link",
+        name: link.name.clone(),
+        field,
+    };
+    if !inertial.mass.value.is_finite() {
+        return Err(nonfinite("mass"));
+    }
+    if !all_finite(&[i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz]) {
+        return Err(nonfinite("inertia"));
+    }
+    if !all_finite(&inertial.origin.xyz[..]) || !all_finite(&inertial.origin.rpy[..]) {
+        return Err(nonfinite("inertial origin"));
+    }
+    let mass = inertial.mass.value;
+    if mass < 0.0 {
+        return Err(Error::NegativeMass {
+            link: link.name.clone(),
+            mass,
+        });
+    }
+    let tensor = Matrix3::new(
+        i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+    );
+    let eig = SymmetricEigen::new(tensor).eigenvalues;
+    let mut e = [eig[0], eig[1], eig[2]];
+    e.sort_by(f64::total_cmp);
+    // Principal moments of a real body are non-negative and obey the triangle inequality.
+    let tol = 1e-12 * (1.0 + e[2].abs());
+    if e[0] < -tol || e[0] + e[1] < e[2] - tol {
+        return Err(Error::InvalidInertia {
+            link: link.name.clone(),
+            eigenvalues: e,
+        });
+    }
+    let origin = Placement::from_xyz_rpy(*inertial.origin.xyz, *inertial.origin.rpy);
+    Ok(Inertia::new(
+        mass,
+        origin.translation,
+        origin.rotation * tensor * origin.rotation.transpose(),
+    ))
+}
+
+fn joint_origin(joint: &urdf_rs::Joint) -> Result<Placement, Error> {
+    if !all_finite(&joint.origin.xyz[..]) || !all_finite(&joint.origin.rpy[..]) {
+        return Err(Error::NonFiniteValue {
+            element: "joint",
+            name: joint.name.clone(),
+            field: "origin",
+        });
+    }
+    Ok(Placement::from_xyz_rpy(
+        *joint.origin.xyz,
+        *joint.origin.rpy,
+    ))
+}
+
+fn joint_axis(joint: &urdf_rs::Joint) -> Result<Unit<Vector3<f64>>, Error> {
+    let axis = Vector3::from(*joint.axis.xyz);
+    if !all_finite(axis.as_slice()) {
+        return Err(Error::NonFiniteValue {
+            element: "joint",
+            name: joint.name.clone(),
+            field: "axis",
+        });
+    }
+    Unit::try_new(axis, 1e-9).ok_or_else(|| Error::ZeroAxis {
+        joint: joint.name.clone(),
+    })
+}
+
+/// Where a link's frame lives: on which moving joint, and where in that joint's frame.
+#[derive(Clone, Copy)]
+struct Attachment {
+    joint: Option<usize>,
+    placement: Placement,
+}
+
+struct Limits {
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    effort: Vec<f64>,
+    velocity: Vec<f64>,
+}
+
+fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, Error> {
+    if robot.links.is_empty() {
+        return Err(Error::NoLinks);
+    }
+    let mut link_index = HashMap::new();
+    for (i, link) in robot.links.iter().enumerate() {
+        if link_index.insert(link.name.as_str(), i).is_some() {
+            return Err(Error::DuplicateLink {
+                name: link.name.clone(),
+            });
+        }
+    }
+    let mut joint_names = HashMap::new();
+    let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
+    for (j, joint) in robot.joints.iter().enumerate() {
+        if joint_names.insert(joint.name.as_str(), j).is_some() {
+            return Err(Error::DuplicateJoint {
+                name: joint.name.clone(),
+            });
+        }
+        let missing = |link: &str| Error::MissingLink {
+            joint: joint.name.clone(),
+            link: link.to_owned(),
+        };
+        let parent = *link_index
+            .get(joint.parent.link.as_str())
+            .ok_or_else(|| missing(&joint.parent.link))?;
+        let child = *link_index
+            .get(joint.child.link.as_str())
+            .ok_or_else(|| missing(&joint.child.link))?;
+        if parent == child {
+            return Err(Error::SelfLoop {
+                joint: joint.name.clone(),
+                link: joint.child.link.clone(),
+            });
+        }
+        if let Some(first) = parent_joint[child] {
+            return Err(Error::MultipleParents {
+                link: joint.child.link.clone(),
+                first: robot.joints[first].name.clone(),
+                second: joint.name.clone(),
+            });
+        }
+        parent_joint[child] = Some(j);
+        children[parent].push(j);
+    }
+    let roots: Vec<usize> = (0..robot.links.len())
+        .filter(|&l| parent_joint[l].is_none())
+        .collect();
+    let root = match roots.as_slice() {
+        [root] => *root,
+        [] => {
+            return Err(Error::JointCycle {
+                link: robot.links[0].name.clone(),
+            });
+        }
+        _ => {
+            return Err(Error::MultipleRoots {
+                roots: roots.iter().map(|&l| robot.links[l].name.clone()).collect(),
+            });
+        }
+    };
+    for list in &mut children {
+        list.sort_by(|&a, &b| robot.joints[a].name.cmp(&robot.joints[b].name));
+    }
+
+    let mut joints: Vec<Joint> = Vec::new();
+    let mut frames: Vec<Frame> = Vec::new();
+    let mut limits = Limits {
+        lower: Vec::new(),
+        upper: Vec::new(),
+        effort: Vec::new(),
+        velocity: Vec::new(),
+    };
+    let root_attachment = match base {
+        BaseKind::Floating => {
+            joints.push(Joint {
+                name: "root_joint".to_owned(),
+                kind: JointKind::FreeFlyer,
+                parent: None,
+                placement: Placement::identity(),
+                idx_q: 0,
+                idx_v: 0,
+                inertia: Inertia::zero(),
+            });
+            limits.lower.extend([f64::NEG_INFINITY; 7]);
+            limits.upper.extend([f64::INFINITY; 7]);
+            limits.effort.extend([f64::INFINITY; 6]);
+            limits.velocity.extend([f64::INFINITY; 6]);
+            Attachment {
+                joint: Some(0),
+                placement: Placement::identity(),
+            }
+        }
+        BaseKind::Fixed => Attachment {
+            joint: None,
+            placement: Placement::identity(),
+        },
+    };
+
+    // Depth-first traversal with an explicit stack. A joint is numbered when its child link is
+    // visited, so every parent precedes its children and each subtree is contiguous. Every link
+    // is reached once because the structure has a single root and one parent per link; links on
+    // a cycle are never reached.
+    let mut visited = vec![false; robot.links.len()];
+    let mut stack: Vec<(usize, Attachment, Option<usize>)> = vec![(root, root_attachment, None)];
+    while let Some((link, parent_at, via)) = stack.pop() {
+        visited[link] = true;
+        let at = match via {
+            None => parent_at,
+            Some(cj) => attach_child(&robot.joints[cj], parent_at, &mut joints, &mut limits)?,
+        };
+        let inertia = link_inertia(&robot.links[link])?;
+        if let Some(j) = at.joint {
+            let body = inertia.transformed(&at.placement);
+            joints[j].inertia = joints[j].inertia.combined(&body);
+        }
+        frames.push(Frame {
+            name: robot.links[link].name.clone(),
+            joint: at.joint,
+            placement: at.placement,
+        });
+        // Pushed in reverse so that they are visited in sorted order.
+        for &cj in children[link].iter().rev() {
+            let child = link_index[robot.joints[cj].child.link.as_str()];
+            stack.push((child, at, Some(cj)));
+        }
+    }
+    if let Some(unreached) = visited.iter().position(|v| !v) {
+        return Err(Error::JointCycle {
+            link: robot.links[unreached].name.clone(),
+        });
+    }
+    let model = Model {
+        name: robot.name.clone(),
+        base,
+        joints,
+        frames,
+        nq: 0,
+        nv: 0,
+        gravity: Vector3::new(0.0, 0.0, -9.81),
+        lower_position_limit: DVector::from_vec(limits.lower),
+        upper_position_limit: DVector::from_vec(limits.upper),
+        effort_limit: DVector::from_vec(limits.effort),
+        velocity_limit: DVector::from_vec(limits.velocity),
+        total_mass: 0.0,
+        supports: Vec::new(),
+    };
+    model.finish()
+}
+
+/// Attaches the child link of `joint` below `parent`: merges it for a fixed joint, or creates a
+/// moving joint (with its limits) and returns the new joint's frame.
+fn attach_child(
+    joint: &urdf_rs::Joint,
+    parent: Attachment,
+    joints: &mut Vec<Joint>,
+    limits: &mut Limits,
+) -> Result<Attachment, Error> {
+    let origin = parent.placement.compose(&joint_origin(joint)?);
+    let kind = match joint.joint_type {
+        urdf_rs::JointType::Fixed => {
+            return Ok(Attachment {
+                joint: parent.joint,
+                placement: origin,
+            });
+        }
+        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => JointKind::Revolute {
+            axis: joint_axis(joint)?,
+        },
+        urdf_rs::JointType::Prismatic => JointKind::Prismatic {
+            axis: joint_axis(joint)?,
+        },
+        ref other => {
+            return Err(Error::UnsupportedJointType {
+                joint: joint.name.clone(),
+                kind: format!("{other:?}").to_lowercase(),
+            });
+        }
+    };
+    let (lower, upper) = match joint.joint_type {
+        urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
+        _ => (joint.limit.lower, joint.limit.upper),
+    };
+    if lower.is_nan() || upper.is_nan() || lower > upper {
+        return Err(Error::InvalidLimits {
+            joint: joint.name.clone(),
+            lower,
+            upper,
+        });
+    }
+    // A missing or meaningless effort or velocity limit means no limit.
+    let limit_or_infinite = |x: f64| {
+        if x.is_nan() || x <= 0.0 {
+            f64::INFINITY
+        } else {
+            x
+        }
+    };
+    limits.lower.push(lower);
+    limits.upper.push(upper);
+    limits.effort.push(limit_or_infinite(joint.limit.effort));
+    limits
+        .velocity
+        .push(limit_or_infinite(joint.limit.velocity));
+    joints.push(Joint {
+        name: joint.name.clone(),
+        kind,
+        parent: parent.joint,
+        placement: origin,
+        idx_q: 0,
+        idx_v: 0,
+        inertia: Inertia::zero(),
+    });
+    Ok(Attachment {
+        joint: Some(joints.len() - 1),
+        placement: Placement::identity(),
+    })
+}
