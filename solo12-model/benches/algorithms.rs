@@ -1,4 +1,5 @@
 //! Timings of each algorithm on Solo12 at a random state (inputs built outside the timed closure).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::hint::black_box;
 

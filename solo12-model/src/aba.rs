@@ -13,7 +13,9 @@ use nalgebra::{DVector, Matrix6, Vector6};
 
 use crate::data::Data;
 use crate::error::{Error, check_vector};
-use crate::kinematics::{check_configuration, placement_pass, subspace_times, velocity_pass};
+use crate::kinematics::{
+    check_configuration, inertia_pass, jacobian_pass, placement_pass, subspace_times, velocity_pass,
+};
 use crate::model::{JointKind, Model};
 use crate::rnea::gravity_acceleration;
 use crate::spatial::{Force, Motion};
@@ -33,6 +35,8 @@ pub fn aba<'a>(
     check_vector("v", v, model.nv)?;
     check_vector("tau", tau, model.nv)?;
     placement_pass(model, data, q);
+    jacobian_pass(model, data);
+    inertia_pass(model, data);
     velocity_pass(model, data, v);
     for i in 0..model.joints.len() {
         let inertia = data.oinertia[i];
@@ -61,7 +65,7 @@ pub fn aba<'a>(
                 let s = data.j.fixed_view::<6, 1>(0, k).into_owned();
                 let u = ia * s;
                 let d = s.dot(&u);
-                if !(d > 0.0) || !d.is_finite() {
+                if !d.is_finite() || d <= 0.0 {
                     return Err(singular(joint));
                 }
                 let dinv = 1.0 / d;

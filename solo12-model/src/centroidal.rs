@@ -18,7 +18,7 @@ use crate::com::subtree_pass;
 use crate::crba::composite_pass;
 use crate::data::Data;
 use crate::error::{Error, check_vector};
-use crate::kinematics::{check_configuration, placement_pass};
+use crate::kinematics::{check_configuration, inertia_pass, jacobian_pass, placement_pass};
 use crate::model::Model;
 use crate::rnea::rnea_pass;
 use crate::spatial::{Force, Motion};
@@ -35,6 +35,8 @@ pub fn ccrba<'a>(
     data.check(model)?;
     check_vector("v", v, model.nv)?;
     placement_pass(model, data, q);
+    jacobian_pass(model, data);
+    inertia_pass(model, data);
     subtree_pass(model, data);
     composite_pass(model, data);
     let c = data.com;
@@ -65,7 +67,7 @@ fn total_force_at_com(model: &Model, data: &Data) -> Vector6<f64> {
     let mut total = Force::zero();
     for (i, joint) in model.joints.iter().enumerate() {
         if joint.parent.is_none() {
-            total += data.of[i];
+            total += data.omi[i].act_force(&data.f_local[i]);
         }
     }
     total.moment_about(&data.com).to_vector()

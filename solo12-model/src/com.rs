@@ -9,15 +9,15 @@ use nalgebra::Vector3;
 
 use crate::data::Data;
 use crate::error::Error;
-use crate::kinematics::{check_configuration, placement_pass};
+use crate::kinematics::{check_configuration, jacobian_pass, placement_pass};
 use crate::model::Model;
 
 /// Fills the subtree masses and mass-weighted centres, and the robot's centre of mass.
 pub(crate) fn subtree_pass(model: &Model, data: &mut Data) {
-    for i in 0..model.joints.len() {
-        let body = &data.oinertia[i];
-        data.subtree_mass[i] = body.mass;
-        data.subtree_mc[i] = body.lever * body.mass;
+    for (i, joint) in model.joints.iter().enumerate() {
+        let mass = joint.inertia.mass;
+        data.subtree_mass[i] = mass;
+        data.subtree_mc[i] = data.omi[i].act_point(&joint.inertia.lever) * mass;
     }
     let mut total_mc = Vector3::zeros();
     let mut total_m = 0.0;
@@ -60,6 +60,7 @@ pub fn jacobian_center_of_mass<'a>(
     check_configuration(model, q)?;
     data.check(model)?;
     placement_pass(model, data, q);
+    jacobian_pass(model, data);
     subtree_pass(model, data);
     let total = model.total_mass;
     for (i, joint) in model.joints.iter().enumerate() {

@@ -9,7 +9,7 @@ use nalgebra::{DMatrix, Matrix6};
 
 use crate::data::Data;
 use crate::error::Error;
-use crate::kinematics::{check_configuration, placement_pass};
+use crate::kinematics::{check_configuration, inertia_pass, jacobian_pass, placement_pass};
 use crate::model::Model;
 
 /// Fills the composite inertias `oY_i` of every subtree (world frame). Needs the placement pass.
@@ -30,6 +30,8 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
     check_configuration(model, q)?;
     data.check(model)?;
     placement_pass(model, data, q);
+    jacobian_pass(model, data);
+    inertia_pass(model, data);
     composite_pass(model, data);
     for (i, joint) in model.joints.iter().enumerate() {
         let y = data.oy[i];

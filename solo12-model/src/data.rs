@@ -3,6 +3,7 @@
 use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6, Matrix6xX, Vector3, Vector6};
 
 use crate::error::Error;
+use crate::joint::LocalFrame;
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Motion, Placement};
 
@@ -16,6 +17,14 @@ pub struct Data {
     joints: usize,
     /// World placement of each joint frame.
     pub(crate) omi: Vec<Placement>,
+    /// Placement of each joint frame in its parent joint's frame.
+    pub(crate) limi: Vec<Placement>,
+    /// Placement of each joint frame in its parent's, in its cheapest form (RNEA).
+    pub(crate) local_frames: Vec<LocalFrame>,
+    /// Spatial velocity, acceleration and force of each body in its own joint frame (RNEA).
+    pub(crate) v_local: Vec<Motion>,
+    pub(crate) a_local: Vec<Motion>,
+    pub(crate) f_local: Vec<Force>,
     /// Spatial velocity of each body, in the world frame (at the world origin).
     pub(crate) ov: Vec<Motion>,
     /// Spatial acceleration of each body, in the world frame.
@@ -67,6 +76,11 @@ impl Data {
             nv,
             joints: n,
             omi: vec![Placement::identity(); n],
+            limi: vec![Placement::identity(); n],
+            local_frames: vec![LocalFrame::default(); n],
+            v_local: vec![Motion::zero(); n],
+            a_local: vec![Motion::zero(); n],
+            f_local: vec![Force::zero(); n],
             ov: vec![Motion::zero(); n],
             oa: vec![Motion::zero(); n],
             oc: vec![Motion::zero(); n],

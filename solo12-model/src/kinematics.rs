@@ -12,6 +12,7 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use crate::data::Data;
 use crate::error::{Error, check_vector};
 use crate::frames::Kinematics;
+use crate::joint::{Axis, JointMotion, compose_scalar};
 use crate::model::{JointKind, Model};
 use crate::spatial::{Motion, Placement, skew};
 
@@ -60,37 +61,69 @@ pub(crate) fn check_configuration(model: &Model, q: &[f64]) -> Result<(), Error>
     Ok(())
 }
 
-/// The placement pass shared by every algorithm: fills `oMi`, the world joint Jacobian columns
-/// and the bodies' world inertias. `q` must have been checked.
+/// The placement pass shared by every algorithm: fills `λMi` and `oMi`. `q` must have been
+/// checked.
 pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, joint) in model.joints.iter().enumerate() {
-        let local = joint.placement.compose(&joint_transform(
-            &joint.kind,
-            &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
-        ));
-        let omi = match joint.parent {
-            Some(p) => data.omi[p].compose(&local),
-            None => local,
+        let parent = match joint.parent {
+            Some(p) => data.omi[p],
+            None => Placement::identity(),
         };
-        data.omi[i] = omi;
-        data.oinertia[i] = joint.inertia.transformed(&omi);
+        let motion = &model.motions[i];
+        let (local, world) = match motion {
+            JointMotion::FreeFlyer => {
+                let local = joint.placement.compose(&joint_transform(
+                    &joint.kind,
+                    &q[joint.idx_q..joint.idx_q + 7],
+                ));
+                (local, parent.compose(&local))
+            }
+            _ => compose_scalar(
+                &parent,
+                &joint.placement,
+                model.rotation_free[i],
+                motion,
+                q[joint.idx_q],
+            ),
+        };
+        data.limi[i] = local;
+        data.omi[i] = world;
+    }
+}
+
+/// Fills the world joint Jacobian columns `oS_i` from `oMi`. Needs [`placement_pass`].
+pub(crate) fn jacobian_pass(model: &Model, data: &mut Data) {
+    for (i, joint) in model.joints.iter().enumerate() {
+        let omi = data.omi[i];
         let k = joint.idx_v;
-        match &joint.kind {
-            JointKind::FreeFlyer => {
+        match &model.motions[i] {
+            JointMotion::FreeFlyer => {
                 data.j
                     .fixed_view_mut::<6, 6>(0, k)
                     .copy_from(&omi.to_motion_matrix());
             }
-            JointKind::Revolute { axis } => {
-                let w = omi.rotation * axis.into_inner();
+            JointMotion::Revolute(axis) => {
+                let w = match axis {
+                    Axis::X => omi.rotation.column(0).into_owned(),
+                    Axis::Y => omi.rotation.column(1).into_owned(),
+                    Axis::Z => omi.rotation.column(2).into_owned(),
+                    Axis::General(a) => omi.rotation * a,
+                };
                 let v = omi.translation.cross(&w);
                 set_column(data, k, &Motion::new(v, w));
             }
-            JointKind::Prismatic { axis } => {
-                let v = omi.rotation * axis.into_inner();
+            JointMotion::Prismatic(axis) => {
+                let v = omi.rotation * axis;
                 set_column(data, k, &Motion::new(v, Vector3::zeros()));
             }
         }
+    }
+}
+
+/// Fills the bodies' inertias in the world frame from `oMi`. Needs [`placement_pass`].
+pub(crate) fn inertia_pass(model: &Model, data: &mut Data) {
+    for (i, joint) in model.joints.iter().enumerate() {
+        data.oinertia[i] = joint.inertia.transformed(&data.omi[i]);
     }
 }
 
@@ -142,5 +175,6 @@ pub fn forward_kinematics<'a>(
     check_configuration(model, q)?;
     data.check(model)?;
     placement_pass(model, data, q);
+    jacobian_pass(model, data);
     Ok(Kinematics::new(model, data))
 }

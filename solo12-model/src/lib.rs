@@ -8,6 +8,7 @@ pub mod crba;
 mod data;
 mod error;
 pub mod frames;
+mod joint;
 pub mod kinematics;
 mod model;
 pub mod rnea;
@@ -36,3 +37,8 @@ pub use urdf::{model_from_file, model_from_str};
 
 /// The linear-algebra crate of this crate's public types.
 pub use nalgebra;
+
+/// The workspace README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+pub struct WorkspaceReadme;

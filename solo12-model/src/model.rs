@@ -4,6 +4,7 @@
 use nalgebra::{DVector, Unit, Vector3};
 
 use crate::error::Error;
+use crate::joint::JointMotion;
 use crate::spatial::{Inertia, Placement};
 
 /// How the tree is attached to the world.
@@ -103,6 +104,10 @@ pub struct Model {
     pub(crate) total_mass: f64,
     /// Per joint, the joints whose motion moves it (itself included), root first.
     pub(crate) supports: Vec<Vec<usize>>,
+    /// Per joint, its motion in the algorithms' specialised form.
+    pub(crate) motions: Vec<JointMotion>,
+    /// Per joint, whether its placement in the parent has an identity rotation.
+    pub(crate) rotation_free: Vec<bool>,
 }
 
 impl Model {
@@ -181,7 +186,13 @@ impl Model {
     ) -> Result<(), Error> {
         let joint = self.joint_index(name)?;
         let j = &self.joints[joint];
-        if !(lower <= upper) || !effort.is_finite() || effort < 0.0 || j.kind.nq() != 1 {
+        if lower.is_nan()
+            || upper.is_nan()
+            || lower > upper
+            || !effort.is_finite()
+            || effort < 0.0
+            || j.kind.nq() != 1
+        {
             return Err(Error::InvalidLimits {
                 joint: name.to_owned(),
                 lower,
@@ -254,8 +265,18 @@ impl Model {
                 chain
             })
             .collect();
+        self.motions = self
+            .joints
+            .iter()
+            .map(|j| JointMotion::new(&j.kind))
+            .collect();
+        self.rotation_free = self
+            .joints
+            .iter()
+            .map(|j| j.placement.rotation == nalgebra::Matrix3::identity())
+            .collect();
         self.total_mass = self.joints.iter().map(|j| j.inertia.mass).sum();
-        if self.base == BaseKind::Floating && !(self.total_mass > 0.0) {
+        if self.base == BaseKind::Floating && (self.total_mass.is_nan() || self.total_mass <= 0.0) {
             return Err(Error::NonPositiveTotalMass {
                 mass: self.total_mass,
             });

@@ -1,72 +1,104 @@
-//! The recursive Newton–Euler algorithm (Featherstone 2008, §5.3), in the world frame.
+//! The recursive Newton–Euler algorithm (Featherstone 2008, §5.3), in the joints' own frames.
 //!
-//! `τ = M(q) a + C(q, v) v + g(q)`. Forward pass (root to leaves), with `oa_0 = (−g, 0)` so that
-//! gravity acts as a base acceleration:
-//! `ov_i = ov_λ(i) + oS_i q̇_i`, `oa_i = oa_λ(i) + oS_i q̈_i + ov_i ×m (oS_i q̇_i)`,
-//! `of_i = oI_i oa_i + ov_i ×* (oI_i ov_i)`.
-//! Backward pass: `τ_i = oS_iᵀ of_i`, `of_λ(i) += of_i`. All spatial quantities are at the world
-//! origin on world axes; `τ` of the free-flyer is the base wrench in the base frame.
+//! `τ = M(q) a + C(q, v) v + g(q)`. Forward pass (root to leaves), every quantity in the frame of
+//! joint `i`, with the world's acceleration `(−g, 0)` so that gravity acts as a base acceleration:
+//! `v_i = iXλ v_λ + S_i q̇_i`, `a_i = iXλ a_λ + S_i q̈_i + v_i ×m (S_i q̇_i)`,
+//! `f_i = I_i a_i + v_i ×* (I_i v_i)` with the body inertia `I_i` constant in its frame.
+//! Backward pass: `τ_i = S_iᵀ f_i`, `f_λ += λX*i f_i`. The free-flyer's `τ` is the base wrench in
+//! the base frame. Working in local frames keeps inertias and motion subspaces constant, which
+//! makes this the cheapest of the crate's passes (the other algorithms work in the world frame, so
+//! `aba(rnea(a)) = a` cross-checks the two formulations).
 
-use nalgebra::DVector;
+use nalgebra::{DVector, Vector3};
 
 use crate::data::Data;
 use crate::error::{Error, check_vector};
-use crate::kinematics::{check_configuration, placement_pass, subspace_times};
-use crate::model::{JointKind, Model};
-use crate::spatial::{Force, Motion};
+use crate::joint::{JointMotion, LocalFrame};
+use crate::kinematics::check_configuration;
+use crate::model::Model;
+use crate::spatial::Motion;
 
-/// Core of RNEA with a configurable base acceleration (gravity or none) and optional velocity and
-/// acceleration (treated as zero when absent). Inputs must have been checked.
+/// The joint-frame motion `S_i x` of joint `i` for its velocity coordinates `x`.
+#[inline]
+fn local_motion(motion: &JointMotion, x: &[f64]) -> Motion {
+    match motion {
+        JointMotion::FreeFlyer => Motion::new(
+            Vector3::new(x[0], x[1], x[2]),
+            Vector3::new(x[3], x[4], x[5]),
+        ),
+        _ => motion.scalar_motion(x[0]),
+    }
+}
+
+/// Core of RNEA with a configurable world acceleration (gravity or none) and optional velocity and
+/// acceleration (treated as zero when absent). Fills the local joint placements (and `oMi` of the roots), the local velocities,
+/// accelerations and forces, and `τ`. Inputs must have been checked.
 pub(crate) fn rnea_pass(
     model: &Model,
     data: &mut Data,
     q: &[f64],
     v: Option<&[f64]>,
     a: Option<&[f64]>,
-    base_acceleration: Motion,
+    world_acceleration: Motion,
 ) {
-    placement_pass(model, data, q);
     for (i, joint) in model.joints.iter().enumerate() {
-        let (ov_p, oa_p) = match joint.parent {
-            Some(p) => (data.ov[p], data.oa[p]),
-            None => (Motion::zero(), base_acceleration),
+        let motion = &model.motions[i];
+        let limi = LocalFrame::new(
+            motion,
+            &joint.placement,
+            model.rotation_free[i],
+            &joint.kind,
+            &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
+        );
+        data.local_frames[i] = limi;
+        if joint.parent.is_none() {
+            data.omi[i] = limi.placement();
+        }
+        let (vp, ap) = match joint.parent {
+            Some(p) => (
+                limi.act_inv_motion(&data.v_local[p]),
+                limi.act_inv_motion(&data.a_local[p]),
+            ),
+            None => (Motion::zero(), limi.act_inv_motion(&world_acceleration)),
         };
-        let mut ov = ov_p;
-        let mut oa = oa_p;
-        if let Some(v) = v {
-            let vj = subspace_times(data, &joint.kind, joint.idx_v, &v[joint.idx_v..]);
-            ov = ov_p + vj;
-            oa = oa + ov.cross_motion(&vj);
-        }
+        let k = joint.idx_v;
+        let (vi, mut ai) = match v {
+            Some(v) => {
+                let vj = local_motion(motion, &v[k..]);
+                let vi = vp + vj;
+                (vi, ap + vi.cross_motion(&vj))
+            }
+            None => (vp, ap),
+        };
         if let Some(a) = a {
-            oa = oa + subspace_times(data, &joint.kind, joint.idx_v, &a[joint.idx_v..]);
+            ai = ai + local_motion(motion, &a[k..]);
         }
-        data.ov[i] = ov;
-        data.oa[i] = oa;
-        let inertia = &data.oinertia[i];
-        data.of[i] = inertia.momentum(&oa) + ov.cross_force(&inertia.momentum(&ov));
+        data.v_local[i] = vi;
+        data.a_local[i] = ai;
+        let inertia = &joint.inertia;
+        data.f_local[i] = inertia.momentum(&ai) + vi.cross_force(&inertia.momentum(&vi));
     }
     for i in (0..model.joints.len()).rev() {
         let joint = &model.joints[i];
-        let f = data.of[i];
-        project_force(data, &joint.kind, joint.idx_v, &f);
-        if let Some(p) = joint.parent {
-            data.of[p] += f;
+        let f = data.f_local[i];
+        let k = joint.idx_v;
+        match &model.motions[i] {
+            JointMotion::FreeFlyer => {
+                let fv = f.to_vector();
+                data.tau.rows_mut(k, 6).copy_from(&fv);
+            }
+            JointMotion::Revolute(axis) => data.tau[k] = axis.vector().dot(&f.angular),
+            JointMotion::Prismatic(axis) => data.tau[k] = axis.dot(&f.linear),
         }
-    }
-}
-
-/// `τ_i = oS_iᵀ f`, written into `data.tau`.
-#[inline]
-fn project_force(data: &mut Data, kind: &JointKind, idx_v: usize, f: &Force) {
-    let fv = f.to_vector();
-    for k in idx_v..idx_v + kind.nv() {
-        data.tau[k] = data.j.column(k).dot(&fv);
+        if let Some(p) = joint.parent {
+            let moved = data.local_frames[i].act_force(&f);
+            data.f_local[p] += moved;
+        }
     }
 }
 
 pub(crate) fn gravity_acceleration(model: &Model) -> Motion {
-    Motion::new(-model.gravity, nalgebra::Vector3::zeros())
+    Motion::new(-model.gravity, Vector3::zeros())
 }
 
 /// Inverse dynamics `τ = M(q) a + C(q, v) v + g(q)` (RNEA). Read the result with [`Data::tau`].

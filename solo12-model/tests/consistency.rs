@@ -1,6 +1,7 @@
 //! Internal consistency of the algorithms on random Solo12 states: each algorithm agrees with
 //! another that computes the same quantity differently, and every Jacobian agrees with finite
 //! differences taken on the configuration manifold (through `integrate`).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6xX, Vector3};
 use proptest::prelude::*;

@@ -1,5 +1,6 @@
 //! After a `Data` is built, the algorithms allocate nothing: a counting global allocator sees no
 //! allocation while they run.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};

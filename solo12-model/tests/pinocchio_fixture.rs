@@ -2,6 +2,7 @@
 //!
 //! The fixture is written by `tools/pinocchio/make_fixture.py` from the vendored URDF; this test
 //! needs no Python. Tolerance 1e-9 (1e-8 for ABA), relative to the magnitude of each quantity.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::collections::HashMap;
 

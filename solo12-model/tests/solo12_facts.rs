@@ -1,5 +1,6 @@
 //! The built-in Solo12 matches the robot's published facts: mass, standing pose from the SRDF,
 //! CoM and foot positions at that pose, joint order, real joint ranges and torque limits.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use solo12_model::{
     BaseKind, Data, Solo12, center_of_mass, forward_kinematics, quaternion_to_rpy,

@@ -1,5 +1,6 @@
 //! Broken URDF descriptions are rejected with a distinct, typed error each, and no input text
 //! makes the loader panic.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use proptest::prelude::*;
 use solo12_model::{BaseKind, Error, model_from_file, model_from_str, solo12};
