@@ -1,0 +1,89 @@
+//! One differential-IK step on Solo12 (target: ≤ 10 µs): [`DiffIk::step`] with explicit
+//! targets (four planted feet, and FL swinging), and the plan stepper's `KinematicsStep::step`
+//! during a static walk. Models and inputs are built outside the timed closure.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use std::hint::black_box;
+
+use centroidal_dynamics::{
+    CentroidalTarget, ContactPhase, ContactPlan, EffectorContacts, KinematicsStep,
+};
+use criterion::{Criterion, criterion_group, criterion_main};
+use diff_ik::{DiffIk, FootTarget, IkSettings, PlanStepper, StepTargets};
+use nalgebra::{UnitQuaternion, Vector3};
+
+fn bench_step(c: &mut Criterion) {
+    let mut ik = DiffIk::solo12(IkSettings::default()).unwrap();
+    let q0 = ik.default_posture().to_vec();
+    let v0 = vec![0.0; ik.nv()];
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(&q0, &mut feet).unwrap();
+    let com = ik.centroidal_state(&q0, &v0).unwrap().com;
+    let centroidal = CentroidalTarget {
+        time: 0.01,
+        com: com + Vector3::new(0.001, 0.0005, 0.0),
+        linear_momentum: Vector3::new(0.25, 0.125, 0.0),
+        angular_momentum: Vector3::zeros(),
+    };
+    let stance: Vec<FootTarget> = feet.iter().map(|p| FootTarget::stance(*p)).collect();
+    let mut swing = stance.clone();
+    swing[0] = FootTarget::swing(
+        feet[0] + Vector3::new(0.001, 0.0, 0.002),
+        Vector3::new(0.1, 0.0, 0.2),
+    );
+    for (name, targets) in [
+        ("diff_ik_step_stance", &stance),
+        ("diff_ik_step_swing", &swing),
+    ] {
+        let step = StepTargets {
+            centroidal,
+            base_orientation: UnitQuaternion::identity(),
+            base_angular_velocity: Vector3::zeros(),
+            feet: targets,
+        };
+        let (mut q, mut v) = (q0.clone(), v0.clone());
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                // Restart from the same state (a copy of 37 numbers, negligible).
+                q.copy_from_slice(&q0);
+                v.copy_from_slice(&v0);
+                black_box(ik.step(black_box(&step), &mut q, &mut v).unwrap())
+            });
+        });
+    }
+
+    let names = ik.foot_names().to_vec();
+    let effectors = names
+        .iter()
+        .zip(feet)
+        .enumerate()
+        .map(|(k, (n, p))| {
+            let phases = if k == 0 {
+                vec![
+                    ContactPhase::flat(0.0, 0.5, p, 0.8).unwrap(),
+                    ContactPhase::flat(0.8, 2.0, p + Vector3::new(0.05, 0.0, 0.0), 0.8).unwrap(),
+                ]
+            } else {
+                vec![ContactPhase::flat(0.0, 2.0, p, 0.8).unwrap()]
+            };
+            EffectorContacts::new(n.clone(), phases).unwrap()
+        })
+        .collect();
+    let plan = ContactPlan::new(effectors).unwrap();
+    let mut stepper = PlanStepper::new(ik.clone(), plan, &q0, 0.0).unwrap();
+    let target = CentroidalTarget {
+        time: 0.65,
+        ..centroidal
+    };
+    let (mut q, mut v) = (q0.clone(), v0.clone());
+    c.bench_function("plan_stepper_step_swing", |b| {
+        b.iter(|| {
+            q.copy_from_slice(&q0);
+            v.copy_from_slice(&v0);
+            black_box(stepper.step(black_box(&target), &mut q, &mut v).unwrap())
+        });
+    });
+}
+
+criterion_group!(benches, bench_step);
+criterion_main!(benches);

@@ -1,0 +1,380 @@
+//! Contact-plan-driven foot targets, the stateful plan stepper (the learned planner's
+//! [`KinematicsStep`]) and whole-trajectory tracking (the optimizer's [`TrajectoryKinematics`]).
+//!
+//! Foot references from a [`ContactPlan`] at time `t` (world axes):
+//! - in stance (a phase of the effector contains `t`): the phase's contact position
+//!   (plus `contact_height_offset` in z);
+//! - in swing: the [`SwingTrajectory`] from the previous phase's position (lift-off at its end;
+//!   before the first phase, the foot's initial position at the start time) to the next
+//!   phase's position (touchdown at its start), at `s = (t − t_lo) / (t_td − t_lo)`; after the
+//!   last phase the foot holds its last contact position (swing weight);
+//! - a foot whose frame the plan does not name is held at its initial position (stance).
+//!
+//! A step to `t_{i+1}` targets `p_ref(t_{i+1})` with velocity `(p_ref(t_{i+1}) − p_ref(t_i))/dt`.
+
+use centroidal_dynamics::{
+    CentroidalTarget, CentroidalTrajectory, ContactPlan, KinematicsStatus, KinematicsStep,
+    TrackedMotion, TrajectoryKinematics, WholeBodyTrajectory,
+};
+use nalgebra::{UnitQuaternion, Vector3};
+use solo12_model::quaternion_to_rpy;
+
+use crate::error::IkError;
+use crate::solver::{DiffIk, FootTarget, StepReport, StepTargets};
+use crate::swing::SwingTrajectory;
+
+/// Foot references of a contact plan for the feet of a [`DiffIk`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct FootPlan {
+    plan: ContactPlan,
+    effector: Vec<Option<usize>>,
+    initial: Vec<Vector3<f64>>,
+    t_start: f64,
+    apex: f64,
+    offset: f64,
+}
+
+impl FootPlan {
+    /// The references of `plan` for feet named `foot_names` starting at `initial_positions`
+    /// (world, m) at time `t_start` (s).
+    ///
+    /// # Errors
+    /// [`IkError::UnknownEffector`] if a plan effector is not a foot;
+    /// [`IkError::DimensionMismatch`], [`IkError::NonFinite`], [`IkError::InvalidSetting`].
+    pub fn new(
+        plan: ContactPlan,
+        foot_names: &[String],
+        initial_positions: &[Vector3<f64>],
+        t_start: f64,
+        apex_height: f64,
+        contact_height_offset: f64,
+    ) -> Result<Self, IkError> {
+        if foot_names.len() != initial_positions.len() {
+            return Err(IkError::DimensionMismatch {
+                what: "initial foot positions",
+                expected: foot_names.len(),
+                actual: initial_positions.len(),
+            });
+        }
+        for name in plan.names() {
+            if !foot_names.iter().any(|f| f == name) {
+                return Err(IkError::UnknownEffector {
+                    name: name.to_owned(),
+                });
+            }
+        }
+        if let Some(index) = initial_positions
+            .iter()
+            .flat_map(|p| p.iter())
+            .chain([&t_start])
+            .position(|a| !a.is_finite())
+        {
+            return Err(IkError::NonFinite {
+                what: "initial foot positions, then start time",
+                index,
+            });
+        }
+        for (name, value) in [
+            ("swing_apex_height", apex_height),
+            ("contact_height_offset", contact_height_offset),
+        ] {
+            if !value.is_finite() {
+                return Err(IkError::InvalidSetting {
+                    name,
+                    value,
+                    requirement: "finite",
+                });
+            }
+        }
+        let effector = foot_names
+            .iter()
+            .map(|f| plan.effector_index(f).ok())
+            .collect();
+        Ok(Self {
+            plan,
+            effector,
+            initial: initial_positions.to_vec(),
+            t_start,
+            apex: apex_height,
+            offset: contact_height_offset,
+        })
+    }
+
+    /// The plan.
+    #[must_use]
+    pub fn plan(&self) -> &ContactPlan {
+        &self.plan
+    }
+
+    /// Reference position of foot `foot` at `t` (world, m) and whether it is in stance.
+    /// `None` if `foot` is out of range.
+    #[must_use]
+    pub fn reference(&self, foot: usize, t: f64) -> Option<(Vector3<f64>, bool)> {
+        let initial = *self.initial.get(foot)?;
+        let lift = Vector3::new(0.0, 0.0, self.offset);
+        let Some(eff) = self.effector[foot].and_then(|e| self.plan.effector(e)) else {
+            return Some((initial, true));
+        };
+        if let Some(phase) = eff.active_phase(t) {
+            return Some((phase.position() + lift, true));
+        }
+        let (p0, t0) = eff
+            .previous_phase(t)
+            .map_or((initial, self.t_start), |p| (p.position() + lift, p.end()));
+        let Some(next) = eff.next_contact(t) else {
+            return Some((p0, false));
+        };
+        let t1 = t + next.time_until;
+        let s = if t1 - t0 > 0.0 {
+            (t - t0) / (t1 - t0)
+        } else {
+            1.0
+        };
+        let swing = SwingTrajectory::new(p0, next.position + lift, self.apex);
+        Some((swing.position(s), false))
+    }
+
+    /// Writes the foot targets of the step to `t_next` (see the module doc) into `out`.
+    ///
+    /// # Errors
+    /// [`IkError::DimensionMismatch`] if `out` does not have one entry per foot.
+    pub fn targets(&self, t_next: f64, dt: f64, out: &mut [FootTarget]) -> Result<(), IkError> {
+        if out.len() != self.initial.len() {
+            return Err(IkError::DimensionMismatch {
+                what: "foot targets",
+                expected: self.initial.len(),
+                actual: out.len(),
+            });
+        }
+        for (k, o) in out.iter_mut().enumerate() {
+            if let (Some((p1, c1)), Some((p0, _))) =
+                (self.reference(k, t_next), self.reference(k, t_next - dt))
+            {
+                *o = FootTarget {
+                    position: p1,
+                    velocity: (p1 - p0) / dt,
+                    in_contact: c1,
+                };
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The yaw-only orientation (zero roll and pitch) of the base of configuration `q`.
+fn yaw_of(q: &[f64]) -> UnitQuaternion<f64> {
+    let yaw = quaternion_to_rpy([q[3], q[4], q[5], q[6]]).z;
+    UnitQuaternion::from_euler_angles(0.0, 0.0, yaw)
+}
+
+/// The learned planner's stepper: a [`DiffIk`] with the foot references of a contact plan and a
+/// base orientation reference (by default the initial yaw, zero roll and pitch). Its
+/// [`step`](KinematicsStep::step) allocates nothing.
+#[derive(Clone, Debug)]
+pub struct PlanStepper {
+    ik: DiffIk,
+    feet: FootPlan,
+    orientation: UnitQuaternion<f64>,
+    targets: Vec<FootTarget>,
+    last: Option<StepReport>,
+}
+
+impl PlanStepper {
+    /// A stepper following `plan` from the configuration `q0` at time `t_start`.
+    ///
+    /// # Errors
+    /// As [`FootPlan::new`] and [`DiffIk::foot_positions`].
+    pub fn new(
+        mut ik: DiffIk,
+        plan: ContactPlan,
+        q0: &[f64],
+        t_start: f64,
+    ) -> Result<Self, IkError> {
+        let mut initial = vec![Vector3::zeros(); ik.feet().len()];
+        ik.foot_positions(q0, &mut initial)?;
+        let s = *ik.settings();
+        let feet = FootPlan::new(
+            plan,
+            ik.foot_names(),
+            &initial,
+            t_start,
+            s.swing_apex_height,
+            s.contact_height_offset,
+        )?;
+        let targets = vec![FootTarget::stance(Vector3::zeros()); initial.len()];
+        Ok(Self {
+            orientation: yaw_of(q0),
+            ik,
+            feet,
+            targets,
+            last: None,
+        })
+    }
+
+    /// The solver.
+    #[must_use]
+    pub fn ik(&self) -> &DiffIk {
+        &self.ik
+    }
+
+    /// The foot references.
+    #[must_use]
+    pub fn foot_plan(&self) -> &FootPlan {
+        &self.feet
+    }
+
+    /// The base orientation reference.
+    #[must_use]
+    pub fn base_orientation(&self) -> UnitQuaternion<f64> {
+        self.orientation
+    }
+
+    /// Sets the base orientation reference (e.g. the active motion pattern's yaw).
+    pub fn set_base_orientation(&mut self, orientation: UnitQuaternion<f64>) {
+        self.orientation = orientation;
+    }
+
+    /// The report of the last successful step.
+    #[must_use]
+    pub fn last_report(&self) -> Option<&StepReport> {
+        self.last.as_ref()
+    }
+
+    /// One step to `target.time` with the plan's foot targets, returning the full report.
+    ///
+    /// # Errors
+    /// As [`DiffIk::step`]; `q`, `v` untouched on error.
+    pub fn step_with_report(
+        &mut self,
+        target: &CentroidalTarget,
+        q: &mut [f64],
+        v: &mut [f64],
+    ) -> Result<StepReport, IkError> {
+        if !target.time.is_finite() {
+            return Err(IkError::NonFinite {
+                what: "centroidal target time",
+                index: 0,
+            });
+        }
+        let dt = self.ik.settings().dt;
+        self.feet.targets(target.time, dt, &mut self.targets)?;
+        let report = self.ik.step(
+            &StepTargets {
+                centroidal: *target,
+                base_orientation: self.orientation,
+                base_angular_velocity: Vector3::zeros(),
+                feet: &self.targets,
+            },
+            q,
+            v,
+        )?;
+        self.last = Some(report);
+        Ok(report)
+    }
+
+    /// Tracks a whole centroidal reference from `(q0, v0)` (see [`TrajectoryKinematics`]).
+    ///
+    /// # Errors
+    /// [`IkError::TimeStepMismatch`], and as [`DiffIk::step`].
+    pub fn track(
+        &mut self,
+        reference: &CentroidalTrajectory,
+        q0: &[f64],
+        v0: &[f64],
+    ) -> Result<TrackedMotion, IkError> {
+        let dt = self.ik.settings().dt;
+        if (reference.dt() - dt).abs() > 1e-9 {
+            return Err(IkError::TimeStepMismatch {
+                reference: reference.dt(),
+                solver: dt,
+            });
+        }
+        let (mut q, mut v) = (q0.to_vec(), v0.to_vec());
+        let first = self.ik.centroidal_state(&q, &v)?;
+        let (mut qs, mut vs, mut achieved) = (vec![q.clone()], vec![v.clone()], vec![first]);
+        let mut status = KinematicsStatus::Tracked;
+        for (i, st) in reference.states().iter().enumerate().skip(1) {
+            let target = CentroidalTarget {
+                time: reference.time(i),
+                com: st.com,
+                linear_momentum: st.linear_momentum,
+                angular_momentum: st.angular_momentum,
+            };
+            let report = self.step_with_report(&target, &mut q, &mut v)?;
+            if report.status != KinematicsStatus::Tracked {
+                status = KinematicsStatus::Damped;
+            }
+            achieved.push(self.ik.centroidal_state(&q, &v)?);
+            qs.push(q.clone());
+            vs.push(v.clone());
+        }
+        let whole_body =
+            WholeBodyTrajectory::new(reference.t0(), dt, self.ik.nq(), self.ik.nv(), qs, vs)?;
+        Ok(TrackedMotion {
+            whole_body,
+            achieved,
+            status,
+        })
+    }
+}
+
+impl KinematicsStep for PlanStepper {
+    type Error = IkError;
+
+    fn nq(&self) -> usize {
+        self.ik.nq()
+    }
+
+    fn nv(&self) -> usize {
+        self.ik.nv()
+    }
+
+    fn step(
+        &mut self,
+        target: &CentroidalTarget,
+        q: &mut [f64],
+        v: &mut [f64],
+    ) -> Result<KinematicsStatus, IkError> {
+        self.step_with_report(target, q, v).map(|r| r.status)
+    }
+}
+
+impl TrajectoryKinematics for DiffIk {
+    type Error = IkError;
+
+    fn nq(&self) -> usize {
+        DiffIk::nq(self)
+    }
+
+    fn nv(&self) -> usize {
+        DiffIk::nv(self)
+    }
+
+    /// Runs a [`PlanStepper`] (a clone of this solver) over `reference`, with the base
+    /// orientation reference at the initial yaw.
+    fn track(
+        &mut self,
+        reference: &CentroidalTrajectory,
+        contacts: &ContactPlan,
+        q0: &[f64],
+        v0: &[f64],
+    ) -> Result<TrackedMotion, IkError> {
+        track_plan(self, reference, contacts, q0, v0)
+    }
+}
+
+/// Runs a whole centroidal plan into a whole-body plan: [`PlanStepper::track`] with `contacts`,
+/// starting from `(q0, v0)` at `reference.t0()`.
+///
+/// # Errors
+/// As [`PlanStepper::new`] and [`PlanStepper::track`].
+pub fn track_plan(
+    ik: &DiffIk,
+    reference: &CentroidalTrajectory,
+    contacts: &ContactPlan,
+    q0: &[f64],
+    v0: &[f64],
+) -> Result<TrackedMotion, IkError> {
+    let mut stepper = PlanStepper::new(ik.clone(), contacts.clone(), q0, reference.t0())?;
+    stepper.track(reference, q0, v0)
+}

@@ -1,0 +1,180 @@
+//! Settings of the solver: gains, weights, damping and bounds, plain `Copy` data.
+
+use crate::error::IkError;
+
+/// Gains, weights, damping and bounds of [`DiffIk`](crate::DiffIk).
+///
+/// Weights multiply squared task residuals (`Σ w_i ‖J_i v − ẋ_i‖²`), in the task's own units
+/// (kg·m/s for linear momentum, kg·m²/s for angular momentum, m/s for feet, rad/s for the base
+/// orientation and the posture). Gains are proportional feedback gains (1/s) on position-level
+/// errors. Validated once by [`DiffIk::new`](crate::DiffIk::new): every value finite, weights and
+/// gains `>= 0`, `dt > 0`, `damping > 0`, bounds `> 0`, `gain·dt <= 1`.
+///
+/// Compared with momentumopt's Solo12 IK (w_lin_mom 1000, w_ang_mom 1, w_endeff_contact 30,
+/// w_endeff_tracking 1, p_com 3, p_endeff 3, w_joint_reg 0.05, 1e-6 damping), the stance feet
+/// are weighted far higher: a weighted least-squares solution lets every task leak into the
+/// others, and a sliding stance foot is worse than a CoM a little off its reference (the
+/// network's predictions are never exactly consistent with the contacts). Feedback gains are
+/// higher too, so that discretisation errors of the first-order step stay well below a
+/// millimetre.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct IkSettings {
+    /// Planning time step `dt` (s). Default 0.01 (100 Hz, the workspace's planning grid).
+    pub dt: f64,
+    /// Weight of the linear momentum rows of the centroidal task. Default 100.
+    /// Trade-off: higher tracks the CoM tighter, and pushes harder on the feet when the
+    /// reference is inconsistent with the contacts.
+    pub w_linear_momentum: f64,
+    /// Weight of the angular momentum rows of the centroidal task. Default 10.
+    pub w_angular_momentum: f64,
+    /// Weight of the base orientation task. Default 1 (a stabilizer, below the momentum task).
+    pub w_orientation: f64,
+    /// Weight of a foot in stance. Default 1e4 (dominant: stance feet must not slide).
+    pub w_stance: f64,
+    /// Weight of a foot in swing. Default 100.
+    pub w_swing: f64,
+    /// Weight of the posture regularization (joints only). Default 1e-3: small, it only
+    /// resolves the redundancy left by the other tasks and keeps singular legs well-posed.
+    pub w_posture: f64,
+    /// CoM feedback gain `K_com` (1/s). Default 20.
+    pub k_com: f64,
+    /// Foot position feedback gain `K_foot` (1/s). Default 60 (`K dt = 0.6`): the first-order
+    /// step leaves a second-order error per step (curvature of `p_f(q)` along the motion); the
+    /// feedback removes the fraction `K dt` of it per step, so a high gain keeps planted feet
+    /// within a fraction of a millimetre while the base moves fast.
+    pub k_foot: f64,
+    /// Base orientation feedback gain `K_R` (1/s). Default 10.
+    pub k_orientation: f64,
+    /// Posture feedback gain `K_q` (1/s). Default 1.
+    pub k_posture: f64,
+    /// Base Tikhonov damping `λ₀` added to the normal equations. Default 1e-6 (momentumopt's).
+    pub damping: f64,
+    /// Largest adaptive damping `λ` tried when the solution exceeds the velocity bounds.
+    /// Default 10. Beyond it, the velocity is scaled down to the bounds.
+    pub max_damping: f64,
+    /// Bound on the norm of a foot's desired velocity (m/s). Default 2.
+    pub max_foot_speed: f64,
+    /// Bound on the norm of the CoM feedback velocity `K_com·e_com` (m/s). Default 0.5.
+    pub max_com_feedback_speed: f64,
+    /// Bound on the norm of the orientation feedback rate `K_R·e_R` (rad/s). Default 2.
+    pub max_orientation_rate: f64,
+    /// Bound on each joint rate (rad/s). Default 25 (Solo12's motors run ~30 rad/s at the joint).
+    pub max_joint_rate: f64,
+    /// Bound on the norm of the base linear velocity (m/s). Default 3.
+    pub max_base_speed: f64,
+    /// Bound on the norm of the base angular velocity (rad/s). Default 10.
+    pub max_base_rate: f64,
+    /// Stance-foot and CoM position error (m) beyond which a step reports `Damped`. Default 5e-3.
+    pub tracking_tolerance: f64,
+    /// Swing apex height (m) of plan-driven swing trajectories, above the higher of lift-off
+    /// and touchdown. Default 0.05 (Solo12 static walk).
+    pub swing_apex_height: f64,
+    /// Offset (world, m) added to the plan's contact positions to get the foot frame targets
+    /// (e.g. `+FOOT_RADIUS` in z if the plan gives ground points). Default 0.
+    pub contact_height_offset: f64,
+}
+
+impl Default for IkSettings {
+    fn default() -> Self {
+        Self {
+            dt: 0.01,
+            w_linear_momentum: 100.0,
+            w_angular_momentum: 10.0,
+            w_orientation: 1.0,
+            w_stance: 1e4,
+            w_swing: 100.0,
+            w_posture: 1e-3,
+            k_com: 20.0,
+            k_foot: 60.0,
+            k_orientation: 10.0,
+            k_posture: 1.0,
+            damping: 1e-6,
+            max_damping: 10.0,
+            max_foot_speed: 2.0,
+            max_com_feedback_speed: 0.5,
+            max_orientation_rate: 2.0,
+            max_joint_rate: 25.0,
+            max_base_speed: 3.0,
+            max_base_rate: 10.0,
+            tracking_tolerance: 5e-3,
+            swing_apex_height: 0.05,
+            contact_height_offset: 0.0,
+        }
+    }
+}
+
+impl IkSettings {
+    /// Checks every field (see the type's doc).
+    ///
+    /// # Errors
+    /// [`IkError::InvalidSetting`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), IkError> {
+        let bad = |name, value, requirement| {
+            Err(IkError::InvalidSetting {
+                name,
+                value,
+                requirement,
+            })
+        };
+        let nonneg = [
+            ("w_linear_momentum", self.w_linear_momentum),
+            ("w_angular_momentum", self.w_angular_momentum),
+            ("w_orientation", self.w_orientation),
+            ("w_stance", self.w_stance),
+            ("w_swing", self.w_swing),
+            ("w_posture", self.w_posture),
+            ("k_com", self.k_com),
+            ("k_foot", self.k_foot),
+            ("k_orientation", self.k_orientation),
+            ("k_posture", self.k_posture),
+            ("swing_apex_height", self.swing_apex_height),
+        ];
+        let positive = [
+            ("dt", self.dt),
+            ("damping", self.damping),
+            ("max_damping", self.max_damping),
+            ("max_foot_speed", self.max_foot_speed),
+            ("max_com_feedback_speed", self.max_com_feedback_speed),
+            ("max_orientation_rate", self.max_orientation_rate),
+            ("max_joint_rate", self.max_joint_rate),
+            ("max_base_speed", self.max_base_speed),
+            ("max_base_rate", self.max_base_rate),
+            ("tracking_tolerance", self.tracking_tolerance),
+        ];
+        if !self.contact_height_offset.is_finite() {
+            return bad(
+                "contact_height_offset",
+                self.contact_height_offset,
+                "finite",
+            );
+        }
+        for (name, value) in nonneg {
+            if !(value.is_finite() && value >= 0.0) {
+                return bad(name, value, "finite and >= 0");
+            }
+        }
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return bad(name, value, "finite and > 0");
+            }
+        }
+        if self.max_damping < self.damping {
+            return bad("max_damping", self.max_damping, ">= damping");
+        }
+        for (name, gain) in [
+            ("k_com", self.k_com),
+            ("k_foot", self.k_foot),
+            ("k_orientation", self.k_orientation),
+            ("k_posture", self.k_posture),
+        ] {
+            if gain * self.dt > 1.0 {
+                return bad(
+                    name,
+                    gain,
+                    "<= 1/dt (else the discrete feedback overshoots)",
+                );
+            }
+        }
+        Ok(())
+    }
+}

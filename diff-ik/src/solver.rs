@@ -1,0 +1,698 @@
+//! The weighted damped least-squares step: tasks, normal equations, integration on the manifold.
+//!
+//! See the crate documentation for the tasks' equations. One [`DiffIk::step`]:
+//! 1. checks the sizes and finiteness of every input (an error leaves `q`, `v` untouched);
+//! 2. one CCRBA pass at `q_i`: `A_g(q_i)`, `c(q_i)`, and from its joint placements and world
+//!    joint Jacobian the foot positions `p_f(q_i)` and linear Jacobians (world axes);
+//! 3. the desired task velocities, with feedback on the errors at `t_i` and clamped;
+//! 4. `H = Σ_i w_i J_iᵀ J_i + λ I`, `g = Σ_i w_i J_iᵀ ẋ_i`, `H v = g` by an in-place Cholesky
+//!    (nv×nv, preallocated); if `v` leaves the velocity bounds, `λ` grows ×10 up to
+//!    `max_damping`, and past it `v` is scaled down to the bounds;
+//! 5. `q_{i+1} = integrate(q_i, v dt)`, `v_{i+1} = v`.
+
+use centroidal_dynamics::{CentroidalState, CentroidalTarget, KinematicsStatus};
+use nalgebra::{
+    DMatrix, Matrix3, Matrix3xX, Matrix6xX, MatrixView1xX, Quaternion, U1, U3, UnitQuaternion,
+    Vector3,
+};
+use solo12_model::{
+    BaseKind, Data, FrameId, JointKind, Model, Placement, Solo12, ccrba, forward_kinematics,
+    integrate,
+};
+
+use crate::cholesky;
+use crate::error::IkError;
+use crate::settings::IkSettings;
+
+/// The target of one foot at the instant `t_{i+1}` a step advances to (world axes).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FootTarget {
+    /// Reference position of the foot frame at `t_{i+1}` (m).
+    pub position: Vector3<f64>,
+    /// Reference velocity over the step, `(p_ref(t_{i+1}) − p_ref(t_i)) / dt` (m/s); zero in
+    /// stance. `position − dt·velocity` is the reference at `t_i` the feedback compares with.
+    pub velocity: Vector3<f64>,
+    /// Whether the foot is in stance (weight `w_stance`) or in swing (`w_swing`).
+    pub in_contact: bool,
+}
+
+impl FootTarget {
+    /// A planted foot at `position`.
+    #[must_use]
+    pub fn stance(position: Vector3<f64>) -> Self {
+        Self {
+            position,
+            velocity: Vector3::zeros(),
+            in_contact: true,
+        }
+    }
+
+    /// A swinging foot at `position` moving with `velocity`.
+    #[must_use]
+    pub fn swing(position: Vector3<f64>, velocity: Vector3<f64>) -> Self {
+        Self {
+            position,
+            velocity,
+            in_contact: false,
+        }
+    }
+}
+
+/// Every target of one step: the centroidal target, the base orientation and the feet.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepTargets<'a> {
+    /// CoM, linear and angular momentum at `t_{i+1}` (world axes, about the CoM). The linear
+    /// momentum is the semi-implicit one of eq. (2c): `x_{i+1} = x_i + dt l_{i+1} / m`.
+    pub centroidal: CentroidalTarget,
+    /// Reference base orientation at `t_{i+1}` (world from base).
+    pub base_orientation: UnitQuaternion<f64>,
+    /// Reference base angular velocity over the step (world axes, rad/s); zero to hold.
+    pub base_angular_velocity: Vector3<f64>,
+    /// One target per foot, in the solver's foot order.
+    pub feet: &'a [FootTarget],
+}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StepReport {
+    /// [`KinematicsStatus::Tracked`], or [`KinematicsStatus::Damped`] if a task velocity or the
+    /// solution was bounded, the damping had to grow, or an error exceeded
+    /// `tracking_tolerance`.
+    pub status: KinematicsStatus,
+    /// The damping `λ` of the accepted solution.
+    pub damping: f64,
+    /// Whether a desired task velocity or the solution velocity was clamped.
+    pub clamped: bool,
+    /// Largest foot position error `‖p_ref(t_i) − p_f(q_i)‖` at the start of the step (m).
+    pub max_foot_error: f64,
+    /// CoM error `‖x_ref(t_i) − c(q_i)‖` at the start of the step (m).
+    pub com_error: f64,
+    /// Base orientation error `‖log(R_ref(t_i) R(q_i)ᵀ)‖` at the start of the step (rad).
+    pub orientation_error: f64,
+}
+
+/// The task Jacobians at one configuration, as the solver uses them (see [`DiffIk::linearize`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Linearization<'a> {
+    /// Centroidal momentum matrix `A_g(q)` (6×nv; rows `l` then `k`, world axes, about the CoM).
+    pub momentum: &'a Matrix6xX<f64>,
+    /// Centre of mass `c(q)` (world, m).
+    pub com: Vector3<f64>,
+    /// Base rotation `R(q)` (world from base).
+    pub base_rotation: Matrix3<f64>,
+    /// Foot frame positions `p_f(q)` (world, m), in foot order.
+    pub foot_positions: &'a [Vector3<f64>],
+    /// Foot frame linear Jacobians (3×nv, world axes: `ṗ_f = J_f v`, the linear rows of the
+    /// `LocalWorldAligned` frame Jacobian).
+    pub foot_jacobians: &'a [Matrix3xX<f64>],
+    nv: usize,
+    joint_columns: &'a [(usize, usize)],
+}
+
+impl Linearization<'_> {
+    /// The base orientation task's Jacobian `J_R = [0₃ R 0]` (3×nv): world angular velocity of
+    /// the base. Allocates (a diagnostic; the step uses `J_Rᵀ J_R = I` directly).
+    #[must_use]
+    pub fn orientation_jacobian(&self) -> Matrix3xX<f64> {
+        let mut j = Matrix3xX::zeros(self.nv);
+        j.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&self.base_rotation);
+        j
+    }
+
+    /// The posture task's Jacobian (joints×nv): the selection of the joint rates. Allocates.
+    #[must_use]
+    pub fn posture_jacobian(&self) -> DMatrix<f64> {
+        let mut j = DMatrix::zeros(self.joint_columns.len(), self.nv);
+        for (r, &(_, iv)) in self.joint_columns.iter().enumerate() {
+            j[(r, iv)] = 1.0;
+        }
+        j
+    }
+}
+
+/// Differential inverse kinematics of a floating-base robot: a workspace built once, and a
+/// [`step`](Self::step) that allocates nothing.
+#[derive(Clone, Debug)]
+pub struct DiffIk {
+    model: Model,
+    data: Data,
+    settings: IkSettings,
+    feet: Vec<FrameId>,
+    foot_names: Vec<String>,
+    /// Per foot, the sorted velocity columns that move it.
+    foot_support: Vec<Vec<usize>>,
+    /// Per foot, its parent joint and its placement in that joint's frame.
+    foot_frames: Vec<(usize, Placement)>,
+    /// Per actuated joint, `(idx_q, idx_v)`.
+    joint_columns: Vec<(usize, usize)>,
+    posture: Vec<f64>,
+    mass: f64,
+    nq: usize,
+    nv: usize,
+    // Workspace.
+    ag: Matrix6xX<f64>,
+    com: Vector3<f64>,
+    rotation: Matrix3<f64>,
+    foot_jac: Vec<Matrix3xX<f64>>,
+    foot_pos: Vec<Vector3<f64>>,
+    h0: Vec<f64>,
+    h: Vec<f64>,
+    g: Vec<f64>,
+    sol: Vec<f64>,
+    v_dt: Vec<f64>,
+    q_next: Vec<f64>,
+}
+
+fn check_finite(what: &'static str, x: &[f64]) -> Result<(), IkError> {
+    match x.iter().position(|a| !a.is_finite()) {
+        Some(index) => Err(IkError::NonFinite { what, index }),
+        None => Ok(()),
+    }
+}
+
+fn check_len(what: &'static str, expected: usize, actual: usize) -> Result<(), IkError> {
+    if expected == actual {
+        Ok(())
+    } else {
+        Err(IkError::DimensionMismatch {
+            what,
+            expected,
+            actual,
+        })
+    }
+}
+
+fn check_quaternion(what: &'static str, x: &[f64]) -> Result<(), IkError> {
+    check_finite(what, x)?;
+    let norm = x.iter().map(|a| a * a).sum::<f64>().sqrt();
+    if norm < 1e-6 {
+        return Err(IkError::DegenerateQuaternion { what, norm });
+    }
+    Ok(())
+}
+
+/// Scales `x` down to norm `max` if longer; returns whether it did.
+fn clamp_norm(x: &mut Vector3<f64>, max: f64) -> bool {
+    let n = x.norm();
+    if n > max {
+        *x *= max / n;
+        true
+    } else {
+        false
+    }
+}
+
+/// The base rotation of a checked configuration (quaternion normalized).
+fn base_rotation(q: &[f64]) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5]))
+}
+
+impl DiffIk {
+    /// A solver for `model` (floating base) tracking the foot frames `feet` (in this order),
+    /// regularized towards the joint positions of `default_posture` (an nq configuration; its
+    /// base part is ignored).
+    ///
+    /// # Errors
+    /// [`IkError::InvalidSetting`], [`IkError::FixedBase`], [`IkError::NoFeet`],
+    /// [`IkError::Model`] for an unknown frame, [`IkError::FootFixedToWorld`], [`IkError::DimensionMismatch`] /
+    /// [`IkError::NonFinite`] / [`IkError::DegenerateQuaternion`] for a bad posture.
+    pub fn new(
+        model: Model,
+        feet: &[FrameId],
+        default_posture: &[f64],
+        settings: IkSettings,
+    ) -> Result<Self, IkError> {
+        settings.validate()?;
+        let root = model.joints().first().ok_or(IkError::FixedBase)?;
+        if model.base() != BaseKind::Floating
+            || root.kind != JointKind::FreeFlyer
+            || root.idx_q != 0
+            || root.idx_v != 0
+        {
+            return Err(IkError::FixedBase);
+        }
+        if feet.is_empty() {
+            return Err(IkError::NoFeet);
+        }
+        let (nq, nv) = (model.nq(), model.nv());
+        check_len("default posture", nq, default_posture.len())?;
+        check_quaternion("default posture", default_posture)?;
+        let mut foot_support = Vec::with_capacity(feet.len());
+        let mut foot_names = Vec::with_capacity(feet.len());
+        let mut foot_frames = Vec::with_capacity(feet.len());
+        for &f in feet {
+            let frame = model.frame(f)?;
+            foot_names.push(frame.name.clone());
+            let joint = frame.joint.ok_or_else(|| IkError::FootFixedToWorld {
+                name: frame.name.clone(),
+            })?;
+            foot_frames.push((joint, frame.placement));
+            let mut cols = Vec::new();
+            let mut joint = frame.joint;
+            while let Some(i) = joint {
+                let j = &model.joints()[i];
+                cols.extend(j.idx_v..j.idx_v + j.kind.nv());
+                joint = j.parent;
+            }
+            cols.sort_unstable();
+            foot_support.push(cols);
+        }
+        let joint_columns = model
+            .joints()
+            .iter()
+            .filter(|j| j.kind != JointKind::FreeFlyer)
+            .map(|j| (j.idx_q, j.idx_v))
+            .collect();
+        let data = Data::new(&model);
+        let mass = model.total_mass();
+        Ok(Self {
+            data,
+            settings,
+            feet: feet.to_vec(),
+            foot_names,
+            foot_support,
+            foot_frames,
+            joint_columns,
+            posture: default_posture.to_vec(),
+            mass,
+            nq,
+            nv,
+            ag: Matrix6xX::zeros(nv),
+            com: Vector3::zeros(),
+            rotation: Matrix3::identity(),
+            foot_jac: vec![Matrix3xX::zeros(nv); feet.len()],
+            foot_pos: vec![Vector3::zeros(); feet.len()],
+            h0: vec![0.0; nv * nv],
+            h: vec![0.0; nv * nv],
+            g: vec![0.0; nv],
+            sol: vec![0.0; nv],
+            v_dt: vec![0.0; nv],
+            q_next: vec![0.0; nq],
+            model,
+        })
+    }
+
+    /// The solver for Solo12: its four feet (`FL_FOOT FR_FOOT HL_FOOT HR_FOOT`) and its SRDF
+    /// standing pose as the default posture.
+    ///
+    /// # Errors
+    /// As [`DiffIk::new`] (only for invalid `settings` in practice).
+    pub fn solo12(settings: IkSettings) -> Result<Self, IkError> {
+        let solo = Solo12::new()?;
+        Self::new(solo.model, &solo.feet, solo.standing.as_slice(), settings)
+    }
+
+    /// The model.
+    #[must_use]
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn settings(&self) -> &IkSettings {
+        &self.settings
+    }
+
+    /// The foot frames, in the order of [`StepTargets::feet`].
+    #[must_use]
+    pub fn feet(&self) -> &[FrameId] {
+        &self.feet
+    }
+
+    /// The foot frames' names, in foot order.
+    #[must_use]
+    pub fn foot_names(&self) -> &[String] {
+        &self.foot_names
+    }
+
+    /// Number of generalized positions.
+    #[must_use]
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+
+    /// Number of generalized velocities.
+    #[must_use]
+    pub fn nv(&self) -> usize {
+        self.nv
+    }
+
+    /// The default posture (an nq configuration; only its joints are used).
+    #[must_use]
+    pub fn default_posture(&self) -> &[f64] {
+        &self.posture
+    }
+
+    /// Replaces the default posture.
+    ///
+    /// # Errors
+    /// [`IkError::DimensionMismatch`], [`IkError::NonFinite`], [`IkError::DegenerateQuaternion`].
+    pub fn set_default_posture(&mut self, posture: &[f64]) -> Result<(), IkError> {
+        check_len("default posture", self.nq, posture.len())?;
+        check_quaternion("default posture", posture)?;
+        self.posture.copy_from_slice(posture);
+        Ok(())
+    }
+
+    fn check_state(&self, q: &[f64], v: &[f64]) -> Result<(), IkError> {
+        check_len("q", self.nq, q.len())?;
+        check_len("v", self.nv, v.len())?;
+        check_finite("q", q)?;
+        check_quaternion("base quaternion of q", &q[3..7])?;
+        check_finite("v", v)
+    }
+
+    /// Fills the workspace at `q`: `A_g`, CoM, base rotation, and from the same placement pass
+    /// the foot positions `p_f = oM_i · iM_f` and linear Jacobians: for each velocity column `k`
+    /// moving the foot, with `(v_O, ω)` the world joint Jacobian column (velocity of the point
+    /// at the world origin, angular velocity), `J_f[:, k] = v_O + ω × p_f`.
+    fn linearize_into(&mut self, q: &[f64], v: &[f64]) -> Result<(), IkError> {
+        let ag = ccrba(&self.model, &mut self.data, q, v)?;
+        self.ag.copy_from(ag);
+        self.com = *self.data.com();
+        let placements = self.data.joint_placements();
+        let columns = self.data.joint_jacobians();
+        for (k, (joint, placement)) in self.foot_frames.iter().enumerate() {
+            let p = placements[*joint].compose(placement).translation;
+            self.foot_pos[k] = p;
+            let jac = &mut self.foot_jac[k];
+            for &c in &self.foot_support[k] {
+                let col = columns.column(c);
+                let lin = Vector3::new(col[0], col[1], col[2])
+                    + Vector3::new(col[3], col[4], col[5]).cross(&p);
+                jac[(0, c)] = lin.x;
+                jac[(1, c)] = lin.y;
+                jac[(2, c)] = lin.z;
+            }
+        }
+        self.rotation = base_rotation(q).to_rotation_matrix().into_inner();
+        Ok(())
+    }
+
+    /// The task Jacobians at `q` (`v` only enters the momentum the CCRBA also computes).
+    ///
+    /// # Errors
+    /// [`IkError::DimensionMismatch`], [`IkError::NonFinite`], [`IkError::DegenerateQuaternion`].
+    pub fn linearize(&mut self, q: &[f64], v: &[f64]) -> Result<Linearization<'_>, IkError> {
+        self.check_state(q, v)?;
+        self.linearize_into(q, v)?;
+        Ok(Linearization {
+            momentum: &self.ag,
+            com: self.com,
+            base_rotation: self.rotation,
+            foot_positions: &self.foot_pos,
+            foot_jacobians: &self.foot_jac,
+            nv: self.nv,
+            joint_columns: &self.joint_columns,
+        })
+    }
+
+    /// The centroidal state of `(q, v)`: `c(q)` and `A_g(q) v`. Allocates nothing.
+    ///
+    /// # Errors
+    /// As [`DiffIk::linearize`].
+    pub fn centroidal_state(&mut self, q: &[f64], v: &[f64]) -> Result<CentroidalState, IkError> {
+        self.check_state(q, v)?;
+        ccrba(&self.model, &mut self.data, q, v)?;
+        let h = self.data.centroidal_momentum();
+        Ok(CentroidalState {
+            com: *self.data.com(),
+            linear_momentum: Vector3::new(h[0], h[1], h[2]),
+            angular_momentum: Vector3::new(h[3], h[4], h[5]),
+        })
+    }
+
+    /// Writes the foot frame positions at `q` (world, m) into `out` (one per foot).
+    ///
+    /// # Errors
+    /// As [`DiffIk::linearize`], and [`IkError::DimensionMismatch`] for `out`.
+    pub fn foot_positions(&mut self, q: &[f64], out: &mut [Vector3<f64>]) -> Result<(), IkError> {
+        check_len("q", self.nq, q.len())?;
+        check_finite("q", q)?;
+        check_quaternion("base quaternion of q", &q[3..7])?;
+        check_len("foot positions", self.feet.len(), out.len())?;
+        let kin = forward_kinematics(&self.model, &mut self.data, q)?;
+        for (o, &f) in out.iter_mut().zip(&self.feet) {
+            *o = kin.frame_placement(f)?.translation;
+        }
+        Ok(())
+    }
+
+    fn check_targets(&self, t: &StepTargets<'_>) -> Result<(), IkError> {
+        let c = &t.centroidal;
+        check_finite("centroidal target time", &[c.time])?;
+        check_finite("target CoM", c.com.as_slice())?;
+        check_finite("target linear momentum", c.linear_momentum.as_slice())?;
+        check_finite("target angular momentum", c.angular_momentum.as_slice())?;
+        check_quaternion(
+            "target base orientation",
+            t.base_orientation.as_ref().coords.as_slice(),
+        )?;
+        check_finite(
+            "target base angular velocity",
+            t.base_angular_velocity.as_slice(),
+        )?;
+        check_len("foot targets", self.feet.len(), t.feet.len())?;
+        for (k, f) in t.feet.iter().enumerate() {
+            if let Some(i) = f.position.iter().position(|a| !a.is_finite()) {
+                return Err(IkError::NonFinite {
+                    what: "foot target position (index foot·3 + axis)",
+                    index: 3 * k + i,
+                });
+            }
+            if let Some(i) = f.velocity.iter().position(|a| !a.is_finite()) {
+                return Err(IkError::NonFinite {
+                    what: "foot target velocity (index foot·3 + axis)",
+                    index: 3 * k + i,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn within_bounds(&self, x: &[f64]) -> bool {
+        let s = &self.settings;
+        if x.iter().any(|a| !a.is_finite()) {
+            return false;
+        }
+        let lin = Vector3::new(x[0], x[1], x[2]).norm();
+        let ang = Vector3::new(x[3], x[4], x[5]).norm();
+        lin <= s.max_base_speed
+            && ang <= s.max_base_rate
+            && x[6..].iter().all(|a| a.abs() <= s.max_joint_rate)
+    }
+
+    /// Scales the solution into the velocity bounds (zero if not finite).
+    fn scale_into_bounds(&mut self) {
+        let s = self.settings;
+        if self.sol.iter().any(|a| !a.is_finite()) {
+            self.sol.fill(0.0);
+            return;
+        }
+        let x = &self.sol;
+        let lin = Vector3::new(x[0], x[1], x[2]).norm();
+        let ang = Vector3::new(x[3], x[4], x[5]).norm();
+        let joint = x[6..].iter().fold(0.0_f64, |m, a| m.max(a.abs()));
+        let mut f = 1.0_f64;
+        for (value, bound) in [
+            (lin, s.max_base_speed),
+            (ang, s.max_base_rate),
+            (joint, s.max_joint_rate),
+        ] {
+            if value > bound {
+                f = f.min(bound / value);
+            }
+        }
+        for a in &mut self.sol {
+            *a *= f;
+        }
+    }
+
+    /// Adds `w·rowᵀrow` (lower triangle) and `w·rowᵀ·des` over the columns `cols`.
+    fn accumulate_row(
+        h: &mut [f64],
+        g: &mut [f64],
+        n: usize,
+        row: MatrixView1xX<'_, f64, U1, U3>,
+        cols: &[usize],
+        w: f64,
+        des: f64,
+    ) {
+        for (ia, &a) in cols.iter().enumerate() {
+            let wa = w * row[a];
+            if wa == 0.0 {
+                continue;
+            }
+            g[a] += wa * des;
+            for &b in &cols[..=ia] {
+                h[a * n + b] += wa * row[b];
+            }
+        }
+    }
+
+    /// Advances `q`, `v` by one step `dt` towards `targets` (at `t_{i+1}`). Allocates nothing.
+    ///
+    /// On error, `q` and `v` are untouched. On success they are finite: `q` is the integrated
+    /// configuration, `v` the (possibly damped and bounded) velocity of the step.
+    ///
+    /// # Errors
+    /// [`IkError::DimensionMismatch`], [`IkError::NonFinite`], [`IkError::DegenerateQuaternion`].
+    pub fn step(
+        &mut self,
+        targets: &StepTargets<'_>,
+        q: &mut [f64],
+        v: &mut [f64],
+    ) -> Result<StepReport, IkError> {
+        self.check_state(q, v)?;
+        self.check_targets(targets)?;
+        self.linearize_into(q, v)?;
+        let s = self.settings;
+        let (n, dt, m) = (self.nv, s.dt, self.mass);
+        let mut clamped = false;
+
+        // Centroidal task: l_des = l_ref + m K_com (x_ref − dt l_ref / m − c(q)), k_des = k_ref.
+        let c = &targets.centroidal;
+        let e_com = c.com - c.linear_momentum * (dt / m) - self.com;
+        let mut fb_com = e_com * s.k_com;
+        clamped |= clamp_norm(&mut fb_com, s.max_com_feedback_speed);
+        let l_des = c.linear_momentum + fb_com * m;
+        let k_des = c.angular_momentum;
+
+        // Base orientation: ω_des = ω_ref + K_R log(R_ref(t_i) R(q)ᵀ), R_ref(t_i) = exp(−ω dt) R_ref.
+        let r = base_rotation(q);
+        let r_prev = UnitQuaternion::from_scaled_axis(-targets.base_angular_velocity * dt)
+            * targets.base_orientation;
+        let e_rot = (r_prev * r.inverse()).scaled_axis();
+        let mut fb_rot = e_rot * s.k_orientation;
+        clamped |= clamp_norm(&mut fb_rot, s.max_orientation_rate);
+        let w_des = targets.base_angular_velocity + fb_rot;
+
+        // Assemble the normal equations (lower triangle).
+        self.h0.fill(0.0);
+        self.g.fill(0.0);
+        // Centroidal rows: H[a][b] += Σ_r w_r A[r][a] A[r][b], over contiguous 6-row columns.
+        let wr = [
+            s.w_linear_momentum,
+            s.w_linear_momentum,
+            s.w_linear_momentum,
+            s.w_angular_momentum,
+            s.w_angular_momentum,
+            s.w_angular_momentum,
+        ];
+        let hd = [l_des.x, l_des.y, l_des.z, k_des.x, k_des.y, k_des.z];
+        let ag = self.ag.as_slice();
+        for a in 0..n {
+            let ca = &ag[6 * a..6 * a + 6];
+            let mut wa = [0.0; 6];
+            for r in 0..6 {
+                wa[r] = wr[r] * ca[r];
+            }
+            self.g[a] += (0..6).map(|r| wa[r] * hd[r]).sum::<f64>();
+            let row = &mut self.h0[a * n..a * n + a + 1];
+            for (b, hab) in row.iter_mut().enumerate() {
+                let cb = &ag[6 * b..6 * b + 6];
+                *hab += wa[0] * cb[0]
+                    + wa[1] * cb[1]
+                    + wa[2] * cb[2]
+                    + wa[3] * cb[3]
+                    + wa[4] * cb[4]
+                    + wa[5] * cb[5];
+            }
+        }
+        let mut max_foot_error = 0.0_f64;
+        for (k, foot) in targets.feet.iter().enumerate() {
+            // ẋ_des = v_ref + K_foot (p_ref − dt v_ref − p_f(q)), bounded in norm.
+            let e = foot.position - foot.velocity * dt - self.foot_pos[k];
+            max_foot_error = max_foot_error.max(e.norm());
+            let mut des = foot.velocity + e * s.k_foot;
+            clamped |= clamp_norm(&mut des, s.max_foot_speed);
+            let w = if foot.in_contact {
+                s.w_stance
+            } else {
+                s.w_swing
+            };
+            for row in 0..3 {
+                Self::accumulate_row(
+                    &mut self.h0,
+                    &mut self.g,
+                    n,
+                    self.foot_jac[k].row(row),
+                    &self.foot_support[k],
+                    w,
+                    des[row],
+                );
+            }
+        }
+        // J_R = [0 R 0]: J_Rᵀ J_R = I on the base angular block, J_Rᵀ ω = Rᵀ ω.
+        let w_body = self.rotation.transpose() * w_des;
+        for i in 0..3 {
+            self.h0[(3 + i) * n + 3 + i] += s.w_orientation;
+            self.g[3 + i] += s.w_orientation * w_body[i];
+        }
+        // Posture: q̇_j = K_q (q_default − q) on each joint.
+        for &(iq, iv) in &self.joint_columns {
+            self.h0[iv * n + iv] += s.w_posture;
+            self.g[iv] += s.w_posture * s.k_posture * (self.posture[iq] - q[iq]);
+        }
+
+        // Damped solve, damping grown until the velocity is within bounds.
+        let mut lambda = s.damping;
+        loop {
+            self.h.copy_from_slice(&self.h0);
+            for i in 0..n {
+                self.h[i * n + i] += lambda;
+            }
+            self.sol.copy_from_slice(&self.g);
+            let ok = cholesky::factor(&mut self.h, n);
+            if ok {
+                cholesky::solve(&self.h, n, &mut self.sol);
+            }
+            if ok && self.within_bounds(&self.sol) {
+                break;
+            }
+            if lambda >= s.max_damping {
+                if !ok {
+                    self.sol.fill(0.0);
+                }
+                self.scale_into_bounds();
+                clamped = true;
+                break;
+            }
+            lambda = (lambda * 10.0).max(1e-4).min(s.max_damping);
+        }
+
+        for (o, a) in self.v_dt.iter_mut().zip(&self.sol) {
+            *o = a * dt;
+        }
+        integrate(&self.model, q, &self.v_dt, &mut self.q_next)?;
+        if self.q_next.iter().any(|a| !a.is_finite()) {
+            // Unreachable with finite, bounded input; kept as a guard: stay in place.
+            self.q_next.copy_from_slice(q);
+            self.sol.fill(0.0);
+            clamped = true;
+        }
+        q.copy_from_slice(&self.q_next);
+        v.copy_from_slice(&self.sol);
+
+        let com_error = (c.com - c.linear_momentum * (dt / m) - self.com).norm();
+        let orientation_error = e_rot.norm();
+        let damped = clamped
+            || lambda > s.damping
+            || max_foot_error > s.tracking_tolerance
+            || com_error > s.tracking_tolerance;
+        Ok(StepReport {
+            status: if damped {
+                KinematicsStatus::Damped
+            } else {
+                KinematicsStatus::Tracked
+            },
+            damping: lambda,
+            clamped,
+            max_foot_error,
+            com_error,
+            orientation_error,
+        })
+    }
+}

@@ -1,0 +1,114 @@
+//! Invariant: after construction, a step allocates nothing. A counting global allocator counts
+//! the allocations made on this thread while [`DiffIk::step`] and the plan stepper's
+//! [`KinematicsStep::step`] run (stance, swing and damped steps included): zero.
+#![allow(unsafe_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use centroidal_dynamics::{CentroidalTarget, KinematicsStep};
+use diff_ik::{FootTarget, PlanStepper, StepTargets};
+use nalgebra::{UnitQuaternion, Vector3};
+
+struct Counting;
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+fn note() {
+    let _ = COUNTING.try_with(|c| {
+        if c.get() {
+            let _ = COUNT.try_with(|n| n.set(n.get() + 1));
+        }
+    });
+}
+
+// SAFETY: forwards to the system allocator; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note();
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note();
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn counted<R>(f: impl FnOnce() -> R) -> (R, usize) {
+    COUNT.with(|n| n.set(0));
+    COUNTING.with(|c| c.set(true));
+    let r = f();
+    COUNTING.with(|c| c.set(false));
+    (r, COUNT.with(Cell::get))
+}
+
+#[test]
+fn steps_allocate_nothing() {
+    // The counter works: an allocation on this thread is seen.
+    let (_, seen) = counted(|| std::hint::black_box(Vec::<u8>::with_capacity(8)));
+    assert!(seen > 0);
+    let mut ik = common::solo_ik();
+    let walk = common::static_walk(&mut ik, 3.0, 0.05);
+    let mut q = common::standing(&ik);
+    let mut v = vec![0.0; ik.nv()];
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(&q, &mut feet).unwrap();
+    let mut targets: Vec<FootTarget> = feet.iter().map(|p| FootTarget::stance(*p)).collect();
+    // One reachable target, then an unreachable one (damping escalation and clamping).
+    targets[0] = FootTarget::swing(feet[0] + Vector3::new(0.0, 0.0, 0.02), Vector3::zeros());
+    let com = ik.centroidal_state(&q, &v).unwrap().com;
+    let mut total = 0;
+    for (k, offset) in [0.0, 1.0].into_iter().enumerate() {
+        targets[1] = FootTarget::stance(feet[1] + Vector3::new(offset, 0.0, 0.0));
+        for i in 0..50 {
+            let step = StepTargets {
+                centroidal: CentroidalTarget {
+                    time: (i + 1) as f64 * 0.01,
+                    com,
+                    linear_momentum: Vector3::zeros(),
+                    angular_momentum: Vector3::zeros(),
+                },
+                base_orientation: UnitQuaternion::identity(),
+                base_angular_velocity: Vector3::zeros(),
+                feet: &targets,
+            };
+            let (r, n) = counted(|| ik.step(&step, &mut q, &mut v));
+            r.unwrap();
+            total += n;
+        }
+        println!("DiffIk::step, case {k}: allocations so far {total}");
+    }
+    let q0 = common::standing(&ik);
+    let mut stepper = PlanStepper::new(ik.clone(), walk.plan.clone(), &q0, 0.0).unwrap();
+    let (mut q, mut v) = (q0.clone(), vec![0.0; ik.nv()]);
+    for (i, s) in walk.reference.states().iter().enumerate().skip(1) {
+        let target = CentroidalTarget {
+            time: walk.reference.time(i),
+            com: s.com,
+            linear_momentum: s.linear_momentum,
+            angular_momentum: s.angular_momentum,
+        };
+        let (r, n) = counted(|| stepper.step(&target, &mut q, &mut v));
+        r.unwrap();
+        total += n;
+    }
+    println!(
+        "PlanStepper::step over a 3 s walk ({} steps): total allocations {total}",
+        walk.reference.len() - 1
+    );
+    assert_eq!(total, 0);
+}
