@@ -9,7 +9,7 @@
 //! 3. forward: `a'_i = oa_λ(i) + oc_i` (with `oa_0 = (−g, 0)`), `q̈_i = D_i⁻¹ (u_i − U_iᵀ a'_i)`,
 //!    `oa_i = a'_i + oS_i q̈_i`.
 
-use nalgebra::{DVector, Matrix6, Vector6};
+use nalgebra::{DVector, Vector3};
 
 use crate::data::Data;
 use crate::error::{Error, check_vector};
@@ -50,17 +50,10 @@ pub fn aba<'a>(
         let ia = data.oy[i];
         let pa = data.of[i].to_vector();
         let reduced = match joint.kind {
-            JointKind::FreeFlyer => {
-                let s = data.j.fixed_view::<6, 6>(0, k).into_owned();
-                let u = ia * s;
-                let d = s.transpose() * u;
-                let dinv = d.cholesky().ok_or_else(|| singular(joint))?.inverse();
-                let uu = Vector6::from_column_slice(&tau[k..k + 6]) - s.transpose() * pa;
-                data.ua.fixed_view_mut::<6, 6>(0, k).copy_from(&u);
-                data.u.rows_mut(k, 6).copy_from(&uu);
-                data.dinv[i] = dinv;
-                (ia - u * dinv * u.transpose(), u * (dinv * uu))
-            }
+            // The free-flyer is always the root (the URDF loader puts it nowhere else) and its
+            // motion subspace is invertible, so its articulated inertia is solved directly in the
+            // forward pass: no projection to joint space is needed.
+            JointKind::FreeFlyer => continue,
             _ => {
                 let s = data.j.fixed_view::<6, 1>(0, k).into_owned();
                 let u = ia * s;
@@ -97,11 +90,21 @@ pub fn aba<'a>(
         let a_prime = (a_parent + data.oc[i]).to_vector();
         match joint.kind {
             JointKind::FreeFlyer => {
-                let u = data.ua.fixed_view::<6, 6>(0, k);
-                let rhs = data.u.fixed_rows::<6>(k) - u.transpose() * a_prime;
-                let dinv: Matrix6<f64> = data.dinv[i];
-                let qdd = dinv * rhs;
-                data.ddq.fixed_rows_mut::<6>(k).copy_from(&qdd);
+                // I^A a + p^A = oX*b τ_b, and a = a' + oS ν̇ with oS = oXb.
+                let base = data.omi[i];
+                let wrench = base.act_force(&Force::new(
+                    Vector3::new(tau[k], tau[k + 1], tau[k + 2]),
+                    Vector3::new(tau[k + 3], tau[k + 4], tau[k + 5]),
+                ));
+                let chol = data.oy[i].cholesky().ok_or_else(|| singular(joint))?;
+                let a = Motion::from_vector(&chol.solve(&(wrench - data.of[i]).to_vector()));
+                let nu = base.act_inv_motion(&Motion::new(
+                    a.linear - a_prime.fixed_rows::<3>(0),
+                    a.angular - a_prime.fixed_rows::<3>(3),
+                ));
+                data.ddq.fixed_rows_mut::<6>(k).copy_from(&nu.to_vector());
+                data.oa[i] = a;
+                continue;
             }
             _ => {
                 let qdd = data.dinv[i][(0, 0)] * (data.u[k] - data.ua.column(k).dot(&a_prime));

@@ -33,16 +33,25 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
     jacobian_pass(model, data);
     inertia_pass(model, data);
     composite_pass(model, data);
+    let nv = model.nv;
+    let columns = data.j.as_slice();
+    let m = data.m.as_mut_slice();
     for (i, joint) in model.joints.iter().enumerate() {
-        let y = data.oy[i];
+        let y = &data.oy[i];
         for ci in joint.idx_v..joint.idx_v + joint.kind.nv() {
-            let f = y * data.j.column(ci);
+            let f = y * nalgebra::Vector6::from_column_slice(&columns[6 * ci..6 * ci + 6]);
             for &s in &model.supports[i] {
                 let js = &model.joints[s];
                 for cj in js.idx_v..js.idx_v + js.kind.nv() {
-                    let mij = data.j.column(cj).dot(&f);
-                    data.m[(cj, ci)] = mij;
-                    data.m[(ci, cj)] = mij;
+                    let col = &columns[6 * cj..6 * cj + 6];
+                    let mij = col[0] * f[0]
+                        + col[1] * f[1]
+                        + col[2] * f[2]
+                        + col[3] * f[3]
+                        + col[4] * f[4]
+                        + col[5] * f[5];
+                    m[ci * nv + cj] = mij;
+                    m[cj * nv + ci] = mij;
                 }
             }
         }

@@ -70,17 +70,19 @@ impl<'a> Kinematics<'a> {
                 actual: out.ncols(),
             });
         }
-        out.fill(0.0);
+        out.as_mut_slice().fill(0.0);
         let Some(joint) = f.joint else {
             return Ok(());
         };
         let omf = self.data.omi[joint].compose(&f.placement);
         let p = omf.translation;
         let rt = omf.rotation.transpose();
+        let columns = self.data.j.as_slice();
+        let out = out.as_mut_slice();
         for &s in &self.model.supports[joint] {
             let js = &self.model.joints[s];
             for k in js.idx_v..js.idx_v + js.kind.nv() {
-                let col = self.data.j.column(k);
+                let col = &columns[6 * k..6 * k + 6];
                 let v = Vector3::new(col[0], col[1], col[2]);
                 let w = Vector3::new(col[3], col[4], col[5]);
                 let (lin, ang) = match reference {
@@ -88,13 +90,9 @@ impl<'a> Kinematics<'a> {
                     ReferenceFrame::LocalWorldAligned => (v + w.cross(&p), w),
                     ReferenceFrame::Local => (rt * (v + w.cross(&p)), rt * w),
                 };
-                let mut o = out.column_mut(k);
-                o[0] = lin.x;
-                o[1] = lin.y;
-                o[2] = lin.z;
-                o[3] = ang.x;
-                o[4] = ang.y;
-                o[5] = ang.z;
+                let o = &mut out[6 * k..6 * k + 6];
+                o[..3].copy_from_slice(lin.as_slice());
+                o[3..].copy_from_slice(ang.as_slice());
             }
         }
         Ok(())
