@@ -1,0 +1,87 @@
+//! Simulation of a floating-base legged robot (Solo12) with sphere feet on the flat ground
+//! `z = 0`, for evaluating how well controllers track their plans.
+//!
+//! One interface, [`Simulator`]: set the state, set joint torques (clamped to the model's effort
+//! limits, clamping reported), apply a wrench on the base for a while, [`Simulator::step`] by the
+//! control period (1 ms), read `q`, `v` and per-foot contact flags and forces (world frame). Bad
+//! input is an [`Error`] and changes nothing; numerical outcomes are a [`StepStatus`] (a step
+//! that diverges is undone: no NaN ever enters the state).
+//!
+//! # The default backend, [`RustSim`]
+//!
+//! **Dynamics.** `M(q) v̇ + C(q, v) v + g(q) = τ + J_cᵀ f`, from `solo12-model`: without an
+//! active contact the free acceleration is ABA's; with contacts the mass matrix is needed anyway,
+//! so CRBA's `M` is factored once as `M = Lᵀ L` (Featherstone's tree-sparse factorisation, no
+//! fill-in) and serves both `M⁻¹ (τ − C v − g)` (RNEA's nonlinear effects) and the contact solve.
+//!
+//! **Contact: a velocity-level impulse solver (time-stepping, Stewart–Trinkle / Anitescu).**
+//! Each foot is a sphere of radius `r` (0.016 m) centred on its foot frame; its gap is
+//! `φ = z_centre − r`. Per sub-step `h`, every foot with `φ < contact_margin` is a contact with
+//! Jacobian `J_c` (the velocity of the sphere's lowest material point, world axes). With
+//! `v_free = v + h M⁻¹ (τ − C v − g)`, the impulses `λ` (3 per contact) solve
+//!
+//! ```text
+//! v⁺ = v_free + M⁻¹ J_cᵀ λ,   w = J_c v⁺ = J_c v_free + G λ,   G = J_c M⁻¹ J_cᵀ (Delassus)
+//! 0 ≤ λ_n ⟂ w_n + b ≥ 0,  b = φ/h if φ ≥ 0 (speculative: never cross the plane in one step),
+//!                          b = β φ/h if φ < 0 (Baumgarte: remove a fraction β of a penetration)
+//! ‖λ_t‖ ≤ μ λ_n, and λ_t opposes w_t when sliding (maximal dissipation), w_t = 0 when sticking
+//! ```
+//!
+//! by block projected Gauss-Seidel, warm-started with the previous sub-step's impulses.
+//! Why this and not a spring-damper: the acceptance asks planted feet to creep ≤ 1 mm/s and the
+//! feet of Solo12 are light. A penalty normal force stiff enough for sub-millimetre penetration
+//! and a regularised Coulomb friction whose slip velocity is below 1 mm/s would need sub-steps of
+//! tens of microseconds (the friction regularisation acts like a damper `μ N / v_ε` on a link of
+//! a few tens of grams); the impulse solver is exact in static friction (creep measured ~1e-8 m/s),
+//! keeps penetration at rounding level (~1e-12 m at rest) and is stable at the 1 ms control period
+//! without sub-steps, at the price of assembling `J_c` and factoring `M` each sub-step. Contacts
+//! are inelastic (no restitution); there is no rolling friction, so a sphere foot may roll.
+//!
+//! **Integrator.** Semi-implicit (symplectic) Euler on the manifold: `v⁺` from the impulse
+//! solve, then `q⁺ = q ⊕ h v⁺` (`solo12_model::integrate`). First order: in free flight the drift
+//! of energy and momenta over a fixed time is proportional to `h` (`tests/free_flight.rs`; at
+//! h = 1 ms over 0.5 s, |ΔE| ≈ ½ m g² h t = 0.06 J). Deterministic: no threads, no randomness, a
+//! fixed order of operations — the same inputs give bit-identical states.
+//!
+//! **Parameters** ([`RustSettings`], each documented with its default and trade-off): period 1 ms,
+//! sub-steps 1, μ 0.8, β 0.2, contact margin 0.01 m, 200 solver sweeps, tolerance 1e-9 of the
+//! weight impulse, divergence bound 1e3 on every velocity coordinate. Joint position limits are
+//! not simulated (the real robot's ranges are far from the poses used).
+//!
+//! **Allocation.** Every buffer is allocated at construction; `step` allocates nothing
+//! (`tests/no_allocation.rs`).
+//!
+//! # MuJoCo
+//!
+//! The cargo feature `mujoco` links `mujoco-rs` 7.0.0+mj-3.17.0 against the `libmujoco.so.3.17.0`
+//! of the `mujoco==3.17.0` wheel (`tools/mujoco/fetch_mujoco.sh`). The MuJoCo backend itself is
+//! not written yet; see the README.
+//!
+//! ```
+//! use legged_sim::{RustSettings, RustSim, Simulator};
+//!
+//! let mut sim = RustSim::solo12(RustSettings::default())?; // standing pose, feet 3 mm up
+//! let q_ref = sim.q().to_vec();
+//! for _ in 0..500 {
+//!     let (q, v) = (sim.q(), sim.v());
+//!     let tau: Vec<f64> = (0..12).map(|j| 5.0 * (q_ref[7 + j] - q[7 + j]) - 0.1 * v[6 + j]).collect();
+//!     sim.set_joint_torques(&tau)?;
+//!     sim.step();
+//! }
+//! let weight: f64 = sim.contacts().iter().map(|c| c.force.z).sum();
+//! assert!((weight - 2.50000279 * 9.81).abs() < 0.5);
+//! # Ok::<(), legged_sim::Error>(())
+//! ```
+
+mod error;
+pub mod rust_backend;
+pub mod simulator;
+
+pub use error::Error;
+pub use rust_backend::{RustSettings, RustSim};
+pub use simulator::{BaseWrench, FootContact, Simulator, StepStatus, TorqueClamp};
+
+/// The rigid-body library of this crate's models.
+pub use solo12_model;
+/// The linear-algebra crate of this crate's public types.
+pub use solo12_model::nalgebra;

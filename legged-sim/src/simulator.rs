@@ -1,0 +1,164 @@
+//! The backend-independent interface of a floating-base robot simulator, and the plain-data types
+//! it exchanges.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, check_finite, check_len};
+
+/// A simulator of a floating-base robot with foot–ground contact, stepped at the control period.
+///
+/// State conventions are the workspace's (Pinocchio's): `q = [x, y, z, qx, qy, qz, qw, joints…]`,
+/// `v = [base linear velocity (base frame), base angular velocity (base frame), joint rates…]`.
+/// Inputs are zero-order held: joint torques and base wrenches stay applied until replaced (a base
+/// wrench for its duration). Every method that returns an [`Error`] leaves the simulator
+/// untouched.
+pub trait Simulator {
+    /// A short name of the backend (`"rust"`, `"mujoco"`).
+    fn backend(&self) -> &'static str;
+    /// The control period (s): the simulated time one [`Simulator::step`] advances.
+    fn period(&self) -> f64;
+    /// Simulated time since construction or the last [`Simulator::set_state`] (s).
+    fn time(&self) -> f64;
+    /// Number of configuration coordinates.
+    fn nq(&self) -> usize;
+    /// Number of velocity coordinates.
+    fn nv(&self) -> usize;
+    /// Sets the state (and the time to zero; contact forces and warm starts are reset). The
+    /// quaternion must be unit to 1e-3; it is normalised.
+    fn set_state(&mut self, q: &[f64], v: &[f64]) -> Result<(), Error>;
+    /// Sets the joint torques (`nv − 6` entries, v order), held until replaced. Each is clamped to
+    /// the model's effort limit; the report says which were.
+    fn set_joint_torques(&mut self, tau: &[f64]) -> Result<TorqueClamp, Error>;
+    /// Applies a wrench on the base for `wrench.duration` seconds of simulated time, replacing the
+    /// previous one.
+    fn apply_base_wrench(&mut self, wrench: &BaseWrench) -> Result<(), Error>;
+    /// Advances the simulation by one control period.
+    fn step(&mut self) -> StepStatus;
+    /// The configuration.
+    fn q(&self) -> &[f64];
+    /// The generalized velocity.
+    fn v(&self) -> &[f64];
+    /// Per foot (in the order given at construction), its contact state after the last step.
+    fn contacts(&self) -> &[FootContact];
+}
+
+/// Which joint torques were clamped to their effort limit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TorqueClamp {
+    /// Bit `j` is set when joint `j` (actuated-joint order, up to 64) was clamped.
+    pub mask: u64,
+    /// Number of clamped joints.
+    pub count: usize,
+    /// The largest `|τ_requested| − limit` among them (N·m), 0 when none.
+    pub max_excess: f64,
+}
+
+impl TorqueClamp {
+    /// Whether any torque was clamped.
+    pub fn any(&self) -> bool {
+        self.count > 0
+    }
+}
+
+/// A wrench applied on the robot's base for a while: a world-frame force through the base frame's
+/// origin and a world-frame torque.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BaseWrench {
+    /// Force on world axes (N), acting at the base frame's origin.
+    pub force: Vector3<f64>,
+    /// Torque on world axes (N·m).
+    pub torque: Vector3<f64>,
+    /// How long it acts (s), from the next step on; one control period applies it for one step.
+    /// Zero removes the current wrench.
+    pub duration: f64,
+}
+
+impl BaseWrench {
+    /// A pure force (world frame) at the base origin for `duration` seconds.
+    pub fn force(force: Vector3<f64>, duration: f64) -> Self {
+        Self {
+            force,
+            torque: Vector3::zeros(),
+            duration,
+        }
+    }
+
+    pub(crate) fn check(&self) -> Result<(), Error> {
+        check_finite("wrench.force", self.force.as_slice())?;
+        check_finite("wrench.torque", self.torque.as_slice())?;
+        check_finite("wrench.duration", &[self.duration])?;
+        if self.duration < 0.0 {
+            return Err(Error::NonFinite {
+                input: "wrench.duration (must be ≥ 0)",
+                index: 0,
+                value: self.duration,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The contact state of one foot.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FootContact {
+    /// Whether the ground pushed on the foot during the last step (mean normal force > 0).
+    pub in_contact: bool,
+    /// Mean contact force of the ground on the foot over the last step (N, world frame).
+    pub force: Vector3<f64>,
+    /// Centre of the foot sphere (m, world frame), at the current state.
+    pub center: Vector3<f64>,
+    /// Signed distance between the sphere and the ground (m): negative is penetration.
+    pub gap: f64,
+}
+
+/// The numerical outcome of a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum StepStatus {
+    /// The step completed; the contact solver converged in every sub-step.
+    Ok,
+    /// The step completed, but the contact solver reached its iteration cap in a sub-step; its last
+    /// iterate (feasible: inside the friction cones) was used.
+    ContactIterationLimit,
+    /// The state became non-finite or exceeded the speed bound: the step was undone, the state is
+    /// the one before the step.
+    Diverged,
+}
+
+/// Clamps `tau` to `±limit`, writing into `out`, and reports what was clamped. Sizes are checked by
+/// the caller.
+pub(crate) fn clamp_torques(tau: &[f64], limit: &[f64], out: &mut [f64]) -> TorqueClamp {
+    let mut report = TorqueClamp::default();
+    for (j, ((t, l), o)) in tau.iter().zip(limit).zip(out.iter_mut()).enumerate() {
+        let c = t.clamp(-l, *l);
+        if c != *t {
+            report.count += 1;
+            if j < 64 {
+                report.mask |= 1 << j;
+            }
+            report.max_excess = report.max_excess.max(t.abs() - l);
+        }
+        *o = c;
+    }
+    report
+}
+
+/// Checks a state (sizes, finiteness, quaternion norm) and returns the quaternion norm.
+pub(crate) fn check_state(q: &[f64], v: &[f64], nq: usize, nv: usize) -> Result<f64, Error> {
+    check_len("q", q, nq)?;
+    check_len("v", v, nv)?;
+    check_finite("q", q)?;
+    check_finite("v", v)?;
+    let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+    if (norm - 1.0).abs() > 1e-3 {
+        return Err(Error::NotUnitQuaternion { norm });
+    }
+    Ok(norm)
+}
+
+/// Checks joint torques (sizes, finiteness).
+pub(crate) fn check_torques(tau: &[f64], n: usize) -> Result<(), Error> {
+    check_len("tau", tau, n)?;
+    check_finite("tau", tau)
+}

@@ -1,0 +1,63 @@
+//! Helpers shared by the behaviour tests.
+#![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use legged_sim::solo12_model::{Data, Model, Solo12, ccrba, center_of_mass, crba};
+use legged_sim::{RustSettings, RustSim, Simulator, StepStatus};
+
+/// Joint PD gains holding the standing pose (N·m/rad, N·m·s/rad).
+pub const KP: f64 = 5.0;
+/// Derivative gain.
+pub const KD: f64 = 0.1;
+
+/// Applies joint PD towards the standing pose `q_ref` and steps once.
+pub fn pd_step(sim: &mut dyn Simulator, q_ref: &[f64]) -> StepStatus {
+    let mut tau = [0.0; 12];
+    {
+        let (q, v) = (sim.q(), sim.v());
+        for j in 0..12 {
+            tau[j] = KP * (q_ref[7 + j] - q[7 + j]) - KD * v[6 + j];
+        }
+    }
+    sim.set_joint_torques(&tau).unwrap();
+    sim.step()
+}
+
+/// Solo12 in the default backend with `settings`, at the standing pose, at rest.
+pub fn solo(settings: RustSettings) -> (RustSim, Solo12) {
+    (RustSim::solo12(settings).unwrap(), Solo12::new().unwrap())
+}
+
+/// Centroidal momentum [l; k] about the CoM, world axes.
+pub fn momentum(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> [f64; 6] {
+    ccrba(model, data, q, v).unwrap();
+    let h = data.centroidal_momentum();
+    [h[0], h[1], h[2], h[3], h[4], h[5]]
+}
+
+/// Total mechanical energy ½ vᵀ M v + m g z_com (J).
+pub fn energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> f64 {
+    let m = crba(model, data, q).unwrap().clone();
+    let vv = legged_sim::nalgebra::DVector::from_column_slice(v);
+    let kinetic = 0.5 * vv.dot(&(&m * &vv));
+    let c = center_of_mass(model, data, q).unwrap();
+    kinetic - model.total_mass() * model.gravity().dot(&c)
+}
+
+/// Horizontal velocity of the material point of each foot sphere touching the ground (its lowest
+/// point): `v_centre + ω × (−r e_z)`. Zero when the foot sticks, whether or not it rolls.
+pub fn slip_velocities(solo: &Solo12, data: &mut Data, q: &[f64], v: &[f64]) -> [f64; 4] {
+    use legged_sim::solo12_model::{ReferenceFrame, forward_kinematics};
+    let mut j = legged_sim::nalgebra::Matrix6xX::zeros(18);
+    let vv = legged_sim::nalgebra::DVector::from_column_slice(v);
+    let kin = forward_kinematics(&solo.model, data, q).unwrap();
+    let mut out = [0.0; 4];
+    for (o, f) in out.iter_mut().zip(solo.feet) {
+        kin.frame_jacobian(f, ReferenceFrame::LocalWorldAligned, &mut j)
+            .unwrap();
+        let t = &j * &vv;
+        let r = legged_sim::solo12_model::solo12::FOOT_RADIUS;
+        let (x, y) = (t[0] - r * t[4], t[1] + r * t[3]);
+        *o = x.hypot(y);
+    }
+    out
+}

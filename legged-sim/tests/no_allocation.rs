@@ -1,0 +1,53 @@
+//! `Simulator::step` allocates nothing after construction (counting global allocator), in free
+//! flight and in contact.
+#![allow(unsafe_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use legged_sim::{RustSettings, Simulator};
+
+struct Counting;
+
+thread_local! {
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+// SAFETY: forwards to the system allocator; only counts (per thread, so the harness's other
+// threads do not interfere).
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn step_does_not_allocate() {
+    let (mut sim, solo) = common::solo(RustSettings {
+        substeps: 2,
+        ..Default::default()
+    });
+    let q_ref = solo.standing.as_slice().to_vec();
+    let mut high = q_ref.clone();
+    high[2] = 0.30;
+    sim.set_state(&high, &[0.0; 18]).unwrap();
+    let tau = [0.3; 12];
+    sim.set_joint_torques(&tau).unwrap();
+    let before = COUNT.with(|c| c.get());
+    for _ in 0..1000 {
+        // Falls (free flight), lands (impact), stands (contact).
+        common::pd_step(&mut sim, &q_ref);
+    }
+    let after = COUNT.with(|c| c.get());
+    assert!(sim.contacts().iter().all(|c| c.in_contact));
+    assert_eq!(after - before, 0, "step allocated");
+}
