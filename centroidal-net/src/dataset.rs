@@ -1,0 +1,284 @@
+//! Datasets: input/target pairs, stored as two `.npy` files numpy reads.
+//!
+//! A dataset directory holds `inputs.npy` (`float32`, shape `(n, input_dim)`, C order) and
+//! `targets.npy` (`float32`, shape `(n, output_dim)`, C order); row `i` of each is sample `i`.
+//! `numpy.load(dir + "/inputs.npy")` reads them. In memory the same row-major layout is a
+//! column-major `input_dim × n` matrix, which is what the batched faer kernels consume.
+
+use std::io::BufWriter;
+use std::path::Path;
+
+use npyz::WriterBuilder;
+
+use crate::error::{NetError, check_finite_f64, check_len};
+
+/// File name of the inputs inside a dataset directory.
+pub const INPUTS_FILE: &str = "inputs.npy";
+/// File name of the targets inside a dataset directory.
+pub const TARGETS_FILE: &str = "targets.npy";
+
+/// Samples of (input features, targets), both row-major `f32`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dataset {
+    input_dim: usize,
+    output_dim: usize,
+    inputs: Vec<f32>,
+    targets: Vec<f32>,
+}
+
+impl Dataset {
+    /// An empty dataset of the given widths.
+    pub fn new(input_dim: usize, output_dim: usize) -> Result<Self, NetError> {
+        if input_dim == 0 || output_dim == 0 {
+            return Err(NetError::InvalidSetting {
+                name: "dataset widths",
+                reason: "input and output widths must be positive".into(),
+            });
+        }
+        Ok(Dataset {
+            input_dim,
+            output_dim,
+            inputs: Vec::new(),
+            targets: Vec::new(),
+        })
+    }
+
+    /// A dataset from row-major buffers (`n × input_dim` and `n × output_dim`). Checks sizes and
+    /// finiteness.
+    pub fn from_rows(
+        input_dim: usize,
+        output_dim: usize,
+        inputs: Vec<f32>,
+        targets: Vec<f32>,
+    ) -> Result<Self, NetError> {
+        let mut d = Dataset::new(input_dim, output_dim)?;
+        if !inputs.len().is_multiple_of(input_dim) {
+            return Err(NetError::SizeMismatch {
+                what: "inputs (not a multiple of input_dim)",
+                got: inputs.len(),
+                expected: inputs.len() / input_dim * input_dim,
+            });
+        }
+        let n = inputs.len() / input_dim;
+        check_len("targets", targets.len(), n * output_dim)?;
+        if let Some(index) = inputs.iter().position(|v| !v.is_finite()) {
+            return Err(NetError::NonFinite {
+                what: "inputs",
+                index,
+            });
+        }
+        if let Some(index) = targets.iter().position(|v| !v.is_finite()) {
+            return Err(NetError::NonFinite {
+                what: "targets",
+                index,
+            });
+        }
+        d.inputs = inputs;
+        d.targets = targets;
+        Ok(d)
+    }
+
+    /// Appends one sample (converted to `f32`).
+    pub fn push(&mut self, input: &[f64], target: &[f64]) -> Result<(), NetError> {
+        check_len("input", input.len(), self.input_dim)?;
+        check_len("target", target.len(), self.output_dim)?;
+        check_finite_f64("input", input)?;
+        check_finite_f64("target", target)?;
+        self.inputs.extend(input.iter().map(|&v| v as f32));
+        self.targets.extend(target.iter().map(|&v| v as f32));
+        Ok(())
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.inputs.len() / self.input_dim
+    }
+
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.inputs.is_empty()
+    }
+
+    /// Input width.
+    pub fn input_dim(&self) -> usize {
+        self.input_dim
+    }
+
+    /// Output width.
+    pub fn output_dim(&self) -> usize {
+        self.output_dim
+    }
+
+    /// All inputs, row-major `n × input_dim`.
+    pub fn inputs(&self) -> &[f32] {
+        &self.inputs
+    }
+
+    /// All targets, row-major `n × output_dim`.
+    pub fn targets(&self) -> &[f32] {
+        &self.targets
+    }
+
+    /// Input row `i`.
+    pub fn input(&self, i: usize) -> Option<&[f32]> {
+        self.inputs
+            .get(i * self.input_dim..(i + 1) * self.input_dim)
+    }
+
+    /// Target row `i`.
+    pub fn target(&self, i: usize) -> Option<&[f32]> {
+        self.targets
+            .get(i * self.output_dim..(i + 1) * self.output_dim)
+    }
+
+    /// Writes `inputs.npy` and `targets.npy` into `dir` (created if missing).
+    pub fn save_npy(&self, dir: impl AsRef<Path>) -> Result<(), NetError> {
+        let dir = dir.as_ref();
+        std::fs::create_dir_all(dir).map_err(|source| NetError::Io {
+            path: dir.display().to_string(),
+            source,
+        })?;
+        write_npy(
+            &dir.join(INPUTS_FILE),
+            &self.inputs,
+            self.len(),
+            self.input_dim,
+        )?;
+        write_npy(
+            &dir.join(TARGETS_FILE),
+            &self.targets,
+            self.len(),
+            self.output_dim,
+        )
+    }
+
+    /// Reads a directory written by [`Dataset::save_npy`] (or by numpy with the same layout).
+    pub fn load_npy(dir: impl AsRef<Path>) -> Result<Self, NetError> {
+        let dir = dir.as_ref();
+        let (n_in, d_in, inputs) = read_npy(&dir.join(INPUTS_FILE))?;
+        let (n_out, d_out, targets) = read_npy(&dir.join(TARGETS_FILE))?;
+        check_len("targets.npy rows", n_out, n_in)?;
+        Dataset::from_rows(d_in, d_out, inputs, targets)
+    }
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> NetError + '_ {
+    move |source| NetError::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+/// Writes a row-major `n × d` `float32` array as `.npy`.
+pub fn write_npy(path: &Path, data: &[f32], n: usize, d: usize) -> Result<(), NetError> {
+    check_len("array", data.len(), n * d)?;
+    let file = std::fs::File::create(path).map_err(io_err(path))?;
+    let mut w = npyz::WriteOptions::<f32>::new()
+        .default_dtype()
+        .shape(&[n as u64, d as u64])
+        .writer(BufWriter::new(file))
+        .begin_nd()
+        .map_err(io_err(path))?;
+    w.extend(data.iter().copied()).map_err(io_err(path))?;
+    w.finish().map_err(io_err(path))
+}
+
+/// Reads a 2-D `float32` C-order `.npy` array: `(rows, cols, data)`.
+pub fn read_npy(path: &Path) -> Result<(usize, usize, Vec<f32>), NetError> {
+    let bytes = std::fs::read(path).map_err(io_err(path))?;
+    parse_npy(&bytes, &path.display().to_string())
+}
+
+/// Parses the bytes of a 2-D `float32` C-order `.npy` array: `(rows, cols, data)`.
+pub fn parse_npy(bytes: &[u8], name: &str) -> Result<(usize, usize, Vec<f32>), NetError> {
+    let classify = |e: std::io::Error| {
+        if e.kind() == std::io::ErrorKind::UnexpectedEof {
+            NetError::Truncated {
+                reason: format!("{name}: {e}"),
+            }
+        } else {
+            NetError::Corrupt {
+                reason: format!("{name}: {e}"),
+            }
+        }
+    };
+    let npy = npyz::NpyFile::new(bytes).map_err(classify)?;
+    let expected = <f32 as npyz::AutoSerialize>::default_dtype();
+    if npy.dtype() != expected {
+        return Err(NetError::DtypeMismatch {
+            name: name.into(),
+            found: npy.dtype().descr(),
+            expected: expected.descr(),
+        });
+    }
+    if npy.order() != npyz::Order::C {
+        return Err(NetError::Corrupt {
+            reason: format!("{name}: Fortran-order arrays are not supported"),
+        });
+    }
+    let shape: Vec<usize> = npy.shape().iter().map(|&s| s as usize).collect();
+    if shape.len() != 2 {
+        return Err(NetError::ShapeMismatch {
+            name: name.into(),
+            found: shape,
+            expected: vec![0, 0],
+        });
+    }
+    let data: Vec<f32> = npy.into_vec().map_err(classify)?;
+    check_len("npy data", data.len(), shape[0] * shape[1])?;
+    Ok((shape[0], shape[1], data))
+}
+
+impl Dataset {
+    /// A synthetic regression for tests and benches: `latent` factors `z ~ U(−1, 1)`, inputs
+    /// `x = M z + 0.01 ε` (low-rank, like real features, which are driven by a few
+    /// quantities), targets `y = A softsign(B z) + C z` for fixed random `M, A, B, C` drawn from
+    /// ChaCha8 seeded with `seed`.
+    pub fn synthetic(
+        n: usize,
+        input_dim: usize,
+        output_dim: usize,
+        latent: usize,
+        seed: u64,
+    ) -> Result<Self, NetError> {
+        use rand::{RngExt, SeedableRng};
+        let mut d = Dataset::new(input_dim, output_dim)?;
+        if latent == 0 {
+            return Err(NetError::InvalidSetting {
+                name: "latent",
+                reason: "must be positive".into(),
+            });
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut mat = |r: usize, c: usize, s: f64| -> Vec<f64> {
+            (0..r * c).map(|_| rng.random_range(-s..s)).collect()
+        };
+        let m = mat(input_dim, latent, 1.0);
+        let a = mat(output_dim, latent, 1.0);
+        let b = mat(latent, latent, 2.0);
+        let c = mat(output_dim, latent, 0.5);
+        d.inputs.reserve(n * input_dim);
+        d.targets.reserve(n * output_dim);
+        for _ in 0..n {
+            let z: Vec<f64> = (0..latent).map(|_| rng.random_range(-1.0..1.0)).collect();
+            for i in 0..input_dim {
+                let v: f64 = (0..latent).map(|j| m[i * latent + j] * z[j]).sum::<f64>()
+                    + 0.01 * rng.random_range(-1.0..1.0);
+                d.inputs.push(v as f32);
+            }
+            let h: Vec<f64> = (0..latent)
+                .map(|i| {
+                    let s: f64 = (0..latent).map(|j| b[i * latent + j] * z[j]).sum();
+                    s / (1.0 + s.abs())
+                })
+                .collect();
+            for o in 0..output_dim {
+                let v: f64 = (0..latent)
+                    .map(|j| a[o * latent + j] * h[j] + c[o * latent + j] * z[j])
+                    .sum();
+                d.targets.push(v as f32);
+            }
+        }
+        Ok(d)
+    }
+}

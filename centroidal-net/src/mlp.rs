@@ -1,0 +1,633 @@
+//! The multilayer perceptron: an immutable network, a reusable single-sample workspace, and
+//! batched forward/backward passes on faer.
+//!
+//! Layer `i` computes `a_i = σ_i(W_i a_{i-1} + b_i)` with `W_i ∈ R^{out×in}`. The weights of a
+//! layer are stored as one contiguous slice holding `W_i` in **row-major** order (PyTorch's
+//! `nn.Linear.weight` layout, shape `(out, in)`), which is the same memory as `W_iᵀ` in
+//! column-major order. Hence
+//!
+//! * single-sample inference is `out` contiguous dot products, hand-written on `pulp` SIMD
+//!   vectors (runtime-dispatched AVX2/AVX-512, no allocation; see [`Scalar::dense`]);
+//! * batched products are faer GEMMs on free transposed views:
+//!   `Z = (W_iᵀ)ᵀ A` forward, `∂L/∂W_iᵀ = A_{i-1} (∂L/∂Z_i)ᵀ`, `∂L/∂A_{i-1} = W_iᵀ ∂L/∂Z_i`,
+//!   with batches stored column-major (features × samples), i.e. the row-major `(n, d)` layout
+//!   of a numpy array.
+
+use faer::linalg::matmul::matmul;
+use faer::traits::pulp::Arch;
+use faer::{Accum, MatMut, MatRef, Par};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{NetError, check_len};
+use crate::scalar::Scalar;
+
+/// Activation function of a layer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+#[non_exhaustive]
+pub enum Activation {
+    /// Identity, `σ(z) = z` (the output layer).
+    Linear,
+    /// `σ(z) = max(z, 0)`; derivative taken as 0 at `z = 0` (PyTorch's convention).
+    Relu,
+    /// `σ(z) = z / (1 + |z|)`, derivative `1 / (1 + |z|)²`.
+    Softsign,
+    /// `σ(z) = tanh z`, derivative `1 − tanh² z`.
+    Tanh,
+}
+
+impl Activation {
+    /// The lowercase name used in files (`"linear"`, `"relu"`, `"softsign"`, `"tanh"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Activation::Linear => "linear",
+            Activation::Relu => "relu",
+            Activation::Softsign => "softsign",
+            Activation::Tanh => "tanh",
+        }
+    }
+
+    /// Parses [`Activation::name`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "linear" => Some(Activation::Linear),
+            "relu" => Some(Activation::Relu),
+            "softsign" => Some(Activation::Softsign),
+            "tanh" => Some(Activation::Tanh),
+            _ => None,
+        }
+    }
+
+    #[inline(always)]
+    fn apply<T: Scalar>(self, z: T) -> T {
+        match self {
+            Activation::Linear => z,
+            Activation::Relu => {
+                if z > T::zero_() {
+                    z
+                } else {
+                    T::zero_()
+                }
+            }
+            Activation::Softsign => z / (T::one_() + z.abs_()),
+            Activation::Tanh => z.tanh_(),
+        }
+    }
+
+    /// Derivative from the pre-activation `z` and the activation `a = σ(z)`.
+    #[inline(always)]
+    fn derivative<T: Scalar>(self, z: T, a: T) -> T {
+        match self {
+            Activation::Linear => T::one_(),
+            Activation::Relu => {
+                if z > T::zero_() {
+                    T::one_()
+                } else {
+                    T::zero_()
+                }
+            }
+            Activation::Softsign => {
+                let d = T::one_() + z.abs_();
+                T::one_() / (d * d)
+            }
+            Activation::Tanh => T::one_() - a * a,
+        }
+    }
+
+    fn apply_slice<T: Scalar>(self, z: &[T], a: &mut [T]) {
+        for (a, &z) in a.iter_mut().zip(z) {
+            *a = self.apply(z);
+        }
+    }
+}
+
+/// One dense layer: its width (number of outputs) and activation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct LayerSpec {
+    /// Number of outputs of the layer.
+    pub width: usize,
+    /// Activation applied to the outputs.
+    pub activation: Activation,
+}
+
+/// The architecture: input width and the layers in order (the last one is the output layer).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct MlpConfig {
+    /// Number of inputs.
+    pub input_dim: usize,
+    /// The layers, first to last.
+    pub layers: Vec<LayerSpec>,
+}
+
+impl MlpConfig {
+    /// The paper's architecture (§III-B) for `input_dim` inputs:
+    /// 32 softsign → 128 softsign → 128 ReLU → 15 linear.
+    pub fn paper(input_dim: usize) -> Self {
+        let l = |width, activation| LayerSpec { width, activation };
+        MlpConfig {
+            input_dim,
+            layers: vec![
+                l(32, Activation::Softsign),
+                l(128, Activation::Softsign),
+                l(128, Activation::Relu),
+                l(15, Activation::Linear),
+            ],
+        }
+    }
+
+    /// Checks that there is at least one layer and no zero width.
+    pub fn validate(&self) -> Result<(), NetError> {
+        if self.input_dim == 0 {
+            return Err(NetError::InvalidSetting {
+                name: "input_dim",
+                reason: "must be positive".into(),
+            });
+        }
+        if self.layers.is_empty() {
+            return Err(NetError::InvalidSetting {
+                name: "layers",
+                reason: "at least one layer is required".into(),
+            });
+        }
+        if self.layers.iter().any(|l| l.width == 0) {
+            return Err(NetError::InvalidSetting {
+                name: "layers",
+                reason: "layer widths must be positive".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Number of outputs (the last layer's width).
+    pub fn output_dim(&self) -> usize {
+        self.layers.last().map_or(0, |l| l.width)
+    }
+
+    /// Total number of parameters (weights and biases).
+    pub fn num_params(&self) -> usize {
+        let mut n = 0;
+        let mut fan_in = self.input_dim;
+        for l in &self.layers {
+            n += l.width * fan_in + l.width;
+            fan_in = l.width;
+        }
+        n
+    }
+
+    /// Widest layer (including the input).
+    fn max_width(&self) -> usize {
+        self.layers
+            .iter()
+            .map(|l| l.width)
+            .fold(self.input_dim, usize::max)
+    }
+}
+
+/// Where one layer's parameters live in the flat parameter vector.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LayerOffsets {
+    /// Offset of the weights (`out × in` row-major).
+    pub weight: usize,
+    /// Offset of the bias (`out`).
+    pub bias: usize,
+    /// Fan-in.
+    pub fan_in: usize,
+    /// Fan-out.
+    pub fan_out: usize,
+    /// Activation.
+    pub activation: Activation,
+}
+
+/// An immutable multilayer perceptron. All parameters live in one flat vector, layer after
+/// layer, each layer's weights (`out × in`, row-major) followed by its bias.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mlp<T: Scalar> {
+    config: MlpConfig,
+    offsets: Vec<LayerOffsets>,
+    params: Vec<T>,
+}
+
+fn layer_offsets(config: &MlpConfig) -> Vec<LayerOffsets> {
+    let mut out = Vec::with_capacity(config.layers.len());
+    let mut at = 0;
+    let mut fan_in = config.input_dim;
+    for l in &config.layers {
+        let weight = at;
+        let bias = at + l.width * fan_in;
+        at = bias + l.width;
+        out.push(LayerOffsets {
+            weight,
+            bias,
+            fan_in,
+            fan_out: l.width,
+            activation: l.activation,
+        });
+        fan_in = l.width;
+    }
+    out
+}
+
+impl<T: Scalar> Mlp<T> {
+    /// A network with PyTorch's default `nn.Linear` initialisation: weights and biases drawn
+    /// uniformly from `[−1/√fan_in, 1/√fan_in]`, from a ChaCha8 stream seeded with `seed`.
+    pub fn new(config: &MlpConfig, seed: u64) -> Result<Self, NetError> {
+        config.validate()?;
+        let offsets = layer_offsets(config);
+        let mut params = vec![T::zero_(); config.num_params()];
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        for o in &offsets {
+            let bound = 1.0 / (o.fan_in as f64).sqrt();
+            for p in &mut params[o.weight..o.bias + o.fan_out] {
+                *p = T::from_f64(rng.random_range(-bound..bound));
+            }
+        }
+        Ok(Mlp {
+            config: config.clone(),
+            offsets,
+            params,
+        })
+    }
+
+    /// A network from a flat parameter vector in this type's layout (see [`Mlp`]).
+    pub fn from_params(config: &MlpConfig, params: Vec<T>) -> Result<Self, NetError> {
+        config.validate()?;
+        check_len("params", params.len(), config.num_params())?;
+        if let Some(index) = params.iter().position(|p| !p.is_finite_()) {
+            return Err(NetError::NonFinite {
+                what: "params",
+                index,
+            });
+        }
+        Ok(Mlp {
+            config: config.clone(),
+            offsets: layer_offsets(config),
+            params,
+        })
+    }
+
+    /// The architecture.
+    pub fn config(&self) -> &MlpConfig {
+        &self.config
+    }
+
+    /// Number of inputs.
+    pub fn input_dim(&self) -> usize {
+        self.config.input_dim
+    }
+
+    /// Number of outputs.
+    pub fn output_dim(&self) -> usize {
+        self.config.output_dim()
+    }
+
+    /// The flat parameter vector.
+    pub fn params(&self) -> &[T] {
+        &self.params
+    }
+
+    /// The flat parameter vector, mutable (the optimizer and finite-difference checks use it).
+    pub fn params_mut(&mut self) -> &mut [T] {
+        &mut self.params
+    }
+
+    /// Where each layer's parameters are in [`Mlp::params`].
+    pub fn offsets(&self) -> &[LayerOffsets] {
+        &self.offsets
+    }
+
+    /// Layer `i`'s weights, `out × in` row-major, or `None` if there is no such layer.
+    pub fn weight(&self, i: usize) -> Option<&[T]> {
+        let o = self.offsets.get(i)?;
+        self.params.get(o.weight..o.bias)
+    }
+
+    /// Layer `i`'s bias, or `None` if there is no such layer.
+    pub fn bias(&self, i: usize) -> Option<&[T]> {
+        let o = self.offsets.get(i)?;
+        self.params.get(o.bias..o.bias + o.fan_out)
+    }
+
+    /// Converts the parameters to another scalar type.
+    pub fn cast<U: Scalar>(&self) -> Mlp<U> {
+        Mlp {
+            config: self.config.clone(),
+            offsets: self.offsets.clone(),
+            params: self
+                .params
+                .iter()
+                .map(|p| U::from_f64(p.to_f64()))
+                .collect(),
+        }
+    }
+
+    /// A single-sample workspace sized for this network.
+    pub fn workspace(&self) -> Workspace<T> {
+        let w = self.config.max_width();
+        Workspace {
+            input_dim: self.config.input_dim,
+            max_width: w,
+            arch: Arch::new(),
+            a: vec![T::zero_(); w],
+            b: vec![T::zero_(); w],
+        }
+    }
+
+    /// Single-sample inference, allocation-free: `y = f(x)`.
+    ///
+    /// Errors if `x`, `y` or the workspace do not match the network's sizes. Non-finite inputs
+    /// are not checked here (the caller, [`crate::CentroidalNet`], checks them once).
+    pub fn forward_one(&self, ws: &mut Workspace<T>, x: &[T], y: &mut [T]) -> Result<(), NetError> {
+        check_len("input", x.len(), self.config.input_dim)?;
+        check_len("output", y.len(), self.output_dim())?;
+        if ws.input_dim != self.config.input_dim || ws.max_width < self.config.max_width() {
+            return Err(NetError::Incompatible {
+                reason: "workspace was built for another network".into(),
+            });
+        }
+        let n = self.offsets.len();
+        let ws_arch = ws.arch;
+        let Workspace { a, b, .. } = ws;
+        for (li, o) in self.offsets.iter().enumerate() {
+            let w = &self.params[o.weight..o.bias];
+            let bias = &self.params[o.bias..o.bias + o.fan_out];
+            let input: &[T] = if li == 0 { x } else { &a[..o.fan_in] };
+            let out: &mut [T] = if li + 1 == n {
+                &mut *y
+            } else {
+                &mut b[..o.fan_out]
+            };
+            T::dense(ws_arch, w, bias, input, out);
+            if o.activation != Activation::Linear {
+                for yj in out.iter_mut() {
+                    *yj = o.activation.apply(*yj);
+                }
+            }
+            if li + 1 < n {
+                std::mem::swap(a, b);
+            }
+        }
+        Ok(())
+    }
+
+    /// Batched inference through faer: `x` holds `n` samples row-major (`n × input_dim`, a
+    /// numpy array's layout), the result `n × output_dim` row-major.
+    pub fn forward_batch(&self, x: &[T], n: usize) -> Result<Vec<T>, NetError> {
+        let mut ws = BatchWorkspace::new(self, n.max(1));
+        let mut out = vec![T::zero_(); n * self.output_dim()];
+        self.forward_batch_into(&mut ws, x, n, &mut out)?;
+        Ok(out)
+    }
+
+    /// Batched inference into preallocated buffers (see [`Mlp::forward_batch`]).
+    pub fn forward_batch_into(
+        &self,
+        ws: &mut BatchWorkspace<T>,
+        x: &[T],
+        n: usize,
+        out: &mut [T],
+    ) -> Result<(), NetError> {
+        check_len("batch output", out.len(), n * self.output_dim())?;
+        self.forward_train(ws, x, n)?;
+        if let Some(last) = ws.a.last() {
+            out.copy_from_slice(&last[..n * self.output_dim()]);
+        }
+        Ok(())
+    }
+
+    /// Forward pass over a batch, keeping every layer's pre-activations and activations in
+    /// `ws` for [`Mlp::backward`]. `x` is `n` samples row-major.
+    pub fn forward_train(
+        &self,
+        ws: &mut BatchWorkspace<T>,
+        x: &[T],
+        n: usize,
+    ) -> Result<(), NetError> {
+        check_len("batch input", x.len(), n * self.config.input_dim)?;
+        ws.check(self, n)?;
+        for (li, o) in self.offsets.iter().enumerate() {
+            let (prev, rest) = ws.a.split_at_mut(li);
+            let input: &[T] = if li == 0 {
+                x
+            } else {
+                &prev[li - 1][..o.fan_in * n]
+            };
+            let z = &mut ws.z[li][..o.fan_out * n];
+            let bias = &self.params[o.bias..o.bias + o.fan_out];
+            for col in z.chunks_exact_mut(o.fan_out) {
+                col.copy_from_slice(bias);
+            }
+            let wt = MatRef::from_column_major_slice(
+                &self.params[o.weight..o.bias],
+                o.fan_in,
+                o.fan_out,
+            );
+            let xin = MatRef::from_column_major_slice(input, o.fan_in, n);
+            let zm = MatMut::from_column_major_slice_mut(z, o.fan_out, n);
+            matmul(zm, Accum::Add, wt.transpose(), xin, T::one_(), Par::Seq);
+            o.activation
+                .apply_slice(&ws.z[li][..o.fan_out * n], &mut rest[0][..o.fan_out * n]);
+        }
+        Ok(())
+    }
+
+    /// The outputs of the last [`Mlp::forward_train`] (`n × output_dim`, row-major).
+    pub fn last_outputs<'w>(&self, ws: &'w BatchWorkspace<T>, n: usize) -> &'w [T] {
+        match ws.a.last() {
+            Some(a) => &a[..(n * self.output_dim()).min(a.len())],
+            None => &[],
+        }
+    }
+
+    /// Backpropagation after [`Mlp::forward_train`] on the same `x` and `n`: given
+    /// `dy = ∂L/∂y` (`n × output_dim`, row-major), writes `∂L/∂θ` into `grad` (same layout as
+    /// [`Mlp::params`]), overwriting it.
+    pub fn backward(
+        &self,
+        ws: &mut BatchWorkspace<T>,
+        x: &[T],
+        n: usize,
+        dy: &[T],
+        grad: &mut [T],
+    ) -> Result<(), NetError> {
+        check_len("batch input", x.len(), n * self.config.input_dim)?;
+        check_len("output gradient", dy.len(), n * self.output_dim())?;
+        check_len("gradient", grad.len(), self.params.len())?;
+        ws.check(self, n)?;
+        let nl = self.offsets.len();
+        ws.da[nl - 1][..dy.len()].copy_from_slice(dy);
+        for li in (0..nl).rev() {
+            let o = self.offsets[li];
+            // dZ = dA ⊙ σ'(Z), in place in da[li].
+            {
+                let z = &ws.z[li][..o.fan_out * n];
+                let a = &ws.a[li][..o.fan_out * n];
+                let d = &mut ws.da[li][..o.fan_out * n];
+                for ((d, &z), &a) in d.iter_mut().zip(z).zip(a) {
+                    *d *= o.activation.derivative(z, a);
+                }
+            }
+            let dz = &ws.da[li][..o.fan_out * n];
+            // db = Σ_samples dZ.
+            let gb = &mut grad[o.bias..o.bias + o.fan_out];
+            gb.fill(T::zero_());
+            for col in dz.chunks_exact(o.fan_out) {
+                for (g, &d) in gb.iter_mut().zip(col) {
+                    *g += d;
+                }
+            }
+            // dWᵀ = A_prev dZᵀ.
+            let input: &[T] = if li == 0 {
+                x
+            } else {
+                &ws.a[li - 1][..o.fan_in * n]
+            };
+            let dzm = MatRef::from_column_major_slice(dz, o.fan_out, n);
+            matmul(
+                MatMut::from_column_major_slice_mut(
+                    &mut grad[o.weight..o.bias],
+                    o.fan_in,
+                    o.fan_out,
+                ),
+                Accum::Replace,
+                MatRef::from_column_major_slice(input, o.fan_in, n),
+                dzm.transpose(),
+                T::one_(),
+                Par::Seq,
+            );
+            // dA_prev = Wᵀ dZ.
+            if li > 0 {
+                let (lo, hi) = ws.da.split_at_mut(li);
+                let dzm = MatRef::from_column_major_slice(&hi[0][..o.fan_out * n], o.fan_out, n);
+                matmul(
+                    MatMut::from_column_major_slice_mut(
+                        &mut lo[li - 1][..o.fan_in * n],
+                        o.fan_in,
+                        n,
+                    ),
+                    Accum::Replace,
+                    MatRef::from_column_major_slice(
+                        &self.params[o.weight..o.bias],
+                        o.fan_in,
+                        o.fan_out,
+                    ),
+                    dzm,
+                    T::one_(),
+                    Par::Seq,
+                );
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Reusable buffers for single-sample inference ([`Mlp::forward_one`]).
+#[derive(Clone, Debug)]
+pub struct Workspace<T: Scalar> {
+    input_dim: usize,
+    max_width: usize,
+    arch: Arch,
+    a: Vec<T>,
+    b: Vec<T>,
+}
+
+/// Reusable buffers for batched passes: per layer the pre-activations, activations and
+/// activation gradients of up to `max_batch` samples.
+#[derive(Clone, Debug)]
+pub struct BatchWorkspace<T: Scalar> {
+    max_batch: usize,
+    widths: Vec<usize>,
+    z: Vec<Vec<T>>,
+    a: Vec<Vec<T>>,
+    da: Vec<Vec<T>>,
+}
+
+impl<T: Scalar> BatchWorkspace<T> {
+    /// Buffers for `mlp` and batches of up to `max_batch` samples.
+    pub fn new(mlp: &Mlp<T>, max_batch: usize) -> Self {
+        let widths: Vec<usize> = mlp.config.layers.iter().map(|l| l.width).collect();
+        let mk = || {
+            widths
+                .iter()
+                .map(|&w| vec![T::zero_(); w * max_batch])
+                .collect::<Vec<_>>()
+        };
+        BatchWorkspace {
+            max_batch,
+            z: mk(),
+            a: mk(),
+            da: mk(),
+            widths,
+        }
+    }
+
+    /// The largest batch these buffers hold.
+    pub fn max_batch(&self) -> usize {
+        self.max_batch
+    }
+
+    fn check(&self, mlp: &Mlp<T>, n: usize) -> Result<(), NetError> {
+        if n > self.max_batch {
+            return Err(NetError::SizeMismatch {
+                what: "batch size (workspace capacity)",
+                got: n,
+                expected: self.max_batch,
+            });
+        }
+        if self.widths.len() != mlp.offsets.len()
+            || self
+                .widths
+                .iter()
+                .zip(&mlp.offsets)
+                .any(|(&w, o)| w != o.fan_out)
+        {
+            return Err(NetError::Incompatible {
+                reason: "batch workspace was built for another network".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Output groups for [`l1_group_loss`]: index ranges of the outputs.
+pub type Groups = [std::ops::Range<usize>];
+
+/// The grouped L1 loss `L = Σ_g mean_{samples, j∈g} |y_j − t_j|` (the mean over each group's
+/// entries, summed over groups), and its gradient `∂L/∂y` written into `dy` (outputs in no
+/// group get zero gradient; `sign(0) = 0` as in PyTorch). `y`, `t`, `dy` are `n × d` row-major.
+pub fn l1_group_loss<T: Scalar>(y: &[T], t: &[T], d: usize, groups: &Groups, dy: &mut [T]) -> T {
+    dy.fill(T::zero_());
+    if d == 0 {
+        return T::zero_();
+    }
+    let n = y.len() / d;
+    let mut total = 0.0f64;
+    for g in groups {
+        let count = (n * g.len()) as f64;
+        if count == 0.0 {
+            continue;
+        }
+        let scale = T::from_f64(1.0 / count);
+        let mut s = 0.0f64;
+        for ((yr, tr), dr) in y
+            .chunks_exact(d)
+            .zip(t.chunks_exact(d))
+            .zip(dy.chunks_exact_mut(d))
+        {
+            for j in g.clone() {
+                let e = yr[j] - tr[j];
+                s += e.abs_().to_f64();
+                dr[j] = if e > T::zero_() {
+                    scale
+                } else if e < T::zero_() {
+                    -scale
+                } else {
+                    T::zero_()
+                };
+            }
+        }
+        total += s / count;
+    }
+    T::from_f64(total)
+}

@@ -1,0 +1,154 @@
+//! The centroidal network: an [`Mlp`] wrapped in the input and output standardisations it was
+//! trained with, and tagged with the feature-layout version of its inputs.
+
+use crate::error::{NetError, check_finite_f64, check_len};
+use crate::features::FEATURE_LAYOUT_VERSION;
+use crate::mlp::{Mlp, Workspace};
+use crate::normalization::Standardization;
+use crate::scalar::Scalar;
+
+/// A trained network: `y = σ_out ⊙ f((x − μ_in) / σ_in) + μ_out`, inputs and outputs in `f64`,
+/// the MLP itself in `T` (`f32` by default).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CentroidalNet<T: Scalar = f32> {
+    mlp: Mlp<T>,
+    input_norm: Standardization,
+    output_norm: Standardization,
+    feature_layout_version: u32,
+}
+
+impl<T: Scalar> CentroidalNet<T> {
+    /// Assembles a network; checks the standardisations against the MLP's widths. The
+    /// feature-layout version is [`FEATURE_LAYOUT_VERSION`].
+    pub fn new(
+        mlp: Mlp<T>,
+        input_norm: Standardization,
+        output_norm: Standardization,
+    ) -> Result<Self, NetError> {
+        input_norm.validate("input standardisation")?;
+        output_norm.validate("output standardisation")?;
+        check_len("input standardisation", input_norm.dim(), mlp.input_dim())?;
+        check_len(
+            "output standardisation",
+            output_norm.dim(),
+            mlp.output_dim(),
+        )?;
+        Ok(CentroidalNet {
+            mlp,
+            input_norm,
+            output_norm,
+            feature_layout_version: FEATURE_LAYOUT_VERSION,
+        })
+    }
+
+    /// The MLP (operating on standardised values).
+    pub fn mlp(&self) -> &Mlp<T> {
+        &self.mlp
+    }
+
+    /// The input standardisation.
+    pub fn input_norm(&self) -> &Standardization {
+        &self.input_norm
+    }
+
+    /// The output standardisation.
+    pub fn output_norm(&self) -> &Standardization {
+        &self.output_norm
+    }
+
+    /// The feature-layout version the inputs follow.
+    pub fn feature_layout_version(&self) -> u32 {
+        self.feature_layout_version
+    }
+
+    /// Number of inputs.
+    pub fn input_dim(&self) -> usize {
+        self.mlp.input_dim()
+    }
+
+    /// Number of outputs.
+    pub fn output_dim(&self) -> usize {
+        self.mlp.output_dim()
+    }
+
+    /// A single-sample workspace for [`CentroidalNet::predict`].
+    pub fn workspace(&self) -> NetWorkspace<T> {
+        NetWorkspace {
+            mlp: self.mlp.workspace(),
+            x: vec![T::zero_(); self.input_dim()],
+            y: vec![T::zero_(); self.output_dim()],
+        }
+    }
+
+    /// Single-sample prediction in physical units; allocation-free. Errors on wrong sizes and
+    /// on non-finite inputs.
+    pub fn predict(
+        &self,
+        ws: &mut NetWorkspace<T>,
+        input: &[f64],
+        output: &mut [f64],
+    ) -> Result<(), NetError> {
+        check_len("input", input.len(), self.input_dim())?;
+        check_len("output", output.len(), self.output_dim())?;
+        check_len("workspace input", ws.x.len(), self.input_dim())?;
+        check_len("workspace output", ws.y.len(), self.output_dim())?;
+        check_finite_f64("input", input)?;
+        let n = &self.input_norm;
+        for (((x, &v), &m), &s) in ws.x.iter_mut().zip(input).zip(&n.mean).zip(&n.std) {
+            *x = T::from_f64((v - m) / s);
+        }
+        self.mlp.forward_one(&mut ws.mlp, &ws.x, &mut ws.y)?;
+        let o = &self.output_norm;
+        for (((out, &y), &m), &s) in output.iter_mut().zip(&ws.y).zip(&o.mean).zip(&o.std) {
+            *out = y.to_f64() * s + m;
+        }
+        Ok(())
+    }
+
+    /// Batched prediction through faer: `input` is `n × input_dim` row-major, the result
+    /// `n × output_dim` row-major.
+    pub fn predict_batch(&self, input: &[f64], n: usize) -> Result<Vec<f64>, NetError> {
+        check_len("batch input", input.len(), n * self.input_dim())?;
+        check_finite_f64("batch input", input)?;
+        let d = self.input_dim();
+        let nm = &self.input_norm;
+        let mut x = Vec::with_capacity(input.len());
+        for row in input.chunks_exact(d) {
+            for ((&v, &m), &s) in row.iter().zip(&nm.mean).zip(&nm.std) {
+                x.push(T::from_f64((v - m) / s));
+            }
+        }
+        let y = self.mlp.forward_batch(&x, n)?;
+        let o = &self.output_norm;
+        let k = self.output_dim();
+        let mut out = Vec::with_capacity(n * k);
+        for row in y.chunks_exact(k) {
+            for ((&y, &m), &s) in row.iter().zip(&o.mean).zip(&o.std) {
+                out.push(y.to_f64() * s + m);
+            }
+        }
+        Ok(out)
+    }
+
+    pub(crate) fn from_parts_unchecked_version(
+        mlp: Mlp<T>,
+        input_norm: Standardization,
+        output_norm: Standardization,
+        feature_layout_version: u32,
+    ) -> Self {
+        CentroidalNet {
+            mlp,
+            input_norm,
+            output_norm,
+            feature_layout_version,
+        }
+    }
+}
+
+/// Reusable buffers for [`CentroidalNet::predict`].
+#[derive(Clone, Debug)]
+pub struct NetWorkspace<T: Scalar = f32> {
+    mlp: Workspace<T>,
+    x: Vec<T>,
+    y: Vec<T>,
+}

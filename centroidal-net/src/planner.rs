@@ -1,0 +1,500 @@
+//! The feature encoder (shared by dataset generation and the planner) and the learned planner
+//! loop at 100 Hz (§III, Fig. 3 right).
+//!
+//! # Contact and pattern queries
+//!
+//! [`centroidal_dynamics::ContactPlan::next_contact`] answers "where and in how long is the
+//! current or next contact" (time 0 while in contact), which is exactly the feature. Because a
+//! query costs a binary search and the window has 101 × E samples per step, the encoder
+//! evaluates it once per grid instant at construction (a table from `t0 − 50·dt` to
+//! `t0 + (N + 50)·dt`, world frame); each step then only transforms 101 × E rows into the
+//! current pattern's frame. After an effector's last lift-off there is no next contact: the
+//! encoder then uses the last contact's location and a time of 0 (a foot that stays up).
+//! Window samples before `t0` repeat the contacts at `t0` (the robot is taken to have stood
+//! as at `t0`, consistent with the history padding).
+//!
+//! The current motion pattern at `t` is the one active at `t`; in a gap between patterns (or
+//! before the first, after the last) it is the nearest pattern that started before `t` (or the
+//! first pattern if none did).
+
+use centroidal_dynamics::{
+    CentroidalState, CentroidalTarget, CentroidalTrajectory, ContactPlan, KinematicsStatus,
+    KinematicsStep, MotionPatterns, WholeBodyTrajectory, Wrench,
+};
+use nalgebra::{Isometry3, Vector3};
+
+use crate::error::{NetError, check_finite_f64, check_len};
+use crate::features::{
+    CONTACT_ENTRIES, CentroidalSample, FeatureLayout, HISTORY_STEPS, LAST_PATTERN_FLAG, OUTPUT_DIM,
+    WINDOW_AHEAD, WINDOW_BACK, WINDOW_SAMPLES, encode_state,
+};
+use crate::network::{CentroidalNet, NetWorkspace};
+use crate::scalar::Scalar;
+
+/// Encodes the network input of §III-B for one contact plan and its motion patterns on a
+/// fixed grid `t_i = t0 + i·dt`, `i = 0..=n_steps`.
+#[derive(Clone, Debug)]
+pub struct FeatureEncoder {
+    layout: FeatureLayout,
+    t0: f64,
+    dt: f64,
+    n_steps: usize,
+    /// Row `r` = grid instant `r − WINDOW_BACK`: per effector `[x, y, z, time until]` (world).
+    contacts: Vec<f64>,
+    /// Per grid instant `0..=n_steps`: (pattern frame, last flag).
+    frames: Vec<(Isometry3<f64>, bool)>,
+}
+
+impl FeatureEncoder {
+    /// Precomputes the contact table and the pattern of every grid instant.
+    pub fn new(
+        layout: FeatureLayout,
+        plan: &ContactPlan,
+        patterns: &MotionPatterns,
+        t0: f64,
+        dt: f64,
+        n_steps: usize,
+    ) -> Result<Self, NetError> {
+        check_len("contact plan effectors", plan.len(), layout.n_effectors)?;
+        if patterns.is_empty() {
+            return Err(NetError::InvalidSetting {
+                name: "motion patterns",
+                reason: "at least one motion pattern is required".into(),
+            });
+        }
+        if !(t0.is_finite() && dt.is_finite() && dt > 0.0) {
+            return Err(NetError::InvalidSetting {
+                name: "time grid",
+                reason: format!("t0 {t0}, dt {dt}"),
+            });
+        }
+        let e_n = layout.n_effectors;
+        let rows = n_steps + 1 + WINDOW_BACK + WINDOW_AHEAD;
+        let mut contacts = vec![0.0; rows * e_n * CONTACT_ENTRIES];
+        for r in 0..rows {
+            // Before t0 the robot is taken to have been standing as at t0.
+            let t = t0 + (r as f64 - WINDOW_BACK as f64).max(0.0) * dt;
+            for e in 0..e_n {
+                let row = &mut contacts[(r * e_n + e) * CONTACT_ENTRIES..][..CONTACT_ENTRIES];
+                let (p, tu) = match plan.next_contact(e, t) {
+                    Some(nc) => (nc.position, nc.time_until),
+                    None => match plan.effector(e).and_then(|c| c.phases().last()) {
+                        Some(last) => (last.position(), 0.0),
+                        None => (Vector3::zeros(), 0.0),
+                    },
+                };
+                row[..3].copy_from_slice(p.as_slice());
+                row[3] = tu;
+            }
+        }
+        let list = patterns.patterns();
+        let frames = (0..=n_steps)
+            .map(|i| {
+                let t = t0 + i as f64 * dt;
+                let k = patterns.active_index(t).unwrap_or_else(|| {
+                    list.iter()
+                        .rposition(|p| p.start() <= t)
+                        .unwrap_or_default()
+                });
+                let p = &list[k.min(list.len() - 1)];
+                (p.frame().isometry(), p.is_last())
+            })
+            .collect();
+        Ok(FeatureEncoder {
+            layout,
+            t0,
+            dt,
+            n_steps,
+            contacts,
+            frames,
+        })
+    }
+
+    /// The layout.
+    pub fn layout(&self) -> &FeatureLayout {
+        &self.layout
+    }
+
+    /// Number of steps of the grid (instants `0..=n_steps`).
+    pub fn n_steps(&self) -> usize {
+        self.n_steps
+    }
+
+    /// Time of instant `i`.
+    pub fn time(&self, i: usize) -> f64 {
+        self.t0 + i as f64 * self.dt
+    }
+
+    /// The current pattern's frame (local → world) and last flag at instant `i`.
+    pub fn pattern(&self, i: usize) -> Option<&(Isometry3<f64>, bool)> {
+        self.frames.get(i)
+    }
+
+    /// Writes the input of instant `i` into `out` (`layout.width()` entries). `history(s)`
+    /// returns `(q, v)` (world, Pinocchio layout) of step `i − 9 + s`, `s = 0..10`; the caller
+    /// decides what precedes the start (the planner repeats the initial state).
+    /// Allocation-free.
+    pub fn encode<'h>(
+        &self,
+        i: usize,
+        history: impl Fn(usize) -> (&'h [f64], &'h [f64]),
+        out: &mut [f64],
+    ) -> Result<(), NetError> {
+        let l = &self.layout;
+        check_len("features", out.len(), l.width())?;
+        let Some(&(frame, last)) = self.frames.get(i) else {
+            return Err(NetError::SizeMismatch {
+                what: "step index (beyond the encoder's grid)",
+                got: i,
+                expected: self.n_steps,
+            });
+        };
+        let sd = l.step_dim();
+        for s in 0..HISTORY_STEPS {
+            let (q, v) = history(s);
+            encode_state(l, &frame, q, v, &mut out[s * sd..(s + 1) * sd])?;
+        }
+        let e_n = l.n_effectors;
+        let c0 = l.contact_columns().start;
+        let block = WINDOW_SAMPLES * e_n * CONTACT_ENTRIES;
+        let src = &self.contacts[i * e_n * CONTACT_ENTRIES..][..block];
+        // Rᵀ and the origin once; then 9 multiply-adds per contact row.
+        let rt = frame.rotation.to_rotation_matrix().into_inner().transpose();
+        let o = frame.translation.vector;
+        for (dst, row) in out[c0..c0 + block]
+            .chunks_exact_mut(CONTACT_ENTRIES)
+            .zip(src.chunks_exact(CONTACT_ENTRIES))
+        {
+            let d = [row[0] - o.x, row[1] - o.y, row[2] - o.z];
+            for (k, dk) in dst.iter_mut().take(3).enumerate() {
+                *dk = rt[(k, 0)] * d[0] + rt[(k, 1)] * d[1] + rt[(k, 2)] * d[2];
+            }
+            dst[3] = row[3];
+        }
+        out[l.flag_column()] = if last { LAST_PATTERN_FLAG } else { 0.0 };
+        Ok(())
+    }
+}
+
+/// How a rollout went: a numerical outcome, not an error.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct RolloutStatus {
+    /// Steps the kinematics step reported as [`KinematicsStatus::Damped`].
+    pub damped_steps: usize,
+}
+
+/// The result of [`LearnedPlanner::plan`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct LearnedPlan {
+    /// Centroidal plan on `t0 + i·dt`, `i = 0..=N`: sample 0 is the given initial state,
+    /// sample `i ≥ 1` the network's prediction for `t_i` (world axes). Wrench `i ≥ 1` is the
+    /// predicted centroidal wrench for `t_i`; wrench 0 repeats wrench 1.
+    pub centroidal: CentroidalTrajectory,
+    /// Whole-body plan on the same grid: sample 0 is `(q0, v0)`, sample `i` what the
+    /// kinematics step produced tracking prediction `i`.
+    pub whole_body: WholeBodyTrajectory,
+    /// The raw predictions in the pattern-local frames, one per step.
+    pub local_predictions: Vec<[f64; OUTPUT_DIM]>,
+    /// Numerical outcome.
+    pub status: RolloutStatus,
+}
+
+/// The learned planner: network, encoder, and every buffer a rollout needs, allocated once.
+///
+/// Per step ([`LearnedPlanner::step`]): encode the last 10 states (a ring buffer), the contact
+/// window and the flag in the current pattern's frame; predict; move the prediction to world
+/// axes; call the kinematics step; record. No allocation after construction.
+#[derive(Clone, Debug)]
+pub struct LearnedPlanner<T: Scalar = f32> {
+    net: CentroidalNet<T>,
+    ws: NetWorkspace<T>,
+    encoder: FeatureEncoder,
+    features: Vec<f64>,
+    prediction: [f64; OUTPUT_DIM],
+    /// Ring buffer of `HISTORY_STEPS` states, `nq` then `nv` each.
+    ring_q: Vec<f64>,
+    ring_v: Vec<f64>,
+    head: usize,
+    step: usize,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    states: Vec<CentroidalState>,
+    wrenches: Vec<Wrench>,
+    qs: Vec<Vec<f64>>,
+    vs: Vec<Vec<f64>>,
+    local: Vec<[f64; OUTPUT_DIM]>,
+    status: RolloutStatus,
+}
+
+impl<T: Scalar> LearnedPlanner<T> {
+    /// A planner for `n_steps` steps of `dt` from `t0`. Checks that the network's widths match
+    /// the layout (`layout.width()` inputs, 15 outputs) and its feature-layout version.
+    pub fn new(net: CentroidalNet<T>, encoder: FeatureEncoder) -> Result<Self, NetError> {
+        let l = *encoder.layout();
+        if net.input_dim() != l.width() || net.output_dim() != OUTPUT_DIM {
+            return Err(NetError::Incompatible {
+                reason: format!(
+                    "network {}→{}, layout needs {}→{OUTPUT_DIM}",
+                    net.input_dim(),
+                    net.output_dim(),
+                    l.width()
+                ),
+            });
+        }
+        if net.feature_layout_version() != crate::FEATURE_LAYOUT_VERSION {
+            return Err(NetError::FeatureVersionMismatch {
+                found: net.feature_layout_version(),
+                expected: crate::FEATURE_LAYOUT_VERSION,
+            });
+        }
+        let n = encoder.n_steps();
+        Ok(LearnedPlanner {
+            ws: net.workspace(),
+            features: vec![0.0; l.width()],
+            prediction: [0.0; OUTPUT_DIM],
+            ring_q: vec![0.0; HISTORY_STEPS * l.nq],
+            ring_v: vec![0.0; HISTORY_STEPS * l.nv],
+            head: 0,
+            step: 0,
+            q: vec![0.0; l.nq],
+            v: vec![0.0; l.nv],
+            states: Vec::with_capacity(n + 1),
+            wrenches: Vec::with_capacity(n + 1),
+            qs: (0..=n).map(|_| vec![0.0; l.nq]).collect(),
+            vs: (0..=n).map(|_| vec![0.0; l.nv]).collect(),
+            local: Vec::with_capacity(n),
+            status: RolloutStatus::default(),
+            net,
+            encoder,
+        })
+    }
+
+    /// The encoder.
+    pub fn encoder(&self) -> &FeatureEncoder {
+        &self.encoder
+    }
+
+    /// Steps taken since [`LearnedPlanner::reset`].
+    pub fn steps_taken(&self) -> usize {
+        self.step
+    }
+
+    /// The current state `(q, v)`.
+    pub fn state(&self) -> (&[f64], &[f64]) {
+        (&self.q, &self.v)
+    }
+
+    /// Starts a rollout from `(q0, v0)` (world) and the initial centroidal state. The history
+    /// before `t0` is `(q0, v0)` repeated, i.e. the robot is taken to have been at rest there.
+    pub fn reset(
+        &mut self,
+        q0: &[f64],
+        v0: &[f64],
+        initial: &CentroidalState,
+    ) -> Result<(), NetError> {
+        let l = *self.encoder.layout();
+        check_len("q0", q0.len(), l.nq)?;
+        check_len("v0", v0.len(), l.nv)?;
+        check_finite_f64("q0", q0)?;
+        check_finite_f64("v0", v0)?;
+        crate::features::base_rotation(q0)?;
+        if !initial.is_finite() {
+            return Err(NetError::NonFinite {
+                what: "initial centroidal state",
+                index: 0,
+            });
+        }
+        for s in 0..HISTORY_STEPS {
+            self.ring_q[s * l.nq..(s + 1) * l.nq].copy_from_slice(q0);
+            self.ring_v[s * l.nv..(s + 1) * l.nv].copy_from_slice(v0);
+        }
+        self.head = 0;
+        self.step = 0;
+        self.q.copy_from_slice(q0);
+        self.v.copy_from_slice(v0);
+        self.qs[0].copy_from_slice(q0);
+        self.vs[0].copy_from_slice(v0);
+        self.states.clear();
+        self.wrenches.clear();
+        self.local.clear();
+        self.states.push(*initial);
+        self.wrenches.push(Wrench::zero());
+        self.status = RolloutStatus::default();
+        Ok(())
+    }
+
+    /// Features and prediction at the current step (no kinematics): returns the prediction in
+    /// the current pattern's local frame. Allocation-free. This is the planner's own per-step
+    /// cost.
+    pub fn predict(&mut self) -> Result<&[f64; OUTPUT_DIM], NetError> {
+        let l = *self.encoder.layout();
+        let (nq, nv, head) = (l.nq, l.nv, self.head);
+        let (rq, rv) = (&self.ring_q, &self.ring_v);
+        // Slot of history entry s (0 = oldest): the ring's head is the oldest.
+        let hist = |s: usize| {
+            let k = (head + s) % HISTORY_STEPS;
+            (&rq[k * nq..(k + 1) * nq], &rv[k * nv..(k + 1) * nv])
+        };
+        self.encoder.encode(self.step, hist, &mut self.features)?;
+        self.net
+            .predict(&mut self.ws, &self.features, &mut self.prediction)?;
+        Ok(&self.prediction)
+    }
+
+    /// One planning step: [`LearnedPlanner::predict`], then the kinematics step towards the
+    /// prediction (world axes) at `t_{i+1}`, then record. Allocation-free.
+    pub fn step<K: KinematicsStep>(&mut self, kin: &mut K) -> Result<KinematicsStatus, NetError> {
+        let i = self.step;
+        if i >= self.encoder.n_steps() {
+            return Err(NetError::SizeMismatch {
+                what: "steps (the planner's horizon is exhausted)",
+                got: i + 1,
+                expected: self.encoder.n_steps(),
+            });
+        }
+        if self.states.is_empty() {
+            return Err(NetError::InvalidSetting {
+                name: "planner",
+                reason: "call reset before step".into(),
+            });
+        }
+        self.predict()?;
+        let frame = match self.encoder.pattern(i) {
+            Some(p) => p.0,
+            None => Isometry3::identity(),
+        };
+        let world = CentroidalSample::from_local(&self.prediction, &frame);
+        let target = CentroidalTarget {
+            time: self.encoder.time(i + 1),
+            com: world.com,
+            linear_momentum: world.linear_momentum,
+            angular_momentum: world.angular_momentum,
+        };
+        let status =
+            kin.step(&target, &mut self.q, &mut self.v)
+                .map_err(|e| NetError::Kinematics {
+                    step: i,
+                    source: Box::new(e),
+                })?;
+        if status != KinematicsStatus::Tracked {
+            self.status.damped_steps += 1;
+        }
+        check_finite_f64("q after the kinematics step", &self.q)?;
+        check_finite_f64("v after the kinematics step", &self.v)?;
+        // Record.
+        self.local.push(self.prediction);
+        self.states.push(CentroidalState {
+            com: world.com,
+            linear_momentum: world.linear_momentum,
+            angular_momentum: world.angular_momentum,
+        });
+        let wrench = Wrench {
+            force: world.force,
+            moment: world.moment,
+        };
+        if i == 0 {
+            self.wrenches[0] = wrench;
+        }
+        self.wrenches.push(wrench);
+        self.qs[i + 1].copy_from_slice(&self.q);
+        self.vs[i + 1].copy_from_slice(&self.v);
+        // Push into the ring: overwrite the oldest, advance the head.
+        let (nq, nv) = (self.q.len(), self.v.len());
+        let h = self.head;
+        self.ring_q[h * nq..(h + 1) * nq].copy_from_slice(&self.q);
+        self.ring_v[h * nv..(h + 1) * nv].copy_from_slice(&self.v);
+        self.head = (h + 1) % HISTORY_STEPS;
+        self.step += 1;
+        Ok(status)
+    }
+
+    /// Resets and runs all `N` steps, then returns the plans (which allocates once, at the end).
+    pub fn plan<K: KinematicsStep>(
+        &mut self,
+        q0: &[f64],
+        v0: &[f64],
+        initial: &CentroidalState,
+        kin: &mut K,
+    ) -> Result<LearnedPlan, NetError> {
+        let l = *self.encoder.layout();
+        check_len("kinematics nq", kin.nq(), l.nq)?;
+        check_len("kinematics nv", kin.nv(), l.nv)?;
+        self.reset(q0, v0, initial)?;
+        for _ in 0..self.encoder.n_steps() {
+            self.step(kin)?;
+        }
+        self.finish()
+    }
+
+    /// The plans recorded since the last reset.
+    pub fn finish(&self) -> Result<LearnedPlan, NetError> {
+        let n = self.step;
+        let l = self.encoder.layout();
+        let conv = |e: centroidal_dynamics::CentroidalError| NetError::Corrupt {
+            reason: format!("recorded trajectory rejected: {e}"),
+        };
+        let centroidal = CentroidalTrajectory::new(
+            self.encoder.time(0),
+            self.encoder.dt,
+            self.states.clone(),
+            self.wrenches.clone(),
+            None,
+        )
+        .map_err(conv)?;
+        let whole_body = WholeBodyTrajectory::new(
+            self.encoder.time(0),
+            self.encoder.dt,
+            l.nq,
+            l.nv,
+            self.qs[..=n].to_vec(),
+            self.vs[..=n].to_vec(),
+        )
+        .map_err(conv)?;
+        Ok(LearnedPlan {
+            centroidal,
+            whole_body,
+            local_predictions: self.local.clone(),
+            status: self.status,
+        })
+    }
+}
+
+/// Builds training samples from an optimized motion: for every instant `i < N` of the
+/// whole-body plan (on the encoder's grid), the input of instant `i` (history padded with
+/// sample 0 before the start) and the target of instant `i + 1`, both in the pattern frame of
+/// instant `i` — exactly what the planner sees and predicts.
+pub fn append_samples(
+    dataset: &mut crate::Dataset,
+    encoder: &FeatureEncoder,
+    whole_body: &WholeBodyTrajectory,
+    centroidal: &CentroidalTrajectory,
+) -> Result<(), NetError> {
+    let n = whole_body
+        .len()
+        .min(centroidal.len())
+        .min(encoder.n_steps() + 1);
+    let mut x = vec![0.0; encoder.layout().width()];
+    for i in 0..n.saturating_sub(1) {
+        let hist = |s: usize| {
+            let k = (i + s).saturating_sub(HISTORY_STEPS - 1);
+            (
+                whole_body.q(k).unwrap_or(&[]),
+                whole_body.v(k).unwrap_or(&[]),
+            )
+        };
+        encoder.encode(i, hist, &mut x)?;
+        let frame = encoder.pattern(i).map_or(Isometry3::identity(), |p| p.0);
+        let s = &centroidal.states()[i + 1];
+        let w = &centroidal.wrenches()[i + 1];
+        let y = CentroidalSample {
+            com: s.com,
+            linear_momentum: s.linear_momentum,
+            angular_momentum: s.angular_momentum,
+            force: w.force,
+            moment: w.moment,
+        }
+        .to_local(&frame);
+        dataset.push(&x, &y)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,64 @@
+//! Training on a synthetic regression at the paper's input width (1977) cuts the validation
+//! L1 loss by at least 90%, and two runs with the same seed give bit-identical weights.
+//!
+//! Kept small for CI (2 cores, opt-level 2): 4 000 samples with two latent factors, 32 epochs, the paper's
+//! architecture and batch size; the learning rate is raised to 1e-3 so that the reduction is
+//! reached in few epochs. The paper-size run (20 000 samples × 64 epochs) is timed in
+//! `benches/training.rs`.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test/bench code
+
+use centroidal_net::{Dataset, FeatureLayout, MlpConfig, TrainConfig, train};
+
+fn config() -> TrainConfig {
+    TrainConfig {
+        epochs: 32,
+        learning_rate: 1e-3,
+        show_progress: false,
+        seed: 42,
+        ..TrainConfig::default()
+    }
+}
+
+#[test]
+fn training_cuts_validation_loss_by_ninety_percent_and_is_deterministic() {
+    let d = FeatureLayout::solo12().width();
+    assert_eq!(d, 1977);
+    let data = Dataset::synthetic(4000, d, 15, 2, 3).unwrap();
+    let arch = MlpConfig::paper(d);
+    let t0 = std::time::Instant::now();
+    let a = train::<f32>(&data, &arch, &config()).unwrap();
+    let elapsed = t0.elapsed();
+    let initial = a.initial_validation.unwrap();
+    let last = a.history.last().unwrap().validation.unwrap();
+    for e in &a.history {
+        println!(
+            "epoch {:2}: train {:.4} validation {:.4}",
+            e.epoch,
+            e.train,
+            e.validation.unwrap()
+        );
+    }
+    println!(
+        "initial validation L1 {initial:.4}, final {last:.4}: reduction {:.1}% in {elapsed:.2?}",
+        100.0 * (1.0 - last / initial)
+    );
+    assert!(last <= 0.1 * initial, "validation loss {initial} → {last}");
+
+    let b = train::<f32>(&data, &arch, &config()).unwrap();
+    let bits = |p: &[f32]| p.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(a.net.mlp().params()), bits(b.net.mlp().params()));
+    assert_eq!(a.history, b.history);
+    assert_eq!(a.net, b.net);
+
+    let c = train::<f32>(
+        &data,
+        &arch,
+        &TrainConfig {
+            seed: 43,
+            epochs: 1,
+            ..config()
+        },
+    )
+    .unwrap();
+    assert_ne!(bits(a.net.mlp().params()), bits(c.net.mlp().params()));
+}
