@@ -17,8 +17,6 @@ pub struct Data {
     joints: usize,
     /// World placement of each joint frame.
     pub(crate) omi: Vec<Placement>,
-    /// Placement of each joint frame in its parent joint's frame.
-    pub(crate) limi: Vec<Placement>,
     /// Placement of each joint frame in its parent's, in its cheapest form (RNEA).
     pub(crate) local_frames: Vec<LocalFrame>,
     /// Spatial velocity, acceleration and force of each body in its own joint frame (RNEA).
@@ -76,7 +74,6 @@ impl Data {
             nv,
             joints: n,
             omi: vec![Placement::identity(); n],
-            limi: vec![Placement::identity(); n],
             local_frames: vec![LocalFrame::default(); n],
             v_local: vec![Motion::zero(); n],
             a_local: vec![Motion::zero(); n],

@@ -38,8 +38,41 @@ impl Axis {
         }
     }
 
+    /// `u × (axis · r)`.
+    #[inline(always)]
+    pub(crate) fn cross_with(&self, u: &Vector3<f64>, r: f64) -> Vector3<f64> {
+        match self {
+            Axis::X => Vector3::new(0.0, u.z * r, -u.y * r),
+            Axis::Y => Vector3::new(-u.z * r, 0.0, u.x * r),
+            Axis::Z => Vector3::new(u.y * r, -u.x * r, 0.0),
+            Axis::General(a) => u.cross(a) * r,
+        }
+    }
+
+    /// `u += axis · r`.
+    #[inline(always)]
+    pub(crate) fn add_to(&self, u: &mut Vector3<f64>, r: f64) {
+        match self {
+            Axis::X => u.x += r,
+            Axis::Y => u.y += r,
+            Axis::Z => u.z += r,
+            Axis::General(a) => *u += a * r,
+        }
+    }
+
+    /// `axis · u`.
+    #[inline(always)]
+    pub(crate) fn component(&self, u: &Vector3<f64>) -> f64 {
+        match self {
+            Axis::X => u.x,
+            Axis::Y => u.y,
+            Axis::Z => u.z,
+            Axis::General(a) => a.dot(u),
+        }
+    }
+
     /// `Rot(axis, θ) v` from `(sin θ, cos θ)`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn rotate_vector(&self, s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
         match self {
             Axis::X => Vector3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z),
@@ -47,12 +80,6 @@ impl Axis {
             Axis::Z => Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z),
             Axis::General(a) => v * c + a.cross(v) * s + a * (a.dot(v) * (1.0 - c)),
         }
-    }
-
-    /// `Rot(axis, θ)ᵀ v` from `(sin θ, cos θ)`.
-    #[inline]
-    pub(crate) fn rotate_vector_back(&self, s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
-        self.rotate_vector(-s, c, v)
     }
 
     /// `r · Rot(axis, θ)` from `(sin θ, cos θ)`.
@@ -99,8 +126,8 @@ impl JointMotion {
     }
 }
 
-/// `oMi = oMλ · P · jMi(q)` and `λMi = P · jMi(q)` for a one-degree-of-freedom joint with fixed
-/// placement `P` in its parent (`rotation_free`: `P` has an identity rotation).
+/// `oMi = oMλ · P · jMi(q)` for a one-degree-of-freedom joint with fixed placement `P` in its
+/// parent (`rotation_free`: `P` has an identity rotation).
 #[inline]
 pub(crate) fn compose_scalar(
     parent: &Placement,
@@ -108,35 +135,28 @@ pub(crate) fn compose_scalar(
     rotation_free: bool,
     motion: &JointMotion,
     q: f64,
-) -> (Placement, Placement) {
+) -> Placement {
     match motion {
         JointMotion::Revolute(axis) => {
             let (s, c) = q.sin_cos();
-            let local_rotation = if rotation_free {
-                axis.rotate(&Matrix3::identity(), s, c)
-            } else {
-                axis.rotate(&placement.rotation, s, c)
-            };
-            let local = Placement::new(local_rotation, placement.translation);
-            let world_rotation = if rotation_free {
+            let rotation = if rotation_free {
                 axis.rotate(&parent.rotation, s, c)
             } else {
-                parent.rotation * local_rotation
+                axis.rotate(&(parent.rotation * placement.rotation), s, c)
             };
-            let world = Placement::new(
-                world_rotation,
+            Placement::new(
+                rotation,
                 parent.rotation * placement.translation + parent.translation,
-            );
-            (local, world)
+            )
         }
         JointMotion::Prismatic(axis) => {
             let local = Placement::new(
                 placement.rotation,
                 placement.translation + placement.rotation * (axis * q),
             );
-            (local, parent.compose(&local))
+            parent.compose(&local)
         }
-        JointMotion::FreeFlyer => (*placement, parent.compose(placement)),
+        JointMotion::FreeFlyer => parent.compose(placement),
     }
 }
 
@@ -148,32 +168,6 @@ pub(crate) struct AxisPlacement {
     pub(crate) sin: f64,
     pub(crate) cos: f64,
     pub(crate) translation: Vector3<f64>,
-}
-
-impl AxisPlacement {
-    /// Maps a motion from the parent frame to the joint frame.
-    #[inline]
-    pub(crate) fn act_inv_motion(&self, m: &Motion) -> Motion {
-        Motion {
-            linear: self.axis.rotate_vector_back(
-                self.sin,
-                self.cos,
-                &(m.linear - self.translation.cross(&m.angular)),
-            ),
-            angular: self.axis.rotate_vector_back(self.sin, self.cos, &m.angular),
-        }
-    }
-
-    /// Maps a force from the joint frame to the parent frame.
-    #[inline]
-    pub(crate) fn act_force(&self, f: &crate::spatial::Force) -> crate::spatial::Force {
-        let linear = self.axis.rotate_vector(self.sin, self.cos, &f.linear);
-        crate::spatial::Force {
-            linear,
-            angular: self.axis.rotate_vector(self.sin, self.cos, &f.angular)
-                + self.translation.cross(&linear),
-        }
-    }
 }
 
 /// A joint's placement in its parent, in the cheapest form the joint allows.
@@ -200,7 +194,7 @@ impl LocalFrame {
         q: &[f64],
     ) -> Self {
         match motion {
-            JointMotion::Revolute(axis) if rotation_free => {
+            JointMotion::Revolute(axis) if rotation_free && !matches!(axis, Axis::General(_)) => {
                 let (sin, cos) = q[0].sin_cos();
                 LocalFrame::Axis(AxisPlacement {
                     axis: *axis,
@@ -215,22 +209,6 @@ impl LocalFrame {
         }
     }
 
-    #[inline]
-    pub(crate) fn act_inv_motion(&self, m: &Motion) -> Motion {
-        match self {
-            LocalFrame::Axis(a) => a.act_inv_motion(m),
-            LocalFrame::General(p) => p.act_inv_motion(m),
-        }
-    }
-
-    #[inline]
-    pub(crate) fn act_force(&self, f: &crate::spatial::Force) -> crate::spatial::Force {
-        match self {
-            LocalFrame::Axis(a) => a.act_force(f),
-            LocalFrame::General(p) => p.act_force(f),
-        }
-    }
-
     /// As a placement.
     #[inline]
     pub(crate) fn placement(&self) -> Placement {
@@ -242,4 +220,51 @@ impl LocalFrame {
             LocalFrame::General(p) => *p,
         }
     }
+}
+
+/// A coordinate axis known at compile time, so that the per-joint kernels are branch-free.
+pub(crate) trait CoordinateAxis {
+    /// The axis as a run-time value.
+    const AXIS: Axis;
+
+    /// `Rot(axis, θ) v`.
+    #[inline(always)]
+    fn rotate(s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
+        Self::AXIS.rotate_vector(s, c, v)
+    }
+
+    /// `u × (axis · r)`.
+    #[inline(always)]
+    fn cross_with(u: &Vector3<f64>, r: f64) -> Vector3<f64> {
+        Self::AXIS.cross_with(u, r)
+    }
+
+    /// `u += axis · r`.
+    #[inline(always)]
+    fn add_to(u: &mut Vector3<f64>, r: f64) {
+        Self::AXIS.add_to(u, r)
+    }
+
+    /// `axis · u`.
+    #[inline(always)]
+    fn component(u: &Vector3<f64>) -> f64 {
+        Self::AXIS.component(u)
+    }
+}
+
+/// The x axis.
+pub(crate) struct AxisX;
+/// The y axis.
+pub(crate) struct AxisY;
+/// The z axis.
+pub(crate) struct AxisZ;
+
+impl CoordinateAxis for AxisX {
+    const AXIS: Axis = Axis::X;
+}
+impl CoordinateAxis for AxisY {
+    const AXIS: Axis = Axis::Y;
+}
+impl CoordinateAxis for AxisZ {
+    const AXIS: Axis = Axis::Z;
 }

@@ -61,7 +61,7 @@ pub(crate) fn check_configuration(model: &Model, q: &[f64]) -> Result<(), Error>
     Ok(())
 }
 
-/// The placement pass shared by every algorithm: fills `λMi` and `oMi`. `q` must have been
+/// The placement pass shared by the world-frame algorithms: fills `oMi`. `q` must have been
 /// checked.
 pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, joint) in model.joints.iter().enumerate() {
@@ -70,13 +70,13 @@ pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64]) {
             None => Placement::identity(),
         };
         let motion = &model.motions[i];
-        let (local, world) = match motion {
+        let world = match motion {
             JointMotion::FreeFlyer => {
                 let local = joint.placement.compose(&joint_transform(
                     &joint.kind,
                     &q[joint.idx_q..joint.idx_q + 7],
                 ));
-                (local, parent.compose(&local))
+                parent.compose(&local)
             }
             _ => compose_scalar(
                 &parent,
@@ -86,7 +86,6 @@ pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64]) {
                 q[joint.idx_q],
             ),
         };
-        data.limi[i] = local;
         data.omi[i] = world;
     }
 }

@@ -13,13 +13,15 @@ use nalgebra::{DVector, Vector3};
 
 use crate::data::Data;
 use crate::error::{Error, check_vector};
-use crate::joint::{JointMotion, LocalFrame};
+use crate::joint::{
+    Axis, AxisPlacement, AxisX, AxisY, AxisZ, CoordinateAxis, JointMotion, LocalFrame,
+};
 use crate::kinematics::check_configuration;
 use crate::model::Model;
-use crate::spatial::Motion;
+use crate::spatial::{Force, Motion};
 
 /// The joint-frame motion `S_i x` of joint `i` for its velocity coordinates `x`.
-#[inline]
+#[inline(always)]
 fn local_motion(motion: &JointMotion, x: &[f64]) -> Motion {
     match motion {
         JointMotion::FreeFlyer => Motion::new(
@@ -51,27 +53,37 @@ pub(crate) fn rnea_pass(
             &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
         );
         data.local_frames[i] = limi;
-        if joint.parent.is_none() {
-            data.omi[i] = limi.placement();
-        }
+        let zero = Motion::zero();
         let (vp, ap) = match joint.parent {
-            Some(p) => (
-                limi.act_inv_motion(&data.v_local[p]),
-                limi.act_inv_motion(&data.a_local[p]),
-            ),
-            None => (Motion::zero(), limi.act_inv_motion(&world_acceleration)),
+            Some(p) => (&data.v_local[p], &data.a_local[p]),
+            None => (&zero, &world_acceleration),
         };
         let k = joint.idx_v;
-        let (vi, mut ai) = match v {
-            Some(v) => {
-                let vj = local_motion(motion, &v[k..]);
-                let vi = vp + vj;
-                (vi, ap + vi.cross_motion(&vj))
+        let (vi, ai) = match limi {
+            LocalFrame::Axis(frame) => {
+                let rate = v.map_or(0.0, |v| v[k]);
+                let acc = a.map_or(0.0, |a| a[k]);
+                match frame.axis {
+                    Axis::X => revolute_forward::<AxisX>(&frame, vp, ap, rate, acc),
+                    Axis::Y => revolute_forward::<AxisY>(&frame, vp, ap, rate, acc),
+                    _ => revolute_forward::<AxisZ>(&frame, vp, ap, rate, acc),
+                }
             }
-            None => (vp, ap),
+            LocalFrame::General(placement) => {
+                let (mut vi, mut ai) = (placement.act_inv_motion(vp), placement.act_inv_motion(ap));
+                if let Some(v) = v {
+                    let vj = local_motion(motion, &v[k..]);
+                    vi = vi + vj;
+                    ai = ai + vi.cross_motion(&vj);
+                }
+                if let Some(a) = a {
+                    ai = ai + local_motion(motion, &a[k..]);
+                }
+                (vi, ai)
+            }
         };
-        if let Some(a) = a {
-            ai = ai + local_motion(motion, &a[k..]);
+        if joint.parent.is_none() {
+            data.omi[i] = limi.placement();
         }
         data.v_local[i] = vi;
         data.a_local[i] = ai;
@@ -82,19 +94,65 @@ pub(crate) fn rnea_pass(
         let joint = &model.joints[i];
         let f = data.f_local[i];
         let k = joint.idx_v;
-        match &model.motions[i] {
-            JointMotion::FreeFlyer => {
-                let fv = f.to_vector();
-                data.tau.rows_mut(k, 6).copy_from(&fv);
+        let moved = match data.local_frames[i] {
+            LocalFrame::Axis(frame) => {
+                let (tau, moved) = match frame.axis {
+                    Axis::X => revolute_backward::<AxisX>(&frame, &f),
+                    Axis::Y => revolute_backward::<AxisY>(&frame, &f),
+                    _ => revolute_backward::<AxisZ>(&frame, &f),
+                };
+                data.tau[k] = tau;
+                moved
             }
-            JointMotion::Revolute(axis) => data.tau[k] = axis.vector().dot(&f.angular),
-            JointMotion::Prismatic(axis) => data.tau[k] = axis.dot(&f.linear),
-        }
+            LocalFrame::General(placement) => {
+                match &model.motions[i] {
+                    JointMotion::FreeFlyer => data.tau.rows_mut(k, 6).copy_from(&f.to_vector()),
+                    JointMotion::Revolute(axis) => data.tau[k] = axis.component(&f.angular),
+                    JointMotion::Prismatic(axis) => data.tau[k] = axis.dot(&f.linear),
+                }
+                placement.act_force(&f)
+            }
+        };
         if let Some(p) = joint.parent {
-            let moved = data.local_frames[i].act_force(&f);
             data.f_local[p] += moved;
         }
     }
+}
+
+/// The forward step of a revolute joint about a coordinate axis whose placement in its parent has
+/// no rotation: `v_i = iXλ v_λ + S q̇`, `a_i = iXλ a_λ + S q̈ + v_i ×m S q̇`.
+#[inline(always)]
+fn revolute_forward<A: CoordinateAxis>(
+    frame: &AxisPlacement,
+    vp: &Motion,
+    ap: &Motion,
+    rate: f64,
+    acc: f64,
+) -> (Motion, Motion) {
+    let (s, c, t) = (-frame.sin, frame.cos, &frame.translation);
+    let back = |m: &Motion| Motion {
+        linear: A::rotate(s, c, &(m.linear - t.cross(&m.angular))),
+        angular: A::rotate(s, c, &m.angular),
+    };
+    let mut vi = back(vp);
+    let mut ai = back(ap);
+    A::add_to(&mut vi.angular, rate);
+    A::add_to(&mut ai.angular, acc);
+    ai.linear += A::cross_with(&vi.linear, rate);
+    ai.angular += A::cross_with(&vi.angular, rate);
+    (vi, ai)
+}
+
+/// The backward step of the same joint: `τ_i = Sᵀ f_i` and `λX*i f_i`.
+#[inline(always)]
+fn revolute_backward<A: CoordinateAxis>(frame: &AxisPlacement, f: &Force) -> (f64, Force) {
+    let (s, c) = (frame.sin, frame.cos);
+    let linear = A::rotate(s, c, &f.linear);
+    let moved = Force {
+        linear,
+        angular: A::rotate(s, c, &f.angular) + frame.translation.cross(&linear),
+    };
+    (A::component(&f.angular), moved)
 }
 
 pub(crate) fn gravity_acceleration(model: &Model) -> Motion {
