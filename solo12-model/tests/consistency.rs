@@ -199,7 +199,12 @@ proptest! {
         let model = &solo.model;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let q = random_configuration(model, &mut rng);
-        let dv = normal(&mut rng, model.nv(), scale);
+        let mut dv = normal(&mut rng, model.nv(), scale);
+        // The logarithm inverts the exponential for rotations of angle below π.
+        let angle = (dv[3] * dv[3] + dv[4] * dv[4] + dv[5] * dv[5]).sqrt();
+        if angle > 3.0 {
+            dv[3..6].iter_mut().for_each(|w| *w *= 3.0 / angle);
+        }
         let mut q1 = vec![0.0; model.nq()];
         integrate(model, &q, &dv, &mut q1).expect("integrate");
         let mut back = vec![0.0; model.nv()];
