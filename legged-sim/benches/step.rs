@@ -1,4 +1,6 @@
-//! Simulated 1 ms steps of Solo12 standing under joint PD (all four feet in contact), per backend.
+//! Simulated 1 ms steps of Solo12 standing under joint PD (all four feet in contact), per backend:
+//! `rust` always, `mujoco` next to it in the same group (and the same run) with the feature
+//! `mujoco`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 use std::hint::black_box;
@@ -32,6 +34,12 @@ fn bench(c: &mut Criterion) {
     let mut rust = RustSim::solo12(RustSettings::default()).unwrap();
     settle(&mut rust, &q_ref);
     group.bench_function("rust", |b| b.iter(|| pd_step(&mut rust, black_box(&q_ref))));
+    #[cfg(feature = "mujoco")]
+    {
+        let mut mj = legged_sim::MujocoSim::solo12(legged_sim::MujocoSettings::default()).unwrap();
+        settle(&mut mj, &q_ref);
+        group.bench_function("mujoco", |b| b.iter(|| pd_step(&mut mj, black_box(&q_ref))));
+    }
     group.finish();
 }
 

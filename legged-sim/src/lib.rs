@@ -51,11 +51,35 @@
 //! **Allocation.** Every buffer is allocated at construction; `step` allocates nothing
 //! (`tests/no_allocation.rs`).
 //!
-//! # MuJoCo
+//! # The MuJoCo backend, `MujocoSim` (cargo feature `mujoco`)
 //!
-//! The cargo feature `mujoco` links `mujoco-rs` 7.0.0+mj-3.17.0 against the `libmujoco.so.3.17.0`
-//! of the `mujoco==3.17.0` wheel (`tools/mujoco/fetch_mujoco.sh`). The MuJoCo backend itself is
-//! not written yet; see the README.
+//! The same [`Simulator`] on MuJoCo 3.17.0, through `mujoco-rs` 7.0.0+mj-3.17.0 linked against the
+//! `libmujoco.so.3.17.0` of the `mujoco==3.17.0` wheel (`tools/mujoco/fetch_mujoco.sh` fetches it;
+//! `tools/mujoco/test_mujoco.sh` fetches, sets the environment and runs the tests). The default
+//! build needs none of it.
+//!
+//! **Model.** MJCF generated from the parsed [`solo12_model::Model`] by [`mjcf::mjcf`] (no
+//! meshes): one body per joint with the merged inertia, hinge joints, a free joint on the base,
+//! foot spheres at the foot frames, a ground plane, one motor per joint with `ctrlrange` = ± the
+//! effort limit. Its mass matrix equals `solo12_model::crba` to 1e-15 (`tests/mujoco_model.rs`).
+//!
+//! **Conventions.** The interface speaks the workspace's convention; MuJoCo's free joint stores
+//! the quaternion as (w x y z) and the base's linear velocity in the world frame (angular in the
+//! body frame). The module `mujoco_backend` documents and implements the conversion both ways.
+//!
+//! **Contact and integrator** ([`MujocoSettings`]): MuJoCo's soft contact, `condim` 3 (normal +
+//! 2-D Coulomb friction) with the exact elliptic cone, μ 0.8, `solref` (0.002 s, 1) — the
+//! stiffest MuJoCo allows at a 1 ms step —, `solimp` (0.99, 0.999, 0.001, 0.5, 2) and
+//! `impratio` 100, which make MuJoCo's regularised contact nearly rigid: resting penetration
+//! 3 µm, planted-foot creep 3 µm/s, settled height within 0.01 mm of [`RustSim`]'s; semi-implicit
+//! Euler (MuJoCo's `Euler`) at 1 ms, like [`RustSim`]; Newton solver, tolerance 1e-10. With
+//! MuJoCo's defaults (`solref` 0.02 s, `solimp` (0.9, 0.95, …), `impratio` 1) Solo12 sinks 1.6 mm
+//! and its feet creep 6 mm/s under the standing PD.
+//!
+//! **Agreement with [`RustSim`]** (`tests/mujoco_*.rs`): in free flight over 0.5 s the
+//! trajectories differ by 2.9e-4 (configuration) and 2.2e-3 (velocity) at 1 ms, four times less
+//! at 0.25 ms (both first order, on different coordinates of the base); standing and after a drop
+//! the settled base heights differ by < 1e-5 m; per-foot forces at rest by < 1e-7 N (normal).
 //!
 //! ```
 //! use legged_sim::{RustSettings, RustSim, Simulator};
@@ -74,13 +98,22 @@
 //! ```
 
 mod error;
+pub mod mjcf;
+#[cfg(feature = "mujoco")]
+pub mod mujoco_backend;
 pub mod rust_backend;
 pub mod simulator;
 
 pub use error::Error;
+pub use mjcf::{Cone, Integrator, MujocoSettings};
+#[cfg(feature = "mujoco")]
+pub use mujoco_backend::MujocoSim;
 pub use rust_backend::{RustSettings, RustSim};
 pub use simulator::{BaseWrench, FootContact, Simulator, StepStatus, TorqueClamp};
 
+/// The MuJoCo bindings of the MuJoCo backend ([`MujocoSim::mj_data`] is one of their types).
+#[cfg(feature = "mujoco")]
+pub use mujoco_rs;
 /// The rigid-body library of this crate's models.
 pub use solo12_model;
 /// The linear-algebra crate of this crate's public types.

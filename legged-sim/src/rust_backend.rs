@@ -427,7 +427,7 @@ impl RustSim {
     }
 }
 
-fn check_floating(model: &Model) -> Result<(), Error> {
+pub(crate) fn check_floating(model: &Model) -> Result<(), Error> {
     let floating = model
         .joints()
         .first()

@@ -13,37 +13,6 @@ mod common;
 
 use legged_sim::solo12_model::Data;
 use legged_sim::{RustSettings, RustSim, Simulator, StepStatus};
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-
-/// A random state: standing joints ± 0.5 rad, random orientation-free velocities, base 10 m up.
-pub fn random_state(seed: u64, q_standing: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut q = q_standing.to_vec();
-    q[2] = 10.0;
-    let (a, b, c): (f64, f64, f64) = (
-        rng.random_range(-0.3..0.3),
-        rng.random_range(-0.3..0.3),
-        rng.random_range(-0.3..0.3),
-    );
-    let quat =
-        legged_sim::solo12_model::rpy_to_quaternion(&legged_sim::nalgebra::Vector3::new(a, b, c));
-    q[3..7].copy_from_slice(&quat);
-    for x in &mut q[7..] {
-        *x += rng.random_range(-0.5..0.5);
-    }
-    let mut v = vec![0.0; 18];
-    for x in &mut v[0..3] {
-        *x = rng.random_range(-0.5..0.5);
-    }
-    for x in &mut v[3..6] {
-        *x = rng.random_range(-1.0..1.0);
-    }
-    for x in &mut v[6..] {
-        *x = rng.random_range(-2.0..2.0);
-    }
-    (q, v)
-}
 
 /// Max over 0.5 s of (|l − l0 − m g t|, |k − k0|, |E − E0|).
 fn drift(substeps: usize) -> (f64, f64, f64) {
@@ -51,7 +20,7 @@ fn drift(substeps: usize) -> (f64, f64, f64) {
         substeps,
         ..Default::default()
     });
-    let (q0, v0) = random_state(7, solo.standing.as_slice());
+    let (q0, v0) = common::random_state(7, solo.standing.as_slice());
     sim.set_state(&q0, &v0).unwrap();
     let model = &solo.model;
     let mut data = Data::new(model);
@@ -99,7 +68,7 @@ fn free_flight_invariants() {
 fn free_flight_is_deterministic() {
     let run = || {
         let (mut sim, solo) = common::solo(RustSettings::default());
-        let (q0, v0) = random_state(11, solo.standing.as_slice());
+        let (q0, v0) = common::random_state(11, solo.standing.as_slice());
         sim.set_state(&q0, &v0).unwrap();
         for _ in 0..200 {
             sim.step();

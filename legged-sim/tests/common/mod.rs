@@ -3,6 +3,8 @@
 
 use legged_sim::solo12_model::{Data, Model, Solo12, ccrba, center_of_mass, crba};
 use legged_sim::{RustSettings, RustSim, Simulator, StepStatus};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 /// Joint PD gains holding the standing pose (N·m/rad, N·m·s/rad).
 pub const KP: f64 = 5.0;
@@ -60,4 +62,33 @@ pub fn slip_velocities(solo: &Solo12, data: &mut Data, q: &[f64], v: &[f64]) -> 
         *o = x.hypot(y);
     }
     out
+}
+
+/// A random state: standing joints ± 0.5 rad, random orientation-free velocities, base 10 m up.
+pub fn random_state(seed: u64, q_standing: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut q = q_standing.to_vec();
+    q[2] = 10.0;
+    let (a, b, c): (f64, f64, f64) = (
+        rng.random_range(-0.3..0.3),
+        rng.random_range(-0.3..0.3),
+        rng.random_range(-0.3..0.3),
+    );
+    let quat =
+        legged_sim::solo12_model::rpy_to_quaternion(&legged_sim::nalgebra::Vector3::new(a, b, c));
+    q[3..7].copy_from_slice(&quat);
+    for x in &mut q[7..] {
+        *x += rng.random_range(-0.5..0.5);
+    }
+    let mut v = vec![0.0; 18];
+    for x in &mut v[0..3] {
+        *x = rng.random_range(-0.5..0.5);
+    }
+    for x in &mut v[3..6] {
+        *x = rng.random_range(-1.0..1.0);
+    }
+    for x in &mut v[6..] {
+        *x = rng.random_range(-2.0..2.0);
+    }
+    (q, v)
 }

@@ -1,0 +1,52 @@
+//! `MujocoSim::step` allocates nothing on the Rust heap after construction (counting global
+//! allocator), in free flight, at impact and in contact; MuJoCo itself works in the arena it
+//! allocated with its data.
+#![cfg(feature = "mujoco")]
+#![allow(unsafe_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use legged_sim::{MujocoSettings, MujocoSim, Simulator};
+
+struct Counting;
+
+thread_local! {
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+// SAFETY: forwards to the system allocator; only counts (per thread).
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn step_does_not_allocate() {
+    let mut sim = MujocoSim::solo12(MujocoSettings {
+        substeps: 2,
+        ..Default::default()
+    })
+    .unwrap();
+    let q_ref = sim.q().to_vec();
+    let mut high = q_ref.clone();
+    high[2] = 0.30;
+    sim.set_state(&high, &[0.0; 18]).unwrap();
+    let before = COUNT.with(|c| c.get());
+    for _ in 0..1000 {
+        common::pd_step(&mut sim, &q_ref);
+    }
+    let after = COUNT.with(|c| c.get());
+    assert!(sim.contacts().iter().all(|c| c.in_contact));
+    assert_eq!(after - before, 0, "step allocated");
+}
