@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the MuJoCo backend's tests: fetches libmujoco.so.3.17.0 (once; cached in
 # tools/mujoco/.cache/ by fetch_mujoco.sh, only PyPI needed), sets the build and run environment,
-# then `cargo test -p legged-sim --release --features mujoco` (every legged-sim test, the
+# then `cargo test -p legged-sim --features mujoco` (the workspace test profile) (every legged-sim test, the
 # cross-backend ones included; about 1 min of build on a warm target dir, ~5 s of tests).
 #
 #   tools/mujoco/test_mujoco.sh               # from anywhere in the workspace
@@ -16,4 +16,4 @@ ROOT="$(cd "$HERE/../.." && pwd)"
 source "$HERE/.cache/env.sh"
 
 cd "$ROOT"
-exec cargo test -p legged-sim --release --features mujoco "$@"
+exec cargo test -p legged-sim --features mujoco "$@"
