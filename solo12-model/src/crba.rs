@@ -34,25 +34,22 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
     inertia_pass(model, data);
     composite_pass(model, data);
     let nv = model.nv;
-    let columns = data.j.as_slice();
+    let (columns, _) = data.j.as_slice().as_chunks::<6>();
     let m = data.m.as_mut_slice();
     for (i, joint) in model.joints.iter().enumerate() {
         let y = &data.oy[i];
         for ci in joint.idx_v..joint.idx_v + joint.kind.nv() {
-            let f = y * nalgebra::Vector6::from_column_slice(&columns[6 * ci..6 * ci + 6]);
-            for &s in &model.supports[i] {
-                let js = &model.joints[s];
-                for cj in js.idx_v..js.idx_v + js.kind.nv() {
-                    let col = &columns[6 * cj..6 * cj + 6];
-                    let mij = col[0] * f[0]
-                        + col[1] * f[1]
-                        + col[2] * f[2]
-                        + col[3] * f[3]
-                        + col[4] * f[4]
-                        + col[5] * f[5];
-                    m[ci * nv + cj] = mij;
-                    m[cj * nv + ci] = mij;
-                }
+            let f = y * nalgebra::Vector6::from(columns[ci]);
+            for &cj in &model.support_columns[i] {
+                let s = &columns[cj];
+                let mij = s[0] * f[0]
+                    + s[1] * f[1]
+                    + s[2] * f[2]
+                    + s[3] * f[3]
+                    + s[4] * f[4]
+                    + s[5] * f[5];
+                m[ci * nv + cj] = mij;
+                m[cj * nv + ci] = mij;
             }
         }
     }

@@ -77,12 +77,11 @@ impl<'a> Kinematics<'a> {
         let omf = self.data.omi[joint].compose(&f.placement);
         let p = omf.translation;
         let rt = omf.rotation.transpose();
-        let columns = self.data.j.as_slice();
-        let out = out.as_mut_slice();
-        for &s in &self.model.supports[joint] {
-            let js = &self.model.joints[s];
-            for k in js.idx_v..js.idx_v + js.kind.nv() {
-                let col = &columns[6 * k..6 * k + 6];
+        let (columns, _) = self.data.j.as_slice().as_chunks::<6>();
+        let (out, _) = out.as_mut_slice().as_chunks_mut::<6>();
+        for &k in &self.model.support_columns[joint] {
+            {
+                let col = &columns[k];
                 let v = Vector3::new(col[0], col[1], col[2]);
                 let w = Vector3::new(col[3], col[4], col[5]);
                 let (lin, ang) = match reference {
@@ -90,7 +89,7 @@ impl<'a> Kinematics<'a> {
                     ReferenceFrame::LocalWorldAligned => (v + w.cross(&p), w),
                     ReferenceFrame::Local => (rt * (v + w.cross(&p)), rt * w),
                 };
-                let o = &mut out[6 * k..6 * k + 6];
+                let o = &mut out[k];
                 o[..3].copy_from_slice(lin.as_slice());
                 o[3..].copy_from_slice(ang.as_slice());
             }

@@ -104,6 +104,8 @@ pub struct Model {
     pub(crate) total_mass: f64,
     /// Per joint, the joints whose motion moves it (itself included), root first.
     pub(crate) supports: Vec<Vec<usize>>,
+    /// Per joint, the velocity columns of its supporting joints (itself included), root first.
+    pub(crate) support_columns: Vec<Vec<usize>>,
     /// Per joint, its motion in the algorithms' specialised form.
     pub(crate) motions: Vec<JointMotion>,
     /// Per joint, whether its placement in the parent has an identity rotation.
@@ -263,6 +265,19 @@ impl Model {
                 }
                 chain.reverse();
                 chain
+            })
+            .collect();
+        self.support_columns = self
+            .supports
+            .iter()
+            .map(|chain| {
+                chain
+                    .iter()
+                    .flat_map(|&s| {
+                        let j = &self.joints[s];
+                        j.idx_v..j.idx_v + j.kind.nv()
+                    })
+                    .collect()
             })
             .collect();
         self.motions = self

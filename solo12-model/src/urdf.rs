@@ -291,6 +291,7 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, Error> {
         velocity_limit: DVector::from_vec(limits.velocity),
         total_mass: 0.0,
         supports: Vec::new(),
+        support_columns: Vec::new(),
         motions: Vec::new(),
         rotation_free: Vec::new(),
     };
