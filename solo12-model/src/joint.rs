@@ -138,7 +138,7 @@ pub(crate) fn compose_scalar(
 ) -> Placement {
     match motion {
         JointMotion::Revolute(axis) => {
-            let (s, c) = q.sin_cos();
+            let (s, c) = crate::trig::sin_cos(q);
             let rotation = if rotation_free {
                 axis.rotate(&parent.rotation, s, c)
             } else {
@@ -195,7 +195,7 @@ impl LocalFrame {
     ) -> Self {
         match motion {
             JointMotion::Revolute(axis) if rotation_free && !matches!(axis, Axis::General(_)) => {
-                let (sin, cos) = q[0].sin_cos();
+                let (sin, cos) = crate::trig::sin_cos(q[0]);
                 LocalFrame::Axis(AxisPlacement {
                     axis: *axis,
                     sin,
@@ -204,7 +204,12 @@ impl LocalFrame {
                 })
             }
             _ => {
-                LocalFrame::General(placement.compose(&crate::kinematics::joint_transform(kind, q)))
+                let own = crate::kinematics::joint_transform(kind, q);
+                LocalFrame::General(if *placement == Placement::identity() {
+                    own
+                } else {
+                    placement.compose(&own)
+                })
             }
         }
     }

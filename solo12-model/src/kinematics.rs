@@ -72,11 +72,16 @@ pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64]) {
         let motion = &model.motions[i];
         let world = match motion {
             JointMotion::FreeFlyer => {
-                let local = joint.placement.compose(&joint_transform(
-                    &joint.kind,
-                    &q[joint.idx_q..joint.idx_q + 7],
-                ));
-                parent.compose(&local)
+                let own = joint_transform(&joint.kind, &q[joint.idx_q..joint.idx_q + 7]);
+                let local = if joint.placement == Placement::identity() {
+                    own
+                } else {
+                    joint.placement.compose(&own)
+                };
+                match joint.parent {
+                    Some(_) => parent.compose(&local),
+                    None => local,
+                }
             }
             _ => compose_scalar(
                 &parent,

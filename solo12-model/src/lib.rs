@@ -15,6 +15,7 @@ pub mod rnea;
 pub mod solo12;
 pub mod spatial;
 pub mod srdf;
+mod trig;
 pub mod urdf;
 
 pub use aba::aba;

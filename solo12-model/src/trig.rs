@@ -1,0 +1,108 @@
+//! `sin` and `cos` of one angle together, for the joint transforms of every pass.
+//!
+//! Joint angles are small (a few radians), so the general-purpose `f64::sin_cos`, which handles
+//! any magnitude, spends most of its time on argument reduction it does not need. This version
+//! reduces the angle by multiples of π/2 with a two-part Cody–Waite constant and evaluates the
+//! classic fdlibm kernels (minimax polynomials on [−π/4, π/4]); it is accurate to about one ulp for
+//! `|x| ≤ 2²⁰` and falls back to the standard library beyond that (and for non-finite input).
+
+// The kernel coefficients are written as fdlibm publishes them.
+#![allow(clippy::excessive_precision)]
+
+/// π/2 split into a high part with trailing zero bits and the remainder.
+const PIO2_HI: f64 = 1.570_796_326_734_125_6;
+const PIO2_LO: f64 = 6.077_100_506_506_192e-11;
+const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
+
+const S1: f64 = -1.666_666_666_666_663_2e-1;
+const S2: f64 = 8.333_333_333_322_49e-3;
+const S3: f64 = -1.984_126_982_985_795e-4;
+const S4: f64 = 2.755_731_370_707_006_8e-6;
+const S5: f64 = -2.505_076_025_340_686_3e-8;
+const S6: f64 = 1.589_690_995_211_55e-10;
+
+const C1: f64 = 4.166_666_666_666_660_2e-2;
+const C2: f64 = -1.388_888_888_887_411e-3;
+const C3: f64 = 2.480_158_728_947_673e-5;
+const C4: f64 = -2.755_731_435_139_066_3e-7;
+const C5: f64 = 2.087_572_321_298_175e-9;
+const C6: f64 = -1.135_964_755_778_819_5e-11;
+
+#[inline(always)]
+fn kernel_sin(x: f64, y: f64) -> f64 {
+    let z = x * x;
+    let v = z * x;
+    let r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+    x - ((z * (0.5 * y - v * r) - y) - v * S1)
+}
+
+#[inline(always)]
+fn kernel_cos(x: f64, y: f64) -> f64 {
+    let z = x * x;
+    let r = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    w + (((1.0 - w) - hz) + (z * r - x * y))
+}
+
+/// `(sin x, cos x)`.
+#[inline]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    if x.is_nan() || x.abs() > 1_048_576.0 {
+        return x.sin_cos();
+    }
+    // Nearest multiple of π/2 by truncation (SSE2 has no rounding instruction; `round` would be a
+    // library call).
+    let k = (x * TWO_OVER_PI + 0.5_f64.copysign(x)) as i64;
+    let n = k as f64;
+    // Two-step reduction: r = x − n·π/2 as the unevaluated sum hi + lo.
+    let t = x - n * PIO2_HI;
+    let w = n * PIO2_LO;
+    let hi = t - w;
+    let lo = (t - hi) - w;
+    let (s, c) = (kernel_sin(hi, lo), kernel_cos(hi, lo));
+    match k & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sin_cos;
+
+    #[test]
+    fn agrees_with_the_standard_library() {
+        let mut worst: f64 = 0.0;
+        let mut x = -40.0;
+        while x <= 40.0 {
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max((s - s0).abs()).max((c - c0).abs());
+            x += 0.000_731;
+        }
+        assert!(worst <= 4.0 * f64::EPSILON, "worst difference {worst:e}");
+        for x in [
+            0.0,
+            -0.0,
+            1e-300,
+            std::f64::consts::FRAC_PI_4,
+            1e7,
+            f64::NAN,
+            f64::INFINITY,
+        ] {
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            assert!(
+                s == s0 || (s - s0).abs() <= 4.0 * f64::EPSILON || (s.is_nan() && s0.is_nan()),
+                "{x}"
+            );
+            assert!(
+                c == c0 || (c - c0).abs() <= 4.0 * f64::EPSILON || (c.is_nan() && c0.is_nan()),
+                "{x}"
+            );
+        }
+    }
+}
