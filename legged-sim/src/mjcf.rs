@@ -128,16 +128,13 @@ impl Default for MujocoSettings {
 impl MujocoSettings {
     /// Checks every field's range.
     pub fn validate(&self) -> Result<(), Error> {
+        crate::simulator::validate_common(
+            self.period,
+            self.substeps,
+            self.friction,
+            self.max_speed,
+        )?;
         let bad = |field, reason| Err(Error::InvalidSettings { field, reason });
-        if !(self.period > 0.0 && self.period.is_finite()) {
-            return bad("period", "must be finite and > 0");
-        }
-        if self.substeps == 0 {
-            return bad("substeps", "must be ≥ 1");
-        }
-        if !(self.friction >= 0.0 && self.friction.is_finite()) {
-            return bad("friction", "must be finite and ≥ 0");
-        }
         if !(self.solref.iter().all(|x| x.is_finite() && *x > 0.0)) {
             return bad(
                 "solref",
@@ -169,9 +166,6 @@ impl MujocoSettings {
         }
         if !(self.solver_tolerance >= 0.0 && self.solver_tolerance.is_finite()) {
             return bad("solver_tolerance", "must be finite and ≥ 0");
-        }
-        if !(self.max_speed.is_finite() && self.max_speed > 0.0) {
-            return bad("max_speed", "must be finite and > 0");
         }
         Ok(())
     }

@@ -63,16 +63,13 @@ impl Default for RustSettings {
 impl RustSettings {
     /// Checks every field's range.
     pub fn validate(&self) -> Result<(), Error> {
+        crate::simulator::validate_common(
+            self.period,
+            self.substeps,
+            self.friction,
+            self.max_speed,
+        )?;
         let bad = |field, reason| Err(Error::InvalidSettings { field, reason });
-        if !(self.period > 0.0 && self.period.is_finite()) {
-            return bad("period", "must be finite and > 0");
-        }
-        if self.substeps == 0 {
-            return bad("substeps", "must be ≥ 1");
-        }
-        if !(self.friction >= 0.0 && self.friction.is_finite()) {
-            return bad("friction", "must be finite and ≥ 0");
-        }
         if !(self.baumgarte > 0.0 && self.baumgarte <= 1.0) {
             return bad("baumgarte", "must be in (0, 1]");
         }
@@ -84,9 +81,6 @@ impl RustSettings {
         }
         if !(self.tolerance > 0.0 && self.tolerance.is_finite()) {
             return bad("tolerance", "must be finite and > 0");
-        }
-        if !(self.max_speed.is_finite() && self.max_speed > 0.0) {
-            return bad("max_speed", "must be finite and > 0");
         }
         Ok(())
     }

@@ -162,3 +162,27 @@ pub(crate) fn check_torques(tau: &[f64], n: usize) -> Result<(), Error> {
     check_len("tau", tau, n)?;
     check_finite("tau", tau)
 }
+
+/// Checks the settings every backend has: the control period, the sub-step count, the friction
+/// coefficient and the divergence speed bound.
+pub(crate) fn validate_common(
+    period: f64,
+    substeps: usize,
+    friction: f64,
+    max_speed: f64,
+) -> Result<(), Error> {
+    let bad = |field, reason| Err(Error::InvalidSettings { field, reason });
+    if !(period > 0.0 && period.is_finite()) {
+        return bad("period", "must be finite and > 0");
+    }
+    if substeps == 0 {
+        return bad("substeps", "must be ≥ 1");
+    }
+    if !(friction >= 0.0 && friction.is_finite()) {
+        return bad("friction", "must be finite and ≥ 0");
+    }
+    if !(max_speed.is_finite() && max_speed > 0.0) {
+        return bad("max_speed", "must be finite and > 0");
+    }
+    Ok(())
+}

@@ -102,8 +102,6 @@ pub struct Model {
     pub(crate) effort_limit: DVector<f64>,
     pub(crate) velocity_limit: DVector<f64>,
     pub(crate) total_mass: f64,
-    /// Per joint, the joints whose motion moves it (itself included), root first.
-    pub(crate) supports: Vec<Vec<usize>>,
     /// Per joint, the velocity columns of its supporting joints (itself included), root first.
     pub(crate) support_columns: Vec<Vec<usize>>,
     /// Per joint, its motion in the algorithms' specialised form.
@@ -255,7 +253,8 @@ impl Model {
         }
         self.nq = nq;
         self.nv = nv;
-        self.supports = (0..self.joints.len())
+        // The joints whose motion moves each joint (itself included), root first.
+        let supports: Vec<Vec<usize>> = (0..self.joints.len())
             .map(|i| {
                 let mut chain = vec![i];
                 let mut cur = self.joints[i].parent;
@@ -267,8 +266,7 @@ impl Model {
                 chain
             })
             .collect();
-        self.support_columns = self
-            .supports
+        self.support_columns = supports
             .iter()
             .map(|chain| {
                 chain

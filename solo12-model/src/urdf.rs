@@ -290,7 +290,6 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, Error> {
         effort_limit: DVector::from_vec(limits.effort),
         velocity_limit: DVector::from_vec(limits.velocity),
         total_mass: 0.0,
-        supports: Vec::new(),
         support_columns: Vec::new(),
         motions: Vec::new(),
         rotation_free: Vec::new(),
