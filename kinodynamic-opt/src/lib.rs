@@ -1,0 +1,1 @@
+//! Kino-dynamic motion optimization (work in progress).

@@ -1,0 +1,1 @@
+//! Whole-body control (work in progress).
