@@ -132,6 +132,16 @@ pub enum CentroidalError {
         /// Its norm.
         norm: f64,
     },
+    /// A gait generator's setting or input outside its documented range (see [`crate::gait`]).
+    #[error("{what} = {value}: must be {requirement}")]
+    InvalidGaitSetting {
+        /// Which setting or input.
+        what: String,
+        /// The value given (an index or a count for non-real inputs).
+        value: f64,
+        /// The documented requirement.
+        requirement: String,
+    },
     /// The residual checker needs the trajectory's contact forces, and it has none.
     #[error("the trajectory holds no contact forces")]
     MissingContactForces,

@@ -18,6 +18,9 @@
 //!   constraints (friction cone, unilaterality, CoP box, swing forces, reach) →
 //!   [`DynamicsResidual`].
 //! - The seams to kinematics solvers: [`KinematicsStep`] and [`TrajectoryKinematics`].
+//! - Gait generators ([`gait`]): [`StaticWalk`] and [`Jump`] sequences in any direction from
+//!   nominal [`Footholds`] → a [`GaitPlan`] (contact plan, one motion pattern per cycle or
+//!   jump, CoM start, goal and via points) on the planning grid.
 //!
 //! # Conventions
 //! - SI units; world axes with gravity `g = (0, 0, -9.81)` m/s² ([`GRAVITY`]).
@@ -78,6 +81,7 @@ pub mod contact;
 pub mod dynamics;
 mod error;
 pub mod forces;
+pub mod gait;
 mod json;
 pub mod kinematics;
 pub mod pattern;
@@ -92,6 +96,10 @@ pub use contact::{ContactPhase, ContactPlan, CopBox, EffectorContacts, NextConta
 pub use dynamics::{AppliedForce, CentroidalModel, contact_wrench};
 pub use error::CentroidalError;
 pub use forces::{ContactForce, ContactForces};
+pub use gait::{
+    ComViaPoint, Footholds, GaitKind, GaitPlan, GroundPose, Jump, JumpSettings, StaticWalk,
+    WalkSettings,
+};
 pub use kinematics::{
     CentroidalTarget, KinematicsStatus, KinematicsStep, TrackedMotion, TrajectoryKinematics,
 };

@@ -1,0 +1,230 @@
+//! What the generators share: validation of settings on the grid, and the assembly of contact
+//! phases and motion patterns in integer grid steps.
+
+use nalgebra::Vector3;
+
+use super::plan::{ComViaPoint, GaitKind, GaitPlan, GaitPlanParts, GroundPose};
+use super::{Footholds, MAX_DURATION_STEPS};
+use crate::{
+    CentroidalError, ContactPhase, ContactPlan, EffectorContacts, GRID_TOLERANCE, MotionPattern,
+    MotionPatterns, PatternFrame, TimeGrid, check,
+};
+
+fn invalid(what: &str, value: f64, requirement: impl Into<String>) -> CentroidalError {
+    CentroidalError::InvalidGaitSetting {
+        what: what.to_owned(),
+        value,
+        requirement: requirement.into(),
+    }
+}
+
+/// `value` finite and within `[lo, hi]`.
+pub(crate) fn in_range(what: &str, value: f64, lo: f64, hi: f64) -> Result<(), CentroidalError> {
+    check::finite(value, || what.to_owned())?;
+    if (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(invalid(what, value, format!("in [{lo}, {hi}]")))
+    }
+}
+
+/// `value` finite and positive.
+pub(crate) fn positive(what: &str, value: f64) -> Result<(), CentroidalError> {
+    check::finite(value, || what.to_owned())?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(what, value, "positive"))
+    }
+}
+
+/// The number of grid steps of a duration: a positive whole multiple of `dt` (within
+/// [`GRID_TOLERANCE`] steps), at most [`MAX_DURATION_STEPS`].
+pub(crate) fn grid_steps(what: &str, value: f64, dt: f64) -> Result<usize, CentroidalError> {
+    positive(what, value)?;
+    let s = value / dt;
+    let r = s.round();
+    if !(1.0..=MAX_DURATION_STEPS as f64).contains(&r) {
+        return Err(invalid(
+            what,
+            value,
+            format!("between 1 and {MAX_DURATION_STEPS} grid steps of {dt} s"),
+        ));
+    }
+    if (s - r).abs() > GRID_TOLERANCE {
+        return Err(invalid(
+            what,
+            value,
+            format!("a whole multiple of the grid step {dt} s"),
+        ));
+    }
+    Ok(r as usize)
+}
+
+/// The settings every gait shares, checked: grid step, CoM height, friction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Common {
+    pub dt: f64,
+    pub com_height: f64,
+    pub friction: f64,
+}
+
+impl Common {
+    pub fn new(dt: f64, com_height: f64, friction: f64) -> Result<Self, CentroidalError> {
+        check::time_step(dt)?;
+        positive("com_height", com_height)?;
+        positive("friction", friction)?;
+        Ok(Self {
+            dt,
+            com_height,
+            friction,
+        })
+    }
+}
+
+/// Checks a sequence's inputs: a start pose and at least one finite direction.
+pub(crate) fn check_sequence(
+    start: &GroundPose,
+    directions: &[f64],
+    what: &str,
+) -> Result<(), CentroidalError> {
+    start.check()?;
+    if directions.is_empty() {
+        return Err(CentroidalError::Empty {
+            what: what.to_owned(),
+        });
+    }
+    for (k, d) in directions.iter().enumerate() {
+        check::finite(*d, || format!("{what}, direction {k}"))?;
+    }
+    Ok(())
+}
+
+/// Accumulates contact phases and motion patterns, with times as integer grid steps.
+pub(crate) struct Builder<'a> {
+    footholds: &'a Footholds,
+    common: Common,
+    yaw: f64,
+    /// Current contact position of each effector (world, ground point).
+    feet: Vec<Vector3<f64>>,
+    /// Grid step at which each effector's current stance began.
+    stance_start: Vec<usize>,
+    phases: Vec<Vec<ContactPhase>>,
+    patterns: Vec<(usize, PatternFrame)>,
+    via: Vec<ComViaPoint>,
+}
+
+impl<'a> Builder<'a> {
+    /// Every foot on its foothold at `start`, in stance from step 0.
+    pub fn new(footholds: &'a Footholds, common: Common, start: &GroundPose) -> Self {
+        let n = footholds.len();
+        Self {
+            footholds,
+            common,
+            yaw: start.yaw,
+            feet: footholds
+                .positions()
+                .iter()
+                .map(|p| start.to_world(p))
+                .collect(),
+            stance_start: vec![0; n],
+            phases: vec![Vec::new(); n],
+            patterns: Vec::new(),
+            via: Vec::new(),
+        }
+    }
+
+    fn time(&self, step: usize) -> f64 {
+        step as f64 * self.common.dt
+    }
+
+    /// Current contact positions (world, m).
+    pub fn feet(&self) -> &[Vector3<f64>] {
+        &self.feet
+    }
+
+    /// The centroid of the current contact positions (world, m).
+    pub fn centroid(&self) -> Vector3<f64> {
+        self.feet.iter().sum::<Vector3<f64>>() / self.feet.len() as f64
+    }
+
+    /// Effector `e` lifts off at `step`: its stance since the last touchdown ends.
+    pub fn lift(&mut self, e: usize, step: usize) -> Result<(), CentroidalError> {
+        let phase = ContactPhase::flat(
+            self.time(self.stance_start[e]),
+            self.time(step),
+            self.feet[e],
+            self.common.friction,
+        )?;
+        self.phases[e].push(phase);
+        Ok(())
+    }
+
+    /// Effector `e` touches down at `step`, moved by `displacement` (world, m).
+    pub fn land(&mut self, e: usize, step: usize, displacement: &Vector3<f64>) {
+        self.feet[e] += displacement;
+        self.stance_start[e] = step;
+    }
+
+    /// A motion pattern starts at `step`: frame at the current centroid, yaw = heading.
+    pub fn begin_pattern(&mut self, step: usize) -> Result<(), CentroidalError> {
+        let frame = PatternFrame::from_yaw(self.centroid(), self.yaw)?;
+        self.patterns.push((step, frame));
+        Ok(())
+    }
+
+    /// A CoM via point at `step` (world, m).
+    pub fn via(&mut self, step: usize, position: Vector3<f64>) {
+        self.via.push(ComViaPoint {
+            time: self.time(step),
+            position,
+        });
+    }
+
+    /// Closes every stance at `total + 1` steps (so the last sample, at `total`, is in
+    /// contact), the last pattern at `total`, and assembles the plan.
+    pub fn finish(
+        mut self,
+        kind: GaitKind,
+        total: usize,
+        start: GroundPose,
+        com_goal: Vector3<f64>,
+        swing_height: f64,
+    ) -> Result<GaitPlan, CentroidalError> {
+        for e in 0..self.feet.len() {
+            self.lift(e, total + 1)?;
+        }
+        let contacts = ContactPlan::new(
+            self.footholds
+                .names()
+                .iter()
+                .zip(std::mem::take(&mut self.phases))
+                .map(|(n, p)| EffectorContacts::new(n.clone(), p))
+                .collect::<Result<Vec<_>, _>>()?,
+        )?;
+        let count = self.patterns.len();
+        let patterns = MotionPatterns::new(
+            self.patterns
+                .iter()
+                .enumerate()
+                .map(|(k, (begin, frame))| {
+                    let end = self.patterns.get(k + 1).map_or(total, |(s, _)| *s);
+                    MotionPattern::new(self.time(*begin), self.time(end), *frame, k + 1 == count)
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+        )?;
+        let com_start = start.position + Vector3::new(0.0, 0.0, self.common.com_height);
+        Ok(GaitPlan::from_parts(GaitPlanParts {
+            kind,
+            contacts,
+            patterns,
+            grid: TimeGrid::new(0.0, self.common.dt)?,
+            duration: self.time(total),
+            start,
+            com_start,
+            com_goal,
+            com_via: self.via,
+            swing_height,
+        }))
+    }
+}

@@ -1,0 +1,185 @@
+//! Nominal footholds: effector names, their ground contact points in the robot's ground frame,
+//! and the swing order of a static walk.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::{CentroidalError, check};
+
+/// Solo12's foot frames, in the workspace's foot order (the order of the contact plans built
+/// from [`Footholds::solo12`]).
+pub const SOLO12_FOOT_NAMES: [&str; 4] = ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"];
+
+/// `|x|`, `|y|` of Solo12's standing footholds relative to the CoM's ground projection (m).
+pub const SOLO12_FOOTHOLD: [f64; 2] = [0.1946, 0.16891];
+
+/// Solo12's CoM height above the ground when standing (m).
+pub const SOLO12_COM_HEIGHT: f64 = 0.2125;
+
+/// Solo12's foot ball radius (m): the foot frame (ball centre) is this far above the ground
+/// contact point. Equal to `solo12_model::FOOT_RADIUS`.
+pub const SOLO12_FOOT_RADIUS: f64 = 0.016;
+
+/// Nominal footholds of a legged robot standing: one ground contact point per named effector,
+/// in the robot's ground frame (origin on the ground under the CoM, x along the heading, z up;
+/// see [`crate::gait`]), and the order in which a static walk swings them.
+///
+/// Contact plans built from these footholds list the effectors in this order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "FootholdsData")]
+pub struct Footholds {
+    names: Vec<String>,
+    positions: Vec<Vector3<f64>>,
+    swing_order: Vec<usize>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FootholdsData {
+    names: Vec<String>,
+    positions: Vec<Vector3<f64>>,
+    swing_order: Vec<usize>,
+}
+
+impl TryFrom<FootholdsData> for Footholds {
+    type Error = CentroidalError;
+    fn try_from(d: FootholdsData) -> Result<Self, Self::Error> {
+        let footholds = Self::new(d.names, d.positions)?;
+        check::length(footholds.len(), d.swing_order.len(), || {
+            "footholds, swing order".to_owned()
+        })?;
+        let mut seen = vec![false; footholds.len()];
+        for &k in &d.swing_order {
+            match seen.get_mut(k) {
+                Some(s) if !*s => *s = true,
+                _ => {
+                    return Err(CentroidalError::InvalidGaitSetting {
+                        what: "footholds, swing order entry".to_owned(),
+                        value: k as f64,
+                        requirement: format!("a permutation of 0..{}", footholds.len()),
+                    });
+                }
+            }
+        }
+        Ok(Self {
+            swing_order: d.swing_order,
+            ..footholds
+        })
+    }
+}
+
+impl Footholds {
+    /// Footholds `positions[k]` (ground points, robot's ground frame, m) of effectors
+    /// `names[k]`; the swing order is the order given (change it with
+    /// [`Footholds::with_swing_order`]).
+    ///
+    /// # Errors
+    /// [`CentroidalError::Empty`], [`CentroidalError::LengthMismatch`],
+    /// [`CentroidalError::NonFinite`], [`CentroidalError::DuplicateEffector`].
+    pub fn new(names: Vec<String>, positions: Vec<Vector3<f64>>) -> Result<Self, CentroidalError> {
+        if names.is_empty() {
+            return Err(CentroidalError::Empty {
+                what: "footholds".to_owned(),
+            });
+        }
+        check::length(names.len(), positions.len(), || {
+            "foothold positions".to_owned()
+        })?;
+        for (k, (n, p)) in names.iter().zip(&positions).enumerate() {
+            check::finite3(p, || format!("foothold {n}"))?;
+            if names[..k].contains(n) {
+                return Err(CentroidalError::DuplicateEffector { name: n.clone() });
+            }
+        }
+        let swing_order = (0..names.len()).collect();
+        Ok(Self {
+            names,
+            positions,
+            swing_order,
+        })
+    }
+
+    /// Solo12 standing: [`SOLO12_FOOT_NAMES`] at `(±0.1946, ±0.16891, 0)` (front +x, left +y,
+    /// ground points), swinging front left, hind right, front right, hind left.
+    #[must_use]
+    pub fn solo12() -> Self {
+        let [x, y] = SOLO12_FOOTHOLD;
+        let signs = [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)];
+        Self {
+            names: SOLO12_FOOT_NAMES.iter().map(|n| (*n).to_owned()).collect(),
+            positions: signs
+                .iter()
+                .map(|(sx, sy)| Vector3::new(sx * x, sy * y, 0.0))
+                .collect(),
+            // FL, HR, FR, HL in the order FL FR HL HR.
+            swing_order: vec![0, 3, 1, 2],
+        }
+    }
+
+    /// These footholds swinging in the order of `names` (each effector exactly once).
+    ///
+    /// # Errors
+    /// [`CentroidalError::LengthMismatch`], [`CentroidalError::UnknownEffector`],
+    /// [`CentroidalError::DuplicateEffector`].
+    pub fn with_swing_order(mut self, names: &[&str]) -> Result<Self, CentroidalError> {
+        check::length(self.len(), names.len(), || "swing order".to_owned())?;
+        let mut order = Vec::with_capacity(names.len());
+        for (k, name) in names.iter().enumerate() {
+            let e = self
+                .index(name)
+                .ok_or_else(|| CentroidalError::UnknownEffector {
+                    name: (*name).to_owned(),
+                })?;
+            if names[..k].contains(name) {
+                return Err(CentroidalError::DuplicateEffector {
+                    name: (*name).to_owned(),
+                });
+            }
+            order.push(e);
+        }
+        self.swing_order = order;
+        Ok(self)
+    }
+
+    /// Number of effectors.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Always `false`: footholds hold at least one effector.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+
+    /// The effector names, in plan order.
+    #[must_use]
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The nominal ground contact points (robot's ground frame, m), in plan order.
+    #[must_use]
+    pub fn positions(&self) -> &[Vector3<f64>] {
+        &self.positions
+    }
+
+    /// The swing order as indices into [`Footholds::names`].
+    #[must_use]
+    pub fn swing_order(&self) -> &[usize] {
+        &self.swing_order
+    }
+
+    /// The index of effector `name`, if present.
+    #[must_use]
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    /// The centroid of the footholds (robot's ground frame, m).
+    #[must_use]
+    pub fn centroid(&self) -> Vector3<f64> {
+        self.positions.iter().sum::<Vector3<f64>>() / self.len() as f64
+    }
+}

@@ -1,0 +1,175 @@
+//! Jumps: every foot takes off and lands together.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use super::build::{Builder, Common, check_sequence, grid_steps, in_range};
+use super::plan::{GaitKind, GaitPlan, GroundPose};
+use super::{Footholds, PLAN_DT, SOLO12_COM_HEIGHT};
+use crate::{CentroidalError, GRAVITY};
+
+/// The longest jump (m): a ballistic flight of 0.2 s covers 0.3 m at 1.5 m/s, about as fast as
+/// Solo12's legs (2.7 N·m) push its 2.5 kg horizontally in a few tenths of a second.
+pub const MAX_JUMP_DISTANCE: f64 = 0.3;
+
+/// Settings of a sequence of jumps. Plain data; checked once by [`Jump::new`].
+///
+/// A jump is an all-feet ground phase of `ground_duration` (landing of the previous jump,
+/// then push-off) followed by a flight of `flight_duration`; after the last landing all feet
+/// stand for `final_stance`. Durations are whole multiples of `dt`. A field missing from a
+/// file takes its default.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct JumpSettings {
+    /// Horizontal distance of each jump, along its direction (m). Default 0.1, in
+    /// `[0, MAX_JUMP_DISTANCE]` (0 jumps in place). Longer needs more horizontal push-off.
+    pub distance: f64,
+    /// Flight time (s). Default 0.2: a ballistic rise of `g T²/8 ≈ 0.05` m, lift-off speed
+    /// `g T/2 ≈ 1` m/s (about 36 N of total push over 0.1 m of leg extension, well within
+    /// Solo12's 2.7 N·m torques). Longer flights need quadratically higher jumps.
+    pub flight_duration: f64,
+    /// All-feet ground phase before each take-off (s). Default 0.8. Longer leaves more time to
+    /// absorb the landing and prepare the next push.
+    pub ground_duration: f64,
+    /// All-feet stance after the last landing (s). Default 1.0 (10 jumps: 11.0 s, the paper's
+    /// jump tests). Longer lets the robot settle to rest.
+    pub final_stance: f64,
+    /// Foot apex height during flight, above the higher of take-off and landing points (m).
+    /// Default 0.05, in `[0, 0.2]`: about the body's ballistic rise, so the legs keep their
+    /// shape in the air.
+    pub swing_height: f64,
+    /// CoM height above the ground at the start and goal (m). Default 0.2125 (Solo12 standing).
+    pub com_height: f64,
+    /// Coulomb friction coefficient of every contact. Default 0.5 (momentumopt's Solo12
+    /// setting); higher allows larger tangential push-off forces.
+    pub friction: f64,
+    /// Planning grid step (s). Default 0.01 ([`PLAN_DT`]).
+    pub dt: f64,
+}
+
+impl Default for JumpSettings {
+    fn default() -> Self {
+        Self {
+            distance: 0.1,
+            flight_duration: 0.2,
+            ground_duration: 0.8,
+            final_stance: 1.0,
+            swing_height: 0.05,
+            com_height: SOLO12_COM_HEIGHT,
+            friction: 0.5,
+            dt: PLAN_DT,
+        }
+    }
+}
+
+/// A jump generator: checked settings and footholds. Build plans of any number of jumps with
+/// [`Jump::plan`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Jump {
+    settings: JumpSettings,
+    footholds: Footholds,
+    common: Common,
+    ground: usize,
+    flight: usize,
+    final_stance: usize,
+}
+
+impl Jump {
+    /// A generator with `settings` for a robot standing on `footholds`.
+    ///
+    /// # Errors
+    /// [`CentroidalError::NonFinite`], [`CentroidalError::NonPositiveTimeStep`], or
+    /// [`CentroidalError::InvalidGaitSetting`] for a setting outside its documented range
+    /// (durations not positive whole multiples of `dt`, a jump longer than
+    /// [`MAX_JUMP_DISTANCE`], …).
+    pub fn new(settings: JumpSettings, footholds: Footholds) -> Result<Self, CentroidalError> {
+        let s = settings;
+        let common = Common::new(s.dt, s.com_height, s.friction)?;
+        in_range("distance", s.distance, 0.0, MAX_JUMP_DISTANCE)?;
+        in_range("swing_height", s.swing_height, 0.0, 0.2)?;
+        Ok(Self {
+            ground: grid_steps("ground_duration", s.ground_duration, s.dt)?,
+            flight: grid_steps("flight_duration", s.flight_duration, s.dt)?,
+            final_stance: grid_steps("final_stance", s.final_stance, s.dt)?,
+            settings,
+            footholds,
+            common,
+        })
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn settings(&self) -> &JumpSettings {
+        &self.settings
+    }
+
+    /// The footholds.
+    #[must_use]
+    pub fn footholds(&self) -> &Footholds {
+        &self.footholds
+    }
+
+    /// Duration of one jump (s): `ground + flight`, 1.0 s with the defaults.
+    #[must_use]
+    pub fn jump_duration(&self) -> f64 {
+        (self.ground + self.flight) as f64 * self.common.dt
+    }
+
+    /// Duration of `jumps` jumps (s): `jumps · (ground + flight) + final_stance`.
+    #[must_use]
+    pub fn duration(&self, jumps: usize) -> f64 {
+        // In f64: exact for any realistic count, and no overflow for absurd ones.
+        let period = (self.ground + self.flight) as f64;
+        (jumps as f64 * period + self.final_stance as f64) * self.common.dt
+    }
+
+    /// One jump per entry of `directions` (rad, in the heading frame of `start`; see
+    /// [`crate::gait`]), starting from the footholds placed at `start`.
+    ///
+    /// Jump `k` starts at `T_k = k · (ground + flight)`; every foot lifts off at
+    /// `T_k + ground` and lands at `T_{k+1}`, moved by `distance · (cos(yaw + d_k),
+    /// sin(yaw + d_k), 0)`. Its motion pattern covers `[T_k, T_{k+1})` (the last one until the
+    /// end), with its frame at the centroid of the footholds at `T_k`, yaw = heading. One CoM
+    /// via point per jump at mid-flight: above the midpoint of the take-off and landing
+    /// centroids, at the CoM height plus the ballistic rise `g T²/8`.
+    ///
+    /// # Errors
+    /// [`CentroidalError::Empty`] without directions, [`CentroidalError::NonFinite`] for a
+    /// non-finite direction or start pose.
+    pub fn plan(
+        &self,
+        start: &GroundPose,
+        directions: &[f64],
+    ) -> Result<GaitPlan, CentroidalError> {
+        check_sequence(start, directions, "jumps")?;
+        let mut b = Builder::new(&self.footholds, self.common, start);
+        let flight = self.settings.flight_duration;
+        let rise = -GRAVITY.z * flight * flight / 8.0;
+        let height = Vector3::new(0.0, 0.0, self.common.com_height);
+        let mut travelled = Vector3::zeros();
+        let mut t = 0;
+        for &direction in directions {
+            b.begin_pattern(t)?;
+            let hop = start.travel(direction) * self.settings.distance;
+            let takeoff = t + self.ground;
+            let landing = takeoff + self.flight;
+            for e in 0..self.footholds.len() {
+                b.lift(e, takeoff)?;
+                b.land(e, landing, &hop);
+            }
+            let apex = b.centroid() - hop * 0.5 + height + Vector3::new(0.0, 0.0, rise);
+            b.via(takeoff + self.flight / 2, apex);
+            travelled += hop;
+            t = landing;
+        }
+        let total = t + self.final_stance;
+        let goal = start.position + travelled + height;
+        b.finish(
+            GaitKind::Jump,
+            total,
+            *start,
+            goal,
+            self.settings.swing_height,
+        )
+    }
+}

@@ -1,0 +1,182 @@
+//! Static walk: one foot in swing at a time, one cycle = one step of every foot.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use super::build::{Builder, Common, check_sequence, grid_steps, in_range, positive};
+use super::plan::{GaitKind, GaitPlan, GroundPose};
+use super::{Footholds, PLAN_DT, SOLO12_COM_HEIGHT};
+use crate::CentroidalError;
+
+/// The longest step of a static-walk cycle (m): each foot moves at most this far per cycle.
+/// Solo12's foot reaches about 0.22 m horizontally from under its hip at standing height (leg
+/// length limit 0.3 m, hip 0.2 m up); a foot that lags one step behind the CoM, half a step
+/// either side of its nominal foothold, keeps a margin up to this length.
+pub const MAX_STEP_LENGTH: f64 = 0.15;
+
+/// Settings of a static walk. Plain data; checked once by [`StaticWalk::new`].
+///
+/// A cycle is, for each foot in the footholds' swing order, an all-feet stance of
+/// `stance_duration` then that foot's swing of `swing_duration`; after the last cycle all feet
+/// stand for `final_stance`. Durations are whole multiples of `dt`. A field missing from a
+/// file takes its default.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WalkSettings {
+    /// How far each foot (and the CoM) moves per cycle, along the cycle's direction (m).
+    /// Default 0.06, in `[0, MAX_STEP_LENGTH]`. Longer steps cover ground faster but move the
+    /// feet further from under the hips and the CoM further between support triangles.
+    pub step_length: f64,
+    /// Swing apex height above the higher of lift-off and touchdown (m). Default 0.05,
+    /// in `(0, 0.2]`. Higher clears more obstacles but asks more of the knees in a short swing.
+    pub swing_height: f64,
+    /// All-feet stance before each swing (s). Default 0.1. Longer gives the CoM more time to
+    /// shift over the next support triangle (a more static walk) at the cost of speed.
+    pub stance_duration: f64,
+    /// Swing of one foot (s). Default 0.25. Shorter swings are faster but need larger foot
+    /// accelerations.
+    pub swing_duration: f64,
+    /// All-feet stance after the last cycle (s). Default 0.1 (the paper's 14.1 s and 70.1 s
+    /// totals). Longer lets the robot settle to rest.
+    pub final_stance: f64,
+    /// CoM height above the ground at the start and goal (m). Default 0.2125 (Solo12 standing).
+    pub com_height: f64,
+    /// Coulomb friction coefficient of every contact. Default 0.5 (momentumopt's Solo12
+    /// setting); higher allows larger tangential forces.
+    pub friction: f64,
+    /// Planning grid step (s). Default 0.01 ([`PLAN_DT`]).
+    pub dt: f64,
+}
+
+impl Default for WalkSettings {
+    fn default() -> Self {
+        Self {
+            step_length: 0.06,
+            swing_height: 0.05,
+            stance_duration: 0.1,
+            swing_duration: 0.25,
+            final_stance: 0.1,
+            com_height: SOLO12_COM_HEIGHT,
+            friction: 0.5,
+            dt: PLAN_DT,
+        }
+    }
+}
+
+/// A static-walk generator: checked settings and footholds. Build plans of any number of
+/// cycles with [`StaticWalk::plan`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct StaticWalk {
+    settings: WalkSettings,
+    footholds: Footholds,
+    common: Common,
+    stance: usize,
+    swing: usize,
+    final_stance: usize,
+}
+
+impl StaticWalk {
+    /// A generator with `settings` for a robot standing on `footholds`.
+    ///
+    /// # Errors
+    /// [`CentroidalError::NonFinite`], [`CentroidalError::NonPositiveTimeStep`], or
+    /// [`CentroidalError::InvalidGaitSetting`] for a setting outside its documented range
+    /// (durations not positive whole multiples of `dt`, a step longer than
+    /// [`MAX_STEP_LENGTH`], …).
+    pub fn new(settings: WalkSettings, footholds: Footholds) -> Result<Self, CentroidalError> {
+        let s = settings;
+        let common = Common::new(s.dt, s.com_height, s.friction)?;
+        in_range("step_length", s.step_length, 0.0, MAX_STEP_LENGTH)?;
+        positive("swing_height", s.swing_height)?;
+        in_range("swing_height", s.swing_height, 0.0, 0.2)?;
+        Ok(Self {
+            stance: grid_steps("stance_duration", s.stance_duration, s.dt)?,
+            swing: grid_steps("swing_duration", s.swing_duration, s.dt)?,
+            final_stance: grid_steps("final_stance", s.final_stance, s.dt)?,
+            settings,
+            footholds,
+            common,
+        })
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn settings(&self) -> &WalkSettings {
+        &self.settings
+    }
+
+    /// The footholds.
+    #[must_use]
+    pub fn footholds(&self) -> &Footholds {
+        &self.footholds
+    }
+
+    fn cycle_steps(&self) -> usize {
+        self.footholds.len() * (self.stance + self.swing)
+    }
+
+    /// Duration of one cycle (s): `n_feet · (stance + swing)`, 1.4 s with the defaults.
+    #[must_use]
+    pub fn cycle_duration(&self) -> f64 {
+        self.cycle_steps() as f64 * self.common.dt
+    }
+
+    /// Duration of a walk of `cycles` cycles (s): `cycles · cycle + final_stance`.
+    #[must_use]
+    pub fn duration(&self, cycles: usize) -> f64 {
+        // In f64: exact for any realistic count, and no overflow for absurd ones.
+        (cycles as f64 * self.cycle_steps() as f64 + self.final_stance as f64) * self.common.dt
+    }
+
+    /// A walk of one cycle per entry of `directions` (rad, in the heading frame of `start`;
+    /// see [`crate::gait`]), starting from the footholds placed at `start`.
+    ///
+    /// Each cycle `k` starts at `T_k = k · cycle` with every foot on the ground and moves every
+    /// foot by the step vector `step_length · (cos(yaw + d_k), sin(yaw + d_k), 0)`. Its motion
+    /// pattern covers `[T_k, T_{k+1})` (the last one until the end), with its frame at the
+    /// centroid of the footholds at `T_k`, yaw = heading. One CoM via point per step at
+    /// mid-swing: halfway between the centroid of all footholds and that of the supporting
+    /// ones, at the CoM height.
+    ///
+    /// # Errors
+    /// [`CentroidalError::Empty`] without directions, [`CentroidalError::NonFinite`] for a
+    /// non-finite direction or start pose.
+    pub fn plan(
+        &self,
+        start: &GroundPose,
+        directions: &[f64],
+    ) -> Result<GaitPlan, CentroidalError> {
+        check_sequence(start, directions, "walk cycles")?;
+        let mut b = Builder::new(&self.footholds, self.common, start);
+        let lift_height = Vector3::new(0.0, 0.0, self.common.com_height);
+        let n = self.footholds.len();
+        let mut travelled = Vector3::zeros();
+        let mut t = 0;
+        for &direction in directions {
+            b.begin_pattern(t)?;
+            let step = start.travel(direction) * self.settings.step_length;
+            for &e in self.footholds.swing_order() {
+                let lift = t + self.stance;
+                let touchdown = lift + self.swing;
+                b.lift(e, lift)?;
+                if n > 1 {
+                    let all = b.centroid();
+                    let support = (all * n as f64 - b.feet()[e]) / (n - 1) as f64;
+                    b.via(lift + self.swing / 2, (all + support) * 0.5 + lift_height);
+                }
+                b.land(e, touchdown, &step);
+                t = touchdown;
+            }
+            travelled += step;
+        }
+        let total = t + self.final_stance;
+        let goal = start.position + travelled + lift_height;
+        b.finish(
+            GaitKind::StaticWalk,
+            total,
+            *start,
+            goal,
+            self.settings.swing_height,
+        )
+    }
+}
