@@ -1,5 +1,6 @@
 //! The crate's one error type.
 
+use faer::traits::pulp::Arch;
 use thiserror::Error;
 
 /// Everything that can go wrong on bad input: sizes, non-finite values, settings, and files.
@@ -142,6 +143,16 @@ pub(crate) fn check_len(what: &'static str, got: usize, expected: usize) -> Resu
 }
 
 pub(crate) fn check_finite_f64(what: &'static str, x: &[f64]) -> Result<(), NetError> {
+    // A branch-free pass (NaN and ±∞ have all exponent bits set), vectorized through the
+    // runtime dispatch; the search for the index only runs when something is wrong.
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    let bad = Arch::new().dispatch(|| {
+        x.iter()
+            .fold(false, |bad, v| bad | (v.to_bits() & EXPONENT == EXPONENT))
+    });
+    if !bad {
+        return Ok(());
+    }
     match x.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(index) => Err(NetError::NonFinite { what, index }),

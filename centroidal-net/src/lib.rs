@@ -76,11 +76,15 @@
 //! # Ok::<(), centroidal_net::NetError>(())
 //! ```
 
+mod activation;
+mod adam;
 mod dataset;
+mod dense;
 mod error;
 pub mod features;
 mod mlp;
 mod network;
+mod noise;
 mod normalization;
 mod planner;
 mod scalar;

@@ -20,88 +20,9 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+pub use crate::activation::Activation;
 use crate::error::{NetError, check_len};
 use crate::scalar::Scalar;
-
-/// Activation function of a layer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-#[non_exhaustive]
-pub enum Activation {
-    /// Identity, `σ(z) = z` (the output layer).
-    Linear,
-    /// `σ(z) = max(z, 0)`; derivative taken as 0 at `z = 0` (PyTorch's convention).
-    Relu,
-    /// `σ(z) = z / (1 + |z|)`, derivative `1 / (1 + |z|)²`.
-    Softsign,
-    /// `σ(z) = tanh z`, derivative `1 − tanh² z`.
-    Tanh,
-}
-
-impl Activation {
-    /// The lowercase name used in files (`"linear"`, `"relu"`, `"softsign"`, `"tanh"`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Activation::Linear => "linear",
-            Activation::Relu => "relu",
-            Activation::Softsign => "softsign",
-            Activation::Tanh => "tanh",
-        }
-    }
-
-    /// Parses [`Activation::name`].
-    pub fn from_name(name: &str) -> Option<Self> {
-        match name {
-            "linear" => Some(Activation::Linear),
-            "relu" => Some(Activation::Relu),
-            "softsign" => Some(Activation::Softsign),
-            "tanh" => Some(Activation::Tanh),
-            _ => None,
-        }
-    }
-
-    #[inline(always)]
-    fn apply<T: Scalar>(self, z: T) -> T {
-        match self {
-            Activation::Linear => z,
-            Activation::Relu => {
-                if z > T::zero_() {
-                    z
-                } else {
-                    T::zero_()
-                }
-            }
-            Activation::Softsign => z / (T::one_() + z.abs_()),
-            Activation::Tanh => z.tanh_(),
-        }
-    }
-
-    /// Derivative from the pre-activation `z` and the activation `a = σ(z)`.
-    #[inline(always)]
-    fn derivative<T: Scalar>(self, z: T, a: T) -> T {
-        match self {
-            Activation::Linear => T::one_(),
-            Activation::Relu => {
-                if z > T::zero_() {
-                    T::one_()
-                } else {
-                    T::zero_()
-                }
-            }
-            Activation::Softsign => {
-                let d = T::one_() + z.abs_();
-                T::one_() / (d * d)
-            }
-            Activation::Tanh => T::one_() - a * a,
-        }
-    }
-
-    fn apply_slice<T: Scalar>(self, z: &[T], a: &mut [T]) {
-        for (a, &z) in a.iter_mut().zip(z) {
-            *a = self.apply(z);
-        }
-    }
-}
 
 /// One dense layer: its width (number of outputs) and activation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -358,12 +279,8 @@ impl<T: Scalar> Mlp<T> {
             } else {
                 &mut b[..o.fan_out]
             };
-            T::dense(ws_arch, w, bias, input, out);
-            if o.activation != Activation::Linear {
-                for yj in out.iter_mut() {
-                    *yj = o.activation.apply(*yj);
-                }
-            }
+            T::dense(ws_arch, w, bias, input, out)?;
+            o.activation.apply_in_place(ws_arch, out);
             if li + 1 < n {
                 std::mem::swap(a, b);
             }
@@ -426,8 +343,11 @@ impl<T: Scalar> Mlp<T> {
             let xin = MatRef::from_column_major_slice(input, o.fan_in, n);
             let zm = MatMut::from_column_major_slice_mut(z, o.fan_out, n);
             matmul(zm, Accum::Add, wt.transpose(), xin, T::one_(), Par::Seq);
-            o.activation
-                .apply_slice(&ws.z[li][..o.fan_out * n], &mut rest[0][..o.fan_out * n]);
+            o.activation.apply_slice(
+                ws.arch,
+                &ws.z[li][..o.fan_out * n],
+                &mut rest[0][..o.fan_out * n],
+            );
         }
         Ok(())
     }
@@ -464,9 +384,7 @@ impl<T: Scalar> Mlp<T> {
                 let z = &ws.z[li][..o.fan_out * n];
                 let a = &ws.a[li][..o.fan_out * n];
                 let d = &mut ws.da[li][..o.fan_out * n];
-                for ((d, &z), &a) in d.iter_mut().zip(z).zip(a) {
-                    *d *= o.activation.derivative(z, a);
-                }
+                o.activation.scale_by_derivative(ws.arch, z, a, d);
             }
             let dz = &ws.da[li][..o.fan_out * n];
             // db = Σ_samples dZ.
@@ -532,11 +450,19 @@ pub struct Workspace<T: Scalar> {
     b: Vec<T>,
 }
 
+impl<T: Scalar> Workspace<T> {
+    /// The instruction set detected when the workspace was built.
+    pub(crate) fn arch(&self) -> Arch {
+        self.arch
+    }
+}
+
 /// Reusable buffers for batched passes: per layer the pre-activations, activations and
 /// activation gradients of up to `max_batch` samples.
 #[derive(Clone, Debug)]
 pub struct BatchWorkspace<T: Scalar> {
     max_batch: usize,
+    arch: Arch,
     widths: Vec<usize>,
     z: Vec<Vec<T>>,
     a: Vec<Vec<T>>,
@@ -555,6 +481,7 @@ impl<T: Scalar> BatchWorkspace<T> {
         };
         BatchWorkspace {
             max_batch,
+            arch: Arch::new(),
             z: mk(),
             a: mk(),
             da: mk(),

@@ -1,6 +1,8 @@
 //! The centroidal network: an [`Mlp`] wrapped in the input and output standardisations it was
 //! trained with, and tagged with the feature-layout version of its inputs.
 
+use faer::traits::pulp::Arch;
+
 use crate::error::{NetError, check_finite_f64, check_len};
 use crate::features::FEATURE_LAYOUT_VERSION;
 use crate::mlp::{Mlp, Workspace};
@@ -14,6 +16,9 @@ pub struct CentroidalNet<T: Scalar = f32> {
     mlp: Mlp<T>,
     input_norm: Standardization,
     output_norm: Standardization,
+    /// `1/σ_in`, so that standardising an input is a multiplication (derived from
+    /// `input_norm`).
+    input_inv_std: Vec<f64>,
     feature_layout_version: u32,
 }
 
@@ -33,12 +38,12 @@ impl<T: Scalar> CentroidalNet<T> {
             output_norm.dim(),
             mlp.output_dim(),
         )?;
-        Ok(CentroidalNet {
+        Ok(CentroidalNet::from_parts_unchecked_version(
             mlp,
             input_norm,
             output_norm,
-            feature_layout_version: FEATURE_LAYOUT_VERSION,
-        })
+            FEATURE_LAYOUT_VERSION,
+        ))
     }
 
     /// The MLP (operating on standardised values).
@@ -82,6 +87,10 @@ impl<T: Scalar> CentroidalNet<T> {
 
     /// Single-sample prediction in physical units; allocation-free. Errors on wrong sizes and
     /// on non-finite inputs.
+    ///
+    /// The input is standardised in `f64` as `x̂ = T((x − μ) · σ⁻¹)` (with `σ⁻¹` computed once,
+    /// when the network is built), the MLP runs in `T`, and the output is mapped back as
+    /// `y = f64(ŷ) · σ_out + μ_out`.
     pub fn predict(
         &self,
         ws: &mut NetWorkspace<T>,
@@ -89,14 +98,50 @@ impl<T: Scalar> CentroidalNet<T> {
         output: &mut [f64],
     ) -> Result<(), NetError> {
         check_len("input", input.len(), self.input_dim())?;
+        check_finite_f64("input", input)?;
+        self.standardize_input(ws.mlp.arch(), 0, input, &mut ws.x)?;
+        self.predict_standardized(ws, output)
+    }
+
+    /// Writes the standardised values of input columns `start..start + src.len()` into
+    /// `dst` (same length as `src`), as [`CentroidalNet::predict`] does.
+    pub(crate) fn standardize_input(
+        &self,
+        simd: Arch,
+        start: usize,
+        src: &[f64],
+        dst: &mut [T],
+    ) -> Result<(), NetError> {
+        check_len("standardised input", dst.len(), src.len())?;
+        let end = start + src.len();
+        let (Some(mean), Some(inv)) = (
+            self.input_norm.mean.get(start..end),
+            self.input_inv_std.get(start..end),
+        ) else {
+            return Err(NetError::SizeMismatch {
+                what: "input columns",
+                got: end,
+                expected: self.input_dim(),
+            });
+        };
+        simd.dispatch(|| {
+            for (((x, &v), &m), &iv) in dst.iter_mut().zip(src).zip(mean).zip(inv) {
+                *x = T::from_f64((v - m) * iv);
+            }
+        });
+        Ok(())
+    }
+
+    /// The prediction for the standardised input already in `ws` (see
+    /// [`NetWorkspace::input_mut`]), in physical units.
+    pub(crate) fn predict_standardized(
+        &self,
+        ws: &mut NetWorkspace<T>,
+        output: &mut [f64],
+    ) -> Result<(), NetError> {
         check_len("output", output.len(), self.output_dim())?;
         check_len("workspace input", ws.x.len(), self.input_dim())?;
         check_len("workspace output", ws.y.len(), self.output_dim())?;
-        check_finite_f64("input", input)?;
-        let n = &self.input_norm;
-        for (((x, &v), &m), &s) in ws.x.iter_mut().zip(input).zip(&n.mean).zip(&n.std) {
-            *x = T::from_f64((v - m) / s);
-        }
         self.mlp.forward_one(&mut ws.mlp, &ws.x, &mut ws.y)?;
         let o = &self.output_norm;
         for (((out, &y), &m), &s) in output.iter_mut().zip(&ws.y).zip(&o.mean).zip(&o.std) {
@@ -111,12 +156,9 @@ impl<T: Scalar> CentroidalNet<T> {
         check_len("batch input", input.len(), n * self.input_dim())?;
         check_finite_f64("batch input", input)?;
         let d = self.input_dim();
-        let nm = &self.input_norm;
-        let mut x = Vec::with_capacity(input.len());
-        for row in input.chunks_exact(d) {
-            for ((&v, &m), &s) in row.iter().zip(&nm.mean).zip(&nm.std) {
-                x.push(T::from_f64((v - m) / s));
-            }
+        let mut x = vec![T::zero_(); input.len()];
+        for (dst, row) in x.chunks_exact_mut(d).zip(input.chunks_exact(d)) {
+            self.standardize_input(Arch::new(), 0, row, dst)?;
         }
         let y = self.mlp.forward_batch(&x, n)?;
         let o = &self.output_norm;
@@ -137,6 +179,7 @@ impl<T: Scalar> CentroidalNet<T> {
         feature_layout_version: u32,
     ) -> Self {
         CentroidalNet {
+            input_inv_std: input_norm.std.iter().map(|s| 1.0 / s).collect(),
             mlp,
             input_norm,
             output_norm,
@@ -151,4 +194,16 @@ pub struct NetWorkspace<T: Scalar = f32> {
     mlp: Workspace<T>,
     x: Vec<T>,
     y: Vec<T>,
+}
+
+impl<T: Scalar> NetWorkspace<T> {
+    /// The MLP's (standardised) input buffer.
+    pub(crate) fn input_mut(&mut self) -> &mut [T] {
+        &mut self.x
+    }
+
+    /// The instruction set detected when the workspace was built.
+    pub(crate) fn arch(&self) -> Arch {
+        self.mlp.arch()
+    }
 }

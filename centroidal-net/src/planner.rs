@@ -154,14 +154,41 @@ impl FeatureEncoder {
             let (q, v) = history(s);
             encode_state(l, &frame, q, v, &mut out[s * sd..(s + 1) * sd])?;
         }
-        let e_n = l.n_effectors;
         let c0 = l.contact_columns().start;
-        let block = WINDOW_SAMPLES * e_n * CONTACT_ENTRIES;
-        let src = &self.contacts[i * e_n * CONTACT_ENTRIES..][..block];
-        // Rᵀ and the origin once; then 9 multiply-adds per contact row.
+        let block = WINDOW_SAMPLES * self.row_len();
+        self.contact_rows_local(&frame, i, &mut out[c0..c0 + block])?;
+        out[l.flag_column()] = if last { LAST_PATTERN_FLAG } else { 0.0 };
+        Ok(())
+    }
+}
+
+impl FeatureEncoder {
+    /// Entries per contact-table row: `CONTACT_ENTRIES` per effector.
+    fn row_len(&self) -> usize {
+        self.layout.n_effectors * CONTACT_ENTRIES
+    }
+
+    /// Contact-table rows `first..first + dst.len() / row_len` (row `r` is grid instant
+    /// `r − WINDOW_BACK`, so the window of instant `i` is rows `i..i + WINDOW_SAMPLES`) moved
+    /// into `frame`: locations `Rᵀ (p − o)`, times unchanged.
+    fn contact_rows_local(
+        &self,
+        frame: &Isometry3<f64>,
+        first: usize,
+        dst: &mut [f64],
+    ) -> Result<(), NetError> {
+        let start = first * self.row_len();
+        let Some(src) = self.contacts.get(start..start + dst.len()) else {
+            return Err(NetError::SizeMismatch {
+                what: "contact-table rows",
+                got: start + dst.len(),
+                expected: self.contacts.len(),
+            });
+        };
+        // Rᵀ and the origin once; then 9 multiply-adds per contact entry.
         let rt = frame.rotation.to_rotation_matrix().into_inner().transpose();
         let o = frame.translation.vector;
-        for (dst, row) in out[c0..c0 + block]
+        for (dst, row) in dst
             .chunks_exact_mut(CONTACT_ENTRIES)
             .zip(src.chunks_exact(CONTACT_ENTRIES))
         {
@@ -171,9 +198,25 @@ impl FeatureEncoder {
             }
             dst[3] = row[3];
         }
-        out[l.flag_column()] = if last { LAST_PATTERN_FLAG } else { 0.0 };
         Ok(())
     }
+}
+
+/// The planner's features of the current motion pattern, kept from one step to the next.
+///
+/// Within a pattern the frame is fixed, so a state's encoding does not change as it ages in
+/// the history, and the contact window only gains one row per step: a step encodes the
+/// newest state and moves the newest contact row into the frame, instead of 10 states (with
+/// their roll-pitch-yaw trigonometry) and 101 rows. A new pattern (or a reset) encodes all.
+#[derive(Clone, Debug)]
+struct FeatureCache {
+    /// Pattern (frame, last flag) the entries are encoded in and the step they are valid
+    /// for; `None` after a reset.
+    valid_for: Option<((Isometry3<f64>, bool), usize)>,
+    /// Encoded states, slot `k` holding the state of the planner's ring slot `k`.
+    history: Vec<f64>,
+    /// Local contact-table rows, row `r` in slot `r mod WINDOW_SAMPLES`.
+    window: Vec<f64>,
 }
 
 /// How a rollout went: a numerical outcome, not an error.
@@ -209,7 +252,7 @@ pub struct LearnedPlanner<T: Scalar = f32> {
     net: CentroidalNet<T>,
     ws: NetWorkspace<T>,
     encoder: FeatureEncoder,
-    features: Vec<f64>,
+    cache: FeatureCache,
     prediction: [f64; OUTPUT_DIM],
     /// Ring buffer of `HISTORY_STEPS` states, `nq` then `nv` each.
     ring_q: Vec<f64>,
@@ -250,7 +293,11 @@ impl<T: Scalar> LearnedPlanner<T> {
         let n = encoder.n_steps();
         Ok(LearnedPlanner {
             ws: net.workspace(),
-            features: vec![0.0; l.width()],
+            cache: FeatureCache {
+                valid_for: None,
+                history: vec![0.0; HISTORY_STEPS * l.step_dim()],
+                window: vec![0.0; WINDOW_SAMPLES * l.n_effectors * CONTACT_ENTRIES],
+            },
             prediction: [0.0; OUTPUT_DIM],
             ring_q: vec![0.0; HISTORY_STEPS * l.nq],
             ring_v: vec![0.0; HISTORY_STEPS * l.nv],
@@ -310,6 +357,7 @@ impl<T: Scalar> LearnedPlanner<T> {
         }
         self.head = 0;
         self.step = 0;
+        self.cache.valid_for = None;
         self.q.copy_from_slice(q0);
         self.v.copy_from_slice(v0);
         self.qs[0].copy_from_slice(q0);
@@ -326,18 +374,81 @@ impl<T: Scalar> LearnedPlanner<T> {
     /// Features and prediction at the current step (no kinematics): returns the prediction in
     /// the current pattern's local frame. Allocation-free. This is the planner's own per-step
     /// cost.
+    ///
+    /// The features are those of [`FeatureEncoder::encode`] (bit for bit), updated
+    /// incrementally within a motion pattern (see the module docs), and standardised straight
+    /// into the network's input.
     pub fn predict(&mut self) -> Result<&[f64; OUTPUT_DIM], NetError> {
         let l = *self.encoder.layout();
-        let (nq, nv, head) = (l.nq, l.nv, self.head);
-        let (rq, rv) = (&self.ring_q, &self.ring_v);
-        // Slot of history entry s (0 = oldest): the ring's head is the oldest.
-        let hist = |s: usize| {
-            let k = (head + s) % HISTORY_STEPS;
-            (&rq[k * nq..(k + 1) * nq], &rv[k * nv..(k + 1) * nv])
+        let (nq, nv, sd) = (l.nq, l.nv, l.step_dim());
+        let i = self.step;
+        let Some(&pattern) = self.encoder.pattern(i) else {
+            return Err(NetError::SizeMismatch {
+                what: "step index (beyond the encoder's grid)",
+                got: i,
+                expected: self.encoder.n_steps(),
+            });
         };
-        self.encoder.encode(self.step, hist, &mut self.features)?;
+        let (frame, last) = pattern;
+        let re = self.encoder.row_len();
+        let cache = &mut self.cache;
+        let (rq, rv) = (&self.ring_q, &self.ring_v);
+        let mut encode = |k: usize| {
+            let out = &mut cache.history[k * sd..(k + 1) * sd];
+            encode_state(
+                &l,
+                &frame,
+                &rq[k * nq..(k + 1) * nq],
+                &rv[k * nv..(k + 1) * nv],
+                out,
+            )?;
+            check_finite_f64("features (encoded state)", out)
+        };
+        // The ring's head is the oldest state; the newest is the one the last step pushed.
+        let newest = (self.head + HISTORY_STEPS - 1) % HISTORY_STEPS;
+        let incremental = matches!(
+            cache.valid_for,
+            Some((p, at)) if p == pattern && (at == i || at + 1 == i)
+        );
+        cache.valid_for = None;
+        if incremental {
+            encode(newest)?;
+        } else {
+            for k in 0..HISTORY_STEPS {
+                encode(k)?;
+            }
+        }
+        let rows = if incremental {
+            i + WINDOW_SAMPLES - 1..i + WINDOW_SAMPLES
+        } else {
+            i..i + WINDOW_SAMPLES
+        };
+        for r in rows {
+            let slot = &mut cache.window[(r % WINDOW_SAMPLES) * re..][..re];
+            self.encoder.contact_rows_local(&frame, r, slot)?;
+        }
+        cache.valid_for = Some((pattern, i));
+
+        // Standardise into the network input, in the layout's order.
+        let simd = self.ws.arch();
+        let (net, x) = (&self.net, self.ws.input_mut());
+        for s in 0..HISTORY_STEPS {
+            let k = (self.head + s) % HISTORY_STEPS;
+            let src = &cache.history[k * sd..(k + 1) * sd];
+            net.standardize_input(simd, s * sd, src, &mut x[s * sd..(s + 1) * sd])?;
+        }
+        // Window sample w is row i + w, in slot (i + w) mod 101: slots from i mod 101 to the
+        // end, then from the start.
+        let c0 = l.contact_columns().start;
+        let (older, newer) = cache.window.split_at((i % WINDOW_SAMPLES) * re);
+        let mid = c0 + newer.len();
+        net.standardize_input(simd, c0, newer, &mut x[c0..mid])?;
+        net.standardize_input(simd, mid, older, &mut x[mid..mid + older.len()])?;
+        let flag = [if last { LAST_PATTERN_FLAG } else { 0.0 }];
+        let fc = l.flag_column();
+        net.standardize_input(simd, fc, &flag, &mut x[fc..fc + 1])?;
         self.net
-            .predict(&mut self.ws, &self.features, &mut self.prediction)?;
+            .predict_standardized(&mut self.ws, &mut self.prediction)?;
         Ok(&self.prediction)
     }
 

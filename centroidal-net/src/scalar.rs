@@ -2,7 +2,9 @@
 //! finite-difference gradient checks).
 
 use faer::traits::RealField;
-use faer::traits::pulp::{Arch, Simd, WithSimd};
+use faer::traits::pulp::Arch;
+
+use crate::error::{NetError, check_len};
 
 mod sealed {
     pub trait Sealed {}
@@ -45,10 +47,17 @@ pub trait Scalar:
     /// From little-endian bytes (`b.len() == BYTES`).
     fn read_le(b: &[u8]) -> Self;
     /// Dense layer kernel `y_j = b_j + Σ_i w[j·n + i] x_i` for `j < y.len()`, `n = x.len()`
-    /// (`w` row-major `out × in`): one SIMD dot product per output, four rows at a time
-    /// (one load of `x` per four FMAs), on the best instruction set the CPU offers (runtime dispatch through
-    /// `pulp`, the SIMD layer faer itself uses). Deterministic on a given CPU.
-    fn dense(arch: Arch, w: &[Self], b: &[Self], x: &[Self], y: &mut [Self]);
+    /// (`w` row-major `out × in`): one SIMD dot product per output, eight rows at a time
+    /// (one load of `x` per eight FMAs), on the best instruction set `arch` offers (runtime
+    /// dispatch through `pulp`, the SIMD layer faer itself uses). Deterministic on a given CPU.
+    /// Errors if `w.len() ≠ y.len()·x.len()` or `b.len() ≠ y.len()`.
+    fn dense(
+        arch: Arch,
+        w: &[Self],
+        b: &[Self],
+        x: &[Self],
+        y: &mut [Self],
+    ) -> Result<(), NetError>;
     /// Zero.
     #[inline(always)]
     fn zero_() -> Self {
@@ -62,75 +71,7 @@ pub trait Scalar:
 }
 
 macro_rules! impl_scalar {
-    ($t:ty, $name:literal, $n:literal, $kernel:ident, $splat:ident, $fma:ident, $add:ident, $as_simd:ident, $reduce:ident) => {
-        struct $kernel<'a> {
-            w: &'a [$t],
-            b: &'a [$t],
-            x: &'a [$t],
-            y: &'a mut [$t],
-        }
-
-        impl WithSimd for $kernel<'_> {
-            type Output = ();
-            #[inline(always)]
-            fn with_simd<S: Simd>(self, simd: S) {
-                let n = self.x.len();
-                if n == 0 {
-                    self.y.copy_from_slice(&self.b[..self.y.len()]);
-                    return;
-                }
-                let (xs, xt) = S::$as_simd(self.x);
-                let out = self.y.len();
-                let z = simd.$splat(0.0);
-                // Four rows at a time: each x vector is loaded once for four FMAs.
-                let mut j = 0;
-                while j + 4 <= out {
-                    let r0 = S::$as_simd(&self.w[j * n..(j + 1) * n]);
-                    let r1 = S::$as_simd(&self.w[(j + 1) * n..(j + 2) * n]);
-                    let r2 = S::$as_simd(&self.w[(j + 2) * n..(j + 3) * n]);
-                    let r3 = S::$as_simd(&self.w[(j + 3) * n..(j + 4) * n]);
-                    let (mut a0, mut a1, mut a2, mut a3) = (z, z, z, z);
-                    for ((((&v, &u0), &u1), &u2), &u3) in
-                        xs.iter().zip(r0.0).zip(r1.0).zip(r2.0).zip(r3.0)
-                    {
-                        a0 = simd.$fma(u0, v, a0);
-                        a1 = simd.$fma(u1, v, a1);
-                        a2 = simd.$fma(u2, v, a2);
-                        a3 = simd.$fma(u3, v, a3);
-                    }
-                    let mut s = [
-                        simd.$reduce(a0),
-                        simd.$reduce(a1),
-                        simd.$reduce(a2),
-                        simd.$reduce(a3),
-                    ];
-                    for (k, &v) in xt.iter().enumerate() {
-                        s[0] += r0.1[k] * v;
-                        s[1] += r1.1[k] * v;
-                        s[2] += r2.1[k] * v;
-                        s[3] += r3.1[k] * v;
-                    }
-                    for (k, sk) in s.iter().enumerate() {
-                        self.y[j + k] = *sk + self.b[j + k];
-                    }
-                    j += 4;
-                }
-                while j < out {
-                    let (ws, wt) = S::$as_simd(&self.w[j * n..(j + 1) * n]);
-                    let mut a0 = z;
-                    for (&u, &v) in ws.iter().zip(xs) {
-                        a0 = simd.$fma(u, v, a0);
-                    }
-                    let mut s = simd.$reduce(a0);
-                    for (&u, &v) in wt.iter().zip(xt) {
-                        s += u * v;
-                    }
-                    self.y[j] = s + self.b[j];
-                    j += 1;
-                }
-            }
-        }
-
+    ($t:ty, $name:literal, $n:literal, $kernel:ident) => {
         impl Scalar for $t {
             const DTYPE_NAME: &'static str = $name;
             const BYTES: usize = $n;
@@ -162,8 +103,17 @@ macro_rules! impl_scalar {
                 out.extend_from_slice(&self.to_le_bytes());
             }
             #[inline]
-            fn dense(arch: Arch, w: &[Self], b: &[Self], x: &[Self], y: &mut [Self]) {
-                arch.dispatch($kernel { w, b, x, y });
+            fn dense(
+                arch: Arch,
+                w: &[Self],
+                b: &[Self],
+                x: &[Self],
+                y: &mut [Self],
+            ) -> Result<(), NetError> {
+                check_len("dense weights", w.len(), y.len() * x.len())?;
+                check_len("dense bias", b.len(), y.len())?;
+                arch.dispatch(crate::dense::$kernel { w, b, x, y });
+                Ok(())
             }
             fn read_le(b: &[u8]) -> Self {
                 let mut a = [0u8; $n];
@@ -174,25 +124,5 @@ macro_rules! impl_scalar {
     };
 }
 
-impl_scalar!(
-    f32,
-    "F32",
-    4,
-    DenseF32,
-    splat_f32s,
-    mul_add_e_f32s,
-    add_f32s,
-    as_simd_f32s,
-    reduce_sum_f32s
-);
-impl_scalar!(
-    f64,
-    "F64",
-    8,
-    DenseF64,
-    splat_f64s,
-    mul_add_e_f64s,
-    add_f64s,
-    as_simd_f64s,
-    reduce_sum_f64s
-);
+impl_scalar!(f32, "F32", 4, DenseF32);
+impl_scalar!(f64, "F64", 8, DenseF64);

@@ -13,14 +13,17 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 
+use faer::traits::pulp::Arch;
+
+use crate::adam::Adam;
 use crate::dataset::Dataset;
 use crate::error::NetError;
 use crate::features::FeatureLayout;
 use crate::mlp::{BatchWorkspace, Mlp, MlpConfig, l1_group_loss};
 use crate::network::CentroidalNet;
+use crate::noise::NormalSampler;
 use crate::normalization::Standardization;
 use crate::scalar::Scalar;
 
@@ -217,17 +220,24 @@ pub fn train<T: Scalar>(
         .iter()
         .map(|&v| T::from_f64(1.0 / v))
         .collect();
-    // Noise in standardised units: column c gets N(0, (std/σ_c)²).
-    let mut noisy: Vec<(usize, T)> = Vec::new();
+    // Noise in standardised units: column c gets N(0, (std/σ_c)²). Columns in ascending
+    // order, as runs of consecutive columns: (first column, scale of each).
+    let mut noisy: Vec<(usize, Vec<T>)> = Vec::new();
     if let Some(nz) = config.noise.as_ref().filter(|nz| nz.std > 0.0) {
         let mut cols: Vec<usize> = nz.columns.iter().flat_map(|r| r.clone()).collect();
         cols.sort_unstable();
         cols.dedup();
-        noisy = cols
-            .into_iter()
-            .map(|c| (c, T::from_f64(nz.std / input_norm.std[c])))
-            .collect();
+        for c in cols {
+            let scale = T::from_f64(nz.std / input_norm.std[c]);
+            match noisy.last_mut() {
+                Some((start, scales)) if *start + scales.len() == c => scales.push(scale),
+                _ => noisy.push((c, vec![scale])),
+            }
+        }
     }
+
+    let mut sampler = (!noisy.is_empty()).then(|| NormalSampler::new(rng.random::<u64>()));
+    let mut noise = vec![0.0; noisy.iter().map(|(_, s)| s.len()).sum()];
 
     let bs = config.batch_size.min(train_rows.len());
     let mut ws = BatchWorkspace::new(&mlp, bs);
@@ -236,29 +246,19 @@ pub fn train<T: Scalar>(
     let mut dy = vec![T::zero_(); k * bs];
     let np = mlp.params().len();
     let mut grad = vec![T::zero_(); np];
-    let mut m1 = vec![T::zero_(); np];
-    let mut m2 = vec![T::zero_(); np];
+    let mut adam = Adam::new(config, np);
+    let simd = Arch::new();
     let gather = |rows: &[usize], xb: &mut [T], tb: &mut [T]| {
-        for (j, &r) in rows.iter().enumerate() {
-            let src = &data.inputs()[r * d..(r + 1) * d];
-            for (((x, &s), &m), &iv) in xb[j * d..(j + 1) * d]
-                .iter_mut()
-                .zip(src)
-                .zip(&in_mean)
-                .zip(&in_inv)
-            {
-                *x = (T::from_f64(f64::from(s)) - m) * iv;
-            }
-            let src = &data.targets()[r * k..(r + 1) * k];
-            for (((t, &s), &m), &iv) in tb[j * k..(j + 1) * k]
-                .iter_mut()
-                .zip(src)
-                .zip(&out_mean)
-                .zip(&out_inv)
-            {
-                *t = (T::from_f64(f64::from(s)) - m) * iv;
-            }
-        }
+        let nb = rows.len();
+        gather_rows(data.inputs(), d, rows, &in_mean, &in_inv, &mut xb[..nb * d]);
+        gather_rows(
+            data.targets(),
+            k,
+            rows,
+            &out_mean,
+            &out_inv,
+            &mut tb[..nb * k],
+        );
     };
 
     let validate = |mlp: &Mlp<T>,
@@ -295,14 +295,6 @@ pub fn train<T: Scalar>(
     }
     bar.set_prefix("training");
 
-    let (lr, wd) = (config.learning_rate, T::from_f64(config.weight_decay));
-    let (b1, b2) = (T::from_f64(config.beta1), T::from_f64(config.beta2));
-    let (c1, c2) = (
-        T::from_f64(1.0 - config.beta1),
-        T::from_f64(1.0 - config.beta2),
-    );
-    let eps = T::from_f64(config.epsilon);
-    let mut step: i32 = 0;
     let mut history = Vec::with_capacity(config.epochs);
     for epoch in 1..=config.epochs {
         train_rows.shuffle(&mut rng);
@@ -310,11 +302,15 @@ pub fn train<T: Scalar>(
         for rows in train_rows.chunks(bs) {
             let nb = rows.len();
             gather(rows, &mut xb, &mut tb);
-            for j in 0..nb {
-                let col = &mut xb[j * d..(j + 1) * d];
-                for &(c, s) in &noisy {
-                    let e: f64 = rng.sample(StandardNormal);
-                    col[c] += T::from_f64(e) * s;
+            if let Some(sampler) = sampler.as_mut() {
+                for col in xb[..nb * d].chunks_exact_mut(d) {
+                    sampler.fill(&mut noise);
+                    let mut e = noise.iter();
+                    for (start, scales) in &noisy {
+                        for ((x, &s), &e) in col[*start..].iter_mut().zip(scales).zip(&mut e) {
+                            *x += T::from_f64(e) * s;
+                        }
+                    }
                 }
             }
             mlp.forward_train(&mut ws, &xb[..nb * d], nb)?;
@@ -322,25 +318,7 @@ pub fn train<T: Scalar>(
             let l = l1_group_loss(y, &tb[..nb * k], k, &config.loss_groups, &mut dy[..nb * k]);
             sum += l.to_f64() * nb as f64;
             mlp.backward(&mut ws, &xb[..nb * d], nb, &dy[..nb * k], &mut grad)?;
-            // Adam with PyTorch's coupled L2 weight decay.
-            step = step.saturating_add(1);
-            let bc1 = 1.0 - config.beta1.powi(step);
-            let bc2 = 1.0 - config.beta2.powi(step);
-            let step_size = T::from_f64(lr / bc1);
-            let inv_sqrt_bc2 = T::from_f64(1.0 / bc2.sqrt());
-            for (((p, &g), m), v) in mlp
-                .params_mut()
-                .iter_mut()
-                .zip(&grad)
-                .zip(m1.iter_mut())
-                .zip(m2.iter_mut())
-            {
-                let g = g + wd * *p;
-                *m = b1 * *m + c1 * g;
-                *v = b2 * *v + c2 * g * g;
-                let denom = v.sqrt_() * inv_sqrt_bc2 + eps;
-                *p -= step_size * *m / denom;
-            }
+            adam.update(simd, mlp.params_mut(), &grad);
         }
         let train_loss = sum / train_rows.len() as f64;
         let validation = validate(&mlp, &mut ws, &mut xb, &mut tb, &mut dy)?;
@@ -367,4 +345,42 @@ pub fn train<T: Scalar>(
         initial_validation,
         history,
     })
+}
+
+/// Copies rows `rows` of the row-major matrix `src` (width `w`) into consecutive rows of
+/// `out`, standardised as in training: `out_j = (T(src_r) − μ) ⊙ σ⁻¹` in `T`.
+///
+/// The dataset is large and the rows come in random order, so this is bound by memory
+/// latency; four rows are read side by side to keep four streams in flight.
+fn gather_rows<T: Scalar>(
+    src: &[f32],
+    w: usize,
+    rows: &[usize],
+    mean: &[T],
+    inv_std: &[T],
+    out: &mut [T],
+) {
+    let (mean, inv_std) = (&mean[..w], &inv_std[..w]);
+    let x = |s: f32, i: usize| (T::from_f64(f64::from(s)) - mean[i]) * inv_std[i];
+    let row = |r: usize| &src[r * w..(r + 1) * w];
+    for (o, q) in out.chunks_mut(4 * w).zip(rows.chunks(4)) {
+        if let [r0, r1, r2, r3] = *q {
+            let (s0, s1, s2, s3) = (row(r0), row(r1), row(r2), row(r3));
+            let (o01, o23) = o.split_at_mut(2 * w);
+            let (o0, o1) = o01.split_at_mut(w);
+            let (o2, o3) = o23.split_at_mut(w);
+            for i in 0..w {
+                o0[i] = x(s0[i], i);
+                o1[i] = x(s1[i], i);
+                o2[i] = x(s2[i], i);
+                o3[i] = x(s3[i], i);
+            }
+        } else {
+            for (oj, &r) in o.chunks_exact_mut(w).zip(q) {
+                for (i, (o, &s)) in oj.iter_mut().zip(row(r)).enumerate() {
+                    *o = x(s, i);
+                }
+            }
+        }
+    }
 }

@@ -188,3 +188,51 @@ fn samples_from_a_rollout_reproduce_the_planner_inputs_and_targets() {
         }
     }
 }
+
+/// The planner updates its features incrementally within a motion pattern; every prediction
+/// equals, bit for bit, the network applied to the features `FeatureEncoder::encode` writes
+/// from scratch, across all three patterns and both pattern switches, in f32 and f64.
+fn incremental_features_match_encoding_from_scratch<T: centroidal_net::Scalar>() {
+    let world = Isometry3::from_parts(
+        Translation3::new(0.4, -1.1, 0.0),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -0.7),
+    );
+    let (plan, patterns) = walk(&world);
+    let n = 300;
+    let enc = FeatureEncoder::new(FeatureLayout::solo12(), &plan, &patterns, 0.0, 0.01, n).unwrap();
+    let net = untrained_net::<T>(5);
+    let mut planner = LearnedPlanner::new(net.clone(), enc.clone()).unwrap();
+    let (q0, v0, s0) = initial_state(&world);
+    let out = planner
+        .plan(&q0, &v0, &s0, &mut DummyKinematics { dt: 0.01 })
+        .unwrap();
+    let wb = &out.whole_body;
+    let mut ws = net.workspace();
+    let mut x = vec![0.0; enc.layout().width()];
+    let mut y = [0.0; 15];
+    for (i, p) in out.local_predictions.iter().enumerate() {
+        let hist = |s: usize| {
+            let k = (i + s).saturating_sub(9);
+            (wb.q(k).unwrap(), wb.v(k).unwrap())
+        };
+        enc.encode(i, hist, &mut x).unwrap();
+        net.predict(&mut ws, &x, &mut y).unwrap();
+        let bits = |a: &[f64]| a.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&y), bits(p), "step {i}");
+    }
+    // Predicting again at the same step (no state change) gives the same answer.
+    planner.reset(&q0, &v0, &s0).unwrap();
+    let first = *planner.predict().unwrap();
+    assert_eq!(*planner.predict().unwrap(), first);
+    assert_eq!(first, out.local_predictions[0]);
+}
+
+#[test]
+fn incremental_features_match_encoding_from_scratch_f32() {
+    incremental_features_match_encoding_from_scratch::<f32>();
+}
+
+#[test]
+fn incremental_features_match_encoding_from_scratch_f64() {
+    incremental_features_match_encoding_from_scratch::<f64>();
+}

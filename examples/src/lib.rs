@@ -2,9 +2,15 @@
 //! Locomotion" (ICRA 2021), §IV, end to end on the simulated Solo12.
 
 pub mod error;
+pub mod figures;
+pub mod learned;
 pub mod motions;
+pub mod original;
+pub mod pipeline;
 pub mod plot;
 pub mod report;
+pub mod sim;
 pub mod summary;
+pub mod track;
 
 pub use error::ExperimentError;

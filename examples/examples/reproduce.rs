@@ -1,0 +1,92 @@
+//! The paper's experiments end to end on the simulated Solo12: training data from the
+//! kino-dynamic optimizer, one network per motion family, held-out walks, a marathon and jumps
+//! planned by both, tracked by the whole-body controller at 1 kHz, timed; writes `report.md`,
+//! `summary.json` and the plots.
+//!
+//! ```text
+//! cargo run --release --example reproduce                 # everything, defaults (seed 0)
+//! cargo run --release --example reproduce -- --quick      # a reduced run
+//! cargo run --release --example reproduce -- --seed 7 --out report-7
+//! cargo run --release --features mujoco --example reproduce -- --backend mujoco
+//! ```
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, ValueEnum};
+use experiments::pipeline::{Backend, Options, run};
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum BackendArg {
+    Rust,
+    Mujoco,
+}
+
+/// Reproduce Viereck & Righetti (ICRA 2021) §IV on a simulated Solo12.
+#[derive(Debug, Parser)]
+#[command(version, about)]
+struct Args {
+    /// Reduced motion counts and 16 epochs: a look at the whole pipeline in a minute or two.
+    #[arg(long)]
+    quick: bool,
+    /// Seed of every random choice.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Report folder.
+    #[arg(long, default_value = "report")]
+    out: PathBuf,
+    /// Tracking simulator (mujoco needs a build with `--features mujoco`).
+    #[arg(long, value_enum, default_value = "rust")]
+    backend: BackendArg,
+    /// Training epochs (default 64, or 16 with --quick).
+    #[arg(long)]
+    epochs: Option<usize>,
+    /// No progress bars.
+    #[arg(long)]
+    no_progress: bool,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let options = Options {
+        seed: args.seed,
+        quick: args.quick,
+        out: args.out.clone(),
+        backend: match args.backend {
+            BackendArg::Rust => Backend::Rust,
+            BackendArg::Mujoco => Backend::Mujoco,
+        },
+        epochs: args.epochs,
+        counts: None,
+        progress: !args.no_progress,
+    };
+    match run(&options) {
+        Ok(summary) => {
+            for row in &summary.timing.table {
+                println!(
+                    "{:>20}: {:5.1} s motion, optimizer {:7.3} s, network {:7.4} s, speedup {:6.0}x",
+                    row.task, row.duration_s, row.optimizer_s, row.network_s, row.speedup
+                );
+            }
+            for f in &summary.families {
+                println!(
+                    "{:>20}: falls {} / {}, mean CoM error original {:.2} mm, network {:.2} mm (ratio {:.2})",
+                    f.family.name(),
+                    f.original_falls,
+                    f.network_falls,
+                    f.original_com_mean_mm,
+                    f.network_com_mean_mm,
+                    f.com_error_ratio
+                );
+            }
+            let folder = args.out.canonicalize().unwrap_or(args.out);
+            println!("report: {}", folder.join("report.md").display());
+            println!("summary: {}", folder.join("summary.json").display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("reproduce: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,138 @@
+//! The network half of the experiments: recording the optimizer's plans as (features, targets),
+//! training one network per family, and planning a motion with the network and diff-ik.
+
+use std::time::Instant;
+
+use centroidal_dynamics::{CentroidalState, CentroidalTrajectory, WholeBodyTrajectory};
+use centroidal_net::{
+    CentroidalNet, Dataset, FeatureEncoder, FeatureLayout, LearnedPlan, LearnedPlanner, MlpConfig,
+    TrainConfig, append_samples, train,
+};
+use diff_ik::{DiffIk, PlanStepper};
+
+use crate::error::ExperimentError;
+use crate::motions::Motion;
+use crate::summary::{Family, TrainingSummary};
+
+/// Solo12's feature layout (nq 19, nv 18, four feet).
+pub fn layout() -> FeatureLayout {
+    FeatureLayout::solo12()
+}
+
+/// The feature encoder of `motion` on its planning grid.
+///
+/// # Errors
+/// [`ExperimentError::Stage`] if the motion's plan does not fit the layout.
+pub fn encoder(motion: &Motion) -> Result<FeatureEncoder, ExperimentError> {
+    let gait = &motion.gait;
+    FeatureEncoder::new(
+        layout(),
+        gait.contacts(),
+        gait.patterns(),
+        0.0,
+        gait.dt(),
+        gait.steps(),
+    )
+    .map_err(|e| ExperimentError::stage("encoding", motion.name.clone(), e))
+}
+
+/// An empty dataset of Solo12's feature and target widths.
+///
+/// # Errors
+/// Never for the built-in layout; kept typed for other layouts.
+pub fn empty_dataset() -> Result<Dataset, ExperimentError> {
+    Dataset::new(layout().width(), centroidal_net::features::OUTPUT_DIM)
+        .map_err(|e| ExperimentError::stage("recording", "dataset", e))
+}
+
+/// Appends the samples of one optimized motion to `dataset`.
+///
+/// # Errors
+/// [`ExperimentError::Stage`] if the plans do not fit the motion's grid.
+pub fn record(
+    dataset: &mut Dataset,
+    motion: &Motion,
+    whole_body: &WholeBodyTrajectory,
+    centroidal: &CentroidalTrajectory,
+) -> Result<(), ExperimentError> {
+    let encoder = encoder(motion)?;
+    append_samples(dataset, &encoder, whole_body, centroidal)
+        .map_err(|e| ExperimentError::stage("recording", motion.name.clone(), e))
+}
+
+/// Trains the network of `family` on `dataset` with centroidal-net's defaults (the paper's
+/// architecture and training settings) apart from the seed and, for quick runs, the epochs.
+///
+/// # Errors
+/// [`ExperimentError::Stage`] if training fails.
+pub fn train_family(
+    family: Family,
+    dataset: &Dataset,
+    motions: usize,
+    seed: u64,
+    epochs: Option<usize>,
+    show_progress: bool,
+) -> Result<(CentroidalNet<f32>, TrainingSummary), ExperimentError> {
+    let defaults = TrainConfig::default();
+    let config = TrainConfig {
+        seed,
+        epochs: epochs.unwrap_or(defaults.epochs),
+        show_progress,
+        ..defaults
+    };
+    let arch = MlpConfig::paper(dataset.input_dim());
+    let outcome = train::<f32>(dataset, &arch, &config)
+        .map_err(|e| ExperimentError::stage("training", family.name(), e))?;
+    let first = outcome.history.first();
+    let last = outcome.history.last();
+    let pair = |f: fn(&centroidal_net::EpochLoss) -> f64| {
+        (first.map_or(f64::NAN, f), last.map_or(f64::NAN, f))
+    };
+    let validation = (config.validation_fraction * dataset.len() as f64).round() as usize;
+    let summary = TrainingSummary {
+        family,
+        motions,
+        train_samples: dataset.len().saturating_sub(validation),
+        validation_samples: validation,
+        epochs: config.epochs,
+        train_loss: pair(|e| e.train),
+        validation_loss: pair(|e| e.validation.unwrap_or(f64::NAN)),
+    };
+    Ok((outcome.net, summary))
+}
+
+/// A learned plan and the wall time it took, construction included.
+#[derive(Clone, Debug)]
+pub struct TimedLearnedPlan {
+    /// The plans.
+    pub plan: LearnedPlan,
+    /// Wall time of building the planner and rolling out the whole motion (s).
+    pub seconds: f64,
+}
+
+/// Plans `motion` with `net` and differential IK from the robot state `(q0, v0)` with
+/// centroidal state `initial` (the optimizer's first sample, so both plans start alike).
+///
+/// # Errors
+/// [`ExperimentError::Stage`] for a plan the encoder, the network or the IK rejects.
+pub fn plan_with_network(
+    net: &CentroidalNet<f32>,
+    ik: &DiffIk,
+    motion: &Motion,
+    q0: &[f64],
+    v0: &[f64],
+    initial: &CentroidalState,
+) -> Result<TimedLearnedPlan, ExperimentError> {
+    let err =
+        |e: centroidal_net::NetError| ExperimentError::stage("planning", motion.name.clone(), e);
+    let start = Instant::now();
+    let encoder = encoder(motion)?;
+    let mut planner = LearnedPlanner::new(net.clone(), encoder).map_err(err)?;
+    let mut stepper = PlanStepper::new(ik.clone(), motion.gait.contacts().clone(), q0, 0.0)
+        .map_err(|e| ExperimentError::stage("planning", motion.name.clone(), e))?;
+    let plan = planner.plan(q0, v0, initial, &mut stepper).map_err(err)?;
+    Ok(TimedLearnedPlan {
+        plan,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}

@@ -1,0 +1,116 @@
+//! The paper's "original" planner: the kino-dynamic optimizer (centroidal SOCP in consensus
+//! with differential IK) on a motion, from Solo12 standing at the motion's start.
+
+use std::time::Instant;
+
+use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
+use centroidal_dynamics::{CentroidalTrajectory, WholeBodyTrajectory};
+use diff_ik::{DiffIk, IkSettings};
+use kinodynamic_opt::{
+    ConsensusStatus, KinodynamicOptimizer, MotionDescription, SOLO12_MASS, solo12_reach_limits,
+};
+use nalgebra::Vector3;
+
+use crate::error::ExperimentError;
+use crate::motions::Motion;
+use crate::summary::OptimizerSummary;
+
+/// An optimized motion.
+#[derive(Clone, Debug)]
+pub struct OptimizedMotion {
+    /// Centroidal plan (with contact forces; wrenches are the reference wrenches).
+    pub centroidal: CentroidalTrajectory,
+    /// Whole-body plan in consensus with it.
+    pub whole_body: WholeBodyTrajectory,
+    /// Status and residuals.
+    pub summary: OptimizerSummary,
+    /// Wall time of the whole kino-dynamic optimization (s).
+    pub seconds: f64,
+}
+
+/// Solo12's differential IK for `motion`: its swing apex, feet targeted at their ball centres
+/// (the gait's contact positions are ground points).
+///
+/// # Errors
+/// [`ExperimentError::Stage`] if the settings are rejected.
+pub fn ik_for(motion: &Motion) -> Result<DiffIk, ExperimentError> {
+    let settings = IkSettings {
+        contact_height_offset: SOLO12_FOOT_RADIUS,
+        swing_apex_height: motion.gait.swing_height(),
+        ..IkSettings::default()
+    };
+    DiffIk::solo12(settings)
+        .map_err(|e| ExperimentError::stage("kinematics", motion.name.clone(), e))
+}
+
+/// The robot at rest in its default posture with the feet on the ground, at the motion's
+/// start, and the CoM offset from the gait's nominal CoM.
+fn standing_start(
+    ik: &mut DiffIk,
+    motion: &Motion,
+) -> Result<(Vec<f64>, Vec<f64>, Vector3<f64>), ExperimentError> {
+    let err = |e| ExperimentError::stage("kinematics", motion.name.clone(), e);
+    let mut q0 = ik.default_posture().to_vec();
+    let v0 = vec![0.0; ik.nv()];
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(&q0, &mut feet).map_err(err)?;
+    let lowest = feet.iter().map(|f| f.z).fold(f64::INFINITY, f64::min);
+    q0[2] -= lowest - SOLO12_FOOT_RADIUS;
+    let start = ik.centroidal_state(&q0, &v0).map_err(err)?;
+    Ok((q0, v0, start.com - motion.gait.com_start()))
+}
+
+/// Optimizes `motion` (timed end to end, the description's construction included).
+///
+/// # Errors
+/// [`ExperimentError::Stage`] if the description is rejected or the optimization fails
+/// outright; a plan that is not in consensus is returned with its status.
+pub fn optimize(motion: &Motion) -> Result<OptimizedMotion, ExperimentError> {
+    let err = |e| ExperimentError::stage("optimizing", motion.name.clone(), e);
+    let mut ik = ik_for(motion)?;
+    let (q0, v0, offset) = standing_start(&mut ik, motion)?;
+    let started = Instant::now();
+    let reach = solo12_reach_limits(motion.gait.start_pose().yaw).map_err(err)?;
+    let description = MotionDescription::from_gait(&motion.gait, SOLO12_MASS, reach, offset);
+    let mut optimizer = KinodynamicOptimizer::new(&description).map_err(err)?;
+    let plan = optimizer.optimize(&mut ik, &q0, &v0).map_err(err)?;
+    let seconds = started.elapsed().as_secs_f64();
+    let summary = OptimizerSummary {
+        status: format!("{:?}", plan.status),
+        dynamics_residual: plan.dynamics_residual,
+        constraint_violation: plan.dynamics_check.max_violation(),
+        consensus_residual: plan
+            .consensus_residual
+            .relative(optimizer.dynamics().settings()),
+        iterations: plan.iterations.len(),
+    };
+    if !matches!(
+        plan.status,
+        ConsensusStatus::Converged | ConsensusStatus::MaxIterations
+    ) {
+        return Err(ExperimentError::InvalidOption {
+            name: "plan",
+            reason: format!("{}: the optimizer failed: {:?}", motion.name, plan.status),
+        });
+    }
+    Ok(OptimizedMotion {
+        centroidal: plan.centroidal,
+        whole_body: plan.whole_body,
+        summary,
+        seconds,
+    })
+}
+
+/// The first whole-body sample of an optimized motion.
+///
+/// # Errors
+/// [`ExperimentError::InvalidOption`] for an empty plan.
+pub fn initial_robot_state(plan: &OptimizedMotion) -> Result<(&[f64], &[f64]), ExperimentError> {
+    match (plan.whole_body.q(0), plan.whole_body.v(0)) {
+        (Some(q), Some(v)) => Ok((q, v)),
+        _ => Err(ExperimentError::InvalidOption {
+            name: "plan",
+            reason: "the whole-body plan is empty".into(),
+        }),
+    }
+}

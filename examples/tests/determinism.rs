@@ -1,0 +1,48 @@
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+//! The whole pipeline on a tiny setting, twice with the same seed: identical summaries apart
+//! from the timing fields, and every output file written.
+
+use experiments::motions::MotionCounts;
+use experiments::pipeline::{Backend, Options, run};
+
+fn options(out: std::path::PathBuf) -> Options {
+    Options {
+        seed: 3,
+        quick: true,
+        out,
+        backend: Backend::Rust,
+        epochs: Some(2),
+        counts: Some(MotionCounts {
+            training: 2,
+            training_cycles: 1,
+            test: 1,
+            test_cycles: 1,
+            marathon_cycles: 0,
+        }),
+        progress: false,
+    }
+}
+
+#[test]
+fn same_seed_same_summary() {
+    let root = std::env::temp_dir().join(format!("experiments-determinism-{}", std::process::id()));
+    let a = run(&options(root.join("a"))).unwrap();
+    let b = run(&options(root.join("b"))).unwrap();
+    assert_eq!(a.without_timing(), b.without_timing());
+    assert_eq!(a.tasks.len(), 2);
+    for file in [
+        "report.md",
+        "summary.json",
+        "fig3_walk.svg",
+        "fig3_jump.png",
+        "fig4_prediction.png",
+        "fig5_joints.svg",
+    ] {
+        assert!(root.join("a").join(file).is_file(), "{file} missing");
+    }
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(root.join("a/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(written, serde_json::to_value(&a).unwrap());
+    std::fs::remove_dir_all(&root).unwrap();
+}

@@ -1,0 +1,429 @@
+//! The kino-dynamic consensus: the centroidal dynamics and a whole-body kinematics solver
+//! iterated until they agree.
+//!
+//! The kinematics is any [`TrajectoryKinematics`] (diff-ik implements it): it tracks the
+//! centroidal plan from the initial configuration and returns the whole-body motion and the
+//! centroidal state that motion has, `(com(q_t), A_g(q_t) v_t)`. The loop interleaves the
+//! sequential convex approximation of the dynamics with the consensus:
+//!
+//! ```text
+//! y ← subproblem(first-pass costs, linearized at the initial guess)
+//! repeat:
+//!     (q, v), h_kin ← kinematics(plan of y)
+//!     stop if  exact dynamics residual of y <= dynamics_tolerance
+//!          and max_t ‖x_t − com(q_t)‖, ‖l_t − (A_g v)_lin‖, ‖k_t − (A_g v)_ang‖ <= their tolerances
+//!     y ← subproblem(consensus costs towards h_kin, linearized at y)
+//! ```
+//!
+//! Every subproblem both relinearizes the cross products and pulls the dynamics towards what
+//! the kinematics achieved, so neither waits for the other to converge; the proximal weight
+//! grows from one subproblem to the next, as in a dynamics pass. The returned whole-body plan is
+//! the kinematics of the returned centroidal plan, so the reported consensus residual is the
+//! one between the two outputs.
+
+use std::time::Instant;
+
+use centroidal_dynamics::{
+    CentroidalState, CentroidalTrajectory, ContactPlan, DynamicsResidual, KinematicsStatus,
+    MotionPatterns, TrackedMotion, TrajectoryKinematics, WholeBodyTrajectory, Worst, Wrench,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::{
+    ConsensusStatus, DynamicsOptimizer, DynamicsStatus, KinoError, MotionDescription,
+    SolverSettings, Subproblem, Timings,
+};
+
+/// How far the dynamics and the kinematics disagree over a whole trajectory: the largest
+/// Euclidean norm over the samples of each difference, and the sample where it occurs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ConsensusResidual {
+    /// `max_t ‖x_dyn,t − com(q_t)‖` (m).
+    pub com: Worst,
+    /// `max_t ‖l_dyn,t − (A_g(q_t) v_t)_lin‖` (kg·m/s).
+    pub linear_momentum: Worst,
+    /// `max_t ‖k_dyn,t − (A_g(q_t) v_t)_ang‖` (kg·m²/s).
+    pub angular_momentum: Worst,
+}
+
+impl ConsensusResidual {
+    /// The residual between `dynamics` and `achieved` (one state per sample).
+    #[must_use]
+    pub fn between(dynamics: &[CentroidalState], achieved: &[CentroidalState]) -> Self {
+        let mut r = Self::default();
+        for (i, (d, a)) in dynamics.iter().zip(achieved).enumerate() {
+            record(&mut r.com, (d.com - a.com).norm(), i);
+            record(
+                &mut r.linear_momentum,
+                (d.linear_momentum - a.linear_momentum).norm(),
+                i,
+            );
+            record(
+                &mut r.angular_momentum,
+                (d.angular_momentum - a.angular_momentum).norm(),
+                i,
+            );
+        }
+        r
+    }
+
+    /// The largest ratio of a residual to its tolerance in `settings` (at most 1: consensus).
+    #[must_use]
+    pub fn relative(&self, settings: &SolverSettings) -> f64 {
+        let ratio = |w: &Worst, tol: f64| {
+            if w.value.is_nan() {
+                f64::INFINITY
+            } else {
+                w.value / tol
+            }
+        };
+        ratio(&self.com, settings.consensus_com_tolerance)
+            .max(ratio(
+                &self.linear_momentum,
+                settings.consensus_linear_momentum_tolerance,
+            ))
+            .max(ratio(
+                &self.angular_momentum,
+                settings.consensus_angular_momentum_tolerance,
+            ))
+    }
+}
+
+fn record(w: &mut Worst, value: f64, step: usize) {
+    if value > w.value || (value.is_nan() && !w.value.is_nan()) {
+        w.value = value;
+        w.step = Some(step);
+    }
+}
+
+/// One iteration of the consensus loop: a subproblem, then the kinematics of its plan.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ConsensusIteration {
+    /// The dynamics subproblem.
+    pub subproblem: Subproblem,
+    /// The consensus residual between its plan and the kinematics of it.
+    pub consensus: ConsensusResidual,
+    /// How the kinematics pass ended.
+    pub kinematics: KinematicsStatus,
+    /// Wall time of the kinematics pass (s).
+    pub kinematics_time: f64,
+}
+
+/// A kino-dynamic plan: the centroidal plan and the whole-body plan that agrees with it, with
+/// the motion description's contacts and patterns, statuses, residuals and timings.
+///
+/// Everything is on the grid `t_i = t_0 + i·dt`, `i = 0..=N`, world axes, SI units.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct KinodynamicPlan {
+    /// The centroidal plan: `x, l, k` per sample, the contact forces (force, CoP, yaw torque
+    /// of each effector in contact) and, per sample, the contact wrench sum about the CoM
+    /// (gravity excluded), which a whole-body controller feeds forward.
+    pub centroidal: CentroidalTrajectory,
+    /// The whole-body plan `q, v` per sample: the kinematics of `centroidal`.
+    pub whole_body: WholeBodyTrajectory,
+    /// The contact plan (with the description's overrides applied).
+    pub contact_plan: ContactPlan,
+    /// The motion patterns of the description.
+    pub motion_patterns: MotionPatterns,
+    /// How the consensus ended.
+    pub status: ConsensusStatus,
+    /// How the last kinematics pass of the returned plan ended.
+    pub kinematics_status: KinematicsStatus,
+    /// The exact dynamics residual of `centroidal` (SI max-norm over the CoM, linear and
+    /// angular momentum updates, cross products evaluated exactly).
+    pub dynamics_residual: f64,
+    /// Residuals and constraint violations of `centroidal` from the centroidal-dynamics checker.
+    pub dynamics_check: DynamicsResidual,
+    /// The consensus residual between `centroidal` and `whole_body`.
+    pub consensus_residual: ConsensusResidual,
+    /// Every iteration of the loop.
+    pub iterations: Vec<ConsensusIteration>,
+    /// Time spent, end to end.
+    pub timings: Timings,
+}
+
+impl KinodynamicPlan {
+    /// The per-sample contact wrench sums about the CoM (gravity excluded; world axes, N and
+    /// N·m): the reference wrench of a whole-body controller.
+    #[must_use]
+    pub fn reference_wrenches(&self) -> &[Wrench] {
+        self.centroidal.wrenches()
+    }
+
+    /// Writes the plan as compact JSON.
+    ///
+    /// # Errors
+    /// [`KinoError::Parse`] if serialization fails (it does not for plans built here).
+    pub fn to_json(&self) -> Result<String, KinoError> {
+        serde_json::to_string(self).map_err(|e| KinoError::Parse {
+            format: "JSON",
+            message: e.to_string(),
+        })
+    }
+
+    /// Reads a plan from JSON; the trajectories are validated as by their constructors.
+    ///
+    /// # Errors
+    /// [`KinoError::Parse`].
+    pub fn from_json(text: &str) -> Result<Self, KinoError> {
+        serde_json::from_str(text).map_err(|e| KinoError::Parse {
+            format: "JSON",
+            message: e.to_string(),
+        })
+    }
+}
+
+/// The kino-dynamic optimizer of one motion description.
+#[derive(Debug)]
+pub struct KinodynamicOptimizer {
+    dynamics: DynamicsOptimizer,
+    patterns: MotionPatterns,
+    initial: CentroidalState,
+}
+
+/// A candidate output: a centroidal plan, its kinematics and their residuals.
+struct Pair {
+    centroidal: CentroidalTrajectory,
+    check: DynamicsResidual,
+    residual: f64,
+    motion: TrackedMotion,
+    consensus: ConsensusResidual,
+    merit: f64,
+}
+
+fn kinematics_error(e: impl std::fmt::Display) -> KinoError {
+    KinoError::Kinematics {
+        message: e.to_string(),
+    }
+}
+
+impl KinodynamicOptimizer {
+    /// Validates `description` and sets the dynamics solver up.
+    ///
+    /// # Errors
+    /// As [`DynamicsOptimizer::new`].
+    pub fn new(description: &MotionDescription) -> Result<Self, KinoError> {
+        Ok(Self {
+            dynamics: DynamicsOptimizer::new(description)?,
+            patterns: description.motion_patterns.clone(),
+            initial: description.initial_state,
+        })
+    }
+
+    /// The dynamics optimizer.
+    #[must_use]
+    pub fn dynamics(&self) -> &DynamicsOptimizer {
+        &self.dynamics
+    }
+
+    /// Runs the consensus loop with `kinematics` from the configuration `q0`, `v0` (whose
+    /// centroidal state must be the description's initial state, within the consensus
+    /// tolerances).
+    ///
+    /// # Errors
+    /// [`KinoError::Kinematics`] for a mis-sized or non-finite `q0`/`v0`, an error of the
+    /// kinematics solver, or a result that breaks the [`TrajectoryKinematics`] contract;
+    /// [`KinoError::InitialStateMismatch`] (checked before any solve); and as
+    /// [`DynamicsOptimizer::solve`].
+    pub fn optimize<K: TrajectoryKinematics>(
+        &mut self,
+        kinematics: &mut K,
+        q0: &[f64],
+        v0: &[f64],
+    ) -> Result<KinodynamicPlan, KinoError> {
+        let start = Instant::now();
+        self.check_initial(kinematics, q0, v0)?;
+        let settings = *self.dynamics.settings();
+        let plan = self.dynamics.contact_plan().clone();
+        let mut timings = self.dynamics.take_timings();
+        self.dynamics.reset();
+
+        let mut iterations = Vec::new();
+        let mut best: Option<Pair> = None;
+        let mut tracking: Option<Vec<CentroidalState>> = None;
+        let mut rho = settings.trust_region_weight;
+        let mut status = ConsensusStatus::MaxIterations;
+        for j in 0..settings.max_consensus_iterations {
+            let sub = self.dynamics.subproblem(tracking.as_deref(), rho)?;
+            if !sub.status.is_solved() {
+                status = ConsensusStatus::DynamicsFailed(DynamicsStatus::SubproblemFailed {
+                    status: sub.status,
+                    subproblem: j,
+                });
+                if best.is_none() {
+                    // Nothing better: the last iterate (or the guess) and its kinematics.
+                    let (centroidal, check) = self.dynamics.current()?;
+                    let t = Instant::now();
+                    let motion = track(kinematics, &centroidal, &plan, q0, v0)?;
+                    timings.kinematics += t.elapsed().as_secs_f64();
+                    let consensus = ConsensusResidual::between(centroidal.states(), &motion.achieved);
+                    best = Some(Pair {
+                        residual: f64::NAN,
+                        merit: f64::INFINITY,
+                        centroidal,
+                        check,
+                        motion,
+                        consensus,
+                    });
+                }
+                iterations.push(ConsensusIteration {
+                    subproblem: sub,
+                    consensus: ConsensusResidual::default(),
+                    kinematics: KinematicsStatus::Damped,
+                    kinematics_time: 0.0,
+                });
+                break;
+            }
+            let (centroidal, check) = self.dynamics.current()?;
+            let t = Instant::now();
+            let motion = track(kinematics, &centroidal, &plan, q0, v0)?;
+            let kinematics_time = t.elapsed().as_secs_f64();
+            timings.kinematics += kinematics_time;
+            let t = Instant::now();
+            let consensus = ConsensusResidual::between(centroidal.states(), &motion.achieved);
+            timings.residual += t.elapsed().as_secs_f64();
+            iterations.push(ConsensusIteration {
+                subproblem: sub,
+                consensus,
+                kinematics: motion.status,
+                kinematics_time,
+            });
+            let merit = consensus
+                .relative(&settings)
+                .max(sub.dynamics_residual / settings.dynamics_tolerance);
+            let converged = merit <= 1.0;
+            let achieved = motion.achieved.clone();
+            if best.as_ref().is_none_or(|b| merit < b.merit) {
+                best = Some(Pair {
+                    centroidal,
+                    check,
+                    residual: sub.dynamics_residual,
+                    motion,
+                    consensus,
+                    merit,
+                });
+            }
+            if converged {
+                status = ConsensusStatus::Converged;
+                break;
+            }
+            tracking = Some(achieved);
+            rho = if j == 0 {
+                settings.consensus_trust_region_weight
+            } else {
+                rho * settings.trust_region_growth
+            };
+        }
+        timings += self.dynamics.take_timings();
+        timings.total = start.elapsed().as_secs_f64();
+        let best = best.ok_or_else(|| KinoError::InvalidSetting {
+            name: "max_consensus_iterations",
+            value: 0.0,
+            requirement: ">= 1",
+        })?;
+        Ok(KinodynamicPlan {
+            centroidal: best.centroidal,
+            whole_body: best.motion.whole_body,
+            contact_plan: plan,
+            motion_patterns: self.patterns.clone(),
+            status,
+            kinematics_status: best.motion.status,
+            dynamics_residual: best.residual,
+            dynamics_check: best.check,
+            consensus_residual: best.consensus,
+            iterations,
+            timings,
+        })
+    }
+
+    /// Checks `q0`, `v0` and that their centroidal state is the description's initial state,
+    /// by tracking the one-sample trajectory of the initial state.
+    fn check_initial<K: TrajectoryKinematics>(
+        &self,
+        kinematics: &mut K,
+        q0: &[f64],
+        v0: &[f64],
+    ) -> Result<(), KinoError> {
+        if q0.len() != kinematics.nq() || v0.len() != kinematics.nv() {
+            return Err(KinoError::Kinematics {
+                message: format!(
+                    "initial configuration has nq {} and nv {}, the kinematics expects {} and {}",
+                    q0.len(),
+                    v0.len(),
+                    kinematics.nq(),
+                    kinematics.nv()
+                ),
+            });
+        }
+        if !q0.iter().chain(v0).all(|v| v.is_finite()) {
+            return Err(KinoError::NonFinite {
+                what: "initial configuration".to_owned(),
+            });
+        }
+        let grid = self.dynamics.grid();
+        let one = CentroidalTrajectory::new(
+            grid.t0(),
+            grid.dt(),
+            vec![self.initial],
+            vec![Wrench::zero()],
+            None,
+        )?;
+        let motion = track(kinematics, &one, self.dynamics.contact_plan(), q0, v0)?;
+        let consensus = ConsensusResidual::between(&[self.initial], &motion.achieved);
+        if consensus.relative(self.dynamics.settings()) > 1.0 {
+            let a = motion.achieved[0];
+            let h = self.initial.momentum();
+            let hk = a.momentum();
+            return Err(KinoError::InitialStateMismatch {
+                com: self.initial.com.into(),
+                momentum: h.into(),
+                kinematic_com: a.com.into(),
+                kinematic_momentum: hk.into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Tracks `reference` and checks the [`TrajectoryKinematics`] contract.
+fn track<K: TrajectoryKinematics>(
+    kinematics: &mut K,
+    reference: &CentroidalTrajectory,
+    plan: &ContactPlan,
+    q0: &[f64],
+    v0: &[f64],
+) -> Result<TrackedMotion, KinoError> {
+    let motion = kinematics
+        .track(reference, plan, q0, v0)
+        .map_err(kinematics_error)?;
+    if motion.whole_body.len() != reference.len() || motion.achieved.len() != reference.len() {
+        return Err(KinoError::Kinematics {
+            message: format!(
+                "the kinematics returned {} samples and {} achieved states for {} reference samples",
+                motion.whole_body.len(),
+                motion.achieved.len(),
+                reference.len()
+            ),
+        });
+    }
+    if let Some(i) = motion.achieved.iter().position(|s| !s.is_finite()) {
+        return Err(KinoError::Kinematics {
+            message: format!("achieved state {i} is not finite"),
+        });
+    }
+    Ok(motion)
+}
+
+/// Validates `description` and runs the kino-dynamic consensus with `kinematics` from
+/// `q0`, `v0`.
+///
+/// # Errors
+/// As [`KinodynamicOptimizer::new`] and [`KinodynamicOptimizer::optimize`].
+pub fn optimize_kinodynamic<K: TrajectoryKinematics>(
+    description: &MotionDescription,
+    kinematics: &mut K,
+    q0: &[f64],
+    v0: &[f64],
+) -> Result<KinodynamicPlan, KinoError> {
+    KinodynamicOptimizer::new(description)?.optimize(kinematics, q0, v0)
+}

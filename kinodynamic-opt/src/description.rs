@@ -1,0 +1,190 @@
+//! The motion description: everything the optimizer needs, readable from TOML or JSON.
+
+use centroidal_dynamics::{
+    CentroidalState, ContactPlan, CopBox, MotionPatterns, ReachLimit,
+};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::{CostWeights, KinoError, SolverSettings};
+
+/// The default planning time step (s): the workspace's 100 Hz grid.
+pub const DEFAULT_DT: f64 = 0.01;
+
+fn default_dt() -> f64 {
+    DEFAULT_DT
+}
+
+/// A CoM via point: a soft target `w ⊙ (x_t − com)²` at the grid step nearest to `time`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViaPoint {
+    /// Time (s), within the horizon; the cost applies at the nearest grid step.
+    pub time: f64,
+    /// CoM target (world, m).
+    pub com: Vector3<f64>,
+    /// Weight per world axis (m⁻², non-negative).
+    pub weight: Vector3<f64>,
+}
+
+/// A motion description: the contacts, the robot, the horizon, the boundary conditions, the
+/// limits, the cost weights and the solver settings.
+///
+/// The grid is `t_i = start_time + i·dt`, `i = 0..=N` with `N = horizon / dt` (which must be a
+/// whole number within 1e-6 of a step: no silent rounding). Sample 0 is `initial_state`; the
+/// contact state of step `i` is the plan's at `t_i` (half-open phases, see
+/// [`centroidal_dynamics::contact`]).
+///
+/// Fields are public plain data; [`DynamicsOptimizer::new`](crate::DynamicsOptimizer::new)
+/// validates the whole description before anything is solved.
+///
+/// ```
+/// use kinodynamic_opt::MotionDescription;
+/// let text = r#"
+/// mass = 2.5
+/// horizon = 0.5
+/// com_goal = [0.0, 0.0, 0.2]
+/// motion_patterns = { patterns = [] }
+/// [initial_state]
+/// com = [0.0, 0.0, 0.2]
+/// linear_momentum = [0.0, 0.0, 0.0]
+/// angular_momentum = [0.0, 0.0, 0.0]
+/// [[contact_plan.effectors]]
+/// name = "FOOT"
+/// [[contact_plan.effectors.phases]]
+/// start = 0.0
+/// end = 1.0
+/// position = [0.0, 0.0, 0.0]
+/// orientation = [0.0, 0.0, 0.0, 1.0]
+/// friction = 0.8
+/// cop = { min = [0.0, 0.0], max = [0.0, 0.0] }
+/// "#;
+/// let d = MotionDescription::from_toml(text)?;
+/// assert_eq!(d.dt, 0.01); // the default
+/// assert_eq!(MotionDescription::from_json(&d.to_json()?)?, d);
+/// # Ok::<(), kinodynamic_opt::KinoError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionDescription {
+    /// The contact plan (effector order is the order of every per-effector output).
+    pub contact_plan: ContactPlan,
+    /// The motion patterns (passed through to the plan, for the learned planner).
+    pub motion_patterns: MotionPatterns,
+    /// Total mass `m` (kg, positive).
+    pub mass: f64,
+    /// Time step `Δ` (s, positive). Default [`DEFAULT_DT`].
+    #[serde(default = "default_dt")]
+    pub dt: f64,
+    /// Time of sample 0 (s). Default 0.
+    #[serde(default)]
+    pub start_time: f64,
+    /// Horizon `N·Δ` (s): a positive whole number of steps.
+    pub horizon: f64,
+    /// The centroidal state at `start_time` (world axes, SI).
+    pub initial_state: CentroidalState,
+    /// Final CoM target `x_goal` (world, m).
+    pub com_goal: Vector3<f64>,
+    /// CoM via points. Default none.
+    #[serde(default)]
+    pub via_points: Vec<ViaPoint>,
+    /// Friction coefficient `μ` for every contact, replacing the phases' own. Default `None`
+    /// (each phase's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    /// CoP box for every contact, replacing the phases' own. Default `None` (each phase's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cop_box: Option<CopBox>,
+    /// Bound on the yaw torque `|τ| <= yaw_torque_limit` (N·m, non-negative) of every contact.
+    /// Default 0 (point feet: no torque variable is created).
+    #[serde(default)]
+    pub yaw_torque_limit: f64,
+    /// Reach limits `‖p_e − (x + o_e)‖ <= L_e` (at most one per effector; effectors without
+    /// one are not limited). Default none.
+    #[serde(default)]
+    pub reach: Vec<ReachLimit>,
+    /// Cost weights. Default [`CostWeights::default`] (Solo12).
+    #[serde(default)]
+    pub weights: CostWeights,
+    /// Solver settings. Default [`SolverSettings::default`].
+    #[serde(default)]
+    pub settings: SolverSettings,
+}
+
+impl MotionDescription {
+    /// A description with the default time step, no via points, the phases' own friction and
+    /// CoP boxes, no yaw torque, no reach limit, and the default weights and settings.
+    #[must_use]
+    pub fn new(
+        contact_plan: ContactPlan,
+        motion_patterns: MotionPatterns,
+        mass: f64,
+        horizon: f64,
+        initial_state: CentroidalState,
+        com_goal: Vector3<f64>,
+    ) -> Self {
+        Self {
+            contact_plan,
+            motion_patterns,
+            mass,
+            dt: DEFAULT_DT,
+            start_time: 0.0,
+            horizon,
+            initial_state,
+            com_goal,
+            via_points: Vec::new(),
+            friction: None,
+            cop_box: None,
+            yaw_torque_limit: 0.0,
+            reach: Vec::new(),
+            weights: CostWeights::default(),
+            settings: SolverSettings::default(),
+        }
+    }
+
+    /// Reads a description from TOML. The shared types are validated while parsing (an
+    /// overlapping phase, a non-unit quaternion, … are reported here); the rest is validated
+    /// by [`DynamicsOptimizer::new`](crate::DynamicsOptimizer::new).
+    ///
+    /// # Errors
+    /// [`KinoError::Parse`] with the parser's message.
+    pub fn from_toml(text: &str) -> Result<Self, KinoError> {
+        toml::from_str(text).map_err(|e| KinoError::Parse {
+            format: "TOML",
+            message: e.to_string(),
+        })
+    }
+
+    /// Reads a description from JSON (see [`Self::from_toml`]).
+    ///
+    /// # Errors
+    /// [`KinoError::Parse`] with the parser's message.
+    pub fn from_json(text: &str) -> Result<Self, KinoError> {
+        serde_json::from_str(text).map_err(|e| KinoError::Parse {
+            format: "JSON",
+            message: e.to_string(),
+        })
+    }
+
+    /// Writes the description as TOML.
+    ///
+    /// # Errors
+    /// [`KinoError::Parse`] if serialization fails (non-finite values have no TOML form).
+    pub fn to_toml(&self) -> Result<String, KinoError> {
+        toml::to_string(self).map_err(|e| KinoError::Parse {
+            format: "TOML",
+            message: e.to_string(),
+        })
+    }
+
+    /// Writes the description as compact JSON.
+    ///
+    /// # Errors
+    /// [`KinoError::Parse`] if serialization fails.
+    pub fn to_json(&self) -> Result<String, KinoError> {
+        serde_json::to_string(self).map_err(|e| KinoError::Parse {
+            format: "JSON",
+            message: e.to_string(),
+        })
+    }
+}

@@ -1,0 +1,179 @@
+//! Iterates in the solver's scaled variables: the initial guess, the exact dynamics residual
+//! (cross products evaluated exactly), and the conversion to a [`CentroidalTrajectory`].
+
+use centroidal_dynamics::{
+    AppliedForce, CentroidalState, CentroidalTrajectory, ContactForce, ContactForces,
+    contact_wrench,
+};
+use nalgebra::{Vector2, Vector3};
+
+use crate::KinoError;
+use crate::assemble::{lever_arm, v3};
+use crate::layout::{Layout, NONE};
+use crate::problem::{G, Problem};
+
+/// The state of sample `i` in problem coordinates and scaled units `(x, v, k̂)`, with
+/// `v_i = (x_i − x_{i−1})/Δ`.
+fn state(p: &Problem, l: &Layout, y: &[f64], i: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    let m = p.mass;
+    let at = |i: usize| match l.state.get(i) {
+        Some(&s) if s != NONE => (v3(y, s), v3(y, s + 3)),
+        _ => (p.initial.com, p.initial.angular_momentum / m),
+    };
+    let (x, k) = at(i);
+    let v = if i == 0 {
+        p.initial.linear_momentum / m
+    } else {
+        (x - at(i - 1).0) / p.grid.dt()
+    };
+    (x, v, k)
+}
+
+/// The initial guess: the CoM piecewise linear from the initial CoM through the via points to
+/// the goal, zero angular momentum, and gravity shared evenly
+/// by the contacts (vertical), CoPs at the box centres, zero torques.
+pub(crate) fn initial_guess(p: &Problem, l: &Layout) -> Vec<f64> {
+    let mut y = vec![0.0; l.n];
+    let mut knots: Vec<(usize, Vector3<f64>)> = Vec::with_capacity(p.via.len() + 2);
+    knots.push((0, p.initial.com));
+    let mut via = p.via.clone();
+    via.sort_by_key(|v| v.step);
+    knots.extend(via.iter().filter(|v| v.step > 0 && v.step < p.steps).map(|v| (v.step, v.com)));
+    knots.push((p.steps, p.goal));
+    let com_at = |i: usize| {
+        let k = knots.partition_point(|(s, _)| *s <= i).clamp(1, knots.len() - 1);
+        let (s0, x0) = knots[k - 1];
+        let (s1, x1) = knots[k];
+        if s1 > s0 {
+            x0 + (x1 - x0) * ((i - s0) as f64 / (s1 - s0) as f64)
+        } else {
+            x1
+        }
+    };
+    for i in 1..=p.steps {
+        let s = l.state[i];
+        y[s..s + 3].copy_from_slice(com_at(i).as_slice());
+    }
+    for i in 0..=p.steps {
+        let cs = p.offsets[i]..p.offsets[i + 1];
+        let share = 1.0 / cs.len().max(1) as f64;
+        for k in cs {
+            let vars = &l.vars[k];
+            y[vars.force + 2] = share;
+            if let Some(z) = vars.cop {
+                let c = &p.contacts[k].cop;
+                let mid = (c.min() + c.max()) * 0.5;
+                y[z] = mid.x;
+                y[z + 1] = mid.y;
+            }
+        }
+    }
+    y
+}
+
+/// The largest exact dynamics residual of `y` (SI max-norm, mixed units: m for the CoM,
+/// kg·m/s and kg·m²/s for the momenta), the cross products evaluated exactly.
+pub(crate) fn dynamics_residual(p: &Problem, l: &Layout, y: &[f64]) -> f64 {
+    let dt = p.grid.dt();
+    let m = p.mass;
+    let gravity = p.gravity();
+    let mut worst = 0.0_f64;
+    for i in 1..=p.steps {
+        let (x, v, k) = state(p, l, y, i);
+        let (xp, vp, kp) = state(p, l, y, i - 1);
+        let mut sum_f = Vector3::zeros();
+        let mut sum_m = Vector3::zeros();
+        for c in p.offsets[i]..p.offsets[i + 1] {
+            let vars = &l.vars[c];
+            let f = v3(y, vars.force);
+            sum_f += f;
+            sum_m += lever_arm(p, l, y, i, c).cross(&f);
+            if let Some(t) = vars.torque {
+                sum_m += p.contacts[c].normal() * y[t];
+            }
+        }
+        let rx = x - xp - dt * v;
+        let rv = (v - vp - dt * (gravity + G * sum_f)) * m;
+        let rk = (k - kp - dt * G * sum_m) * m;
+        let r = rx.amax().max(rv.amax()).max(rk.amax());
+        // NaN propagates as the worst value.
+        if r.is_nan() || worst.is_nan() {
+            worst = f64::NAN;
+        } else {
+            worst = worst.max(r);
+        }
+    }
+    worst
+}
+
+/// The centroidal trajectory of `y` in world coordinates and SI units, with its contact forces
+/// and, at each sample, the contact wrench sum about the CoM (gravity excluded).
+pub(crate) fn to_trajectory(p: &Problem, l: &Layout, y: &[f64]) -> Result<CentroidalTrajectory, KinoError> {
+    let m = p.mass;
+    let fs = m * G;
+    let names: Vec<String> = p.plan.names().map(str::to_owned).collect();
+    let mut states = Vec::with_capacity(p.steps + 1);
+    let mut wrenches = Vec::with_capacity(p.steps + 1);
+    let mut rows = Vec::with_capacity(p.steps + 1);
+    for i in 0..=p.steps {
+        let (x, v, k) = state(p, l, y, i);
+        let com = x + p.origin;
+        states.push(CentroidalState {
+            com,
+            linear_momentum: v * m,
+            angular_momentum: k * m,
+        });
+        let mut row: Vec<Option<ContactForce>> = vec![None; names.len()];
+        let mut applied: Vec<AppliedForce> = Vec::with_capacity(4);
+        let t = p.grid.time(i);
+        let force_of = |c: usize| {
+            let contact = &p.contacts[c];
+            let vars = &l.vars[c];
+            let cop = match vars.cop {
+                Some(z) => Vector2::new(y[z], y[z + 1]),
+                None => contact.cop.min(),
+            };
+            ContactForce {
+                force: v3(y, vars.force) * fs,
+                cop,
+                torque: vars.torque.map_or(0.0, |t| y[t] * fs),
+            }
+        };
+        if i == 0 {
+            // Step 0 repeats step 1's forces where the same phase holds (see `crate::layout`).
+            let t1 = p.grid.time(1);
+            for contact in &p.start_contacts {
+                let e = contact.effector;
+                let same_phase = p.plan.effector(e).is_some_and(|c| {
+                    c.active_phase_index(t) == c.active_phase_index(t1)
+                });
+                let force = match l.contact_of(1, e) {
+                    Some(c) if same_phase => force_of(c),
+                    _ => ContactForce::from_force(Vector3::zeros()),
+                };
+                row[e] = Some(force);
+                if let Some(phase) = p.plan.active_phase(e, t) {
+                    applied.push(AppliedForce::at(phase, force));
+                }
+            }
+        }
+        for c in p.offsets[i]..p.offsets[i + 1] {
+            let e = p.contacts[c].effector;
+            let force = force_of(c);
+            row[e] = Some(force);
+            if let Some(phase) = p.plan.active_phase(e, t) {
+                applied.push(AppliedForce::at(phase, force));
+            }
+        }
+        wrenches.push(contact_wrench(&com, applied.iter().copied()));
+        rows.push(row);
+    }
+    let forces = ContactForces::new(names, rows)?;
+    Ok(CentroidalTrajectory::new(
+        p.grid.t0(),
+        p.grid.dt(),
+        states,
+        wrenches,
+        Some(forces),
+    )?)
+}

@@ -1,0 +1,361 @@
+//! Validation of a motion description into the immutable problem: the grid, the effective
+//! contact plan (with the description's overrides), and every active contact of every step.
+
+use centroidal_dynamics::{
+    CentroidalModel, CentroidalState, ContactPhase, ContactPlan, CopBox, EffectorContacts,
+    GRID_TOLERANCE, GRAVITY, ReachLimit, TimeGrid,
+};
+use nalgebra::{Matrix3, Vector2, Vector3};
+
+use crate::{CostWeights, KinoError, MotionDescription, SolverSettings};
+
+/// Magnitude of gravity (m/s²): forces are scaled by `m·G` inside the conic problem.
+pub(crate) const G: f64 = 9.81;
+
+/// One contact active at one step: its placement, limits and reach, in problem coordinates
+/// (positions relative to [`Problem::origin`]).
+#[derive(Clone, Debug)]
+pub(crate) struct ActiveContact {
+    /// Index of the effector in the plan.
+    pub effector: usize,
+    /// Contact position `p_e` minus the origin (m).
+    pub position: Vector3<f64>,
+    /// `R_e` (world from contact frame).
+    pub rotation: Matrix3<f64>,
+    /// Friction coefficient `μ`.
+    pub friction: f64,
+    /// The CoP box; a degenerate box (`min == max` on both axes) fixes the CoP.
+    pub cop: CopBox,
+    /// Whether the CoP is a decision variable (the box is not a point).
+    pub cop_free: bool,
+    /// Reach limit `(L_e, o_e)`, if any.
+    pub reach: Option<(f64, Vector3<f64>)>,
+}
+
+impl ActiveContact {
+    /// The constant part of the lever arm's origin: `p_e` plus the fixed CoP when it is not a
+    /// variable (`R_e[:, x,y] z`).
+    pub fn lever_origin(&self) -> Vector3<f64> {
+        if self.cop_free {
+            self.position
+        } else {
+            self.position + self.cop_offset(&self.cop.min())
+        }
+    }
+
+    /// `R_e[:, x,y] z` (world axes, m).
+    pub fn cop_offset(&self, z: &Vector2<f64>) -> Vector3<f64> {
+        self.rotation.column(0) * z.x + self.rotation.column(1) * z.y
+    }
+
+    /// The surface normal `R_e[:, z]`.
+    pub fn normal(&self) -> Vector3<f64> {
+        self.rotation.column(2).into_owned()
+    }
+}
+
+/// A via point on the grid: step, target (relative to the origin) and weight.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct GridViaPoint {
+    pub step: usize,
+    pub com: Vector3<f64>,
+    pub weight: Vector3<f64>,
+}
+
+/// The validated, immutable problem.
+#[derive(Clone, Debug)]
+pub(crate) struct Problem {
+    pub model: CentroidalModel,
+    pub mass: f64,
+    pub grid: TimeGrid,
+    /// Number of steps `N` (samples `0..=N`).
+    pub steps: usize,
+    /// Problem coordinates are world coordinates minus this point (the initial CoM), so that
+    /// the conic solver sees small numbers on long walks.
+    pub origin: Vector3<f64>,
+    /// The initial state in problem coordinates.
+    pub initial: CentroidalState,
+    pub goal: Vector3<f64>,
+    pub via: Vec<GridViaPoint>,
+    pub yaw_torque_limit: f64,
+    pub weights: CostWeights,
+    pub settings: SolverSettings,
+    /// The contact plan with the description's friction and CoP overrides applied.
+    pub plan: ContactPlan,
+    pub reach: Vec<ReachLimit>,
+    /// Active contacts of every step `1..=N`, in plan order: `contacts[offsets[i]..offsets[i+1]]`
+    /// (step 0's range is empty: its forces are not decision variables, see
+    /// [`crate::layout`]).
+    pub contacts: Vec<ActiveContact>,
+    pub offsets: Vec<usize>,
+    /// The contacts active at step 0.
+    pub start_contacts: Vec<ActiveContact>,
+}
+
+fn finite(v: f64, what: impl FnOnce() -> String) -> Result<(), KinoError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(KinoError::NonFinite { what: what() })
+    }
+}
+
+fn finite3(v: &Vector3<f64>, what: impl FnOnce() -> String) -> Result<(), KinoError> {
+    if v.iter().all(|a| a.is_finite()) {
+        Ok(())
+    } else {
+        Err(KinoError::NonFinite { what: what() })
+    }
+}
+
+impl Problem {
+    /// Validates `d` (see [`KinoError`] for every check) and tabulates the contacts.
+    pub fn new(d: &MotionDescription) -> Result<Self, KinoError> {
+        finite(d.mass, || "mass".to_owned())?;
+        let model = CentroidalModel::new(d.mass)?;
+        finite(d.dt, || "time step".to_owned())?;
+        if d.dt <= 0.0 {
+            return Err(KinoError::NonPositiveTimeStep { dt: d.dt });
+        }
+        finite(d.start_time, || "start time".to_owned())?;
+        finite(d.horizon, || "horizon".to_owned())?;
+        let grid = TimeGrid::new(d.start_time, d.dt)?;
+        let ratio = d.horizon / d.dt;
+        let steps = ratio.round();
+        if !(steps >= 1.0 && (ratio - steps).abs() <= GRID_TOLERANCE && steps < 1e9) {
+            return Err(KinoError::HorizonNotWholeSteps {
+                horizon: d.horizon,
+                dt: d.dt,
+            });
+        }
+        let steps = steps as usize;
+        if !d.initial_state.is_finite() {
+            return Err(KinoError::NonFinite {
+                what: "initial state".to_owned(),
+            });
+        }
+        finite3(&d.com_goal, || "CoM goal".to_owned())?;
+        d.weights.validate()?;
+        d.settings.validate()?;
+        if let Some(mu) = d.friction {
+            finite(mu, || "friction override".to_owned())?;
+            if mu <= 0.0 {
+                return Err(KinoError::InvalidValue {
+                    what: "friction",
+                    value: mu,
+                    requirement: "> 0",
+                });
+            }
+        }
+        finite(d.yaw_torque_limit, || "yaw torque limit".to_owned())?;
+        if d.yaw_torque_limit < 0.0 {
+            return Err(KinoError::InvalidValue {
+                what: "yaw_torque_limit",
+                value: d.yaw_torque_limit,
+                requirement: ">= 0",
+            });
+        }
+        if d.contact_plan.is_empty() {
+            return Err(KinoError::NoEffector);
+        }
+        let plan = effective_plan(&d.contact_plan, d.friction, d.cop_box)?;
+        let origin = d.initial_state.com;
+        let end = grid.time(steps);
+        let mut via = Vec::with_capacity(d.via_points.len());
+        for (index, v) in d.via_points.iter().enumerate() {
+            finite(v.time, || format!("via point {index}, time"))?;
+            finite3(&v.com, || format!("via point {index}, CoM"))?;
+            for (axis, &w) in ["x", "y", "z"].iter().zip(v.weight.iter()) {
+                crate::weights::check_weight(&format!("via point {index}, weight.{axis}"), w)?;
+            }
+            let tol = GRID_TOLERANCE * d.dt;
+            if v.time < d.start_time - tol || v.time > end + tol {
+                return Err(KinoError::ViaPointOutsideHorizon {
+                    index,
+                    time: v.time,
+                    start: d.start_time,
+                    end,
+                });
+            }
+            let step = ((v.time - d.start_time) / d.dt).round().clamp(0.0, steps as f64) as usize;
+            via.push(GridViaPoint {
+                step,
+                com: v.com - origin,
+                weight: v.weight,
+            });
+        }
+        let mut reach_of: Vec<Option<(f64, Vector3<f64>)>> = vec![None; plan.len()];
+        for r in &d.reach {
+            let e = plan
+                .effector_index(r.effector())
+                .map_err(|_| KinoError::BadReachLimit {
+                    name: r.effector().to_owned(),
+                    problem: "the contact plan has no such effector",
+                })?;
+            if reach_of[e].replace((r.max_length(), r.offset())).is_some() {
+                return Err(KinoError::BadReachLimit {
+                    name: r.effector().to_owned(),
+                    problem: "listed twice",
+                });
+            }
+        }
+
+        let active_at = |i: usize| {
+            let t = grid.time(i);
+            reach_of
+                .iter()
+                .enumerate()
+                .filter_map(|(e, reach)| {
+                    plan.active_phase(e, t).map(|phase| {
+                        let cop = phase.cop_box();
+                        ActiveContact {
+                            effector: e,
+                            position: phase.position() - origin,
+                            rotation: phase.rotation(),
+                            friction: phase.friction(),
+                            cop,
+                            cop_free: cop.min() != cop.max(),
+                            reach: *reach,
+                        }
+                    })
+                })
+                .collect::<Vec<_>>()
+        };
+        let start_contacts = active_at(0);
+        let mut contacts = Vec::new();
+        let mut offsets = Vec::with_capacity(steps + 2);
+        offsets.push(0);
+        for i in 1..=steps {
+            offsets.push(contacts.len());
+            contacts.extend(active_at(i));
+        }
+        offsets.push(contacts.len());
+
+        let initial = CentroidalState {
+            com: Vector3::zeros(),
+            ..d.initial_state
+        };
+        let problem = Self {
+            model,
+            mass: d.mass,
+            grid,
+            steps,
+            origin,
+            initial,
+            goal: d.com_goal - origin,
+            via,
+            yaw_torque_limit: d.yaw_torque_limit,
+            weights: d.weights,
+            settings: d.settings,
+            plan,
+            reach: d.reach.clone(),
+            contacts,
+            offsets,
+            start_contacts,
+        };
+        problem.check_reach()?;
+        Ok(problem)
+    }
+
+    /// The contacts active at step `i`.
+    pub fn step_contacts(&self, i: usize) -> &[ActiveContact] {
+        match (self.offsets.get(i), self.offsets.get(i + 1)) {
+            (Some(&a), Some(&b)) => &self.contacts[a..b],
+            _ => &[],
+        }
+    }
+
+    /// Whether a torque variable is created for each contact.
+    pub fn torque_free(&self) -> bool {
+        self.yaw_torque_limit > 0.0
+    }
+
+    /// Gravity on world axes (m/s²).
+    pub fn gravity(&self) -> Vector3<f64> {
+        GRAVITY
+    }
+
+    /// Necessary conditions of the reach constraints (2f): the initial CoM within reach of the
+    /// contacts active at the start, and, at every step, every two limited contacts close
+    /// enough for one CoM to reach both (`‖(p_a − o_a) − (p_b − o_b)‖ <= L_a + L_b`).
+    fn check_reach(&self) -> Result<(), KinoError> {
+        let name = |e: usize| {
+            self.plan
+                .effector(e)
+                .map_or_else(String::new, |c| c.name().to_owned())
+        };
+        for c in &self.start_contacts {
+            if let Some((l, o)) = c.reach {
+                let d = (c.position - (self.initial.com + o)).norm();
+                if d > l {
+                    return Err(KinoError::FootholdOutOfReach {
+                        effector: name(c.effector),
+                        time: self.grid.t0(),
+                        reason: format!(
+                            "the initial CoM's hip point is {d:.4} m from the contact, beyond the maximum length {l} m"
+                        ),
+                    });
+                }
+            }
+        }
+        for i in 0..=self.steps {
+            let cs = if i == 0 {
+                &self.start_contacts[..]
+            } else {
+                self.step_contacts(i)
+            };
+            for (k, a) in cs.iter().enumerate() {
+                let Some((la, oa)) = a.reach else { continue };
+                for b in &cs[k + 1..] {
+                    let Some((lb, ob)) = b.reach else { continue };
+                    let d = ((a.position - oa) - (b.position - ob)).norm();
+                    if d > la + lb {
+                        return Err(KinoError::FootholdOutOfReach {
+                            effector: name(b.effector),
+                            time: self.grid.time(i),
+                            reason: format!(
+                                "its hip ball is {d:.4} m from that of {}, beyond the sum of the maximum lengths {} m",
+                                name(a.effector),
+                                la + lb
+                            ),
+                        });
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The plan with every phase's friction and CoP box replaced by the overrides (if given).
+fn effective_plan(
+    plan: &ContactPlan,
+    friction: Option<f64>,
+    cop: Option<CopBox>,
+) -> Result<ContactPlan, KinoError> {
+    if friction.is_none() && cop.is_none() {
+        return Ok(plan.clone());
+    }
+    let effectors = plan
+        .effectors()
+        .iter()
+        .map(|e| {
+            let phases = e
+                .phases()
+                .iter()
+                .map(|p| {
+                    ContactPhase::new(
+                        p.start(),
+                        p.end(),
+                        p.position(),
+                        p.orientation(),
+                        friction.unwrap_or(p.friction()),
+                        cop.unwrap_or(p.cop_box()),
+                    )
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            EffectorContacts::new(e.name(), phases)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(ContactPlan::new(effectors)?)
+}

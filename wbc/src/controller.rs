@@ -1,0 +1,471 @@
+//! The whole-body controller of the paper's §II-C: centroidal PD (eq. 3) → force allocation
+//! (eq. 4) → leg impedance (eq. 5), from the measured state and a [`TrackingReference`].
+//!
+//! One tick, all on world axes, every kinematic quantity computed from the measured `(q, v)` of
+//! this tick before it is used (mim_control reads foot positions before its forward kinematics
+//! and so runs one tick stale):
+//!
+//! 1. CCRBA: CoM `x`, centroidal momentum `[l; k] = A_g(q) v`; RNEA at zero velocity: the
+//!    joint gravity torques `g(q)` (if [`WbcSettings::gravity_compensation`]); forward
+//!    kinematics: foot positions `p_i`, foot Jacobians `J_i` (`LocalWorldAligned`), foot
+//!    velocities `ṗ_i = J_i v`, contact points `c_i = p_i − ρ e_z` (ρ the contact offset) and
+//!    their Jacobians `J_c,i = J_i − [−ρ e_z]× J_ω,i`.
+//! 2. Eq. (3): `W = W_ref + [Kc∘(x_ref − x) + Dc∘(l_ref − l); Kb∘log(R_ref Rᵀ) + Db∘(k_ref − k)]`.
+//! 3. Eq. (4): [`ForceAllocation`] of `W` to the feet the reference has in contact, moment arms
+//!    `c_i − x`.
+//! 4. Eq. (5), per leg: `τ = J_c,iᵀ(−F_i) + J_iᵀ(K∘(p_ref,i − p_i) + D∘(ṗ_ref,i − ṗ_i)) + g(q)`
+//!    on the actuated columns, `F_i` being the force of the ground on the robot (so the leg
+//!    pushes `−F_i` on the ground); swing legs use the swing gains and `F_i = 0`, stance legs
+//!    the stance gains and the allocated force.
+//! 5. Clamp each torque to the model's effort limit; report what was clamped.
+//!
+//! Non-finite measurements or references do not reach the computation: the command is then the
+//! safe joint damping `τ = −d q̇` (zero where `q̇` is not finite), with a status saying why.
+
+use centroidal_dynamics::{TrackingReference, Wrench};
+use nalgebra::{Matrix6xX, Quaternion, UnitQuaternion, Vector3, Vector6};
+use solo12_model::{
+    BaseKind, Data, FrameId, JointKind, Model, ReferenceFrame, Solo12, ccrba, forward_kinematics,
+    generalized_gravity,
+};
+
+use crate::allocation::{AllocationStatus, ForceAllocation};
+use crate::error::WbcError;
+use crate::settings::WbcSettings;
+use crate::so3::orientation_error;
+
+/// The largest number of feet a controller takes.
+pub const MAX_FEET: usize = 8;
+
+/// The outcome of a tick.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[non_exhaustive]
+pub enum ControlStatus {
+    /// Torques from eq. (3)–(5). The allocation's own outcome (exact, relaxed with slack, no
+    /// contact) is in [`Command::allocation`], clamping in [`Command::clamp`].
+    Ok,
+    /// The allocation failed in both stages: the stance forces are the safe fallback of
+    /// [`AllocationStatus::Failed`], the impedance and gravity terms are applied as usual.
+    AllocationFailed,
+    /// `q` or `v` contains NaN or infinity, or the base quaternion is (nearly) zero: the
+    /// command is the safe joint damping.
+    NonFiniteMeasurement,
+    /// The reference contains NaN or infinity: the command is the safe joint damping.
+    NonFiniteReference,
+}
+
+/// Which torques were clamped to their limit in a tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TorqueClamp {
+    /// Bit `j` is set when actuated joint `j` (up to 64) was clamped.
+    pub mask: u64,
+    /// Number of clamped joints.
+    pub count: usize,
+    /// The largest `|τ_requested| − limit` among them (N·m), 0 when none.
+    pub max_excess: f64,
+}
+
+impl TorqueClamp {
+    /// Whether any torque was clamped.
+    #[must_use]
+    pub fn any(&self) -> bool {
+        self.count > 0
+    }
+}
+
+/// The output of a tick: joint torques and everything the controller computed on the way.
+///
+/// On the safe path (a non-finite measurement or reference) the torques are the safe joint
+/// damping, forces and wrenches are zero, and the measured fields (`com`, errors, `feet`) keep
+/// the values of the last valid tick.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Command {
+    /// Joint torques (N·m), actuated joints in `v` order (`v[6..]`), within the effort limits.
+    pub torques: Vec<f64>,
+    /// The outcome.
+    pub status: ControlStatus,
+    /// The allocation's outcome ([`AllocationStatus::Skipped`] on the safe path).
+    pub allocation: AllocationStatus,
+    /// Clamping of `torques`.
+    pub clamp: TorqueClamp,
+    /// Desired centroidal wrench `W` of eq. (3) (world axes, about the measured CoM, gravity
+    /// excluded).
+    pub desired_wrench: Wrench,
+    /// Slack `η = W − G F` of eq. (4) (zero when the allocation is exact).
+    pub slack: Wrench,
+    /// Allocated ground forces on the feet (world, N), one per foot, zero in swing.
+    pub forces: Vec<Vector3<f64>>,
+    /// Measured CoM (world, m).
+    pub com: Vector3<f64>,
+    /// CoM error `x_ref − x` (world, m).
+    pub com_error: Vector3<f64>,
+    /// Base orientation error `log(R_ref Rᵀ)` (world, rad); its norm is the angle.
+    pub orientation_error: Vector3<f64>,
+    /// Measured foot positions (world, m), one per foot.
+    pub feet: Vec<Vector3<f64>>,
+}
+
+/// The whole-body controller: an immutable description (model, feet, settings, limits) and
+/// the workspace of a tick, allocated once (see the [module docs](self)).
+#[derive(Clone, Debug)]
+pub struct WholeBodyController {
+    model: Model,
+    feet: Vec<FrameId>,
+    foot_names: Vec<String>,
+    settings: WbcSettings,
+    limits: Vec<f64>,
+    mass: f64,
+    data: Data,
+    jacobians: Vec<Matrix6xX<f64>>,
+    allocation: ForceAllocation,
+    levers: Vec<Vector3<f64>>,
+    contact: Vec<bool>,
+    velocities: Vec<Vector3<f64>>,
+    gravity: Vec<f64>,
+    command: Command,
+}
+
+impl WholeBodyController {
+    /// A controller for `model` (floating base) with feet `feet` (1 to [`MAX_FEET`] frames).
+    ///
+    /// # Errors
+    /// [`WbcError::FixedBase`], [`WbcError::FootCount`], [`WbcError::FootFixedToWorld`],
+    /// [`WbcError::Model`] (unknown frame), [`WbcError::InvalidSetting`].
+    pub fn new(model: Model, feet: &[FrameId], settings: WbcSettings) -> Result<Self, WbcError> {
+        settings.validate()?;
+        let floating = model.base() == BaseKind::Floating
+            && model
+                .joints()
+                .first()
+                .is_some_and(|j| j.kind == JointKind::FreeFlyer);
+        if !floating {
+            return Err(WbcError::FixedBase);
+        }
+        if feet.is_empty() || feet.len() > MAX_FEET {
+            return Err(WbcError::FootCount {
+                count: feet.len(),
+                max: MAX_FEET,
+            });
+        }
+        let mut foot_names = Vec::with_capacity(feet.len());
+        for &f in feet {
+            let frame = model.frame(f)?;
+            if frame.joint.is_none() {
+                return Err(WbcError::FootFixedToWorld {
+                    name: frame.name.clone(),
+                });
+            }
+            foot_names.push(frame.name.clone());
+        }
+        let nv = model.nv();
+        let na = nv - 6;
+        let limits = model.effort_limit().as_slice()[6..].to_vec();
+        let nf = feet.len();
+        let mass = model.total_mass();
+        let data = Data::new(&model);
+        let command = Command {
+            torques: vec![0.0; na],
+            status: ControlStatus::Ok,
+            allocation: AllocationStatus::NoContact,
+            clamp: TorqueClamp::default(),
+            desired_wrench: Wrench::zero(),
+            slack: Wrench::zero(),
+            forces: vec![Vector3::zeros(); nf],
+            com: Vector3::zeros(),
+            com_error: Vector3::zeros(),
+            orientation_error: Vector3::zeros(),
+            feet: vec![Vector3::zeros(); nf],
+        };
+        Ok(Self {
+            allocation: ForceAllocation::new(nf, settings.allocation)?,
+            jacobians: vec![Matrix6xX::zeros(nv); nf],
+            levers: vec![Vector3::zeros(); nf],
+            contact: vec![false; nf],
+            velocities: vec![Vector3::zeros(); nf],
+            gravity: vec![0.0; nv],
+            model,
+            feet: feet.to_vec(),
+            foot_names,
+            settings,
+            limits,
+            mass,
+            data,
+            command,
+        })
+    }
+
+    /// Solo12 ([`Solo12::new`]: real torque limits of 2.7 N·m) with its feet in
+    /// `FL, FR, HL, HR` order.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn solo12(settings: WbcSettings) -> Result<Self, WbcError> {
+        let solo = Solo12::new()?;
+        Self::new(solo.model, &solo.feet, settings)
+    }
+
+    /// The model.
+    #[must_use]
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The foot frames, in the controller's foot order (the order of
+    /// [`TrackingReference::feet`] it expects).
+    #[must_use]
+    pub fn feet(&self) -> &[FrameId] {
+        &self.feet
+    }
+
+    /// The foot frames' names, in the controller's foot order.
+    #[must_use]
+    pub fn foot_names(&self) -> &[String] {
+        &self.foot_names
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn settings(&self) -> &WbcSettings {
+        &self.settings
+    }
+
+    /// The robot's total mass (kg).
+    #[must_use]
+    pub fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// The torque limit of each actuated joint (N·m).
+    #[must_use]
+    pub fn torque_limits(&self) -> &[f64] {
+        &self.limits
+    }
+
+    /// The command of the last tick.
+    #[must_use]
+    pub fn command(&self) -> &Command {
+        &self.command
+    }
+
+    /// The allocation of the last tick, for inspection (its QP, forces, slack).
+    #[must_use]
+    pub fn allocation(&self) -> &ForceAllocation {
+        &self.allocation
+    }
+
+    /// A reference that holds configuration `q` at rest with every foot in contact: the CoM and
+    /// foot positions of `q`, zero momenta and velocities, the base orientation of `q`, and the
+    /// wrench that carries the weight, `(0, 0, m g_z)`. Allocates the reference's foot list.
+    ///
+    /// # Errors
+    /// [`WbcError::DimensionMismatch`], [`WbcError::Model`] (non-finite or degenerate `q`).
+    pub fn hold_reference(&mut self, q: &[f64]) -> Result<TrackingReference, WbcError> {
+        self.check_len("q", q.len(), self.model.nq())?;
+        let com = solo12_model::center_of_mass(&self.model, &mut self.data, q)?;
+        let kin = forward_kinematics(&self.model, &mut self.data, q)?;
+        let mut feet = Vec::with_capacity(self.feet.len());
+        for &f in &self.feet {
+            feet.push(centroidal_dynamics::FootReference {
+                position: kin.frame_placement(f)?.translation,
+                velocity: Vector3::zeros(),
+                in_contact: true,
+            });
+        }
+        let weight = -self.mass * self.model.gravity();
+        Ok(TrackingReference {
+            time: 0.0,
+            com,
+            linear_momentum: Vector3::zeros(),
+            angular_momentum: Vector3::zeros(),
+            base_orientation: base_orientation(q),
+            wrench: Wrench {
+                force: weight,
+                moment: Vector3::zeros(),
+            },
+            feet,
+        })
+    }
+
+    fn check_len(&self, what: &'static str, actual: usize, expected: usize) -> Result<(), WbcError> {
+        if actual == expected {
+            Ok(())
+        } else {
+            Err(WbcError::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            })
+        }
+    }
+
+    /// One control tick from the measured `q`, `v` (the workspace's conventions) and the
+    /// reference sample (feet in the controller's foot order). Allocates nothing.
+    ///
+    /// # Errors
+    /// [`WbcError::DimensionMismatch`] if `q`, `v` or `reference.feet` have the wrong size
+    /// (the command is then unchanged). Non-finite values are not errors: they give a status
+    /// and the safe command.
+    pub fn tick(
+        &mut self,
+        q: &[f64],
+        v: &[f64],
+        reference: &TrackingReference,
+    ) -> Result<&Command, WbcError> {
+        self.check_len("q", q.len(), self.model.nq())?;
+        self.check_len("v", v.len(), self.model.nv())?;
+        self.check_len("reference feet", reference.feet.len(), self.feet.len())?;
+        let quat_norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        if !(q.iter().chain(v).all(|x| x.is_finite()) && quat_norm > 1e-6) {
+            self.safe_command(v, ControlStatus::NonFiniteMeasurement);
+            return Ok(&self.command);
+        }
+        if !reference_is_finite(reference) {
+            self.safe_command(v, ControlStatus::NonFiniteReference);
+            return Ok(&self.command);
+        }
+        self.compute(q, v, reference)?;
+        Ok(&self.command)
+    }
+
+    /// The safe command: joint damping, zero where a joint rate is not finite.
+    fn safe_command(&mut self, v: &[f64], status: ControlStatus) {
+        let d = self.settings.safe_damping;
+        for ((t, &qd), &limit) in self
+            .command
+            .torques
+            .iter_mut()
+            .zip(&v[6..])
+            .zip(&self.limits)
+        {
+            *t = if qd.is_finite() {
+                (-d * qd).clamp(-limit, limit)
+            } else {
+                0.0
+            };
+        }
+        let c = &mut self.command;
+        c.status = status;
+        c.allocation = AllocationStatus::Skipped;
+        c.clamp = TorqueClamp::default();
+        c.forces.fill(Vector3::zeros());
+        c.desired_wrench = Wrench::zero();
+        c.slack = Wrench::zero();
+    }
+
+    fn compute(
+        &mut self,
+        q: &[f64],
+        v: &[f64],
+        reference: &TrackingReference,
+    ) -> Result<(), WbcError> {
+        let s = self.settings;
+        let nv = self.model.nv();
+        // 1. Measured centroidal state, gravity torques, foot kinematics: all at this (q, v).
+        ccrba(&self.model, &mut self.data, q, v)?;
+        let com = *self.data.com();
+        let h = *self.data.centroidal_momentum();
+        let l = Vector3::new(h[0], h[1], h[2]);
+        let k = Vector3::new(h[3], h[4], h[5]);
+        if s.gravity_compensation {
+            let g = generalized_gravity(&self.model, &mut self.data, q)?;
+            self.gravity.copy_from_slice(g.as_slice());
+        } else {
+            self.gravity.fill(0.0);
+        }
+        let kin = forward_kinematics(&self.model, &mut self.data, q)?;
+        let offset = Vector3::new(0.0, 0.0, -s.contact_offset);
+        for (i, &f) in self.feet.iter().enumerate() {
+            let p = kin.frame_placement(f)?.translation;
+            kin.frame_jacobian(f, ReferenceFrame::LocalWorldAligned, &mut self.jacobians[i])?;
+            let j = self.jacobians[i].as_slice();
+            let mut vel = Vector3::zeros();
+            for (c, vc) in v.iter().enumerate() {
+                let col = &j[6 * c..6 * c + 3];
+                vel += Vector3::new(col[0], col[1], col[2]) * *vc;
+            }
+            self.command.feet[i] = p;
+            self.velocities[i] = vel;
+            self.levers[i] = p + offset - com;
+            self.contact[i] = reference.feet[i].in_contact;
+        }
+        // 2. Eq. (3).
+        let rotation = base_orientation(q);
+        let e_com = reference.com - com;
+        let e_rot = orientation_error(&reference.base_orientation, &rotation);
+        let g = &s.centroidal;
+        let force = reference.wrench.force
+            + g.kc.component_mul(&e_com)
+            + g.dc.component_mul(&(reference.linear_momentum - l));
+        let moment = reference.wrench.moment
+            + g.kb.component_mul(&e_rot)
+            + g.db.component_mul(&(reference.angular_momentum - k));
+        let wrench = Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
+        // 3. Eq. (4).
+        let allocation = self.allocation.solve(&wrench, &self.levers, &self.contact)?;
+        // 4. Eq. (5) on the actuated columns.
+        let na = nv - 6;
+        let c = &mut self.command;
+        c.torques.copy_from_slice(&self.gravity[6..]);
+        let rho = s.contact_offset;
+        for i in 0..self.feet.len() {
+            let gains = if self.contact[i] { &s.stance } else { &s.swing };
+            let r = &reference.feet[i];
+            let impedance = gains.stiffness.component_mul(&(r.position - c.feet[i]))
+                + gains.damping.component_mul(&(r.velocity - self.velocities[i]));
+            let push = -self.allocation.forces()[i];
+            let j = self.jacobians[i].as_slice();
+            for (a, t) in c.torques.iter_mut().enumerate().take(na) {
+                let col = &j[6 * (6 + a)..6 * (6 + a) + 6];
+                // Contact-point Jacobian column: J_lin − [d]× J_ω with d = (0, 0, −ρ).
+                let jc = Vector3::new(col[0] - rho * col[4], col[1] + rho * col[3], col[2]);
+                let jf = Vector3::new(col[0], col[1], col[2]);
+                *t += jc.dot(&push) + jf.dot(&impedance);
+            }
+        }
+        // 5. Limits.
+        let mut clamp = TorqueClamp::default();
+        for (j, (t, &limit)) in c.torques.iter_mut().zip(&self.limits).enumerate() {
+            let clamped = t.clamp(-limit, limit);
+            if clamped != *t {
+                clamp.count += 1;
+                if j < 64 {
+                    clamp.mask |= 1 << j;
+                }
+                clamp.max_excess = clamp.max_excess.max(t.abs() - limit);
+            }
+            *t = clamped;
+        }
+        c.clamp = clamp;
+        c.status = if matches!(allocation, AllocationStatus::Failed(_)) {
+            ControlStatus::AllocationFailed
+        } else {
+            ControlStatus::Ok
+        };
+        c.allocation = allocation;
+        c.desired_wrench = Wrench { force, moment };
+        let eta = self.allocation.slack();
+        c.slack = Wrench::from_vector(eta);
+        c.forces.copy_from_slice(self.allocation.forces());
+        c.com = com;
+        c.com_error = e_com;
+        c.orientation_error = e_rot;
+        Ok(())
+    }
+}
+
+/// The base orientation of `q` (world from base), normalised.
+pub(crate) fn base_orientation(q: &[f64]) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5]))
+}
+
+/// Whether every value of a reference is finite (without allocating).
+fn reference_is_finite(r: &TrackingReference) -> bool {
+    let v3 = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
+    r.time.is_finite()
+        && v3(&r.com)
+        && v3(&r.linear_momentum)
+        && v3(&r.angular_momentum)
+        && r.base_orientation.coords.iter().all(|x| x.is_finite())
+        && r.wrench.is_finite()
+        && r.feet.iter().all(|f| v3(&f.position) && v3(&f.velocity))
+}

@@ -1,0 +1,200 @@
+//! Settings of the controller: gains of eq. (3) and (5), the allocation of eq. (4), and the
+//! safety behaviour. Plain `Copy` data with documented defaults for Solo12, validated once at
+//! construction.
+
+use nalgebra::Vector3;
+
+use crate::error::WbcError;
+
+/// Gains of the centroidal PD controller, eq. (3), per world axis.
+///
+/// `W = W_ref + [Kc∘(x_ref − x) + Dc∘(l_ref − l); Kb∘(q_ref ⊟ q) + Db∘(k_ref − k)]`: the
+/// derivative terms act on momenta, as in the paper (mim_control writes them on the CoM and base
+/// velocities; `Dc` here is its `m·Dc` divided by `m`, so the same numbers in 1/s mean the same
+/// damping ratio).
+///
+/// Defaults for Solo12 (m = 2.5 kg; composite rotational inertia about the CoM ≈ diag(0.028,
+/// 0.057, 0.076) kg·m² at the standing pose): `Kc = m·400` N/m and `Dc = 40` 1/s — per unit
+/// mass `ẍ = 400 e + 40 ė`, critically damped at 20 rad/s; `Kb = (10, 20, 20)` N·m/rad and
+/// `Db = 30` 1/s — `I θ̈ = Kb θ − Db I θ̇` gives 19 rad/s (roll, pitch) and 16 rad/s (yaw),
+/// damping ratios 0.8–0.9. Trade-off: higher position gains track tighter and ask more of the
+/// allocation (slack appears earlier when a foot's cone or the support polygon binds) and of
+/// the 2.7 N·m motors; higher damping filters measurement noise less.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CentroidalGains {
+    /// `Kc` (N/m) on the CoM position error.
+    pub kc: Vector3<f64>,
+    /// `Dc` (1/s) on the linear momentum error.
+    pub dc: Vector3<f64>,
+    /// `Kb` (N·m/rad) on the base orientation error `log(R_ref Rᵀ)`.
+    pub kb: Vector3<f64>,
+    /// `Db` (1/s) on the angular momentum error.
+    pub db: Vector3<f64>,
+}
+
+impl Default for CentroidalGains {
+    fn default() -> Self {
+        Self {
+            kc: Vector3::repeat(2.5 * 400.0),
+            dc: Vector3::repeat(40.0),
+            kb: Vector3::new(10.0, 20.0, 20.0),
+            db: Vector3::repeat(30.0),
+        }
+    }
+}
+
+/// Gains of the leg impedance, eq. (5), per world axis: `K` (N/m) on the foot position error,
+/// `D` (N·s/m) on the foot velocity error.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ImpedanceGains {
+    /// Stiffness `K` (N/m).
+    pub stiffness: Vector3<f64>,
+    /// Damping `D` (N·s/m).
+    pub damping: Vector3<f64>,
+}
+
+/// The force allocation of eq. (4).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct AllocationSettings {
+    /// Coulomb friction coefficient `μ` of the ground. The QP uses the pyramid inscribed in the
+    /// cone, `|F_x|, |F_y| <= (μ/√2) F_z`, so allocated forces never leave the real cone.
+    /// Default 0.6: below the simulators' 0.8, a margin for the tangential forces the impedance
+    /// adds on top of the allocated ones.
+    pub friction: f64,
+    /// Weight `w_f` of the force slack `η_f` (1/N²) in the relaxed problem. Default 1e6.
+    pub force_slack_weight: f64,
+    /// Weight `w_τ` of the moment slack `η_τ` (1/(N·m)²) in the relaxed problem. Default 1e5.
+    /// With `w_f / w_τ = 10` a moment slack of 0.3 N·m (a centre-of-pressure shift of ~1 cm
+    /// under Solo12's weight) costs as much as a force slack of 0.1 N: when the wrench is
+    /// infeasible the allocation gives up on the moment (the base orientation) before the
+    /// force (the CoM height).
+    pub moment_slack_weight: f64,
+}
+
+impl Default for AllocationSettings {
+    fn default() -> Self {
+        Self {
+            friction: 0.6,
+            force_slack_weight: 1e6,
+            moment_slack_weight: 1e5,
+        }
+    }
+}
+
+/// Every setting of the [`WholeBodyController`](crate::WholeBodyController).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WbcSettings {
+    /// Centroidal PD gains, eq. (3). Default: [`CentroidalGains::default`].
+    pub centroidal: CentroidalGains,
+    /// Force allocation, eq. (4). Default: [`AllocationSettings::default`].
+    pub allocation: AllocationSettings,
+    /// Impedance of a swing leg, tracking its reference foot motion. Default `K = 300` N/m,
+    /// `D = 6` N·s/m: with Solo12's ~0.1 kg effective foot mass, about 55 rad/s, damping ratio
+    /// ≈ 0.55; `D·dt / m_eff ≈ 0.06` keeps the 1 kHz loop far from its stability limit.
+    pub swing: ImpedanceGains,
+    /// Impedance of a stance leg, added to the allocated force. Default `K = 0`, `D = 1`
+    /// N·s/m: a planted foot cannot follow a position error (the ground holds it), and any
+    /// stiffness there would push on the ground with a force the allocation did not plan;
+    /// light damping quiets a foot that slips or bounces at touchdown.
+    pub stance: ImpedanceGains,
+    /// Add the joint-space gravity torques `g(q)` of the legs (RNEA at zero velocity). Not in
+    /// eq. (5); default `true`. Without it each leg's own weight (0.33 kg) is carried by the
+    /// position errors: the swing feet sag and, in stance, the allocated forces are not what
+    /// reaches the ground, biasing the CoM by a few millimetres.
+    pub gravity_compensation: bool,
+    /// Distance (m) from the foot frame to the point where the ground force acts, straight
+    /// down in the world frame: the foot ball's radius. Default 0.016 (Solo12's
+    /// `FOOT_RADIUS`); 0 for point feet. The allocation's moment arms and the force's Jacobian
+    /// use that point; the impedance uses the foot frame, as the references do.
+    pub contact_offset: f64,
+    /// Joint damping (N·m·s/rad) of the safe command sent when a measurement or the reference
+    /// is not finite: `τ = −d q̇` (zero torque if the joint rates themselves are not finite).
+    /// Default 0.05.
+    pub safe_damping: f64,
+}
+
+impl Default for WbcSettings {
+    fn default() -> Self {
+        Self {
+            centroidal: CentroidalGains::default(),
+            allocation: AllocationSettings::default(),
+            swing: ImpedanceGains {
+                stiffness: Vector3::repeat(300.0),
+                damping: Vector3::repeat(6.0),
+            },
+            stance: ImpedanceGains {
+                stiffness: Vector3::zeros(),
+                damping: Vector3::repeat(1.0),
+            },
+            gravity_compensation: true,
+            contact_offset: solo12_model::solo12::FOOT_RADIUS,
+            safe_damping: 0.05,
+        }
+    }
+}
+
+/// `Err(InvalidSetting)` unless every component is finite and `>= 0`.
+fn nonneg3(name: &'static str, v: &Vector3<f64>) -> Result<(), WbcError> {
+    for &x in v.iter() {
+        nonneg(name, x)?;
+    }
+    Ok(())
+}
+
+fn nonneg(name: &'static str, x: f64) -> Result<(), WbcError> {
+    if x.is_finite() && x >= 0.0 {
+        Ok(())
+    } else {
+        Err(WbcError::InvalidSetting {
+            name,
+            value: x,
+            requirement: "finite and >= 0",
+        })
+    }
+}
+
+fn positive(name: &'static str, x: f64) -> Result<(), WbcError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err(WbcError::InvalidSetting {
+            name,
+            value: x,
+            requirement: "finite and > 0",
+        })
+    }
+}
+
+impl AllocationSettings {
+    /// Checks every field: `friction`, the weights finite and `> 0`.
+    ///
+    /// # Errors
+    /// [`WbcError::InvalidSetting`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), WbcError> {
+        positive("allocation.friction", self.friction)?;
+        positive("allocation.force_slack_weight", self.force_slack_weight)?;
+        positive("allocation.moment_slack_weight", self.moment_slack_weight)
+    }
+}
+
+impl WbcSettings {
+    /// Checks every field: gains finite and `>= 0`, the allocation as
+    /// [`AllocationSettings::validate`], `contact_offset` and `safe_damping` finite and `>= 0`.
+    ///
+    /// # Errors
+    /// [`WbcError::InvalidSetting`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), WbcError> {
+        let c = &self.centroidal;
+        nonneg3("centroidal.kc", &c.kc)?;
+        nonneg3("centroidal.dc", &c.dc)?;
+        nonneg3("centroidal.kb", &c.kb)?;
+        nonneg3("centroidal.db", &c.db)?;
+        self.allocation.validate()?;
+        nonneg3("swing.stiffness", &self.swing.stiffness)?;
+        nonneg3("swing.damping", &self.swing.damping)?;
+        nonneg3("stance.stiffness", &self.stance.stiffness)?;
+        nonneg3("stance.damping", &self.stance.damping)?;
+        nonneg("contact_offset", self.contact_offset)?;
+        nonneg("safe_damping", self.safe_damping)
+    }
+}

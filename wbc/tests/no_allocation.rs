@@ -1,0 +1,94 @@
+//! After construction, a control tick allocates nothing, whatever the allocation does (exact,
+//! relaxed, no contact, failed) and on the safe path (non-finite measurement); nor does
+//! sampling the reference or recording the metrics within their reserved capacity. A counting
+//! global allocator sees every allocation of this test binary (one test, so no other thread).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use solo12_model::Solo12;
+use wbc::{AllocationStatus, ControlStatus, PlanSampler, TrackingMetrics};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator, only counting calls.
+#[allow(unsafe_code)]
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn tick_sampler_and_metrics_do_not_allocate() {
+    let solo = Solo12::new().unwrap();
+    let q0 = common::standing_on_ground(&solo);
+    let plan = common::plans::static_walk(&q0, 3.0, 0.05);
+    let mut wbc = common::controller();
+    let sampler =
+        PlanSampler::for_controller(&wbc, &plan.centroidal, &plan.whole_body, &plan.contacts)
+            .unwrap();
+    let mut reference = sampler.empty_reference();
+    let mut metrics = TrackingMetrics::with_series(1000);
+    let mut v = vec![0.0; 18];
+    for (k, x) in v.iter_mut().enumerate() {
+        *x = 0.01 * k as f64 - 0.05;
+    }
+    let mut bad = v.clone();
+    bad[7] = f64::NAN;
+    let mut seen = Vec::with_capacity(8);
+
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for k in 0..300 {
+        let t = 0.01 * k as f64;
+        sampler.sample(t, &mut reference).unwrap();
+        match k % 5 {
+            // A pull on the robot: infeasible, relaxed allocation.
+            1 => reference.wrench.force.z = -5.0,
+            // Flight: no foot in contact.
+            2 => reference.feet.iter_mut().for_each(|f| f.in_contact = false),
+            // A non-finite reference wrench reaches the safe path.
+            3 => reference.wrench.moment.x = f64::NAN,
+            _ => {}
+        }
+        let command = wbc.tick(&q0, &v, &reference).unwrap();
+        metrics.push_command(t, command);
+        let outcome = (command.status, command.allocation);
+        if !seen.contains(&outcome) && seen.len() < seen.capacity() {
+            seen.push(outcome);
+        }
+        let command = wbc.tick(&q0, &bad, &reference).unwrap();
+        assert_eq!(command.status, ControlStatus::NonFiniteMeasurement);
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    println!("outcomes exercised: {seen:?}");
+    assert_eq!(after - before, 0, "{} allocations in 600 ticks", after - before);
+    for needed in [
+        (ControlStatus::Ok, AllocationStatus::Exact),
+        (ControlStatus::Ok, AllocationStatus::Relaxed),
+        (ControlStatus::Ok, AllocationStatus::NoContact),
+    ] {
+        assert!(seen.contains(&needed), "{needed:?} not exercised");
+    }
+    assert!(seen.iter().any(|s| s.0 == ControlStatus::NonFiniteReference));
+    assert!(metrics.summary().ticks > 0);
+}
