@@ -103,6 +103,7 @@ pub mod mjcf;
 pub mod mujoco_backend;
 pub mod rust_backend;
 pub mod simulator;
+mod tree_factor;
 
 pub use error::Error;
 pub use mjcf::{Cone, Integrator, MujocoSettings};

@@ -2,11 +2,10 @@
 //! solver, in pure Rust. The model, its equations and the reasons for the choices are in the crate
 //! docs ([`crate`]); the parameters are the fields of [`RustSettings`].
 
-use nalgebra::{Matrix6xX, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use solo12_model::{
-    Data, FrameId, JointKind, Model, ReferenceFrame, Solo12, aba, crba, forward_kinematics,
-    integrate,
+    Data, FrameId, JointKind, Model, Solo12, aba, crba, forward_kinematics, integrate,
 };
 
 use crate::error::Error;
@@ -14,6 +13,7 @@ use crate::simulator::{
     BaseWrench, FootContact, Simulator, StepStatus, TorqueClamp, check_state, check_torques,
     clamp_torques,
 };
+use crate::tree_factor::{TreeFactor, dot};
 
 /// Parameters of the pure-Rust backend. Plain data; checked by [`RustSim::new`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -118,17 +118,25 @@ struct Workspace {
     vfree: Vec<f64>,
     dq: Vec<f64>,
     qnext: Vec<f64>,
-    /// The factor `L` of `M = Lᵀ L`, row-major nv × nv (tree-sparse lower triangle).
-    chol: Vec<f64>,
-    jfoot: Matrix6xX<f64>,
-    /// Contact-point Jacobians of every foot, row-major (3 rows per foot: x, y, z), at `q`.
-    jc_all: Vec<f64>,
-    /// Whether `jc_all` and the contacts' centres and gaps are those of the current `q`.
+    /// The factor `L` of `M = Lᵀ L` (tree-sparse, no fill-in).
+    factor: TreeFactor,
+    /// Per foot, the velocity coordinates that move it (its support): the last coordinate of its
+    /// joint, then that coordinate's ancestors nearest first; foot `i`'s list is
+    /// `support[i * nv..i * nv + support_len[i]]`.
+    support: Vec<usize>,
+    support_len: Vec<usize>,
+    /// Per pair of feet `(i, j)` (row-major), how many coordinates their supports share: the
+    /// common tail of both lists (the coordinates that move both feet).
+    shared: Vec<usize>,
+    /// Contact-point Jacobians of the feet within the margin, at `q`, over each foot's support:
+    /// entry `i * nv + p` is the velocity (x, y, z) of foot `i`'s contact point per unit velocity
+    /// of its `p`-th support coordinate (the other columns are zero).
+    jc: Vec<[f64; 3]>,
+    /// Whether `jc` and the contacts' centres and gaps are those of the current `q`.
     kinematics_valid: bool,
-    /// Parent of each velocity coordinate in the expanded kinematic tree (`usize::MAX`: none).
-    dof_parent: Vec<usize>,
-    /// `Z = L⁻ᵀ J_cᵀ` of the active contacts, one nv-column per contact row.
-    y: Vec<f64>,
+    /// `Z = L⁻ᵀ J_cᵀ` of the active contacts, laid out as `jc` (active contact `k` at `k * nv`):
+    /// `L⁻ᵀ` keeps the support of a vector.
+    y: Vec<[f64; 3]>,
     /// Delassus matrix `J_c M⁻¹ J_cᵀ`, row-major.
     g: Vec<f64>,
     /// Free contact-point velocities `J_c v_free`.
@@ -165,6 +173,41 @@ impl RustSim {
         let nv = model.nv();
         let nc = 3 * feet.len();
         let limits = model.effort_limit().as_slice()[6..].to_vec();
+        let Some(factor) = TreeFactor::new(&dof_parents(&model)) else {
+            return Err(Error::UnsupportedModel {
+                reason: "the joints are not in depth-first order".into(),
+            });
+        };
+        let mut support = vec![0; feet.len() * nv];
+        let mut support_len = vec![0; feet.len()];
+        for (i, &f) in feet.iter().enumerate() {
+            let Some(joint) = model.frame(f)?.joint else {
+                return Err(Error::UnsupportedModel {
+                    reason: "a foot frame is fixed to the world".into(),
+                });
+            };
+            let j = &model.joints()[joint];
+            let c = j.idx_v + j.kind.nv() - 1;
+            let list = &mut support[i * nv..(i + 1) * nv];
+            list[0] = c;
+            let ancestors = factor.ancestors(c);
+            list[1..=ancestors.len()].copy_from_slice(ancestors);
+            support_len[i] = ancestors.len() + 1;
+        }
+        let nf = feet.len();
+        let mut shared = vec![0; nf * nf];
+        for a in 0..nf {
+            for b in 0..nf {
+                let la = &support[a * nv..a * nv + support_len[a]];
+                let lb = &support[b * nv..b * nv + support_len[b]];
+                shared[a * nf + b] = la
+                    .iter()
+                    .rev()
+                    .zip(lb.iter().rev())
+                    .take_while(|(x, y)| x == y)
+                    .count();
+            }
+        }
         let mut q = solo12_model::neutral(&model);
         q[2] = 1.0;
         let data = Data::new(&model);
@@ -189,12 +232,13 @@ impl RustSim {
                 vfree: vec![0.0; nv],
                 dq: vec![0.0; nv],
                 qnext: vec![0.0; nq],
-                chol: vec![0.0; nv * nv],
-                jfoot: Matrix6xX::zeros(nv),
-                jc_all: vec![0.0; nc * nv],
+                factor,
+                support,
+                support_len,
+                shared,
+                jc: vec![[0.0; 3]; feet.len() * nv],
                 kinematics_valid: false,
-                dof_parent: dof_parents(&model),
-                y: vec![0.0; nc * nv],
+                y: vec![[0.0; 3]; feet.len() * nv],
                 g: vec![0.0; nc * nc],
                 u: vec![0.0; nc],
                 rhs: vec![0.0; feet.len()],
@@ -249,27 +293,40 @@ impl RustSim {
         &self.joint_tau
     }
 
-    /// Forward kinematics at the current state: foot centres, gaps, and the contact-point
-    /// Jacobians of every foot (kept for the next sub-step, which starts from this state).
+    /// Forward kinematics at the current state: foot centres and gaps, and the contact-point
+    /// Jacobians of the feet within the contact margin (kept for the next sub-step, which starts
+    /// from this state).
     fn update_contact_geometry(&mut self) -> Result<(), Error> {
         let nv = self.model.nv();
         let r = self.radius;
         let kin = forward_kinematics(&self.model, &mut self.data, &self.q)?;
-        for (i, (c, &f)) in self.contacts.iter_mut().zip(&self.feet).enumerate() {
+        for (c, &f) in self.contacts.iter_mut().zip(&self.feet) {
             let p = kin.frame_placement(f)?.translation;
             c.center = p;
             c.gap = p.z - r;
-            kin.frame_jacobian(f, ReferenceFrame::LocalWorldAligned, &mut self.ws.jfoot)?;
-            let j = &self.ws.jfoot;
-            let rows = &mut self.ws.jc_all[3 * i * nv..3 * (i + 1) * nv];
-            for col in 0..nv {
-                // v_contact = v_centre + ω × (−r e_z) = v_centre + r (−ω_y, ω_x, 0).
-                rows[col] = j[(0, col)] - r * j[(4, col)];
-                rows[nv + col] = j[(1, col)] + r * j[(3, col)];
-                rows[2 * nv + col] = j[(2, col)];
+        }
+        let jac = self.data.joint_jacobians().as_slice();
+        let ws = &mut self.ws;
+        for (i, c) in self.contacts.iter().enumerate() {
+            if c.gap >= self.settings.contact_margin {
+                continue;
+            }
+            // The velocity of the sphere's lowest material point p = centre − r e_z:
+            // v_O + ω × p from each world Jacobian column (v_O, ω).
+            let p = c.center - Vector3::new(0.0, 0.0, r);
+            let len = ws.support_len[i];
+            let coords = &ws.support[i * nv..i * nv + len];
+            for (out, &k) in ws.jc[i * nv..i * nv + len].iter_mut().zip(coords) {
+                let col = &jac[6 * k..6 * k + 6];
+                let (w0, w1, w2) = (col[3], col[4], col[5]);
+                *out = [
+                    col[0] + w1 * p.z - w2 * p.y,
+                    col[1] + w2 * p.x - w0 * p.z,
+                    col[2] + w0 * p.y - w1 * p.x,
+                ];
             }
         }
-        self.ws.kinematics_valid = true;
+        ws.kinematics_valid = true;
         Ok(())
     }
 
@@ -332,8 +389,7 @@ impl RustSim {
             // Delassus matrix J_c M⁻¹ J_cᵀ = Zᵀ Z with Z = L⁻ᵀ J_cᵀ.
             let m = 3 * na;
             crba(model, data, q)?;
-            ws.chol.copy_from_slice(data.mass_matrix().as_slice());
-            if !ltl_in_place(&mut ws.chol, &ws.dof_parent) {
+            if !ws.factor.factor(data.mass_matrix()) {
                 return Err(Error::UnsupportedModel {
                     reason: "the mass matrix is not positive definite".into(),
                 });
@@ -342,26 +398,53 @@ impl RustSim {
             for ((x, t), b) in ws.dq.iter_mut().zip(&ws.tau).zip(nle.iter()) {
                 *x = t - b;
             }
-            solve_lt(&ws.chol, &ws.dof_parent, &mut ws.dq);
-            solve_l(&ws.chol, &ws.dof_parent, &mut ws.dq);
+            ws.factor.solve_lt(&mut ws.dq);
+            ws.factor.solve_l(&mut ws.dq);
             for ((vf, vi), ai) in ws.vfree.iter_mut().zip(v.iter()).zip(&ws.dq) {
                 *vf = vi + h * ai;
             }
+            // Per contact, over its foot's support: u = J_c v_free and Z = L⁻ᵀ J_cᵀ.
             for (k, &foot) in ws.active.iter().enumerate() {
-                for row in 0..3 {
-                    let r = 3 * k + row;
-                    let src = &ws.jc_all[(3 * foot + row) * nv..(3 * foot + row + 1) * nv];
-                    ws.u[r] = dot(src, &ws.vfree);
-                    let z = &mut ws.y[r * nv..(r + 1) * nv];
-                    z.copy_from_slice(src);
-                    solve_lt(&ws.chol, &ws.dof_parent, z);
+                let len = ws.support_len[foot];
+                let coords = &ws.support[foot * nv..foot * nv + len];
+                let src = &ws.jc[foot * nv..foot * nv + len];
+                let mut u = [0.0; 3];
+                for (j, &i) in src.iter().zip(coords) {
+                    let vi = ws.vfree[i];
+                    u[0] += j[0] * vi;
+                    u[1] += j[1] * vi;
+                    u[2] += j[2] * vi;
                 }
+                ws.u[3 * k..3 * k + 3].copy_from_slice(&u);
+                let z = &mut ws.y[k * nv..k * nv + len];
+                z.copy_from_slice(src);
+                ws.factor.solve_lt_support(coords[0], z);
             }
-            for r in 0..m {
-                for s in r..m {
-                    let gij = dot(&ws.y[r * nv..(r + 1) * nv], &ws.y[s * nv..(s + 1) * nv]);
-                    ws.g[r * m + s] = gij;
-                    ws.g[s * m + r] = gij;
+            // G = Zᵀ Z in 3 × 3 blocks: two feet share only the coordinates that move both, the
+            // common tail of their supports.
+            let nf = ws.support_len.len();
+            for k in 0..na {
+                let (fa, la) = (ws.active[k], ws.support_len[ws.active[k]]);
+                for l in k..na {
+                    let (fb, lb) = (ws.active[l], ws.support_len[ws.active[l]]);
+                    let n = ws.shared[fa * nf + fb];
+                    let za = &ws.y[k * nv + la - n..k * nv + la];
+                    let zb = &ws.y[l * nv + lb - n..l * nv + lb];
+                    let mut block = [[0.0; 3]; 3];
+                    for (a, b) in za.iter().zip(zb) {
+                        for (row, ai) in block.iter_mut().zip(a) {
+                            row[0] += ai * b[0];
+                            row[1] += ai * b[1];
+                            row[2] += ai * b[2];
+                        }
+                    }
+                    for (ra, row) in block.iter().enumerate() {
+                        for (cb, gij) in row.iter().enumerate() {
+                            let (r, c) = (3 * k + ra, 3 * l + cb);
+                            ws.g[r * m + c] = *gij;
+                            ws.g[c * m + r] = *gij;
+                        }
+                    }
                 }
             }
             for k in 0..na {
@@ -382,13 +465,15 @@ impl RustSim {
             converged = ok;
             // v⁺ = v_free + M⁻¹ J_cᵀ λ = v_free + L⁻¹ (Z λ).
             ws.dq.fill(0.0);
-            for r in 0..m {
-                let l = ws.lambda[r];
-                for (d, z) in ws.dq.iter_mut().zip(&ws.y[r * nv..(r + 1) * nv]) {
-                    *d += z * l;
+            for (k, &foot) in ws.active.iter().enumerate() {
+                let l = &ws.lambda[3 * k..3 * k + 3];
+                let len = ws.support_len[foot];
+                let coords = &ws.support[foot * nv..foot * nv + len];
+                for (&i, z) in coords.iter().zip(&ws.y[k * nv..k * nv + len]) {
+                    ws.dq[i] += z[0] * l[0] + z[1] * l[1] + z[2] * l[2];
                 }
             }
-            solve_l(&ws.chol, &ws.dof_parent, &mut ws.dq);
+            ws.factor.solve_l(&mut ws.dq);
             for (vf, d) in ws.vfree.iter_mut().zip(&ws.dq) {
                 *vf += d;
             }
@@ -562,93 +647,21 @@ impl Simulator for RustSim {
     }
 }
 
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-const NONE: usize = usize::MAX;
-
 /// The parent of each velocity coordinate in the expanded tree: the free-flyer's six coordinates
 /// form a chain, a 1-DoF joint's parent is the last coordinate of its parent joint.
-fn dof_parents(model: &Model) -> Vec<usize> {
-    let mut parent = vec![NONE; model.nv()];
+fn dof_parents(model: &Model) -> Vec<Option<usize>> {
+    let mut parent = vec![None; model.nv()];
     for joint in model.joints() {
         let k = joint.idx_v;
         for c in 1..joint.kind.nv() {
-            parent[k + c] = k + c - 1;
+            parent[k + c] = Some(k + c - 1);
         }
-        parent[k] = match joint.parent {
-            Some(p) => {
-                let pj = &model.joints()[p];
-                pj.idx_v + pj.kind.nv() - 1
-            }
-            None => NONE,
-        };
+        parent[k] = joint.parent.map(|p| {
+            let pj = &model.joints()[p];
+            pj.idx_v + pj.kind.nv() - 1
+        });
     }
     parent
-}
-
-/// The `LᵀL` factorisation of a joint-space inertia matrix (Featherstone 2008, §6.5, Table 6.3):
-/// `M = Lᵀ L` with `L` lower triangular and `L_ij ≠ 0` only when `j` is an ancestor of `i`, so
-/// that the tree's sparsity suffers no fill-in. `h` is row-major `n × n`; `L` overwrites its lower
-/// triangle. Returns false if `M` is not positive definite.
-fn ltl_in_place(h: &mut [f64], parent: &[usize]) -> bool {
-    let n = parent.len();
-    for k in (0..n).rev() {
-        let d = h[k * n + k];
-        if !(d.is_finite() && d > 0.0) {
-            return false;
-        }
-        let d = d.sqrt();
-        h[k * n + k] = d;
-        let mut i = parent[k];
-        while i != NONE {
-            h[k * n + i] /= d;
-            i = parent[i];
-        }
-        let mut i = parent[k];
-        while i != NONE {
-            let hki = h[k * n + i];
-            let mut j = i;
-            while j != NONE {
-                h[i * n + j] -= hki * h[k * n + j];
-                j = parent[j];
-            }
-            i = parent[i];
-        }
-    }
-    true
-}
-
-/// `x ← L⁻ᵀ x` (solves `Lᵀ y = x`), visiting only each coordinate's ancestors.
-fn solve_lt(l: &[f64], parent: &[usize], x: &mut [f64]) {
-    let n = parent.len();
-    for i in (0..n).rev() {
-        let yi = x[i] / l[i * n + i];
-        x[i] = yi;
-        if yi != 0.0 {
-            let mut j = parent[i];
-            while j != NONE {
-                x[j] -= l[i * n + j] * yi;
-                j = parent[j];
-            }
-        }
-    }
-}
-
-/// `x ← L⁻¹ x` (solves `L y = x`).
-fn solve_l(l: &[f64], parent: &[usize], x: &mut [f64]) {
-    let n = parent.len();
-    for i in 0..n {
-        let mut s = x[i];
-        let mut j = parent[i];
-        while j != NONE {
-            s -= l[i * n + j] * x[j];
-            j = parent[j];
-        }
-        x[i] = s / l[i * n + i];
-    }
 }
 
 /// Block projected Gauss-Seidel on the contact impulses `λ` (3 per contact: x, y, normal z):
