@@ -1,24 +1,29 @@
-//! The articulated-body algorithm (Featherstone 2008, §7.3, Table 7.1), in the world frame.
+//! The articulated-body algorithm (Featherstone 2008, §7.3, Table 7.1), in the joints' own frames.
 //!
-//! Forward dynamics `a = M(q)⁻¹ (τ − C(q, v) v − g(q))` in O(n). Working in the world frame makes
-//! every spatial quantity share one frame, so no transforms appear between passes:
-//! 1. forward: `ov_i`, `oc_i = ov_i ×m (oS_i q̇_i)`, articulated inertia `I^A_i = oI_i`, bias
-//!    `p^A_i = ov_i ×* (oI_i ov_i)`;
-//! 2. backward: `U_i = I^A_i oS_i`, `D_i = oS_iᵀ U_i`, `u_i = τ_i − oS_iᵀ p^A_i`;
-//!    `I^a = I^A_i − U_i D_i⁻¹ U_iᵀ`, `p^a = p^A_i + I^a oc_i + U_i D_i⁻¹ u_i` added to the parent;
-//! 3. forward: `a'_i = oa_λ(i) + oc_i` (with `oa_0 = (−g, 0)`), `q̈_i = D_i⁻¹ (u_i − U_iᵀ a'_i)`,
-//!    `oa_i = a'_i + oS_i q̈_i`.
+//! Forward dynamics `a = M(q)⁻¹ (τ − C(q, v) v − g(q))` in O(n), gravity entering as the world's
+//! acceleration `(−g, 0)`. Every quantity of joint `i` is in its own frame:
+//! 1. forward: `v_i = iXλ v_λ + S_i q̇_i`, `c_i = v_i ×m (S_i q̇_i)`, articulated inertia
+//!    `I^A_i = I_i`, bias `p^A_i = v_i ×* (I_i v_i)`;
+//! 2. backward: `U_i = I^A_i S_i`, `D_i = S_iᵀ U_i`, `u_i = τ_i − S_iᵀ p^A_i`;
+//!    `I^a = I^A_i − U_i D_i⁻¹ U_iᵀ`, `p^a = p^A_i + I^a c_i + U_i D_i⁻¹ u_i`, and the parent
+//!    accumulates `λX*i I^a iXλ` and `λX*i p^a`;
+//! 3. forward: `a'_i = iXλ a_λ + c_i`, `q̈_i = D_i⁻¹ (u_i − U_iᵀ a'_i)`, `a_i = a'_i + S_i q̈_i`.
+//!
+//! For a coordinate-axis revolute joint `U_i` is a column of `I^A_i` and `D_i` one entry. The
+//! free-flyer root (its `S` is the identity in the base frame) is solved directly:
+//! `I^A_0 a_0 = τ_0 − p^A_0` (a 6×6 Cholesky solve), and its `ν̇ = a_0 − 0X_world (−g, 0)`.
 
-use nalgebra::{DVector, Vector3};
+use nalgebra::DVector;
 
 use crate::data::Data;
 use crate::error::{Error, check_vector};
-use crate::kinematics::{
-    check_configuration, inertia_pass, jacobian_pass, placement_pass, subspace_times, velocity_pass,
-};
-use crate::model::{JointKind, Model};
-use crate::rnea::gravity_acceleration;
-use crate::spatial::{Force, Motion};
+use crate::inertia::{ArticulatedInertia, Columns};
+use crate::joint::{JointMotion, LocalFrame};
+use crate::kinematics::check_configuration;
+use crate::local::{FrameOps, Subspace, dispatch_joint};
+use crate::model::Model;
+use crate::rnea::{gravity_acceleration, motion_at};
+use crate::spatial::Motion;
 
 /// Forward dynamics (ABA): the generalized acceleration produced by the generalized forces `tau`
 /// (the free-flyer's entries are a wrench on the base, in the base frame). Read it again with
@@ -34,85 +39,102 @@ pub fn aba<'a>(
     data.check(model)?;
     check_vector("v", v, model.nv)?;
     check_vector("tau", tau, model.nv)?;
-    placement_pass(model, data, q);
-    jacobian_pass(model, data);
-    inertia_pass(model, data);
-    velocity_pass(model, data, v);
-    for i in 0..model.joints.len() {
-        let inertia = data.oinertia[i];
-        data.oy[i] = inertia.to_matrix();
-        let ov = data.ov[i];
-        data.of[i] = ov.cross_force(&inertia.momentum(&ov));
+    let zero = Motion::zero();
+    for (i, joint) in model.joints.iter().enumerate() {
+        let motion = &model.motions[i];
+        let limi = LocalFrame::new(
+            motion,
+            &joint.placement,
+            model.rotation_free[i],
+            &joint.kind,
+            &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
+        );
+        let vp = match joint.parent {
+            Some(p) => data.v_local[p],
+            None => zero,
+        };
+        let k = joint.idx_v;
+        let (vi, ci) = match (motion, &limi) {
+            // S = 1 in the joint frame, and v ×m S ν = v × v = 0.
+            (JointMotion::FreeFlyer, LocalFrame::General(x)) => {
+                (x.motion_to_child(&vp) + motion_at(v, k), zero)
+            }
+            _ => dispatch_joint!(&limi, motion, |x, s| {
+                let vi = s.add(&x.motion_to_child(&vp), v[k]);
+                (vi, s.cross(&vi, v[k]))
+            }),
+        };
+        data.local_frames[i] = limi;
+        data.v_local[i] = vi;
+        data.c_local[i] = ci;
+        let inertia = &model.origin_inertias[i];
+        data.ia[i] = ArticulatedInertia::from(inertia);
+        data.pa[i] = vi.cross_force(&inertia.apply(&vi));
     }
     for i in (0..model.joints.len()).rev() {
         let joint = &model.joints[i];
         let k = joint.idx_v;
-        let ia = data.oy[i];
-        let pa = data.of[i].to_vector();
-        let reduced = match joint.kind {
-            // The free-flyer is always the root (the URDF loader puts it nowhere else) and its
-            // motion subspace is invertible, so its articulated inertia is solved directly in the
-            // forward pass: no projection to joint space is needed.
-            JointKind::FreeFlyer => continue,
-            _ => {
-                let s = data.j.fixed_view::<6, 1>(0, k).into_owned();
-                let u = ia * s;
-                let d = s.dot(&u);
-                if !d.is_finite() || d <= 0.0 {
-                    return Err(singular(joint));
-                }
+        let motion = &model.motions[i];
+        let frame = &data.local_frames[i];
+        if let (JointMotion::FreeFlyer, None) = (motion, joint.parent) {
+            continue;
+        }
+        let ok = dispatch_joint!(frame, motion, |x, s| {
+            let ia = data.ia[i];
+            let u = s.column(&ia);
+            let d = s.project(&u);
+            if !(d.is_finite() && d > 0.0) {
+                false
+            } else {
                 let dinv = 1.0 / d;
-                let uu = tau[k] - s.dot(&pa);
-                data.ua.set_column(k, &u);
-                data.u[k] = uu;
-                data.dinv[i][(0, 0)] = dinv;
-                (ia - u * u.transpose() * dinv, u * (dinv * uu))
+                let bias = tau[k] - s.project(&data.pa[i]);
+                data.aba_u[i] = u;
+                data.aba_dinv[i] = dinv;
+                data.aba_bias[i] = bias;
+                if let Some(p) = joint.parent {
+                    let reduced = ia.downdate(&u, dinv);
+                    let pa = data.pa[i] + reduced.apply(&data.c_local[i]) + u * (dinv * bias);
+                    data.ia[p] += reduced.in_parent(&x);
+                    data.pa[p] += x.force_to_parent(&pa);
+                }
+                true
             }
-        };
-        if let Some(p) = joint.parent {
-            let (ia_reduced, u_dinv_u) = reduced;
-            let pa_reduced = pa + ia_reduced * data.oc[i].to_vector() + u_dinv_u;
-            data.oy[p] += ia_reduced;
-            let f = Force::new(
-                pa_reduced.fixed_rows::<3>(0).into(),
-                pa_reduced.fixed_rows::<3>(3).into(),
-            );
-            data.of[p] += f;
+        });
+        if !ok {
+            return Err(singular(joint));
         }
     }
     let gravity = gravity_acceleration(model);
     for (i, joint) in model.joints.iter().enumerate() {
         let k = joint.idx_v;
-        let a_parent = match joint.parent {
-            Some(p) => data.oa[p],
+        let ap = match joint.parent {
+            Some(p) => data.a_local[p],
             None => gravity,
         };
-        let a_prime = (a_parent + data.oc[i]).to_vector();
-        match joint.kind {
-            JointKind::FreeFlyer => {
-                // I^A a + p^A = oX*b τ_b, and a = a' + oS ν̇ with oS = oXb.
-                let base = data.omi[i];
-                let wrench = base.act_force(&Force::new(
-                    Vector3::new(tau[k], tau[k + 1], tau[k + 2]),
-                    Vector3::new(tau[k + 3], tau[k + 4], tau[k + 5]),
-                ));
-                let chol = data.oy[i].cholesky().ok_or_else(|| singular(joint))?;
-                let a = Motion::from_vector(&chol.solve(&(wrench - data.of[i]).to_vector()));
-                let nu = base.act_inv_motion(&Motion::new(
-                    a.linear - a_prime.fixed_rows::<3>(0),
-                    a.angular - a_prime.fixed_rows::<3>(3),
-                ));
-                data.ddq.fixed_rows_mut::<6>(k).copy_from(&nu.to_vector());
-                data.oa[i] = a;
-                continue;
+        let motion = &model.motions[i];
+        let ai = match (motion, &data.local_frames[i]) {
+            (JointMotion::FreeFlyer, LocalFrame::General(x)) => {
+                // I^A a + p^A = τ with a = iXλ a_λ + ν̇.
+                let chol = data.ia[i]
+                    .matrix()
+                    .cholesky()
+                    .ok_or_else(|| singular(joint))?;
+                let rhs = motion_at(tau, k).to_vector() - data.pa[i].to_vector();
+                let ai = Motion::from_vector(&chol.solve(&rhs));
+                let a_prime = x.motion_to_child(&ap);
+                data.ddq
+                    .rows_mut(k, 6)
+                    .copy_from(&(ai.to_vector() - a_prime.to_vector()));
+                ai
             }
-            _ => {
-                let qdd = data.dinv[i][(0, 0)] * (data.u[k] - data.ua.column(k).dot(&a_prime));
+            (_, frame) => dispatch_joint!(frame, motion, |x, s| {
+                let a_prime = x.motion_to_child(&ap) + data.c_local[i];
+                let qdd = data.aba_dinv[i] * (data.aba_bias[i] - data.aba_u[i].dot(&a_prime));
                 data.ddq[k] = qdd;
-            }
-        }
-        let sa = subspace_times(data, &joint.kind, k, &data.ddq.as_slice()[k..]);
-        data.oa[i] = Motion::from_vector(&a_prime) + sa;
+                s.add(&a_prime, qdd)
+            }),
+        };
+        data.a_local[i] = ai;
     }
     Ok(&data.ddq)
 }

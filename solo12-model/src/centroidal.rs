@@ -14,17 +14,33 @@
 
 use nalgebra::{Matrix6xX, Vector3, Vector6};
 
-use crate::com::subtree_pass;
-use crate::crba::composite_pass;
 use crate::data::Data;
 use crate::error::{Error, check_vector};
-use crate::kinematics::{check_configuration, inertia_pass, jacobian_pass, placement_pass};
+use crate::inertia::Columns;
+use crate::joint::JointMotion;
+use crate::kinematics::{check_configuration, jacobian_pass, placement_pass};
+use crate::local::{FrameOps, Subspace, dispatch_joint};
 use crate::model::Model;
 use crate::rnea::rnea_pass;
 use crate::spatial::{Force, Motion};
 
+/// Writes the world-frame momentum `oX*i f` of a local force, moved to the centre of mass `c`,
+/// into column `k` of `A_g`.
+#[inline(always)]
+fn set_column(data: &mut Data, i: usize, k: usize, f: &Force, c: &Vector3<f64>) {
+    let world = data.omi[i].act_force(f).moment_about(c);
+    let col = &mut data.ag.as_mut_slice()[6 * k..6 * k + 6];
+    col[..3].copy_from_slice(world.linear.as_slice());
+    col[3..].copy_from_slice(world.angular.as_slice());
+}
+
 /// The centroidal momentum matrix `A_g(q)` and momentum `h_g = A_g v` (CCRBA); also updates the
-/// centre of mass. Read them with [`Data::centroidal_map`] and [`Data::centroidal_momentum`].
+/// centre of mass, the joint placements and the world joint Jacobian
+/// ([`Data::joint_placements`], [`Data::joint_jacobians`]). Read them with
+/// [`Data::centroidal_map`] and [`Data::centroidal_momentum`].
+///
+/// The composite inertias are accumulated in the joint frames as in [`crate::crba`]; the column of
+/// coordinate `k` of joint `i` is then `gX*o oX*i (I^c_i S_i)`.
 pub fn ccrba<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -36,23 +52,48 @@ pub fn ccrba<'a>(
     check_vector("v", v, model.nv)?;
     placement_pass(model, data, q);
     jacobian_pass(model, data);
-    inertia_pass(model, data);
-    subtree_pass(model, data);
-    composite_pass(model, data);
-    let c = data.com;
+    data.ic.copy_from_slice(&model.origin_inertias);
+    for i in (0..model.joints.len()).rev() {
+        if let Some(p) = model.joints[i].parent {
+            let y = data.ic[i];
+            let moved = dispatch_joint!(&data.local_frames[i], &model.motions[i], |x, _s| y
+                .in_parent(&x));
+            data.ic[p] += moved;
+        }
+    }
+    // The centre of mass from the roots' composite first moments, world frame.
+    let mut mc = Vector3::zeros();
+    let mut mass = 0.0;
     for (i, joint) in model.joints.iter().enumerate() {
-        let y = data.oy[i];
-        for k in joint.idx_v..joint.idx_v + joint.kind.nv() {
-            let f = y * data.j.column(k);
-            let lin = Vector3::new(f[0], f[1], f[2]);
-            let ang = Vector3::new(f[3], f[4], f[5]) - c.cross(&lin);
-            let mut col = data.ag.column_mut(k);
-            col[0] = lin.x;
-            col[1] = lin.y;
-            col[2] = lin.z;
-            col[3] = ang.x;
-            col[4] = ang.y;
-            col[5] = ang.z;
+        if joint.parent.is_none() {
+            let (y, o) = (&data.ic[i], &data.omi[i]);
+            mc += o.rotation * y.h + o.translation * y.mass;
+            mass += y.mass;
+        }
+    }
+    let c = if mass > 0.0 {
+        mc / mass
+    } else {
+        Vector3::zeros()
+    };
+    data.com = c;
+    for (i, joint) in model.joints.iter().enumerate() {
+        let y = data.ic[i];
+        let k = joint.idx_v;
+        let motion = &model.motions[i];
+        match motion {
+            JointMotion::FreeFlyer => {
+                for col in 0..6 {
+                    let mut unit = Vector6::zeros();
+                    unit[col] = 1.0;
+                    let f = y.apply(&Motion::from_vector(&unit));
+                    set_column(data, i, k + col, &f, &c);
+                }
+            }
+            _ => {
+                let f = dispatch_joint!(&data.local_frames[i], motion, |_x, s| s.column(&y));
+                set_column(data, i, k, &f, &c);
+            }
         }
     }
     let mut h = Vector6::zeros();
@@ -61,6 +102,40 @@ pub fn ccrba<'a>(
     }
     data.hg = h;
     Ok(&data.ag)
+}
+
+/// The centre of mass from the local placements of the last RNEA pass: first moments `(m, h)`
+/// accumulated towards the roots (`h_λ += E h_i + m_i r`), then taken to the world by the roots'
+/// placements.
+fn com_from_local_frames(model: &Model, data: &mut Data) -> Vector3<f64> {
+    for (y, body) in data.ic.iter_mut().zip(&model.origin_inertias) {
+        y.mass = body.mass;
+        y.h = body.h;
+    }
+    let mut mc = Vector3::zeros();
+    let mut mass = 0.0;
+    for i in (0..model.joints.len()).rev() {
+        let (m, h) = (data.ic[i].mass, data.ic[i].h);
+        match model.joints[i].parent {
+            Some(p) => {
+                let moved = dispatch_joint!(&data.local_frames[i], &model.motions[i], |x, _s| x
+                    .rotate(&h)
+                    + x.translation() * m);
+                data.ic[p].mass += m;
+                data.ic[p].h += moved;
+            }
+            None => {
+                let o = &data.omi[i];
+                mc += o.rotation * h + o.translation * m;
+                mass += m;
+            }
+        }
+    }
+    if mass > 0.0 {
+        mc / mass
+    } else {
+        Vector3::zeros()
+    }
 }
 
 fn total_force_at_com(model: &Model, data: &Data) -> Vector6<f64> {
@@ -85,7 +160,7 @@ pub fn centroidal_drift(
     data.check(model)?;
     check_vector("v", v, model.nv)?;
     rnea_pass(model, data, q, Some(v), None, Motion::zero());
-    subtree_pass(model, data);
+    data.com = com_from_local_frames(model, data);
     data.dag_v = total_force_at_com(model, data);
     Ok(data.dag_v)
 }
@@ -104,6 +179,6 @@ pub fn centroidal_momentum_rate(
     check_vector("v", v, model.nv)?;
     check_vector("a", a, model.nv)?;
     rnea_pass(model, data, q, Some(v), Some(a), Motion::zero());
-    subtree_pass(model, data);
+    data.com = com_from_local_frames(model, data);
     Ok(total_force_at_com(model, data))
 }

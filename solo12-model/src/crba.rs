@@ -1,26 +1,79 @@
-//! The composite rigid-body algorithm (Featherstone 2008, §6.2), in the world frame.
+//! The composite rigid-body algorithm (Featherstone 2008, §6.2, Table 6.2), in the joints' own
+//! frames.
 //!
-//! The joint-space inertia `M(q)` with `½ vᵀ M v` the kinetic energy. Backward pass: the composite
-//! inertia of each subtree `oY_i = oI_i + Σ_children oY_c` (world frame, 6×6); then for joint `i`
-//! and every joint `j` supporting it, `M_ji = oS_jᵀ (oY_i oS_i)`. The full symmetric matrix is
-//! written (Pinocchio fills only the upper triangle).
+//! The joint-space inertia `M(q)` with `½ vᵀ M v` the kinetic energy. Backward pass, every quantity
+//! in the frame of joint `i`: the composite inertia of the subtree `I^c_i = I_i + Σ_children
+//! iX*c I^c_c cXi`; the force `F = I^c_i S_i` that moves the subtree at unit rate; `M_ii = S_iᵀ F`;
+//! then `F` is carried to each supporting joint `j` (`F ← λX*j F`) and `M_ji = S_jᵀ F`. Body
+//! inertias and motion subspaces are constant in their joint frames, so the only per-state work is
+//! the joint placements. For a coordinate-axis revolute joint `I S` is a column of `I` and `Sᵀ F`
+//! one entry. The free-flyer's block is the base's composite inertia itself (its `S` is the
+//! identity in the base frame), and `M` does not depend on the base placement, which is never
+//! computed. The full symmetric matrix is written (Pinocchio fills only the upper triangle).
 
-use nalgebra::{DMatrix, Matrix6};
+use nalgebra::DMatrix;
 
 use crate::data::Data;
 use crate::error::Error;
-use crate::kinematics::{check_configuration, inertia_pass, jacobian_pass, placement_pass};
+use crate::inertia::{Columns, OriginInertia};
+use crate::joint::{JointMotion, LocalFrame};
+use crate::kinematics::check_configuration;
+use crate::local::{FrameOps, Subspace, dispatch_joint};
 use crate::model::Model;
+use crate::spatial::{Force, Motion};
 
-/// Fills the composite inertias `oY_i` of every subtree (world frame). Needs the placement pass.
-pub(crate) fn composite_pass(model: &Model, data: &mut Data) {
-    for i in 0..model.joints.len() {
-        data.oy[i] = data.oinertia[i].to_matrix();
+/// Fills the local placement `λMi(q)` of every joint that has a parent (a root's placement in
+/// the world does not enter `M`). `q` must have been checked.
+pub(crate) fn local_frame_pass(model: &Model, data: &mut Data, q: &[f64]) {
+    for (i, joint) in model.joints.iter().enumerate() {
+        if joint.parent.is_some() {
+            data.local_frames[i] = LocalFrame::new(
+                &model.motions[i],
+                &joint.placement,
+                model.rotation_free[i],
+                &joint.kind,
+                &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
+            );
+        }
     }
-    for i in (0..model.joints.len()).rev() {
-        if let Some(p) = model.joints[i].parent {
-            let yi: Matrix6<f64> = data.oy[i];
-            data.oy[p] += yi;
+}
+
+/// `M[row, col] = M[col, row] = x` in the column-major `nv × nv` slice.
+#[inline(always)]
+fn set(m: &mut [f64], nv: usize, row: usize, col: usize, x: f64) {
+    m[col * nv + row] = x;
+    m[row * nv + col] = x;
+}
+
+/// Carries the force `f` (frame of joint `j`, produced by unit velocity of coordinate `col`) up
+/// the supporting chain from `j` to the root, writing `M[·, col] = S_jᵀ f` on the way.
+#[inline(always)]
+fn walk_up(model: &Model, data: &Data, m: &mut [f64], mut j: usize, mut f: Force, col: usize) {
+    let nv = model.nv;
+    loop {
+        let joint = &model.joints[j];
+        let k = joint.idx_v;
+        let motion = &model.motions[j];
+        match (motion, &data.local_frames[j]) {
+            (JointMotion::FreeFlyer, frame) => {
+                let fv = f.to_vector();
+                for c in 0..6 {
+                    set(m, nv, k + c, col, fv[c]);
+                }
+                if joint.parent.is_some() {
+                    f = frame.placement().force_to_parent(&f);
+                }
+            }
+            (_, frame) => dispatch_joint!(frame, motion, |x, s| {
+                set(m, nv, k, col, s.project(&f));
+                if joint.parent.is_some() {
+                    f = x.force_to_parent(&f);
+                }
+            }),
+        }
+        match joint.parent {
+            Some(p) => j = p,
+            None => return,
         }
     }
 }
@@ -29,29 +82,52 @@ pub(crate) fn composite_pass(model: &Model, data: &mut Data) {
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>, Error> {
     check_configuration(model, q)?;
     data.check(model)?;
-    placement_pass(model, data, q);
-    jacobian_pass(model, data);
-    inertia_pass(model, data);
-    composite_pass(model, data);
+    local_frame_pass(model, data, q);
+    data.ic.copy_from_slice(&model.origin_inertias);
     let nv = model.nv;
-    let (columns, _) = data.j.as_slice().as_chunks::<6>();
-    let m = data.m.as_mut_slice();
-    for (i, joint) in model.joints.iter().enumerate() {
-        let y = &data.oy[i];
-        for ci in joint.idx_v..joint.idx_v + joint.kind.nv() {
-            let f = y * nalgebra::Vector6::from(columns[ci]);
-            for &cj in &model.support_columns[i] {
-                let s = &columns[cj];
-                let mij = s[0] * f[0]
-                    + s[1] * f[1]
-                    + s[2] * f[2]
-                    + s[3] * f[3]
-                    + s[4] * f[4]
-                    + s[5] * f[5];
-                m[ci * nv + cj] = mij;
-                m[cj * nv + ci] = mij;
+    let mut m = std::mem::take(&mut data.m);
+    let ms = m.as_mut_slice();
+    for i in (0..model.joints.len()).rev() {
+        let joint = &model.joints[i];
+        let y: OriginInertia = data.ic[i];
+        let k = joint.idx_v;
+        let motion = &model.motions[i];
+        match (motion, &data.local_frames[i]) {
+            (JointMotion::FreeFlyer, frame) => {
+                // The upper triangle, mirrored: rounding leaves the rotated rotational block a
+                // few ulps from symmetric.
+                let block = y.matrix();
+                for c in 0..6 {
+                    for r in 0..=c {
+                        set(ms, nv, k + r, k + c, block[(r, c)]);
+                    }
+                }
+                if let Some(p) = joint.parent {
+                    let x = frame.placement();
+                    data.ic[p] += y.in_parent(&x);
+                    for c in 0..6 {
+                        let mut unit = nalgebra::Vector6::zeros();
+                        unit[c] = 1.0;
+                        let f = x.force_to_parent(&y.apply(&Motion::from_vector(&unit)));
+                        walk_up(model, data, ms, p, f, k + c);
+                    }
+                }
+            }
+            (_, frame) => {
+                let parent_force = dispatch_joint!(frame, motion, |x, s| {
+                    let f = s.column(&y);
+                    ms[k * nv + k] = s.project(&f);
+                    joint.parent.map(|p| {
+                        data.ic[p] += y.in_parent(&x);
+                        x.force_to_parent(&f)
+                    })
+                });
+                if let (Some(p), Some(f)) = (joint.parent, parent_force) {
+                    walk_up(model, data, ms, p, f, k);
+                }
             }
         }
     }
+    data.m = m;
     Ok(&data.m)
 }

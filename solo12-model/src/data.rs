@@ -1,11 +1,12 @@
 //! The reusable workspace of the algorithms: every buffer they need, allocated once per model.
 
-use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6, Matrix6xX, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6xX, Vector3, Vector6};
 
 use crate::error::Error;
+use crate::inertia::{ArticulatedInertia, OriginInertia};
 use crate::joint::LocalFrame;
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Motion, Placement};
+use crate::spatial::{Force, Motion, Placement};
 
 /// Workspace and results of the algorithms for one [`Model`].
 ///
@@ -23,24 +24,17 @@ pub struct Data {
     pub(crate) v_local: Vec<Motion>,
     pub(crate) a_local: Vec<Motion>,
     pub(crate) f_local: Vec<Force>,
-    /// Spatial velocity of each body, in the world frame (at the world origin).
-    pub(crate) ov: Vec<Motion>,
-    /// Spatial acceleration of each body, in the world frame.
-    pub(crate) oa: Vec<Motion>,
-    /// Velocity-product acceleration `ov_i ×m (S_i q̇_i)` of each joint, world frame.
-    pub(crate) oc: Vec<Motion>,
-    /// Spatial force on each body (RNEA) or articulated bias force (ABA), world frame.
-    pub(crate) of: Vec<Force>,
-    /// Body inertia of each joint in the world frame.
-    pub(crate) oinertia: Vec<Inertia>,
-    /// Composite (CRBA) or articulated (ABA) inertia of each subtree, world frame.
-    pub(crate) oy: Vec<Matrix6<f64>>,
-    /// Inverse of the joint-space articulated inertia `D_i` (top-left nv_i × nv_i block used).
-    pub(crate) dinv: Vec<Matrix6<f64>>,
-    /// ABA's `u_i = τ_i − S_iᵀ p_i`, stacked in v order.
-    pub(crate) u: DVector<f64>,
-    /// ABA's `U_i = I^A_i S_i`, stacked column-wise in v order.
-    pub(crate) ua: Matrix6xX<f64>,
+    /// Velocity-product acceleration `c_i = v_i ×m (S_i q̇_i)` of each joint, own frame (ABA).
+    pub(crate) c_local: Vec<Motion>,
+    /// Composite inertia of each subtree about its joint frame's origin (CRBA, CCRBA).
+    pub(crate) ic: Vec<OriginInertia>,
+    /// Articulated inertia and bias force of each subtree, own frame (ABA).
+    pub(crate) ia: Vec<ArticulatedInertia>,
+    pub(crate) pa: Vec<Force>,
+    /// ABA's `U_i = I^A_i S_i`, `D_i⁻¹` and `u_i = τ_i − S_iᵀ p^A_i` of each 1-DoF joint.
+    pub(crate) aba_u: Vec<Force>,
+    pub(crate) aba_dinv: Vec<f64>,
+    pub(crate) aba_bias: Vec<f64>,
     /// World-frame joint motion subspaces, one column per velocity coordinate.
     pub(crate) j: Matrix6xX<f64>,
     /// Joint-space mass matrix (full, symmetric).
@@ -78,15 +72,13 @@ impl Data {
             v_local: vec![Motion::zero(); n],
             a_local: vec![Motion::zero(); n],
             f_local: vec![Force::zero(); n],
-            ov: vec![Motion::zero(); n],
-            oa: vec![Motion::zero(); n],
-            oc: vec![Motion::zero(); n],
-            of: vec![Force::zero(); n],
-            oinertia: vec![Inertia::zero(); n],
-            oy: vec![Matrix6::zeros(); n],
-            dinv: vec![Matrix6::zeros(); n],
-            u: DVector::zeros(nv),
-            ua: Matrix6xX::zeros(nv),
+            c_local: vec![Motion::zero(); n],
+            ic: vec![OriginInertia::default(); n],
+            ia: vec![ArticulatedInertia::default(); n],
+            pa: vec![Force::zero(); n],
+            aba_u: vec![Force::zero(); n],
+            aba_dinv: vec![0.0; n],
+            aba_bias: vec![0.0; n],
             j: Matrix6xX::zeros(nv),
             m: DMatrix::zeros(nv, nv),
             tau: DVector::zeros(nv),
@@ -101,20 +93,16 @@ impl Data {
         }
     }
 
-    /// World placement of each joint frame, from the last kinematics pass.
+    /// World placement of each joint frame, filled by [`crate::forward_kinematics`],
+    /// [`crate::center_of_mass`], [`crate::jacobian_center_of_mass`] and [`crate::ccrba`] (the
+    /// local-frame algorithms `crba`, `rnea` and `aba` do not compute it).
     pub fn joint_placements(&self) -> &[Placement] {
         &self.omi
     }
 
-    /// Spatial velocity of each joint's body at the world origin on world axes, from the last pass
-    /// that took a velocity.
-    pub fn joint_velocities(&self) -> &[Motion] {
-        &self.ov
-    }
-
     /// The world-frame joint Jacobian: column `k` is the motion of the world-fixed frame
     /// coinciding with the world frame induced by unit velocity `v_k` (filled by
-    /// [`crate::compute_joint_jacobians`] and every algorithm that runs kinematics).
+    /// [`crate::forward_kinematics`], [`crate::jacobian_center_of_mass`] and [`crate::ccrba`]).
     pub fn joint_jacobians(&self) -> &Matrix6xX<f64> {
         &self.j
     }

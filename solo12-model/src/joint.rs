@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::model::JointKind;
-use crate::spatial::{Motion, Placement, skew};
+use crate::spatial::{Placement, skew};
 
 /// The axis of a one-degree-of-freedom joint.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -114,50 +114,6 @@ impl JointMotion {
             JointKind::Prismatic { axis } => JointMotion::Prismatic(axis.into_inner()),
         }
     }
-
-    /// The joint-frame motion `S q̇` of a one-degree-of-freedom joint.
-    #[inline]
-    pub(crate) fn scalar_motion(&self, rate: f64) -> Motion {
-        match self {
-            JointMotion::Revolute(axis) => Motion::new(Vector3::zeros(), axis.vector() * rate),
-            JointMotion::Prismatic(axis) => Motion::new(axis * rate, Vector3::zeros()),
-            JointMotion::FreeFlyer => Motion::zero(),
-        }
-    }
-}
-
-/// `oMi = oMλ · P · jMi(q)` for a one-degree-of-freedom joint with fixed placement `P` in its
-/// parent (`rotation_free`: `P` has an identity rotation).
-#[inline]
-pub(crate) fn compose_scalar(
-    parent: &Placement,
-    placement: &Placement,
-    rotation_free: bool,
-    motion: &JointMotion,
-    q: f64,
-) -> Placement {
-    match motion {
-        JointMotion::Revolute(axis) => {
-            let (s, c) = crate::trig::sin_cos(q);
-            let rotation = if rotation_free {
-                axis.rotate(&parent.rotation, s, c)
-            } else {
-                axis.rotate(&(parent.rotation * placement.rotation), s, c)
-            };
-            Placement::new(
-                rotation,
-                parent.rotation * placement.translation + parent.translation,
-            )
-        }
-        JointMotion::Prismatic(axis) => {
-            let local = Placement::new(
-                placement.rotation,
-                placement.translation + placement.rotation * (axis * q),
-            );
-            parent.compose(&local)
-        }
-        JointMotion::FreeFlyer => parent.compose(placement),
-    }
 }
 
 /// The placement `λMi = (Rot(axis, θ), t)` of a revolute joint whose fixed placement has no
@@ -214,6 +170,18 @@ impl LocalFrame {
         }
     }
 
+    /// `oMλ · λMi`, the joint's world placement from its parent's.
+    #[inline]
+    pub(crate) fn after(&self, parent: &Placement) -> Placement {
+        match self {
+            LocalFrame::Axis(a) => Placement::new(
+                a.axis.rotate(&parent.rotation, a.sin, a.cos),
+                parent.rotation * a.translation + parent.translation,
+            ),
+            LocalFrame::General(p) => parent.compose(p),
+        }
+    }
+
     /// As a placement.
     #[inline]
     pub(crate) fn placement(&self) -> Placement {
@@ -231,6 +199,24 @@ impl LocalFrame {
 pub(crate) trait CoordinateAxis {
     /// The axis as a run-time value.
     const AXIS: Axis;
+    /// Its index (x 0, y 1, z 2).
+    const INDEX: usize;
+
+    /// `E M Eᵀ` for `E = Rot(axis, θ)`: the columns of `M`, then the rows of `E M`, rotated.
+    #[inline(always)]
+    fn conjugate(s: f64, c: f64, m: &Matrix3<f64>) -> Matrix3<f64> {
+        let rot = |v: Vector3<f64>| Self::rotate(s, c, &v);
+        let em = Matrix3::from_columns(&[
+            rot(m.column(0).into()),
+            rot(m.column(1).into()),
+            rot(m.column(2).into()),
+        ]);
+        Matrix3::from_rows(&[
+            rot(em.row(0).transpose()).transpose(),
+            rot(em.row(1).transpose()).transpose(),
+            rot(em.row(2).transpose()).transpose(),
+        ])
+    }
 
     /// `Rot(axis, θ) v`.
     #[inline(always)]
@@ -266,10 +252,13 @@ pub(crate) struct AxisZ;
 
 impl CoordinateAxis for AxisX {
     const AXIS: Axis = Axis::X;
+    const INDEX: usize = 0;
 }
 impl CoordinateAxis for AxisY {
     const AXIS: Axis = Axis::Y;
+    const INDEX: usize = 1;
 }
 impl CoordinateAxis for AxisZ {
     const AXIS: Axis = Axis::Z;
+    const INDEX: usize = 2;
 }

@@ -12,7 +12,7 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use crate::data::Data;
 use crate::error::{Error, check_vector};
 use crate::frames::Kinematics;
-use crate::joint::{Axis, JointMotion, compose_scalar};
+use crate::joint::{Axis, JointMotion, LocalFrame};
 use crate::model::{JointKind, Model};
 use crate::spatial::{Motion, Placement, skew};
 
@@ -61,37 +61,22 @@ pub(crate) fn check_configuration(model: &Model, q: &[f64]) -> Result<(), Error>
     Ok(())
 }
 
-/// The placement pass shared by the world-frame algorithms: fills `oMi`. `q` must have been
-/// checked.
+/// The placement pass shared by the world-frame algorithms: fills `oMi = oMλ(i) · λMi(q)` and the
+/// local placements `λMi(q)`. `q` must have been checked.
 pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, joint) in model.joints.iter().enumerate() {
-        let parent = match joint.parent {
-            Some(p) => data.omi[p],
-            None => Placement::identity(),
+        let local = LocalFrame::new(
+            &model.motions[i],
+            &joint.placement,
+            model.rotation_free[i],
+            &joint.kind,
+            &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
+        );
+        data.omi[i] = match joint.parent {
+            Some(p) => local.after(&data.omi[p]),
+            None => local.placement(),
         };
-        let motion = &model.motions[i];
-        let world = match motion {
-            JointMotion::FreeFlyer => {
-                let own = joint_transform(&joint.kind, &q[joint.idx_q..joint.idx_q + 7]);
-                let local = if joint.placement == Placement::identity() {
-                    own
-                } else {
-                    joint.placement.compose(&own)
-                };
-                match joint.parent {
-                    Some(_) => parent.compose(&local),
-                    None => local,
-                }
-            }
-            _ => compose_scalar(
-                &parent,
-                &joint.placement,
-                model.rotation_free[i],
-                motion,
-                q[joint.idx_q],
-            ),
-        };
-        data.omi[i] = world;
+        data.local_frames[i] = local;
     }
 }
 
@@ -124,13 +109,6 @@ pub(crate) fn jacobian_pass(model: &Model, data: &mut Data) {
     }
 }
 
-/// Fills the bodies' inertias in the world frame from `oMi`. Needs [`placement_pass`].
-pub(crate) fn inertia_pass(model: &Model, data: &mut Data) {
-    for (i, joint) in model.joints.iter().enumerate() {
-        data.oinertia[i] = joint.inertia.transformed(&data.omi[i]);
-    }
-}
-
 #[inline]
 fn set_column(data: &mut Data, k: usize, m: &Motion) {
     let mut col = data.j.column_mut(k);
@@ -140,31 +118,6 @@ fn set_column(data: &mut Data, k: usize, m: &Motion) {
     col[3] = m.angular.x;
     col[4] = m.angular.y;
     col[5] = m.angular.z;
-}
-
-/// `oS_i x` for the joint's velocity coordinates `x` (a world-frame spatial motion).
-#[inline]
-pub(crate) fn subspace_times(data: &Data, kind: &JointKind, idx_v: usize, x: &[f64]) -> Motion {
-    let nv = kind.nv();
-    let mut m = nalgebra::Vector6::zeros();
-    for (c, xc) in x.iter().enumerate().take(nv) {
-        m += data.j.column(idx_v + c) * *xc;
-    }
-    Motion::from_vector(&m)
-}
-
-/// The velocity pass: `ov_i = ov_λ(i) + oS_i q̇_i` and the velocity-product acceleration
-/// `oc_i = ov_i ×m (oS_i q̇_i)` (since `d(oS_i)/dt = ov_i ×m oS_i`). Needs [`placement_pass`].
-pub(crate) fn velocity_pass(model: &Model, data: &mut Data, v: &[f64]) {
-    for (i, joint) in model.joints.iter().enumerate() {
-        let vj = subspace_times(data, &joint.kind, joint.idx_v, &v[joint.idx_v..]);
-        let ov = match joint.parent {
-            Some(p) => data.ov[p] + vj,
-            None => vj,
-        };
-        data.ov[i] = ov;
-        data.oc[i] = ov.cross_motion(&vj);
-    }
 }
 
 /// Forward kinematics: the world placement of every joint and the world joint Jacobian.

@@ -4,6 +4,7 @@
 use nalgebra::{DVector, Unit, Vector3};
 
 use crate::error::Error;
+use crate::inertia::OriginInertia;
 use crate::joint::JointMotion;
 use crate::spatial::{Inertia, Placement};
 
@@ -108,6 +109,8 @@ pub struct Model {
     pub(crate) motions: Vec<JointMotion>,
     /// Per joint, whether its placement in the parent has an identity rotation.
     pub(crate) rotation_free: Vec<bool>,
+    /// Per joint, its body inertia about the joint frame's origin.
+    pub(crate) origin_inertias: Vec<OriginInertia>,
 }
 
 impl Model {
@@ -287,6 +290,11 @@ impl Model {
             .joints
             .iter()
             .map(|j| j.placement.rotation == nalgebra::Matrix3::identity())
+            .collect();
+        self.origin_inertias = self
+            .joints
+            .iter()
+            .map(|j| OriginInertia::from(&j.inertia))
             .collect();
         self.total_mass = self.joints.iter().map(|j| j.inertia.mass).sum();
         if self.base == BaseKind::Floating && (self.total_mass.is_nan() || self.total_mass <= 0.0) {

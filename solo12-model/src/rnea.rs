@@ -13,28 +13,41 @@ use nalgebra::{DVector, Vector3};
 
 use crate::data::Data;
 use crate::error::{Error, check_vector};
-use crate::joint::{
-    Axis, AxisPlacement, AxisX, AxisY, AxisZ, CoordinateAxis, JointMotion, LocalFrame,
-};
+use crate::inertia::Columns;
+use crate::joint::{JointMotion, LocalFrame};
 use crate::kinematics::check_configuration;
+use crate::local::{FrameOps, Subspace, dispatch_joint};
 use crate::model::Model;
-use crate::spatial::{Force, Motion};
+use crate::spatial::Motion;
 
-/// The joint-frame motion `S_i x` of joint `i` for its velocity coordinates `x`.
+/// The six coordinates `x[k..k + 6]` as a motion (linear first).
 #[inline(always)]
-fn local_motion(motion: &JointMotion, x: &[f64]) -> Motion {
-    match motion {
-        JointMotion::FreeFlyer => Motion::new(
-            Vector3::new(x[0], x[1], x[2]),
-            Vector3::new(x[3], x[4], x[5]),
-        ),
-        _ => motion.scalar_motion(x[0]),
-    }
+pub(crate) fn motion_at(x: &[f64], k: usize) -> Motion {
+    Motion::new(
+        Vector3::new(x[k], x[k + 1], x[k + 2]),
+        Vector3::new(x[k + 3], x[k + 4], x[k + 5]),
+    )
+}
+
+/// The forward step of a one-degree-of-freedom joint: `v_i = iXλ v_λ + S q̇`,
+/// `a_i = iXλ a_λ + S q̈ + v_i ×m S q̇`.
+#[inline(always)]
+fn forward<F: FrameOps, S: Subspace>(
+    x: &F,
+    s: &S,
+    vp: &Motion,
+    ap: &Motion,
+    rate: f64,
+    acc: f64,
+) -> (Motion, Motion) {
+    let vi = s.add(&x.motion_to_child(vp), rate);
+    let ai = s.add(&x.motion_to_child(ap), acc) + s.cross(&vi, rate);
+    (vi, ai)
 }
 
 /// Core of RNEA with a configurable world acceleration (gravity or none) and optional velocity and
-/// acceleration (treated as zero when absent). Fills the local joint placements (and `oMi` of the roots), the local velocities,
-/// accelerations and forces, and `τ`. Inputs must have been checked.
+/// acceleration (treated as zero when absent). Fills the local joint placements (and `oMi` of the
+/// roots), the local velocities, accelerations and forces, and `τ`. Inputs must have been checked.
 pub(crate) fn rnea_pass(
     model: &Model,
     data: &mut Data,
@@ -43,6 +56,7 @@ pub(crate) fn rnea_pass(
     a: Option<&[f64]>,
     world_acceleration: Motion,
 ) {
+    let zero = Motion::zero();
     for (i, joint) in model.joints.iter().enumerate() {
         let motion = &model.motions[i];
         let limi = LocalFrame::new(
@@ -52,107 +66,55 @@ pub(crate) fn rnea_pass(
             &joint.kind,
             &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
         );
-        data.local_frames[i] = limi;
-        let zero = Motion::zero();
         let (vp, ap) = match joint.parent {
-            Some(p) => (&data.v_local[p], &data.a_local[p]),
-            None => (&zero, &world_acceleration),
+            Some(p) => (data.v_local[p], data.a_local[p]),
+            None => (zero, world_acceleration),
         };
         let k = joint.idx_v;
-        let (vi, ai) = match limi {
-            LocalFrame::Axis(frame) => {
+        let (vi, ai) = match (motion, &limi) {
+            (JointMotion::FreeFlyer, LocalFrame::General(x)) => {
+                // S = 1 in the joint frame, and v ×m S ν = v × v = 0.
+                let nu = v.map_or(zero, |v| motion_at(v, k));
+                let mut ai = x.motion_to_child(&ap);
+                if let Some(a) = a {
+                    ai = ai + motion_at(a, k);
+                }
+                (x.motion_to_child(&vp) + nu, ai)
+            }
+            _ => {
                 let rate = v.map_or(0.0, |v| v[k]);
                 let acc = a.map_or(0.0, |a| a[k]);
-                match frame.axis {
-                    Axis::X => revolute_forward::<AxisX>(&frame, vp, ap, rate, acc),
-                    Axis::Y => revolute_forward::<AxisY>(&frame, vp, ap, rate, acc),
-                    _ => revolute_forward::<AxisZ>(&frame, vp, ap, rate, acc),
-                }
-            }
-            LocalFrame::General(placement) => {
-                let (mut vi, mut ai) = (placement.act_inv_motion(vp), placement.act_inv_motion(ap));
-                if let Some(v) = v {
-                    let vj = local_motion(motion, &v[k..]);
-                    vi = vi + vj;
-                    ai = ai + vi.cross_motion(&vj);
-                }
-                if let Some(a) = a {
-                    ai = ai + local_motion(motion, &a[k..]);
-                }
-                (vi, ai)
+                dispatch_joint!(&limi, motion, |x, s| forward(&x, &s, &vp, &ap, rate, acc))
             }
         };
         if joint.parent.is_none() {
             data.omi[i] = limi.placement();
         }
+        data.local_frames[i] = limi;
         data.v_local[i] = vi;
         data.a_local[i] = ai;
-        let inertia = &joint.inertia;
-        data.f_local[i] = inertia.momentum(&ai) + vi.cross_force(&inertia.momentum(&vi));
+        let inertia = &model.origin_inertias[i];
+        data.f_local[i] = inertia.apply(&ai) + vi.cross_force(&inertia.apply(&vi));
     }
     for i in (0..model.joints.len()).rev() {
         let joint = &model.joints[i];
         let f = data.f_local[i];
         let k = joint.idx_v;
-        let moved = match data.local_frames[i] {
-            LocalFrame::Axis(frame) => {
-                let (tau, moved) = match frame.axis {
-                    Axis::X => revolute_backward::<AxisX>(&frame, &f),
-                    Axis::Y => revolute_backward::<AxisY>(&frame, &f),
-                    _ => revolute_backward::<AxisZ>(&frame, &f),
-                };
-                data.tau[k] = tau;
-                moved
+        let motion = &model.motions[i];
+        let moved = match (motion, &data.local_frames[i]) {
+            (JointMotion::FreeFlyer, LocalFrame::General(x)) => {
+                data.tau.rows_mut(k, 6).copy_from(&f.to_vector());
+                joint.parent.map(|_| x.force_to_parent(&f))
             }
-            LocalFrame::General(placement) => {
-                match &model.motions[i] {
-                    JointMotion::FreeFlyer => data.tau.rows_mut(k, 6).copy_from(&f.to_vector()),
-                    JointMotion::Revolute(axis) => data.tau[k] = axis.component(&f.angular),
-                    JointMotion::Prismatic(axis) => data.tau[k] = axis.dot(&f.linear),
-                }
-                placement.act_force(&f)
-            }
+            (_, frame) => dispatch_joint!(frame, motion, |x, s| {
+                data.tau[k] = s.project(&f);
+                joint.parent.map(|_| x.force_to_parent(&f))
+            }),
         };
-        if let Some(p) = joint.parent {
+        if let (Some(p), Some(moved)) = (joint.parent, moved) {
             data.f_local[p] += moved;
         }
     }
-}
-
-/// The forward step of a revolute joint about a coordinate axis whose placement in its parent has
-/// no rotation: `v_i = iXλ v_λ + S q̇`, `a_i = iXλ a_λ + S q̈ + v_i ×m S q̇`.
-#[inline(always)]
-fn revolute_forward<A: CoordinateAxis>(
-    frame: &AxisPlacement,
-    vp: &Motion,
-    ap: &Motion,
-    rate: f64,
-    acc: f64,
-) -> (Motion, Motion) {
-    let (s, c, t) = (-frame.sin, frame.cos, &frame.translation);
-    let back = |m: &Motion| Motion {
-        linear: A::rotate(s, c, &(m.linear - t.cross(&m.angular))),
-        angular: A::rotate(s, c, &m.angular),
-    };
-    let mut vi = back(vp);
-    let mut ai = back(ap);
-    A::add_to(&mut vi.angular, rate);
-    A::add_to(&mut ai.angular, acc);
-    ai.linear += A::cross_with(&vi.linear, rate);
-    ai.angular += A::cross_with(&vi.angular, rate);
-    (vi, ai)
-}
-
-/// The backward step of the same joint: `τ_i = Sᵀ f_i` and `λX*i f_i`.
-#[inline(always)]
-fn revolute_backward<A: CoordinateAxis>(frame: &AxisPlacement, f: &Force) -> (f64, Force) {
-    let (s, c) = (frame.sin, frame.cos);
-    let linear = A::rotate(s, c, &f.linear);
-    let moved = Force {
-        linear,
-        angular: A::rotate(s, c, &f.angular) + frame.translation.cross(&linear),
-    };
-    (A::component(&f.angular), moved)
 }
 
 pub(crate) fn gravity_acceleration(model: &Model) -> Motion {

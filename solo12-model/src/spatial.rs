@@ -288,6 +288,14 @@ impl std::ops::AddAssign for Force {
     }
 }
 
+impl std::ops::Mul<f64> for Force {
+    type Output = Force;
+    #[inline]
+    fn mul(self, s: f64) -> Force {
+        Force::new(self.linear * s, self.angular * s)
+    }
+}
+
 impl std::ops::Sub for Force {
     type Output = Force;
     #[inline]

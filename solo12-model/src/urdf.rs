@@ -293,6 +293,7 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, Error> {
         support_columns: Vec::new(),
         motions: Vec::new(),
         rotation_free: Vec::new(),
+        origin_inertias: Vec::new(),
     };
     model.finish()
 }
