@@ -17,7 +17,7 @@ use nalgebra::{Matrix6xX, Vector3, Vector6};
 use crate::data::Data;
 use crate::error::{Error, check_vector};
 use crate::inertia::Columns;
-use crate::joint::JointMotion;
+use crate::joint::{AxisPlacement, JointMotion, LocalFrame};
 use crate::kinematics::{check_configuration, jacobian_pass, placement_pass};
 use crate::local::{FrameOps, Subspace, dispatch_joint};
 use crate::model::Model;
@@ -107,6 +107,23 @@ pub fn ccrba<'a>(
 /// The centre of mass from the local placements of the last RNEA pass: first moments `(m, h)`
 /// accumulated towards the roots (`h_λ += E h_i + m_i r`), then taken to the world by the roots'
 /// placements.
+/// The local placement of joint `i` from the last RNEA pass (a paired joint's from its pair's
+/// angles).
+fn local_frame_of(model: &Model, data: &Data, i: usize) -> LocalFrame {
+    match model.schedule.lane_of[i] {
+        Some((k, lane)) => {
+            let (s, c) = data.pair_sc[k];
+            LocalFrame::Axis(AxisPlacement {
+                axis: model.schedule.pairs[k].axis,
+                sin: s.lane(lane),
+                cos: c.lane(lane),
+                translation: model.joints[i].placement.translation,
+            })
+        }
+        None => data.local_frames[i],
+    }
+}
+
 fn com_from_local_frames(model: &Model, data: &mut Data) -> Vector3<f64> {
     for (y, body) in data.ic.iter_mut().zip(&model.origin_inertias) {
         y.mass = body.mass;
@@ -118,8 +135,8 @@ fn com_from_local_frames(model: &Model, data: &mut Data) -> Vector3<f64> {
         let (m, h) = (data.ic[i].mass, data.ic[i].h);
         match model.joints[i].parent {
             Some(p) => {
-                let moved = dispatch_joint!(&data.local_frames[i], &model.motions[i], |x, _s| x
-                    .rotate(&h)
+                let frame = local_frame_of(model, data, i);
+                let moved = dispatch_joint!(&frame, &model.motions[i], |x, _s| x.rotate(&h)
                     + x.translation() * m);
                 data.ic[p].mass += m;
                 data.ic[p].h += moved;

@@ -5,6 +5,8 @@ use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6xX, Vector3, Vector6};
 use crate::error::Error;
 use crate::inertia::{ArticulatedInertia, OriginInertia};
 use crate::joint::LocalFrame;
+use crate::lane_inertia::{Artic2, Origin2};
+use crate::lanes::{F2, Frc2, Mot2};
 use crate::model::Model;
 use crate::spatial::{Force, Motion, Placement};
 
@@ -16,6 +18,7 @@ use crate::spatial::{Force, Motion, Placement};
 pub struct Data {
     nv: usize,
     joints: usize,
+    pairs: usize,
     /// World placement of each joint frame.
     pub(crate) omi: Vec<Placement>,
     /// Placement of each joint frame in its parent's, in its cheapest form (RNEA).
@@ -31,6 +34,21 @@ pub struct Data {
     /// Articulated inertia and bias force of each subtree, own frame (ABA).
     pub(crate) ia: Vec<ArticulatedInertia>,
     pub(crate) pa: Vec<Force>,
+    /// Per pair of the model's schedule: `(sin, cos)` of its joint angles, and its joints'
+    /// velocities, accelerations and forces (RNEA), in two lanes.
+    pub(crate) pair_sc: Vec<(F2, F2)>,
+    pub(crate) pair_v: Vec<Mot2>,
+    pub(crate) pair_a: Vec<Mot2>,
+    pub(crate) pair_f: Vec<Frc2>,
+    /// Per pair, its joints' composite inertias (CRBA).
+    pub(crate) pair_ic: Vec<Origin2>,
+    /// Per pair, ABA's velocity products, articulated inertias and bias forces, `U`, `D⁻¹`, `u`.
+    pub(crate) pair_c: Vec<Mot2>,
+    pub(crate) pair_ia: Vec<Artic2>,
+    pub(crate) pair_pa: Vec<Frc2>,
+    pub(crate) pair_u: Vec<Frc2>,
+    pub(crate) pair_dinv: Vec<F2>,
+    pub(crate) pair_bias: Vec<F2>,
     /// ABA's `U_i = I^A_i S_i`, `D_i⁻¹` and `u_i = τ_i − S_iᵀ p^A_i` of each 1-DoF joint.
     pub(crate) aba_u: Vec<Force>,
     pub(crate) aba_dinv: Vec<f64>,
@@ -64,9 +82,11 @@ impl Data {
     pub fn new(model: &Model) -> Self {
         let n = model.joints.len();
         let nv = model.nv;
+        let pairs = model.schedule.pairs.len();
         Self {
             nv,
             joints: n,
+            pairs,
             omi: vec![Placement::identity(); n],
             local_frames: vec![LocalFrame::default(); n],
             v_local: vec![Motion::zero(); n],
@@ -76,6 +96,17 @@ impl Data {
             ic: vec![OriginInertia::default(); n],
             ia: vec![ArticulatedInertia::default(); n],
             pa: vec![Force::zero(); n],
+            pair_sc: vec![Default::default(); pairs],
+            pair_v: vec![Mot2::default(); pairs],
+            pair_a: vec![Mot2::default(); pairs],
+            pair_f: vec![Frc2::default(); pairs],
+            pair_ic: vec![Origin2::default(); pairs],
+            pair_c: vec![Mot2::default(); pairs],
+            pair_ia: vec![Artic2::default(); pairs],
+            pair_pa: vec![Frc2::default(); pairs],
+            pair_u: vec![Frc2::default(); pairs],
+            pair_dinv: vec![F2::default(); pairs],
+            pair_bias: vec![F2::default(); pairs],
             aba_u: vec![Force::zero(); n],
             aba_dinv: vec![0.0; n],
             aba_bias: vec![0.0; n],
@@ -151,7 +182,10 @@ impl Data {
 
     /// Checks that this workspace was built for `model`.
     pub(crate) fn check(&self, model: &Model) -> Result<(), Error> {
-        if self.nv != model.nv || self.joints != model.joints.len() {
+        if self.nv != model.nv
+            || self.joints != model.joints.len()
+            || self.pairs != model.schedule.pairs.len()
+        {
             return Err(Error::DataModelMismatch);
         }
         Ok(())

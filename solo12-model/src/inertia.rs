@@ -5,8 +5,9 @@
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
 use crate::joint::CoordinateAxis;
-use crate::local::FrameOps;
+use crate::local::{AxisFrame, FrameOps};
 use crate::spatial::{Force, Inertia, Motion, skew};
+use crate::symmetric::Sym3;
 
 /// An inertia that can be applied to a motion and read by columns.
 pub(crate) trait Columns {
@@ -16,25 +17,51 @@ pub(crate) trait Columns {
     fn angular_column<A: CoordinateAxis>(&self) -> Force;
 }
 
+/// A rigid body's inertia by its mass `m`, centre of mass `c` and rotational inertia `I_c` about
+/// the centre of mass (joint frame), for the Newton–Euler equations.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct CentroidalInertia {
+    pub(crate) mass: f64,
+    pub(crate) com: Vector3<f64>,
+    pub(crate) rotational: Sym3,
+}
+
+impl From<&Inertia> for CentroidalInertia {
+    fn from(i: &Inertia) -> Self {
+        Self {
+            mass: i.mass,
+            com: i.lever,
+            rotational: Sym3::from_upper(&i.rotational),
+        }
+    }
+}
+
+impl CentroidalInertia {
+    /// The Newton–Euler force `f = I a + v ×* (I v)` at the frame origin, from the centre of
+    /// mass: with `v_c = v − c × ω` and `a_c = a − c × α` (the centre of mass's velocity and
+    /// acceleration, up to `ω × v_c`), `f_lin = m (a_c + ω × v_c)` and
+    /// `f_ang = I_c α + ω × (I_c ω) + c × f_lin`.
+    #[inline(always)]
+    pub(crate) fn newton_euler(&self, v: &Motion, a: &Motion) -> Force {
+        let (w, alpha, c) = (&v.angular, &a.angular, &self.com);
+        let vc = v.linear - c.cross(w);
+        let ac = a.linear - c.cross(alpha);
+        let linear = (ac + w.cross(&vc)) * self.mass;
+        let angular =
+            self.rotational.mul(alpha) + w.cross(&self.rotational.mul(w)) + c.cross(&linear);
+        Force { linear, angular }
+    }
+}
+
 /// The spatial inertia of a rigid body (or of rigidly joined bodies) about a frame's origin, on
 /// its axes: mass `m`, first moment `h = m c` and rotational inertia about the origin
 /// `I_O = I_c + m [c]×ᵀ[c]×`; as a 6×6 matrix `[[m 1, −[h]×], [[h]×, I_O]]` (Featherstone 2008,
 /// §2.13). Sums of these are the composite inertias of the CRBA.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct OriginInertia {
     pub(crate) mass: f64,
     pub(crate) h: Vector3<f64>,
-    pub(crate) rotational: Matrix3<f64>,
-}
-
-impl Default for OriginInertia {
-    fn default() -> Self {
-        Self {
-            mass: 0.0,
-            h: Vector3::zeros(),
-            rotational: Matrix3::zeros(),
-        }
-    }
+    pub(crate) rotational: Sym3,
 }
 
 impl From<&Inertia> for OriginInertia {
@@ -44,7 +71,7 @@ impl From<&Inertia> for OriginInertia {
         Self {
             mass: i.mass,
             h: c * i.mass,
-            rotational: i.rotational + shift * i.mass,
+            rotational: Sym3::from_upper(&(i.rotational + shift * i.mass)),
         }
     }
 }
@@ -60,16 +87,13 @@ impl OriginInertia {
         let r = x.translation();
         let y = x.rotate(&self.h);
         let w = y + r * (0.5 * m);
-        let mut rotational =
-            x.conjugate(&self.rotational) - (r * w.transpose() + w * r.transpose());
         let diagonal = 2.0 * r.dot(&y) + m * r.norm_squared();
-        rotational[(0, 0)] += diagonal;
-        rotational[(1, 1)] += diagonal;
-        rotational[(2, 2)] += diagonal;
         Self {
             mass: m,
             h: y + r * m,
-            rotational,
+            rotational: x
+                .conjugate_sym(&self.rotational)
+                .minus_symmetric_outer_plus_diagonal(r, &w, diagonal),
         }
     }
 
@@ -81,7 +105,8 @@ impl OriginInertia {
             .copy_from(&(Matrix3::identity() * self.mass));
         y.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-hx));
         y.fixed_view_mut::<3, 3>(3, 0).copy_from(&hx);
-        y.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rotational);
+        y.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&self.rotational.matrix());
         y
     }
 }
@@ -101,7 +126,7 @@ impl Columns for OriginInertia {
     fn apply(&self, m: &Motion) -> Force {
         Force {
             linear: m.linear * self.mass - self.h.cross(&m.angular),
-            angular: self.rotational * m.angular + self.h.cross(&m.linear),
+            angular: self.rotational.mul(&m.angular) + self.h.cross(&m.linear),
         }
     }
 
@@ -110,40 +135,65 @@ impl Columns for OriginInertia {
         // −h × e_A = e_A × h.
         Force {
             linear: A::cross_with(&self.h, -1.0),
-            angular: self.rotational.column(A::INDEX).into(),
+            angular: self.rotational.column::<A>(),
         }
     }
 }
 
-/// An articulated-body inertia `[[A, B], [Bᵀ, C]]` (symmetric `A`, `C`), the apparent inertia of
-/// a subtree whose joints move freely (Featherstone 2008, §7.2). A rigid body's is
-/// `A = m 1`, `B = −[h]×`, `C = I_O`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// An articulated-body inertia `[[A, B], [Bᵀ, C]]` (symmetric `A`, `C`; `B` by columns), the
+/// apparent inertia of a subtree whose joints move freely (Featherstone 2008, §7.2). A rigid
+/// body's is `A = m 1`, `B = −[h]×`, `C = I_O`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct ArticulatedInertia {
-    pub(crate) a: Matrix3<f64>,
-    pub(crate) b: Matrix3<f64>,
-    pub(crate) c: Matrix3<f64>,
-}
-
-impl Default for ArticulatedInertia {
-    fn default() -> Self {
-        Self {
-            a: Matrix3::zeros(),
-            b: Matrix3::zeros(),
-            c: Matrix3::zeros(),
-        }
-    }
+    pub(crate) a: Sym3,
+    pub(crate) b: [Vector3<f64>; 3],
+    pub(crate) c: Sym3,
 }
 
 impl From<&OriginInertia> for ArticulatedInertia {
     #[inline(always)]
     fn from(i: &OriginInertia) -> Self {
+        let h = &i.h;
+        // −[h]× by columns: −h × e_j.
         Self {
-            a: Matrix3::from_diagonal_element(i.mass),
-            b: -skew(&i.h),
+            a: Sym3::diagonal(i.mass),
+            b: [
+                Vector3::new(0.0, -h.z, h.y),
+                Vector3::new(h.z, 0.0, -h.x),
+                Vector3::new(-h.y, h.x, 0.0),
+            ],
             c: i.rotational,
         }
     }
+}
+
+/// The axis `A` and the two others `(p, q)` in rotation order.
+#[inline(always)]
+const fn axes<A: CoordinateAxis>() -> (usize, usize, usize) {
+    (A::INDEX, (A::INDEX + 1) % 3, (A::INDEX + 2) % 3)
+}
+
+/// `C + W + Wᵀ − R A R` from the columns of `W = R B` and of `R A R`.
+#[inline(always)]
+fn moved_angular_block(c: &Sym3, w: &[Vector3<f64>; 3], rar: &[Vector3<f64>; 3]) -> Sym3 {
+    Sym3::new([
+        c.get(0, 0) + 2.0 * w[0].x - rar[0].x,
+        c.get(1, 1) + 2.0 * w[1].y - rar[1].y,
+        c.get(2, 2) + 2.0 * w[2].z - rar[2].z,
+        c.get(0, 1) + w[1].x + w[0].y - rar[1].x,
+        c.get(0, 2) + w[2].x + w[0].z - rar[2].x,
+        c.get(1, 2) + w[2].y + w[1].z - rar[2].y,
+    ])
+}
+
+/// The columns `[r]× e_j` of `[r]×`.
+#[inline(always)]
+fn skew_columns(r: &Vector3<f64>) -> [Vector3<f64>; 3] {
+    [
+        Vector3::new(0.0, r.z, -r.y),
+        Vector3::new(-r.z, 0.0, r.x),
+        Vector3::new(r.y, -r.x, 0.0),
+    ]
 }
 
 impl ArticulatedInertia {
@@ -151,40 +201,113 @@ impl ArticulatedInertia {
     #[inline(always)]
     pub(crate) fn downdate(&self, u: &Force, dinv: f64) -> Self {
         let ul = u.linear * dinv;
-        let ua = u.angular * dinv;
+        let ua = &u.angular;
         Self {
-            a: self.a - ul * u.linear.transpose(),
-            b: self.b - ul * u.angular.transpose(),
-            c: self.c - ua * u.angular.transpose(),
+            a: self.a.minus_outer(&u.linear, dinv),
+            b: [
+                self.b[0] - ul * ua.x,
+                self.b[1] - ul * ua.y,
+                self.b[2] - ul * ua.z,
+            ],
+            c: self.c.minus_outer(&u.angular, dinv),
         }
     }
 
     /// The same inertia seen from the parent frame, `λX*i I iXλ` for `λMi = (E, r)`: rotated
     /// block by block (`E · Eᵀ`), then moved by `r` with `R = [r]×`:
-    /// `B' = B − A R`, `C' = C + R B − Bᵀ R − R A R`.
+    /// `B' = B − A R`, `C' = C + R B − Bᵀ R − R A R` (`R B − Bᵀ R = W + Wᵀ` with `W = R B`).
     #[inline(always)]
     pub(crate) fn in_parent<F: FrameOps>(&self, x: &F) -> Self {
-        let a = x.conjugate(&self.a);
+        let a = x.conjugate_sym(&self.a);
         let b = x.conjugate(&self.b);
-        let c = x.conjugate(&self.c);
-        let r = skew(x.translation());
-        let ar = a * r;
-        let rb = r * b;
+        let c = x.conjugate_sym(&self.c);
+        let r = x.translation();
+        let rx = skew_columns(r);
+        let ar = [a.mul(&rx[0]), a.mul(&rx[1]), a.mul(&rx[2])];
+        let w = [r.cross(&b[0]), r.cross(&b[1]), r.cross(&b[2])];
+        let rar = [r.cross(&ar[0]), r.cross(&ar[1]), r.cross(&ar[2])];
         Self {
             a,
-            b: b - ar,
-            c: c + rb + rb.transpose() - r * ar,
+            b: [b[0] - ar[0], b[1] - ar[1], b[2] - ar[2]],
+            c: moved_angular_block(&c, &w, &rar),
+        }
+    }
+
+    /// [`ArticulatedInertia::downdate`] by the joint's own column `U = I [0; e_A]`, `d = C_AA`:
+    /// the result's column `A` of `B` and row and column `A` of `C` vanish (`I^a S = 0`), so they
+    /// are not computed.
+    #[inline(always)]
+    pub(crate) fn project_out_axis<A: CoordinateAxis>(&self, dinv: f64) -> Self {
+        let (a, p, q) = axes::<A>();
+        let ul = self.b[a];
+        let (uwp, uwq) = (self.c.get(a, p), self.c.get(a, q));
+        let (sp, sq) = (uwp * dinv, uwq * dinv);
+        let mut b = [Vector3::zeros(); 3];
+        b[p] = self.b[p] - ul * sp;
+        b[q] = self.b[q] - ul * sq;
+        Self {
+            a: self.a.minus_outer(&ul, dinv),
+            b,
+            c: Sym3::plane::<A>(
+                self.c.get(p, p) - uwp * sp,
+                self.c.get(q, q) - uwq * sq,
+                self.c.get(p, q) - uwp * sq,
+            ),
+        }
+    }
+
+    /// `I m` for an inertia from [`ArticulatedInertia::project_out_axis`] and a motion without
+    /// `A` components (a velocity product `v ×m [0; e_A] q̇`).
+    #[inline(always)]
+    pub(crate) fn apply_projected<A: CoordinateAxis>(&self, m: &Motion) -> Force {
+        let (_, p, q) = axes::<A>();
+        let (v, w) = (&m.linear, &m.angular);
+        let (b, c) = (&self.b, &self.c);
+        let mut angular = Vector3::zeros();
+        angular[p] = b[p].dot(v) + c.get(p, p) * w[p] + c.get(p, q) * w[q];
+        angular[q] = b[q].dot(v) + c.get(p, q) * w[p] + c.get(q, q) * w[q];
+        Force {
+            linear: self.a.column_p_q::<A>(v[p], v[q]) + b[p] * w[p] + b[q] * w[q],
+            angular,
+        }
+    }
+
+    /// [`ArticulatedInertia::in_parent`] for an inertia from
+    /// [`ArticulatedInertia::project_out_axis`] and a rotation about the same axis, which keeps
+    /// the vanishing column and row.
+    #[inline(always)]
+    pub(crate) fn projected_in_parent<A: CoordinateAxis>(&self, x: &AxisFrame<'_, A>) -> Self {
+        let (a, p, q) = axes::<A>();
+        let (s, c) = (x.sin(), x.cos());
+        let am = x.conjugate_sym(&self.a);
+        let (ep, eq) = (x.rotate(&self.b[p]), x.rotate(&self.b[q]));
+        let mut b = [Vector3::zeros(); 3];
+        b[p] = ep * c - eq * s;
+        b[q] = ep * s + eq * c;
+        let cm = self.c.conjugate_plane::<A>(s, c);
+        let r = x.translation();
+        let rx = skew_columns(r);
+        let ar = [am.mul(&rx[0]), am.mul(&rx[1]), am.mul(&rx[2])];
+        let mut w = [Vector3::zeros(); 3];
+        w[p] = r.cross(&b[p]);
+        w[q] = r.cross(&b[q]);
+        let rar = [r.cross(&ar[0]), r.cross(&ar[1]), r.cross(&ar[2])];
+        let _ = a;
+        Self {
+            a: am,
+            b: [b[0] - ar[0], b[1] - ar[1], b[2] - ar[2]],
+            c: moved_angular_block(&cm, &w, &rar),
         }
     }
 
     /// The 6×6 matrix.
     pub(crate) fn matrix(&self) -> Matrix6<f64> {
+        let b = Matrix3::from_columns(&self.b);
         let mut y = Matrix6::zeros();
-        y.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.a);
-        y.fixed_view_mut::<3, 3>(0, 3).copy_from(&self.b);
-        y.fixed_view_mut::<3, 3>(3, 0)
-            .copy_from(&self.b.transpose());
-        y.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.c);
+        y.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.a.matrix());
+        y.fixed_view_mut::<3, 3>(0, 3).copy_from(&b);
+        y.fixed_view_mut::<3, 3>(3, 0).copy_from(&b.transpose());
+        y.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.c.matrix());
         y
     }
 }
@@ -193,7 +316,9 @@ impl std::ops::AddAssign for ArticulatedInertia {
     #[inline(always)]
     fn add_assign(&mut self, o: Self) {
         self.a += o.a;
-        self.b += o.b;
+        for (x, y) in self.b.iter_mut().zip(o.b) {
+            *x += y;
+        }
         self.c += o.c;
     }
 }
@@ -202,17 +327,19 @@ impl Columns for ArticulatedInertia {
     /// `lin = A v + B ω`, `ang = Bᵀ v + C ω`.
     #[inline(always)]
     fn apply(&self, m: &Motion) -> Force {
+        let (v, w) = (&m.linear, &m.angular);
+        let b = &self.b;
         Force {
-            linear: self.a * m.linear + self.b * m.angular,
-            angular: self.b.tr_mul(&m.linear) + self.c * m.angular,
+            linear: self.a.mul(v) + b[0] * w.x + b[1] * w.y + b[2] * w.z,
+            angular: Vector3::new(b[0].dot(v), b[1].dot(v), b[2].dot(v)) + self.c.mul(w),
         }
     }
 
     #[inline(always)]
     fn angular_column<A: CoordinateAxis>(&self) -> Force {
         Force {
-            linear: self.b.column(A::INDEX).into(),
-            angular: self.c.column(A::INDEX).into(),
+            linear: self.b[A::INDEX],
+            angular: self.c.column::<A>(),
         }
     }
 }

@@ -202,20 +202,21 @@ pub(crate) trait CoordinateAxis {
     /// Its index (x 0, y 1, z 2).
     const INDEX: usize;
 
-    /// `E M Eᵀ` for `E = Rot(axis, θ)`: the columns of `M`, then the rows of `E M`, rotated.
+    /// `E M Eᵀ` for `E = Rot(axis, θ)` and `M` given by its columns: every column turns (`E M`),
+    /// then columns `p, q` (the plane normal to the axis) mix (`(E M) Eᵀ`).
     #[inline(always)]
-    fn conjugate(s: f64, c: f64, m: &Matrix3<f64>) -> Matrix3<f64> {
-        let rot = |v: Vector3<f64>| Self::rotate(s, c, &v);
-        let em = Matrix3::from_columns(&[
-            rot(m.column(0).into()),
-            rot(m.column(1).into()),
-            rot(m.column(2).into()),
-        ]);
-        Matrix3::from_rows(&[
-            rot(em.row(0).transpose()).transpose(),
-            rot(em.row(1).transpose()).transpose(),
-            rot(em.row(2).transpose()).transpose(),
-        ])
+    fn conjugate(s: f64, c: f64, m: &[Vector3<f64>; 3]) -> [Vector3<f64>; 3] {
+        let a = Self::INDEX;
+        let (p, q) = ((a + 1) % 3, (a + 2) % 3);
+        let mut r = [
+            Self::rotate(s, c, &m[0]),
+            Self::rotate(s, c, &m[1]),
+            Self::rotate(s, c, &m[2]),
+        ];
+        let (mp, mq) = (r[p], r[q]);
+        r[p] = mp * c - mq * s;
+        r[q] = mp * s + mq * c;
+        r
     }
 
     /// `Rot(axis, θ) v`.

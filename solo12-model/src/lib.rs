@@ -11,12 +11,16 @@ pub mod frames;
 mod inertia;
 mod joint;
 pub mod kinematics;
+mod lane_inertia;
+mod lanes;
 mod local;
 mod model;
+mod pairs;
 pub mod rnea;
 pub mod solo12;
 pub mod spatial;
 pub mod srdf;
+mod symmetric;
 mod trig;
 pub mod urdf;
 

@@ -10,10 +10,11 @@
 
 use std::marker::PhantomData;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use crate::joint::{AxisPlacement, CoordinateAxis};
 use crate::spatial::{Force, Motion, Placement};
+use crate::symmetric::Sym3;
 
 /// The placement `λMi = (E, r)` of a joint frame in its parent's: `p_λ = E p_i + r`.
 pub(crate) trait FrameOps {
@@ -21,8 +22,10 @@ pub(crate) trait FrameOps {
     fn rotate(&self, v: &Vector3<f64>) -> Vector3<f64>;
     /// `Eᵀ v`.
     fn rotate_back(&self, v: &Vector3<f64>) -> Vector3<f64>;
-    /// `E M Eᵀ`.
-    fn conjugate(&self, m: &Matrix3<f64>) -> Matrix3<f64>;
+    /// `E M Eᵀ` for `M` given by its columns.
+    fn conjugate(&self, m: &[Vector3<f64>; 3]) -> [Vector3<f64>; 3];
+    /// `E S Eᵀ` for a symmetric `S`.
+    fn conjugate_sym(&self, m: &Sym3) -> Sym3;
     /// `r`, the joint frame's origin in the parent frame.
     fn translation(&self) -> &Vector3<f64>;
 
@@ -67,6 +70,18 @@ impl<'a, A: CoordinateAxis> AxisFrame<'a, A> {
             axis: PhantomData,
         }
     }
+
+    /// `sin θ`.
+    #[inline(always)]
+    pub(crate) fn sin(&self) -> f64 {
+        self.sin
+    }
+
+    /// `cos θ`.
+    #[inline(always)]
+    pub(crate) fn cos(&self) -> f64 {
+        self.cos
+    }
 }
 
 impl<A: CoordinateAxis> FrameOps for AxisFrame<'_, A> {
@@ -81,8 +96,13 @@ impl<A: CoordinateAxis> FrameOps for AxisFrame<'_, A> {
     }
 
     #[inline(always)]
-    fn conjugate(&self, m: &Matrix3<f64>) -> Matrix3<f64> {
+    fn conjugate(&self, m: &[Vector3<f64>; 3]) -> [Vector3<f64>; 3] {
         A::conjugate(self.sin, self.cos, m)
+    }
+
+    #[inline(always)]
+    fn conjugate_sym(&self, m: &Sym3) -> Sym3 {
+        m.conjugate_axis::<A>(self.sin, self.cos)
     }
 
     #[inline(always)]
@@ -103,8 +123,13 @@ impl<T: FrameOps> FrameOps for &T {
     }
 
     #[inline(always)]
-    fn conjugate(&self, m: &Matrix3<f64>) -> Matrix3<f64> {
+    fn conjugate(&self, m: &[Vector3<f64>; 3]) -> [Vector3<f64>; 3] {
         (**self).conjugate(m)
+    }
+
+    #[inline(always)]
+    fn conjugate_sym(&self, m: &Sym3) -> Sym3 {
+        (**self).conjugate_sym(m)
     }
 
     #[inline(always)]
@@ -125,8 +150,16 @@ impl FrameOps for Placement {
     }
 
     #[inline(always)]
-    fn conjugate(&self, m: &Matrix3<f64>) -> Matrix3<f64> {
-        self.rotation * m * self.rotation.transpose()
+    fn conjugate(&self, m: &[Vector3<f64>; 3]) -> [Vector3<f64>; 3] {
+        let e = &self.rotation;
+        let em = [e * m[0], e * m[1], e * m[2]];
+        let column = |j: usize| em[0] * e[(j, 0)] + em[1] * e[(j, 1)] + em[2] * e[(j, 2)];
+        [column(0), column(1), column(2)]
+    }
+
+    #[inline(always)]
+    fn conjugate_sym(&self, m: &Sym3) -> Sym3 {
+        m.conjugate(&self.rotation)
     }
 
     #[inline(always)]

@@ -4,8 +4,9 @@
 use nalgebra::{DVector, Unit, Vector3};
 
 use crate::error::Error;
-use crate::inertia::OriginInertia;
+use crate::inertia::{CentroidalInertia, OriginInertia};
 use crate::joint::JointMotion;
+use crate::pairs::Schedule;
 use crate::spatial::{Inertia, Placement};
 
 /// How the tree is attached to the world.
@@ -109,8 +110,11 @@ pub struct Model {
     pub(crate) motions: Vec<JointMotion>,
     /// Per joint, whether its placement in the parent has an identity rotation.
     pub(crate) rotation_free: Vec<bool>,
-    /// Per joint, its body inertia about the joint frame's origin.
+    /// Per joint, its body inertia about the joint frame's origin, and about its centre of mass.
     pub(crate) origin_inertias: Vec<OriginInertia>,
+    pub(crate) centroidal_inertias: Vec<CentroidalInertia>,
+    /// The joints evaluated in pairs, and the order of the passes' work items.
+    pub(crate) schedule: Schedule,
 }
 
 impl Model {
@@ -296,6 +300,18 @@ impl Model {
             .iter()
             .map(|j| OriginInertia::from(&j.inertia))
             .collect();
+        self.centroidal_inertias = self
+            .joints
+            .iter()
+            .map(|j| CentroidalInertia::from(&j.inertia))
+            .collect();
+        self.schedule = Schedule::new(
+            &self.joints,
+            &self.motions,
+            &self.rotation_free,
+            &self.centroidal_inertias,
+            &self.origin_inertias,
+        );
         self.total_mass = self.joints.iter().map(|j| j.inertia.mass).sum();
         if self.base == BaseKind::Floating && (self.total_mass.is_nan() || self.total_mass <= 0.0) {
             return Err(Error::NonPositiveTotalMass {

@@ -13,11 +13,12 @@ use nalgebra::{DVector, Vector3};
 
 use crate::data::Data;
 use crate::error::{Error, check_vector};
-use crate::inertia::Columns;
-use crate::joint::{JointMotion, LocalFrame};
+use crate::joint::{Axis, AxisX, AxisY, AxisZ, CoordinateAxis, JointMotion, LocalFrame};
 use crate::kinematics::check_configuration;
+use crate::lanes::{F2, Mot2};
 use crate::local::{FrameOps, Subspace, dispatch_joint};
 use crate::model::Model;
+use crate::pairs::{Item, Pair, PairParent, pair_sin_cos};
 use crate::spatial::Motion;
 
 /// The six coordinates `x[k..k + 6]` as a motion (linear first).
@@ -56,64 +57,149 @@ pub(crate) fn rnea_pass(
     a: Option<&[f64]>,
     world_acceleration: Motion,
 ) {
-    let zero = Motion::zero();
-    for (i, joint) in model.joints.iter().enumerate() {
-        let motion = &model.motions[i];
-        let limi = LocalFrame::new(
-            motion,
-            &joint.placement,
-            model.rotation_free[i],
-            &joint.kind,
-            &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
-        );
-        let (vp, ap) = match joint.parent {
-            Some(p) => (data.v_local[p], data.a_local[p]),
-            None => (zero, world_acceleration),
-        };
-        let k = joint.idx_v;
-        let (vi, ai) = match (motion, &limi) {
-            (JointMotion::FreeFlyer, LocalFrame::General(x)) => {
-                // S = 1 in the joint frame, and v ×m S ν = v × v = 0.
-                let nu = v.map_or(zero, |v| motion_at(v, k));
-                let mut ai = x.motion_to_child(&ap);
-                if let Some(a) = a {
-                    ai = ai + motion_at(a, k);
+    for item in &model.schedule.items {
+        match *item {
+            Item::Single(i) => forward_single(model, data, i, q, v, a, &world_acceleration),
+            Item::Pair(k) => {
+                let pair = &model.schedule.pairs[k];
+                match pair.axis {
+                    Axis::X => forward_pair::<AxisX>(data, pair, k, q, v, a),
+                    Axis::Y => forward_pair::<AxisY>(data, pair, k, q, v, a),
+                    _ => forward_pair::<AxisZ>(data, pair, k, q, v, a),
                 }
-                (x.motion_to_child(&vp) + nu, ai)
             }
-            _ => {
-                let rate = v.map_or(0.0, |v| v[k]);
-                let acc = a.map_or(0.0, |a| a[k]);
-                dispatch_joint!(&limi, motion, |x, s| forward(&x, &s, &vp, &ap, rate, acc))
-            }
-        };
-        if joint.parent.is_none() {
-            data.omi[i] = limi.placement();
         }
-        data.local_frames[i] = limi;
-        data.v_local[i] = vi;
-        data.a_local[i] = ai;
-        let inertia = &model.origin_inertias[i];
-        data.f_local[i] = inertia.apply(&ai) + vi.cross_force(&inertia.apply(&vi));
     }
-    for i in (0..model.joints.len()).rev() {
-        let joint = &model.joints[i];
-        let f = data.f_local[i];
-        let k = joint.idx_v;
-        let motion = &model.motions[i];
-        let moved = match (motion, &data.local_frames[i]) {
-            (JointMotion::FreeFlyer, LocalFrame::General(x)) => {
-                data.tau.rows_mut(k, 6).copy_from(&f.to_vector());
-                joint.parent.map(|_| x.force_to_parent(&f))
+    for item in model.schedule.items.iter().rev() {
+        match *item {
+            Item::Single(i) => backward_single(model, data, i),
+            Item::Pair(k) => {
+                let pair = &model.schedule.pairs[k];
+                match pair.axis {
+                    Axis::X => backward_pair::<AxisX>(data, pair, k),
+                    Axis::Y => backward_pair::<AxisY>(data, pair, k),
+                    _ => backward_pair::<AxisZ>(data, pair, k),
+                }
             }
-            (_, frame) => dispatch_joint!(frame, motion, |x, s| {
-                data.tau[k] = s.project(&f);
-                joint.parent.map(|_| x.force_to_parent(&f))
-            }),
-        };
-        if let (Some(p), Some(moved)) = (joint.parent, moved) {
-            data.f_local[p] += moved;
         }
+    }
+}
+
+/// The forward step of joint `i` alone.
+#[inline(always)]
+fn forward_single(
+    model: &Model,
+    data: &mut Data,
+    i: usize,
+    q: &[f64],
+    v: Option<&[f64]>,
+    a: Option<&[f64]>,
+    world_acceleration: &Motion,
+) {
+    let zero = Motion::zero();
+    let joint = &model.joints[i];
+    let motion = &model.motions[i];
+    let limi = LocalFrame::new(
+        motion,
+        &joint.placement,
+        model.rotation_free[i],
+        &joint.kind,
+        &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
+    );
+    let (vp, ap) = match joint.parent {
+        Some(p) => (data.v_local[p], data.a_local[p]),
+        None => (zero, *world_acceleration),
+    };
+    let k = joint.idx_v;
+    let (vi, ai) = match (motion, &limi) {
+        (JointMotion::FreeFlyer, LocalFrame::General(x)) => {
+            // S = 1 in the joint frame, and v ×m S ν = v × v = 0.
+            let nu = v.map_or(zero, |v| motion_at(v, k));
+            let mut ai = x.motion_to_child(&ap);
+            if let Some(a) = a {
+                ai = ai + motion_at(a, k);
+            }
+            match joint.parent {
+                Some(_) => (x.motion_to_child(&vp) + nu, ai),
+                None => (nu, ai),
+            }
+        }
+        _ => {
+            let rate = v.map_or(0.0, |v| v[k]);
+            let acc = a.map_or(0.0, |a| a[k]);
+            dispatch_joint!(&limi, motion, |x, s| forward(&x, &s, &vp, &ap, rate, acc))
+        }
+    };
+    if joint.parent.is_none() {
+        data.omi[i] = limi.placement();
+    }
+    data.local_frames[i] = limi;
+    data.v_local[i] = vi;
+    data.a_local[i] = ai;
+    data.f_local[i] = model.centroidal_inertias[i].newton_euler(&vi, &ai);
+}
+
+/// The forward step of a pair of joints about the axis `A`, in two lanes.
+#[inline(always)]
+fn forward_pair<A: CoordinateAxis>(
+    data: &mut Data,
+    pair: &Pair,
+    k: usize,
+    q: &[f64],
+    v: Option<&[f64]>,
+    a: Option<&[f64]>,
+) {
+    let (s, c) = pair_sin_cos(q, pair);
+    data.pair_sc[k] = (s, c);
+    let (vp, ap) = match pair.parent {
+        PairParent::Shared(p) => (Mot2::splat(&data.v_local[p]), Mot2::splat(&data.a_local[p])),
+        PairParent::Pair(p) => (data.pair_v[p], data.pair_a[p]),
+    };
+    let [k0, k1] = pair.idx_v;
+    let t = &pair.translation;
+    let rate = v.map_or(F2::default(), |v| F2([v[k0], v[k1]]));
+    let acc = a.map_or(F2::default(), |a| F2([a[k0], a[k1]]));
+    let vi = vp.in_child::<A>(s, c, t).plus_axis::<A>(rate);
+    let ai = ap.in_child::<A>(s, c, t).plus_axis::<A>(acc) + vi.cross_axis::<A>(rate);
+    data.pair_v[k] = vi;
+    data.pair_a[k] = ai;
+    data.pair_f[k] = pair.centroidal.newton_euler(&vi, &ai);
+}
+
+/// The backward step of joint `i` alone: `τ_i = S_iᵀ f_i`, `f_λ += λX*i f_i`.
+#[inline(always)]
+fn backward_single(model: &Model, data: &mut Data, i: usize) {
+    let joint = &model.joints[i];
+    let f = data.f_local[i];
+    let k = joint.idx_v;
+    let motion = &model.motions[i];
+    let moved = match (motion, &data.local_frames[i]) {
+        (JointMotion::FreeFlyer, LocalFrame::General(x)) => {
+            data.tau.rows_mut(k, 6).copy_from(&f.to_vector());
+            joint.parent.map(|_| x.force_to_parent(&f))
+        }
+        (_, frame) => dispatch_joint!(frame, motion, |x, s| {
+            data.tau[k] = s.project(&f);
+            joint.parent.map(|_| x.force_to_parent(&f))
+        }),
+    };
+    if let (Some(p), Some(moved)) = (joint.parent, moved) {
+        data.f_local[p] += moved;
+    }
+}
+
+/// The backward step of a pair.
+#[inline(always)]
+fn backward_pair<A: CoordinateAxis>(data: &mut Data, pair: &Pair, k: usize) {
+    let f = data.pair_f[k];
+    let a = A::INDEX;
+    data.tau[pair.idx_v[0]] = f.angular.at(a).lane(0);
+    data.tau[pair.idx_v[1]] = f.angular.at(a).lane(1);
+    let (s, c) = data.pair_sc[k];
+    let moved = f.in_parent::<A>(s, c, &pair.translation);
+    match pair.parent {
+        PairParent::Shared(p) => data.f_local[p] += moved.lane_sum(),
+        PairParent::Pair(p) => data.pair_f[p] += moved,
     }
 }
 

@@ -294,6 +294,8 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, Error> {
         motions: Vec::new(),
         rotation_free: Vec::new(),
         origin_inertias: Vec::new(),
+        centroidal_inertias: Vec::new(),
+        schedule: Default::default(),
     };
     model.finish()
 }

@@ -1,0 +1,167 @@
+//! Pairs of congruent joints, evaluated together in two SIMD lanes ([`crate::lanes`]).
+//!
+//! Two sibling subtrees are congruent when they have the same shape and every joint of both is a
+//! revolute joint about the same coordinate axis with a rotation-free placement (the fast path of
+//! [`crate::local`]): the left and right legs of Solo12, for instance. Their joints pair up in
+//! depth-first order, `(a + t, b + t)`; a pair's parent is either the siblings' common parent or
+//! another pair. Every other joint is evaluated alone. The [`Schedule`] lists the work items in an
+//! order where parents come first; the backward passes run it in reverse.
+
+use crate::inertia::{CentroidalInertia, OriginInertia};
+use crate::joint::{Axis, JointMotion};
+use crate::lane_inertia::{Centroidal2, Origin2};
+use crate::lanes::{F2, V3};
+use crate::model::Joint;
+
+/// One work item of a pass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Item {
+    /// A joint evaluated alone.
+    Single(usize),
+    /// A pair (index into [`Schedule::pairs`]).
+    Pair(usize),
+}
+
+/// Where a pair's parents are.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum PairParent {
+    /// Both joints hang from this (unpaired) joint.
+    Shared(usize),
+    /// The parents form this pair, in the same lane order.
+    Pair(usize),
+}
+
+/// Two congruent joints.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Pair {
+    /// The joints of lanes 0 and 1.
+    pub(crate) joints: [usize; 2],
+    /// Their common rotation axis (`X`, `Y` or `Z`).
+    pub(crate) axis: Axis,
+    pub(crate) parent: PairParent,
+    /// Their configuration and velocity coordinates.
+    pub(crate) idx_q: [usize; 2],
+    pub(crate) idx_v: [usize; 2],
+    /// Their fixed placements' translations in the parents' frames.
+    pub(crate) translation: V3,
+    /// Their body inertias.
+    pub(crate) centroidal: Centroidal2,
+    pub(crate) origin: Origin2,
+}
+
+/// The work items of the passes, parents first.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct Schedule {
+    pub(crate) items: Vec<Item>,
+    pub(crate) pairs: Vec<Pair>,
+    /// Per joint, its pair and lane.
+    pub(crate) lane_of: Vec<Option<(usize, usize)>>,
+}
+
+/// Whether a joint takes the coordinate-axis fast path.
+fn fast(motion: &JointMotion, rotation_free: bool) -> bool {
+    matches!(motion, JointMotion::Revolute(Axis::X | Axis::Y | Axis::Z)) && rotation_free
+}
+
+impl Schedule {
+    /// Pairs the congruent sibling subtrees of a tree in depth-first order (every subtree a
+    /// contiguous range of joints).
+    pub(crate) fn new(
+        joints: &[Joint],
+        motions: &[JointMotion],
+        rotation_free: &[bool],
+        centroidal: &[CentroidalInertia],
+        origin: &[OriginInertia],
+    ) -> Self {
+        let n = joints.len();
+        let mut size = vec![1; n];
+        for i in (0..n).rev() {
+            if let Some(p) = joints[i].parent {
+                size[p] += size[i];
+            }
+        }
+        let congruent = |a: usize, b: usize| {
+            size[a] == size[b]
+                && (0..size[a]).all(|t| {
+                    let (i, j) = (a + t, b + t);
+                    fast(&motions[i], rotation_free[i])
+                        && motions[i] == motions[j]
+                        && rotation_free[j]
+                        && (t == 0
+                            || joints[i].parent.map(|p| p + b) == joints[j].parent.map(|p| p + a))
+                })
+        };
+        let mut partner: Vec<Option<usize>> = vec![None; n];
+        let mut taken = vec![false; n];
+        for p in 0..n {
+            let children: Vec<usize> = (p + 1..n)
+                .filter(|&c| joints[c].parent == Some(p))
+                .collect();
+            for (k, &a) in children.iter().enumerate() {
+                if taken[a] {
+                    continue;
+                }
+                if let Some(&b) = children[k + 1..]
+                    .iter()
+                    .find(|&&b| !taken[b] && congruent(a, b))
+                {
+                    for t in 0..size[a] {
+                        partner[a + t] = Some(b + t);
+                        taken[a + t] = true;
+                        taken[b + t] = true;
+                    }
+                }
+            }
+        }
+        let mut schedule = Schedule {
+            lane_of: vec![None; n],
+            ..Default::default()
+        };
+        for i in 0..n {
+            match partner[i] {
+                Some(j) => {
+                    let index = schedule.pairs.len();
+                    let parent = match joints[i].parent {
+                        Some(p) => match schedule.lane_of[p] {
+                            Some((pair, _)) => PairParent::Pair(pair),
+                            None => PairParent::Shared(p),
+                        },
+                        // Unreachable: paired joints are children.
+                        None => continue,
+                    };
+                    let axis = match motions[i] {
+                        JointMotion::Revolute(axis) => axis,
+                        _ => continue,
+                    };
+                    schedule.pairs.push(Pair {
+                        joints: [i, j],
+                        axis,
+                        parent,
+                        idx_q: [joints[i].idx_q, joints[j].idx_q],
+                        idx_v: [joints[i].idx_v, joints[j].idx_v],
+                        translation: V3::from_lanes(
+                            &joints[i].placement.translation,
+                            &joints[j].placement.translation,
+                        ),
+                        centroidal: Centroidal2::from_lanes(&centroidal[i], &centroidal[j]),
+                        origin: Origin2::from_lanes(&origin[i], &origin[j]),
+                    });
+                    schedule.lane_of[i] = Some((index, 0));
+                    schedule.lane_of[j] = Some((index, 1));
+                    schedule.items.push(Item::Pair(index));
+                }
+                None if schedule.lane_of[i].is_none() => schedule.items.push(Item::Single(i)),
+                None => {}
+            }
+        }
+        schedule
+    }
+}
+
+/// `(sin, cos)` of a pair's two joint angles.
+#[inline(always)]
+pub(crate) fn pair_sin_cos(q: &[f64], pair: &Pair) -> (F2, F2) {
+    let (s0, c0) = crate::trig::sin_cos(q[pair.idx_q[0]]);
+    let (s1, c1) = crate::trig::sin_cos(q[pair.idx_q[1]]);
+    (F2([s0, s1]), F2([c0, c1]))
+}
