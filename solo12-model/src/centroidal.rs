@@ -17,10 +17,12 @@ use nalgebra::{Matrix6xX, Vector3, Vector6};
 use crate::data::Data;
 use crate::error::{Error, check_vector};
 use crate::inertia::Columns;
-use crate::joint::{AxisPlacement, JointMotion, LocalFrame};
-use crate::kinematics::{check_configuration, jacobian_pass, placement_pass};
+use crate::joint::{Axis, AxisPlacement, AxisX, AxisY, AxisZ, JointMotion, LocalFrame};
+use crate::kinematics::{check_configuration, placement_pass};
+use crate::lanes::V3;
 use crate::local::{FrameOps, Subspace, dispatch_joint};
 use crate::model::Model;
+use crate::pairs::{Item, PairParent};
 use crate::rnea::rnea_pass;
 use crate::spatial::{Force, Motion};
 
@@ -50,15 +52,37 @@ pub fn ccrba<'a>(
     check_configuration(model, q)?;
     data.check(model)?;
     check_vector("v", v, model.nv)?;
-    placement_pass(model, data, q);
-    jacobian_pass(model, data);
+    placement_pass(model, data, q, true);
     data.ic.copy_from_slice(&model.origin_inertias);
-    for i in (0..model.joints.len()).rev() {
-        if let Some(p) = model.joints[i].parent {
-            let y = data.ic[i];
-            let moved = dispatch_joint!(&data.local_frames[i], &model.motions[i], |x, _s| y
-                .in_parent(&x));
-            data.ic[p] += moved;
+    for (y, pair) in data.pair_ic.iter_mut().zip(&model.schedule.pairs) {
+        *y = pair.origin;
+    }
+    for item in model.schedule.items.iter().rev() {
+        match *item {
+            Item::Single(i) => {
+                if let Some(p) = model.joints[i].parent {
+                    let y = data.ic[i];
+                    let moved =
+                        dispatch_joint!(&data.local_frames[i], &model.motions[i], |x, _s| y
+                            .in_parent(&x));
+                    data.ic[p] += moved;
+                }
+            }
+            Item::Pair(k) => {
+                let pair = &model.schedule.pairs[k];
+                let (s, c) = data.pair_sc[k];
+                let t = &pair.translation;
+                let y = &data.pair_ic[k];
+                let moved = match pair.axis {
+                    Axis::X => y.in_parent::<AxisX>(s, c, t),
+                    Axis::Y => y.in_parent::<AxisY>(s, c, t),
+                    _ => y.in_parent::<AxisZ>(s, c, t),
+                };
+                match pair.parent {
+                    PairParent::Shared(p) => data.ic[p] += moved.lane_sum(),
+                    PairParent::Pair(p) => data.pair_ic[p] += moved,
+                }
+            }
         }
     }
     // The centre of mass from the roots' composite first moments, world frame.
@@ -77,22 +101,48 @@ pub fn ccrba<'a>(
         Vector3::zeros()
     };
     data.com = c;
-    for (i, joint) in model.joints.iter().enumerate() {
-        let y = data.ic[i];
-        let k = joint.idx_v;
-        let motion = &model.motions[i];
-        match motion {
-            JointMotion::FreeFlyer => {
-                for col in 0..6 {
-                    let mut unit = Vector6::zeros();
-                    unit[col] = 1.0;
-                    let f = y.apply(&Motion::from_vector(&unit));
-                    set_column(data, i, k + col, &f, &c);
+    let c2 = V3::splat(&c);
+    for item in &model.schedule.items {
+        match *item {
+            Item::Single(i) => {
+                let joint = &model.joints[i];
+                let y = data.ic[i];
+                let k = joint.idx_v;
+                let motion = &model.motions[i];
+                match motion {
+                    JointMotion::FreeFlyer => {
+                        for col in 0..6 {
+                            let mut unit = Vector6::zeros();
+                            unit[col] = 1.0;
+                            let f = y.apply(&Motion::from_vector(&unit));
+                            set_column(data, i, k + col, &f, &c);
+                        }
+                    }
+                    _ => {
+                        let f =
+                            dispatch_joint!(&data.local_frames[i], motion, |_x, s| s.column(&y));
+                        set_column(data, i, k, &f, &c);
+                    }
                 }
             }
-            _ => {
-                let f = dispatch_joint!(&data.local_frames[i], motion, |_x, s| s.column(&y));
-                set_column(data, i, k, &f, &c);
+            Item::Pair(k) => {
+                let pair = &model.schedule.pairs[k];
+                let y = &data.pair_ic[k];
+                let f = match pair.axis {
+                    Axis::X => y.angular_column::<AxisX>(),
+                    Axis::Y => y.angular_column::<AxisY>(),
+                    _ => y.angular_column::<AxisZ>(),
+                };
+                let world = data.pair_omi[k].act_force(&f);
+                // n_G = n_O − c × f.
+                let angular = world.angular - c2.cross(&world.linear);
+                for (lane, &col) in pair.idx_v.iter().enumerate() {
+                    let out = &mut data.ag.as_mut_slice()[6 * col..6 * col + 6];
+                    for r in 0..3 {
+                        out[r] = world.linear.at(r).lane(lane);
+                        out[3 + r] = angular.at(r).lane(lane);
+                    }
+                }
             }
         }
     }

@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 
 use crate::data::Data;
 use crate::error::Error;
-use crate::kinematics::{check_configuration, jacobian_pass, placement_pass};
+use crate::kinematics::{check_configuration, placement_pass};
 use crate::model::Model;
 
 /// Fills the subtree masses and mass-weighted centres, and the robot's centre of mass.
@@ -45,7 +45,7 @@ pub(crate) fn subtree_pass(model: &Model, data: &mut Data) {
 pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vector3<f64>, Error> {
     check_configuration(model, q)?;
     data.check(model)?;
-    placement_pass(model, data, q);
+    placement_pass(model, data, q, false);
     subtree_pass(model, data);
     Ok(data.com)
 }
@@ -59,8 +59,7 @@ pub fn jacobian_center_of_mass<'a>(
 ) -> Result<&'a nalgebra::Matrix3xX<f64>, Error> {
     check_configuration(model, q)?;
     data.check(model)?;
-    placement_pass(model, data, q);
-    jacobian_pass(model, data);
+    placement_pass(model, data, q, true);
     subtree_pass(model, data);
     let total = model.total_mass;
     for (i, joint) in model.joints.iter().enumerate() {

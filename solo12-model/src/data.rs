@@ -6,7 +6,7 @@ use crate::error::Error;
 use crate::inertia::{ArticulatedInertia, OriginInertia};
 use crate::joint::LocalFrame;
 use crate::lane_inertia::{Artic2, Origin2};
-use crate::lanes::{F2, Frc2, Mot2};
+use crate::lanes::{F2, Frc2, Mot2, Placement2};
 use crate::model::Model;
 use crate::spatial::{Force, Motion, Placement};
 
@@ -40,6 +40,8 @@ pub struct Data {
     pub(crate) pair_v: Vec<Mot2>,
     pub(crate) pair_a: Vec<Mot2>,
     pub(crate) pair_f: Vec<Frc2>,
+    /// Per pair, its joints' world placements.
+    pub(crate) pair_omi: Vec<Placement2>,
     /// Per pair, its joints' composite inertias (CRBA).
     pub(crate) pair_ic: Vec<Origin2>,
     /// Per pair, ABA's velocity products, articulated inertias and bias forces, `U`, `D⁻¹`, `u`.
@@ -100,6 +102,7 @@ impl Data {
             pair_v: vec![Mot2::default(); pairs],
             pair_a: vec![Mot2::default(); pairs],
             pair_f: vec![Frc2::default(); pairs],
+            pair_omi: vec![Placement2::default(); pairs],
             pair_ic: vec![Origin2::default(); pairs],
             pair_c: vec![Mot2::default(); pairs],
             pair_ia: vec![Artic2::default(); pairs],

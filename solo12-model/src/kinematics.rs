@@ -12,8 +12,10 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use crate::data::Data;
 use crate::error::{Error, check_vector};
 use crate::frames::Kinematics;
-use crate::joint::{Axis, JointMotion, LocalFrame};
+use crate::joint::{Axis, AxisX, AxisY, AxisZ, JointMotion, LocalFrame};
+use crate::lanes::Placement2;
 use crate::model::{JointKind, Model};
+use crate::pairs::{Item, PairParent, pair_sin_cos};
 use crate::spatial::{Motion, Placement, skew};
 
 /// Rotation by `angle` about the unit `axis` (Rodrigues' formula).
@@ -61,63 +63,98 @@ pub(crate) fn check_configuration(model: &Model, q: &[f64]) -> Result<(), Error>
     Ok(())
 }
 
-/// The placement pass shared by the world-frame algorithms: fills `oMi = oMλ(i) · λMi(q)` and the
-/// local placements `λMi(q)`. `q` must have been checked.
-pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64]) {
-    for (i, joint) in model.joints.iter().enumerate() {
-        let local = LocalFrame::new(
-            &model.motions[i],
-            &joint.placement,
-            model.rotation_free[i],
-            &joint.kind,
-            &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
-        );
-        data.omi[i] = match joint.parent {
-            Some(p) => local.after(&data.omi[p]),
-            None => local.placement(),
-        };
-        data.local_frames[i] = local;
+/// The placement pass shared by the world-frame algorithms: fills `oMi = oMλ(i) · λMi(q)`, the
+/// local placements `λMi(q)` (a pair's angles), and with `jacobian` the world joint Jacobian
+/// columns `oS_i`. `q` must have been checked.
+pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64], jacobian: bool) {
+    for item in &model.schedule.items {
+        match *item {
+            Item::Single(i) => {
+                let joint = &model.joints[i];
+                let local = LocalFrame::new(
+                    &model.motions[i],
+                    &joint.placement,
+                    model.rotation_free[i],
+                    &joint.kind,
+                    &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
+                );
+                let omi = match joint.parent {
+                    Some(p) => local.after(&data.omi[p]),
+                    None => local.placement(),
+                };
+                data.omi[i] = omi;
+                data.local_frames[i] = local;
+                if jacobian {
+                    jacobian_columns(model, data, i, &omi);
+                }
+            }
+            Item::Pair(k) => {
+                let pair = &model.schedule.pairs[k];
+                let (s, c) = pair_sin_cos(q, pair);
+                data.pair_sc[k] = (s, c);
+                let parent = match pair.parent {
+                    PairParent::Shared(p) => Placement2::splat(&data.omi[p]),
+                    PairParent::Pair(p) => data.pair_omi[p],
+                };
+                let t = &pair.translation;
+                let (omi, a) = match pair.axis {
+                    Axis::X => (parent.after::<AxisX>(s, c, t), 0),
+                    Axis::Y => (parent.after::<AxisY>(s, c, t), 1),
+                    _ => (parent.after::<AxisZ>(s, c, t), 2),
+                };
+                data.pair_omi[k] = omi;
+                for lane in 0..2 {
+                    data.omi[pair.joints[lane]] = omi.lane(lane);
+                }
+                if jacobian {
+                    // oS = (t × R e_A, R e_A).
+                    let w = omi.rotation[a];
+                    let v = omi.translation.cross(&w);
+                    for (lane, &k) in pair.idx_v.iter().enumerate() {
+                        let col = &mut data.j.as_mut_slice()[6 * k..6 * k + 6];
+                        for r in 0..3 {
+                            col[r] = v.at(r).lane(lane);
+                            col[3 + r] = w.at(r).lane(lane);
+                        }
+                    }
+                }
+            }
+        }
     }
 }
 
-/// Fills the world joint Jacobian columns `oS_i` from `oMi`. Needs [`placement_pass`].
-pub(crate) fn jacobian_pass(model: &Model, data: &mut Data) {
-    for (i, joint) in model.joints.iter().enumerate() {
-        let omi = data.omi[i];
-        let k = joint.idx_v;
-        match &model.motions[i] {
-            JointMotion::FreeFlyer => {
-                data.j
-                    .fixed_view_mut::<6, 6>(0, k)
-                    .copy_from(&omi.to_motion_matrix());
-            }
-            JointMotion::Revolute(axis) => {
-                let w = match axis {
-                    Axis::X => omi.rotation.column(0).into_owned(),
-                    Axis::Y => omi.rotation.column(1).into_owned(),
-                    Axis::Z => omi.rotation.column(2).into_owned(),
-                    Axis::General(a) => omi.rotation * a,
-                };
-                let v = omi.translation.cross(&w);
-                set_column(data, k, &Motion::new(v, w));
-            }
-            JointMotion::Prismatic(axis) => {
-                let v = omi.rotation * axis;
-                set_column(data, k, &Motion::new(v, Vector3::zeros()));
-            }
+/// Writes the world Jacobian columns `oS_i = oXi S_i` of joint `i` from its placement `oMi`.
+#[inline(always)]
+fn jacobian_columns(model: &Model, data: &mut Data, i: usize, omi: &Placement) {
+    let k = model.joints[i].idx_v;
+    match &model.motions[i] {
+        JointMotion::FreeFlyer => {
+            data.j
+                .fixed_view_mut::<6, 6>(0, k)
+                .copy_from(&omi.to_motion_matrix());
+        }
+        JointMotion::Revolute(axis) => {
+            let w = match axis {
+                Axis::X => omi.rotation.column(0).into_owned(),
+                Axis::Y => omi.rotation.column(1).into_owned(),
+                Axis::Z => omi.rotation.column(2).into_owned(),
+                Axis::General(a) => omi.rotation * a,
+            };
+            let v = omi.translation.cross(&w);
+            set_column(data, k, &Motion::new(v, w));
+        }
+        JointMotion::Prismatic(axis) => {
+            let v = omi.rotation * axis;
+            set_column(data, k, &Motion::new(v, Vector3::zeros()));
         }
     }
 }
 
 #[inline]
 fn set_column(data: &mut Data, k: usize, m: &Motion) {
-    let mut col = data.j.column_mut(k);
-    col[0] = m.linear.x;
-    col[1] = m.linear.y;
-    col[2] = m.linear.z;
-    col[3] = m.angular.x;
-    col[4] = m.angular.y;
-    col[5] = m.angular.z;
+    let col = &mut data.j.as_mut_slice()[6 * k..6 * k + 6];
+    col[..3].copy_from_slice(m.linear.as_slice());
+    col[3..].copy_from_slice(m.angular.as_slice());
 }
 
 /// Forward kinematics: the world placement of every joint and the world joint Jacobian.
@@ -131,7 +168,6 @@ pub fn forward_kinematics<'a>(
 ) -> Result<Kinematics<'a>, Error> {
     check_configuration(model, q)?;
     data.check(model)?;
-    placement_pass(model, data, q);
-    jacobian_pass(model, data);
+    placement_pass(model, data, q, true);
     Ok(Kinematics::new(model, data))
 }

@@ -10,7 +10,7 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 use nalgebra::Vector3;
 
 use crate::joint::CoordinateAxis;
-use crate::spatial::{Force, Motion};
+use crate::spatial::{Force, Motion, Placement};
 
 /// Two `f64` lanes.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -314,6 +314,72 @@ impl Mul<F2> for Frc2 {
         Frc2 {
             linear: self.linear * s,
             angular: self.angular * s,
+        }
+    }
+}
+
+/// Two placements `(R, t)`, the rotations by columns.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Placement2 {
+    pub(crate) rotation: [V3; 3],
+    pub(crate) translation: V3,
+}
+
+impl Placement2 {
+    /// The same placement in both lanes.
+    #[inline(always)]
+    pub(crate) fn splat(p: &Placement) -> Self {
+        let r = &p.rotation;
+        Placement2 {
+            rotation: [
+                V3::splat(&r.column(0).into_owned()),
+                V3::splat(&r.column(1).into_owned()),
+                V3::splat(&r.column(2).into_owned()),
+            ],
+            translation: V3::splat(&p.translation),
+        }
+    }
+
+    /// Lane `l`.
+    #[inline(always)]
+    pub(crate) fn lane(&self, l: usize) -> Placement {
+        Placement::new(
+            nalgebra::Matrix3::from_columns(&[
+                self.rotation[0].lane(l),
+                self.rotation[1].lane(l),
+                self.rotation[2].lane(l),
+            ]),
+            self.translation.lane(l),
+        )
+    }
+
+    /// `R v`.
+    #[inline(always)]
+    pub(crate) fn rotate(&self, v: &V3) -> V3 {
+        self.rotation[0] * v.at(0) + self.rotation[1] * v.at(1) + self.rotation[2] * v.at(2)
+    }
+
+    /// `self · (Rot(A, θ), t)`: columns `p, q` of `R` turn, `t` is carried by `R`.
+    #[inline(always)]
+    pub(crate) fn after<A: CoordinateAxis>(&self, s: F2, c: F2, t: &V3) -> Self {
+        let (p, q) = ((A::INDEX + 1) % 3, (A::INDEX + 2) % 3);
+        let mut rotation = self.rotation;
+        let (rp, rq) = (self.rotation[p], self.rotation[q]);
+        rotation[p] = rp * c + rq * s;
+        rotation[q] = rq * c - rp * s;
+        Placement2 {
+            rotation,
+            translation: self.rotate(t) + self.translation,
+        }
+    }
+
+    /// `oX*i f`: `(R f, R n + t × R f)`.
+    #[inline(always)]
+    pub(crate) fn act_force(&self, f: &Frc2) -> Frc2 {
+        let linear = self.rotate(&f.linear);
+        Frc2 {
+            linear,
+            angular: self.rotate(&f.angular) + self.translation.cross(&linear),
         }
     }
 }
