@@ -74,24 +74,41 @@ impl<'a> Kinematics<'a> {
         let Some(joint) = f.joint else {
             return Ok(());
         };
-        let omf = self.data.omi[joint].compose(&f.placement);
-        let p = omf.translation;
-        let rt = omf.rotation.transpose();
+        let omi = &self.data.omi[joint];
+        let p = omi.rotation * f.placement.translation + omi.translation;
         let (columns, _) = self.data.j.as_slice().as_chunks::<6>();
         let (out, _) = out.as_mut_slice().as_chunks_mut::<6>();
-        for &k in &self.model.support_columns[joint] {
-            {
-                let col = &columns[k];
-                let v = Vector3::new(col[0], col[1], col[2]);
-                let w = Vector3::new(col[3], col[4], col[5]);
-                let (lin, ang) = match reference {
-                    ReferenceFrame::World => (v, w),
-                    ReferenceFrame::LocalWorldAligned => (v + w.cross(&p), w),
-                    ReferenceFrame::Local => (rt * (v + w.cross(&p)), rt * w),
-                };
-                let o = &mut out[k];
-                o[..3].copy_from_slice(lin.as_slice());
-                o[3..].copy_from_slice(ang.as_slice());
+        let support = &self.model.support_columns[joint];
+        match reference {
+            ReferenceFrame::World => {
+                for &k in support {
+                    out[k] = columns[k];
+                }
+            }
+            ReferenceFrame::LocalWorldAligned => {
+                for &k in support {
+                    let c = &columns[k];
+                    // v + ω × p.
+                    out[k] = [
+                        c[0] + c[4] * p.z - c[5] * p.y,
+                        c[1] + c[5] * p.x - c[3] * p.z,
+                        c[2] + c[3] * p.y - c[4] * p.x,
+                        c[3],
+                        c[4],
+                        c[5],
+                    ];
+                }
+            }
+            ReferenceFrame::Local => {
+                let rt = (omi.rotation * f.placement.rotation).transpose();
+                for &k in support {
+                    let c = &columns[k];
+                    let v = Vector3::new(c[0], c[1], c[2]);
+                    let w = Vector3::new(c[3], c[4], c[5]);
+                    let lin = rt * (v + w.cross(&p));
+                    let ang = rt * w;
+                    out[k] = [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z];
+                }
             }
         }
         Ok(())
