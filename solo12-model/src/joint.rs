@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::model::JointKind;
-use crate::spatial::{Motion, Placement, skew};
+use crate::spatial::{Placement, skew};
 
 /// The axis of a one-degree-of-freedom joint.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -114,50 +114,6 @@ impl JointMotion {
             JointKind::Prismatic { axis } => JointMotion::Prismatic(axis.into_inner()),
         }
     }
-
-    /// The joint-frame motion `S q̇` of a one-degree-of-freedom joint.
-    #[inline]
-    pub(crate) fn scalar_motion(&self, rate: f64) -> Motion {
-        match self {
-            JointMotion::Revolute(axis) => Motion::new(Vector3::zeros(), axis.vector() * rate),
-            JointMotion::Prismatic(axis) => Motion::new(axis * rate, Vector3::zeros()),
-            JointMotion::FreeFlyer => Motion::zero(),
-        }
-    }
-}
-
-/// `oMi = oMλ · P · jMi(q)` for a one-degree-of-freedom joint with fixed placement `P` in its
-/// parent (`rotation_free`: `P` has an identity rotation).
-#[inline]
-pub(crate) fn compose_scalar(
-    parent: &Placement,
-    placement: &Placement,
-    rotation_free: bool,
-    motion: &JointMotion,
-    q: f64,
-) -> Placement {
-    match motion {
-        JointMotion::Revolute(axis) => {
-            let (s, c) = crate::trig::sin_cos(q);
-            let rotation = if rotation_free {
-                axis.rotate(&parent.rotation, s, c)
-            } else {
-                axis.rotate(&(parent.rotation * placement.rotation), s, c)
-            };
-            Placement::new(
-                rotation,
-                parent.rotation * placement.translation + parent.translation,
-            )
-        }
-        JointMotion::Prismatic(axis) => {
-            let local = Placement::new(
-                placement.rotation,
-                placement.translation + placement.rotation * (axis * q),
-            );
-            parent.compose(&local)
-        }
-        JointMotion::FreeFlyer => parent.compose(placement),
-    }
 }
 
 /// The placement `λMi = (Rot(axis, θ), t)` of a revolute joint whose fixed placement has no
@@ -214,6 +170,18 @@ impl LocalFrame {
         }
     }
 
+    /// `oMλ · λMi`, the joint's world placement from its parent's.
+    #[inline]
+    pub(crate) fn after(&self, parent: &Placement) -> Placement {
+        match self {
+            LocalFrame::Axis(a) => Placement::new(
+                a.axis.rotate(&parent.rotation, a.sin, a.cos),
+                parent.rotation * a.translation + parent.translation,
+            ),
+            LocalFrame::General(p) => parent.compose(p),
+        }
+    }
+
     /// As a placement.
     #[inline]
     pub(crate) fn placement(&self) -> Placement {
@@ -231,6 +199,25 @@ impl LocalFrame {
 pub(crate) trait CoordinateAxis {
     /// The axis as a run-time value.
     const AXIS: Axis;
+    /// Its index (x 0, y 1, z 2).
+    const INDEX: usize;
+
+    /// `E M Eᵀ` for `E = Rot(axis, θ)` and `M` given by its columns: every column turns (`E M`),
+    /// then columns `p, q` (the plane normal to the axis) mix (`(E M) Eᵀ`).
+    #[inline(always)]
+    fn conjugate(s: f64, c: f64, m: &[Vector3<f64>; 3]) -> [Vector3<f64>; 3] {
+        let a = Self::INDEX;
+        let (p, q) = ((a + 1) % 3, (a + 2) % 3);
+        let mut r = [
+            Self::rotate(s, c, &m[0]),
+            Self::rotate(s, c, &m[1]),
+            Self::rotate(s, c, &m[2]),
+        ];
+        let (mp, mq) = (r[p], r[q]);
+        r[p] = mp * c - mq * s;
+        r[q] = mp * s + mq * c;
+        r
+    }
 
     /// `Rot(axis, θ) v`.
     #[inline(always)]
@@ -266,10 +253,13 @@ pub(crate) struct AxisZ;
 
 impl CoordinateAxis for AxisX {
     const AXIS: Axis = Axis::X;
+    const INDEX: usize = 0;
 }
 impl CoordinateAxis for AxisY {
     const AXIS: Axis = Axis::Y;
+    const INDEX: usize = 1;
 }
 impl CoordinateAxis for AxisZ {
     const AXIS: Axis = Axis::Z;
+    const INDEX: usize = 2;
 }

@@ -13,28 +13,42 @@ use nalgebra::{DVector, Vector3};
 
 use crate::data::Data;
 use crate::error::{Error, check_vector};
-use crate::joint::{
-    Axis, AxisPlacement, AxisX, AxisY, AxisZ, CoordinateAxis, JointMotion, LocalFrame,
-};
+use crate::joint::{Axis, AxisX, AxisY, AxisZ, CoordinateAxis, JointMotion, LocalFrame};
 use crate::kinematics::check_configuration;
+use crate::lanes::{F2, Mot2};
+use crate::local::{FrameOps, Subspace, dispatch_joint};
 use crate::model::Model;
-use crate::spatial::{Force, Motion};
+use crate::pairs::{Item, Pair, PairParent, pair_sin_cos};
+use crate::spatial::Motion;
 
-/// The joint-frame motion `S_i x` of joint `i` for its velocity coordinates `x`.
+/// The six coordinates `x[k..k + 6]` as a motion (linear first).
 #[inline(always)]
-fn local_motion(motion: &JointMotion, x: &[f64]) -> Motion {
-    match motion {
-        JointMotion::FreeFlyer => Motion::new(
-            Vector3::new(x[0], x[1], x[2]),
-            Vector3::new(x[3], x[4], x[5]),
-        ),
-        _ => motion.scalar_motion(x[0]),
-    }
+pub(crate) fn motion_at(x: &[f64], k: usize) -> Motion {
+    Motion::new(
+        Vector3::new(x[k], x[k + 1], x[k + 2]),
+        Vector3::new(x[k + 3], x[k + 4], x[k + 5]),
+    )
+}
+
+/// The forward step of a one-degree-of-freedom joint: `v_i = iXλ v_λ + S q̇`,
+/// `a_i = iXλ a_λ + S q̈ + v_i ×m S q̇`.
+#[inline(always)]
+fn forward<F: FrameOps, S: Subspace>(
+    x: &F,
+    s: &S,
+    vp: &Motion,
+    ap: &Motion,
+    rate: f64,
+    acc: f64,
+) -> (Motion, Motion) {
+    let vi = s.add(&x.motion_to_child(vp), rate);
+    let ai = s.add(&x.motion_to_child(ap), acc) + s.cross(&vi, rate);
+    (vi, ai)
 }
 
 /// Core of RNEA with a configurable world acceleration (gravity or none) and optional velocity and
-/// acceleration (treated as zero when absent). Fills the local joint placements (and `oMi` of the roots), the local velocities,
-/// accelerations and forces, and `τ`. Inputs must have been checked.
+/// acceleration (treated as zero when absent). Fills the local joint placements (and `oMi` of the
+/// roots), the local velocities, accelerations and forces, and `τ`. Inputs must have been checked.
 pub(crate) fn rnea_pass(
     model: &Model,
     data: &mut Data,
@@ -43,116 +57,150 @@ pub(crate) fn rnea_pass(
     a: Option<&[f64]>,
     world_acceleration: Motion,
 ) {
-    for (i, joint) in model.joints.iter().enumerate() {
-        let motion = &model.motions[i];
-        let limi = LocalFrame::new(
-            motion,
-            &joint.placement,
-            model.rotation_free[i],
-            &joint.kind,
-            &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
-        );
-        data.local_frames[i] = limi;
-        let zero = Motion::zero();
-        let (vp, ap) = match joint.parent {
-            Some(p) => (&data.v_local[p], &data.a_local[p]),
-            None => (&zero, &world_acceleration),
-        };
-        let k = joint.idx_v;
-        let (vi, ai) = match limi {
-            LocalFrame::Axis(frame) => {
-                let rate = v.map_or(0.0, |v| v[k]);
-                let acc = a.map_or(0.0, |a| a[k]);
-                match frame.axis {
-                    Axis::X => revolute_forward::<AxisX>(&frame, vp, ap, rate, acc),
-                    Axis::Y => revolute_forward::<AxisY>(&frame, vp, ap, rate, acc),
-                    _ => revolute_forward::<AxisZ>(&frame, vp, ap, rate, acc),
+    for item in &model.schedule.items {
+        match *item {
+            Item::Single(i) => forward_single(model, data, i, q, v, a, &world_acceleration),
+            Item::Pair(k) => {
+                let pair = &model.schedule.pairs[k];
+                match pair.axis {
+                    Axis::X => forward_pair::<AxisX>(data, pair, k, q, v, a),
+                    Axis::Y => forward_pair::<AxisY>(data, pair, k, q, v, a),
+                    _ => forward_pair::<AxisZ>(data, pair, k, q, v, a),
                 }
             }
-            LocalFrame::General(placement) => {
-                let (mut vi, mut ai) = (placement.act_inv_motion(vp), placement.act_inv_motion(ap));
-                if let Some(v) = v {
-                    let vj = local_motion(motion, &v[k..]);
-                    vi = vi + vj;
-                    ai = ai + vi.cross_motion(&vj);
-                }
-                if let Some(a) = a {
-                    ai = ai + local_motion(motion, &a[k..]);
-                }
-                (vi, ai)
-            }
-        };
-        if joint.parent.is_none() {
-            data.omi[i] = limi.placement();
         }
-        data.v_local[i] = vi;
-        data.a_local[i] = ai;
-        let inertia = &joint.inertia;
-        data.f_local[i] = inertia.momentum(&ai) + vi.cross_force(&inertia.momentum(&vi));
     }
-    for i in (0..model.joints.len()).rev() {
-        let joint = &model.joints[i];
-        let f = data.f_local[i];
-        let k = joint.idx_v;
-        let moved = match data.local_frames[i] {
-            LocalFrame::Axis(frame) => {
-                let (tau, moved) = match frame.axis {
-                    Axis::X => revolute_backward::<AxisX>(&frame, &f),
-                    Axis::Y => revolute_backward::<AxisY>(&frame, &f),
-                    _ => revolute_backward::<AxisZ>(&frame, &f),
-                };
-                data.tau[k] = tau;
-                moved
-            }
-            LocalFrame::General(placement) => {
-                match &model.motions[i] {
-                    JointMotion::FreeFlyer => data.tau.rows_mut(k, 6).copy_from(&f.to_vector()),
-                    JointMotion::Revolute(axis) => data.tau[k] = axis.component(&f.angular),
-                    JointMotion::Prismatic(axis) => data.tau[k] = axis.dot(&f.linear),
+    for item in model.schedule.items.iter().rev() {
+        match *item {
+            Item::Single(i) => backward_single(model, data, i),
+            Item::Pair(k) => {
+                let pair = &model.schedule.pairs[k];
+                match pair.axis {
+                    Axis::X => backward_pair::<AxisX>(data, pair, k),
+                    Axis::Y => backward_pair::<AxisY>(data, pair, k),
+                    _ => backward_pair::<AxisZ>(data, pair, k),
                 }
-                placement.act_force(&f)
             }
-        };
-        if let Some(p) = joint.parent {
-            data.f_local[p] += moved;
         }
     }
 }
 
-/// The forward step of a revolute joint about a coordinate axis whose placement in its parent has
-/// no rotation: `v_i = iXλ v_λ + S q̇`, `a_i = iXλ a_λ + S q̈ + v_i ×m S q̇`.
+/// The forward step of joint `i` alone.
 #[inline(always)]
-fn revolute_forward<A: CoordinateAxis>(
-    frame: &AxisPlacement,
-    vp: &Motion,
-    ap: &Motion,
-    rate: f64,
-    acc: f64,
-) -> (Motion, Motion) {
-    let (s, c, t) = (-frame.sin, frame.cos, &frame.translation);
-    let back = |m: &Motion| Motion {
-        linear: A::rotate(s, c, &(m.linear - t.cross(&m.angular))),
-        angular: A::rotate(s, c, &m.angular),
+fn forward_single(
+    model: &Model,
+    data: &mut Data,
+    i: usize,
+    q: &[f64],
+    v: Option<&[f64]>,
+    a: Option<&[f64]>,
+    world_acceleration: &Motion,
+) {
+    let zero = Motion::zero();
+    let joint = &model.joints[i];
+    let motion = &model.motions[i];
+    let limi = LocalFrame::new(
+        motion,
+        &joint.placement,
+        model.rotation_free[i],
+        &joint.kind,
+        &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
+    );
+    let (vp, ap) = match joint.parent {
+        Some(p) => (data.v_local[p], data.a_local[p]),
+        None => (zero, *world_acceleration),
     };
-    let mut vi = back(vp);
-    let mut ai = back(ap);
-    A::add_to(&mut vi.angular, rate);
-    A::add_to(&mut ai.angular, acc);
-    ai.linear += A::cross_with(&vi.linear, rate);
-    ai.angular += A::cross_with(&vi.angular, rate);
-    (vi, ai)
+    let k = joint.idx_v;
+    let (vi, ai) = match (motion, &limi) {
+        (JointMotion::FreeFlyer, LocalFrame::General(x)) => {
+            // S = 1 in the joint frame, and v ×m S ν = v × v = 0.
+            let nu = v.map_or(zero, |v| motion_at(v, k));
+            let mut ai = x.motion_to_child(&ap);
+            if let Some(a) = a {
+                ai = ai + motion_at(a, k);
+            }
+            match joint.parent {
+                Some(_) => (x.motion_to_child(&vp) + nu, ai),
+                None => (nu, ai),
+            }
+        }
+        _ => {
+            let rate = v.map_or(0.0, |v| v[k]);
+            let acc = a.map_or(0.0, |a| a[k]);
+            dispatch_joint!(&limi, motion, |x, s| forward(&x, &s, &vp, &ap, rate, acc))
+        }
+    };
+    if joint.parent.is_none() {
+        data.omi[i] = limi.placement();
+    }
+    data.local_frames[i] = limi;
+    data.v_local[i] = vi;
+    data.a_local[i] = ai;
+    data.f_local[i] = model.centroidal_inertias[i].newton_euler(&vi, &ai);
 }
 
-/// The backward step of the same joint: `τ_i = Sᵀ f_i` and `λX*i f_i`.
+/// The forward step of a pair of joints about the axis `A`, in two lanes.
 #[inline(always)]
-fn revolute_backward<A: CoordinateAxis>(frame: &AxisPlacement, f: &Force) -> (f64, Force) {
-    let (s, c) = (frame.sin, frame.cos);
-    let linear = A::rotate(s, c, &f.linear);
-    let moved = Force {
-        linear,
-        angular: A::rotate(s, c, &f.angular) + frame.translation.cross(&linear),
+fn forward_pair<A: CoordinateAxis>(
+    data: &mut Data,
+    pair: &Pair,
+    k: usize,
+    q: &[f64],
+    v: Option<&[f64]>,
+    a: Option<&[f64]>,
+) {
+    let (s, c) = pair_sin_cos(q, pair);
+    data.pair_sc[k] = (s, c);
+    let (vp, ap) = match pair.parent {
+        PairParent::Shared(p) => (Mot2::splat(&data.v_local[p]), Mot2::splat(&data.a_local[p])),
+        PairParent::Pair(p) => (data.pair_v[p], data.pair_a[p]),
     };
-    (A::component(&f.angular), moved)
+    let [k0, k1] = pair.idx_v;
+    let t = &pair.translation;
+    let rate = v.map_or(F2::default(), |v| F2([v[k0], v[k1]]));
+    let acc = a.map_or(F2::default(), |a| F2([a[k0], a[k1]]));
+    let vi = vp.in_child::<A>(s, c, t).plus_axis::<A>(rate);
+    let ai = ap.in_child::<A>(s, c, t).plus_axis::<A>(acc) + vi.cross_axis::<A>(rate);
+    data.pair_v[k] = vi;
+    data.pair_a[k] = ai;
+    data.pair_f[k] = pair.centroidal.newton_euler(&vi, &ai);
+}
+
+/// The backward step of joint `i` alone: `τ_i = S_iᵀ f_i`, `f_λ += λX*i f_i`.
+#[inline(always)]
+fn backward_single(model: &Model, data: &mut Data, i: usize) {
+    let joint = &model.joints[i];
+    let f = data.f_local[i];
+    let k = joint.idx_v;
+    let motion = &model.motions[i];
+    let moved = match (motion, &data.local_frames[i]) {
+        (JointMotion::FreeFlyer, LocalFrame::General(x)) => {
+            data.tau.rows_mut(k, 6).copy_from(&f.to_vector());
+            joint.parent.map(|_| x.force_to_parent(&f))
+        }
+        (_, frame) => dispatch_joint!(frame, motion, |x, s| {
+            data.tau[k] = s.project(&f);
+            joint.parent.map(|_| x.force_to_parent(&f))
+        }),
+    };
+    if let (Some(p), Some(moved)) = (joint.parent, moved) {
+        data.f_local[p] += moved;
+    }
+}
+
+/// The backward step of a pair.
+#[inline(always)]
+fn backward_pair<A: CoordinateAxis>(data: &mut Data, pair: &Pair, k: usize) {
+    let f = data.pair_f[k];
+    let a = A::INDEX;
+    data.tau[pair.idx_v[0]] = f.angular.at(a).lane(0);
+    data.tau[pair.idx_v[1]] = f.angular.at(a).lane(1);
+    let (s, c) = data.pair_sc[k];
+    let moved = f.in_parent::<A>(s, c, &pair.translation);
+    match pair.parent {
+        PairParent::Shared(p) => data.f_local[p] += moved.lane_sum(),
+        PairParent::Pair(p) => data.pair_f[p] += moved,
+    }
 }
 
 pub(crate) fn gravity_acceleration(model: &Model) -> Motion {
