@@ -29,16 +29,25 @@ struct Setup {
 
 fn setup() -> Setup {
     let generators = Generators::solo12(Default::default(), Default::default()).unwrap();
-    let training = generators.random_set("train", Family::Walk, 3, 3, 11).unwrap();
+    let training = generators
+        .random_set("train", Family::Walk, 3, 3, 11)
+        .unwrap();
     let mut dataset = learned::empty_dataset().unwrap();
     for m in &training {
         let plan = original::optimize(m).unwrap();
         learned::record(&mut dataset, m, &plan.whole_body, &plan.centroidal).unwrap();
     }
     let (net, _) = learned::train_family(Family::Walk, &dataset, 3, 0, Some(4), false).unwrap();
-    let walk = generators.random_set("walk", Family::Walk, 1, 10, 12).unwrap().remove(0);
+    let walk = generators
+        .random_set("walk", Family::Walk, 1, 10, 12)
+        .unwrap()
+        .remove(0);
     let optimized = original::optimize(&walk).unwrap();
-    Setup { walk, optimized, net }
+    Setup {
+        walk,
+        optimized,
+        net,
+    }
 }
 
 fn plans(c: &mut Criterion, s: &Setup) {
@@ -46,7 +55,9 @@ fn plans(c: &mut Criterion, s: &Setup) {
     let (q0, v0) = original::initial_robot_state(&s.optimized).unwrap();
     let initial = s.optimized.centroidal.states()[0];
     let mut group = c.benchmark_group("plan_walk_10_cycles");
-    group.sample_size(10).measurement_time(Duration::from_secs(20));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(20));
     group.bench_function("network_plus_ik", |b| {
         b.iter(|| learned::plan_with_network(&s.net, &ik, &s.walk, q0, v0, &initial).unwrap())
     });
@@ -79,7 +90,8 @@ fn wbc_and_sim(c: &mut Criterion, s: &Setup) {
     let mut wbc = WholeBodyController::solo12(WbcSettings::default()).unwrap();
     let p = &s.optimized;
     let sampler =
-        PlanSampler::for_controller(&wbc, &p.centroidal, &p.whole_body, s.walk.gait.contacts()).unwrap();
+        PlanSampler::for_controller(&wbc, &p.centroidal, &p.whole_body, s.walk.gait.contacts())
+            .unwrap();
     let (q0, v0) = original::initial_robot_state(p).unwrap();
     let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
     sim.set_state(q0, v0).unwrap();
@@ -87,14 +99,24 @@ fn wbc_and_sim(c: &mut Criterion, s: &Setup) {
     // Walk into the motion so the tick sees a swing foot.
     for _ in 0..600 {
         sampler.sample(sim.time(), &mut reference).unwrap();
-        let tau = wbc.tick(sim.q(), sim.v(), &reference).unwrap().torques.clone();
+        let tau = wbc
+            .tick(sim.q(), sim.v(), &reference)
+            .unwrap()
+            .torques
+            .clone();
         sim.set_joint_torques(&tau).unwrap();
         sim.step();
     }
     let (q, v) = (sim.q().to_vec(), sim.v().to_vec());
     sampler.sample(sim.time(), &mut reference).unwrap();
     c.bench_function("wbc_tick", |b| {
-        b.iter(|| black_box(wbc.tick(black_box(&q), black_box(&v), &reference).unwrap().torques[0]))
+        b.iter(|| {
+            black_box(
+                wbc.tick(black_box(&q), black_box(&v), &reference)
+                    .unwrap()
+                    .torques[0],
+            )
+        })
     });
     let tau = wbc.tick(&q, &v, &reference).unwrap().torques.clone();
     let mut group = c.benchmark_group("simulator_step");
