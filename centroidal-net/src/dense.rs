@@ -1,18 +1,109 @@
-//! The single-sample dense-layer kernel `y = W x + b` on `pulp` SIMD vectors (runtime
+//! The single-sample dense-layer kernels `y = W x + b` on `pulp` SIMD vectors (runtime
 //! dispatch: AVX2/FMA on x86-64, NEON on aarch64, scalar elsewhere).
 //!
-//! `W` is row-major `out × in`, so output `j` is one contiguous dot product. Rows go in blocks
-//! of eight: eight independent FMA chains hide the FMA latency (4 cycles, two per cycle), and
-//! each vector of `x` is loaded once per eight FMAs. Every row keeps a single vector
-//! accumulator, reduced horizontally at the end, then the scalar tail of the row, then the
-//! bias: the rounding is the same whatever the block size, so the result does not depend on
-//! where a row falls in the blocking.
+//! Output `j` is the dot product of row `j` of `W` with `x`. Rows go in blocks of eight
+//! (then one of four, then single rows): eight independent FMA chains hide the FMA latency
+//! (4 cycles, two per cycle), and each vector of `x` is loaded once per eight FMAs. Every row
+//! keeps one vector accumulator over the first `m = ⌊n / L⌋` vectors of `L` lanes, reduced
+//! horizontally, then adds its scalar tail (the last `n mod L` entries) in order, then the
+//! bias. This order is the same in both layouts and whatever the block size, so the two
+//! kernels give the same bits.
+//!
+//! * Row-major (`W` as stored, PyTorch's `(out, in)`): [`DenseF32`], [`DenseF64`].
+//! * Packed ([`pack`]): per block of `R` rows, the panel `[v₀(row j) … v₀(row j+R−1),
+//!   v₁(row j) …]` of their vectors interleaved, then their tails, each part starting on a
+//!   64-byte line. A block streams from one address range, and with a 64-byte-aligned start
+//!   no vector load straddles two cache lines: the kernel is bound by how fast the weights
+//!   (253 KB for the paper's first layer) arrive from L2, and this layout makes that faster.
+
+use std::mem::size_of;
 
 use faer::traits::pulp::{Simd, WithSimd};
 
-macro_rules! dense_kernel {
-    ($t:ty, $kernel:ident, $rows:ident, $vec:ident, $splat:ident, $fma:ident, $as_simd:ident, $reduce:ident) => {
-        /// `R` rows of `y = W x + b`: `w` holds exactly `R` rows of `x.len()` entries.
+/// Bytes per cache line; packed regions start on line boundaries.
+pub(crate) const LINE_BYTES: usize = 64;
+
+/// The row blocks of a layer with `out` outputs, in kernel order.
+fn blocks(out: usize) -> impl Iterator<Item = usize> {
+    let rest = out % 8;
+    std::iter::repeat_n(8, out / 8)
+        .chain((rest >= 4).then_some(4))
+        .chain(std::iter::repeat_n(1, rest % 4))
+}
+
+/// Geometry of one packed layer: `n` inputs on vectors of `lanes` lanes, parts padded to
+/// `line` elements.
+#[derive(Clone, Copy)]
+struct Packing {
+    m: usize,
+    t: usize,
+    lanes: usize,
+    line: usize,
+}
+
+impl Packing {
+    fn new<T>(n: usize, lanes: usize) -> Self {
+        let lanes = lanes.max(1);
+        Packing {
+            m: n / lanes,
+            t: n % lanes,
+            lanes,
+            line: (LINE_BYTES / size_of::<T>()).max(1),
+        }
+    }
+
+    fn padded(&self, len: usize) -> usize {
+        len.div_ceil(self.line) * self.line
+    }
+
+    /// Panel and tail lengths (unpadded) of a block of `r` rows.
+    fn parts(&self, r: usize) -> (usize, usize) {
+        (self.m * r * self.lanes, r * self.t)
+    }
+
+    fn block_len(&self, r: usize) -> usize {
+        let (p, t) = self.parts(r);
+        self.padded(p) + self.padded(t)
+    }
+}
+
+/// Length of the packed form of an `out × n` layer for vectors of `lanes` lanes of `T`.
+pub(crate) fn packed_len<T>(out: usize, n: usize, lanes: usize) -> usize {
+    let p = Packing::new::<T>(n, lanes);
+    blocks(out).map(|r| p.block_len(r)).sum()
+}
+
+/// Writes the packed form of the row-major `out × n` matrix `w` into `dst` (at least
+/// [`packed_len`] long; padding is zeroed).
+pub(crate) fn pack<T: Copy + Default>(w: &[T], out: usize, n: usize, lanes: usize, dst: &mut [T]) {
+    let p = Packing::new::<T>(n, lanes);
+    let (l, m) = (p.lanes, p.m);
+    let mut at = 0;
+    let mut j = 0;
+    for r in blocks(out) {
+        let (panel_len, tail_len) = p.parts(r);
+        let panel = &mut dst[at..at + p.padded(panel_len)];
+        panel.fill(T::default());
+        for i in 0..m {
+            for k in 0..r {
+                let src = &w[(j + k) * n + i * l..(j + k) * n + (i + 1) * l];
+                panel[(i * r + k) * l..(i * r + k + 1) * l].copy_from_slice(src);
+            }
+        }
+        at += p.padded(panel_len);
+        let tails = &mut dst[at..at + p.padded(tail_len)];
+        tails.fill(T::default());
+        for k in 0..r {
+            tails[k * p.t..(k + 1) * p.t].copy_from_slice(&w[(j + k) * n + m * l..(j + k + 1) * n]);
+        }
+        at += p.padded(tail_len);
+        j += r;
+    }
+}
+
+macro_rules! dense_kernels {
+    ($t:ty, $rowmajor:ident, $packed:ident, $lanes:ident, $rows:ident, $prows:ident, $vec:ident, $splat:ident, $fma:ident, $as_simd:ident, $reduce:ident) => {
+        /// Row-major kernel on `R` rows: `w` holds exactly `R` rows of `x.len()` entries.
         #[inline(always)]
         fn $rows<S: Simd, const R: usize>(simd: S, w: &[$t], b: &[$t], x: &[$t], y: &mut [$t]) {
             let n = x.len();
@@ -37,69 +128,133 @@ macro_rules! dense_kernel {
             }
         }
 
-        pub(crate) struct $kernel<'a> {
+        /// Packed kernel on `R` rows: `panel` is their interleaved vectors (`m·R` of them),
+        /// `tails` their `R` scalar tails one after the other.
+        #[inline(always)]
+        fn $prows<S: Simd, const R: usize>(
+            simd: S,
+            panel: &[$t],
+            tails: &[$t],
+            x: &[$t],
+            b: &[$t],
+            y: &mut [$t],
+        ) {
+            let (xs, xt) = S::$as_simd(x);
+            let (pv, _) = S::$as_simd(panel);
+            let mut acc = [simd.$splat(0.0); R];
+            for (c, &v) in pv.chunks_exact(R).zip(xs) {
+                for (a, &u) in acc.iter_mut().zip(c) {
+                    *a = simd.$fma(u, v, *a);
+                }
+            }
+            let t = xt.len();
+            for (k, ((yk, a), &bk)) in y.iter_mut().zip(acc).zip(b).enumerate() {
+                let mut s = simd.$reduce(a);
+                for (&u, &v) in tails[k * t..(k + 1) * t].iter().zip(xt) {
+                    s += u * v;
+                }
+                *yk = s + bk;
+            }
+        }
+
+        /// `y = W x + b` with `W` row-major (`y.len() × x.len()`); sizes checked by the caller.
+        pub(crate) struct $rowmajor<'a> {
             pub(crate) w: &'a [$t],
             pub(crate) b: &'a [$t],
             pub(crate) x: &'a [$t],
             pub(crate) y: &'a mut [$t],
         }
 
-        impl WithSimd for $kernel<'_> {
+        impl WithSimd for $rowmajor<'_> {
             type Output = ();
             #[inline(always)]
             fn with_simd<S: Simd>(self, simd: S) {
                 let n = self.x.len();
-                let out = self.y.len();
                 let mut j = 0;
-                while j + 8 <= out {
-                    $rows::<S, 8>(
-                        simd,
-                        &self.w[j * n..(j + 8) * n],
-                        &self.b[j..j + 8],
-                        self.x,
-                        &mut self.y[j..j + 8],
-                    );
-                    j += 8;
+                for r in blocks(self.y.len()) {
+                    let (w, b) = (&self.w[j * n..(j + r) * n], &self.b[j..j + r]);
+                    let y = &mut self.y[j..j + r];
+                    match r {
+                        8 => $rows::<S, 8>(simd, w, b, self.x, y),
+                        4 => $rows::<S, 4>(simd, w, b, self.x, y),
+                        _ => $rows::<S, 1>(simd, w, b, self.x, y),
+                    }
+                    j += r;
                 }
-                if j + 4 <= out {
-                    $rows::<S, 4>(
-                        simd,
-                        &self.w[j * n..(j + 4) * n],
-                        &self.b[j..j + 4],
-                        self.x,
-                        &mut self.y[j..j + 4],
-                    );
-                    j += 4;
+            }
+        }
+
+        /// `y = W x + b` with `W` in the [`pack`] layout for `lanes` lanes; sizes checked by
+        /// the caller. Returns `false` (and leaves `y`) if this instruction set's vectors
+        /// are not `lanes` wide.
+        pub(crate) struct $packed<'a> {
+            pub(crate) lanes: usize,
+            pub(crate) w: &'a [$t],
+            pub(crate) b: &'a [$t],
+            pub(crate) x: &'a [$t],
+            pub(crate) y: &'a mut [$t],
+        }
+
+        impl WithSimd for $packed<'_> {
+            type Output = bool;
+            #[inline(always)]
+            fn with_simd<S: Simd>(self, simd: S) -> bool {
+                if size_of::<S::$vec>() / size_of::<$t>() != self.lanes {
+                    return false;
                 }
-                while j < out {
-                    $rows::<S, 1>(
-                        simd,
-                        &self.w[j * n..(j + 1) * n],
-                        &self.b[j..j + 1],
-                        self.x,
-                        &mut self.y[j..j + 1],
-                    );
-                    j += 1;
+                let p = Packing::new::<$t>(self.x.len(), self.lanes);
+                let (mut at, mut j) = (0, 0);
+                for r in blocks(self.y.len()) {
+                    let (panel_len, tail_len) = p.parts(r);
+                    let panel = &self.w[at..at + panel_len];
+                    at += p.padded(panel_len);
+                    let tails = &self.w[at..at + tail_len];
+                    at += p.padded(tail_len);
+                    let (b, y) = (&self.b[j..j + r], &mut self.y[j..j + r]);
+                    match r {
+                        8 => $prows::<S, 8>(simd, panel, tails, self.x, b, y),
+                        4 => $prows::<S, 4>(simd, panel, tails, self.x, b, y),
+                        _ => $prows::<S, 1>(simd, panel, tails, self.x, b, y),
+                    }
+                    j += r;
                 }
+                true
+            }
+        }
+
+        /// Lanes per vector of this type on the dispatched instruction set.
+        pub(crate) struct $lanes;
+
+        impl WithSimd for $lanes {
+            type Output = usize;
+            #[inline(always)]
+            fn with_simd<S: Simd>(self, _simd: S) -> usize {
+                size_of::<S::$vec>() / size_of::<$t>()
             }
         }
     };
 }
 
-dense_kernel!(
+dense_kernels!(
     f32,
     DenseF32,
+    DensePackedF32,
+    LanesF32,
     rows_f32,
+    packed_rows_f32,
     f32s,
     splat_f32s,
     mul_add_e_f32s,
     as_simd_f32s,
     reduce_sum_f32s
 );
-dense_kernel!(
+dense_kernels!(
     f64,
     DenseF64,
+    DensePackedF64,
+    LanesF64,
     rows_f64,
+    packed_rows_f64,
     f64s,
     splat_f64s,
     mul_add_e_f64s,

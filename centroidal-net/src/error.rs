@@ -119,6 +119,13 @@ pub enum NetError {
         /// What does not match.
         reason: String,
     },
+    /// A failure inside the crate that no input should cause (e.g. the thread drawing the
+    /// training noise stopped).
+    #[error("internal failure: {reason}")]
+    Internal {
+        /// What failed.
+        reason: String,
+    },
     /// The kinematics step returned an error.
     #[error("kinematics step failed at step {step}: {source}")]
     Kinematics {

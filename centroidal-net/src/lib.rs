@@ -25,9 +25,12 @@
 //! with candle, without their dependency trees. Batched products are faer GEMMs
 //! (`faer::linalg::matmul::matmul(…, Par::Seq)`, single-threaded for determinism) on free
 //! transposed views of weights stored in PyTorch's `(out, in)` row-major layout. Single-sample
-//! inference is a hand-written SIMD kernel instead ([`Scalar::dense`]: four weight rows per
-//! pass over the input, runtime-dispatched AVX2/AVX-512 through `pulp`, faer's own SIMD
-//! layer), measured faster than faer's GEMV at batch 1 (see the README's table). The network
+//! inference is a hand-written SIMD kernel instead (eight weight rows per pass over the input,
+//! runtime-dispatched AVX2/FMA through `pulp`, faer's own SIMD layer), measured faster than
+//! faer's GEMV at batch 1 (see the README's table). It is bound by how fast the weights
+//! arrive from L2, so the [`Workspace`] keeps them packed for it (8-row panels, cache-line
+//! aligned), repacking when the parameters change; the row-major form of the same kernel,
+//! with the same results bit for bit, is [`Scalar::dense`]. The network
 //! runs in `f32`: it halves the memory the first layer streams per inference (253 KB instead of
 //! 506 KB) and doubles the SIMD width; the f64 path measured about twice as slow. Everything is
 //! generic over [`Scalar`] (`f32`, `f64`), which is how the finite-difference gradient checks
@@ -59,7 +62,10 @@
 //! # The learned planner
 //!
 //! [`LearnedPlanner`] rolls out at 100 Hz: keep the last 10 states in a ring buffer, encode the
-//! features in the current pattern's frame, predict, move the prediction to world axes, and
+//! features in the current pattern's frame (incrementally: within a pattern a step encodes
+//! only the newest state and the newest contact sample, the rest is kept from the previous
+//! step), standardise them into the network input, predict, move the prediction to world
+//! axes, and
 //! call a [`centroidal_dynamics::KinematicsStep`] (differential IK) towards it; it records the
 //! centroidal plan ([`centroidal_dynamics::CentroidalTrajectory`]) and the whole-body plan
 //! ([`centroidal_dynamics::WholeBodyTrajectory`]). A step allocates nothing.
@@ -80,11 +86,12 @@ mod activation;
 mod adam;
 mod dataset;
 mod dense;
+mod draws;
 mod error;
 pub mod features;
+mod inference;
 mod mlp;
 mod network;
-mod noise;
 mod normalization;
 mod planner;
 mod scalar;
@@ -94,9 +101,9 @@ mod weights;
 pub use dataset::{Dataset, INPUTS_FILE, TARGETS_FILE, parse_npy, read_npy, write_npy};
 pub use error::NetError;
 pub use features::{FEATURE_LAYOUT_VERSION, FeatureLayout};
+pub use inference::Workspace;
 pub use mlp::{
-    Activation, BatchWorkspace, Groups, LayerOffsets, LayerSpec, Mlp, MlpConfig, Workspace,
-    l1_group_loss,
+    Activation, BatchWorkspace, Groups, LayerOffsets, LayerSpec, Mlp, MlpConfig, l1_group_loss,
 };
 pub use network::{CentroidalNet, NetWorkspace};
 pub use normalization::{MIN_STD, Standardization};

@@ -6,14 +6,17 @@
 //! `nn.Linear.weight` layout, shape `(out, in)`), which is the same memory as `W_iᵀ` in
 //! column-major order. Hence
 //!
-//! * single-sample inference is `out` contiguous dot products, hand-written on `pulp` SIMD
-//!   vectors (runtime-dispatched AVX2/AVX-512, no allocation; see [`Scalar::dense`]);
+//! * single-sample inference is `out` dot products, hand-written on `pulp` SIMD vectors
+//!   (runtime-dispatched AVX2/FMA, no allocation; see [`Scalar::dense`] and the `inference`
+//!   module, whose workspace keeps the weights packed for that kernel);
 //! * batched products are faer GEMMs on free transposed views:
 //!   `Z = (W_iᵀ)ᵀ A` forward, `∂L/∂W_iᵀ = A_{i-1} (∂L/∂Z_i)ᵀ`, `∂L/∂A_{i-1} = W_iᵀ ∂L/∂Z_i`,
 //!   with batches stored column-major (features × samples), i.e. the row-major `(n, d)` layout
 //!   of a numpy array.
 
 use faer::linalg::matmul::matmul;
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use faer::traits::pulp::Arch;
 use faer::{Accum, MatMut, MatRef, Par};
 use rand::{RngExt, SeedableRng};
@@ -98,7 +101,7 @@ impl MlpConfig {
     }
 
     /// Widest layer (including the input).
-    fn max_width(&self) -> usize {
+    pub(crate) fn max_width(&self) -> usize {
         self.layers
             .iter()
             .map(|l| l.width)
@@ -123,11 +126,28 @@ pub struct LayerOffsets {
 
 /// An immutable multilayer perceptron. All parameters live in one flat vector, layer after
 /// layer, each layer's weights (`out × in`, row-major) followed by its bias.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Mlp<T: Scalar> {
     config: MlpConfig,
     offsets: Vec<LayerOffsets>,
     params: Vec<T>,
+    /// Identifies the current parameter values: fresh at construction and at every
+    /// [`Mlp::params_mut`], shared by clones. Workspaces keep packed copies of the weights
+    /// and repack when it changes.
+    version: u64,
+}
+
+/// Equal architecture and parameters (the version does not count).
+impl<T: Scalar> PartialEq for Mlp<T> {
+    fn eq(&self, other: &Self) -> bool {
+        self.config == other.config && self.offsets == other.offsets && self.params == other.params
+    }
+}
+
+/// A value no other parameter state has had in this process.
+fn fresh_version() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(0);
+    NEXT.fetch_add(1, Ordering::Relaxed)
 }
 
 fn layer_offsets(config: &MlpConfig) -> Vec<LayerOffsets> {
@@ -168,6 +188,7 @@ impl<T: Scalar> Mlp<T> {
             config: config.clone(),
             offsets,
             params,
+            version: fresh_version(),
         })
     }
 
@@ -185,6 +206,7 @@ impl<T: Scalar> Mlp<T> {
             config: config.clone(),
             offsets: layer_offsets(config),
             params,
+            version: fresh_version(),
         })
     }
 
@@ -210,7 +232,13 @@ impl<T: Scalar> Mlp<T> {
 
     /// The flat parameter vector, mutable (the optimizer and finite-difference checks use it).
     pub fn params_mut(&mut self) -> &mut [T] {
+        self.version = fresh_version();
         &mut self.params
+    }
+
+    /// See the `version` field.
+    pub(crate) fn version(&self) -> u64 {
+        self.version
     }
 
     /// Where each layer's parameters are in [`Mlp::params`].
@@ -240,52 +268,8 @@ impl<T: Scalar> Mlp<T> {
                 .iter()
                 .map(|p| U::from_f64(p.to_f64()))
                 .collect(),
+            version: fresh_version(),
         }
-    }
-
-    /// A single-sample workspace sized for this network.
-    pub fn workspace(&self) -> Workspace<T> {
-        let w = self.config.max_width();
-        Workspace {
-            input_dim: self.config.input_dim,
-            max_width: w,
-            arch: Arch::new(),
-            a: vec![T::zero_(); w],
-            b: vec![T::zero_(); w],
-        }
-    }
-
-    /// Single-sample inference, allocation-free: `y = f(x)`.
-    ///
-    /// Errors if `x`, `y` or the workspace do not match the network's sizes. Non-finite inputs
-    /// are not checked here (the caller, [`crate::CentroidalNet`], checks them once).
-    pub fn forward_one(&self, ws: &mut Workspace<T>, x: &[T], y: &mut [T]) -> Result<(), NetError> {
-        check_len("input", x.len(), self.config.input_dim)?;
-        check_len("output", y.len(), self.output_dim())?;
-        if ws.input_dim != self.config.input_dim || ws.max_width < self.config.max_width() {
-            return Err(NetError::Incompatible {
-                reason: "workspace was built for another network".into(),
-            });
-        }
-        let n = self.offsets.len();
-        let ws_arch = ws.arch;
-        let Workspace { a, b, .. } = ws;
-        for (li, o) in self.offsets.iter().enumerate() {
-            let w = &self.params[o.weight..o.bias];
-            let bias = &self.params[o.bias..o.bias + o.fan_out];
-            let input: &[T] = if li == 0 { x } else { &a[..o.fan_in] };
-            let out: &mut [T] = if li + 1 == n {
-                &mut *y
-            } else {
-                &mut b[..o.fan_out]
-            };
-            T::dense(ws_arch, w, bias, input, out)?;
-            o.activation.apply_in_place(ws_arch, out);
-            if li + 1 < n {
-                std::mem::swap(a, b);
-            }
-        }
-        Ok(())
     }
 
     /// Batched inference through faer: `x` holds `n` samples row-major (`n × input_dim`, a
@@ -437,23 +421,6 @@ impl<T: Scalar> Mlp<T> {
             }
         }
         Ok(())
-    }
-}
-
-/// Reusable buffers for single-sample inference ([`Mlp::forward_one`]).
-#[derive(Clone, Debug)]
-pub struct Workspace<T: Scalar> {
-    input_dim: usize,
-    max_width: usize,
-    arch: Arch,
-    a: Vec<T>,
-    b: Vec<T>,
-}
-
-impl<T: Scalar> Workspace<T> {
-    /// The instruction set detected when the workspace was built.
-    pub(crate) fn arch(&self) -> Arch {
-        self.arch
     }
 }
 

@@ -5,7 +5,8 @@ use faer::traits::pulp::Arch;
 
 use crate::error::{NetError, check_finite_f64, check_len};
 use crate::features::FEATURE_LAYOUT_VERSION;
-use crate::mlp::{Mlp, Workspace};
+use crate::inference::Workspace;
+use crate::mlp::Mlp;
 use crate::normalization::Standardization;
 use crate::scalar::Scalar;
 

@@ -7,8 +7,9 @@
 //! current or next contact" (time 0 while in contact), which is exactly the feature. Because a
 //! query costs a binary search and the window has 101 × E samples per step, the encoder
 //! evaluates it once per grid instant at construction (a table from `t0 − 50·dt` to
-//! `t0 + (N + 50)·dt`, world frame); each step then only transforms 101 × E rows into the
-//! current pattern's frame. After an effector's last lift-off there is no next contact: the
+//! `t0 + (N + 50)·dt`, world frame); [`FeatureEncoder::encode`] then only transforms
+//! 101 × E rows into the current pattern's frame. After an effector's last lift-off there is
+//! no next contact: the
 //! encoder then uses the last contact's location and a time of 0 (a foot that stays up).
 //! Window samples before `t0` repeat the contacts at `t0` (the robot is taken to have stood
 //! as at `t0`, consistent with the history padding).
@@ -16,6 +17,18 @@
 //! The current motion pattern at `t` is the one active at `t`; in a gap between patterns (or
 //! before the first, after the last) it is the nearest pattern that started before `t` (or the
 //! first pattern if none did).
+//!
+//! # Incremental features in the planner
+//!
+//! While the pattern stays the same, its frame does: a state's encoding (with its
+//! roll-pitch-yaw trigonometry) does not change as it ages through the 10-step history, and
+//! the window of step `i + 1` is that of step `i` shifted by one contact row. The planner
+//! therefore keeps the encoded states (in the slots of its state ring) and the local contact
+//! rows (row `r` in slot `r mod 101`); a step encodes the newest state and moves the newest
+//! row into the frame, then standardises the slots, in layout order, straight into the
+//! network's input. On a pattern change, and after a reset, everything is encoded afresh.
+//! The values are those of [`FeatureEncoder::encode`] bit for bit (the same functions on the
+//! same inputs), which `tests/planner.rs` checks over a rollout through every pattern.
 
 use centroidal_dynamics::{
     CentroidalState, CentroidalTarget, CentroidalTrajectory, ContactPlan, KinematicsStatus,

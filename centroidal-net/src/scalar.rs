@@ -6,10 +6,48 @@ use faer::traits::pulp::Arch;
 
 use crate::error::{NetError, check_len};
 
-mod sealed {
-    pub trait Sealed {}
-    impl Sealed for f32 {}
-    impl Sealed for f64 {}
+pub(crate) mod sealed {
+    use faer::traits::pulp::Arch;
+
+    /// The crate's kernels per type (unnameable outside the crate, which also seals
+    /// [`super::Scalar`]).
+    pub trait Sealed: Sized {
+        /// Lanes per SIMD vector of this type on `arch`.
+        fn lanes(arch: Arch) -> usize;
+        /// `y = W x + b`, `W` packed by `crate::dense::pack` for `lanes` lanes; `false` if
+        /// `arch` has another width. Sizes are the caller's to check.
+        fn dense_packed(
+            arch: Arch,
+            lanes: usize,
+            w: &[Self],
+            b: &[Self],
+            x: &[Self],
+            y: &mut [Self],
+        ) -> bool;
+    }
+
+    macro_rules! impl_sealed {
+        ($t:ty, $packed:ident, $lanes:ident) => {
+            impl Sealed for $t {
+                fn lanes(arch: Arch) -> usize {
+                    arch.dispatch(crate::dense::$lanes)
+                }
+                #[inline]
+                fn dense_packed(
+                    arch: Arch,
+                    lanes: usize,
+                    w: &[Self],
+                    b: &[Self],
+                    x: &[Self],
+                    y: &mut [Self],
+                ) -> bool {
+                    arch.dispatch(crate::dense::$packed { lanes, w, b, x, y })
+                }
+            }
+        };
+    }
+    impl_sealed!(f32, DensePackedF32, LanesF32);
+    impl_sealed!(f64, DensePackedF64, LanesF64);
 }
 
 /// A floating-point scalar the MLP can run in: `f32` or `f64`.

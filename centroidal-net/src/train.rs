@@ -9,21 +9,20 @@
 
 use std::ops::Range;
 
+use faer::traits::pulp::Arch;
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use faer::traits::pulp::Arch;
-
 use crate::adam::Adam;
 use crate::dataset::Dataset;
+use crate::draws::{Draw, Draws, Producer};
 use crate::error::NetError;
 use crate::features::FeatureLayout;
 use crate::mlp::{BatchWorkspace, Mlp, MlpConfig, l1_group_loss};
 use crate::network::CentroidalNet;
-use crate::noise::NormalSampler;
 use crate::normalization::Standardization;
 use crate::scalar::Scalar;
 
@@ -197,7 +196,7 @@ pub fn train<T: Scalar>(
     order.shuffle(&mut rng);
     let n_val = (config.validation_fraction * n as f64).round() as usize;
     let (val, train_rows) = order.split_at(n_val.min(n));
-    let mut train_rows = train_rows.to_vec();
+    let train_rows = train_rows.to_vec();
     if train_rows.is_empty() {
         return Err(NetError::DatasetTooSmall {
             reason: format!("{n} samples leave no training samples"),
@@ -236,8 +235,7 @@ pub fn train<T: Scalar>(
         }
     }
 
-    let mut sampler = (!noisy.is_empty()).then(|| NormalSampler::new(rng.random::<u64>()));
-    let mut noise = vec![0.0; noisy.iter().map(|(_, s)| s.len()).sum()];
+    let per_sample: usize = noisy.iter().map(|(_, s)| s.len()).sum();
 
     let bs = config.batch_size.min(train_rows.len());
     let mut ws = BatchWorkspace::new(&mlp, bs);
@@ -295,44 +293,57 @@ pub fn train<T: Scalar>(
     }
     bar.set_prefix("training");
 
-    let mut history = Vec::with_capacity(config.epochs);
-    for epoch in 1..=config.epochs {
-        train_rows.shuffle(&mut rng);
-        let mut sum = 0.0;
-        for rows in train_rows.chunks(bs) {
-            let nb = rows.len();
-            gather(rows, &mut xb, &mut tb);
-            if let Some(sampler) = sampler.as_mut() {
-                for col in xb[..nb * d].chunks_exact_mut(d) {
-                    sampler.fill(&mut noise);
-                    let mut e = noise.iter();
-                    for (start, scales) in &noisy {
-                        for ((x, &s), &e) in col[*start..].iter_mut().zip(scales).zip(&mut e) {
-                            *x += T::from_f64(e) * s;
+    let producer = Producer::new(rng, train_rows, bs, per_sample, config.epochs);
+    let history = std::thread::scope(|scope| -> Result<Vec<EpochLoss>, NetError> {
+        let mut draws = Draws::start(scope, producer);
+        let mut history = Vec::with_capacity(config.epochs);
+        for epoch in 1..=config.epochs {
+            let Draw::Order(order) = draws.next()? else {
+                return Err(out_of_order());
+            };
+            let mut sum = 0.0;
+            for rows in order.chunks(bs) {
+                let nb = rows.len();
+                let Draw::Noise(noise) = draws.next()? else {
+                    return Err(out_of_order());
+                };
+                gather(rows, &mut xb, &mut tb);
+                if per_sample > 0 {
+                    for (col, e) in xb[..nb * d]
+                        .chunks_exact_mut(d)
+                        .zip(noise.chunks_exact(per_sample))
+                    {
+                        let mut e = e.iter();
+                        for (start, scales) in &noisy {
+                            for ((x, &s), &e) in col[*start..].iter_mut().zip(scales).zip(&mut e) {
+                                *x += T::from_f64(e) * s;
+                            }
                         }
                     }
                 }
+                draws.recycle(noise);
+                mlp.forward_train(&mut ws, &xb[..nb * d], nb)?;
+                let y = mlp.last_outputs(&ws, nb);
+                let l = l1_group_loss(y, &tb[..nb * k], k, &config.loss_groups, &mut dy[..nb * k]);
+                sum += l.to_f64() * nb as f64;
+                mlp.backward(&mut ws, &xb[..nb * d], nb, &dy[..nb * k], &mut grad)?;
+                adam.update(simd, mlp.params_mut(), &grad);
             }
-            mlp.forward_train(&mut ws, &xb[..nb * d], nb)?;
-            let y = mlp.last_outputs(&ws, nb);
-            let l = l1_group_loss(y, &tb[..nb * k], k, &config.loss_groups, &mut dy[..nb * k]);
-            sum += l.to_f64() * nb as f64;
-            mlp.backward(&mut ws, &xb[..nb * d], nb, &dy[..nb * k], &mut grad)?;
-            adam.update(simd, mlp.params_mut(), &grad);
+            let train_loss = sum / order.len() as f64;
+            let validation = validate(&mlp, &mut ws, &mut xb, &mut tb, &mut dy)?;
+            bar.set_message(format!(
+                "train {train_loss:.4} val {}",
+                validation.map_or("-".into(), |v| format!("{v:.4}"))
+            ));
+            bar.inc(1);
+            history.push(EpochLoss {
+                epoch,
+                train: train_loss,
+                validation,
+            });
         }
-        let train_loss = sum / train_rows.len() as f64;
-        let validation = validate(&mlp, &mut ws, &mut xb, &mut tb, &mut dy)?;
-        bar.set_message(format!(
-            "train {train_loss:.4} val {}",
-            validation.map_or("-".into(), |v| format!("{v:.4}"))
-        ));
-        bar.inc(1);
-        history.push(EpochLoss {
-            epoch,
-            train: train_loss,
-            validation,
-        });
-    }
+        Ok(history)
+    })?;
     bar.finish_and_clear();
     if let Some(index) = mlp.params().iter().position(|p| !p.is_finite_()) {
         return Err(NetError::NonFinite {
@@ -345,6 +356,12 @@ pub fn train<T: Scalar>(
         initial_validation,
         history,
     })
+}
+
+fn out_of_order() -> NetError {
+    NetError::Internal {
+        reason: "training draws out of order".into(),
+    }
 }
 
 /// Copies rows `rows` of the row-major matrix `src` (width `w`) into consecutive rows of

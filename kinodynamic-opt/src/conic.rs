@@ -110,6 +110,17 @@ impl Conic {
             })
     }
 
+    /// Sets the conic tolerances (feasibility, gap) of the next solves.
+    pub fn set_tolerances(&mut self, feasibility: f64, gap: f64) -> Result<(), KinoError> {
+        let mut s = self.solver.settings().clone();
+        s.tol_feas = feasibility;
+        s.tol_gap_abs = gap;
+        s.tol_gap_rel = gap;
+        self.solver.update_settings(s).map_err(|e| KinoError::Solver {
+            message: e.to_string(),
+        })
+    }
+
     /// Solves the current data.
     pub fn solve(&mut self) -> Solved {
         self.solver.solve();

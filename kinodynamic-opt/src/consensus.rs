@@ -236,15 +236,18 @@ impl KinodynamicOptimizer {
         let settings = *self.dynamics.settings();
         let plan = self.dynamics.contact_plan().clone();
         let mut timings = self.dynamics.take_timings();
-        self.dynamics.reset();
+        self.dynamics.reset()?;
 
         let mut iterations = Vec::new();
         let mut best: Option<Pair> = None;
         let mut tracking: Option<Vec<CentroidalState>> = None;
-        let mut rho = settings.trust_region_weight;
         let mut status = ConsensusStatus::MaxIterations;
+        let mut warm_steps = 0;
         for j in 0..settings.max_consensus_iterations {
+            let warm = self.dynamics.is_warm();
+            let rho = self.dynamics.next_rho(warm_steps);
             let sub = self.dynamics.subproblem(tracking.as_deref(), rho)?;
+            warm_steps += usize::from(warm);
             if !sub.status.is_solved() {
                 status = ConsensusStatus::DynamicsFailed(DynamicsStatus::SubproblemFailed {
                     status: sub.status,
@@ -308,11 +311,6 @@ impl KinodynamicOptimizer {
                 break;
             }
             tracking = Some(achieved);
-            rho = if j == 0 {
-                settings.consensus_trust_region_weight
-            } else {
-                rho * settings.trust_region_growth
-            };
         }
         timings += self.dynamics.take_timings();
         timings.total = start.elapsed().as_secs_f64();

@@ -115,7 +115,6 @@ impl DynamicsOptimizer {
         let start = Instant::now();
         let problem = Problem::new(description)?;
         let mut reach_set = vec![false; problem.contacts.len()];
-        // The layout's variables do not depend on the reach set: lay out once for the guess.
         let probe = crate::layout::Layout::new(&problem, &reach_set);
         let lin = initial_guess(&problem, &probe);
         mark_near_limit(&problem, &probe, &lin, &mut reach_set);
@@ -183,9 +182,8 @@ impl DynamicsOptimizer {
     /// [`KinoError::Solver`] if the solver rejects a data update, [`KinoError::Centroidal`] if
     /// an iterate cannot form a trajectory; neither happens for validated input.
     pub fn solve(&mut self) -> Result<DynamicsSolution, KinoError> {
-        self.reset();
-        let rho = self.problem.settings.trust_region_weight;
-        self.pass(None, rho)
+        self.reset()?;
+        self.pass(None)
     }
 
     /// A consensus pass: the tracking terms pull the CoM and the momenta towards `achieved`
@@ -201,13 +199,7 @@ impl DynamicsOptimizer {
         achieved: &[CentroidalState],
     ) -> Result<DynamicsSolution, KinoError> {
         self.check_tracking(achieved)?;
-        let s = &self.problem.settings;
-        let rho = if self.solved {
-            s.consensus_trust_region_weight
-        } else {
-            s.trust_region_weight
-        };
-        self.pass(Some(achieved), rho)
+        self.pass(Some(achieved))
     }
 
     pub(crate) fn check_tracking(&self, achieved: &[CentroidalState]) -> Result<(), KinoError> {
@@ -228,10 +220,24 @@ impl DynamicsOptimizer {
         Ok(())
     }
 
+    /// Whether the linearization point is a solved iterate.
+    pub(crate) fn is_warm(&self) -> bool {
+        self.solved
+    }
+
     /// Back to the initial guess as the linearization point.
-    pub(crate) fn reset(&mut self) {
+    pub(crate) fn reset(&mut self) -> Result<(), KinoError> {
         self.lin = initial_guess(&self.problem, &self.conic.layout);
         self.solved = false;
+        let mut initial = vec![false; self.reach_set.len()];
+        mark_near_limit(&self.problem, &self.conic.layout, &self.lin, &mut initial);
+        if initial != self.reach_set {
+            let t = Instant::now();
+            self.reach_set = initial;
+            self.conic = Conic::new(&self.problem, &self.reach_set, &self.lin)?;
+            self.timings.setup += t.elapsed().as_secs_f64();
+        }
+        Ok(())
     }
 
     /// The time spent since the last call (setup included), and resets it.
@@ -240,13 +246,28 @@ impl DynamicsOptimizer {
     }
 
     /// One subproblem around the current linearization point; its solution becomes the next
-    /// linearization point if it was solved. Grows the reach set (and solves again) while the
-    /// solution violates a reach limit whose cone is not in the subproblem.
+    /// linearization point if it was solved.
+    ///
+    /// From the initial guess (no solved iterate yet) the subproblem is *coarse*: looser conic
+    /// tolerances, and reach cones only where the guess comes near a limit, since its solution
+    /// serves only as the next linearization point; the reach set then grows with the contacts
+    /// near their limit in that solution. Otherwise, while the solution violates a reach limit
+    /// whose cone is not in the subproblem, the reach set grows and the subproblem is solved
+    /// again.
     pub(crate) fn subproblem(
         &mut self,
         tracking: Option<&[CentroidalState]>,
         rho: f64,
     ) -> Result<Subproblem, KinoError> {
+        let coarse = !self.solved;
+        let s = self.problem.settings;
+        if coarse {
+            self.conic
+                .set_tolerances(s.coarse_feasibility_tolerance, s.coarse_gap_tolerance)?;
+        } else {
+            self.conic
+                .set_tolerances(s.conic_feasibility_tolerance, s.conic_gap_tolerance)?;
+        }
         let mut rebuilds = 0;
         let mut solve_time = 0.0;
         loop {
@@ -272,6 +293,22 @@ impl DynamicsOptimizer {
                 return Ok(sub);
             }
             let t = Instant::now();
+            if coarse {
+                self.lin.copy_from_slice(self.conic.solution());
+                self.solved = true;
+                sub.dynamics_residual =
+                    dynamics_residual(&self.problem, &self.conic.layout, &self.lin);
+                let mut near = vec![false; self.reach_set.len()];
+                mark_near_limit(&self.problem, &self.conic.layout, &self.lin, &mut near);
+                self.timings.residual += t.elapsed().as_secs_f64();
+                if near != self.reach_set {
+                    self.reach_set = near;
+                    let t = Instant::now();
+                    self.conic = Conic::new(&self.problem, &self.reach_set, &self.lin)?;
+                    self.timings.setup += t.elapsed().as_secs_f64();
+                }
+                return Ok(sub);
+            }
             let grew = grow_reach_set(
                 &self.problem,
                 &self.conic.layout,
@@ -283,6 +320,8 @@ impl DynamicsOptimizer {
                 self.timings.residual += t.elapsed().as_secs_f64();
                 let t = Instant::now();
                 self.conic = Conic::new(&self.problem, &self.reach_set, &self.lin)?;
+                self.conic
+                    .set_tolerances(s.conic_feasibility_tolerance, s.conic_gap_tolerance)?;
                 self.timings.setup += t.elapsed().as_secs_f64();
                 rebuilds += 1;
                 continue;
@@ -307,18 +346,28 @@ impl DynamicsOptimizer {
         Ok((trajectory, residual))
     }
 
-    fn pass(
-        &mut self,
-        tracking: Option<&[CentroidalState]>,
-        rho0: f64,
-    ) -> Result<DynamicsSolution, KinoError> {
+    /// The proximal weight of the next subproblem: `ρ₀` from the initial guess, then the warm
+    /// weight, growing by `β` with each further subproblem (`warm_steps` of them so far).
+    pub(crate) fn next_rho(&self, warm_steps: usize) -> f64 {
+        let s = &self.problem.settings;
+        if self.solved {
+            s.warm_trust_region_weight * s.trust_region_growth.powi(warm_steps.min(30) as i32)
+        } else {
+            s.trust_region_weight
+        }
+    }
+
+    fn pass(&mut self, tracking: Option<&[CentroidalState]>) -> Result<DynamicsSolution, KinoError> {
         let start = Instant::now();
         let settings = self.problem.settings;
-        let mut rho = rho0;
         let mut subproblems = Vec::with_capacity(settings.max_sca_iterations);
         let mut status = DynamicsStatus::MaxIterations;
+        let mut warm_steps = 0;
         for j in 0..settings.max_sca_iterations {
+            let warm = self.solved;
+            let rho = self.next_rho(warm_steps);
             let sub = self.subproblem(tracking, rho)?;
+            warm_steps += usize::from(warm);
             subproblems.push(sub);
             if !sub.status.is_solved() {
                 status = DynamicsStatus::SubproblemFailed {
@@ -331,7 +380,6 @@ impl DynamicsOptimizer {
                 status = DynamicsStatus::Converged;
                 break;
             }
-            rho *= settings.trust_region_growth;
         }
         let (trajectory, residual) = self.current()?;
         let mut timings = self.take_timings();

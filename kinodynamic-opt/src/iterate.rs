@@ -50,9 +50,37 @@ pub(crate) fn initial_guess(p: &Problem, l: &Layout) -> Vec<f64> {
             x1
         }
     };
+    // Height: from the initial to the goal height, plus a ballistic arc over each flight phase
+    // (a run of steps without contact, between the contact steps a and b):
+    // ½ g (t − t_a)(t_b − t), which peaks g T²/8 above the chord.
+    let z0 = p.initial.com.z;
+    let zn = p.goal.z;
+    let mut bump = vec![0.0; p.steps + 1];
+    let in_flight = |i: usize| i > 0 && p.offsets[i] == p.offsets[i + 1];
+    let mut i = 1;
+    while i <= p.steps {
+        if in_flight(i) {
+            let a = i - 1;
+            let mut b = i;
+            while b <= p.steps && in_flight(b) {
+                b += 1;
+            }
+            let dt = p.grid.dt();
+            for (j, z) in bump.iter_mut().enumerate().take(b.min(p.steps + 1)).skip(i) {
+                *z = 0.5 * G * (j - a) as f64 * dt * (b - j) as f64 * dt;
+            }
+            i = b;
+        } else {
+            i += 1;
+        }
+    }
     for i in 1..=p.steps {
         let s = l.state[i];
-        y[s..s + 3].copy_from_slice(com_at(i).as_slice());
+        let mut x = com_at(i);
+        if std::env::var("KO_BALLISTIC").is_ok() {
+        x.z = z0 + (zn - z0) * (i as f64 / p.steps as f64) + bump[i];
+        }
+        y[s..s + 3].copy_from_slice(x.as_slice());
     }
     for i in 0..=p.steps {
         let cs = p.offsets[i]..p.offsets[i + 1];

@@ -29,3 +29,4 @@ pub use gait::{
     DEFAULT_VIA_WEIGHT, SOLO12_HIP_OFFSET, SOLO12_MASS, SOLO12_MAX_LEG_LENGTH,
     solo12_reach_limits,
 };
+#[doc(hidden)] pub mod scratch_stats;

@@ -9,41 +9,53 @@ use crate::KinoError;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SolverSettings {
-    /// Largest number of convex subproblems per dynamics pass. Default 12. Each linearizes the
-    /// cross products around the previous iterate; a pass usually stops after 2–4.
+    /// Largest number of convex subproblems of a dynamics pass. Default 12; a pass usually
+    /// stops after 3 or 4.
     pub max_sca_iterations: usize,
-    /// Tolerance on the exact dynamics residual (SI, max-norm over steps and components of the
-    /// CoM (m), linear momentum (kg·m/s) and angular momentum (kg·m²/s) updates, the cross
-    /// products evaluated exactly). A pass stops as soon as its iterate meets it. Default 1e-7.
+    /// Tolerance on the exact dynamics residual (SI, max-norm over the steps and components of
+    /// the CoM (m), linear momentum (kg·m/s) and angular momentum (kg·m²/s) updates, the cross
+    /// products evaluated exactly). Default 5e-7: half of the 1e-6 a plan must meet, with one
+    /// subproblem fewer than 1e-7 would take on most motions (each costs a third of a run).
     pub dynamics_tolerance: f64,
-    /// Proximal weight `ρ₀` of the first subproblem of a pass (m⁻², on `Σ_t ‖x_t − x̄_t‖²`, the
-    /// soft trust region around the linearization point `x̄`). Default 10.
-    /// Trade-off: larger keeps each step closer to the linearization point (a smaller
-    /// linearization error) and slows the progress of the first subproblems.
+    /// Proximal weight `ρ₀` of the first subproblem (m⁻², on `Σ_t ‖x_t − x̄_t‖²`, the soft
+    /// trust region around the linearization point `x̄`). Default 10: the initial guess is
+    /// rough, so the first step must be free to move.
     pub trust_region_weight: f64,
-    /// Factor `β > 1` by which the proximal weight grows from one subproblem to the next of the
-    /// same pass: `ρ_j = ρ₀ βʲ`. Default 10.
+    /// Proximal weight of the first subproblem linearized around a solved iterate (the second
+    /// of a pass, or the first of a consensus pass). Default 3e3. Trade-off: larger keeps the
+    /// step (and the linearization error) smaller, but slows the consensus, whose targets move
+    /// the CoM.
+    pub warm_trust_region_weight: f64,
+    /// Factor `β > 1` by which the proximal weight grows from one subproblem to the next.
+    /// Default 10.
     pub trust_region_growth: f64,
-    /// Proximal weight of the first subproblem of a consensus pass, whose linearization point is
-    /// the previous pass's solution, already close. Default 1e3.
-    pub consensus_trust_region_weight: f64,
     /// Interior-point iteration limit of one conic solve. Default 100.
     pub max_conic_iterations: u32,
-    /// Conic solver feasibility tolerance (relative). Default 1e-9, tighter than Clarabel's 1e-8,
-    /// so that the linear dynamics rows hold well below `dynamics_tolerance`.
+    /// Conic feasibility tolerance of the subproblems (relative). Default 1e-8 (Clarabel's),
+    /// which keeps the linear dynamics rows far below `dynamics_tolerance`.
     pub conic_feasibility_tolerance: f64,
-    /// Conic solver duality-gap tolerance (absolute and relative). Default 1e-8.
+    /// Conic duality-gap tolerance (absolute and relative). Default 1e-7.
     pub conic_gap_tolerance: f64,
-    /// Largest number of dynamics passes that track the kinematics (after the first pass).
-    /// Default 8.
+    /// Feasibility tolerance of the first subproblem from the initial guess, whose solution
+    /// is only a linearization point. Default 1e-6.
+    pub coarse_feasibility_tolerance: f64,
+    /// Gap tolerance of that first subproblem. Default 1e-5 (about two interior-point
+    /// iterations fewer).
+    pub coarse_gap_tolerance: f64,
+    /// Largest number of subproblems (each followed by a kinematics pass) of the kino-dynamic
+    /// loop. Default 8.
     pub max_consensus_iterations: usize,
     /// Consensus tolerance on the CoM, `max_t ‖x_dyn,t − com(q_kin,t)‖` (m). Default 1e-3.
     pub consensus_com_tolerance: f64,
     /// Consensus tolerance on the linear momentum, `max_t ‖l_dyn,t − (A_g v)_lin‖` (kg·m/s).
-    /// Default 1e-2 (4 mm/s of CoM velocity for Solo12).
+    /// Default 5e-2 (2 cm/s of CoM velocity for Solo12). A first-order kinematics step solves
+    /// its velocity at `q_t` and the momentum is measured at `q_{t+1}`: during a jump's
+    /// push-off (1 m/s) that alone makes the momenta differ by about 1%, 3e-2 kg·m/s, whatever
+    /// the dynamics does.
     pub consensus_linear_momentum_tolerance: f64,
     /// Consensus tolerance on the angular momentum, `max_t ‖k_dyn,t − (A_g v)_ang‖` (kg·m²/s).
-    /// Default 1e-2.
+    /// Default 1e-2. In flight the dynamics' angular momentum is constant, so the kinematics'
+    /// must be too: its angular-momentum task must dominate its base-orientation task.
     pub consensus_angular_momentum_tolerance: f64,
 }
 
@@ -51,16 +63,18 @@ impl Default for SolverSettings {
     fn default() -> Self {
         Self {
             max_sca_iterations: 12,
-            dynamics_tolerance: 1e-7,
+            dynamics_tolerance: 5e-7,
             trust_region_weight: 10.0,
+            warm_trust_region_weight: 3e3,
             trust_region_growth: 10.0,
-            consensus_trust_region_weight: 1e3,
             max_conic_iterations: 100,
-            conic_feasibility_tolerance: 1e-9,
-            conic_gap_tolerance: 1e-8,
+            conic_feasibility_tolerance: 1e-8,
+            conic_gap_tolerance: 1e-7,
+            coarse_feasibility_tolerance: 1e-6,
+            coarse_gap_tolerance: 1e-5,
             max_consensus_iterations: 8,
             consensus_com_tolerance: 1e-3,
-            consensus_linear_momentum_tolerance: 1e-2,
+            consensus_linear_momentum_tolerance: 5e-2,
             consensus_angular_momentum_tolerance: 1e-2,
         }
     }
@@ -79,16 +93,21 @@ impl SolverSettings {
                 requirement,
             })
         };
-        if self.max_sca_iterations == 0 {
-            return bad("max_sca_iterations", 0.0, ">= 1");
-        }
-        if self.max_conic_iterations == 0 {
-            return bad("max_conic_iterations", 0.0, ">= 1");
+        for (name, value) in [
+            ("max_sca_iterations", self.max_sca_iterations),
+            ("max_consensus_iterations", self.max_consensus_iterations),
+            ("max_conic_iterations", self.max_conic_iterations as usize),
+        ] {
+            if value == 0 {
+                return bad(name, 0.0, ">= 1");
+            }
         }
         let positive = [
             ("dynamics_tolerance", self.dynamics_tolerance),
             ("conic_feasibility_tolerance", self.conic_feasibility_tolerance),
             ("conic_gap_tolerance", self.conic_gap_tolerance),
+            ("coarse_feasibility_tolerance", self.coarse_feasibility_tolerance),
+            ("coarse_gap_tolerance", self.coarse_gap_tolerance),
             ("consensus_com_tolerance", self.consensus_com_tolerance),
             (
                 "consensus_linear_momentum_tolerance",
@@ -107,8 +126,8 @@ impl SolverSettings {
         for (name, value) in [
             ("trust_region_weight", self.trust_region_weight),
             (
-                "consensus_trust_region_weight",
-                self.consensus_trust_region_weight,
+                "warm_trust_region_weight",
+                self.warm_trust_region_weight,
             ),
         ] {
             if !(value.is_finite() && value >= 0.0) {

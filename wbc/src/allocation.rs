@@ -31,10 +31,13 @@
 //!
 //! Both stages are strictly convex QPs in `F` only (`3 n_c` variables, `4 n_c` inequalities, 6
 //! equalities in the exact stage), solved by the dense Goldfarb–Idnani method of
-//! [`crate::dense_qp`]. [`crate::ClarabelAllocation`] solves the same problems with Clarabel, for
-//! cross-checks and the side-by-side bench.
+//! [`crate::dense_qp`]. The exact stage first tries its closed form: when no friction row binds
+//! its optimum is the minimum-norm solution `F = Gᵀ (G Gᵀ)⁻¹ W` (a 6 × 6 Cholesky), the usual
+//! case in stance; the QP runs only when that solution leaves a cone (or `G Gᵀ` is singular).
+//! [`crate::ClarabelAllocation`] solves the same problems with Clarabel, for cross-checks and
+//! the side-by-side bench.
 
-use nalgebra::{Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use crate::dense_qp::{DenseQp, QpStatus};
 use crate::error::WbcError;
@@ -70,6 +73,12 @@ pub struct ForceAllocation {
     slack: Vector6<f64>,
     status: AllocationStatus,
     exact_status: QpStatus,
+    /// Multipliers of the last stage solved: `ν` of `G F = W` (exact stage) and `λ` of the
+    /// friction rows, 4 per foot in contact (in foot order).
+    nu: Vector6<f64>,
+    lambda: Vec<f64>,
+    /// Active-set changes of the last solve's QPs (0 when the closed form sufficed).
+    qp_iterations: usize,
 }
 
 /// Writes the 6×3 block of foot lever `r` into the row-major `6 × n` matrix `g` at column `c`.
@@ -117,6 +126,9 @@ impl ForceAllocation {
             slack: Vector6::zeros(),
             status: AllocationStatus::NoContact,
             exact_status: QpStatus::Optimal,
+            nu: Vector6::zeros(),
+            lambda: vec![0.0; 4 * feet],
+            qp_iterations: 0,
         })
     }
 
@@ -148,7 +160,21 @@ impl ForceAllocation {
         if !self.begin(wrench, levers, in_contact)? {
             return Ok(self.status);
         }
-        let exact = self.solve_exact(wrench, levers);
+        if self.min_norm(wrench, levers) {
+            self.exact_status = QpStatus::Optimal;
+            self.status = AllocationStatus::Exact;
+            self.slack = Vector6::zeros();
+            return Ok(self.status);
+        }
+        // Summing the friction rows over the feet: a feasible wrench has W_z >= 0 and
+        // |W_x|, |W_y| <= μ' W_z. A wrench that fails this skips the exact QP.
+        let mu = self.settings.friction / std::f64::consts::SQRT_2;
+        let margin = mu * wrench.z;
+        let exact = if margin - wrench.x.abs() >= 0.0 && margin - wrench.y.abs() >= 0.0 {
+            self.solve_exact(wrench, levers)
+        } else {
+            QpStatus::Infeasible
+        };
         self.exact_status = exact;
         self.status = if exact == QpStatus::Optimal {
             AllocationStatus::Exact
@@ -207,6 +233,9 @@ impl ForceAllocation {
         self.contact_feet
             .extend((0..self.feet).filter(|&i| in_contact[i]));
         self.forces.fill(Vector3::zeros());
+        self.nu = Vector6::zeros();
+        self.lambda.fill(0.0);
+        self.qp_iterations = 0;
         if self.contact_feet.is_empty() {
             self.slack = *wrench;
             self.status = AllocationStatus::NoContact;
@@ -232,6 +261,12 @@ impl ForceAllocation {
             for (k, &i) in self.contact_feet.iter().enumerate() {
                 self.forces[i] = Vector3::new(x[3 * k], x[3 * k + 1], x[3 * k + 2]);
             }
+            let m = self.qp.multipliers();
+            let eq = self.qp.m_eq();
+            if eq == 6 {
+                self.nu = Vector6::from_column_slice(&m[..6]);
+            }
+            self.lambda[..m.len() - eq].copy_from_slice(&m[eq..]);
         }
         if self.status == AllocationStatus::Exact {
             self.slack = Vector6::zeros();
@@ -258,7 +293,9 @@ impl ForceAllocation {
             write_pyramid(a, n, 6 + 4 * k, 3 * k, mu);
         }
         self.qp.bounds_mut()[..6].copy_from_slice(wrench.as_slice());
-        self.qp.solve()
+        let status = self.qp.solve();
+        self.qp_iterations += self.qp.iterations();
+        status
     }
 
     /// Stage 2: `min ½(‖F‖² + (G F − W)ᵀ D (G F − W))  s.t.  friction`.
@@ -303,7 +340,49 @@ impl ForceAllocation {
         for k in 0..nc {
             write_pyramid(a, n, 4 * k, 3 * k, mu);
         }
-        self.qp.solve()
+        let status = self.qp.solve();
+        self.qp_iterations += self.qp.iterations();
+        status
+    }
+
+    /// The exact stage in closed form when no friction row binds: the minimum-norm solution of
+    /// `G F = W`, `F = Gᵀ y` with `(G Gᵀ) y = W`. `G Gᵀ = Σ_i [I, −[r_i]×; [r_i]×, ‖r_i‖² I −
+    /// r_i r_iᵀ]` (6 × 6) is assembled per foot and Cholesky-factored; `F_i = y_f − r_i × y_τ`.
+    /// If every force satisfies its pyramid (no tolerance), this is the exact stage's optimum
+    /// (KKT with `ν = y`, `λ = 0`) and the forces are written; otherwise, or when `G Gᵀ` is
+    /// singular (fewer than three non-collinear contacts), `false` and the QP decides.
+    fn min_norm(&mut self, wrench: &Vector6<f64>, levers: &[Vector3<f64>]) -> bool {
+        let mut m = Matrix6::<f64>::zeros();
+        let mut sum = Vector3::zeros();
+        let mut inertia = Matrix3::<f64>::zeros();
+        for &i in &self.contact_feet {
+            let r = levers[i];
+            sum += r;
+            inertia += Matrix3::identity() * r.norm_squared() - r * r.transpose();
+        }
+        let nc = self.contact_feet.len() as f64;
+        let s = sum.cross_matrix();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * nc));
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s));
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&inertia);
+        let Some(y) = cholesky_solve6(&m, wrench) else {
+            return false;
+        };
+        let yf = Vector3::new(y[0], y[1], y[2]);
+        let yt = Vector3::new(y[3], y[4], y[5]);
+        let mu = self.settings.friction / std::f64::consts::SQRT_2;
+        for &i in &self.contact_feet {
+            let f = yf - levers[i].cross(&yt);
+            let margin = mu * f.z;
+            if !(margin - f.x.abs() >= 0.0 && margin - f.y.abs() >= 0.0) {
+                self.forces.fill(Vector3::zeros());
+                return false;
+            }
+            self.forces[i] = f;
+        }
+        self.nu = y;
+        true
     }
 
     /// `G F`, the wrench about the CoM of the current forces at `levers`.
@@ -341,9 +420,68 @@ impl ForceAllocation {
         self.exact_status
     }
 
-    /// The QP of the last stage solved, for inspection (its data, solution and multipliers).
+    /// The QP of the last stage solved, for inspection (its data, solution and multipliers;
+    /// stale when the closed form sufficed, see [`qp_iterations`](Self::qp_iterations)).
     #[must_use]
     pub fn qp(&self) -> &DenseQp {
         &self.qp
     }
+
+    /// Multipliers `ν` of `G F = W` at the last exact-stage optimum (stationarity
+    /// `F = Gᵀ ν + Cᵀ λ`); zero after a relaxed solve.
+    #[must_use]
+    pub fn equality_multipliers(&self) -> &Vector6<f64> {
+        &self.nu
+    }
+
+    /// Multipliers `λ >= 0` of the friction rows of the last stage solved: 4 per foot in
+    /// contact, in foot order, rows `(μ'F_z − F_x, μ'F_z + F_x, μ'F_z − F_y, μ'F_z + F_y)`.
+    #[must_use]
+    pub fn friction_multipliers(&self) -> &[f64] {
+        &self.lambda[..4 * self.contact_feet.len()]
+    }
+
+    /// Active-set changes of the QPs of the last solve: 0 when the closed-form minimum-norm
+    /// forces were inside every cone (the common case in stance).
+    #[must_use]
+    pub fn qp_iterations(&self) -> usize {
+        self.qp_iterations
+    }
+}
+
+/// Solves `M y = b` for a symmetric 6 × 6 `M` by Cholesky; `None` if a pivot is below 1e-10 of
+/// the largest diagonal entry (singular or nearly: the QP handles those).
+fn cholesky_solve6(m: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
+    let scale = (0..6).map(|i| m[(i, i)]).fold(0.0_f64, f64::max);
+    let mut l = Matrix6::<f64>::zeros();
+    for i in 0..6 {
+        for k in 0..=i {
+            let mut s = m[(i, k)];
+            for p in 0..k {
+                s -= l[(i, p)] * l[(k, p)];
+            }
+            if i == k {
+                if !(s > 1e-10 * scale) {
+                    return None;
+                }
+                l[(i, i)] = s.sqrt();
+            } else {
+                l[(i, k)] = s / l[(k, k)];
+            }
+        }
+    }
+    let mut y = *b;
+    for i in 0..6 {
+        for p in 0..i {
+            y[i] -= l[(i, p)] * y[p];
+        }
+        y[i] /= l[(i, i)];
+    }
+    for i in (0..6).rev() {
+        for p in i + 1..6 {
+            y[i] -= l[(p, i)] * y[p];
+        }
+        y[i] /= l[(i, i)];
+    }
+    y.iter().all(|v| v.is_finite()).then_some(y)
 }

@@ -5,11 +5,14 @@
 //! this tick before it is used (mim_control reads foot positions before its forward kinematics
 //! and so runs one tick stale):
 //!
-//! 1. CCRBA: CoM `x`, centroidal momentum `[l; k] = A_g(q) v`; RNEA at zero velocity: the
-//!    joint gravity torques `g(q)` (if [`WbcSettings::gravity_compensation`]); forward
-//!    kinematics: foot positions `p_i`, foot Jacobians `J_i` (`LocalWorldAligned`), foot
-//!    velocities `ṗ_i = J_i v`, contact points `c_i = p_i − ρ e_z` (ρ the contact offset) and
-//!    their Jacobians `J_c,i = J_i − [−ρ e_z]× J_ω,i`.
+//! 1. One CCRBA pass gives everything kinematic: the CoM `x` and the centroidal momentum
+//!    `[l; k] = A_g(q) v`; the joint gravity torques `g(q) = −A_g,linᵀ g` (the linear rows of
+//!    `A_g` are `m J_com`, and `g(q) = ∂(−m gᵀ x)/∂q`: no RNEA pass needed; used if
+//!    [`WbcSettings::gravity_compensation`]); from its joint placements and world joint
+//!    Jacobian, the foot positions `p_i`, the foot Jacobians `J_i` (`LocalWorldAligned`, on the
+//!    foot's supporting columns only), the foot velocities `ṗ_i = J_i v`, the contact points
+//!    `c_i = p_i − ρ e_z` (ρ the contact offset) and their material-point Jacobians
+//!    `J_c,i = J_i − [−ρ e_z]× J_ω,i`.
 //! 2. Eq. (3): `W = W_ref + [Kc∘(x_ref − x) + Dc∘(l_ref − l); Kb∘log(R_ref Rᵀ) + Db∘(k_ref − k)]`.
 //! 3. Eq. (4): [`ForceAllocation`] of `W` to the feet the reference has in contact, moment arms
 //!    `c_i − x`.
@@ -23,11 +26,8 @@
 //! safe joint damping `τ = −d q̇` (zero where `q̇` is not finite), with a status saying why.
 
 use centroidal_dynamics::{TrackingReference, Wrench};
-use nalgebra::{Matrix6xX, Quaternion, UnitQuaternion, Vector3, Vector6};
-use solo12_model::{
-    BaseKind, Data, FrameId, JointKind, Model, ReferenceFrame, Solo12, ccrba, forward_kinematics,
-    generalized_gravity,
-};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
+use solo12_model::{BaseKind, Data, FrameId, JointKind, Model, Placement, Solo12, ccrba, forward_kinematics};
 
 use crate::allocation::{AllocationStatus, ForceAllocation};
 use crate::error::WbcError;
@@ -116,7 +116,15 @@ pub struct WholeBodyController {
     limits: Vec<f64>,
     mass: f64,
     data: Data,
-    jacobians: Vec<Matrix6xX<f64>>,
+    /// Per foot: its joint, its placement in that joint's frame, the velocity columns of the
+    /// joints that move it (root first).
+    foot_joint: Vec<usize>,
+    foot_placement: Vec<Placement>,
+    support: Vec<Vec<usize>>,
+    /// Per foot and supporting column: the linear (`LocalWorldAligned`) and angular rows of
+    /// the foot Jacobian.
+    jac_linear: Vec<Vec<Vector3<f64>>>,
+    jac_angular: Vec<Vec<Vector3<f64>>>,
     allocation: ForceAllocation,
     levers: Vec<Vector3<f64>>,
     contact: Vec<bool>,
@@ -148,14 +156,28 @@ impl WholeBodyController {
             });
         }
         let mut foot_names = Vec::with_capacity(feet.len());
+        let mut foot_joint = Vec::with_capacity(feet.len());
+        let mut foot_placement = Vec::with_capacity(feet.len());
+        let mut support = Vec::with_capacity(feet.len());
         for &f in feet {
             let frame = model.frame(f)?;
-            if frame.joint.is_none() {
+            let Some(joint) = frame.joint else {
                 return Err(WbcError::FootFixedToWorld {
                     name: frame.name.clone(),
                 });
-            }
+            };
             foot_names.push(frame.name.clone());
+            foot_joint.push(joint);
+            foot_placement.push(frame.placement);
+            let mut columns = Vec::new();
+            let mut next = Some(joint);
+            while let Some(j) = next {
+                let jt = &model.joints()[j];
+                columns.extend((jt.idx_v..jt.idx_v + jt.kind.nv()).rev());
+                next = jt.parent;
+            }
+            columns.reverse();
+            support.push(columns);
         }
         let nv = model.nv();
         let na = nv - 6;
@@ -176,9 +198,15 @@ impl WholeBodyController {
             orientation_error: Vector3::zeros(),
             feet: vec![Vector3::zeros(); nf],
         };
+        let jac_linear = support.iter().map(|c| vec![Vector3::zeros(); c.len()]).collect();
+        let jac_angular = support.iter().map(|c| vec![Vector3::zeros(); c.len()]).collect();
         Ok(Self {
             allocation: ForceAllocation::new(nf, settings.allocation)?,
-            jacobians: vec![Matrix6xX::zeros(nv); nf],
+            foot_joint,
+            foot_placement,
+            support,
+            jac_linear,
+            jac_angular,
             levers: vec![Vector3::zeros(); nf],
             contact: vec![false; nf],
             velocities: vec![Vector3::zeros(); nf],
@@ -359,29 +387,38 @@ impl WholeBodyController {
         reference: &TrackingReference,
     ) -> Result<(), WbcError> {
         let s = self.settings;
-        let nv = self.model.nv();
-        // 1. Measured centroidal state, gravity torques, foot kinematics: all at this (q, v).
+        // 1. Measured centroidal state, gravity torques, foot kinematics: one CCRBA pass at
+        // this (q, v).
         ccrba(&self.model, &mut self.data, q, v)?;
         let com = *self.data.com();
         let h = *self.data.centroidal_momentum();
         let l = Vector3::new(h[0], h[1], h[2]);
         let k = Vector3::new(h[3], h[4], h[5]);
         if s.gravity_compensation {
-            let g = generalized_gravity(&self.model, &mut self.data, q)?;
-            self.gravity.copy_from_slice(g.as_slice());
-        } else {
-            self.gravity.fill(0.0);
+            // g(q) = −A_g,linᵀ g: A_g's linear rows are m J_com.
+            let gravity = self.model.gravity();
+            let ag = self.data.centroidal_map().as_slice();
+            for (c, g) in self.gravity.iter_mut().enumerate() {
+                let col = &ag[6 * c..6 * c + 3];
+                *g = -(gravity.x * col[0] + gravity.y * col[1] + gravity.z * col[2]);
+            }
         }
-        let kin = forward_kinematics(&self.model, &mut self.data, q)?;
+        let placements = self.data.joint_placements();
+        let columns = self.data.joint_jacobians().as_slice();
         let offset = Vector3::new(0.0, 0.0, -s.contact_offset);
-        for (i, &f) in self.feet.iter().enumerate() {
-            let p = kin.frame_placement(f)?.translation;
-            kin.frame_jacobian(f, ReferenceFrame::LocalWorldAligned, &mut self.jacobians[i])?;
-            let j = self.jacobians[i].as_slice();
+        for i in 0..self.feet.len() {
+            let p = placements[self.foot_joint[i]]
+                .compose(&self.foot_placement[i])
+                .translation;
+            // LocalWorldAligned columns from the world joint Jacobian: (v_O + ω × p, ω).
             let mut vel = Vector3::zeros();
-            for (c, vc) in v.iter().enumerate() {
-                let col = &j[6 * c..6 * c + 3];
-                vel += Vector3::new(col[0], col[1], col[2]) * *vc;
+            for (n, &c) in self.support[i].iter().enumerate() {
+                let col = &columns[6 * c..6 * c + 6];
+                let w = Vector3::new(col[3], col[4], col[5]);
+                let lin = Vector3::new(col[0], col[1], col[2]) + w.cross(&p);
+                vel += lin * v[c];
+                self.jac_linear[i][n] = lin;
+                self.jac_angular[i][n] = w;
             }
             self.command.feet[i] = p;
             self.velocities[i] = vel;
@@ -403,9 +440,12 @@ impl WholeBodyController {
         // 3. Eq. (4).
         let allocation = self.allocation.solve(&wrench, &self.levers, &self.contact)?;
         // 4. Eq. (5) on the actuated columns.
-        let na = nv - 6;
         let c = &mut self.command;
-        c.torques.copy_from_slice(&self.gravity[6..]);
+        if s.gravity_compensation {
+            c.torques.copy_from_slice(&self.gravity[6..]);
+        } else {
+            c.torques.fill(0.0);
+        }
         let rho = s.contact_offset;
         for i in 0..self.feet.len() {
             let gains = if self.contact[i] { &s.stance } else { &s.swing };
@@ -413,13 +453,14 @@ impl WholeBodyController {
             let impedance = gains.stiffness.component_mul(&(r.position - c.feet[i]))
                 + gains.damping.component_mul(&(r.velocity - self.velocities[i]));
             let push = -self.allocation.forces()[i];
-            let j = self.jacobians[i].as_slice();
-            for (a, t) in c.torques.iter_mut().enumerate().take(na) {
-                let col = &j[6 * (6 + a)..6 * (6 + a) + 6];
-                // Contact-point Jacobian column: J_lin − [d]× J_ω with d = (0, 0, −ρ).
-                let jc = Vector3::new(col[0] - rho * col[4], col[1] + rho * col[3], col[2]);
-                let jf = Vector3::new(col[0], col[1], col[2]);
-                *t += jc.dot(&push) + jf.dot(&impedance);
+            for (n, &col) in self.support[i].iter().enumerate() {
+                if col < 6 {
+                    continue;
+                }
+                let (lin, w) = (&self.jac_linear[i][n], &self.jac_angular[i][n]);
+                // Material point of the contact: J_lin − [d]× J_ω with d = (0, 0, −ρ).
+                let jc = Vector3::new(lin.x - rho * w.y, lin.y + rho * w.x, lin.z);
+                c.torques[col - 6] += jc.dot(&push) + lin.dot(&impedance);
             }
         }
         // 5. Limits.

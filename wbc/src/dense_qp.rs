@@ -19,7 +19,8 @@
 //! `p` active, a partial step drops the active inequality whose multiplier reaches zero first.
 //! Every iterate is dual feasible, so the method ends at the optimum, or proves the constraints
 //! infeasible when no step length makes `p` satisfiable (`z = 0` and no multiplier can
-//! decrease). Active-set updates are Givens rotations on `J` and `R`: `O(n²)` per change.
+//! decrease). Active-set updates are `O(n²)`: a Householder reflection of `J`'s null-space
+//! columns when a constraint enters, Givens rotations restoring `R`'s triangle when one leaves.
 //!
 //! **Why this method.** Strictly convex, small (n ≤ 12 for four feet), and always started from
 //! the unconstrained optimum, it needs no warm start and no feasible starting point, and its
@@ -91,10 +92,21 @@ pub struct DenseQp {
     max_iterations: usize,
 }
 
-/// Dot product of two equally long slices.
+/// Dot product of two equally long slices, with four partial sums (vectorizable; a single
+/// running sum forces one addition after the other).
 #[inline]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let n = a.len().min(b.len());
+    let (a4, ar) = a[..n].as_chunks::<4>();
+    let (b4, br) = b[..n].as_chunks::<4>();
+    let mut acc = [0.0; 4];
+    for (x, y) in a4.iter().zip(b4) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ar.iter().zip(br).map(|(x, y)| x * y).sum();
+    (acc[0] + acc[2]) + (acc[1] + acc[3]) + tail
 }
 
 /// `y ← y + α x`.
@@ -358,9 +370,9 @@ impl DenseQp {
         let n = self.n;
         let j = &mut self.j[..n * n];
         let identity = self.h[..n * n]
-            .iter()
+            .chunks_exact(n)
             .enumerate()
-            .all(|(k, &v)| v == if k % (n + 1) == 0 { 1.0 } else { 0.0 });
+            .all(|(i, row)| row.iter().enumerate().all(|(c, &v)| v == f64::from(u8::from(c == i))));
         j.fill(0.0);
         if identity {
             for i in 0..n {
@@ -431,21 +443,23 @@ impl DenseQp {
     fn add(&mut self, p: usize, up: f64) {
         let n = self.n;
         let q = self.q;
-        // Rotations zeroing d[q+1..n] into d[q], bottom up; then J ← J Gᵀ row by row.
-        for k in (q + 1..n).rev() {
-            let (c, s, h) = givens(self.d[k - 1], self.d[k]);
-            self.rot_c[k - 1] = c;
-            self.rot_s[k - 1] = s;
-            self.d[k - 1] = h;
-            self.d[k] = 0.0;
-        }
-        if q + 1 < n {
+        // A Householder reflection P = I − β v vᵀ on coordinates q..n maps d[q..n] to
+        // (α, 0, …, 0) with |α| = ‖d₂‖; then J ← J P, row by row (contiguous).
+        let norm = dot(&self.d[q..n], &self.d[q..n]).sqrt();
+        let alpha = if self.d[q] > 0.0 { -norm } else { norm };
+        let v = &mut self.z[q..n]; // z is free again until the next `directions`
+        v.copy_from_slice(&self.d[q..n]);
+        v[0] -= alpha;
+        let vv = dot(v, v);
+        if vv > 0.0 {
+            let beta = 2.0 / vv;
             for row in self.j[..n * n].chunks_exact_mut(n) {
-                for k in (q..n - 1).rev() {
-                    rotate_pair(row, k, self.rot_c[k], self.rot_s[k]);
-                }
+                let tail = &mut row[q..];
+                let w = beta * dot(tail, v);
+                axpy(-w, v, tail);
             }
         }
+        self.d[q] = alpha;
         for i in 0..=q {
             self.r[q * n + i] = self.d[i];
         }

@@ -39,9 +39,10 @@
 //! let q = solo.standing.as_slice();
 //! let v = vec![0.0; 18];
 //! let reference = wbc.hold_reference(q)?; // hold this pose, all feet in contact
+//! let mass = wbc.mass();
 //! let command = wbc.tick(q, &v, &reference)?;
 //! let weight: f64 = command.forces.iter().map(|f| f.z).sum();
-//! assert!((weight - wbc.mass() * 9.81).abs() < 1e-6);
+//! assert!((weight - mass * 9.81).abs() < 1e-6);
 //! assert!(command.torques.iter().all(|t| t.abs() <= 2.7));
 //! # Ok::<(), wbc::WbcError>(())
 //! ```

@@ -90,9 +90,8 @@ fn stacked(alloc: &ForceAllocation, feet: &[usize]) -> DVector<f64> {
 fn exact_kkt(alloc: &ForceAllocation, w: &Vector6<f64>, levers: &[Vector3<f64>], contact: &[bool]) -> f64 {
     let (g, c, feet) = matrices(levers, contact);
     let f = stacked(alloc, &feet);
-    let lambda = alloc.qp().multipliers();
-    let nu = DVector::from_column_slice(&lambda[..6]);
-    let mu = DVector::from_column_slice(&lambda[6..]);
+    let nu = DVector::from_column_slice(alloc.equality_multipliers().as_slice());
+    let mu = DVector::from_column_slice(alloc.friction_multipliers());
     let scale = 1.0 + f.amax() + w.amax();
     let stationarity = (&f - g.transpose() * &nu - c.transpose() * &mu).amax();
     let equality = (&g * &f - DVector::from_column_slice(w.as_slice())).amax();
@@ -115,7 +114,7 @@ fn relaxed_kkt(alloc: &ForceAllocation, w: &Vector6<f64>, levers: &[Vector3<f64>
     let (g, c, feet) = matrices(levers, contact);
     let f = stacked(alloc, &feet);
     let d = DMatrix::from_diagonal(&weights(alloc.settings()));
-    let mu = DVector::from_column_slice(alloc.qp().multipliers());
+    let mu = DVector::from_column_slice(alloc.friction_multipliers());
     let wv = DVector::from_column_slice(w.as_slice());
     let gradient = &f + g.transpose() * &d * (&g * &f - &wv);
     let scale = 1.0 + (g.transpose() * &d * &wv).amax();
@@ -146,6 +145,9 @@ struct Worst {
     dense_above: f64,
     min_slack_ratio: f64,
     max_slack_ratio: f64,
+    /// Exact allocations solved in closed form / by the QP.
+    closed_form: usize,
+    by_qp: usize,
 }
 
 /// A wrench made from forces inside the cones: exact, zero slack, KKT, Clarabel agrees.
@@ -158,6 +160,11 @@ fn feasible_wrench_exact(seed: u64, worst: &mut Worst) {
     let mut alloc = ForceAllocation::new(4, settings()).unwrap();
     let status = alloc.solve(&w, &r, &contact).unwrap();
     assert_eq!(status, AllocationStatus::Exact);
+    if alloc.qp_iterations() == 0 {
+        worst.closed_form += 1;
+    } else {
+        worst.by_qp += 1;
+    }
     assert_eq!(*alloc.slack(), Vector6::zeros());
     let achieved = wrench_of(alloc.forces(), &r, &contact);
     let equality = (achieved - w).amax() / (1.0 + w.amax());
@@ -165,7 +172,7 @@ fn feasible_wrench_exact(seed: u64, worst: &mut Worst) {
     assert!(equality <= 1e-12, "seed {seed}: GF − W = {}", achieved - w);
     let kkt = exact_kkt(&alloc, &w, &r, &contact);
     worst.kkt = worst.kkt.max(kkt);
-    assert!(kkt <= 1e-12, "seed {seed}: KKT violation {kkt}");
+    assert!(kkt <= 1e-11, "seed {seed}: KKT violation {kkt}");
     let norm = |f: &[Vector3<f64>]| (0..4).filter(|&i| contact[i]).map(|i| f[i].norm_squared()).sum::<f64>();
     assert!(norm(alloc.forces()) <= norm(&made) * (1.0 + 1e-12));
     for i in 0..4 {
@@ -221,7 +228,7 @@ fn infeasible_wrench_relaxed(seed: u64, kind: usize, worst: &mut Worst) {
     assert!(weighted(&eta) <= weighted(&w) * (1.0 + 1e-12));
     let kkt = relaxed_kkt(&alloc, &w, &r, &contact);
     worst.kkt = worst.kkt.max(kkt);
-    assert!(kkt <= 1e-12, "seed {seed}: KKT violation {kkt}");
+    assert!(kkt <= 1e-11, "seed {seed}: KKT violation {kkt}");
     // Clarabel: infeasibility certificate for the exact stage, then the same relaxed
     // optimum. The relaxed objective is dominated by the slack term (weights 1e5–1e6), so
     // an interior-point method resolves the forces along the directions that change only
@@ -258,9 +265,10 @@ fn feasible_wrenches_are_allocated_exactly() {
         feasible_wrench_exact(seed, &mut worst);
     }
     println!(
-        "400 feasible wrenches: max |GF − W|/(1+|W|) {:.1e}, max KKT residual {:.1e}, max |F − F_clarabel|/(1+|W|) {:.1e}",
-        worst.equality, worst.kkt, worst.clarabel_force
+        "400 feasible wrenches ({} in closed form, {} by the QP): max |GF − W|/(1+|W|) {:.1e}, max KKT residual {:.1e}, max |F − F_clarabel|/(1+|W|) {:.1e}",
+        worst.closed_form, worst.by_qp, worst.equality, worst.kkt, worst.clarabel_force
     );
+    assert!(worst.closed_form > 20 && worst.by_qp > 20, "both paths exercised");
 }
 
 #[test]

@@ -1,0 +1,155 @@
+//! Single-sample inference: the reusable workspace and [`Mlp::forward_one`].
+//!
+//! The workspace holds, besides two activation buffers, the network's weights in the packed
+//! layout of the dense kernel (see `dense`): 8-row panels, 64-byte aligned, for the SIMD
+//! width of the CPU. Like the packing buffers of a GEMM, but kept between calls: it is
+//! rebuilt (without allocating) only when the network's parameter version differs from the
+//! one packed, i.e. after [`Mlp::params_mut`], or when the workspace is used with another
+//! network of the same shape. The results are the same bits as the row-major kernel
+//! [`crate::Scalar::dense`] gives.
+
+use faer::traits::pulp::Arch;
+
+use crate::dense::{LINE_BYTES, pack, packed_len};
+use crate::error::{NetError, check_len};
+use crate::mlp::Mlp;
+use crate::scalar::Scalar;
+
+/// Reusable buffers for single-sample inference ([`Mlp::forward_one`]).
+#[derive(Clone, Debug)]
+pub struct Workspace<T: Scalar> {
+    input_dim: usize,
+    max_width: usize,
+    arch: Arch,
+    /// SIMD lanes of `T` on `arch`, the width the weights are packed for.
+    lanes: usize,
+    a: Vec<T>,
+    b: Vec<T>,
+    /// Packed weights, with one line of slack for the alignment of their start.
+    packed: Vec<T>,
+    /// Start of each layer in `packed`.
+    layer_start: Vec<usize>,
+    /// Parameter version `packed` holds, if any.
+    packed_version: Option<u64>,
+}
+
+impl<T: Scalar> Workspace<T> {
+    /// The instruction set detected when the workspace was built.
+    pub(crate) fn arch(&self) -> Arch {
+        self.arch
+    }
+
+    /// Packs `mlp`'s weights, 64-byte aligned, unless they already are. Allocation-free;
+    /// errors if the buffers were sized for another shape.
+    fn ensure_packed(&mut self, mlp: &Mlp<T>) -> Result<(), NetError> {
+        let line = (LINE_BYTES / size_of::<T>()).max(1);
+        let start = self.packed.as_ptr().align_offset(LINE_BYTES).min(line - 1);
+        let aligned = self.layer_start.first() == Some(&start);
+        if aligned && self.packed_version == Some(mlp.version()) {
+            return Ok(());
+        }
+        let offsets = mlp.offsets();
+        let needed: usize = offsets
+            .iter()
+            .map(|o| packed_len::<T>(o.fan_out, o.fan_in, self.lanes))
+            .sum();
+        if start + needed > self.packed.len() || self.layer_start.capacity() < offsets.len() {
+            return Err(NetError::Incompatible {
+                reason: "workspace was built for another network".into(),
+            });
+        }
+        self.packed_version = None;
+        self.layer_start.clear();
+        let (params, mut at) = (mlp.params(), start);
+        for o in offsets {
+            let len = packed_len::<T>(o.fan_out, o.fan_in, self.lanes);
+            self.layer_start.push(at);
+            pack(
+                &params[o.weight..o.bias],
+                o.fan_out,
+                o.fan_in,
+                self.lanes,
+                &mut self.packed[at..at + len],
+            );
+            at += len;
+        }
+        self.packed_version = Some(mlp.version());
+        Ok(())
+    }
+}
+
+impl<T: Scalar> Mlp<T> {
+    /// A single-sample workspace sized for this network, with its weights packed.
+    pub fn workspace(&self) -> Workspace<T> {
+        let w = self.config().max_width();
+        let arch = Arch::new();
+        let lanes = T::lanes(arch);
+        let line = (LINE_BYTES / size_of::<T>()).max(1);
+        let packed: usize = self
+            .offsets()
+            .iter()
+            .map(|o| packed_len::<T>(o.fan_out, o.fan_in, lanes))
+            .sum();
+        let mut ws = Workspace {
+            input_dim: self.input_dim(),
+            max_width: w,
+            arch,
+            lanes,
+            a: vec![T::zero_(); w],
+            b: vec![T::zero_(); w],
+            packed: vec![T::zero_(); packed + line],
+            layer_start: Vec::with_capacity(self.offsets().len()),
+            packed_version: None,
+        };
+        // Sized from this network just above, so packing cannot fail; `forward_one` retries.
+        let _ = ws.ensure_packed(self);
+        ws
+    }
+
+    /// Single-sample inference, allocation-free: `y = f(x)`.
+    ///
+    /// Errors if `x`, `y` or the workspace do not match the network's sizes. Non-finite inputs
+    /// are not checked here (the caller, [`crate::CentroidalNet`], checks them once).
+    pub fn forward_one(&self, ws: &mut Workspace<T>, x: &[T], y: &mut [T]) -> Result<(), NetError> {
+        check_len("input", x.len(), self.input_dim())?;
+        check_len("output", y.len(), self.output_dim())?;
+        if ws.input_dim != self.input_dim() || ws.max_width < self.config().max_width() {
+            return Err(NetError::Incompatible {
+                reason: "workspace was built for another network".into(),
+            });
+        }
+        ws.ensure_packed(self)?;
+        let n = self.offsets().len();
+        check_len("packed layers", ws.layer_start.len(), n)?;
+        let Workspace {
+            arch,
+            lanes,
+            a,
+            b,
+            packed,
+            layer_start,
+            ..
+        } = ws;
+        let params = self.params();
+        for ((li, o), &start) in self.offsets().iter().enumerate().zip(layer_start.iter()) {
+            let w = &packed[start..start + packed_len::<T>(o.fan_out, o.fan_in, *lanes)];
+            let bias = &params[o.bias..o.bias + o.fan_out];
+            let input: &[T] = if li == 0 { x } else { &a[..o.fan_in] };
+            let out: &mut [T] = if li + 1 == n {
+                &mut *y
+            } else {
+                &mut b[..o.fan_out]
+            };
+            if !T::dense_packed(*arch, *lanes, w, bias, input, out) {
+                return Err(NetError::Incompatible {
+                    reason: "workspace was packed for another SIMD width".into(),
+                });
+            }
+            o.activation.apply_in_place(*arch, out);
+            if li + 1 < n {
+                std::mem::swap(a, b);
+            }
+        }
+        Ok(())
+    }
+}

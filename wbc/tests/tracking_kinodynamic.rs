@@ -1,0 +1,155 @@
+//! Acceptance 3: tracking plans of the kino-dynamic optimizer (`kinodynamic-opt`: the
+//! centroidal SOCP in consensus with diff-ik, on the gait generators' motion descriptions) in
+//! both simulator backends — a 10-cycle static walk (14.1 s) and a sequence of 10 jumps
+//! (11 s), each cycle or jump in a random direction (seeded), as in the paper's §IV.
+//! Invariants: no fall, every tick normal, torques within the limits; the paper's Fig. 3
+//! metrics (CoM and base-orientation errors, mean and max) printed.
+//!
+//! Optimizing takes time (≈ 8 s for the walk, ≈ 25 s for the jumps on the project machine,
+//! release build): each plan is optimized once per test binary and shared by the backends.
+//! The 10-jump tests are `#[ignore]`d to keep the default suite within its time budget (run them
+//! with `cargo test -p wbc --test tracking_kinodynamic -- --ignored`); a 3-jump sequence runs
+//! by default.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+use centroidal_dynamics::gait::{
+    Footholds, GaitPlan, GroundPose, Jump, JumpSettings, SOLO12_FOOT_RADIUS, StaticWalk,
+    WalkSettings,
+};
+use diff_ik::{DiffIk, IkSettings};
+use kinodynamic_opt::{KinodynamicOptimizer, KinodynamicPlan, MotionDescription, SOLO12_MASS, solo12_reach_limits};
+use legged_sim::{RustSettings, RustSim, Simulator};
+use nalgebra::Vector3;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use wbc::PlanSampler;
+
+/// `n` directions drawn uniformly in `[-π, π)`.
+fn directions(seed: u64, n: usize) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n).map(|_| rng.random_range(-PI..PI)).collect()
+}
+
+/// The optimizer's plan of `gait` from Solo12 standing on the ground.
+fn optimize(gait: &GaitPlan) -> KinodynamicPlan {
+    let settings = IkSettings {
+        contact_height_offset: SOLO12_FOOT_RADIUS,
+        swing_apex_height: gait.swing_height(),
+        ..IkSettings::default()
+    };
+    let mut ik = DiffIk::solo12(settings).unwrap();
+    let mut q0 = ik.default_posture().to_vec();
+    let v0 = vec![0.0; ik.nv()];
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(&q0, &mut feet).unwrap();
+    q0[2] -= feet.iter().map(|f| f.z).fold(f64::INFINITY, f64::min) - SOLO12_FOOT_RADIUS;
+    let offset = ik.centroidal_state(&q0, &v0).unwrap().com - gait.com_start();
+    let reach = solo12_reach_limits(gait.start_pose().yaw).unwrap();
+    let description = MotionDescription::from_gait(gait, SOLO12_MASS, reach, offset);
+    let started = std::time::Instant::now();
+    let plan = KinodynamicOptimizer::new(&description)
+        .unwrap()
+        .optimize(&mut ik, &q0, &v0)
+        .unwrap();
+    println!(
+        "optimized {:.1} s of motion in {:.1} s: {:?}, dynamics residual {:.1e}, consensus CoM {:.1e} m",
+        gait.duration(),
+        started.elapsed().as_secs_f64(),
+        plan.status,
+        plan.dynamics_residual,
+        plan.consensus_residual.com.value
+    );
+    plan
+}
+
+fn walk_plan() -> &'static KinodynamicPlan {
+    static PLAN: OnceLock<KinodynamicPlan> = OnceLock::new();
+    PLAN.get_or_init(|| {
+        let walk = StaticWalk::new(WalkSettings::default(), Footholds::solo12()).unwrap();
+        optimize(&walk.plan(&GroundPose::origin(), &directions(1, 10)).unwrap())
+    })
+}
+
+fn jump_plan(n: usize) -> KinodynamicPlan {
+    let jump = Jump::new(JumpSettings::default(), Footholds::solo12()).unwrap();
+    optimize(&jump.plan(&GroundPose::origin(), &directions(2, n)).unwrap())
+}
+
+fn jumps_10() -> &'static KinodynamicPlan {
+    static PLAN: OnceLock<KinodynamicPlan> = OnceLock::new();
+    PLAN.get_or_init(|| jump_plan(10))
+}
+
+fn jumps_3() -> &'static KinodynamicPlan {
+    static PLAN: OnceLock<KinodynamicPlan> = OnceLock::new();
+    PLAN.get_or_init(|| jump_plan(3))
+}
+
+/// Tracks `plan` from its first whole-body sample for its whole duration.
+fn track(sim: &mut dyn Simulator, plan: &KinodynamicPlan, name: &str) -> common::Run {
+    let mut wbc = common::controller();
+    let sampler =
+        PlanSampler::for_controller(&wbc, &plan.centroidal, &plan.whole_body, &plan.contact_plan)
+            .unwrap();
+    sim.set_state(plan.whole_body.q(0).unwrap(), plan.whole_body.v(0).unwrap())
+        .unwrap();
+    let duration = sampler.end_time() - sampler.start_time();
+    let run = common::run_plan(sim, &mut wbc, &sampler, duration);
+    common::print_run(name, sim.backend(), &run);
+    assert!(run.fall.is_none(), "{name}: fell {:?}", run.fall);
+    assert_eq!(run.not_ok, 0);
+    assert_eq!(run.sim_not_ok, 0);
+    assert!(run.max_torque <= 2.7);
+    run
+}
+
+#[test]
+fn kinodynamic_walk_10_cycles_rust() {
+    let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
+    let run = track(&mut sim, walk_plan(), "kinodynamic-opt static walk, 10 cycles");
+    assert!(run.summary().max_com_error < 0.01);
+}
+
+#[test]
+fn kinodynamic_jumps_3_rust() {
+    let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
+    track(&mut sim, jumps_3(), "kinodynamic-opt 3 jumps");
+}
+
+#[test]
+#[ignore = "optimizing 10 jumps takes ~25 s; run with --ignored"]
+fn kinodynamic_jumps_10_rust() {
+    let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
+    track(&mut sim, jumps_10(), "kinodynamic-opt 10 jumps");
+}
+
+#[cfg(feature = "mujoco")]
+mod mujoco {
+    use super::*;
+    use legged_sim::{MujocoSettings, MujocoSim};
+
+    #[test]
+    fn kinodynamic_walk_10_cycles_mujoco() {
+        let mut sim = MujocoSim::solo12(MujocoSettings::default()).unwrap();
+        let run = track(&mut sim, walk_plan(), "kinodynamic-opt static walk, 10 cycles");
+        assert!(run.summary().max_com_error < 0.01);
+    }
+
+    #[test]
+    fn kinodynamic_jumps_3_mujoco() {
+        let mut sim = MujocoSim::solo12(MujocoSettings::default()).unwrap();
+        track(&mut sim, jumps_3(), "kinodynamic-opt 3 jumps");
+    }
+
+    #[test]
+    #[ignore = "optimizing 10 jumps takes ~25 s; run with --ignored"]
+    fn kinodynamic_jumps_10_mujoco() {
+        let mut sim = MujocoSim::solo12(MujocoSettings::default()).unwrap();
+        track(&mut sim, jumps_10(), "kinodynamic-opt 10 jumps");
+    }
+}
