@@ -85,6 +85,8 @@ impl Producer {
     }
 }
 
+// One per training run: the size of the inline variant does not matter.
+#[allow(clippy::large_enum_variant)]
 enum Source {
     Thread {
         items: Receiver<Draw>,

@@ -43,12 +43,12 @@ pub fn ik_for(motion: &Motion) -> Result<DiffIk, ExperimentError> {
         .map_err(|e| ExperimentError::stage("kinematics", motion.name.clone(), e))
 }
 
+/// A robot state `(q, v)` and the CoM offset of the robot from the gait's nominal CoM.
+type Start = (Vec<f64>, Vec<f64>, Vector3<f64>);
+
 /// The robot at rest in its default posture with the feet on the ground, at the motion's
 /// start, and the CoM offset from the gait's nominal CoM.
-fn standing_start(
-    ik: &mut DiffIk,
-    motion: &Motion,
-) -> Result<(Vec<f64>, Vec<f64>, Vector3<f64>), ExperimentError> {
+fn standing_start(ik: &mut DiffIk, motion: &Motion) -> Result<Start, ExperimentError> {
     let err = |e| ExperimentError::stage("kinematics", motion.name.clone(), e);
     let mut q0 = ik.default_posture().to_vec();
     let v0 = vec![0.0; ik.nv()];

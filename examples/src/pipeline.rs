@@ -325,9 +325,12 @@ fn family_summary(family: Family, tasks: &[TaskSummary]) -> FamilySummary {
     }
 }
 
+/// Which tasks a row of Table I averages over.
+type TaskFilter = Box<dyn Fn(&TaskSummary) -> bool>;
+
 /// Table I rows: the test walks, the marathon, the test jumps.
 fn timing_table(tasks: &[TaskSummary]) -> Vec<TimingRow> {
-    let groups: [(String, Box<dyn Fn(&TaskSummary) -> bool>); 3] = [
+    let groups: [(String, TaskFilter); 3] = [
         (
             String::from("walk"),
             Box::new(|t| t.family == Family::Walk && t.name != "marathon"),

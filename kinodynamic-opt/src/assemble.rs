@@ -90,7 +90,6 @@ impl Expr {
     pub fn terms(&self) -> &[(usize, f64)] {
         &self.vars[..self.len]
     }
-
 }
 
 /// Component `a` of the CoM `x_i` (problem coordinates; a constant at step 0).
@@ -351,13 +350,10 @@ pub(crate) fn for_each_term(
             let cur = l.contact_of(i, e).map(|k| l.vars[k].force);
             let before = l.contact_of(i - 1, e).map(|k| l.vars[k].force);
             for ax in 0..3 {
-                let at = |f: Option<usize>| f.map_or(Expr::constant(0.0), |f| Expr::var(f + ax, 1.0));
+                let at =
+                    |f: Option<usize>| f.map_or(Expr::constant(0.0), |f| Expr::var(f + ax, 1.0));
                 if cur.is_some() || before.is_some() {
-                    term(
-                        at(cur).plus(&at(before), -1.0),
-                        fs2 * w.force_rate[ax],
-                        0.0,
-                    );
+                    term(at(cur).plus(&at(before), -1.0), fs2 * w.force_rate[ax], 0.0);
                 }
             }
         }

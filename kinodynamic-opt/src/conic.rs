@@ -47,7 +47,9 @@ impl Conic {
         let mut conic_a = a.matrix;
         let mut conic_p = pm.matrix;
         refill(&mut conic_a.nzval, &a.slots, |f| emit_a(p, &layout, lin, f));
-        refill(&mut conic_p.nzval, &pm.slots, |f| emit_p(p, &layout, &inputs, f));
+        refill(&mut conic_p.nzval, &pm.slots, |f| {
+            emit_p(p, &layout, &inputs, f)
+        });
         let mut b = vec![0.0; layout.m];
         fill_b(p, &layout, lin, &mut b);
         let mut q = vec![0.0; layout.n];
@@ -98,7 +100,9 @@ impl Conic {
         };
         refill(&mut self.a_values, &self.a_slots, |f| emit_a(p, l, lin, f));
         fill_b(p, l, lin, &mut self.b);
-        refill(&mut self.p_values, &self.p_slots, |f| emit_p(p, l, &inputs, f));
+        refill(&mut self.p_values, &self.p_slots, |f| {
+            emit_p(p, l, &inputs, f)
+        });
         fill_q(p, l, &inputs, &mut self.q);
         self.solver
             .update_P(&self.p_values)
@@ -116,9 +120,11 @@ impl Conic {
         s.tol_feas = feasibility;
         s.tol_gap_abs = gap;
         s.tol_gap_rel = gap;
-        self.solver.update_settings(s).map_err(|e| KinoError::Solver {
-            message: e.to_string(),
-        })
+        self.solver
+            .update_settings(s)
+            .map_err(|e| KinoError::Solver {
+                message: e.to_string(),
+            })
     }
 
     /// Solves the current data.

@@ -259,7 +259,8 @@ impl KinodynamicOptimizer {
                     let t = Instant::now();
                     let motion = track(kinematics, &centroidal, &plan, q0, v0)?;
                     timings.kinematics += t.elapsed().as_secs_f64();
-                    let consensus = ConsensusResidual::between(centroidal.states(), &motion.achieved);
+                    let consensus =
+                        ConsensusResidual::between(centroidal.states(), &motion.achieved);
                     best = Some(Pair {
                         residual: f64::NAN,
                         merit: f64::INFINITY,
@@ -314,7 +315,7 @@ impl KinodynamicOptimizer {
         }
         timings += self.dynamics.take_timings();
         timings.total = start.elapsed().as_secs_f64();
-        let best = best.ok_or_else(|| KinoError::InvalidSetting {
+        let best = best.ok_or(KinoError::InvalidSetting {
             name: "max_consensus_iterations",
             value: 0.0,
             requirement: ">= 1",

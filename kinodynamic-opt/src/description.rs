@@ -1,8 +1,6 @@
 //! The motion description: everything the optimizer needs, readable from TOML or JSON.
 
-use centroidal_dynamics::{
-    CentroidalState, ContactPlan, CopBox, MotionPatterns, ReachLimit,
-};
+use centroidal_dynamics::{CentroidalState, ContactPlan, CopBox, MotionPatterns, ReachLimit};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 

@@ -335,7 +335,9 @@ impl DynamicsOptimizer {
     }
 
     /// The trajectory of the current linearization point and its checked residuals.
-    pub(crate) fn current(&mut self) -> Result<(CentroidalTrajectory, DynamicsResidual), KinoError> {
+    pub(crate) fn current(
+        &mut self,
+    ) -> Result<(CentroidalTrajectory, DynamicsResidual), KinoError> {
         let t = Instant::now();
         let trajectory = to_trajectory(&self.problem, &self.conic.layout, &self.lin)?;
         let residual =
@@ -357,7 +359,10 @@ impl DynamicsOptimizer {
         }
     }
 
-    fn pass(&mut self, tracking: Option<&[CentroidalState]>) -> Result<DynamicsSolution, KinoError> {
+    fn pass(
+        &mut self,
+        tracking: Option<&[CentroidalState]>,
+    ) -> Result<DynamicsSolution, KinoError> {
         let start = Instant::now();
         let settings = self.problem.settings;
         let mut subproblems = Vec::with_capacity(settings.max_sca_iterations);
@@ -438,8 +443,8 @@ fn grow_reach_set(
     lin: &[f64],
     set: &mut [bool],
 ) -> bool {
-    let violated = (0..p.contacts.len())
-        .any(|k| !set[k] && reach_excess(p, l, y, k).is_some_and(|e| e > 0.0));
+    let violated =
+        (0..p.contacts.len()).any(|k| !set[k] && reach_excess(p, l, y, k).is_some_and(|e| e > 0.0));
     if violated {
         mark_near_limit(p, l, y, set);
         mark_near_limit(p, l, lin, set);
@@ -454,4 +459,3 @@ fn grow_reach_set(
 pub fn optimize_dynamics(description: &MotionDescription) -> Result<DynamicsSolution, KinoError> {
     DynamicsOptimizer::new(description)?.solve()
 }
-

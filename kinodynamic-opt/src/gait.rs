@@ -42,8 +42,12 @@ pub fn solo12_reach_limits(yaw: f64) -> Result<Vec<ReachLimit>, KinoError> {
     ];
     feet.iter()
         .map(|(name, ox, oy)| {
-            ReachLimit::new(*name, SOLO12_MAX_LEG_LENGTH, r * Vector3::new(*ox, *oy, 0.0))
-                .map_err(KinoError::from)
+            ReachLimit::new(
+                *name,
+                SOLO12_MAX_LEG_LENGTH,
+                r * Vector3::new(*ox, *oy, 0.0),
+            )
+            .map_err(KinoError::from)
         })
         .collect()
 }

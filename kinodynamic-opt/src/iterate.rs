@@ -14,7 +14,12 @@ use crate::problem::{G, Problem};
 
 /// The state of sample `i` in problem coordinates and scaled units `(x, v, k̂)`, with
 /// `v_i = (x_i − x_{i−1})/Δ`.
-fn state(p: &Problem, l: &Layout, y: &[f64], i: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+fn state(
+    p: &Problem,
+    l: &Layout,
+    y: &[f64],
+    i: usize,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
     let m = p.mass;
     let at = |i: usize| match l.state.get(i) {
         Some(&s) if s != NONE => (v3(y, s), v3(y, s + 3)),
@@ -38,10 +43,16 @@ pub(crate) fn initial_guess(p: &Problem, l: &Layout) -> Vec<f64> {
     knots.push((0, p.initial.com));
     let mut via = p.via.clone();
     via.sort_by_key(|v| v.step);
-    knots.extend(via.iter().filter(|v| v.step > 0 && v.step < p.steps).map(|v| (v.step, v.com)));
+    knots.extend(
+        via.iter()
+            .filter(|v| v.step > 0 && v.step < p.steps)
+            .map(|v| (v.step, v.com)),
+    );
     knots.push((p.steps, p.goal));
     let com_at = |i: usize| {
-        let k = knots.partition_point(|(s, _)| *s <= i).clamp(1, knots.len() - 1);
+        let k = knots
+            .partition_point(|(s, _)| *s <= i)
+            .clamp(1, knots.len() - 1);
         let (s0, x0) = knots[k - 1];
         let (s1, x1) = knots[k];
         if s1 > s0 {
@@ -50,36 +61,9 @@ pub(crate) fn initial_guess(p: &Problem, l: &Layout) -> Vec<f64> {
             x1
         }
     };
-    // Height: from the initial to the goal height, plus a ballistic arc over each flight phase
-    // (a run of steps without contact, between the contact steps a and b):
-    // ½ g (t − t_a)(t_b − t), which peaks g T²/8 above the chord.
-    let z0 = p.initial.com.z;
-    let zn = p.goal.z;
-    let mut bump = vec![0.0; p.steps + 1];
-    let in_flight = |i: usize| i > 0 && p.offsets[i] == p.offsets[i + 1];
-    let mut i = 1;
-    while i <= p.steps {
-        if in_flight(i) {
-            let a = i - 1;
-            let mut b = i;
-            while b <= p.steps && in_flight(b) {
-                b += 1;
-            }
-            let dt = p.grid.dt();
-            for (j, z) in bump.iter_mut().enumerate().take(b.min(p.steps + 1)).skip(i) {
-                *z = 0.5 * G * (j - a) as f64 * dt * (b - j) as f64 * dt;
-            }
-            i = b;
-        } else {
-            i += 1;
-        }
-    }
     for i in 1..=p.steps {
         let s = l.state[i];
-        let mut x = com_at(i);
-        if std::env::var("KO_BALLISTIC").is_ok() {
-        x.z = z0 + (zn - z0) * (i as f64 / p.steps as f64) + bump[i];
-        }
+        let x = com_at(i);
         y[s..s + 3].copy_from_slice(x.as_slice());
     }
     for i in 0..=p.steps {
@@ -136,7 +120,11 @@ pub(crate) fn dynamics_residual(p: &Problem, l: &Layout, y: &[f64]) -> f64 {
 
 /// The centroidal trajectory of `y` in world coordinates and SI units, with its contact forces
 /// and, at each sample, the contact wrench sum about the CoM (gravity excluded).
-pub(crate) fn to_trajectory(p: &Problem, l: &Layout, y: &[f64]) -> Result<CentroidalTrajectory, KinoError> {
+pub(crate) fn to_trajectory(
+    p: &Problem,
+    l: &Layout,
+    y: &[f64],
+) -> Result<CentroidalTrajectory, KinoError> {
     let m = p.mass;
     let fs = m * G;
     let names: Vec<String> = p.plan.names().map(str::to_owned).collect();
@@ -172,9 +160,10 @@ pub(crate) fn to_trajectory(p: &Problem, l: &Layout, y: &[f64]) -> Result<Centro
             let t1 = p.grid.time(1);
             for contact in &p.start_contacts {
                 let e = contact.effector;
-                let same_phase = p.plan.effector(e).is_some_and(|c| {
-                    c.active_phase_index(t) == c.active_phase_index(t1)
-                });
+                let same_phase = p
+                    .plan
+                    .effector(e)
+                    .is_some_and(|c| c.active_phase_index(t) == c.active_phase_index(t1));
                 let force = match l.contact_of(1, e) {
                     Some(c) if same_phase => force_of(c),
                     _ => ContactForce::from_force(Vector3::zeros()),

@@ -2,8 +2,8 @@
 //! contact plan (with the description's overrides), and every active contact of every step.
 
 use centroidal_dynamics::{
-    CentroidalModel, CentroidalState, ContactPhase, ContactPlan, CopBox, EffectorContacts,
-    GRID_TOLERANCE, GRAVITY, ReachLimit, TimeGrid,
+    CentroidalModel, CentroidalState, ContactPhase, ContactPlan, CopBox, EffectorContacts, GRAVITY,
+    GRID_TOLERANCE, ReachLimit, TimeGrid,
 };
 use nalgebra::{Matrix3, Vector2, Vector3};
 
@@ -177,7 +177,9 @@ impl Problem {
                     end,
                 });
             }
-            let step = ((v.time - d.start_time) / d.dt).round().clamp(0.0, steps as f64) as usize;
+            let step = ((v.time - d.start_time) / d.dt)
+                .round()
+                .clamp(0.0, steps as f64) as usize;
             via.push(GridViaPoint {
                 step,
                 com: v.com - origin,

@@ -104,9 +104,15 @@ impl SolverSettings {
         }
         let positive = [
             ("dynamics_tolerance", self.dynamics_tolerance),
-            ("conic_feasibility_tolerance", self.conic_feasibility_tolerance),
+            (
+                "conic_feasibility_tolerance",
+                self.conic_feasibility_tolerance,
+            ),
             ("conic_gap_tolerance", self.conic_gap_tolerance),
-            ("coarse_feasibility_tolerance", self.coarse_feasibility_tolerance),
+            (
+                "coarse_feasibility_tolerance",
+                self.coarse_feasibility_tolerance,
+            ),
             ("coarse_gap_tolerance", self.coarse_gap_tolerance),
             ("consensus_com_tolerance", self.consensus_com_tolerance),
             (
@@ -125,17 +131,18 @@ impl SolverSettings {
         }
         for (name, value) in [
             ("trust_region_weight", self.trust_region_weight),
-            (
-                "warm_trust_region_weight",
-                self.warm_trust_region_weight,
-            ),
+            ("warm_trust_region_weight", self.warm_trust_region_weight),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return bad(name, value, "finite and >= 0");
             }
         }
         if !(self.trust_region_growth.is_finite() && self.trust_region_growth > 1.0) {
-            return bad("trust_region_growth", self.trust_region_growth, "finite and > 1");
+            return bad(
+                "trust_region_growth",
+                self.trust_region_growth,
+                "finite and > 1",
+            );
         }
         Ok(())
     }

@@ -84,7 +84,11 @@ impl Emit for Filler<'_> {
 
 /// Refills `values` (zeroed first) by running `emit` with a [`Filler`]; returns how many
 /// entries were emitted (equal to `slots.len()` when the sequence matches the pattern).
-pub(crate) fn refill(values: &mut [f64], slots: &[usize], emit: impl FnOnce(&mut Filler<'_>)) -> usize {
+pub(crate) fn refill(
+    values: &mut [f64],
+    slots: &[usize],
+    emit: impl FnOnce(&mut Filler<'_>),
+) -> usize {
     values.fill(0.0);
     let mut f = Filler {
         values,

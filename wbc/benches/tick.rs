@@ -59,7 +59,8 @@ fn samples() -> (WholeBodyController, Vec<Sample>) {
     let com0 = ik.centroidal_state(&q0, &v0).unwrap().com;
     let mass = ik.model().total_mass();
     // CoM shift towards the support triangle of FL's swing over [0.3, 0.9), swing [0.9, 1.2).
-    let target = (feet[1] + feet[2] + feet[3]) / 3.0 * 0.5 + (feet.iter().sum::<Vector3<f64>>() / 4.0) * 0.5;
+    let target =
+        (feet[1] + feet[2] + feet[3]) / 3.0 * 0.5 + (feet.iter().sum::<Vector3<f64>>() / 4.0) * 0.5;
     let target = Vector3::new(target.x, target.y, com0.z);
     let com_at = |t: f64| {
         let s = ((t - 0.3) / 0.6).clamp(0.0, 1.0);
@@ -93,7 +94,8 @@ fn samples() -> (WholeBodyController, Vec<Sample>) {
             if f == 0 {
                 vec![
                     ContactPhase::flat(0.0, 0.9, feet[0], 0.8).unwrap(),
-                    ContactPhase::flat(1.2, 3.0, feet[0] + Vector3::new(0.05, 0.0, 0.0), 0.8).unwrap(),
+                    ContactPhase::flat(1.2, 3.0, feet[0] + Vector3::new(0.05, 0.0, 0.0), 0.8)
+                        .unwrap(),
                 ]
             } else {
                 vec![ContactPhase::flat(0.0, 3.0, feet[f], 0.8).unwrap()]
@@ -111,7 +113,8 @@ fn samples() -> (WholeBodyController, Vec<Sample>) {
     let reference = CentroidalTrajectory::new(0.0, 0.01, states, wrenches, None).unwrap();
     let motion = ik.track(&reference, &contacts, &q0, &v0).unwrap();
     let mut wbc = WholeBodyController::solo12(WbcSettings::default()).unwrap();
-    let sampler = PlanSampler::for_controller(&wbc, &reference, &motion.whole_body, &contacts).unwrap();
+    let sampler =
+        PlanSampler::for_controller(&wbc, &reference, &motion.whole_body, &contacts).unwrap();
     let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
     sim.set_state(&q0, &v0).unwrap();
     let mut r = sampler.empty_reference();
@@ -122,7 +125,8 @@ fn samples() -> (WholeBodyController, Vec<Sample>) {
         let c = wbc.tick(sim.q(), sim.v(), &r).unwrap().clone();
         if k == 500 || k == 1050 {
             let com = c.com;
-            let levers = [0, 1, 2, 3].map(|i| c.feet[i] - Vector3::new(0.0, 0.0, FOOT_RADIUS) - com);
+            let levers =
+                [0, 1, 2, 3].map(|i| c.feet[i] - Vector3::new(0.0, 0.0, FOOT_RADIUS) - com);
             let w = c.desired_wrench.to_vector();
             out.push(Sample {
                 q: sim.q().to_vec(),
@@ -159,7 +163,7 @@ fn bench(c: &mut Criterion) {
     let mut dense = ForceAllocation::new(4, settings).unwrap();
     let mut clarabel = ClarabelAllocation::new(4, settings).unwrap();
     // The same problems with an infeasible moment: the relaxed stage runs.
-    let mut problems: Vec<(String, Vector6<f64>, [Vector3<f64>; 4], [bool; 4])> = Vec::new();
+    let mut problems: Vec<Problem> = Vec::new();
     for (s, name) in samples.iter().zip(names) {
         problems.push((name.to_owned(), s.wrench, s.levers, s.contact));
         let mut w = s.wrench;
@@ -169,16 +173,40 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("allocation");
     for (name, w, r, contact) in &problems {
         group.bench_function(format!("dense/{name}"), |b| {
-            b.iter(|| black_box(dense.solve(black_box(w), black_box(r), black_box(contact)).unwrap()))
+            b.iter(|| {
+                black_box(
+                    dense
+                        .solve(black_box(w), black_box(r), black_box(contact))
+                        .unwrap(),
+                )
+            })
         });
         group.bench_function(format!("clarabel/{name}"), |b| {
-            b.iter(|| black_box(clarabel.solve(black_box(w), black_box(r), black_box(contact)).unwrap()))
+            b.iter(|| {
+                black_box(
+                    clarabel
+                        .solve(black_box(w), black_box(r), black_box(contact))
+                        .unwrap(),
+                )
+            })
         });
         group.bench_function(format!("dense_relaxed_only/{name}"), |b| {
-            b.iter(|| black_box(dense.solve_relaxed(black_box(w), black_box(r), black_box(contact)).unwrap()))
+            b.iter(|| {
+                black_box(
+                    dense
+                        .solve_relaxed(black_box(w), black_box(r), black_box(contact))
+                        .unwrap(),
+                )
+            })
         });
         group.bench_function(format!("clarabel_relaxed_only/{name}"), |b| {
-            b.iter(|| black_box(clarabel.solve_relaxed(black_box(w), black_box(r), black_box(contact)).unwrap()))
+            b.iter(|| {
+                black_box(
+                    clarabel
+                        .solve_relaxed(black_box(w), black_box(r), black_box(contact))
+                        .unwrap(),
+                )
+            })
         });
     }
     group.finish();
@@ -195,3 +223,6 @@ fn bench(c: &mut Criterion) {
 
 criterion_group!(benches, bench);
 criterion_main!(benches);
+
+/// An allocation problem: name, desired wrench, lever arms, contact flags.
+type Problem = (String, Vector6<f64>, [Vector3<f64>; 4], [bool; 4]);

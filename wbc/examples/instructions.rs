@@ -16,7 +16,9 @@ use std::hint::black_box;
 
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 use solo12_model::{Solo12, integrate};
-use wbc::{AllocationSettings, ClarabelAllocation, ForceAllocation, WbcSettings, WholeBodyController};
+use wbc::{
+    AllocationSettings, ClarabelAllocation, ForceAllocation, WbcSettings, WholeBodyController,
+};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -30,13 +32,18 @@ fn main() {
     let mut wbc = WholeBodyController::solo12(WbcSettings::default()).unwrap();
     // A state near the standing pose, moving, and a reference a little away from it.
     let q0 = solo.standing.as_slice().to_vec();
-    let dq: Vec<f64> = (0..18).map(|k| scale * 0.003 * ((k * 7 % 11) as f64 - 5.0)).collect();
+    let dq: Vec<f64> = (0..18)
+        .map(|k| scale * 0.003 * ((k * 7 % 11) as f64 - 5.0))
+        .collect();
     let mut q = vec![0.0; 19];
     integrate(&solo.model, &q0, &dq, &mut q).unwrap();
-    let v: Vec<f64> = (0..18).map(|k| scale * 0.02 * ((k * 5 % 9) as f64 - 4.0)).collect();
+    let v: Vec<f64> = (0..18)
+        .map(|k| scale * 0.02 * ((k * 5 % 9) as f64 - 4.0))
+        .collect();
     let mut reference = wbc.hold_reference(&q0).unwrap();
     reference.com += Vector3::new(0.01, -0.005, 0.002) * scale;
-    reference.base_orientation = UnitQuaternion::from_euler_angles(0.01 * scale, -0.02 * scale, 0.03 * scale);
+    reference.base_orientation =
+        UnitQuaternion::from_euler_angles(0.01 * scale, -0.02 * scale, 0.03 * scale);
     for (i, f) in reference.feet.iter_mut().enumerate() {
         f.in_contact = i >= 4 - feet;
         f.velocity = Vector3::new(0.1, 0.0, 0.05);
@@ -54,12 +61,35 @@ fn main() {
     let mut sink = 0.0;
     for _ in 0..n {
         match what.as_str() {
-            "tick" => sink += wbc.tick(black_box(&q), black_box(&v), black_box(&reference)).unwrap().torques[0],
-            "dense" => sink += dense.solve(black_box(&w), &levers, &contact).map(|_| dense.forces()[3].z).unwrap(),
-            "dense_relaxed" => sink += dense.solve_relaxed(black_box(&w), &levers, &contact).map(|_| dense.forces()[3].z).unwrap(),
-            "clarabel" => sink += clarabel.solve(black_box(&w), &levers, &contact).map(|_| clarabel.forces()[3].z).unwrap(),
+            "tick" => {
+                sink += wbc
+                    .tick(black_box(&q), black_box(&v), black_box(&reference))
+                    .unwrap()
+                    .torques[0]
+            }
+            "dense" => {
+                sink += dense
+                    .solve(black_box(&w), &levers, &contact)
+                    .map(|_| dense.forces()[3].z)
+                    .unwrap()
+            }
+            "dense_relaxed" => {
+                sink += dense
+                    .solve_relaxed(black_box(&w), &levers, &contact)
+                    .map(|_| dense.forces()[3].z)
+                    .unwrap()
+            }
+            "clarabel" => {
+                sink += clarabel
+                    .solve(black_box(&w), &levers, &contact)
+                    .map(|_| clarabel.forces()[3].z)
+                    .unwrap()
+            }
             other => panic!("unknown `{other}`"),
         }
     }
-    println!("{what} × {n} ({feet} feet, allocation {:?}): {sink}", c.allocation);
+    println!(
+        "{what} × {n} ({feet} feet, allocation {:?}): {sink}",
+        c.allocation
+    );
 }

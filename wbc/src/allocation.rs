@@ -98,7 +98,12 @@ fn write_wrench_map(g: &mut [f64], n: usize, c: usize, r: &Vector3<f64>) {
 /// The friction pyramid of one foot, 4 rows `a·F >= 0` at column `c` of the row-major matrix
 /// `a` starting at row `row` (`n` columns).
 fn write_pyramid(a: &mut [f64], n: usize, row: usize, c: usize, mu: f64) {
-    let rows = [[-1.0, 0.0, mu], [1.0, 0.0, mu], [0.0, -1.0, mu], [0.0, 1.0, mu]];
+    let rows = [
+        [-1.0, 0.0, mu],
+        [1.0, 0.0, mu],
+        [0.0, -1.0, mu],
+        [0.0, 1.0, mu],
+    ];
     for (k, coeffs) in rows.iter().enumerate() {
         a[(row + k) * n + c..(row + k) * n + c + 3].copy_from_slice(coeffs);
     }
@@ -362,7 +367,8 @@ impl ForceAllocation {
         }
         let nc = self.contact_feet.len() as f64;
         let s = sum.cross_matrix();
-        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * nc));
+        m.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * nc));
         m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s));
         m.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
         m.fixed_view_mut::<3, 3>(3, 3).copy_from(&inertia);
@@ -461,7 +467,7 @@ fn cholesky_solve6(m: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
                 s -= l[(i, p)] * l[(k, p)];
             }
             if i == k {
-                if !(s > 1e-10 * scale) {
+                if s.is_nan() || s <= 1e-10 * scale {
                     return None;
                 }
                 l[(i, i)] = s.sqrt();

@@ -16,8 +16,7 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus,
-    SupportedConeT,
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 use nalgebra::{Vector3, Vector6};
 
@@ -159,13 +158,14 @@ impl Stage {
             SupportedConeT::ZeroConeT(6),
             SupportedConeT::NonnegativeConeT(4 * feet),
         ];
-        let solver = DefaultSolver::new(&p, &q, &a, &b, &cones, solver_settings()?).map_err(
-            |_| WbcError::InvalidSetting {
-                name: "clarabel problem",
-                value: nnz as f64,
-                requirement: "accepted by Clarabel",
-            },
-        )?;
+        let solver =
+            DefaultSolver::new(&p, &q, &a, &b, &cones, solver_settings()?).map_err(|_| {
+                WbcError::InvalidSetting {
+                    name: "clarabel problem",
+                    value: nnz as f64,
+                    requirement: "accepted by Clarabel",
+                }
+            })?;
         Ok(Self {
             solver,
             entries,
@@ -194,8 +194,7 @@ impl Stage {
             let fill = if c { 0.0 } else { 1.0 };
             self.b[6 + 4 * i..10 + 4 * i].fill(fill);
         }
-        if self.solver.update_A(&self.values).is_err() || self.solver.update_b(&self.b).is_err()
-        {
+        if self.solver.update_A(&self.values).is_err() || self.solver.update_b(&self.b).is_err() {
             return SolverStatus::NumericalError;
         }
         self.solver.solve();

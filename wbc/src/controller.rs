@@ -27,7 +27,9 @@
 
 use centroidal_dynamics::{TrackingReference, Wrench};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
-use solo12_model::{BaseKind, Data, FrameId, JointKind, Model, Placement, Solo12, ccrba, forward_kinematics};
+use solo12_model::{
+    BaseKind, Data, FrameId, JointKind, Model, Placement, Solo12, ccrba, forward_kinematics,
+};
 
 use crate::allocation::{AllocationStatus, ForceAllocation};
 use crate::error::WbcError;
@@ -198,8 +200,14 @@ impl WholeBodyController {
             orientation_error: Vector3::zeros(),
             feet: vec![Vector3::zeros(); nf],
         };
-        let jac_linear = support.iter().map(|c| vec![Vector3::zeros(); c.len()]).collect();
-        let jac_angular = support.iter().map(|c| vec![Vector3::zeros(); c.len()]).collect();
+        let jac_linear = support
+            .iter()
+            .map(|c| vec![Vector3::zeros(); c.len()])
+            .collect();
+        let jac_angular = support
+            .iter()
+            .map(|c| vec![Vector3::zeros(); c.len()])
+            .collect();
         Ok(Self {
             allocation: ForceAllocation::new(nf, settings.allocation)?,
             foot_joint,
@@ -314,7 +322,12 @@ impl WholeBodyController {
         })
     }
 
-    fn check_len(&self, what: &'static str, actual: usize, expected: usize) -> Result<(), WbcError> {
+    fn check_len(
+        &self,
+        what: &'static str,
+        actual: usize,
+        expected: usize,
+    ) -> Result<(), WbcError> {
         if actual == expected {
             Ok(())
         } else {
@@ -438,7 +451,9 @@ impl WholeBodyController {
             + g.db.component_mul(&(reference.angular_momentum - k));
         let wrench = Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
         // 3. Eq. (4).
-        let allocation = self.allocation.solve(&wrench, &self.levers, &self.contact)?;
+        let allocation = self
+            .allocation
+            .solve(&wrench, &self.levers, &self.contact)?;
         // 4. Eq. (5) on the actuated columns.
         let c = &mut self.command;
         if s.gravity_compensation {
@@ -451,7 +466,9 @@ impl WholeBodyController {
             let gains = if self.contact[i] { &s.stance } else { &s.swing };
             let r = &reference.feet[i];
             let impedance = gains.stiffness.component_mul(&(r.position - c.feet[i]))
-                + gains.damping.component_mul(&(r.velocity - self.velocities[i]));
+                + gains
+                    .damping
+                    .component_mul(&(r.velocity - self.velocities[i]));
             let push = -self.allocation.forces()[i];
             for (n, &col) in self.support[i].iter().enumerate() {
                 if col < 6 {

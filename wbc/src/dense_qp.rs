@@ -369,10 +369,11 @@ impl DenseQp {
     fn factor(&mut self) -> bool {
         let n = self.n;
         let j = &mut self.j[..n * n];
-        let identity = self.h[..n * n]
-            .chunks_exact(n)
-            .enumerate()
-            .all(|(i, row)| row.iter().enumerate().all(|(c, &v)| v == f64::from(u8::from(c == i))));
+        let identity = self.h[..n * n].chunks_exact(n).enumerate().all(|(i, row)| {
+            row.iter()
+                .enumerate()
+                .all(|(c, &v)| v == f64::from(u8::from(c == i)))
+        });
         j.fill(0.0);
         if identity {
             for i in 0..n {

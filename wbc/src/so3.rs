@@ -10,7 +10,10 @@ use nalgebra::{UnitQuaternion, Vector3};
 /// `log(R_ref Rᵀ)` of two unit quaternions (world axes, rad): the rotation vector of
 /// `q_ref q⁻¹`, taken on the shorter arc (`w >= 0`), so its norm is at most π.
 #[must_use]
-pub fn orientation_error(reference: &UnitQuaternion<f64>, measured: &UnitQuaternion<f64>) -> Vector3<f64> {
+pub fn orientation_error(
+    reference: &UnitQuaternion<f64>,
+    measured: &UnitQuaternion<f64>,
+) -> Vector3<f64> {
     let dq = reference * measured.inverse();
     quaternion_log(&dq)
 }

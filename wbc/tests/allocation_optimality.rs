@@ -68,7 +68,12 @@ fn matrices(levers: &[Vector3<f64>], contact: &[bool]) -> (DMatrix<f64>, DMatrix
         }
         let skew = nalgebra::Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0);
         g.view_mut((3, 3 * k), (3, 3)).copy_from(&skew);
-        let rows = [[-1.0, 0.0, mu], [1.0, 0.0, mu], [0.0, -1.0, mu], [0.0, 1.0, mu]];
+        let rows = [
+            [-1.0, 0.0, mu],
+            [1.0, 0.0, mu],
+            [0.0, -1.0, mu],
+            [0.0, 1.0, mu],
+        ];
         for (j, row) in rows.iter().enumerate() {
             for a in 0..3 {
                 c[(4 * k + j, 3 * k + a)] = row[a];
@@ -87,7 +92,12 @@ fn stacked(alloc: &ForceAllocation, feet: &[usize]) -> DVector<f64> {
 
 /// Checks the KKT conditions of the exact stage with the multipliers the solver reports,
 /// returning the largest violation (relative to the data's scale).
-fn exact_kkt(alloc: &ForceAllocation, w: &Vector6<f64>, levers: &[Vector3<f64>], contact: &[bool]) -> f64 {
+fn exact_kkt(
+    alloc: &ForceAllocation,
+    w: &Vector6<f64>,
+    levers: &[Vector3<f64>],
+    contact: &[bool],
+) -> f64 {
     let (g, c, feet) = matrices(levers, contact);
     let f = stacked(alloc, &feet);
     let nu = DVector::from_column_slice(alloc.equality_multipliers().as_slice());
@@ -98,7 +108,10 @@ fn exact_kkt(alloc: &ForceAllocation, w: &Vector6<f64>, levers: &[Vector3<f64>],
     let s = &c * &f;
     let mut worst = stationarity.max(equality);
     for j in 0..s.len() {
-        worst = worst.max((-s[j]).max(0.0)).max((-mu[j]).max(0.0)).max((mu[j] * s[j]).abs());
+        worst = worst
+            .max((-s[j]).max(0.0))
+            .max((-mu[j]).max(0.0))
+            .max((mu[j] * s[j]).abs());
     }
     worst / scale
 }
@@ -110,7 +123,12 @@ fn weights(s: &AllocationSettings) -> DVector<f64> {
 
 /// The KKT conditions of the relaxed stage: `F + GᵀD(GF − W) = Cᵀλ`, `λ >= 0`, `CF >= 0`,
 /// complementarity.
-fn relaxed_kkt(alloc: &ForceAllocation, w: &Vector6<f64>, levers: &[Vector3<f64>], contact: &[bool]) -> f64 {
+fn relaxed_kkt(
+    alloc: &ForceAllocation,
+    w: &Vector6<f64>,
+    levers: &[Vector3<f64>],
+    contact: &[bool],
+) -> f64 {
     let (g, c, feet) = matrices(levers, contact);
     let f = stacked(alloc, &feet);
     let d = DMatrix::from_diagonal(&weights(alloc.settings()));
@@ -122,7 +140,10 @@ fn relaxed_kkt(alloc: &ForceAllocation, w: &Vector6<f64>, levers: &[Vector3<f64>
     let s = &c * &f;
     let mut worst = stationarity;
     for j in 0..s.len() {
-        worst = worst.max((-s[j]).max(0.0)).max((-mu[j]).max(0.0)).max((mu[j] * s[j]).abs());
+        worst = worst
+            .max((-s[j]).max(0.0))
+            .max((-mu[j]).max(0.0))
+            .max((mu[j] * s[j]).abs());
     }
     worst / scale
 }
@@ -173,19 +194,32 @@ fn feasible_wrench_exact(seed: u64, worst: &mut Worst) {
     let kkt = exact_kkt(&alloc, &w, &r, &contact);
     worst.kkt = worst.kkt.max(kkt);
     assert!(kkt <= 1e-11, "seed {seed}: KKT violation {kkt}");
-    let norm = |f: &[Vector3<f64>]| (0..4).filter(|&i| contact[i]).map(|i| f[i].norm_squared()).sum::<f64>();
+    let norm = |f: &[Vector3<f64>]| {
+        (0..4)
+            .filter(|&i| contact[i])
+            .map(|i| f[i].norm_squared())
+            .sum::<f64>()
+    };
     assert!(norm(alloc.forces()) <= norm(&made) * (1.0 + 1e-12));
-    for i in 0..4 {
-        if !contact[i] {
-            assert_eq!(alloc.forces()[i], Vector3::zeros());
+    for (force, in_contact) in alloc.forces().iter().zip(&contact) {
+        if !in_contact {
+            assert_eq!(*force, Vector3::zeros());
         }
     }
     let mut clarabel = ClarabelAllocation::new(4, settings()).unwrap();
-    assert_eq!(clarabel.solve(&w, &r, &contact).unwrap(), AllocationStatus::Exact);
+    assert_eq!(
+        clarabel.solve(&w, &r, &contact).unwrap(),
+        AllocationStatus::Exact
+    );
     for i in 0..4 {
         let d = (clarabel.forces()[i] - alloc.forces()[i]).amax();
         worst.clarabel_force = worst.clarabel_force.max(d / (1.0 + w.amax()));
-        assert!(d <= 1e-6 * (1.0 + w.amax()), "foot {i}: dense {} clarabel {}", alloc.forces()[i], clarabel.forces()[i]);
+        assert!(
+            d <= 1e-6 * (1.0 + w.amax()),
+            "foot {i}: dense {} clarabel {}",
+            alloc.forces()[i],
+            clarabel.forces()[i]
+        );
     }
 }
 
@@ -234,7 +268,10 @@ fn infeasible_wrench_relaxed(seed: u64, kind: usize, worst: &mut Worst) {
     // an interior-point method resolves the forces along the directions that change only
     // ‖F‖² coarsely: compare objectives tightly, forces loosely.
     let mut clarabel = ClarabelAllocation::new(4, settings()).unwrap();
-    assert_eq!(clarabel.solve(&w, &r, &contact).unwrap(), AllocationStatus::Relaxed);
+    assert_eq!(
+        clarabel.solve(&w, &r, &contact).unwrap(),
+        AllocationStatus::Relaxed
+    );
     let cost = |f: &[Vector3<f64>]| {
         let eta = w - wrench_of(f, &r, &contact);
         f.iter().map(|x| x.norm_squared()).sum::<f64>() + weighted(&eta)
@@ -246,7 +283,10 @@ fn infeasible_wrench_relaxed(seed: u64, kind: usize, worst: &mut Worst) {
     let rel = (jd - jc).abs() / jd.max(1.0);
     worst.clarabel_cost = worst.clarabel_cost.max(rel);
     worst.dense_above = worst.dense_above.max((jd - jc) / jd.max(1.0));
-    assert!(jd <= jc * (1.0 + 1e-8), "seed {seed}: dense cost {jd} above Clarabel's {jc}");
+    assert!(
+        jd <= jc * (1.0 + 1e-8),
+        "seed {seed}: dense cost {jd} above Clarabel's {jc}"
+    );
     assert!(rel <= 1e-6, "seed {seed}: costs {jd} vs {jc}");
     // Forces along directions that leave G F unchanged cost only ‖F‖², 1e5–1e6 times less than
     // the slack: Clarabel stops with them off by up to a newton there (the dense solution's
@@ -268,7 +308,10 @@ fn feasible_wrenches_are_allocated_exactly() {
         "400 feasible wrenches ({} in closed form, {} by the QP): max |GF − W|/(1+|W|) {:.1e}, max KKT residual {:.1e}, max |F − F_clarabel|/(1+|W|) {:.1e}",
         worst.closed_form, worst.by_qp, worst.equality, worst.kkt, worst.clarabel_force
     );
-    assert!(worst.closed_form > 20 && worst.by_qp > 20, "both paths exercised");
+    assert!(
+        worst.closed_form > 20 && worst.by_qp > 20,
+        "both paths exercised"
+    );
 }
 
 #[test]
@@ -282,7 +325,12 @@ fn infeasible_wrenches_get_a_bounded_slack() {
     }
     println!(
         "400 infeasible wrenches: weighted slack / weighted wrench in [{:.3}, {:.3}], max KKT residual {:.1e}, max relative cost gap to Clarabel {:.1e} (dense above Clarabel by at most {:.1e}), max |G F − G F_clarabel|/(1+|W|) {:.1e}",
-        worst.min_slack_ratio, worst.max_slack_ratio, worst.kkt, worst.clarabel_cost, worst.dense_above, worst.clarabel_force
+        worst.min_slack_ratio,
+        worst.max_slack_ratio,
+        worst.kkt,
+        worst.clarabel_cost,
+        worst.dense_above,
+        worst.clarabel_force
     );
 }
 
@@ -291,7 +339,10 @@ fn no_contact_gives_zero_forces_and_the_whole_wrench_as_slack() {
     let mut alloc = ForceAllocation::new(4, settings()).unwrap();
     let w = Vector6::new(1.0, 2.0, 24.5, 0.1, 0.2, 0.3);
     let r = [Vector3::new(0.2, 0.17, -0.2); 4];
-    assert_eq!(alloc.solve(&w, &r, &[false; 4]).unwrap(), AllocationStatus::NoContact);
+    assert_eq!(
+        alloc.solve(&w, &r, &[false; 4]).unwrap(),
+        AllocationStatus::NoContact
+    );
     assert!(alloc.forces().iter().all(|f| *f == Vector3::zeros()));
     assert_eq!(*alloc.slack(), w);
 }
@@ -308,7 +359,10 @@ fn standing_weight_is_shared_equally() {
     ];
     let mg = 2.50000279 * 9.81;
     let w = Vector6::new(0.0, 0.0, mg, 0.0, 0.0, 0.0);
-    assert_eq!(alloc.solve(&w, &r, &[true; 4]).unwrap(), AllocationStatus::Exact);
+    assert_eq!(
+        alloc.solve(&w, &r, &[true; 4]).unwrap(),
+        AllocationStatus::Exact
+    );
     for f in alloc.forces() {
         assert!((f - Vector3::new(0.0, 0.0, mg / 4.0)).norm() < 1e-12, "{f}");
     }

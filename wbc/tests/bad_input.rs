@@ -38,10 +38,16 @@ fn wrong_sizes_are_errors_and_change_nothing() {
         wbc.tick(&q, &[0.0; 17], &reference).map(|_| ()),
         wbc.tick(&q, &[0.0; 18], &short).map(|_| ()),
     ] {
-        assert!(matches!(result, Err(WbcError::DimensionMismatch { .. })), "{result:?}");
+        assert!(
+            matches!(result, Err(WbcError::DimensionMismatch { .. })),
+            "{result:?}"
+        );
     }
     assert_eq!(*wbc.command(), before);
-    assert!(matches!(wbc.hold_reference(&q[..5]), Err(WbcError::DimensionMismatch { .. })));
+    assert!(matches!(
+        wbc.hold_reference(&q[..5]),
+        Err(WbcError::DimensionMismatch { .. })
+    ));
 }
 
 #[test]
@@ -69,13 +75,20 @@ fn non_finite_measurements_give_the_safe_damping() {
         assert_eq!(c.status, ControlStatus::NonFiniteMeasurement);
         assert_eq!(c.allocation, AllocationStatus::Skipped);
         for (j, t) in c.torques.iter().enumerate() {
-            let expected = if v[6 + j].is_finite() { -d * v[6 + j] } else { 0.0 };
+            let expected = if v[6 + j].is_finite() {
+                -d * v[6 + j]
+            } else {
+                0.0
+            };
             assert_eq!(*t, expected);
         }
         assert!(within_limits(&wbc));
     }
     // A valid tick after them is a normal tick again.
-    assert_eq!(wbc.tick(&q0, &[0.0; 18], &reference).unwrap().status, ControlStatus::Ok);
+    assert_eq!(
+        wbc.tick(&q0, &[0.0; 18], &reference).unwrap().status,
+        ControlStatus::Ok
+    );
 }
 
 #[test]
@@ -138,11 +151,17 @@ fn bad_settings_and_models_are_rejected() {
     s.centroidal.kc.x = -1.0;
     assert!(matches!(
         WholeBodyController::solo12(s),
-        Err(WbcError::InvalidSetting { name: "centroidal.kc", .. })
+        Err(WbcError::InvalidSetting {
+            name: "centroidal.kc",
+            ..
+        })
     ));
     let mut s = WbcSettings::default();
     s.swing.damping.z = f64::NAN;
-    assert!(matches!(WholeBodyController::solo12(s), Err(WbcError::InvalidSetting { .. })));
+    assert!(matches!(
+        WholeBodyController::solo12(s),
+        Err(WbcError::InvalidSetting { .. })
+    ));
     for friction in [0.0, -0.5, f64::INFINITY] {
         let s = WbcSettings {
             allocation: AllocationSettings {
@@ -153,7 +172,10 @@ fn bad_settings_and_models_are_rejected() {
         };
         assert!(matches!(
             WholeBodyController::solo12(s),
-            Err(WbcError::InvalidSetting { name: "allocation.friction", .. })
+            Err(WbcError::InvalidSetting {
+                name: "allocation.friction",
+                ..
+            })
         ));
     }
     let s = WbcSettings {
@@ -218,9 +240,15 @@ fn sampler_rejects_mismatched_plans() {
         Err(WbcError::UnknownEffector { .. })
     ));
     let mut r = sampler.empty_reference();
-    assert!(matches!(sampler.sample(f64::NAN, &mut r), Err(WbcError::NonFinite { .. })));
+    assert!(matches!(
+        sampler.sample(f64::NAN, &mut r),
+        Err(WbcError::NonFinite { .. })
+    ));
     r.feet.pop();
-    assert!(matches!(sampler.sample(0.5, &mut r), Err(WbcError::DimensionMismatch { .. })));
+    assert!(matches!(
+        sampler.sample(0.5, &mut r),
+        Err(WbcError::DimensionMismatch { .. })
+    ));
 }
 
 /// A controller and the grounded standing pose, built once for the property below.

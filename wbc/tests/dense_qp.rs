@@ -5,7 +5,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
@@ -143,7 +145,8 @@ proptest! {
 fn unconstrained_minimum() {
     let mut qp = DenseQp::new(3, 0);
     qp.resize(3, 0, 0).unwrap();
-    qp.hessian_mut().copy_from_slice(&[4.0, 1.0, 0.0, 1.0, 3.0, 0.0, 0.0, 0.0, 2.0]);
+    qp.hessian_mut()
+        .copy_from_slice(&[4.0, 1.0, 0.0, 1.0, 3.0, 0.0, 0.0, 0.0, 2.0]);
     qp.gradient_mut().copy_from_slice(&[1.0, -2.0, 4.0]);
     assert_eq!(qp.solve(), QpStatus::Optimal);
     let h = nalgebra::Matrix3::new(4.0, 1.0, 0.0, 1.0, 3.0, 0.0, 0.0, 0.0, 2.0);
@@ -170,7 +173,8 @@ fn inequality_against_equality_is_infeasible() {
     let mut qp = DenseQp::new(2, 3);
     qp.resize(2, 1, 2).unwrap();
     qp.hessian_mut().copy_from_slice(&[1.0, 0.0, 0.0, 1.0]);
-    qp.normals_mut().copy_from_slice(&[1.0, 1.0, 1.0, 0.0, 0.0, 1.0]);
+    qp.normals_mut()
+        .copy_from_slice(&[1.0, 1.0, 1.0, 0.0, 0.0, 1.0]);
     qp.bounds_mut().copy_from_slice(&[0.0, 1.0, 0.0]);
     assert_eq!(qp.solve(), QpStatus::Infeasible);
 }
@@ -199,7 +203,11 @@ fn degenerate_active_set_at_a_vertex() {
     qp.normals_mut()
         .copy_from_slice(&[-1.0, 0.5, 1.0, 0.5, -1.0, 0.6, 1.0, 0.6]);
     assert_eq!(qp.solve(), QpStatus::Optimal);
-    assert!(qp.solution().iter().all(|x| x.abs() < 1e-12), "{:?}", qp.solution());
+    assert!(
+        qp.solution().iter().all(|x| x.abs() < 1e-12),
+        "{:?}",
+        qp.solution()
+    );
 }
 
 #[test]
@@ -214,11 +222,19 @@ fn ill_posed_data() {
     assert!(qp.solution().iter().all(|x| x.is_finite()));
     assert!(matches!(
         qp.resize(3, 0, 0),
-        Err(WbcError::Capacity { capacity: 2, actual: 3, .. })
+        Err(WbcError::Capacity {
+            capacity: 2,
+            actual: 3,
+            ..
+        })
     ));
     assert!(matches!(
         qp.resize(2, 1, 1),
-        Err(WbcError::Capacity { capacity: 1, actual: 2, .. })
+        Err(WbcError::Capacity {
+            capacity: 1,
+            actual: 2,
+            ..
+        })
     ));
 }
 

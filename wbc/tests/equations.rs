@@ -19,7 +19,14 @@ fn rotation(q: &[f64]) -> UnitQuaternion<f64> {
 
 /// Position of the material point that sits `offset` (world) from foot `f`'s frame at `q0`,
 /// at configuration `q`.
-fn material_point(solo: &Solo12, data: &mut Data, q0: &[f64], q: &[f64], f: usize, offset: &Vector3<f64>) -> Vector3<f64> {
+fn material_point(
+    solo: &Solo12,
+    data: &mut Data,
+    q0: &[f64],
+    q: &[f64],
+    f: usize,
+    offset: &Vector3<f64>,
+) -> Vector3<f64> {
     let kin = forward_kinematics(&solo.model, data, q0).unwrap();
     let r0 = kin.frame_placement(solo.feet[f]).unwrap().rotation;
     let local = r0.transpose() * offset;
@@ -29,7 +36,13 @@ fn material_point(solo: &Solo12, data: &mut Data, q0: &[f64], q: &[f64], f: usiz
 }
 
 /// 3 × nv Jacobian of that material point by central differences through `integrate`.
-fn fd_jacobian(solo: &Solo12, data: &mut Data, q: &[f64], f: usize, offset: &Vector3<f64>) -> Matrix3xX<f64> {
+fn fd_jacobian(
+    solo: &Solo12,
+    data: &mut Data,
+    q: &[f64],
+    f: usize,
+    offset: &Vector3<f64>,
+) -> Matrix3xX<f64> {
     let nv = solo.model.nv();
     let h = 1e-6;
     let mut j = Matrix3xX::zeros(nv);
@@ -67,7 +80,9 @@ fn eq3_and_eq5_as_written() {
         }
         let mut q = vec![0.0; 19];
         integrate(&solo.model, &q0, &dq, &mut q).unwrap();
-        let v: Vec<f64> = (0..18).map(|k| if k < 6 { r(0.05) } else { r(1.0) }).collect();
+        let v: Vec<f64> = (0..18)
+            .map(|k| if k < 6 { r(0.05) } else { r(1.0) })
+            .collect();
         let mut reference = wbc.hold_reference(&q0).unwrap();
         reference.com += Vector3::new(r(0.01), r(0.01), r(0.01));
         reference.linear_momentum = Vector3::new(r(0.2), r(0.2), r(0.2));
@@ -93,7 +108,10 @@ fn eq3_and_eq5_as_written() {
         ccrba(&solo.model, &mut data, &q, &v).unwrap();
         let com = *data.com();
         let h = *data.centroidal_momentum();
-        let (l, k) = (h.fixed_rows::<3>(0).into_owned(), h.fixed_rows::<3>(3).into_owned());
+        let (l, k) = (
+            h.fixed_rows::<3>(0).into_owned(),
+            h.fixed_rows::<3>(3).into_owned(),
+        );
         let e_rot = (reference.base_orientation * rotation(&q).inverse()).scaled_axis();
         let g = &settings.centroidal;
         let force = reference.wrench.force
@@ -102,11 +120,19 @@ fn eq3_and_eq5_as_written() {
         let moment = reference.wrench.moment
             + g.kb.component_mul(&e_rot)
             + g.db.component_mul(&(reference.angular_momentum - k));
-        let dw = (c.desired_wrench.force - force).amax().max((c.desired_wrench.moment - moment).amax());
+        let dw = (c.desired_wrench.force - force)
+            .amax()
+            .max((c.desired_wrench.moment - moment).amax());
         worst[0] = worst[0].max(dw);
 
         // Eq. (5), with finite-difference Jacobians.
-        let mut tau = DMatrix::from_column_slice(18, 1, generalized_gravity(&solo.model, &mut data, &q).unwrap().as_slice());
+        let mut tau = DMatrix::from_column_slice(
+            18,
+            1,
+            generalized_gravity(&solo.model, &mut data, &q)
+                .unwrap()
+                .as_slice(),
+        );
         let vv = nalgebra::DVector::from_column_slice(&v);
         let rho = Vector3::new(0.0, 0.0, -settings.contact_offset);
         for f in 0..4 {
@@ -115,9 +141,17 @@ fn eq3_and_eq5_as_written() {
             let kin = forward_kinematics(&solo.model, &mut data, &q).unwrap();
             let p = kin.frame_placement(solo.feet[f]).unwrap().translation;
             let pd = &jf * &vv;
-            let gains = if reference.feet[f].in_contact { &settings.stance } else { &settings.swing };
-            let imp = gains.stiffness.component_mul(&(reference.feet[f].position - p))
-                + gains.damping.component_mul(&(reference.feet[f].velocity - pd));
+            let gains = if reference.feet[f].in_contact {
+                &settings.stance
+            } else {
+                &settings.swing
+            };
+            let imp = gains
+                .stiffness
+                .component_mul(&(reference.feet[f].position - p))
+                + gains
+                    .damping
+                    .component_mul(&(reference.feet[f].velocity - pd));
             tau += jc.transpose() * (-c.forces[f]) + jf.transpose() * imp;
             worst[2] = worst[2].max((c.feet[f] - p).amax());
         }

@@ -81,7 +81,12 @@ fn tick_sampler_and_metrics_do_not_allocate() {
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     println!("outcomes exercised: {seen:?}");
-    assert_eq!(after - before, 0, "{} allocations in 600 ticks", after - before);
+    assert_eq!(
+        after - before,
+        0,
+        "{} allocations in 600 ticks",
+        after - before
+    );
     for needed in [
         (ControlStatus::Ok, AllocationStatus::Exact),
         (ControlStatus::Ok, AllocationStatus::Relaxed),
@@ -89,6 +94,9 @@ fn tick_sampler_and_metrics_do_not_allocate() {
     ] {
         assert!(seen.contains(&needed), "{needed:?} not exercised");
     }
-    assert!(seen.iter().any(|s| s.0 == ControlStatus::NonFiniteReference));
+    assert!(
+        seen.iter()
+            .any(|s| s.0 == ControlStatus::NonFiniteReference)
+    );
     assert!(metrics.summary().ticks > 0);
 }

@@ -35,13 +35,19 @@ fn grid_samples_are_reproduced() {
         assert!((r.linear_momentum - s.linear_momentum).norm() < 1e-12);
         assert!((r.angular_momentum - s.angular_momentum).norm() < 1e-12);
         let w = &plan.centroidal.wrenches()[(i + 1).min(n - 1)];
-        assert_eq!(r.wrench, *w, "sample {i}: the wrench of the interval [t_i, t_i+1)");
+        assert_eq!(
+            r.wrench, *w,
+            "sample {i}: the wrench of the interval [t_i, t_i+1)"
+        );
         let q = plan.whole_body.q(i).unwrap();
         let kin = forward_kinematics(&solo.model, &mut data, q).unwrap();
         for (f, foot) in r.feet.iter().enumerate() {
             let p = kin.frame_placement(solo.feet[f]).unwrap().translation;
             assert!((foot.position - p).norm() < 1e-12, "sample {i} foot {f}");
-            let e = plan.contacts.effector_index(solo12_model::solo12::FOOT_FRAMES[f]).unwrap();
+            let e = plan
+                .contacts
+                .effector_index(solo12_model::solo12::FOOT_FRAMES[f])
+                .unwrap();
             assert_eq!(foot.in_contact, plan.contacts.is_in_contact(e, t));
         }
         let quat = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
@@ -64,7 +70,9 @@ fn between_samples_the_reference_interpolates() {
         for s in [0.1, 0.5, 0.83] {
             sampler.sample(ti + s * dt, &mut r).unwrap();
             assert!((r.com - a.com.lerp(&b.com, s)).norm() < 1e-12);
-            assert!((r.linear_momentum - a.linear_momentum.lerp(&b.linear_momentum, s)).norm() < 1e-12);
+            assert!(
+                (r.linear_momentum - a.linear_momentum.lerp(&b.linear_momentum, s)).norm() < 1e-12
+            );
             assert_eq!(r.wrench, a.wrench, "the wrench holds over the interval");
             for f in 0..4 {
                 let pa = a.feet[f].position;

@@ -49,8 +49,10 @@ fn log_inverts_exp_at_every_angle() {
 fn error_turns_the_measurement_into_the_reference() {
     let mut rng = ChaCha8Rng::seed_from_u64(2);
     for _ in 0..500 {
-        let r = UnitQuaternion::from_scaled_axis(random_unit(&mut rng) * rng.random_range(0.0..3.0));
-        let r_ref = UnitQuaternion::from_scaled_axis(random_unit(&mut rng) * rng.random_range(0.0..3.0));
+        let r =
+            UnitQuaternion::from_scaled_axis(random_unit(&mut rng) * rng.random_range(0.0..3.0));
+        let r_ref =
+            UnitQuaternion::from_scaled_axis(random_unit(&mut rng) * rng.random_range(0.0..3.0));
         let e = orientation_error(&r_ref, &r);
         let rebuilt = UnitQuaternion::from_scaled_axis(e) * r;
         assert!(rebuilt.angle_to(&r_ref) < 1e-12);
@@ -81,5 +83,13 @@ fn tilt_is_the_angle_of_the_z_axis() {
     assert!(tilt(&UnitQuaternion::from_euler_angles(0.0, 0.0, 2.0)).abs() < 1e-15);
     assert!((tilt(&UnitQuaternion::from_euler_angles(0.3, 0.0, 1.0)) - 0.3).abs() < 1e-12);
     assert!((tilt(&UnitQuaternion::from_euler_angles(0.0, -0.7, 0.0)) - 0.7).abs() < 1e-12);
-    assert!((tilt(&UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0)) - std::f64::consts::PI).abs() < 1e-12);
+    assert!(
+        (tilt(&UnitQuaternion::from_euler_angles(
+            std::f64::consts::PI,
+            0.0,
+            0.0
+        )) - std::f64::consts::PI)
+            .abs()
+            < 1e-12
+    );
 }

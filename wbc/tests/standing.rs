@@ -55,7 +55,8 @@ fn stand(
         if let Some((at, force)) = push
             && k == (at / sim.period()).round() as usize
         {
-            sim.apply_base_wrench(&BaseWrench::force(force, 0.2)).unwrap();
+            sim.apply_base_wrench(&BaseWrench::force(force, 0.2))
+                .unwrap();
         }
         let command = wbc.tick(sim.q(), sim.v(), &reference).unwrap();
         out.metrics.push_command(t, command);
@@ -125,7 +126,11 @@ fn standing_ten_seconds_rust() {
     let s = stand(&mut sim, WbcSettings::default(), &q0, 10.0, None);
     report("standing 10 s", "rust", &s);
     check_standing(&s);
-    assert!(s.force_mismatch < 1e-3, "simulator forces differ by {}", s.force_mismatch);
+    assert!(
+        s.force_mismatch < 1e-3,
+        "simulator forces differ by {}",
+        s.force_mismatch
+    );
 }
 
 #[test]
@@ -134,14 +139,30 @@ fn drop_and_push_recover_rust() {
     // 3 N sideways push acts for 0.2 s. Within 1 s of each the CoM is back within 1 mm.
     let solo = Solo12::new().unwrap();
     let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
-    let s = stand(&mut sim, WbcSettings::default(), solo.standing.as_slice(), 4.0, Some((2.0, Vector3::new(0.0, 3.0, 0.0))));
+    let s = stand(
+        &mut sim,
+        WbcSettings::default(),
+        solo.standing.as_slice(),
+        4.0,
+        Some((2.0, Vector3::new(0.0, 3.0, 0.0))),
+    );
     report("drop + push", "rust", &s);
     check_drop_and_push(&s, "rust");
 }
 
 fn check_drop_and_push(s: &Standing, backend: &str) {
-    let drop = s.metrics.samples().iter().take(1000).map(|x| x.com_error).fold(0.0, f64::max);
-    let (settled, push, recovered) = (worst_after(s, 1.0).min(f64::INFINITY), worst_after(s, 2.0), worst_after(s, 3.2));
+    let drop = s
+        .metrics
+        .samples()
+        .iter()
+        .take(1000)
+        .map(|x| x.com_error)
+        .fold(0.0, f64::max);
+    let (settled, push, recovered) = (
+        worst_after(s, 1.0).min(f64::INFINITY),
+        worst_after(s, 2.0),
+        worst_after(s, 3.2),
+    );
     let before_push = s
         .metrics
         .samples()
@@ -174,7 +195,10 @@ fn gravity_compensation_keeps_the_com_on_target() {
     report("standing without gravity compensation", "rust", &s);
     let settled = s.metrics.samples().last().unwrap().com_error;
     println!("without gravity compensation the CoM settles {settled:.2e} m off");
-    assert!(settled > 1e-3, "expected a bias of millimetres, got {settled}");
+    assert!(
+        settled > 1e-3,
+        "expected a bias of millimetres, got {settled}"
+    );
 }
 
 #[cfg(feature = "mujoco")]
@@ -191,14 +215,24 @@ mod mujoco {
         report("standing 10 s", "mujoco", &s);
         check_standing(&s);
         // MuJoCo's contact is soft: its forces match to the creep of a regularised solver.
-        assert!(s.force_mismatch < 0.1, "simulator forces differ by {}", s.force_mismatch);
+        assert!(
+            s.force_mismatch < 0.1,
+            "simulator forces differ by {}",
+            s.force_mismatch
+        );
     }
 
     #[test]
     fn drop_and_push_recover_mujoco() {
         let solo = Solo12::new().unwrap();
         let mut sim = MujocoSim::solo12(MujocoSettings::default()).unwrap();
-        let s = stand(&mut sim, WbcSettings::default(), solo.standing.as_slice(), 4.0, Some((2.0, Vector3::new(0.0, 3.0, 0.0))));
+        let s = stand(
+            &mut sim,
+            WbcSettings::default(),
+            solo.standing.as_slice(),
+            4.0,
+            Some((2.0, Vector3::new(0.0, 3.0, 0.0))),
+        );
         report("drop + push", "mujoco", &s);
         check_drop_and_push(&s, "mujoco");
     }

@@ -30,7 +30,11 @@ fn track(sim: &mut dyn Simulator, plan: &common::plans::Plan, name: &str, bounds
     assert_eq!(run.not_ok, 0);
     assert_eq!(run.sim_not_ok, 0);
     assert!(run.max_torque <= 2.7);
-    assert!(s.max_com_error < bounds.com, "max CoM error {}", s.max_com_error);
+    assert!(
+        s.max_com_error < bounds.com,
+        "max CoM error {}",
+        s.max_com_error
+    );
     assert!(
         s.max_orientation_error < bounds.orientation,
         "max orientation error {}",

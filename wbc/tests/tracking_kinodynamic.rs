@@ -22,7 +22,9 @@ use centroidal_dynamics::gait::{
     WalkSettings,
 };
 use diff_ik::{DiffIk, IkSettings};
-use kinodynamic_opt::{KinodynamicOptimizer, KinodynamicPlan, MotionDescription, SOLO12_MASS, solo12_reach_limits};
+use kinodynamic_opt::{
+    KinodynamicOptimizer, KinodynamicPlan, MotionDescription, SOLO12_MASS, solo12_reach_limits,
+};
 use legged_sim::{RustSettings, RustSim, Simulator};
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
@@ -71,7 +73,11 @@ fn walk_plan() -> &'static KinodynamicPlan {
     static PLAN: OnceLock<KinodynamicPlan> = OnceLock::new();
     PLAN.get_or_init(|| {
         let walk = StaticWalk::new(WalkSettings::default(), Footholds::solo12()).unwrap();
-        optimize(&walk.plan(&GroundPose::origin(), &directions(1, 10)).unwrap())
+        optimize(
+            &walk
+                .plan(&GroundPose::origin(), &directions(1, 10))
+                .unwrap(),
+        )
     })
 }
 
@@ -111,7 +117,11 @@ fn track(sim: &mut dyn Simulator, plan: &KinodynamicPlan, name: &str) -> common:
 #[test]
 fn kinodynamic_walk_10_cycles_rust() {
     let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
-    let run = track(&mut sim, walk_plan(), "kinodynamic-opt static walk, 10 cycles");
+    let run = track(
+        &mut sim,
+        walk_plan(),
+        "kinodynamic-opt static walk, 10 cycles",
+    );
     assert!(run.summary().max_com_error < 0.01);
 }
 
@@ -136,7 +146,11 @@ mod mujoco {
     #[test]
     fn kinodynamic_walk_10_cycles_mujoco() {
         let mut sim = MujocoSim::solo12(MujocoSettings::default()).unwrap();
-        let run = track(&mut sim, walk_plan(), "kinodynamic-opt static walk, 10 cycles");
+        let run = track(
+            &mut sim,
+            walk_plan(),
+            "kinodynamic-opt static walk, 10 cycles",
+        );
         assert!(run.summary().max_com_error < 0.01);
     }
 

@@ -45,7 +45,8 @@ impl Quintic {
         t: f64,
     ) -> Self {
         let d = p1 - p0;
-        let c3 = (d * 20.0 - (v1 * 8.0 + v0 * 12.0) * t - (a0 * 3.0 - a1) * t * t) / (2.0 * t.powi(3));
+        let c3 =
+            (d * 20.0 - (v1 * 8.0 + v0 * 12.0) * t - (a0 * 3.0 - a1) * t * t) / (2.0 * t.powi(3));
         let c4 = (d * -30.0 + (v1 * 14.0 + v0 * 16.0) * t + (a0 * 3.0 - a1 * 2.0) * t * t)
             / (2.0 * t.powi(4));
         let c5 = (d * 12.0 - (v1 + v0) * 6.0 * t + (a1 - a0) * t * t) / (2.0 * t.powi(5));
@@ -73,8 +74,11 @@ impl Quintic {
 /// A CoM path: consecutive segments `(start time, duration, position function of the local
 /// time)`; before the first it holds the first segment's start, after the last its end.
 pub struct Path {
-    segments: Vec<(f64, f64, Box<dyn Fn(f64) -> Vector3<f64>>)>,
+    segments: Vec<(f64, f64, PositionAt)>,
 }
+
+/// A position as a function of a segment's local time.
+type PositionAt = Box<dyn Fn(f64) -> Vector3<f64>>;
 
 impl Path {
     fn new() -> Self {
@@ -109,7 +113,13 @@ fn solo_ik() -> DiffIk {
 
 /// Runs diff-ik over the CoM path and contact plan from `q0` at rest, and rebuilds the
 /// centroidal trajectory from what it achieved.
-fn make_plan(ik: &mut DiffIk, path: &Path, contacts: ContactPlan, q0: Vec<f64>, duration: f64) -> Plan {
+fn make_plan(
+    ik: &mut DiffIk,
+    path: &Path,
+    contacts: ContactPlan,
+    q0: Vec<f64>,
+    duration: f64,
+) -> Plan {
     let mass = ik.model().total_mass();
     let n = (duration / DT).round() as usize + 1;
     let mut states = Vec::with_capacity(n);
@@ -127,7 +137,8 @@ fn make_plan(ik: &mut DiffIk, path: &Path, contacts: ContactPlan, q0: Vec<f64>, 
             angular_momentum: Vector3::zeros(),
         });
     }
-    let reference = CentroidalTrajectory::new(0.0, DT, states, vec![Wrench::zero(); n], None).unwrap();
+    let reference =
+        CentroidalTrajectory::new(0.0, DT, states, vec![Wrench::zero(); n], None).unwrap();
     let v0 = vec![0.0; ik.nv()];
     let motion = ik.track(&reference, &contacts, &q0, &v0).unwrap();
     let achieved = motion.achieved;
@@ -248,7 +259,9 @@ pub fn jumps(q0: &[f64], count: usize, distance: f64, flight: f64) -> Plan {
         let p_to = Vector3::new(base.x + vx * push / 2.0, base.y, com0.z + up);
         let qp = Quintic::new(crouched, z, z, p_to, v_to, gv, push);
         path.push(push, move |tau| qp.at(tau));
-        path.push(flight, move |tau| p_to + v_to * tau + gv * (0.5 * tau * tau));
+        path.push(flight, move |tau| {
+            p_to + v_to * tau + gv * (0.5 * tau * tau)
+        });
         let p_td = p_to + Vector3::new(vx * flight, 0.0, 0.0);
         let v_td = Vector3::new(vx, 0.0, -vz);
         let p_low = Vector3::new(p_td.x + vx * absorb / 2.0, base.y, com0.z - land);
