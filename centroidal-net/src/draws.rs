@@ -93,7 +93,7 @@ enum Source {
         spares: Sender<Vec<f64>>,
     },
     Inline {
-        producer: Producer,
+        producer: Box<Producer>,
         spare: Option<Vec<f64>>,
     },
 }
@@ -115,7 +115,7 @@ impl Draws {
         let source = match spawned {
             Ok(_) => Source::Thread { items, spares },
             Err(_) => Source::Inline {
-                producer: fallback,
+                producer: Box::new(fallback),
                 spare: None,
             },
         };
@@ -151,5 +151,61 @@ fn produce(mut producer: Producer, items: &SyncSender<Draw>, spares: &Receiver<V
         if items.send(item).is_err() {
             return;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+    use rand::SeedableRng;
+
+    use super::*;
+
+    /// The stream handed over by the thread is the stream the training loop used to draw
+    /// inline: per epoch, shuffle the rows in place, then per batch and sample the variates.
+    #[test]
+    fn thread_hands_over_the_inline_stream() {
+        let (rows, batch, per_sample, epochs) = ((0..23).collect::<Vec<usize>>(), 5, 3, 4);
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let mut expected = Vec::new();
+        let mut order = rows.clone();
+        for _ in 0..epochs {
+            order.shuffle(&mut rng);
+            expected.push(order.iter().map(|&r| r as u64).collect::<Vec<_>>());
+            for chunk in order.chunks(batch) {
+                expected.push(
+                    (0..chunk.len() * per_sample)
+                        .map(|_| rng.sample::<f64, _>(StandardNormal).to_bits())
+                        .collect(),
+                );
+            }
+        }
+        let producer = Producer::new(
+            ChaCha8Rng::seed_from_u64(9),
+            rows,
+            batch,
+            per_sample,
+            epochs,
+        );
+        let got = std::thread::scope(|scope| {
+            let mut draws = Draws::start(scope, producer);
+            let mut got = Vec::new();
+            for _ in 0..expected.len() {
+                match draws.next().unwrap() {
+                    Draw::Order(o) => got.push(o.iter().map(|&r| r as u64).collect::<Vec<_>>()),
+                    Draw::Noise(n) => {
+                        got.push(n.iter().map(|v| v.to_bits()).collect());
+                        draws.recycle(n);
+                    }
+                }
+            }
+            assert!(
+                draws.next().is_err(),
+                "the stream ends after the last epoch"
+            );
+            got
+        });
+        assert_eq!(got, expected);
     }
 }

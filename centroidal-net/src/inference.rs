@@ -16,7 +16,7 @@ use crate::mlp::Mlp;
 use crate::scalar::Scalar;
 
 /// Reusable buffers for single-sample inference ([`Mlp::forward_one`]).
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Workspace<T: Scalar> {
     input_dim: usize,
     max_width: usize,
@@ -33,6 +33,41 @@ pub struct Workspace<T: Scalar> {
     packed_version: Option<u64>,
 }
 
+/// Number of `T` in a cache line.
+fn line<T>() -> usize {
+    (LINE_BYTES / size_of::<T>()).max(1)
+}
+
+/// Offset of the first cache-line-aligned element of `v`.
+fn aligned_start<T>(v: &[T]) -> usize {
+    v.as_ptr().align_offset(LINE_BYTES).min(line::<T>() - 1)
+}
+
+/// A copy whose packed weights are moved to the alignment of the new buffer, so that the
+/// copy is ready to use without repacking.
+impl<T: Scalar> Clone for Workspace<T> {
+    fn clone(&self) -> Self {
+        let mut packed = vec![T::zero_(); self.packed.len()];
+        let (from, to) = (
+            self.layer_start.first().copied().unwrap_or(0),
+            aligned_start(&packed),
+        );
+        let used = self.packed.len() - line::<T>();
+        packed[to..to + used].copy_from_slice(&self.packed[from..from + used]);
+        Workspace {
+            input_dim: self.input_dim,
+            max_width: self.max_width,
+            arch: self.arch,
+            lanes: self.lanes,
+            a: self.a.clone(),
+            b: self.b.clone(),
+            packed,
+            layer_start: self.layer_start.iter().map(|s| s - from + to).collect(),
+            packed_version: self.packed_version,
+        }
+    }
+}
+
 impl<T: Scalar> Workspace<T> {
     /// The instruction set detected when the workspace was built.
     pub(crate) fn arch(&self) -> Arch {
@@ -42,8 +77,7 @@ impl<T: Scalar> Workspace<T> {
     /// Packs `mlp`'s weights, 64-byte aligned, unless they already are. Allocation-free;
     /// errors if the buffers were sized for another shape.
     fn ensure_packed(&mut self, mlp: &Mlp<T>) -> Result<(), NetError> {
-        let line = (LINE_BYTES / size_of::<T>()).max(1);
-        let start = self.packed.as_ptr().align_offset(LINE_BYTES).min(line - 1);
+        let start = aligned_start(&self.packed);
         let aligned = self.layer_start.first() == Some(&start);
         if aligned && self.packed_version == Some(mlp.version()) {
             return Ok(());
@@ -84,7 +118,6 @@ impl<T: Scalar> Mlp<T> {
         let w = self.config().max_width();
         let arch = Arch::new();
         let lanes = T::lanes(arch);
-        let line = (LINE_BYTES / size_of::<T>()).max(1);
         let packed: usize = self
             .offsets()
             .iter()
@@ -97,7 +130,7 @@ impl<T: Scalar> Mlp<T> {
             lanes,
             a: vec![T::zero_(); w],
             b: vec![T::zero_(); w],
-            packed: vec![T::zero_(); packed + line],
+            packed: vec![T::zero_(); packed + line::<T>()],
             layer_start: Vec::with_capacity(self.offsets().len()),
             packed_version: None,
         };

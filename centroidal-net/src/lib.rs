@@ -16,7 +16,9 @@
 //! batch 256, 64 epochs, the L1 loss taken separately over the CoM, linear momentum, angular
 //! momentum and wrench groups (sum of the group means, on standardised outputs), Gaussian
 //! noise on the position/velocity inputs, a validation split, an indicatif progress bar and
-//! per-epoch losses; seeded (ChaCha8) and bit-for-bit deterministic on a given machine.
+//! per-epoch losses; seeded (ChaCha8) and bit-for-bit deterministic on a given machine (the
+//! shuffles and the noise are drawn ahead on a second thread, in the stream's order, so the
+//! products never wait for them).
 //!
 //! ## Why hand-written on faer, and why `f32`
 //!
@@ -30,11 +32,11 @@
 //! faer's GEMV at batch 1 (see the README's table). It is bound by how fast the weights
 //! arrive from L2, so the [`Workspace`] keeps them packed for it (8-row panels, cache-line
 //! aligned), repacking when the parameters change; the row-major form of the same kernel,
-//! with the same results bit for bit, is [`Scalar::dense`]. The network
-//! runs in `f32`: it halves the memory the first layer streams per inference (253 KB instead of
-//! 506 KB) and doubles the SIMD width; the f64 path measured about twice as slow. Everything is
-//! generic over [`Scalar`] (`f32`, `f64`), which is how the finite-difference gradient checks
-//! run in `f64`.
+//! with the same results bit for bit, is [`Scalar::dense`]. The network runs in `f32`: it
+//! halves the memory the first layer streams per inference (253 KB instead of 506 KB) and
+//! doubles the SIMD width; the f64 path measured about twice as slow. Everything is generic
+//! over [`Scalar`] (`f32`, `f64`), which is how the finite-difference gradient checks run in
+//! `f64`.
 //!
 //! # Feature layout
 //!
@@ -65,10 +67,9 @@
 //! features in the current pattern's frame (incrementally: within a pattern a step encodes
 //! only the newest state and the newest contact sample, the rest is kept from the previous
 //! step), standardise them into the network input, predict, move the prediction to world
-//! axes, and
-//! call a [`centroidal_dynamics::KinematicsStep`] (differential IK) towards it; it records the
-//! centroidal plan ([`centroidal_dynamics::CentroidalTrajectory`]) and the whole-body plan
-//! ([`centroidal_dynamics::WholeBodyTrajectory`]). A step allocates nothing.
+//! axes, and call a [`centroidal_dynamics::KinematicsStep`] (differential IK) towards it; it
+//! records the centroidal plan ([`centroidal_dynamics::CentroidalTrajectory`]) and the
+//! whole-body plan ([`centroidal_dynamics::WholeBodyTrajectory`]). A step allocates nothing.
 //!
 //! ```
 //! use centroidal_net::{CentroidalNet, Mlp, MlpConfig, Standardization};

@@ -9,8 +9,8 @@
 //! evaluates it once per grid instant at construction (a table from `t0 − 50·dt` to
 //! `t0 + (N + 50)·dt`, world frame); [`FeatureEncoder::encode`] then only transforms
 //! 101 × E rows into the current pattern's frame. After an effector's last lift-off there is
-//! no next contact: the
-//! encoder then uses the last contact's location and a time of 0 (a foot that stays up).
+//! no next contact: the encoder then uses the last contact's location and a time of 0 (a foot
+//! that stays up).
 //! Window samples before `t0` repeat the contacts at `t0` (the robot is taken to have stood
 //! as at `t0`, consistent with the history padding).
 //!
@@ -439,6 +439,7 @@ impl<T: Scalar> LearnedPlanner<T> {
         for r in rows {
             let slot = &mut cache.window[(r % WINDOW_SAMPLES) * re..][..re];
             self.encoder.contact_rows_local(&frame, r, slot)?;
+            check_finite_f64("features (contact window)", slot)?;
         }
         cache.valid_for = Some((pattern, i));
 
@@ -450,13 +451,13 @@ impl<T: Scalar> LearnedPlanner<T> {
             let src = &cache.history[k * sd..(k + 1) * sd];
             net.standardize_input(simd, s * sd, src, &mut x[s * sd..(s + 1) * sd])?;
         }
-        // Window sample w is row i + w, in slot (i + w) mod 101: slots from i mod 101 to the
-        // end, then from the start.
+        // Window sample w is row i + w, in slot (i + w) mod 101: the earlier samples fill the
+        // slots from i mod 101 to the end, the later ones those from the start.
         let c0 = l.contact_columns().start;
-        let (older, newer) = cache.window.split_at((i % WINDOW_SAMPLES) * re);
-        let mid = c0 + newer.len();
-        net.standardize_input(simd, c0, newer, &mut x[c0..mid])?;
-        net.standardize_input(simd, mid, older, &mut x[mid..mid + older.len()])?;
+        let (later, earlier) = cache.window.split_at((i % WINDOW_SAMPLES) * re);
+        let mid = c0 + earlier.len();
+        net.standardize_input(simd, c0, earlier, &mut x[c0..mid])?;
+        net.standardize_input(simd, mid, later, &mut x[mid..mid + later.len()])?;
         let flag = [if last { LAST_PATTERN_FLAG } else { 0.0 }];
         let fc = l.flag_column();
         net.standardize_input(simd, fc, &flag, &mut x[fc..fc + 1])?;

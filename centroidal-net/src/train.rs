@@ -6,6 +6,12 @@
 //! run single-threaded ([`faer::Par::Seq`]); reductions have a fixed order. Two runs with the
 //! same seed, data and settings give bit-identical weights on the same machine (faer picks
 //! its SIMD kernels by CPU, so another CPU may round differently).
+//!
+//! Cost: per step, the products (faer GEMMs), then the draws of the noise (a quarter of the
+//! time on one core), then gathering the shuffled rows from the dataset (bound by memory
+//! latency). The shuffles and the noise are therefore drawn ahead on a second thread, in the
+//! stream's order (module `draws`: the same values as drawn inline); the rows are gathered
+//! four at a time; elementwise loops (activations, Adam) are vectorized.
 
 use std::ops::Range;
 

@@ -1,5 +1,6 @@
 //! Hot paths allocate nothing after construction: single-sample inference of the paper's
-//! network and the learned planner's step (features + MLP + the frame transforms; the dummy
+//! network (also when the workspace has to repack the weights after a parameter change) and
+//! the learned planner's step (features + MLP + the frame transforms; the dummy
 //! kinematics step allocates nothing either). Proven with a counting global allocator; this
 //! file is its own test binary so no other test's allocations interfere.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -75,6 +76,19 @@ fn inference_and_planner_steps_do_not_allocate() {
     });
     r.unwrap();
     assert_eq!(n, 0, "single-sample inference allocated {n} times");
+
+    // Inference right after the parameters change: the workspace repacks its weights in place.
+    let mut mlp = net.mlp().clone();
+    let mut mws = mlp.workspace();
+    let xf: Vec<f32> = x.iter().map(|&v| v as f32).collect();
+    let mut yf = [0.0f32; 15];
+    mlp.params_mut()[0] += 1.0;
+    let (r, n) = count(|| mlp.forward_one(&mut mws, &xf, &mut yf));
+    r.unwrap();
+    assert_eq!(
+        n, 0,
+        "inference after a parameter change allocated {n} times"
+    );
 
     // Planner steps.
     let world = Isometry3::identity();

@@ -328,10 +328,18 @@ pub(crate) fn for_each_term(
             }
         }
     }
-    for vars in &l.vars {
-        for a in 0..3 {
-            term(Expr::var(vars.force + a, 1.0), fs2 * w.force, 0.0);
+    for i in 1..=p.steps {
+        // Towards an equal share of the weight: no pull on the total force, so standing
+        // still is exactly static.
+        let share = 1.0 / (p.offsets[i + 1] - p.offsets[i]).max(1) as f64;
+        for vars in &l.vars[p.offsets[i]..p.offsets[i + 1]] {
+            for a in 0..3 {
+                let target = if a == 2 { share } else { 0.0 };
+                term(Expr::var(vars.force + a, 1.0), fs2 * w.force, target);
+            }
         }
+    }
+    for vars in &l.vars {
         if let Some(z) = vars.cop {
             for a in 0..2 {
                 let center = inputs.center.get(z + a).copied().unwrap_or(0.0);

@@ -4,22 +4,29 @@
 //! The kinematics is any [`TrajectoryKinematics`] (diff-ik implements it): it tracks the
 //! centroidal plan from the initial configuration and returns the whole-body motion and the
 //! centroidal state that motion has, `(com(q_t), A_g(q_t) v_t)`. The loop interleaves the
-//! sequential convex approximation of the dynamics with the consensus:
+//! sequential convex approximation of the dynamics with the consensus, one dynamics subproblem
+//! per kinematics pass:
 //!
 //! ```text
-//! y ← subproblem(first-pass costs, linearized at the initial guess)
+//! y ← subproblem(first-pass costs, linearized at the initial guess; coarse)
 //! repeat:
 //!     (q, v), h_kin ← kinematics(plan of y)
-//!     stop if  exact dynamics residual of y <= dynamics_tolerance
-//!          and max_t ‖x_t − com(q_t)‖, ‖l_t − (A_g v)_lin‖, ‖k_t − (A_g v)_ang‖ <= their tolerances
-//!     y ← subproblem(consensus costs towards h_kin, linearized at y)
+//!     stop if y is not coarse and
+//!          exact dynamics residual of y <= dynamics_tolerance and
+//!          max_t ‖x_t − com(q_t)‖, ‖l_t − (A_g v)_lin‖, ‖k_t − (A_g v)_ang‖ <= their tolerances
+//!     y ← subproblem(consensus costs towards h_kin, linearized at y;
+//!                    CoM held if the CoM and linear momentum agree, else free to follow)
 //! ```
 //!
-//! Every subproblem both relinearizes the cross products and pulls the dynamics towards what
-//! the kinematics achieved, so neither waits for the other to converge; the proximal weight
-//! grows from one subproblem to the next, as in a dynamics pass. The returned whole-body plan is
-//! the kinematics of the returned centroidal plan, so the reported consensus residual is the
-//! one between the two outputs.
+//! The kinematics follows the dynamics' CoM and linear momentum closely (they are the targets of
+//! its strongest task); what the dynamics must learn from it is the angular momentum that the
+//! legs' motion makes, which the consensus terms pull the next subproblem towards. That
+//! subproblem holds the CoM (see [`crate::dynamics`]), so its angular dynamics is exact and it
+//! ends the dynamics' approximation at the same time. When the CoM or the linear momentum
+//! disagree beyond their tolerances, the CoM is released (proximal weight
+//! `warm_trust_region_weight`, growing) to follow the kinematics. The returned whole-body plan is
+//! the kinematics of the returned centroidal plan, so the reported consensus residual is the one
+//! between the two outputs.
 
 use std::time::Instant;
 
@@ -101,10 +108,11 @@ fn record(w: &mut Worst, value: f64, step: usize) {
 pub struct ConsensusIteration {
     /// The dynamics subproblem.
     pub subproblem: Subproblem,
-    /// The consensus residual between its plan and the kinematics of it.
-    pub consensus: ConsensusResidual,
-    /// How the kinematics pass ended.
-    pub kinematics: KinematicsStatus,
+    /// The consensus residual between its plan and the kinematics of it (`None` if the
+    /// subproblem was not solved).
+    pub consensus: Option<ConsensusResidual>,
+    /// How the kinematics pass ended (`None` if the subproblem was not solved).
+    pub kinematics: Option<KinematicsStatus>,
     /// Wall time of the kinematics pass (s).
     pub kinematics_time: f64,
 }
@@ -235,19 +243,27 @@ impl KinodynamicOptimizer {
         self.check_initial(kinematics, q0, v0)?;
         let settings = *self.dynamics.settings();
         let plan = self.dynamics.contact_plan().clone();
+        // The optimizer's setup (in `new`) counts towards this run.
         let mut timings = self.dynamics.take_timings();
+        let setup_before = timings.setup;
         self.dynamics.reset()?;
 
         let mut iterations = Vec::new();
         let mut best: Option<Pair> = None;
         let mut tracking: Option<Vec<CentroidalState>> = None;
         let mut status = ConsensusStatus::MaxIterations;
-        let mut warm_steps = 0;
+        let mut free_steps: i32 = 0;
+        let mut follow = false;
         for j in 0..settings.max_consensus_iterations {
-            let warm = self.dynamics.is_warm();
-            let rho = self.dynamics.next_rho(warm_steps);
+            // Hold the CoM (exact angular dynamics) unless it must follow the kinematics.
+            let rho = if follow {
+                free_steps += 1;
+                settings.warm_trust_region_weight
+                    * settings.trust_region_growth.powi((free_steps - 1).min(30))
+            } else {
+                self.dynamics.next_rho()
+            };
             let sub = self.dynamics.subproblem(tracking.as_deref(), rho)?;
-            warm_steps += usize::from(warm);
             if !sub.status.is_solved() {
                 status = ConsensusStatus::DynamicsFailed(DynamicsStatus::SubproblemFailed {
                     status: sub.status,
@@ -255,14 +271,14 @@ impl KinodynamicOptimizer {
                 });
                 if best.is_none() {
                     // Nothing better: the last iterate (or the guess) and its kinematics.
-                    let (centroidal, check) = self.dynamics.current()?;
+                    let (centroidal, check, residual) = self.dynamics.current()?;
                     let t = Instant::now();
                     let motion = track(kinematics, &centroidal, &plan, q0, v0)?;
                     timings.kinematics += t.elapsed().as_secs_f64();
                     let consensus =
                         ConsensusResidual::between(centroidal.states(), &motion.achieved);
                     best = Some(Pair {
-                        residual: f64::NAN,
+                        residual,
                         merit: f64::INFINITY,
                         centroidal,
                         check,
@@ -272,13 +288,13 @@ impl KinodynamicOptimizer {
                 }
                 iterations.push(ConsensusIteration {
                     subproblem: sub,
-                    consensus: ConsensusResidual::default(),
-                    kinematics: KinematicsStatus::Damped,
+                    consensus: None,
+                    kinematics: None,
                     kinematics_time: 0.0,
                 });
                 break;
             }
-            let (centroidal, check) = self.dynamics.current()?;
+            let (centroidal, check, residual) = self.dynamics.current()?;
             let t = Instant::now();
             let motion = track(kinematics, &centroidal, &plan, q0, v0)?;
             let kinematics_time = t.elapsed().as_secs_f64();
@@ -288,20 +304,25 @@ impl KinodynamicOptimizer {
             timings.residual += t.elapsed().as_secs_f64();
             iterations.push(ConsensusIteration {
                 subproblem: sub,
-                consensus,
-                kinematics: motion.status,
+                consensus: Some(consensus),
+                kinematics: Some(motion.status),
                 kinematics_time,
             });
-            let merit = consensus
-                .relative(&settings)
-                .max(sub.dynamics_residual / settings.dynamics_tolerance);
+            // A coarse iterate is only a linearization point: any other pair is better.
+            let merit = if sub.coarse {
+                f64::MAX
+            } else {
+                consensus
+                    .relative(&settings)
+                    .max(residual / settings.dynamics_tolerance)
+            };
             let converged = merit <= 1.0;
             let achieved = motion.achieved.clone();
             if best.as_ref().is_none_or(|b| merit < b.merit) {
                 best = Some(Pair {
                     centroidal,
                     check,
-                    residual: sub.dynamics_residual,
+                    residual,
                     motion,
                     consensus,
                     merit,
@@ -311,10 +332,13 @@ impl KinodynamicOptimizer {
                 status = ConsensusStatus::Converged;
                 break;
             }
+            follow = consensus.com.value > settings.consensus_com_tolerance
+                || consensus.linear_momentum.value > settings.consensus_linear_momentum_tolerance;
             tracking = Some(achieved);
         }
         timings += self.dynamics.take_timings();
-        timings.total = start.elapsed().as_secs_f64();
+        timings.total = start.elapsed().as_secs_f64() + setup_before;
+        // Unreachable for validated settings (at least one iteration always runs).
         let best = best.ok_or(KinoError::InvalidSetting {
             name: "max_consensus_iterations",
             value: 0.0,
@@ -370,14 +394,10 @@ impl KinodynamicOptimizer {
         let motion = track(kinematics, &one, self.dynamics.contact_plan(), q0, v0)?;
         let consensus = ConsensusResidual::between(&[self.initial], &motion.achieved);
         if consensus.relative(self.dynamics.settings()) > 1.0 {
-            let a = motion.achieved[0];
-            let h = self.initial.momentum();
-            let hk = a.momentum();
             return Err(KinoError::InitialStateMismatch {
-                com: self.initial.com.into(),
-                momentum: h.into(),
-                kinematic_com: a.com.into(),
-                kinematic_momentum: hk.into(),
+                com: consensus.com.value,
+                linear_momentum: consensus.linear_momentum.value,
+                angular_momentum: consensus.angular_momentum.value,
             });
         }
         Ok(())

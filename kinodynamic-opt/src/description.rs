@@ -140,28 +140,33 @@ impl MotionDescription {
         }
     }
 
-    /// Reads a description from TOML. The shared types are validated while parsing (an
-    /// overlapping phase, a non-unit quaternion, … are reported here); the rest is validated
-    /// by [`DynamicsOptimizer::new`](crate::DynamicsOptimizer::new).
+    /// Reads a description from TOML. The contact plan and the motion patterns are validated
+    /// as by their constructors, with their typed errors (an overlapping phase is
+    /// [`KinoError::Centroidal`] with
+    /// [`CentroidalError::OverlappingPhases`](centroidal_dynamics::CentroidalError)); the rest
+    /// is validated by [`DynamicsOptimizer::new`](crate::DynamicsOptimizer::new).
     ///
     /// # Errors
-    /// [`KinoError::Parse`] with the parser's message.
+    /// [`KinoError::Parse`] with the parser's message for malformed text or any other invalid
+    /// field, [`KinoError::Centroidal`] for an invalid contact plan or motion patterns.
     pub fn from_toml(text: &str) -> Result<Self, KinoError> {
-        toml::from_str(text).map_err(|e| KinoError::Parse {
+        let raw: Raw = toml::from_str(text).map_err(|e| KinoError::Parse {
             format: "TOML",
             message: e.to_string(),
-        })
+        })?;
+        raw.into_description("TOML")
     }
 
     /// Reads a description from JSON (see [`Self::from_toml`]).
     ///
     /// # Errors
-    /// [`KinoError::Parse`] with the parser's message.
+    /// As [`Self::from_toml`].
     pub fn from_json(text: &str) -> Result<Self, KinoError> {
-        serde_json::from_str(text).map_err(|e| KinoError::Parse {
+        let raw: Raw = serde_json::from_str(text).map_err(|e| KinoError::Parse {
             format: "JSON",
             message: e.to_string(),
-        })
+        })?;
+        raw.into_description("JSON")
     }
 
     /// Writes the description as TOML.
@@ -183,6 +188,38 @@ impl MotionDescription {
         serde_json::to_string(self).map_err(|e| KinoError::Parse {
             format: "JSON",
             message: e.to_string(),
+        })
+    }
+}
+
+/// A description whose contact plan and motion patterns are not parsed yet, so that their
+/// validation errors keep their type (a serde deserializer can only carry a message).
+#[derive(Deserialize)]
+struct Raw {
+    contact_plan: serde_json::Value,
+    motion_patterns: serde_json::Value,
+    #[serde(flatten)]
+    rest: serde_json::Map<String, serde_json::Value>,
+}
+
+impl Raw {
+    fn into_description(self, format: &'static str) -> Result<MotionDescription, KinoError> {
+        let contact_plan = ContactPlan::from_json(&self.contact_plan.to_string())?;
+        let motion_patterns = MotionPatterns::from_json(&self.motion_patterns.to_string())?;
+        // The shared types are valid: parse the whole description (one definition of the
+        // format; validating them once more is cheap).
+        let mut whole = self.rest;
+        whole.insert("contact_plan".to_owned(), self.contact_plan);
+        whole.insert("motion_patterns".to_owned(), self.motion_patterns);
+        let d: MotionDescription = serde_json::from_value(serde_json::Value::Object(whole))
+            .map_err(|e| KinoError::Parse {
+                format,
+                message: e.to_string(),
+            })?;
+        Ok(MotionDescription {
+            contact_plan,
+            motion_patterns,
+            ..d
         })
     }
 }

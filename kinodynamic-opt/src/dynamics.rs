@@ -1,26 +1,43 @@
-//! The centroidal dynamics optimizer: eq. (2a)–(2f) by sequential convex approximation of the
-//! cross products, each subproblem a second-order-cone program solved by Clarabel.
+//! The centroidal dynamics optimizer: eq. (2a)–(2f), the cross products `(p_e − x) × F` by
+//! sequential convex approximation, each subproblem a second-order-cone program solved by
+//! Clarabel.
 //!
-//! One *pass* solves the problem for fixed costs (the first pass; or a consensus pass with the
-//! kinematics' achieved states as tracking targets):
+//! # The sequential convex approximation
+//! Every subproblem linearizes the cross products around the last iterate `(x̄, F̄)`
+//! (`r × F ≈ r̄ × F + r × F̄ − r̄ × F̄`, the error `(r − r̄) × (F − F̄)` dropped) and adds a proximal term
+//! `ρ Σ_t ‖x_t − x̄_t‖²`, a soft trust region on the CoM. The linearization error per step is
+//! `Δ g Σ_e (x_t − x̄_t) × (F̂_e − F̄_e)`: it vanishes when the CoM does not move. Hence the
+//! schedule of a pass:
 //!
 //! ```text
-//! ȳ ← initial guess (first pass) or the previous pass's solution (consensus pass); ρ ← ρ₀
-//! repeat (at most max_sca_iterations):
-//!     linearize (p_e − x) × F around ȳ; add the proximal term ρ Σ_t ‖x_t − x̄_t‖²
-//!     y ← SOCP solution;   r ← exact dynamics residual of y (cross products evaluated exactly)
-//!     ȳ ← y; stop if r <= dynamics_tolerance;   ρ ← β ρ
+//! 1. from the initial guess, ρ = ρ₀ (100): the CoM moves freely; coarse conic tolerances,
+//!    since the solution is only the next linearization point;
+//! 2. ρ = ρ_frozen (1e9): the CoM is held at the first solution (to ~1e-9 m), the cross
+//!    products are linear in the forces, and the subproblem re-optimizes forces, CoPs,
+//!    torques and momenta with exact dynamics;
+//! stop as soon as the exact residual (cross products evaluated exactly) <= dynamics_tolerance.
 //! ```
 //!
-//! The linearization error of one subproblem is `Δ g Σ_e (x_t − x̄_t) × (F̂_e − F̄_e)` per step:
-//! second order in the step, so the exact residual falls quickly as the iterates settle, and
-//! the growing proximal weight forces them to settle. Why this and not the difference-of-squares
-//! relaxation of Ponton et al.: it adds no variable (the relaxation adds two 3-vectors and six
-//! cones per contact and step, doubling the problem), the subproblem is always feasible once the
-//! first is (the previous iterate with its angular momentum re-integrated satisfies every other
-//! constraint, and the angular momentum appears only in costs), and every subproblem has the
-//! same sparsity, so the solver's symbolic factorization is built once per optimizer and reused
-//! by every subproblem of every pass (`update_P/q/A/b` with presolve and zero-dropping off).
+//! Why a linearization and not the difference-of-squares relaxation of Ponton et al.: it adds no
+//! variable (the relaxation adds two 3-vectors and six cones per contact and step, doubling the
+//! solver's system), every subproblem after the first is feasible (the previous iterate with its
+//! angular momentum re-integrated satisfies every constraint, the angular momentum appearing in
+//! costs only), and the held-CoM subproblem reaches the exact dynamics in one step instead of a
+//! shrinking sequence. Every subproblem has the same sparsity, so the solver's symbolic
+//! factorization is built once and its data refilled in place (`update_P/q/A/b` with presolve
+//! and zero-dropping off); measured, the two subproblems of a 1410-step walk take 11
+//! interior-point iterations in all.
+//!
+//! # Reach cones, generated where needed
+//! The reach cones `‖p_e − (x_t + o_e)‖ <= L_e` are exact `SOC(4)` constraints, but most are far
+//! from active (a walking robot's legs stay bent) and each costs four rows of the solver's
+//! system; inactive cones also slow the interior-point method. So a subproblem holds the cones
+//! of a *reach set*: the contacts within [`REACH_MARGIN`] of their limit in the initial guess,
+//! then those whose limit the first solution exceeds, each with the contacts of the same foot
+//! within [`REACH_WINDOW`] steps. Whenever a solution exceeds a limit whose cone is not in the
+//! set (by more than [`REACH_TOLERANCE`]), the set grows with every contact near its limit and
+//! the subproblem is set up and solved again. An accepted iterate therefore meets every reach
+//! limit, exactly as if all cones were present.
 
 use std::time::Instant;
 
@@ -35,12 +52,14 @@ use crate::iterate::{dynamics_residual, initial_guess, to_trajectory};
 use crate::problem::Problem;
 use crate::{ConicStatus, DynamicsStatus, KinoError, MotionDescription, Timings};
 
-/// Distance below the reach limit (m) from which a contact's reach cone joins the subproblem.
+/// Distance below the reach limit (m) from which a contact's reach cone joins the reach set.
 pub const REACH_MARGIN: f64 = 0.01;
 
-/// Steps on either side of a contact that comes near its reach limit whose reach cones join
-/// with it.
+/// Steps on either side of a contact that joins the reach set whose cones join with it.
 pub const REACH_WINDOW: usize = 5;
+
+/// Excess over a reach limit (m) beyond which a solution is rejected and the reach set grows.
+pub const REACH_TOLERANCE: f64 = 1e-9;
 
 /// One convex subproblem of a pass.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -51,8 +70,11 @@ pub struct Subproblem {
     pub conic_iterations: u32,
     /// The proximal weight `ρ` (m⁻²).
     pub trust_region_weight: f64,
-    /// Exact dynamics residual of its solution (SI max-norm; NaN if not solved).
-    pub dynamics_residual: f64,
+    /// Whether it was the coarse subproblem from the initial guess (looser conic tolerances;
+    /// its solution is only a linearization point and never ends a pass).
+    pub coarse: bool,
+    /// Exact dynamics residual of its solution (SI max-norm), `None` if it was not solved.
+    pub dynamics_residual: Option<f64>,
     /// Reach cones in the subproblem (of the contacts and steps near their limit).
     pub reach_cones: usize,
     /// Times the reach set grew and the subproblem was set up and solved again.
@@ -117,7 +139,7 @@ impl DynamicsOptimizer {
         let mut reach_set = vec![false; problem.contacts.len()];
         let probe = crate::layout::Layout::new(&problem, &reach_set);
         let lin = initial_guess(&problem, &probe);
-        mark_near_limit(&problem, &probe, &lin, &mut reach_set);
+        mark(&problem, &probe, &lin, &mut reach_set, -REACH_MARGIN);
         let conic = Conic::new(&problem, &reach_set, &lin)?;
         Ok(Self {
             problem,
@@ -220,22 +242,21 @@ impl DynamicsOptimizer {
         Ok(())
     }
 
-    /// Whether the linearization point is a solved iterate.
-    pub(crate) fn is_warm(&self) -> bool {
-        self.solved
-    }
-
     /// Back to the initial guess as the linearization point.
     pub(crate) fn reset(&mut self) -> Result<(), KinoError> {
         self.lin = initial_guess(&self.problem, &self.conic.layout);
         self.solved = false;
         let mut initial = vec![false; self.reach_set.len()];
-        mark_near_limit(&self.problem, &self.conic.layout, &self.lin, &mut initial);
+        mark(
+            &self.problem,
+            &self.conic.layout,
+            &self.lin,
+            &mut initial,
+            -REACH_MARGIN,
+        );
         if initial != self.reach_set {
-            let t = Instant::now();
             self.reach_set = initial;
-            self.conic = Conic::new(&self.problem, &self.reach_set, &self.lin)?;
-            self.timings.setup += t.elapsed().as_secs_f64();
+            self.rebuild()?;
         }
         Ok(())
     }
@@ -245,15 +266,9 @@ impl DynamicsOptimizer {
         std::mem::take(&mut self.timings)
     }
 
-    /// One subproblem around the current linearization point; its solution becomes the next
-    /// linearization point if it was solved.
-    ///
-    /// From the initial guess (no solved iterate yet) the subproblem is *coarse*: looser conic
-    /// tolerances, and reach cones only where the guess comes near a limit, since its solution
-    /// serves only as the next linearization point; the reach set then grows with the contacts
-    /// near their limit in that solution. Otherwise, while the solution violates a reach limit
-    /// whose cone is not in the subproblem, the reach set grows and the subproblem is solved
-    /// again.
+    /// One subproblem around the current linearization point with proximal weight `rho`; its
+    /// solution becomes the next linearization point if it was solved (see the
+    /// [module docs](self) for the coarse first subproblem and the reach set).
     pub(crate) fn subproblem(
         &mut self,
         tracking: Option<&[CentroidalState]>,
@@ -261,13 +276,12 @@ impl DynamicsOptimizer {
     ) -> Result<Subproblem, KinoError> {
         let coarse = !self.solved;
         let s = self.problem.settings;
-        if coarse {
-            self.conic
-                .set_tolerances(s.coarse_feasibility_tolerance, s.coarse_gap_tolerance)?;
+        let (feasibility, gap) = if coarse {
+            (s.coarse_feasibility_tolerance, s.coarse_gap_tolerance)
         } else {
-            self.conic
-                .set_tolerances(s.conic_feasibility_tolerance, s.conic_gap_tolerance)?;
-        }
+            (s.conic_feasibility_tolerance, s.conic_gap_tolerance)
+        };
+        self.conic.set_tolerances(feasibility, gap)?;
         let mut rebuilds = 0;
         let mut solve_time = 0.0;
         loop {
@@ -279,13 +293,13 @@ impl DynamicsOptimizer {
             let dt = t.elapsed().as_secs_f64();
             self.timings.solve += dt;
             solve_time += dt;
-            let reach_cones = self.reach_set.iter().filter(|&&r| r).count();
             let mut sub = Subproblem {
                 status: solved.status,
                 conic_iterations: solved.iterations,
                 trust_region_weight: rho,
-                dynamics_residual: f64::NAN,
-                reach_cones,
+                coarse,
+                dynamics_residual: None,
+                reach_cones: self.reach_set.iter().filter(|&&r| r).count(),
                 reach_rebuilds: rebuilds,
                 solve_time,
             };
@@ -293,67 +307,76 @@ impl DynamicsOptimizer {
                 return Ok(sub);
             }
             let t = Instant::now();
+            let layout = &self.conic.layout;
+            let y = self.conic.solution();
+            let violated = exceeds_reach(&self.problem, layout, y, &self.reach_set);
             if coarse {
-                self.lin.copy_from_slice(self.conic.solution());
+                // The reach set of the next subproblems: the limits this solution exceeds.
+                let mut next = vec![false; self.reach_set.len()];
+                mark(&self.problem, layout, y, &mut next, REACH_TOLERANCE);
+                self.lin.copy_from_slice(y);
                 self.solved = true;
-                sub.dynamics_residual =
-                    dynamics_residual(&self.problem, &self.conic.layout, &self.lin);
-                let mut near = vec![false; self.reach_set.len()];
-                mark_near_limit(&self.problem, &self.conic.layout, &self.lin, &mut near);
+                sub.dynamics_residual = Some(dynamics_residual(&self.problem, layout, &self.lin));
                 self.timings.residual += t.elapsed().as_secs_f64();
-                if near != self.reach_set {
-                    self.reach_set = near;
-                    let t = Instant::now();
-                    self.conic = Conic::new(&self.problem, &self.reach_set, &self.lin)?;
-                    self.timings.setup += t.elapsed().as_secs_f64();
+                if next != self.reach_set {
+                    self.reach_set = next;
+                    self.rebuild()?;
                 }
                 return Ok(sub);
             }
-            let grew = grow_reach_set(
-                &self.problem,
-                &self.conic.layout,
-                self.conic.solution(),
-                &self.lin,
-                &mut self.reach_set,
-            );
-            if grew {
+            if violated {
+                mark(&self.problem, layout, y, &mut self.reach_set, -REACH_MARGIN);
+                mark(
+                    &self.problem,
+                    layout,
+                    &self.lin,
+                    &mut self.reach_set,
+                    -REACH_MARGIN,
+                );
                 self.timings.residual += t.elapsed().as_secs_f64();
-                let t = Instant::now();
-                self.conic = Conic::new(&self.problem, &self.reach_set, &self.lin)?;
-                self.conic
-                    .set_tolerances(s.conic_feasibility_tolerance, s.conic_gap_tolerance)?;
-                self.timings.setup += t.elapsed().as_secs_f64();
+                self.rebuild()?;
+                self.conic.set_tolerances(feasibility, gap)?;
                 rebuilds += 1;
                 continue;
             }
-            self.lin.copy_from_slice(self.conic.solution());
+            self.lin.copy_from_slice(y);
             self.solved = true;
-            sub.dynamics_residual = dynamics_residual(&self.problem, &self.conic.layout, &self.lin);
+            sub.dynamics_residual = Some(dynamics_residual(&self.problem, layout, &self.lin));
             self.timings.residual += t.elapsed().as_secs_f64();
             return Ok(sub);
         }
     }
 
-    /// The trajectory of the current linearization point and its checked residuals.
+    /// Sets the subproblem up again for the current reach set.
+    fn rebuild(&mut self) -> Result<(), KinoError> {
+        let t = Instant::now();
+        self.conic = Conic::new(&self.problem, &self.reach_set, &self.lin)?;
+        self.timings.setup += t.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// The trajectory of the current linearization point, its checked residuals and its exact
+    /// dynamics residual.
     pub(crate) fn current(
         &mut self,
-    ) -> Result<(CentroidalTrajectory, DynamicsResidual), KinoError> {
+    ) -> Result<(CentroidalTrajectory, DynamicsResidual, f64), KinoError> {
         let t = Instant::now();
         let trajectory = to_trajectory(&self.problem, &self.conic.layout, &self.lin)?;
         let residual =
             self.problem
                 .model
                 .residual(&trajectory, &self.problem.plan, &self.problem.reach)?;
+        let exact = dynamics_residual(&self.problem, &self.conic.layout, &self.lin);
         self.timings.residual += t.elapsed().as_secs_f64();
-        Ok((trajectory, residual))
+        Ok((trajectory, residual, exact))
     }
 
-    /// The proximal weight of the next subproblem: `ρ₀` from the initial guess, then the warm
-    /// weight, growing by `β` with each further subproblem (`warm_steps` of them so far).
-    pub(crate) fn next_rho(&self, warm_steps: usize) -> f64 {
+    /// The proximal weight of the next subproblem of a dynamics pass: `ρ₀` from the initial
+    /// guess, then the frozen weight (the CoM held, the cross products exact).
+    pub(crate) fn next_rho(&self) -> f64 {
         let s = &self.problem.settings;
         if self.solved {
-            s.warm_trust_region_weight * s.trust_region_growth.powi(warm_steps.min(30) as i32)
+            s.frozen_trust_region_weight
         } else {
             s.trust_region_weight
         }
@@ -367,12 +390,9 @@ impl DynamicsOptimizer {
         let settings = self.problem.settings;
         let mut subproblems = Vec::with_capacity(settings.max_sca_iterations);
         let mut status = DynamicsStatus::MaxIterations;
-        let mut warm_steps = 0;
         for j in 0..settings.max_sca_iterations {
-            let warm = self.solved;
-            let rho = self.next_rho(warm_steps);
+            let rho = self.next_rho();
             let sub = self.subproblem(tracking, rho)?;
-            warm_steps += usize::from(warm);
             subproblems.push(sub);
             if !sub.status.is_solved() {
                 status = DynamicsStatus::SubproblemFailed {
@@ -381,12 +401,16 @@ impl DynamicsOptimizer {
                 };
                 break;
             }
-            if sub.dynamics_residual <= settings.dynamics_tolerance {
+            if !sub.coarse
+                && sub
+                    .dynamics_residual
+                    .is_some_and(|r| r <= settings.dynamics_tolerance)
+            {
                 status = DynamicsStatus::Converged;
                 break;
             }
         }
-        let (trajectory, residual) = self.current()?;
+        let (trajectory, residual, _) = self.current()?;
         let mut timings = self.take_timings();
         timings.total = start.elapsed().as_secs_f64() + timings.setup;
         Ok(DynamicsSolution {
@@ -404,8 +428,7 @@ impl DynamicsOptimizer {
 fn reach_excess(p: &Problem, l: &crate::layout::Layout, y: &[f64], k: usize) -> Option<f64> {
     let c = &p.contacts[k];
     let (length, offset) = c.reach?;
-    let i = step_of(p, k);
-    let s = l.state[i];
+    let s = l.state[step_of(p, k)];
     let x = nalgebra::Vector3::new(y[s], y[s + 1], y[s + 2]);
     Some((c.position - (x + offset)).norm() - length)
 }
@@ -415,11 +438,11 @@ fn step_of(p: &Problem, k: usize) -> usize {
     p.offsets.partition_point(|&o| o <= k).saturating_sub(1)
 }
 
-/// Adds to the reach set every contact within [`REACH_MARGIN`] of its limit in `y`, with the
-/// contacts of the same effector within [`REACH_WINDOW`] steps.
-fn mark_near_limit(p: &Problem, l: &crate::layout::Layout, y: &[f64], set: &mut [bool]) {
+/// Adds to `set` every contact whose excess over its limit in `y` is above `threshold` (m), with
+/// the contacts of the same effector within [`REACH_WINDOW`] steps.
+fn mark(p: &Problem, l: &crate::layout::Layout, y: &[f64], set: &mut [bool], threshold: f64) {
     for k in 0..p.contacts.len() {
-        if set[k] || reach_excess(p, l, y, k).is_none_or(|e| e <= -REACH_MARGIN) {
+        if reach_excess(p, l, y, k).is_none_or(|e| e <= threshold) {
             continue;
         }
         let i = step_of(p, k);
@@ -434,22 +457,10 @@ fn mark_near_limit(p: &Problem, l: &crate::layout::Layout, y: &[f64], set: &mut 
     }
 }
 
-/// Whether the solution `y` violates a reach limit whose cone is not in the set; if so, adds
-/// the contacts near their limit in `y` or in the linearization point `lin`.
-fn grow_reach_set(
-    p: &Problem,
-    l: &crate::layout::Layout,
-    y: &[f64],
-    lin: &[f64],
-    set: &mut [bool],
-) -> bool {
-    let violated =
-        (0..p.contacts.len()).any(|k| !set[k] && reach_excess(p, l, y, k).is_some_and(|e| e > 0.0));
-    if violated {
-        mark_near_limit(p, l, y, set);
-        mark_near_limit(p, l, lin, set);
-    }
-    violated
+/// Whether `y` exceeds (by more than [`REACH_TOLERANCE`]) a limit whose cone is not in `set`.
+fn exceeds_reach(p: &Problem, l: &crate::layout::Layout, y: &[f64], set: &[bool]) -> bool {
+    (0..p.contacts.len())
+        .any(|k| !set[k] && reach_excess(p, l, y, k).is_some_and(|e| e > REACH_TOLERANCE))
 }
 
 /// Validates `description` and runs the first dynamics pass (no kinematics).

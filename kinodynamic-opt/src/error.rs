@@ -99,20 +99,19 @@ pub enum KinoError {
         reason: String,
     },
     /// The initial configuration's centroidal state differs from the description's initial
-    /// state (the consensus could never hold at the first sample).
+    /// state by more than the consensus tolerances (the consensus could never hold at the
+    /// first sample).
     #[error(
-        "the initial configuration has CoM {kinematic_com:?} and momentum {kinematic_momentum:?}, \
-         the description starts at CoM {com:?} and momentum {momentum:?}"
+        "the initial configuration's centroidal state differs from the description's by \
+         {com} m (CoM), {linear_momentum} kg·m/s and {angular_momentum} kg·m²/s"
     )]
     InitialStateMismatch {
-        /// The description's initial CoM (m).
-        com: [f64; 3],
-        /// The description's initial momentum `[l; k]`.
-        momentum: [f64; 6],
-        /// The CoM of the initial configuration (m).
-        kinematic_com: [f64; 3],
-        /// The momentum `A_g(q0) v0` of the initial configuration.
-        kinematic_momentum: [f64; 6],
+        /// `‖x_0 − com(q_0)‖` (m).
+        com: f64,
+        /// `‖l_0 − (A_g(q_0) v_0)_lin‖` (kg·m/s).
+        linear_momentum: f64,
+        /// `‖k_0 − (A_g(q_0) v_0)_ang‖` (kg·m²/s).
+        angular_momentum: f64,
     },
     /// The kinematics solver returned an error, or a result that breaks the
     /// [`TrajectoryKinematics`](centroidal_dynamics::TrajectoryKinematics) contract.

@@ -9,8 +9,11 @@ use crate::{KinoError, MotionDescription, ViaPoint};
 /// Solo12's total mass (kg).
 pub const SOLO12_MASS: f64 = 2.50000279;
 
-/// Solo12's maximum distance between a hip point and its foot's contact (m), momentumopt's.
-pub const SOLO12_MAX_LEG_LENGTH: f64 = 0.3;
+/// Solo12's maximum distance between a hip point and its foot's contact (m). Tighter than
+/// momentumopt's 0.3: with the hip points at the CoM's height, 0.3 lets a jump's push-off
+/// stretch the legs straight (the hip joints sit about 2 cm above the CoM and the legs are
+/// 0.32 m long), where differential inverse kinematics is singular; 0.26 keeps the knees bent.
+pub const SOLO12_MAX_LEG_LENGTH: f64 = 0.26;
 
 /// `|x|`, `|y|` of Solo12's hip points relative to the CoM in the robot's frame (m),
 /// momentumopt's `eff_offset`.

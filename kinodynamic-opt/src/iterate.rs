@@ -34,9 +34,10 @@ fn state(
     (x, v, k)
 }
 
-/// The initial guess: the CoM piecewise linear from the initial CoM through the via points to
-/// the goal, zero angular momentum, and gravity shared evenly
-/// by the contacts (vertical), CoPs at the box centres, zero torques.
+/// The initial guess: the CoM's horizontal position piecewise linear from the initial CoM
+/// through the via points to the goal, its height linear from the initial to the goal height
+/// plus a ballistic arc over each flight phase; zero angular momentum; gravity shared evenly by
+/// the contacts (vertical forces), CoPs at the box centres, zero torques.
 pub(crate) fn initial_guess(p: &Problem, l: &Layout) -> Vec<f64> {
     let mut y = vec![0.0; l.n];
     let mut knots: Vec<(usize, Vector3<f64>)> = Vec::with_capacity(p.via.len() + 2);
@@ -61,9 +62,34 @@ pub(crate) fn initial_guess(p: &Problem, l: &Layout) -> Vec<f64> {
             x1
         }
     };
-    for i in 1..=p.steps {
+    // Height: from the initial to the goal height, plus a ballistic arc over each flight phase
+    // (a run of steps without contact, between the contact steps a and b):
+    // ½ g (t − t_a)(t_b − t), which peaks g T²/8 above the chord.
+    let z0 = p.initial.com.z;
+    let zn = p.goal.z;
+    let mut bump = vec![0.0; p.steps + 1];
+    let in_flight = |i: usize| i > 0 && p.offsets[i] == p.offsets[i + 1];
+    let mut i = 1;
+    while i <= p.steps {
+        if in_flight(i) {
+            let a = i - 1;
+            let mut b = i;
+            while b <= p.steps && in_flight(b) {
+                b += 1;
+            }
+            let dt = p.grid.dt();
+            for (j, z) in bump.iter_mut().enumerate().take(b.min(p.steps + 1)).skip(i) {
+                *z = 0.5 * G * (j - a) as f64 * dt * (b - j) as f64 * dt;
+            }
+            i = b;
+        } else {
+            i += 1;
+        }
+    }
+    for (i, arc) in bump.iter().enumerate().skip(1) {
         let s = l.state[i];
-        let x = com_at(i);
+        let mut x = com_at(i);
+        x.z = z0 + (zn - z0) * (i as f64 / p.steps as f64) + arc;
         y[s..s + 3].copy_from_slice(x.as_slice());
     }
     for i in 0..=p.steps {

@@ -1,4 +1,70 @@
-//! Kino-dynamic motion optimization (work in progress).
+//! Kino-dynamic motion optimization for legged robots (Viereck & Righetti, ICRA 2021, §II-A;
+//! the optimizer of Ponton et al. and Herzog et al. it builds on): the centroidal problem of
+//! eq. (2a)–(2f) as a sequence of second-order-cone programs solved by Clarabel, iterated with
+//! a whole-body kinematics solver until the two agree.
+//!
+//! # The problem
+//! Over the grid `t_i = t_0 + iΔ`, `i = 0..=N`, from the given state at `t_0`, find the CoM
+//! `x_i`, the linear and angular momentum `l_i`, `k_i` and, for each effector `e` in contact at
+//! `t_i`, the force `F_e,i`, the centre of pressure `z_e,i` and the yaw torque `τ_e,i`:
+//!
+//! ```text
+//! min  Σ_i φ_i                                              (2a, see CostWeights)
+//! s.t. l_i = l_{i−1} + m g Δ + Σ_e F_e,i Δ                  (2b)
+//!      x_i = x_{i−1} + (Δ/m) l_i
+//!      k_i = k_{i−1} + Σ_e κ_e,i Δ
+//!      κ_e,i = (p_e − x_i) × F_e,i + γ_e,i                  (2c)
+//!      γ_e,i = (R_e[:, x,y] z_e,i) × F_e,i + R_e[:, z] τ_e,i (2d)
+//!      z_e,i ∈ [z_min, z_max],  |τ_e,i| <= τ_max            (2d bounds)
+//!      ‖(R_eᵀ F_e,i)_xy‖ <= μ (R_eᵀ F_e,i)_z                (2e, an exact second-order cone)
+//!      ‖p_e − (x_i + o_e)‖ <= L_e                           (2f, a second-order cone)
+//! ```
+//!
+//! with `p_e`, `R_e`, `μ`, the CoP box the active phase's (or the description's overrides), `o_e`
+//! the hip offset of momentumopt (zero gives the paper's `‖p_e − x‖ <= L_max`). Effectors not in
+//! contact carry nothing; a point foot's CoP box and a zero torque limit create no variable. The
+//! CoM velocity is not a variable: `l_i = m (x_i − x_{i−1})/Δ` defines it.
+//!
+//! # How it is solved
+//! The only non-convex terms are the cross products `(p_e − x) × F` (and `(R z) × F`). They are
+//! linearized around the last iterate with a proximal trust region on the CoM; the first
+//! subproblem moves the CoM freely, the next hold it, which makes the cross products linear and
+//! the angular dynamics exact ([`dynamics`] says why this and not the difference-of-squares
+//! relaxation). The kino-dynamic loop ([`consensus`]) runs one subproblem per kinematics pass
+//! and stops when the exact dynamics residual and the consensus residual are both within their
+//! tolerances. Forces are scaled by `m g` and momenta by `m` inside the conic problem;
+//! everything in and out is SI on world axes.
+//!
+//! # Use
+//! - [`MotionDescription`]: the input (contact plan and motion patterns, mass, grid, boundary
+//!   conditions, via points, limits, [`CostWeights`], [`SolverSettings`]); TOML or JSON;
+//!   [`MotionDescription::from_gait`] builds one from `centroidal_dynamics::gait`.
+//! - [`DynamicsOptimizer`] / [`optimize_dynamics`]: the dynamics alone → [`DynamicsSolution`].
+//! - [`KinodynamicOptimizer`] / [`optimize_kinodynamic`]: with any
+//!   [`TrajectoryKinematics`](centroidal_dynamics::TrajectoryKinematics) → [`KinodynamicPlan`]
+//!   (centroidal plan with contact forces and wrench sums, whole-body plan, statuses,
+//!   residuals, timings; JSON).
+//!
+//! Bad input is a [`KinoError`], found before any solve; numerical outcomes (an infeasible
+//! subproblem, no consensus) are a status on the result, which carries the best iterate.
+//!
+//! ```
+//! use centroidal_dynamics::{CentroidalState, ContactPhase, ContactPlan, EffectorContacts, MotionPatterns};
+//! use kinodynamic_opt::{DynamicsStatus, MotionDescription, optimize_dynamics};
+//! use nalgebra::Vector3;
+//!
+//! // A 1 kg point mass on one foot for 0.2 s.
+//! let foot = ContactPhase::flat(0.0, 1.0, Vector3::zeros(), 0.8)?;
+//! let plan = ContactPlan::new(vec![EffectorContacts::new("FOOT", vec![foot])?])?;
+//! let com = Vector3::new(0.0, 0.0, 0.3);
+//! let d = MotionDescription::new(plan, MotionPatterns::new(vec![])?, 1.0, 0.2,
+//!     CentroidalState::at_rest(com), com);
+//! let solution = optimize_dynamics(&d)?;
+//! assert_eq!(solution.status, DynamicsStatus::Converged);
+//! let support = solution.trajectory.wrenches()[10].force.z;
+//! assert!((support - 9.81).abs() < 1e-6); // standing still: the foot carries the weight
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 // `KinoError` wraps the shared `CentroidalError` by value; errors are returned before or
 // after a solve, never inside a hot loop, so their size does not matter.
@@ -17,6 +83,8 @@ mod problem;
 mod settings;
 mod sparse;
 mod status;
+#[cfg(test)]
+mod unit_tests;
 mod weights;
 
 pub use consensus::{
@@ -32,3 +100,10 @@ pub use gait::{
 pub use settings::SolverSettings;
 pub use status::{ConicStatus, ConsensusStatus, DynamicsStatus, Timings};
 pub use weights::CostWeights;
+
+/// The linear-algebra crate of this crate's public types.
+pub use nalgebra;
+
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -9,8 +9,8 @@ use crate::KinoError;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SolverSettings {
-    /// Largest number of convex subproblems of a dynamics pass. Default 12; a pass usually
-    /// stops after 3 or 4.
+    /// Largest number of convex subproblems of a dynamics pass. Default 6; a pass usually
+    /// stops after 2 (one from the initial guess, one with the CoM held).
     pub max_sca_iterations: usize,
     /// Tolerance on the exact dynamics residual (SI, max-norm over the steps and components of
     /// the CoM (m), linear momentum (kg·m/s) and angular momentum (kg·m²/s) updates, the cross
@@ -18,16 +18,23 @@ pub struct SolverSettings {
     /// subproblem fewer than 1e-7 would take on most motions (each costs a third of a run).
     pub dynamics_tolerance: f64,
     /// Proximal weight `ρ₀` of the first subproblem (m⁻², on `Σ_t ‖x_t − x̄_t‖²`, the soft
-    /// trust region around the linearization point `x̄`). Default 10: the initial guess is
-    /// rough, so the first step must be free to move.
+    /// trust region around the linearization point `x̄`, here the initial guess). Default 100:
+    /// free enough to shift the CoM over the support polygons, firm enough that a jump's
+    /// push-off does not stretch the legs to their limit in a subproblem whose angular
+    /// dynamics is only linearized around the guess.
     pub trust_region_weight: f64,
-    /// Proximal weight of the first subproblem linearized around a solved iterate (the second
-    /// of a pass, or the first of a consensus pass). Default 3e3. Trade-off: larger keeps the
-    /// step (and the linearization error) smaller, but slows the consensus, whose targets move
-    /// the CoM.
+    /// Proximal weight of every subproblem linearized around a solved iterate (m⁻²). Default
+    /// 1e9: the CoM is then held at the previous iterate (to ~1e-9 m), where the cross products
+    /// `(p_e − x̄) × F` are linear in the forces, so the subproblem's angular dynamics is exact
+    /// and one such subproblem ends a pass. It re-optimizes the forces, CoPs, torques and
+    /// momenta; it cannot move the CoM.
+    pub frozen_trust_region_weight: f64,
+    /// Proximal weight of a consensus subproblem when the CoM or the linear momentum is not yet
+    /// in consensus, so that the CoM must follow the kinematics (m⁻²). Default 3e3, then ×β
+    /// with every such subproblem. Trade-off: larger keeps the step (and the linearization
+    /// error) smaller, but follows the kinematics more slowly.
     pub warm_trust_region_weight: f64,
-    /// Factor `β > 1` by which the proximal weight grows from one subproblem to the next.
-    /// Default 10.
+    /// Factor `β > 1` by which the warm proximal weight grows. Default 10.
     pub trust_region_growth: f64,
     /// Interior-point iteration limit of one conic solve. Default 100.
     pub max_conic_iterations: u32,
@@ -62,9 +69,10 @@ pub struct SolverSettings {
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
-            max_sca_iterations: 12,
+            max_sca_iterations: 6,
             dynamics_tolerance: 5e-7,
-            trust_region_weight: 10.0,
+            trust_region_weight: 100.0,
+            frozen_trust_region_weight: 1e9,
             warm_trust_region_weight: 3e3,
             trust_region_growth: 10.0,
             max_conic_iterations: 100,
@@ -132,6 +140,10 @@ impl SolverSettings {
         for (name, value) in [
             ("trust_region_weight", self.trust_region_weight),
             ("warm_trust_region_weight", self.warm_trust_region_weight),
+            (
+                "frozen_trust_region_weight",
+                self.frozen_trust_region_weight,
+            ),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return bad(name, value, "finite and >= 0");

@@ -17,14 +17,17 @@ use crate::KinoError;
 /// φ = Σ_a w_com_final,a (x_N,a − x_goal,a)² + w_lf ⊙ l_N² + w_kf ⊙ k_N²          (final)
 ///   + Σ_t [ w_l ⊙ (l_t − l_ref,t)² + w_k ⊙ (k_t − k_ref,t)² ]                    (momentum)
 ///   + Σ_t [ w_l̇ ⊙ ((l_t − l_{t−1})/dt)² + w_k̇ ⊙ ((k_t − k_{t−1})/dt)² ]          (rates)
-///   + Σ_t Σ_e [ w_F ‖F_e,t‖² + w_Ḟ ⊙ (F_e,t − F_e,t−1)² + w_z ‖z_e,t‖² + w_τ τ_e,t² ]
+///   + Σ_t Σ_e [ w_F ‖F_e,t + m g / n_t‖² + w_Ḟ ⊙ (F_e,t − F_e,t−1)² + w_z ‖z_e,t‖² + w_τ τ_e,t² ]
 ///   + Σ_via w_via ⊙ (x_t_via − x_via)²                                          (via points)
 ///   + consensus passes: Σ_t [ w_x,track ⊙ (x_t − x_ref,t)² + w_l,track ⊙ (l_t − l_ref,t)²
 ///                             + w_k,track ⊙ (k_t − k_ref,t)² ]
 /// ```
 ///
-/// `F_e,t−1` is zero when the effector was not in contact at `t − 1` (and `F_e,t` when it is not
-/// in contact at `t`), so touchdown and lift-off load and unload the foot smoothly. Units:
+/// `n_t` is the number of contacts at step `t`: the force term pulls each force towards an
+/// equal share of the weight (`−m g / n_t`, vertical), not towards zero, so it never pulls the
+/// total force away from the weight and standing still is exactly static. `F_e,t−1` is zero
+/// when the effector was not in contact at `t − 1` (and `F_e,t` when it is not in contact at
+/// `t`), so touchdown and lift-off load and unload the foot smoothly. Units:
 /// `x` m, `l` kg·m/s, `k` kg·m²/s, `F` N, `z` m, `τ` N·m.
 ///
 /// The defaults are tuned for Solo12 (2.5 kg) on the 0.01 s grid, walking and jumping: the
@@ -46,14 +49,17 @@ pub struct CostWeights {
     pub linear_momentum: Vector3<f64>,
     /// Running angular momentum `w_k` ((kg·m²/s)⁻²). Default `[100, 100, 100]`.
     pub angular_momentum: Vector3<f64>,
-    /// Linear momentum rate `w_l̇` (N⁻²). Default `[0.005, 0.005, 0.005]`.
+    /// Linear momentum rate `w_l̇` (N⁻²): the net force. Default `[1e-3, 1e-3, 1e-3]`
+    /// (momentumopt's 0.005 slows the interior-point solves by half for little change).
     pub linear_momentum_rate: Vector3<f64>,
     /// Angular momentum rate `w_k̇` ((N·m)⁻²). Default `[1, 1, 1]`.
     pub angular_momentum_rate: Vector3<f64>,
-    /// Contact force magnitude `w_F` (N⁻²). Default 1e-4: it makes the force distribution
-    /// unique (a minimum-norm choice among the distributions with the same wrench).
+    /// Contact force regularization `w_F` (N⁻²), towards an equal share of the weight. Default
+    /// 1e-4: it makes the force distribution unique (the one closest to equal shares among
+    /// those with the same wrench).
     pub force: f64,
-    /// Contact force change per step `w_Ḟ` (N⁻², world axes). Default `[1e-3, 1e-3, 1e-3]`.
+    /// Contact force change per step `w_Ḟ` (N⁻², world axes). Default zero: the term couples
+    /// every force with the next step's, which triples the fill of the solver's factorization.
     pub force_rate: Vector3<f64>,
     /// Centre of pressure `w_z` (m⁻²), used only for contacts with a non-degenerate CoP box.
     /// Default 1.
@@ -61,13 +67,16 @@ pub struct CostWeights {
     /// Yaw torque `w_τ` ((N·m)⁻²), used only when the torque limit is positive. Default 1.
     pub yaw_torque: f64,
     /// Consensus: CoM towards the kinematics' CoM `w_x,track` (m⁻²). Default
-    /// `[1e4, 1e4, 1e4]`.
+    /// `[1e3, 1e3, 1e3]`: the kinematics follows the dynamics' CoM closely anyway, and a strong
+    /// pull towards targets that move from one iteration to the next slows the convergence of
+    /// the cross products.
     pub com_tracking: Vector3<f64>,
     /// Consensus: linear momentum towards the kinematics' `w_l,track` ((kg·m/s)⁻²). Default
-    /// `[100, 100, 100]`.
+    /// `[10, 10, 10]`.
     pub linear_momentum_tracking: Vector3<f64>,
     /// Consensus: angular momentum towards the kinematics' `w_k,track` ((kg·m²/s)⁻²). Default
-    /// `[1e4, 1e4, 1e4]`.
+    /// `[1e4, 1e4, 1e4]`: the angular momentum of the legs' motion is the kinematics' to
+    /// decide, so the dynamics follows it closely.
     pub angular_momentum_tracking: Vector3<f64>,
 }
 
@@ -79,14 +88,14 @@ impl Default for CostWeights {
             angular_momentum_final: Vector3::new(100.0, 100.0, 100.0),
             linear_momentum: Vector3::repeat(0.1),
             angular_momentum: Vector3::repeat(100.0),
-            linear_momentum_rate: Vector3::repeat(0.005),
+            linear_momentum_rate: Vector3::repeat(1e-3),
             angular_momentum_rate: Vector3::repeat(1.0),
             force: 1e-4,
             force_rate: Vector3::zeros(),
             cop: 1.0,
             yaw_torque: 1.0,
-            com_tracking: Vector3::repeat(1e4),
-            linear_momentum_tracking: Vector3::repeat(100.0),
+            com_tracking: Vector3::repeat(1e3),
+            linear_momentum_tracking: Vector3::repeat(10.0),
             angular_momentum_tracking: Vector3::repeat(1e4),
         }
     }

@@ -215,7 +215,7 @@ fn bench(c: &mut Criterion) {
         let cl = clarabel.solve(w, r, contact).unwrap();
         println!(
             "{name}: dense {d:?} ({} active-set changes), Clarabel {cl:?} ({} iterations)",
-            dense.qp().iterations(),
+            dense.qp_iterations(),
             clarabel.iterations()
         );
     }

@@ -310,35 +310,34 @@ impl ForceAllocation {
         if self.qp.resize(n, 0, 4 * nc).is_err() {
             return QpStatus::NonFiniteData;
         }
-        // G (6 × n), row-major, on the stack.
-        let mut gm = [0.0; 6 * 3 * crate::MAX_FEET];
-        for (k, &i) in self.contact_feet.iter().enumerate() {
-            write_wrench_map(&mut gm, n, 3 * k, &levers[i]);
-        }
+        // H = I + Gᵀ D G and g = −Gᵀ D W by 3 × 3 blocks: with G_i = [I; [r_i]×] and
+        // [a]×ᵀ[b]× = (a·b) I − b aᵀ, H_ij = δ_ij I + w_f I + w_τ ((r_i·r_j) I − r_j r_iᵀ) and
+        // g_i = −w_f W_f + w_τ r_i × W_τ.
         let wf = self.settings.force_slack_weight;
         let wt = self.settings.moment_slack_weight;
-        let weight = [wf, wf, wf, wt, wt, wt];
+        let force = Vector3::new(wrench[0], wrench[1], wrench[2]);
+        let moment = Vector3::new(wrench[3], wrench[4], wrench[5]);
         let h = self.qp.hessian_mut();
-        for r in 0..n {
-            for c in 0..=r {
-                let mut s = 0.0;
-                for (k, w) in weight.iter().enumerate() {
-                    s += gm[k * n + r] * w * gm[k * n + c];
+        for (a, &i) in self.contact_feet.iter().enumerate() {
+            let ri = levers[i];
+            for (b, &j) in self.contact_feet.iter().enumerate() {
+                let rj = levers[j];
+                let diag = wf + wt * ri.dot(&rj) + if a == b { 1.0 } else { 0.0 };
+                for r in 0..3 {
+                    for c in 0..3 {
+                        let mut v = -wt * rj[r] * ri[c];
+                        if r == c {
+                            v += diag;
+                        }
+                        h[(3 * a + r) * n + 3 * b + c] = v;
+                    }
                 }
-                if r == c {
-                    s += 1.0;
-                }
-                h[r * n + c] = s;
-                h[c * n + r] = s;
             }
         }
         let g = self.qp.gradient_mut();
-        for (c, gc) in g.iter_mut().enumerate() {
-            let mut s = 0.0;
-            for (k, w) in weight.iter().enumerate() {
-                s -= gm[k * n + c] * w * wrench[k];
-            }
-            *gc = s;
+        for (a, &i) in self.contact_feet.iter().enumerate() {
+            let gi = -force * wf + levers[i].cross(&moment) * wt;
+            g[3 * a..3 * a + 3].copy_from_slice(gi.as_slice());
         }
         let mu = self.settings.friction / std::f64::consts::SQRT_2;
         let a = self.qp.normals_mut();

@@ -399,14 +399,26 @@ impl DenseQp {
                 }
             }
         }
-        // Column c of J solves Lᵀ y = e_c (upper triangular: y_i = 0 for i > c).
-        for c in 0..n {
-            for i in (0..=c).rev() {
-                let mut s = if i == c { 1.0 } else { 0.0 };
-                for k in i + 1..=c {
-                    s -= l[k * n + i] * j[k * n + c];
+        // J = L⁻ᵀ: the rows of X = L⁻¹ by forward substitution (X_i = (e_i − Σ_{k<i} L_ik X_k)
+        // / L_ii, contiguous row updates), stored in J's buffer, then transposed in place.
+        for i in 0..n {
+            let (done, rest) = j.split_at_mut(i * n);
+            let row = &mut rest[..n];
+            row[i] = 1.0;
+            for (k, prev) in done.chunks_exact(n).enumerate() {
+                let lik = l[i * n + k];
+                if lik != 0.0 {
+                    axpy(-lik, &prev[..i], &mut row[..i]);
                 }
-                j[i * n + c] = s / l[i * n + i];
+            }
+            let inv = 1.0 / l[i * n + i];
+            for v in &mut row[..=i] {
+                *v *= inv;
+            }
+        }
+        for i in 0..n {
+            for c in i + 1..n {
+                j.swap(i * n + c, c * n + i);
             }
         }
         true

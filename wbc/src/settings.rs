@@ -13,11 +13,11 @@ use crate::error::WbcError;
 /// velocities; `Dc` here is its `m·Dc` divided by `m`, so the same numbers in 1/s mean the same
 /// damping ratio).
 ///
-/// Defaults for Solo12 (m = 2.5 kg; composite rotational inertia about the CoM ≈ diag(0.028,
-/// 0.057, 0.076) kg·m² at the standing pose): `Kc = m·400` N/m and `Dc = 40` 1/s — per unit
+/// Defaults for Solo12 (m = 2.5 kg; composite rotational inertia about the CoM diag(0.031,
+/// 0.051, 0.070) kg·m² at the standing pose): `Kc = m·400` N/m and `Dc = 40` 1/s — per unit
 /// mass `ẍ = 400 e + 40 ė`, critically damped at 20 rad/s; `Kb = (10, 20, 20)` N·m/rad and
-/// `Db = 30` 1/s — `I θ̈ = Kb θ − Db I θ̇` gives 19 rad/s (roll, pitch) and 16 rad/s (yaw),
-/// damping ratios 0.8–0.9. Trade-off: higher position gains track tighter and ask more of the
+/// `Db = 30` 1/s — `I θ̈ = Kb θ − Db I θ̇` gives 18, 20 and 17 rad/s (roll, pitch, yaw), damping
+/// ratios 0.83, 0.76, 0.89. Trade-off: higher position gains track tighter and ask more of the
 /// allocation (slack appears earlier when a foot's cone or the support polygon binds) and of
 /// the 2.7 N·m motors; higher damping filters measurement noise less.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -89,8 +89,9 @@ pub struct WbcSettings {
     /// Force allocation, eq. (4). Default: [`AllocationSettings::default`].
     pub allocation: AllocationSettings,
     /// Impedance of a swing leg, tracking its reference foot motion. Default `K = 300` N/m,
-    /// `D = 6` N·s/m: with Solo12's ~0.1 kg effective foot mass, about 55 rad/s, damping ratio
-    /// ≈ 0.55; `D·dt / m_eff ≈ 0.06` keeps the 1 kHz loop far from its stability limit.
+    /// `D = 6` N·s/m: Solo12's effective foot mass `(J M⁻¹ Jᵀ)⁻¹` is 0.02–0.09 kg at the
+    /// standing pose, so 58–120 rad/s at damping ratios 0.6–1.2; `D·dt / m ≤ 0.3` keeps the
+    /// 1 kHz loop far from its stability limit (2).
     pub swing: ImpedanceGains,
     /// Impedance of a stance leg, added to the allocated force. Default `K = 0`, `D = 1`
     /// N·s/m: a planted foot cannot follow a position error (the ground holds it), and any

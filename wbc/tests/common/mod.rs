@@ -46,7 +46,10 @@ pub struct Run {
     pub max_torque: f64,
     /// Largest |Σ F_z − m g| over ticks with every foot in contact (N).
     pub max_weight_error: f64,
+    /// Simulator steps that were not `Ok` (contact iteration cap or divergence).
     pub sim_not_ok: usize,
+    /// Simulator steps that diverged (undone by the simulator).
+    pub sim_diverged: usize,
 }
 
 impl Run {
@@ -78,6 +81,7 @@ pub fn run(
         max_torque: 0.0,
         max_weight_error: 0.0,
         sim_not_ok: 0,
+        sim_diverged: 0,
     };
     let mg = wbc.mass() * 9.81;
     for _ in 0..steps {
@@ -102,15 +106,18 @@ pub fn run(
             .iter()
             .fold(out.max_torque, |m, t| m.max(t.abs()));
         if reference.feet.iter().all(|f| f.in_contact) {
-            let fz: f64 = command.forces.iter().map(|f| f.z).sum();
-            let _ = fz;
             out.max_weight_error = out
                 .max_weight_error
                 .max((command.forces.iter().map(|f| f.z).sum::<f64>() - mg).abs());
         }
         sim.set_joint_torques(&command.torques).unwrap();
-        if sim.step() != StepStatus::Ok {
-            out.sim_not_ok += 1;
+        match sim.step() {
+            StepStatus::Ok => {}
+            StepStatus::Diverged => {
+                out.sim_not_ok += 1;
+                out.sim_diverged += 1;
+            }
+            _ => out.sim_not_ok += 1,
         }
         if out.fall.is_none()
             && let Some(f) = detector.check(sim.q())
@@ -141,7 +148,7 @@ pub fn run_plan(
 pub fn print_run(name: &str, backend: &str, r: &Run) {
     let s = r.summary();
     println!(
-        "{name} [{backend}]: {} ticks, fall {:?}; CoM error mean {:.3e} m max {:.3e} m; orientation error mean {:.3e} rad max {:.3e} rad; relaxed {} ticks (max slack {:.2e} N, {:.2e} N·m), clamped {} ticks, max |τ| {:.3} N·m, not-ok {}, sim not-ok {}",
+        "{name} [{backend}]: {} ticks, fall {:?}; CoM error mean {:.3e} m max {:.3e} m; orientation error mean {:.3e} rad max {:.3e} rad; relaxed {} ticks (max slack {:.2e} N, {:.2e} N·m), clamped {} ticks, max |τ| {:.3} N·m, not-ok {}, simulator steps not ok {} (diverged {})",
         r.ticks,
         r.fall,
         s.mean_com_error,
@@ -155,6 +162,7 @@ pub fn print_run(name: &str, backend: &str, r: &Run) {
         r.max_torque,
         r.not_ok,
         r.sim_not_ok,
+        r.sim_diverged,
     );
 }
 

@@ -71,14 +71,14 @@ impl Quintic {
     }
 }
 
-/// A CoM path: consecutive segments `(start time, duration, position function of the local
-/// time)`; before the first it holds the first segment's start, after the last its end.
-pub struct Path {
-    segments: Vec<(f64, f64, PositionAt)>,
-}
+/// A CoM position as a function of a segment's local time.
+type Segment = Box<dyn Fn(f64) -> Vector3<f64>>;
 
-/// A position as a function of a segment's local time.
-type PositionAt = Box<dyn Fn(f64) -> Vector3<f64>>;
+/// A CoM path: consecutive segments `(start time, duration, position)`; before the first it
+/// holds the first segment's start, after the last its end.
+pub struct Path {
+    segments: Vec<(f64, f64, Segment)>,
+}
 
 impl Path {
     fn new() -> Self {

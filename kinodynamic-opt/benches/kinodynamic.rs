@@ -1,0 +1,121 @@
+//! Wall time of the full kino-dynamic optimization (dynamics and kinematics until consensus,
+//! setup included) of the paper's three motions, and how it grows with the horizon.
+//!
+//! `cargo bench -p kinodynamic-opt --bench kinodynamic`; the motions are built outside the
+//! timed closure. Directions are drawn with a fixed seed.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use centroidal_dynamics::GaitPlan;
+use centroidal_dynamics::gait::{
+    Footholds, GroundPose, Jump, JumpSettings, SOLO12_FOOT_RADIUS, StaticWalk, WalkSettings,
+};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use diff_ik::{DiffIk, IkSettings};
+use kinodynamic_opt::{
+    ConsensusStatus, KinodynamicOptimizer, MotionDescription, SOLO12_MASS, solo12_reach_limits,
+};
+use nalgebra::Vector3;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+struct Motion {
+    description: MotionDescription,
+    ik: DiffIk,
+    q0: Vec<f64>,
+    v0: Vec<f64>,
+}
+
+fn directions(seed: u64, n: usize) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n)
+        .map(|_| rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
+        .collect()
+}
+
+fn motion(gait: &GaitPlan) -> Motion {
+    let settings = IkSettings {
+        w_linear_momentum: 1e3,
+        w_angular_momentum: 1e4,
+        w_orientation: 0.3,
+        contact_height_offset: SOLO12_FOOT_RADIUS,
+        swing_apex_height: gait.swing_height(),
+        ..IkSettings::default()
+    };
+    let mut ik = DiffIk::solo12(settings).unwrap();
+    let mut q0 = ik.default_posture().to_vec();
+    let v0 = vec![0.0; ik.nv()];
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(&q0, &mut feet).unwrap();
+    q0[2] -= feet[0].z - SOLO12_FOOT_RADIUS;
+    let com = ik.centroidal_state(&q0, &v0).unwrap().com;
+    let description = MotionDescription::from_gait(
+        gait,
+        SOLO12_MASS,
+        solo12_reach_limits(0.0).unwrap(),
+        com - gait.com_start(),
+    );
+    Motion {
+        description,
+        ik,
+        q0,
+        v0,
+    }
+}
+
+fn walk(cycles: usize) -> Motion {
+    let gait = StaticWalk::new(WalkSettings::default(), Footholds::solo12())
+        .unwrap()
+        .plan(&GroundPose::origin(), &directions(7, cycles))
+        .unwrap();
+    motion(&gait)
+}
+
+fn jumps(n: usize) -> Motion {
+    let gait = Jump::new(JumpSettings::default(), Footholds::solo12())
+        .unwrap()
+        .plan(&GroundPose::origin(), &directions(11, n))
+        .unwrap();
+    motion(&gait)
+}
+
+fn optimize(m: &mut Motion) -> ConsensusStatus {
+    let mut opt = KinodynamicOptimizer::new(&m.description).unwrap();
+    opt.optimize(&mut m.ik, &m.q0, &m.v0).unwrap().status
+}
+
+fn paper_motions(c: &mut Criterion) {
+    let mut group = c.benchmark_group("kinodynamic");
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    for (name, mut m, seconds) in [
+        ("walk_10_cycles", walk(10), 20),
+        ("jump_10", jumps(10), 20),
+        ("marathon_50_cycles", walk(50), 80),
+    ] {
+        assert_eq!(optimize(&mut m), ConsensusStatus::Converged, "{name}");
+        group.measurement_time(Duration::from_secs(seconds));
+        group.bench_function(name, |b| b.iter(|| black_box(optimize(&mut m))));
+    }
+    group.finish();
+}
+
+fn horizon_scaling(c: &mut Criterion) {
+    let mut group = c.benchmark_group("horizon_scaling");
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    for cycles in [2, 5, 10, 20] {
+        let mut m = walk(cycles);
+        let steps = (m.description.horizon / m.description.dt).round() as u64;
+        group.measurement_time(Duration::from_secs(2 + cycles as u64));
+        group.bench_with_input(BenchmarkId::new("walk_steps", steps), &steps, |b, _| {
+            b.iter(|| black_box(optimize(&mut m)));
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, paper_motions, horizon_scaling);
+criterion_main!(benches);

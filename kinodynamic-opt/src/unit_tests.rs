@@ -1,0 +1,185 @@
+//! Unit tests of the internals: the linearized dynamics rows against the exact cross products,
+//! the exact residual against the centroidal-dynamics checker, and the absence of allocation in
+//! the refill of a subproblem.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::alloc::{GlobalAlloc, Layout as AllocLayout, System};
+use std::cell::Cell;
+
+use centroidal_dynamics::gait::{Footholds, GroundPose, Jump, JumpSettings};
+use nalgebra::Vector3;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::assemble::{emit_a, fill_b, lever_arm, v3};
+use crate::conic::Conic;
+use crate::iterate::{dynamics_residual, initial_guess, to_trajectory};
+use crate::layout::Layout;
+use crate::problem::{G, Problem};
+use crate::sparse::{Pattern, refill};
+use crate::{MotionDescription, SOLO12_MASS, solo12_reach_limits};
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+struct Counting;
+
+// SAFETY: forwards to the system allocator, only counting calls made on a thread that asked.
+#[allow(unsafe_code)]
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: AllocLayout) -> *mut u8 {
+        if COUNTING.with(Cell::get) {
+            ALLOCATIONS.with(|a| a.set(a.get() + 1));
+        }
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: AllocLayout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: AllocLayout, new_size: usize) -> *mut u8 {
+        if COUNTING.with(Cell::get) {
+            ALLOCATIONS.with(|a| a.set(a.get() + 1));
+        }
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made on this thread while `f` runs.
+fn allocations(f: impl FnOnce()) -> usize {
+    ALLOCATIONS.with(|a| a.set(0));
+    COUNTING.with(|c| c.set(true));
+    f();
+    COUNTING.with(|c| c.set(false));
+    ALLOCATIONS.with(Cell::get)
+}
+
+/// Two jumps: stance, flight and landing phases, reach limits, a free CoP and yaw torques.
+fn problem() -> Problem {
+    let gait = Jump::new(JumpSettings::default(), Footholds::solo12())
+        .unwrap()
+        .plan(&GroundPose::new(0.3, -0.2, 0.4), &[0.2, 2.0])
+        .unwrap();
+    let mut d = MotionDescription::from_gait(
+        &gait,
+        SOLO12_MASS,
+        solo12_reach_limits(0.4).unwrap(),
+        Vector3::zeros(),
+    );
+    d.cop_box =
+        Some(centroidal_dynamics::CopBox::centered(nalgebra::Vector2::new(0.01, 0.02)).unwrap());
+    d.yaw_torque_limit = 0.1;
+    Problem::new(&d).unwrap()
+}
+
+fn random_point(l: &Layout, rng: &mut ChaCha8Rng, base: &[f64], scale: f64) -> Vec<f64> {
+    (0..l.n)
+        .map(|j| base[j] + scale * rng.random_range(-1.0..1.0))
+        .collect()
+}
+
+/// `A y − b` of the dynamics rows, from the assembled sparse matrix.
+fn dynamics_rows(p: &Problem, l: &Layout, lin: &[f64], y: &[f64]) -> Vec<f64> {
+    let mut pattern = Pattern::default();
+    emit_a(p, l, lin, &mut pattern);
+    let a = pattern.finish(l.m, l.n);
+    let mut values = vec![0.0; a.slots.len()];
+    refill(&mut values, &a.slots, |f| emit_a(p, l, lin, f));
+    let mut b = vec![0.0; l.m];
+    fill_b(p, l, lin, &mut b);
+    let mut r: Vec<f64> = b.iter().map(|v| -v).collect();
+    for (c, yc) in y.iter().enumerate() {
+        for k in a.matrix.colptr[c]..a.matrix.colptr[c + 1] {
+            r[a.matrix.rowval[k]] += values[k] * yc;
+        }
+    }
+    r.truncate(6 * p.steps);
+    r
+}
+
+#[test]
+fn linearized_rows_differ_from_the_exact_dynamics_by_the_second_order_term() {
+    let p = problem();
+    let l = Layout::new(&p, &vec![true; p.contacts.len()]);
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let guess = initial_guess(&p, &l);
+    let lin = random_point(&l, &mut rng, &guess, 0.05);
+    let y = random_point(&l, &mut rng, &lin, 0.02);
+    let rows = dynamics_rows(&p, &l, &lin, &y);
+    let dt = p.grid.dt();
+    let mut worst = 0.0_f64;
+    for i in 1..=p.steps {
+        // Exact residual of the angular rows, minus the dropped term Δ g Σ (r − r̄) × (F − F̄).
+        let s = l.state[i];
+        let sp = l.state[i - 1];
+        let k = v3(&y, s + 3);
+        let kp = if sp == crate::layout::NONE {
+            p.initial.angular_momentum / p.mass
+        } else {
+            v3(&y, sp + 3)
+        };
+        let mut exact = Vector3::zeros();
+        let mut dropped = Vector3::zeros();
+        for c in p.offsets[i]..p.offsets[i + 1] {
+            let f = v3(&y, l.vars[c].force);
+            let fbar = v3(&lin, l.vars[c].force);
+            let r = lever_arm(&p, &l, &y, i, c);
+            let rbar = lever_arm(&p, &l, &lin, i, c);
+            let torque = l.vars[c]
+                .torque
+                .map_or(Vector3::zeros(), |t| p.contacts[c].normal() * y[t]);
+            exact += r.cross(&f) + torque;
+            dropped += (r - rbar).cross(&(f - fbar));
+        }
+        let expected = (k - kp) - dt * G * exact + dt * G * dropped;
+        for a in 0..3 {
+            worst = worst.max((rows[6 * (i - 1) + 3 + a] - expected[a]).abs());
+        }
+    }
+    assert!(worst < 1e-12, "{worst}");
+    // The linear rows are the exact linear-momentum update: their largest entry is the scaled
+    // linear-momentum residual that `dynamics_residual` reports.
+    let (y_traj, _) = (to_trajectory(&p, &l, &y).unwrap(), ());
+    let checker = p.model.residual(&y_traj, &p.plan, &p.reach).unwrap();
+    let ours = dynamics_residual(&p, &l, &y);
+    assert!(
+        (ours - checker.max_dynamics()).abs() <= 1e-12 * (1.0 + ours),
+        "{ours} {checker:?}"
+    );
+    let linear = rows
+        .chunks(6)
+        .flat_map(|c| c[..3].iter())
+        .fold(0.0_f64, |m, v| m.max(v.abs()))
+        * p.mass;
+    assert!((linear - checker.linear_momentum.value).abs() <= 1e-12 * (1.0 + linear));
+}
+
+#[test]
+fn refilling_a_subproblem_and_its_residual_allocate_nothing() {
+    let p = problem();
+    let set = vec![true; p.contacts.len()];
+    let l = Layout::new(&p, &set);
+    let lin = initial_guess(&p, &l);
+    let mut conic = Conic::new(&p, &set, &lin).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let other = random_point(&l, &mut rng, &lin, 0.01);
+    let tracking = to_trajectory(&p, &l, &other).unwrap();
+    let achieved = tracking.states().to_vec();
+    let mut residual = 0.0;
+    let n = allocations(|| {
+        for point in [&lin, &other] {
+            conic.update(&p, point, Some(&achieved), 1e3).unwrap();
+            conic.update(&p, point, None, 1e9).unwrap();
+            residual += dynamics_residual(&p, &conic.layout, point);
+        }
+    });
+    assert!(residual.is_finite());
+    assert_eq!(n, 0, "allocations while refilling");
+}

@@ -1,0 +1,165 @@
+//! Shared test support: Solo12 with diff-ik set up for the consensus, gait descriptions, and
+//! the acceptance checks of a plan.
+#![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use centroidal_dynamics::gait::{
+    Footholds, GroundPose, Jump, JumpSettings, SOLO12_FOOT_RADIUS, StaticWalk, WalkSettings,
+};
+use centroidal_dynamics::{
+    CentroidalState, ContactPhase, ContactPlan, EffectorContacts, GaitPlan, MotionPatterns,
+};
+use diff_ik::{DiffIk, IkSettings};
+use kinodynamic_opt::{
+    ConsensusStatus, KinodynamicPlan, MotionDescription, SOLO12_MASS, SolverSettings,
+    solo12_reach_limits,
+};
+use nalgebra::Vector3;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Largest dynamics residual and constraint violation a plan may have (SI).
+pub const TOLERANCE: f64 = 1e-6;
+
+/// diff-ik for the consensus: the momentum tasks dominate the base-orientation task, so that
+/// the kinematics' angular momentum stays constant in flight as the dynamics' must.
+pub fn ik_settings(gait: &GaitPlan) -> IkSettings {
+    IkSettings {
+        w_linear_momentum: 1e3,
+        w_angular_momentum: 1e4,
+        w_orientation: 0.3,
+        contact_height_offset: SOLO12_FOOT_RADIUS,
+        swing_apex_height: gait.swing_height(),
+        ..IkSettings::default()
+    }
+}
+
+/// The robot standing on its feet (foot frames one ball radius above the ground) and at rest.
+pub fn standing(ik: &mut DiffIk) -> (Vec<f64>, Vec<f64>) {
+    let mut q = ik.default_posture().to_vec();
+    let v = vec![0.0; ik.nv()];
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(&q, &mut feet).unwrap();
+    q[2] -= feet[0].z - SOLO12_FOOT_RADIUS;
+    (q, v)
+}
+
+/// A gait's description, its CoM moved to the standing robot's, and the kinematics.
+pub struct Setup {
+    pub description: MotionDescription,
+    pub ik: DiffIk,
+    pub q0: Vec<f64>,
+    pub v0: Vec<f64>,
+}
+
+pub fn setup(gait: &GaitPlan) -> Setup {
+    let mut ik = DiffIk::solo12(ik_settings(gait)).unwrap();
+    let (q0, v0) = standing(&mut ik);
+    let com = ik.centroidal_state(&q0, &v0).unwrap().com;
+    let offset = com - gait.com_start();
+    let description = MotionDescription::from_gait(
+        gait,
+        SOLO12_MASS,
+        solo12_reach_limits(gait.start_pose().yaw).unwrap(),
+        offset,
+    );
+    Setup {
+        description,
+        ik,
+        q0,
+        v0,
+    }
+}
+
+pub fn walk(directions: &[f64]) -> GaitPlan {
+    StaticWalk::new(WalkSettings::default(), Footholds::solo12())
+        .unwrap()
+        .plan(&GroundPose::origin(), directions)
+        .unwrap()
+}
+
+pub fn jump(directions: &[f64]) -> GaitPlan {
+    Jump::new(JumpSettings::default(), Footholds::solo12())
+        .unwrap()
+        .plan(&GroundPose::origin(), directions)
+        .unwrap()
+}
+
+/// `n` directions (rad) drawn uniformly from a seeded generator.
+pub fn directions(seed: u64, n: usize) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n)
+        .map(|_| rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
+        .collect()
+}
+
+/// Solo12's feet standing on the ground at the nominal footholds, in contact over
+/// `[0, end)`.
+pub fn four_feet(end: f64) -> ContactPlan {
+    let feet = Footholds::solo12();
+    ContactPlan::new(
+        feet.names()
+            .iter()
+            .zip(feet.positions())
+            .map(|(n, p)| {
+                EffectorContacts::new(
+                    n.clone(),
+                    vec![ContactPhase::flat(0.0, end, *p, 0.8).unwrap()],
+                )
+                .unwrap()
+            })
+            .collect(),
+    )
+    .unwrap()
+}
+
+/// A description of Solo12 at rest at CoM height `h` over `plan` for `horizon` s.
+pub fn at_rest(plan: ContactPlan, horizon: f64, h: f64) -> MotionDescription {
+    let com = Vector3::new(0.0, 0.0, h);
+    let mut d = MotionDescription::new(
+        plan,
+        MotionPatterns::new(Vec::new()).unwrap(),
+        SOLO12_MASS,
+        horizon,
+        CentroidalState::at_rest(com),
+        com,
+    );
+    d.reach = solo12_reach_limits(0.0).unwrap();
+    d
+}
+
+/// Asserts acceptance item 2 on a kino-dynamic plan and prints its numbers.
+pub fn check_plan(label: &str, plan: &KinodynamicPlan, settings: &SolverSettings) {
+    let r = &plan.dynamics_check;
+    let c = &plan.consensus_residual;
+    let subproblems = plan.iterations.len();
+    println!(
+        "{label}: {:?} in {:.2} s ({subproblems} subproblems, {} conic iterations), exact dynamics \
+         residual {:.2e}, checker: com {:.1e} l {:.1e} k {:.1e} friction {:.1e} unilateral {:.1e} \
+         cop {:.1e} swing {:.1e} reach {:.1e}; consensus com {:.2e} m, l {:.2e}, k {:.2e}; kinematics {:?}",
+        plan.status,
+        plan.timings.total,
+        plan.iterations
+            .iter()
+            .map(|i| i.subproblem.conic_iterations)
+            .sum::<u32>(),
+        plan.dynamics_residual,
+        r.com.value,
+        r.linear_momentum.value,
+        r.angular_momentum.value,
+        r.friction.value,
+        r.unilaterality.value,
+        r.cop.value,
+        r.swing_force.value,
+        r.reach.value,
+        c.com.value,
+        c.linear_momentum.value,
+        c.angular_momentum.value,
+        plan.kinematics_status,
+    );
+    assert_eq!(plan.status, ConsensusStatus::Converged, "{label}");
+    assert!(plan.dynamics_residual <= TOLERANCE, "{label}");
+    assert!(r.max_dynamics() <= TOLERANCE, "{label}: {r:?}");
+    assert!(r.max_violation() <= TOLERANCE, "{label}: {r:?}");
+    assert!(c.relative(settings) <= 1.0, "{label}: {c:?}");
+    assert_eq!(plan.whole_body.len(), plan.centroidal.len(), "{label}");
+}
