@@ -205,12 +205,6 @@ impl Mot2 {
         }
     }
 
-    /// Lane `l`.
-    #[inline(always)]
-    pub(crate) fn lane(&self, l: usize) -> Motion {
-        Motion::new(self.linear.lane(l), self.angular.lane(l))
-    }
-
     /// `m ×m (e_A r)` on the angular part: `(v × e_A r, ω × e_A r)`.
     #[inline(always)]
     pub(crate) fn cross_axis<A: CoordinateAxis>(&self, r: F2) -> Mot2 {

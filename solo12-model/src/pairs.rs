@@ -165,3 +165,81 @@ pub(crate) fn pair_sin_cos(q: &[f64], pair: &Pair) -> (F2, F2) {
     let (s1, c1) = crate::trig::sin_cos(q[pair.idx_q[1]]);
     (F2([s0, s1]), F2([c0, c1]))
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+    use crate::{
+        Data, Solo12, aba, ccrba, centroidal_drift, crba, forward_kinematics,
+        jacobian_center_of_mass, random_configuration, rnea,
+    };
+    use rand::SeedableRng;
+
+    fn max_diff<'a>(
+        a: impl IntoIterator<Item = &'a f64>,
+        b: impl IntoIterator<Item = &'a f64>,
+    ) -> f64 {
+        a.into_iter()
+            .zip(b)
+            .fold(0.0, |m, (x, y)| m.max((x - y).abs()))
+    }
+
+    /// Solo12's legs pair up, and every algorithm gives the same result with the pairs as with
+    /// every joint evaluated alone.
+    #[test]
+    fn paired_and_single_evaluations_agree() {
+        let paired = Solo12::new().unwrap().model;
+        assert_eq!(paired.schedule.pairs.len(), 6);
+        assert_eq!(paired.schedule.items.len(), 7);
+        let mut single = paired.clone();
+        single.schedule = Schedule {
+            items: (0..single.joints.len()).map(Item::Single).collect(),
+            pairs: Vec::new(),
+            lane_of: vec![None; single.joints.len()],
+        };
+        let (mut dp, mut ds) = (Data::new(&paired), Data::new(&single));
+        // A workspace sized for the other schedule is refused.
+        let q0 = crate::neutral(&paired);
+        assert!(crba(&paired, &mut ds, &q0).is_err());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..5 {
+            let q = random_configuration(&paired, &mut rng);
+            let v: Vec<f64> = (0..18).map(|i| (i as f64 * 0.37).sin()).collect();
+            let a: Vec<f64> = (0..18).map(|i| (i as f64 * 0.71).cos()).collect();
+            let t1 = rnea(&paired, &mut dp, &q, &v, &a).unwrap().clone();
+            let t2 = rnea(&single, &mut ds, &q, &v, &a).unwrap().clone();
+            assert!(max_diff(t1.iter(), t2.iter()) < 1e-12);
+            let m1 = crba(&paired, &mut dp, &q).unwrap().clone();
+            let m2 = crba(&single, &mut ds, &q).unwrap().clone();
+            assert!(max_diff(m1.iter(), m2.iter()) < 1e-12);
+            let a1 = aba(&paired, &mut dp, &q, &v, t1.as_slice())
+                .unwrap()
+                .clone();
+            let a2 = aba(&single, &mut ds, &q, &v, t2.as_slice())
+                .unwrap()
+                .clone();
+            assert!(max_diff(a1.iter(), a2.iter()) < 1e-10);
+            let g1 = ccrba(&paired, &mut dp, &q, &v).unwrap().clone();
+            let g2 = ccrba(&single, &mut ds, &q, &v).unwrap().clone();
+            assert!(max_diff(g1.iter(), g2.iter()) < 1e-12);
+            let d1 = centroidal_drift(&paired, &mut dp, &q, &v).unwrap();
+            let d2 = centroidal_drift(&single, &mut ds, &q, &v).unwrap();
+            assert!(max_diff(d1.iter(), d2.iter()) < 1e-12);
+            let c1 = jacobian_center_of_mass(&paired, &mut dp, &q)
+                .unwrap()
+                .clone();
+            let c2 = jacobian_center_of_mass(&single, &mut ds, &q)
+                .unwrap()
+                .clone();
+            assert!(max_diff(c1.iter(), c2.iter()) < 1e-12);
+            forward_kinematics(&paired, &mut dp, &q).unwrap();
+            forward_kinematics(&single, &mut ds, &q).unwrap();
+            for (p1, p2) in dp.joint_placements().iter().zip(ds.joint_placements()) {
+                assert!(max_diff(p1.rotation.iter(), p2.rotation.iter()) < 1e-14);
+                assert!(max_diff(p1.translation.iter(), p2.translation.iter()) < 1e-14);
+            }
+            assert!(max_diff(dp.joint_jacobians().iter(), ds.joint_jacobians().iter()) < 1e-14);
+        }
+    }
+}
