@@ -143,7 +143,7 @@ fn velocity_pair<A: CoordinateAxis>(
     data.pair_v[k] = vi;
     data.pair_c[k] = vi.cross_axis::<A>(rate);
     data.pair_ia[k] = Artic2::from(&pair.origin);
-    data.pair_pa[k] = vi.cross_force(&pair.origin.apply(&vi));
+    data.pair_pa[k] = pair.centroidal.bias(&vi);
 }
 
 /// Pass 2 for joint `i` alone; `Err(i)` if its `D_i` is not positive.

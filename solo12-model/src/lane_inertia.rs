@@ -161,6 +161,17 @@ impl Centroidal2 {
         }
     }
 
+    /// The velocity-product force `v ×* (I v)` (Newton–Euler at zero acceleration) in both lanes:
+    /// `f_lin = m ω × v_c`, `f_ang = ω × (I_c ω) + c × f_lin`.
+    #[inline(always)]
+    pub(crate) fn bias(&self, v: &Mot2) -> Frc2 {
+        let (w, c) = (&v.angular, &self.com);
+        let vc = v.linear - c.cross(w);
+        let linear = w.cross(&vc) * self.mass;
+        let angular = w.cross(&self.rotational.mul(w)) + c.cross(&linear);
+        Frc2 { linear, angular }
+    }
+
     /// [`CentroidalInertia::newton_euler`] in both lanes.
     #[inline(always)]
     pub(crate) fn newton_euler(&self, v: &Mot2, a: &Mot2) -> Frc2 {
@@ -233,15 +244,6 @@ impl Origin2 {
         Frc2 {
             linear: self.h.cross_axis::<A>(-F2::splat(1.0)),
             angular: self.rotational.column::<A>(),
-        }
-    }
-
-    /// `I m`: `lin = m v − h × ω`, `ang = I_O ω + h × v`.
-    #[inline(always)]
-    pub(crate) fn apply(&self, m: &Mot2) -> Frc2 {
-        Frc2 {
-            linear: m.linear * self.mass - self.h.cross(&m.angular),
-            angular: self.rotational.mul(&m.angular) + self.h.cross(&m.linear),
         }
     }
 }
@@ -363,13 +365,10 @@ impl Artic2 {
         let mut cm = Sym2::default();
         cm.plane_turned::<A>(&self.c, s, c);
         let [tx, ty, tz] = t.0;
-        let zero = F2::default();
-        let rx = [
-            V3([zero, tz, -ty]),
-            V3([-tz, zero, tx]),
-            V3([ty, -tx, zero]),
-        ];
-        let ar = [am.mul(&rx[0]), am.mul(&rx[1]), am.mul(&rx[2])];
+        // Columns of A [t]×: A (t × e_j), e.g. A (0, t_z, −t_y) for j = 0.
+        let col = |j: usize| V3([am.get(0, j), am.get(1, j), am.get(2, j)]);
+        let (a0, a1, a2) = (col(0), col(1), col(2));
+        let ar = [a1 * tz - a2 * ty, a2 * tx - a0 * tz, a0 * ty - a1 * tx];
         let mut w = [V3::default(); 3];
         w[p] = t.cross(&b[p]);
         w[q] = t.cross(&b[q]);

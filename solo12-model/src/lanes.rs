@@ -214,15 +214,6 @@ impl Mot2 {
         }
     }
 
-    /// `m ×* f`: `(ω × f, ω × n + v × f)`.
-    #[inline(always)]
-    pub(crate) fn cross_force(&self, f: &Frc2) -> Frc2 {
-        Frc2 {
-            linear: self.angular.cross(&f.linear),
-            angular: self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
-        }
-    }
-
     /// `m + [0; e_A r]`.
     #[inline(always)]
     pub(crate) fn plus_axis<A: CoordinateAxis>(&self, r: F2) -> Mot2 {
