@@ -5,7 +5,8 @@
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use solo12_model::{
-    Data, FrameId, JointKind, Model, Solo12, aba, crba, forward_kinematics, integrate,
+    Data, FrameId, JointKind, Model, Solo12, aba, compute_all_terms, crba, forward_kinematics,
+    integrate,
 };
 
 use crate::error::Error;
@@ -134,6 +135,8 @@ struct Workspace {
     jc: Vec<[f64; 3]>,
     /// Whether `jc` and the contacts' centres and gaps are those of the current `q`.
     kinematics_valid: bool,
+    /// Whether the model workspace holds `M` and `C v + g` of the current state.
+    terms_valid: bool,
     /// `Z = L⁻ᵀ J_cᵀ` of the active contacts, laid out as `jc` (active contact `k` at `k * nv`):
     /// `L⁻ᵀ` keeps the support of a vector.
     y: Vec<[f64; 3]>,
@@ -238,6 +241,7 @@ impl RustSim {
                 shared,
                 jc: vec![[0.0; 3]; feet.len() * nv],
                 kinematics_valid: false,
+                terms_valid: false,
                 y: vec![[0.0; 3]; feet.len() * nv],
                 g: vec![0.0; nc * nc],
                 u: vec![0.0; nc],
@@ -295,11 +299,20 @@ impl RustSim {
 
     /// Forward kinematics at the current state: foot centres and gaps, and the contact-point
     /// Jacobians of the feet within the contact margin (kept for the next sub-step, which starts
-    /// from this state).
+    /// from this state). Near the ground (a foot was within twice the margin) the next sub-step
+    /// will need `M` and `C v + g` at this state too, and one pass computes them with the
+    /// kinematics.
     fn update_contact_geometry(&mut self) -> Result<(), Error> {
         let nv = self.model.nv();
         let r = self.radius;
-        let kin = forward_kinematics(&self.model, &mut self.data, &self.q)?;
+        let margin = self.settings.contact_margin;
+        let near = self.contacts.iter().any(|c| c.gap < 2.0 * margin);
+        let kin = if near {
+            compute_all_terms(&self.model, &mut self.data, &self.q, &self.v)?
+        } else {
+            forward_kinematics(&self.model, &mut self.data, &self.q)?
+        };
+        self.ws.terms_valid = near;
         for (c, &f) in self.contacts.iter_mut().zip(&self.feet) {
             let p = kin.frame_placement(f)?.translation;
             c.center = p;
@@ -388,13 +401,16 @@ impl RustSim {
             // fill-in) and use it both for the free acceleration M⁻¹ (τ − C v − g) and for the
             // Delassus matrix J_c M⁻¹ J_cᵀ = Zᵀ Z with Z = L⁻ᵀ J_cᵀ.
             let m = 3 * na;
-            crba(model, data, q)?;
+            if !ws.terms_valid {
+                crba(model, data, q)?;
+                solo12_model::nonlinear_effects(model, data, q, v)?;
+            }
             if !ws.factor.factor(data.mass_matrix()) {
                 return Err(Error::UnsupportedModel {
                     reason: "the mass matrix is not positive definite".into(),
                 });
             }
-            let nle = solo12_model::nonlinear_effects(model, data, q, v)?;
+            let nle = data.tau();
             for ((x, t), b) in ws.dq.iter_mut().zip(&ws.tau).zip(nle.iter()) {
                 *x = t - b;
             }
@@ -494,6 +510,7 @@ impl RustSim {
         integrate(model, q, &ws.dq, &mut ws.qnext)?;
         q.copy_from_slice(&ws.qnext);
         ws.kinematics_valid = false;
+        ws.terms_valid = false;
         Ok(converged)
     }
 
@@ -560,6 +577,8 @@ impl Simulator for RustSim {
             return Err(e);
         }
         self.v.copy_from_slice(v);
+        // The geometry above was computed with the previous velocity.
+        self.ws.terms_valid = false;
         self.time = 0.0;
         for (c, (w, i)) in self
             .contacts

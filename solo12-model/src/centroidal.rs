@@ -226,7 +226,7 @@ pub fn centroidal_drift(
     check_configuration(model, q)?;
     data.check(model)?;
     check_vector("v", v, model.nv)?;
-    rnea_pass(model, data, q, Some(v), None, Motion::zero());
+    rnea_pass(model, data, Some(q), Some(v), None, Motion::zero());
     data.com = com_from_local_frames(model, data);
     data.dag_v = total_force_at_com(model, data);
     Ok(data.dag_v)
@@ -245,7 +245,7 @@ pub fn centroidal_momentum_rate(
     data.check(model)?;
     check_vector("v", v, model.nv)?;
     check_vector("a", a, model.nv)?;
-    rnea_pass(model, data, q, Some(v), Some(a), Motion::zero());
+    rnea_pass(model, data, Some(q), Some(v), Some(a), Motion::zero());
     data.com = com_from_local_frames(model, data);
     Ok(total_force_at_com(model, data))
 }

@@ -181,6 +181,13 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
     check_configuration(model, q)?;
     data.check(model)?;
     local_frame_pass(model, data, q);
+    mass_matrix_pass(model, data);
+    Ok(&data.m)
+}
+
+/// The composite inertias and `M` from the local placements of the last pass (of
+/// [`local_frame_pass`] or the world placement pass) at the configuration.
+pub(crate) fn mass_matrix_pass(model: &Model, data: &mut Data) {
     data.ic.copy_from_slice(&model.origin_inertias);
     for (y, pair) in data.pair_ic.iter_mut().zip(&model.schedule.pairs) {
         *y = pair.origin;
@@ -198,5 +205,4 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
         }
     }
     data.m = m;
-    Ok(&data.m)
 }

@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod aba;
+pub mod all_terms;
 pub mod centroidal;
 pub mod com;
 pub mod configuration;
@@ -25,6 +26,7 @@ mod trig;
 pub mod urdf;
 
 pub use aba::aba;
+pub use all_terms::compute_all_terms;
 pub use centroidal::{ccrba, centroidal_drift, centroidal_momentum_rate};
 pub use com::{center_of_mass, jacobian_center_of_mass};
 pub use configuration::{

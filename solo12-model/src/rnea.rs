@@ -48,11 +48,12 @@ fn forward<F: FrameOps, S: Subspace>(
 
 /// Core of RNEA with a configurable world acceleration (gravity or none) and optional velocity and
 /// acceleration (treated as zero when absent). Fills the local joint placements (and `oMi` of the
-/// roots), the local velocities, accelerations and forces, and `τ`. Inputs must have been checked.
+/// roots), the local velocities, accelerations and forces, and `τ`; without `q`, the local
+/// placements of the last pass at the same configuration are reused. Inputs must have been checked.
 pub(crate) fn rnea_pass(
     model: &Model,
     data: &mut Data,
-    q: &[f64],
+    q: Option<&[f64]>,
     v: Option<&[f64]>,
     a: Option<&[f64]>,
     world_acceleration: Motion,
@@ -91,7 +92,7 @@ fn forward_single(
     model: &Model,
     data: &mut Data,
     i: usize,
-    q: &[f64],
+    q: Option<&[f64]>,
     v: Option<&[f64]>,
     a: Option<&[f64]>,
     world_acceleration: &Motion,
@@ -99,13 +100,16 @@ fn forward_single(
     let zero = Motion::zero();
     let joint = &model.joints[i];
     let motion = &model.motions[i];
-    let limi = LocalFrame::new(
-        motion,
-        &joint.placement,
-        model.rotation_free[i],
-        &joint.kind,
-        &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
-    );
+    let limi = match q {
+        Some(q) => LocalFrame::new(
+            motion,
+            &joint.placement,
+            model.rotation_free[i],
+            &joint.kind,
+            &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
+        ),
+        None => data.local_frames[i],
+    };
     let (vp, ap) = match joint.parent {
         Some(p) => (data.v_local[p], data.a_local[p]),
         None => (zero, *world_acceleration),
@@ -145,11 +149,14 @@ fn forward_pair<A: CoordinateAxis>(
     data: &mut Data,
     pair: &Pair,
     k: usize,
-    q: &[f64],
+    q: Option<&[f64]>,
     v: Option<&[f64]>,
     a: Option<&[f64]>,
 ) {
-    let (s, c) = pair_sin_cos(q, pair);
+    let (s, c) = match q {
+        Some(q) => pair_sin_cos(q, pair),
+        None => data.pair_sc[k],
+    };
     data.pair_sc[k] = (s, c);
     let (vp, ap) = match pair.parent {
         PairParent::Shared(p) => (Mot2::splat(&data.v_local[p]), Mot2::splat(&data.a_local[p])),
@@ -222,7 +229,7 @@ pub fn rnea<'a>(
     rnea_pass(
         model,
         data,
-        q,
+        Some(q),
         Some(v),
         Some(a),
         gravity_acceleration(model),
@@ -240,7 +247,14 @@ pub fn nonlinear_effects<'a>(
     check_configuration(model, q)?;
     data.check(model)?;
     check_vector("v", v, model.nv)?;
-    rnea_pass(model, data, q, Some(v), None, gravity_acceleration(model));
+    rnea_pass(
+        model,
+        data,
+        Some(q),
+        Some(v),
+        None,
+        gravity_acceleration(model),
+    );
     Ok(&data.tau)
 }
 
@@ -252,6 +266,13 @@ pub fn generalized_gravity<'a>(
 ) -> Result<&'a DVector<f64>, Error> {
     check_configuration(model, q)?;
     data.check(model)?;
-    rnea_pass(model, data, q, None, None, gravity_acceleration(model));
+    rnea_pass(
+        model,
+        data,
+        Some(q),
+        None,
+        None,
+        gravity_acceleration(model),
+    );
     Ok(&data.tau)
 }

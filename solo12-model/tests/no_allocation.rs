@@ -7,9 +7,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::Matrix6xX;
 use solo12_model::{
-    Data, ReferenceFrame, Solo12, aba, ccrba, center_of_mass, centroidal_drift, crba, difference,
-    forward_kinematics, generalized_gravity, integrate, jacobian_center_of_mass, nonlinear_effects,
-    rnea,
+    Data, ReferenceFrame, Solo12, aba, ccrba, center_of_mass, centroidal_drift, compute_all_terms,
+    crba, difference, forward_kinematics, generalized_gravity, integrate, jacobian_center_of_mass,
+    nonlinear_effects, rnea,
 };
 
 struct Counting;
@@ -63,6 +63,7 @@ fn algorithms_do_not_allocate() {
         center_of_mass(model, &mut data, &q).expect("com");
         jacobian_center_of_mass(model, &mut data, &q).expect("jcom");
         crba(model, &mut data, &q).expect("crba");
+        compute_all_terms(model, &mut data, &q, &v).expect("all terms");
         rnea(model, &mut data, &q, &v, &a).expect("rnea");
         nonlinear_effects(model, &mut data, &q, &v).expect("nle");
         generalized_gravity(model, &mut data, &q).expect("g");
