@@ -12,7 +12,7 @@
 //! For a coordinate-axis revolute joint `U_i` is a column of `I^A_i` and `D_i` one entry. The
 //! free-flyer root (its `S` is the identity in the base frame) is solved directly:
 //! `I^A_0 a_0 = τ_0 − p^A_0` (a 6×6 Cholesky solve), and its `ν̇ = a_0 − 0X_world (−g, 0)`.
-//! Congruent joints (the left and right legs) run in pairs ([`crate::pairs`]).
+//! Congruent joints (the left and right legs) run in pairs (the `pairs` module).
 
 use nalgebra::DVector;
 

@@ -5,7 +5,7 @@
 //! One placement pass computes the local placements `λMi(q)` (one `sin_cos` per joint), the world
 //! placements `oMi` and the world joint Jacobian; the CRBA and the RNEA (with `q̈ = 0`) then reuse
 //! the local placements instead of evaluating them again. The results are those of
-//! [`crate::forward_kinematics`], [`crate::crba`] and [`crate::nonlinear_effects`].
+//! [`crate::forward_kinematics`], [`crate::crba()`] and [`crate::nonlinear_effects`].
 
 use crate::crba::mass_matrix_pass;
 use crate::data::Data;

@@ -41,7 +41,7 @@ fn set_column(data: &mut Data, i: usize, k: usize, f: &Force, c: &Vector3<f64>) 
 /// ([`Data::joint_placements`], [`Data::joint_jacobians`]). Read them with
 /// [`Data::centroidal_map`] and [`Data::centroidal_momentum`].
 ///
-/// The composite inertias are accumulated in the joint frames as in [`crate::crba`]; the column of
+/// The composite inertias are accumulated in the joint frames as in [`crate::crba()`]; the column of
 /// coordinate `k` of joint `i` is then `gX*o oX*i (I^c_i S_i)`.
 pub fn ccrba<'a>(
     model: &Model,

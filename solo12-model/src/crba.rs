@@ -9,7 +9,8 @@
 //! the joint placements. For a coordinate-axis revolute joint `I S` is a column of `I` and `Sᵀ F`
 //! one entry. The free-flyer's block is the base's composite inertia itself (its `S` is the
 //! identity in the base frame), and `M` does not depend on the base placement, which is never
-//! computed. The full symmetric matrix is written (Pinocchio fills only the upper triangle).
+//! computed. Congruent joints (the left and right legs) run in pairs (the `pairs` module). The full
+//! symmetric matrix is written (Pinocchio fills only the upper triangle).
 
 use nalgebra::DMatrix;
 

@@ -128,41 +128,45 @@ impl Data {
     }
 
     /// World placement of each joint frame, filled by [`crate::forward_kinematics`],
-    /// [`crate::center_of_mass`], [`crate::jacobian_center_of_mass`] and [`crate::ccrba`] (the
-    /// local-frame algorithms `crba`, `rnea` and `aba` do not compute it).
+    /// [`crate::compute_all_terms`], [`crate::center_of_mass`], [`crate::jacobian_center_of_mass`]
+    /// and [`crate::ccrba()`] (the local-frame algorithms `crba`, `rnea` and `aba` do not compute
+    /// it).
     pub fn joint_placements(&self) -> &[Placement] {
         &self.omi
     }
 
     /// The world-frame joint Jacobian: column `k` is the motion of the world-fixed frame
     /// coinciding with the world frame induced by unit velocity `v_k` (filled by
-    /// [`crate::forward_kinematics`], [`crate::jacobian_center_of_mass`] and [`crate::ccrba`]).
+    /// [`crate::forward_kinematics`], [`crate::compute_all_terms`],
+    /// [`crate::jacobian_center_of_mass`] and [`crate::ccrba()`]).
     pub fn joint_jacobians(&self) -> &Matrix6xX<f64> {
         &self.j
     }
 
-    /// The joint-space mass matrix `M(q)`, full and symmetric (filled by [`crate::crba`]).
+    /// The joint-space mass matrix `M(q)`, full and symmetric (filled by [`crate::crba()`] and
+    /// [`crate::compute_all_terms`]).
     pub fn mass_matrix(&self) -> &DMatrix<f64> {
         &self.m
     }
 
-    /// Generalized forces from the last inverse-dynamics call ([`crate::rnea`],
-    /// [`crate::nonlinear_effects`], [`crate::generalized_gravity`]).
+    /// Generalized forces from the last inverse-dynamics call ([`crate::rnea()`],
+    /// [`crate::nonlinear_effects`], [`crate::generalized_gravity`], and the nonlinear effects of
+    /// [`crate::compute_all_terms`]).
     pub fn tau(&self) -> &DVector<f64> {
         &self.tau
     }
 
-    /// Generalized accelerations from the last [`crate::aba`] call.
+    /// Generalized accelerations from the last [`crate::aba()`] call.
     pub fn ddq(&self) -> &DVector<f64> {
         &self.ddq
     }
 
-    /// The centroidal momentum matrix `A_g` (filled by [`crate::ccrba`]).
+    /// The centroidal momentum matrix `A_g` (filled by [`crate::ccrba()`]).
     pub fn centroidal_map(&self) -> &Matrix6xX<f64> {
         &self.ag
     }
 
-    /// The centroidal momentum `h_g = A_g v = [l; k]` (filled by [`crate::ccrba`]).
+    /// The centroidal momentum `h_g = A_g v = [l; k]` (filled by [`crate::ccrba()`]).
     pub fn centroidal_momentum(&self) -> &Vector6<f64> {
         &self.hg
     }
@@ -173,7 +177,8 @@ impl Data {
     }
 
     /// The centre of mass in the world frame (filled by [`crate::center_of_mass`],
-    /// [`crate::jacobian_center_of_mass`] and [`crate::ccrba`]).
+    /// [`crate::jacobian_center_of_mass`], [`crate::ccrba()`], [`crate::centroidal_drift`] and
+    /// [`crate::centroidal_momentum_rate`]).
     pub fn com(&self) -> &Vector3<f64> {
         &self.com
     }

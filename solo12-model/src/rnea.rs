@@ -3,11 +3,12 @@
 //! `τ = M(q) a + C(q, v) v + g(q)`. Forward pass (root to leaves), every quantity in the frame of
 //! joint `i`, with the world's acceleration `(−g, 0)` so that gravity acts as a base acceleration:
 //! `v_i = iXλ v_λ + S_i q̇_i`, `a_i = iXλ a_λ + S_i q̈_i + v_i ×m (S_i q̇_i)`,
-//! `f_i = I_i a_i + v_i ×* (I_i v_i)` with the body inertia `I_i` constant in its frame.
-//! Backward pass: `τ_i = S_iᵀ f_i`, `f_λ += λX*i f_i`. The free-flyer's `τ` is the base wrench in
-//! the base frame. Working in local frames keeps inertias and motion subspaces constant, which
-//! makes this the cheapest of the crate's passes (the other algorithms work in the world frame, so
-//! `aba(rnea(a)) = a` cross-checks the two formulations).
+//! `f_i = I_i a_i + v_i ×* (I_i v_i)` with the body inertia `I_i` constant in its frame, evaluated
+//! from the centre of mass: `f_lin = m (a_c + ω × v_c)`, `f_ang = I_c α + ω × (I_c ω) + c × f_lin`
+//! with `v_c = v − c × ω`, `a_c = a − c × α`. Backward pass: `τ_i = S_iᵀ f_i`, `f_λ += λX*i f_i`.
+//! The free-flyer's `τ` is the base wrench in the base frame. Working in local frames keeps
+//! inertias and motion subspaces constant; congruent joints (the left and right legs) run in pairs
+//! (the `pairs` module). `aba(rnea(a)) = a` and the CRBA's `M` cross-check it (`tests/consistency.rs`).
 
 use nalgebra::{DVector, Vector3};
 
