@@ -161,11 +161,14 @@ impl LocalFrame {
             }
             _ => {
                 let own = crate::kinematics::joint_transform(kind, q);
-                LocalFrame::General(if *placement == Placement::identity() {
-                    own
-                } else {
-                    placement.compose(&own)
-                })
+                // `rotation_free` already says the rotation is the identity.
+                LocalFrame::General(
+                    if rotation_free && placement.translation == Vector3::zeros() {
+                        own
+                    } else {
+                        placement.compose(&own)
+                    },
+                )
             }
         }
     }

@@ -129,9 +129,12 @@ fn jacobian_columns(model: &Model, data: &mut Data, i: usize, omi: &Placement) {
     let k = model.joints[i].idx_v;
     match &model.motions[i] {
         JointMotion::FreeFlyer => {
-            data.j
-                .fixed_view_mut::<6, 6>(0, k)
-                .copy_from(&omi.to_motion_matrix());
+            // oX_i = [[R, [t]× R], [0, R]], column by column.
+            for c in 0..3 {
+                let r = omi.rotation.column(c).into_owned();
+                set_column(data, k + c, &Motion::new(r, Vector3::zeros()));
+                set_column(data, k + 3 + c, &Motion::new(omi.translation.cross(&r), r));
+            }
         }
         JointMotion::Revolute(axis) => {
             let w = match axis {
