@@ -13,6 +13,12 @@
 //! active contact the free acceleration is ABA's; with contacts the mass matrix is needed anyway,
 //! so CRBA's `M` is factored once as `M = Lᵀ L` (Featherstone's tree-sparse factorisation, no
 //! fill-in) and serves both `M⁻¹ (τ − C v − g)` (RNEA's nonlinear effects) and the contact solve.
+//! Near the ground `M`, `C v + g` and the foot kinematics come from one pass of
+//! `solo12_model::compute_all_terms` at the end of the previous step. The factor keeps each row
+//! over the coordinate's ancestors only, and for a floating base the six base entries every leg
+//! row ends with are updated as fixed-size arrays; a foot's contact rows live on its support (its
+//! leg and the base), so `Z = L⁻ᵀ J_cᵀ` is solved on that support and two feet's Delassus block
+//! `J_a M⁻¹ J_bᵀ = Z_aᵀ Z_b` sums over the coordinates that move both (the base).
 //!
 //! **Contact: a velocity-level impulse solver (time-stepping, Stewart–Trinkle / Anitescu).**
 //! Each foot is a sphere of radius `r` (0.016 m) centred on its foot frame; its gap is

@@ -23,7 +23,6 @@ use crate::joint::{
     Axis, AxisPlacement, AxisX, AxisY, AxisZ, CoordinateAxis, JointMotion, LocalFrame,
 };
 use crate::kinematics::check_configuration;
-use crate::lane_inertia::Artic2;
 use crate::lanes::{F2, Mot2};
 use crate::local::{AxisFrame, AxisSubspace, FrameOps, Subspace, dispatch_joint};
 use crate::model::{Joint, Model};
@@ -115,9 +114,8 @@ fn velocity_single(model: &Model, data: &mut Data, i: usize, q: &[f64], v: &[f64
     data.local_frames[i] = limi;
     data.v_local[i] = vi;
     data.c_local[i] = ci;
-    let inertia = &model.origin_inertias[i];
-    data.ia[i] = ArticulatedInertia::from(inertia);
-    data.pa[i] = vi.cross_force(&inertia.apply(&vi));
+    data.ia[i] = ArticulatedInertia::from(&model.origin_inertias[i]);
+    data.pa[i] = model.centroidal_inertias[i].bias(&vi);
 }
 
 /// Pass 1 for pair `k`.
@@ -142,7 +140,7 @@ fn velocity_pair<A: CoordinateAxis>(
         .plus_axis::<A>(rate);
     data.pair_v[k] = vi;
     data.pair_c[k] = vi.cross_axis::<A>(rate);
-    data.pair_ia[k] = Artic2::from(&pair.origin);
+    data.pair_ia[k] = pair.articulated;
     data.pair_pa[k] = pair.centroidal.bias(&vi);
 }
 

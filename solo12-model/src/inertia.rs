@@ -37,6 +37,17 @@ impl From<&Inertia> for CentroidalInertia {
 }
 
 impl CentroidalInertia {
+    /// The velocity-product force `v ×* (I v)` (Newton–Euler at zero acceleration):
+    /// `f_lin = m ω × v_c`, `f_ang = ω × (I_c ω) + c × f_lin`.
+    #[inline(always)]
+    pub(crate) fn bias(&self, v: &Motion) -> Force {
+        let (w, c) = (&v.angular, &self.com);
+        let vc = v.linear - c.cross(w);
+        let linear = w.cross(&vc) * self.mass;
+        let angular = w.cross(&self.rotational.mul(w)) + c.cross(&linear);
+        Force { linear, angular }
+    }
+
     /// The Newton–Euler force `f = I a + v ×* (I v)` at the frame origin, from the centre of
     /// mass: with `v_c = v − c × ω` and `a_c = a − c × α` (the centre of mass's velocity and
     /// acceleration, up to `ω × v_c`), `f_lin = m (a_c + ω × v_c)` and

@@ -9,7 +9,7 @@
 
 use crate::inertia::{CentroidalInertia, OriginInertia};
 use crate::joint::{Axis, JointMotion};
-use crate::lane_inertia::{Centroidal2, Origin2};
+use crate::lane_inertia::{Artic2, Centroidal2, Origin2};
 use crate::lanes::{F2, V3};
 use crate::model::Joint;
 
@@ -47,6 +47,8 @@ pub(crate) struct Pair {
     /// Their body inertias.
     pub(crate) centroidal: Centroidal2,
     pub(crate) origin: Origin2,
+    /// Their bodies' articulated inertias (those of rigid bodies).
+    pub(crate) articulated: Artic2,
 }
 
 /// The work items of the passes, parents first.
@@ -145,6 +147,7 @@ impl Schedule {
                         ),
                         centroidal: Centroidal2::from_lanes(&centroidal[i], &centroidal[j]),
                         origin: Origin2::from_lanes(&origin[i], &origin[j]),
+                        articulated: Artic2::from(&Origin2::from_lanes(&origin[i], &origin[j])),
                     });
                     schedule.lane_of[i] = Some((index, 0));
                     schedule.lane_of[j] = Some((index, 1));
