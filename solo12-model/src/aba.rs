@@ -12,7 +12,7 @@
 //! For a coordinate-axis revolute joint `U_i` is a column of `I^A_i` and `D_i` one entry. The
 //! free-flyer root (its `S` is the identity in the base frame) is solved directly:
 //! `I^A_0 a_0 = τ_0 − p^A_0` (a 6×6 Cholesky solve), and its `ν̇ = a_0 − 0X_world (−g, 0)`.
-//! Congruent joints (the left and right legs) run in pairs ([`crate::pairs`]).
+//! Congruent joints (the left and right legs) run in pairs (the `pairs` module).
 
 use nalgebra::DVector;
 
@@ -23,7 +23,6 @@ use crate::joint::{
     Axis, AxisPlacement, AxisX, AxisY, AxisZ, CoordinateAxis, JointMotion, LocalFrame,
 };
 use crate::kinematics::check_configuration;
-use crate::lane_inertia::Artic2;
 use crate::lanes::{F2, Mot2};
 use crate::local::{AxisFrame, AxisSubspace, FrameOps, Subspace, dispatch_joint};
 use crate::model::{Joint, Model};
@@ -115,9 +114,8 @@ fn velocity_single(model: &Model, data: &mut Data, i: usize, q: &[f64], v: &[f64
     data.local_frames[i] = limi;
     data.v_local[i] = vi;
     data.c_local[i] = ci;
-    let inertia = &model.origin_inertias[i];
-    data.ia[i] = ArticulatedInertia::from(inertia);
-    data.pa[i] = vi.cross_force(&inertia.apply(&vi));
+    data.ia[i] = ArticulatedInertia::from(&model.origin_inertias[i]);
+    data.pa[i] = model.centroidal_inertias[i].bias(&vi);
 }
 
 /// Pass 1 for pair `k`.
@@ -142,8 +140,8 @@ fn velocity_pair<A: CoordinateAxis>(
         .plus_axis::<A>(rate);
     data.pair_v[k] = vi;
     data.pair_c[k] = vi.cross_axis::<A>(rate);
-    data.pair_ia[k] = Artic2::from(&pair.origin);
-    data.pair_pa[k] = vi.cross_force(&pair.origin.apply(&vi));
+    data.pair_ia[k] = pair.articulated;
+    data.pair_pa[k] = pair.centroidal.bias(&vi);
 }
 
 /// Pass 2 for joint `i` alone; `Err(i)` if its `D_i` is not positive.

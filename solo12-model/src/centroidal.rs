@@ -41,7 +41,7 @@ fn set_column(data: &mut Data, i: usize, k: usize, f: &Force, c: &Vector3<f64>) 
 /// ([`Data::joint_placements`], [`Data::joint_jacobians`]). Read them with
 /// [`Data::centroidal_map`] and [`Data::centroidal_momentum`].
 ///
-/// The composite inertias are accumulated in the joint frames as in [`crate::crba`]; the column of
+/// The composite inertias are accumulated in the joint frames as in [`crate::crba()`]; the column of
 /// coordinate `k` of joint `i` is then `gX*o oX*i (I^c_i S_i)`.
 pub fn ccrba<'a>(
     model: &Model,
@@ -226,7 +226,7 @@ pub fn centroidal_drift(
     check_configuration(model, q)?;
     data.check(model)?;
     check_vector("v", v, model.nv)?;
-    rnea_pass(model, data, q, Some(v), None, Motion::zero());
+    rnea_pass(model, data, Some(q), Some(v), None, Motion::zero());
     data.com = com_from_local_frames(model, data);
     data.dag_v = total_force_at_com(model, data);
     Ok(data.dag_v)
@@ -245,7 +245,7 @@ pub fn centroidal_momentum_rate(
     data.check(model)?;
     check_vector("v", v, model.nv)?;
     check_vector("a", a, model.nv)?;
-    rnea_pass(model, data, q, Some(v), Some(a), Motion::zero());
+    rnea_pass(model, data, Some(q), Some(v), Some(a), Motion::zero());
     data.com = com_from_local_frames(model, data);
     Ok(total_force_at_com(model, data))
 }

@@ -3,11 +3,12 @@
 //! `τ = M(q) a + C(q, v) v + g(q)`. Forward pass (root to leaves), every quantity in the frame of
 //! joint `i`, with the world's acceleration `(−g, 0)` so that gravity acts as a base acceleration:
 //! `v_i = iXλ v_λ + S_i q̇_i`, `a_i = iXλ a_λ + S_i q̈_i + v_i ×m (S_i q̇_i)`,
-//! `f_i = I_i a_i + v_i ×* (I_i v_i)` with the body inertia `I_i` constant in its frame.
-//! Backward pass: `τ_i = S_iᵀ f_i`, `f_λ += λX*i f_i`. The free-flyer's `τ` is the base wrench in
-//! the base frame. Working in local frames keeps inertias and motion subspaces constant, which
-//! makes this the cheapest of the crate's passes (the other algorithms work in the world frame, so
-//! `aba(rnea(a)) = a` cross-checks the two formulations).
+//! `f_i = I_i a_i + v_i ×* (I_i v_i)` with the body inertia `I_i` constant in its frame, evaluated
+//! from the centre of mass: `f_lin = m (a_c + ω × v_c)`, `f_ang = I_c α + ω × (I_c ω) + c × f_lin`
+//! with `v_c = v − c × ω`, `a_c = a − c × α`. Backward pass: `τ_i = S_iᵀ f_i`, `f_λ += λX*i f_i`.
+//! The free-flyer's `τ` is the base wrench in the base frame. Working in local frames keeps
+//! inertias and motion subspaces constant; congruent joints (the left and right legs) run in pairs
+//! (the `pairs` module). `aba(rnea(a)) = a` and the CRBA's `M` cross-check it (`tests/consistency.rs`).
 
 use nalgebra::{DVector, Vector3};
 
@@ -48,11 +49,12 @@ fn forward<F: FrameOps, S: Subspace>(
 
 /// Core of RNEA with a configurable world acceleration (gravity or none) and optional velocity and
 /// acceleration (treated as zero when absent). Fills the local joint placements (and `oMi` of the
-/// roots), the local velocities, accelerations and forces, and `τ`. Inputs must have been checked.
+/// roots), the local velocities, accelerations and forces, and `τ`; without `q`, the local
+/// placements of the last pass at the same configuration are reused. Inputs must have been checked.
 pub(crate) fn rnea_pass(
     model: &Model,
     data: &mut Data,
-    q: &[f64],
+    q: Option<&[f64]>,
     v: Option<&[f64]>,
     a: Option<&[f64]>,
     world_acceleration: Motion,
@@ -91,7 +93,7 @@ fn forward_single(
     model: &Model,
     data: &mut Data,
     i: usize,
-    q: &[f64],
+    q: Option<&[f64]>,
     v: Option<&[f64]>,
     a: Option<&[f64]>,
     world_acceleration: &Motion,
@@ -99,13 +101,16 @@ fn forward_single(
     let zero = Motion::zero();
     let joint = &model.joints[i];
     let motion = &model.motions[i];
-    let limi = LocalFrame::new(
-        motion,
-        &joint.placement,
-        model.rotation_free[i],
-        &joint.kind,
-        &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
-    );
+    let limi = match q {
+        Some(q) => LocalFrame::new(
+            motion,
+            &joint.placement,
+            model.rotation_free[i],
+            &joint.kind,
+            &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
+        ),
+        None => data.local_frames[i],
+    };
     let (vp, ap) = match joint.parent {
         Some(p) => (data.v_local[p], data.a_local[p]),
         None => (zero, *world_acceleration),
@@ -145,11 +150,14 @@ fn forward_pair<A: CoordinateAxis>(
     data: &mut Data,
     pair: &Pair,
     k: usize,
-    q: &[f64],
+    q: Option<&[f64]>,
     v: Option<&[f64]>,
     a: Option<&[f64]>,
 ) {
-    let (s, c) = pair_sin_cos(q, pair);
+    let (s, c) = match q {
+        Some(q) => pair_sin_cos(q, pair),
+        None => data.pair_sc[k],
+    };
     data.pair_sc[k] = (s, c);
     let (vp, ap) = match pair.parent {
         PairParent::Shared(p) => (Mot2::splat(&data.v_local[p]), Mot2::splat(&data.a_local[p])),
@@ -222,7 +230,7 @@ pub fn rnea<'a>(
     rnea_pass(
         model,
         data,
-        q,
+        Some(q),
         Some(v),
         Some(a),
         gravity_acceleration(model),
@@ -240,7 +248,14 @@ pub fn nonlinear_effects<'a>(
     check_configuration(model, q)?;
     data.check(model)?;
     check_vector("v", v, model.nv)?;
-    rnea_pass(model, data, q, Some(v), None, gravity_acceleration(model));
+    rnea_pass(
+        model,
+        data,
+        Some(q),
+        Some(v),
+        None,
+        gravity_acceleration(model),
+    );
     Ok(&data.tau)
 }
 
@@ -252,6 +267,13 @@ pub fn generalized_gravity<'a>(
 ) -> Result<&'a DVector<f64>, Error> {
     check_configuration(model, q)?;
     data.check(model)?;
-    rnea_pass(model, data, q, None, None, gravity_acceleration(model));
+    rnea_pass(
+        model,
+        data,
+        Some(q),
+        None,
+        None,
+        gravity_acceleration(model),
+    );
     Ok(&data.tau)
 }
