@@ -29,12 +29,17 @@ pub struct OptimizedMotion {
 }
 
 /// Solo12's differential IK for `motion`: its swing apex, feet targeted at their ball centres
-/// (the gait's contact positions are ground points).
+/// (the gait's contact positions are ground points), and the momentum tasks weighted above the
+/// base orientation, so that the legs' angular momentum shows in the kinematics as the
+/// dynamics needs it (the weights of kinodynamic-opt's consensus tests and example).
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if the settings are rejected.
 pub fn ik_for(motion: &Motion) -> Result<DiffIk, ExperimentError> {
     let settings = IkSettings {
+        w_linear_momentum: 1e3,
+        w_angular_momentum: 1e4,
+        w_orientation: 0.3,
         contact_height_offset: SOLO12_FOOT_RADIUS,
         swing_apex_height: motion.gait.swing_height(),
         ..IkSettings::default()

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Runs the MuJoCo backend's tests: fetches libmujoco.so.3.17.0 (once; cached in
 # tools/mujoco/.cache/ by fetch_mujoco.sh, only PyPI needed), sets the build and run environment,
-# then `cargo test -p legged-sim --features mujoco` (the workspace test profile) (every legged-sim test, the
-# cross-backend ones included; about 1 min of build on a warm target dir, ~5 s of tests), then
-# `cargo test -p wbc --features mujoco` (the controller's standing and tracking tests on both
-# backends).
+# then runs every test whose name mentions MuJoCo (legged-sim's MuJoCo backend and its
+# cross-backend comparisons, the controller's standing and tracking tests on MuJoCo) in a
+# workspace build with the `mujoco` features. The whole workspace is built so that dependency
+# features unify as in `cargo test --workspace`: only the crates that see the feature rebuild.
 #
-#   tools/mujoco/test_mujoco.sh               # from anywhere in the workspace
-#   tools/mujoco/test_mujoco.sh -- --nocapture # extra arguments go to cargo test
+#   tools/mujoco/test_mujoco.sh                 # from anywhere in the workspace
+#   tools/mujoco/test_mujoco.sh --nocapture     # extra arguments go to the test binaries
 set -euo pipefail
 
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -18,5 +18,4 @@ ROOT="$(cd "$HERE/../.." && pwd)"
 source "$HERE/.cache/env.sh"
 
 cd "$ROOT"
-cargo test -p legged-sim --features mujoco "$@"
-exec cargo test -p wbc --features mujoco "$@"
+exec cargo test --workspace --features legged-sim/mujoco,wbc/mujoco,experiments/mujoco -- mujoco "$@"

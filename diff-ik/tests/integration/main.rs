@@ -1,0 +1,12 @@
+//! The integration tests of this crate, one module per concern, in one test binary (one
+//! link instead of one per file). Tests that install a counting global allocator stay
+//! binaries of their own.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod feasible_reference;
+mod jacobians_fd;
+mod static_walk_no_slip;
+mod unreachable_targets;

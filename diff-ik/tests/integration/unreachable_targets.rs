@@ -1,0 +1,183 @@
+//! Invariant: unreachable or singular targets never produce NaN. A foot target 1 m away, a
+//! fully stretched leg pulled further, and a CoM target far outside the support give a bounded,
+//! damped motion (velocities within the settings' bounds) and the status `Damped`; `q` and `v`
+//! stay finite. Non-finite targets or states are a typed error and leave `q`, `v` untouched.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::needless_range_loop
+)]
+
+use crate::common;
+
+use centroidal_dynamics::{CentroidalTarget, KinematicsStatus};
+use diff_ik::{DiffIk, FootTarget, IkError, StepTargets};
+use nalgebra::{UnitQuaternion, Vector3};
+
+fn bounded(ik: &DiffIk, q: &[f64], v: &[f64]) {
+    let s = ik.settings();
+    assert!(q.iter().chain(v).all(|x| x.is_finite()));
+    assert!(Vector3::new(v[0], v[1], v[2]).norm() <= s.max_base_speed * (1.0 + 1e-12));
+    assert!(Vector3::new(v[3], v[4], v[5]).norm() <= s.max_base_rate * (1.0 + 1e-12));
+    assert!(
+        v[6..]
+            .iter()
+            .all(|x| x.abs() <= s.max_joint_rate * (1.0 + 1e-12))
+    );
+}
+
+/// Runs `steps` steps with `feet` targets (FL replaced by `fl`) and a CoM target `com`.
+fn run(ik: &mut DiffIk, q: &mut [f64], fl: FootTarget, com: Vector3<f64>, steps: usize) -> usize {
+    let mut v = vec![0.0; ik.nv()];
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(q, &mut feet).unwrap();
+    let mut targets: Vec<FootTarget> = feet.iter().map(|p| FootTarget::stance(*p)).collect();
+    targets[0] = fl;
+    let mut damped = 0;
+    for i in 1..=steps {
+        let report = ik
+            .step(
+                &StepTargets {
+                    centroidal: CentroidalTarget {
+                        time: i as f64 * 0.01,
+                        com,
+                        linear_momentum: Vector3::zeros(),
+                        angular_momentum: Vector3::zeros(),
+                    },
+                    base_orientation: UnitQuaternion::identity(),
+                    base_angular_velocity: Vector3::zeros(),
+                    feet: &targets,
+                },
+                q,
+                &mut v,
+            )
+            .unwrap();
+        bounded(ik, q, &v);
+        if report.status == KinematicsStatus::Damped {
+            damped += 1;
+        }
+    }
+    damped
+}
+
+#[test]
+fn foot_target_one_metre_away() {
+    let mut ik = common::solo_ik();
+    let mut q = common::standing(&ik);
+    let com = ik.centroidal_state(&q, &[0.0; 18]).unwrap().com;
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(&q, &mut feet).unwrap();
+    for fl in [
+        FootTarget::stance(feet[0] + Vector3::new(1.0, 0.0, 0.0)),
+        FootTarget::swing(feet[0] + Vector3::new(0.0, 0.6, -0.8), Vector3::zeros()),
+    ] {
+        let damped = run(&mut ik, &mut q, fl, com, 300);
+        println!(
+            "1 m foot target ({}): {damped}/300 steps Damped",
+            fl.in_contact
+        );
+        assert!(damped > 250);
+    }
+}
+
+#[test]
+fn fully_stretched_leg_pulled_further() {
+    let mut ik = common::solo_ik();
+    let mut q = common::standing(&ik);
+    // FL straight down (HFE = KFE = 0): a singular leg.
+    q[8] = 0.0;
+    q[9] = 0.0;
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(&q, &mut feet).unwrap();
+    let com = ik.centroidal_state(&q, &[0.0; 18]).unwrap().com;
+    let fl = FootTarget::swing(feet[0] + Vector3::new(0.0, 0.0, -0.2), Vector3::zeros());
+    let damped = run(&mut ik, &mut q, fl, com, 200);
+    println!("stretched leg pulled 0.2 m further: {damped}/200 steps Damped");
+    assert!(damped > 150);
+    // A CoM target 1 m outside the support with all feet planted.
+    let mut q = common::standing(&ik);
+    ik.foot_positions(&q, &mut feet).unwrap();
+    let damped = run(
+        &mut ik,
+        &mut q,
+        FootTarget::stance(feet[0]),
+        com + Vector3::new(1.0, 0.0, 0.3),
+        200,
+    );
+    println!("CoM target 1 m away: {damped}/200 steps Damped");
+    assert!(damped > 150);
+}
+
+#[test]
+fn non_finite_input_is_an_error_and_leaves_the_state_untouched() {
+    let mut ik = common::solo_ik();
+    let q0 = common::standing(&ik);
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(&q0, &mut feet).unwrap();
+    let good: Vec<FootTarget> = feet.iter().map(|p| FootTarget::stance(*p)).collect();
+    let centroidal = CentroidalTarget {
+        time: 0.01,
+        com: Vector3::new(0.0, 0.0, 0.2),
+        linear_momentum: Vector3::zeros(),
+        angular_momentum: Vector3::zeros(),
+    };
+    let mut bad_feet = good.clone();
+    bad_feet[2].position.y = f64::NAN;
+    let mut bad_com = centroidal;
+    bad_com.com.x = f64::NAN;
+    let mut bad_l = centroidal;
+    bad_l.linear_momentum.z = f64::INFINITY;
+    let cases: Vec<(CentroidalTarget, Vec<FootTarget>)> = vec![
+        (centroidal, bad_feet),
+        (bad_com, good.clone()),
+        (bad_l, good.clone()),
+    ];
+    let v0 = vec![0.1; ik.nv()];
+    for (c, f) in &cases {
+        let (mut q, mut v) = (q0.clone(), v0.clone());
+        let err = ik
+            .step(
+                &StepTargets {
+                    centroidal: *c,
+                    base_orientation: UnitQuaternion::identity(),
+                    base_angular_velocity: Vector3::zeros(),
+                    feet: f,
+                },
+                &mut q,
+                &mut v,
+            )
+            .unwrap_err();
+        println!("NaN target -> {err}");
+        assert!(matches!(err, IkError::NonFinite { .. }));
+        assert_eq!(q, q0);
+        assert_eq!(v, v0);
+    }
+    // NaN in the state, and a wrong number of foot targets.
+    let (mut q, mut v) = (q0.clone(), v0.clone());
+    v[7] = f64::NAN;
+    let targets = StepTargets {
+        centroidal,
+        base_orientation: UnitQuaternion::identity(),
+        base_angular_velocity: Vector3::zeros(),
+        feet: &good,
+    };
+    assert!(matches!(
+        ik.step(&targets, &mut q, &mut v),
+        Err(IkError::NonFinite {
+            what: "v",
+            index: 7
+        })
+    ));
+    assert_eq!(q, q0);
+    let mut v = v0.clone();
+    let short = StepTargets {
+        feet: &good[..3],
+        ..targets
+    };
+    assert!(matches!(
+        ik.step(&short, &mut q, &mut v),
+        Err(IkError::DimensionMismatch { .. })
+    ));
+    assert_eq!((q, v), (q0, v0));
+}

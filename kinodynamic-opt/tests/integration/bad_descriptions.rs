@@ -1,0 +1,336 @@
+//! Bad motion descriptions get typed errors before any solve; an infeasible problem returns the
+//! solver's status and the best iterate, never a panic or a plan that claims success.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use crate::common;
+
+use centroidal_dynamics::gait::Footholds;
+use centroidal_dynamics::{
+    CentroidalError, ContactPhase, ContactPlan, CopBox, EffectorContacts, ReachLimit,
+};
+use kinodynamic_opt::{
+    ConicStatus, ConsensusStatus, DynamicsOptimizer, DynamicsStatus, KinoError,
+    KinodynamicOptimizer, MotionDescription, ViaPoint,
+};
+use nalgebra::{UnitQuaternion, Vector3};
+
+fn standing() -> MotionDescription {
+    common::at_rest(common::four_feet(10.0), 1.0, 0.2094)
+}
+
+fn rejected(d: &MotionDescription) -> KinoError {
+    DynamicsOptimizer::new(d).expect_err("the description must be rejected")
+}
+
+#[test]
+fn overlapping_phases_are_a_typed_error_in_both_formats() {
+    let d = standing();
+    let json = d.to_json().unwrap();
+    // Make FL_FOOT's phase overlap a second one.
+    let mut value: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let phases = value["contact_plan"]["effectors"][0]["phases"]
+        .as_array_mut()
+        .unwrap();
+    let mut second = phases[0].clone();
+    second["start"] = serde_json::json!(0.5);
+    phases.push(second);
+    let bad = value.to_string();
+    let overlap = |e: KinoError| {
+        matches!(
+            e,
+            KinoError::Centroidal(CentroidalError::OverlappingPhases { ref effector, .. })
+                if effector == "FL_FOOT"
+        )
+    };
+    assert!(overlap(MotionDescription::from_json(&bad).unwrap_err()));
+    let toml_text = toml::to_string(&value).unwrap();
+    assert!(overlap(
+        MotionDescription::from_toml(&toml_text).unwrap_err()
+    ));
+    // The valid description reads back in both formats.
+    assert_eq!(MotionDescription::from_json(&json).unwrap(), d);
+    assert_eq!(
+        MotionDescription::from_toml(&d.to_toml().unwrap()).unwrap(),
+        d
+    );
+}
+
+#[test]
+fn footholds_out_of_reach() {
+    // Two feet in contact together, 1.5 m apart: no CoM reaches both.
+    let feet = Footholds::solo12();
+    let plan = ContactPlan::new(
+        feet.names()
+            .iter()
+            .zip(feet.positions())
+            .map(|(n, p)| {
+                let p = if n == "FL_FOOT" {
+                    p + Vector3::new(1.5, 0.0, 0.0)
+                } else {
+                    *p
+                };
+                EffectorContacts::new(
+                    n.clone(),
+                    vec![ContactPhase::flat(0.0, 10.0, p, 0.8).unwrap()],
+                )
+                .unwrap()
+            })
+            .collect(),
+    )
+    .unwrap();
+    let d = common::at_rest(plan, 1.0, 0.2094);
+    assert!(matches!(
+        rejected(&d),
+        KinoError::FootholdOutOfReach { ref effector, .. } if effector == "FL_FOOT"
+    ));
+    // The initial CoM 0.5 m above its feet.
+    let mut d = standing();
+    d.initial_state.com.z = 0.7;
+    assert!(matches!(rejected(&d), KinoError::FootholdOutOfReach { time, .. } if time == 0.0));
+}
+
+#[test]
+fn non_finite_values() {
+    let mut d = standing();
+    d.mass = f64::NAN;
+    assert!(matches!(rejected(&d), KinoError::NonFinite { .. }));
+    let mut d = standing();
+    d.initial_state.linear_momentum.y = f64::INFINITY;
+    assert!(matches!(rejected(&d), KinoError::NonFinite { ref what } if what == "initial state"));
+    let mut d = standing();
+    d.com_goal.x = f64::NAN;
+    assert!(matches!(rejected(&d), KinoError::NonFinite { .. }));
+    let mut d = standing();
+    d.weights.force = f64::NAN;
+    assert!(matches!(rejected(&d), KinoError::NonFinite { .. }));
+    let mut d = standing();
+    d.via_points.push(ViaPoint {
+        time: 0.5,
+        com: Vector3::new(0.0, f64::NAN, 0.2),
+        weight: Vector3::repeat(1.0),
+    });
+    assert!(matches!(rejected(&d), KinoError::NonFinite { .. }));
+    let mut d = standing();
+    d.settings.dynamics_tolerance = f64::NAN;
+    assert!(matches!(
+        rejected(&d),
+        KinoError::InvalidSetting {
+            name: "dynamics_tolerance",
+            ..
+        }
+    ));
+}
+
+#[test]
+fn time_step_and_horizon() {
+    for dt in [0.0, -0.01] {
+        let mut d = standing();
+        d.dt = dt;
+        assert!(
+            matches!(rejected(&d), KinoError::NonPositiveTimeStep { .. }),
+            "{dt}"
+        );
+    }
+    let mut d = standing();
+    d.horizon = 1.005;
+    assert!(matches!(
+        rejected(&d),
+        KinoError::HorizonNotWholeSteps { .. }
+    ));
+    let mut d = standing();
+    d.horizon = 0.0;
+    assert!(matches!(
+        rejected(&d),
+        KinoError::HorizonNotWholeSteps { .. }
+    ));
+    // Within 1e-6 of a step is a whole number of steps (0.3 / 0.1 is 2.9999…).
+    let mut d = standing();
+    d.dt = 0.1;
+    d.horizon = 0.1 + 0.2;
+    assert_eq!(DynamicsOptimizer::new(&d).unwrap().steps(), 3);
+}
+
+#[test]
+fn negative_weights_and_other_values() {
+    let mut d = standing();
+    d.weights.angular_momentum.y = -1.0;
+    assert!(matches!(
+        rejected(&d),
+        KinoError::NegativeWeight { ref name, value } if name == "angular_momentum.y" && value == -1.0
+    ));
+    let mut d = standing();
+    d.via_points.push(ViaPoint {
+        time: 0.5,
+        com: Vector3::new(0.0, 0.0, 0.2),
+        weight: Vector3::new(1.0, -2.0, 1.0),
+    });
+    assert!(matches!(rejected(&d), KinoError::NegativeWeight { .. }));
+    let mut d = standing();
+    d.via_points.push(ViaPoint {
+        time: 3.0,
+        com: Vector3::new(0.0, 0.0, 0.2),
+        weight: Vector3::repeat(1.0),
+    });
+    assert!(matches!(
+        rejected(&d),
+        KinoError::ViaPointOutsideHorizon { index: 0, .. }
+    ));
+    let mut d = standing();
+    d.mass = -2.5;
+    assert!(matches!(
+        rejected(&d),
+        KinoError::Centroidal(CentroidalError::NonPositiveMass { .. })
+    ));
+    let mut d = standing();
+    d.friction = Some(0.0);
+    assert!(matches!(
+        rejected(&d),
+        KinoError::InvalidValue {
+            what: "friction",
+            ..
+        }
+    ));
+    let mut d = standing();
+    d.yaw_torque_limit = -1.0;
+    assert!(matches!(
+        rejected(&d),
+        KinoError::InvalidValue {
+            what: "yaw_torque_limit",
+            ..
+        }
+    ));
+    let mut d = standing();
+    d.reach
+        .push(ReachLimit::new("TAIL", 0.3, Vector3::zeros()).unwrap());
+    assert!(matches!(rejected(&d), KinoError::BadReachLimit { ref name, .. } if name == "TAIL"));
+    let mut d = standing();
+    let again = d.reach[0].clone();
+    d.reach.push(again);
+    assert!(matches!(
+        rejected(&d),
+        KinoError::BadReachLimit {
+            problem: "listed twice",
+            ..
+        }
+    ));
+    let mut d = standing();
+    d.contact_plan = ContactPlan::new(Vec::new()).unwrap();
+    assert!(matches!(rejected(&d), KinoError::NoEffector));
+    let mut d = standing();
+    d.settings.trust_region_growth = 1.0;
+    assert!(matches!(
+        rejected(&d),
+        KinoError::InvalidSetting {
+            name: "trust_region_growth",
+            ..
+        }
+    ));
+}
+
+/// The robot shoots upwards at 50 m/s: unilateral contacts cannot slow it down enough to keep
+/// the CoM within reach of the feet at the first step.
+fn launched() -> MotionDescription {
+    let mut d = standing();
+    d.initial_state.linear_momentum.z = 50.0 * d.mass;
+    d
+}
+
+#[test]
+fn an_infeasible_problem_reports_the_status_and_the_best_iterate() {
+    let d = launched();
+    let mut opt = DynamicsOptimizer::new(&d).unwrap();
+    let s = opt.solve().unwrap();
+    println!(
+        "launched: {:?}; subproblems {:?}; reach violation of the returned iterate {:.3} m",
+        s.status,
+        s.subproblems.iter().map(|p| p.status).collect::<Vec<_>>(),
+        s.residual.reach.value
+    );
+    let DynamicsStatus::SubproblemFailed { status, .. } = s.status else {
+        panic!("an infeasible problem must not converge: {:?}", s.status);
+    };
+    assert!(
+        matches!(
+            status,
+            ConicStatus::PrimalInfeasible | ConicStatus::AlmostPrimalInfeasible
+        ),
+        "{status:?}"
+    );
+    // The best iterate is returned, and its residuals say what is wrong with it.
+    assert_eq!(s.trajectory.len(), opt.steps() + 1);
+    assert!(s.residual.reach.value > 0.1);
+}
+
+#[test]
+fn an_infeasible_problem_fails_the_consensus_without_a_silent_plan() {
+    // The robot stands still at rest, but every contact surface is tilted by 60° with μ = 0.5:
+    // no contact force balances gravity, and within the second the CoM leaves the feet's reach.
+    let gait = common::walk(&[0.0]);
+    let mut s = common::setup(&gait);
+    let tilt = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 60f64.to_radians());
+    let plan = ContactPlan::new(
+        s.description
+            .contact_plan
+            .effectors()
+            .iter()
+            .map(|e| {
+                let p = e.phases()[0].position();
+                let phase = ContactPhase::new(0.0, 10.0, p, tilt, 0.5, CopBox::point()).unwrap();
+                EffectorContacts::new(e.name(), vec![phase]).unwrap()
+            })
+            .collect(),
+    )
+    .unwrap();
+    let mut d = s.description.clone();
+    d.contact_plan = plan;
+    d.via_points.clear();
+    d.horizon = 1.0;
+    d.com_goal = d.initial_state.com;
+    let mut opt = KinodynamicOptimizer::new(&d).unwrap();
+    let plan = opt.optimize(&mut s.ik, &s.q0, &s.v0).unwrap();
+    println!(
+        "tilted ground: {:?} after {} subproblem(s)",
+        plan.status,
+        plan.iterations.len()
+    );
+    let ConsensusStatus::DynamicsFailed(DynamicsStatus::SubproblemFailed { status, .. }) =
+        plan.status
+    else {
+        panic!("an infeasible problem must not converge: {:?}", plan.status);
+    };
+    assert!(
+        matches!(
+            status,
+            ConicStatus::PrimalInfeasible | ConicStatus::AlmostPrimalInfeasible
+        ),
+        "{status:?}"
+    );
+    // Still a complete pair: the best iterate and its kinematics.
+    assert_eq!(plan.whole_body.len(), plan.centroidal.len());
+    assert_eq!(plan.centroidal.len(), 101);
+}
+
+#[test]
+fn kinematics_inputs_are_checked() {
+    let gait = common::walk(&[0.0]);
+    let mut s = common::setup(&gait);
+    let mut opt = KinodynamicOptimizer::new(&s.description).unwrap();
+    let short = &s.q0[..10];
+    assert!(matches!(
+        opt.optimize(&mut s.ik, short, &s.v0),
+        Err(KinoError::Kinematics { .. })
+    ));
+    let mut q = s.q0.clone();
+    q[0] = f64::NAN;
+    assert!(matches!(
+        opt.optimize(&mut s.ik, &q, &s.v0),
+        Err(KinoError::NonFinite { .. })
+    ));
+    // A configuration whose CoM is 2 cm off the description's initial CoM.
+    let mut q = s.q0.clone();
+    q[0] += 0.02;
+    assert!(matches!(
+        opt.optimize(&mut s.ik, &q, &s.v0),
+        Err(KinoError::InitialStateMismatch { .. })
+    ));
+}

@@ -1,0 +1,17 @@
+//! The integration tests of this crate, one module per concern, in one test binary (one
+//! link instead of one per file). Tests that install a counting global allocator stay
+//! binaries of their own.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod bad_input;
+mod contact_forces;
+mod free_flight;
+mod mujoco_bad_input;
+mod mujoco_contact_forces;
+mod mujoco_free_flight;
+mod mujoco_model;
+mod mujoco_standing;
+mod standing;

@@ -1,0 +1,10 @@
+//! The integration tests of this crate, one module per concern, in one test binary (one
+//! link instead of one per file). Tests that install a counting global allocator stay
+//! binaries of their own.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod consistency;
+mod pinocchio_fixture;
+mod pinocchio_generic;
+mod solo12_facts;
+mod urdf_errors;

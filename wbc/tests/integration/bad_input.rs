@@ -1,0 +1,301 @@
+//! Bad input never panics and never yields a non-finite or out-of-limit torque: wrong sizes are
+//! errors (and change nothing), non-finite measurements or references give a status and the
+//! safe joint damping, impossible references saturate at the torque limits with the clamping
+//! reported, bad settings and models are rejected at construction.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use crate::common;
+
+use centroidal_dynamics::{CentroidalTrajectory, Wrench};
+use nalgebra::{UnitQuaternion, Vector3};
+use proptest::prelude::*;
+use solo12_model::{BaseKind, Solo12, model_from_str, solo12::URDF};
+use wbc::{
+    AllocationSettings, AllocationStatus, ControlStatus, PlanSampler, WbcError, WbcSettings,
+    WholeBodyController,
+};
+
+fn within_limits(wbc: &WholeBodyController) -> bool {
+    let c = wbc.command();
+    c.torques
+        .iter()
+        .zip(wbc.torque_limits())
+        .all(|(t, l)| t.is_finite() && t.abs() <= *l)
+}
+
+#[test]
+fn wrong_sizes_are_errors_and_change_nothing() {
+    let solo = Solo12::new().unwrap();
+    let q = common::standing_on_ground(&solo);
+    let mut wbc = common::controller();
+    let reference = wbc.hold_reference(&q).unwrap();
+    wbc.tick(&q, &[0.0; 18], &reference).unwrap();
+    let before = wbc.command().clone();
+    let mut short = reference.clone();
+    short.feet.pop();
+    for result in [
+        wbc.tick(&q[..18], &[0.0; 18], &reference).map(|_| ()),
+        wbc.tick(&q, &[0.0; 17], &reference).map(|_| ()),
+        wbc.tick(&q, &[0.0; 18], &short).map(|_| ()),
+    ] {
+        assert!(
+            matches!(result, Err(WbcError::DimensionMismatch { .. })),
+            "{result:?}"
+        );
+    }
+    assert_eq!(*wbc.command(), before);
+    assert!(matches!(
+        wbc.hold_reference(&q[..5]),
+        Err(WbcError::DimensionMismatch { .. })
+    ));
+}
+
+#[test]
+fn non_finite_measurements_give_the_safe_damping() {
+    let solo = Solo12::new().unwrap();
+    let q0 = common::standing_on_ground(&solo);
+    let mut wbc = common::controller();
+    let reference = wbc.hold_reference(&q0).unwrap();
+    let v: Vec<f64> = (0..18).map(|k| 0.5 - 0.1 * k as f64).collect();
+    let d = wbc.settings().safe_damping;
+    let mut cases: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
+    for k in [0, 2, 4, 8, 18] {
+        let mut q = q0.clone();
+        q[k] = f64::NAN;
+        cases.push((q, v.clone()));
+    }
+    let mut zero_quat = q0.clone();
+    zero_quat[3..7].fill(0.0);
+    cases.push((zero_quat, v.clone()));
+    let mut inf_v = v.clone();
+    inf_v[9] = f64::INFINITY;
+    cases.push((q0.clone(), inf_v));
+    for (q, v) in &cases {
+        let c = wbc.tick(q, v, &reference).unwrap();
+        assert_eq!(c.status, ControlStatus::NonFiniteMeasurement);
+        assert_eq!(c.allocation, AllocationStatus::Skipped);
+        for (j, t) in c.torques.iter().enumerate() {
+            let expected = if v[6 + j].is_finite() {
+                -d * v[6 + j]
+            } else {
+                0.0
+            };
+            assert_eq!(*t, expected);
+        }
+        assert!(within_limits(&wbc));
+    }
+    // A valid tick after them is a normal tick again.
+    assert_eq!(
+        wbc.tick(&q0, &[0.0; 18], &reference).unwrap().status,
+        ControlStatus::Ok
+    );
+}
+
+#[test]
+fn non_finite_references_give_the_safe_damping() {
+    let solo = Solo12::new().unwrap();
+    let q = common::standing_on_ground(&solo);
+    let mut wbc = common::controller();
+    let good = wbc.hold_reference(&q).unwrap();
+    let mut cases = Vec::new();
+    let mut r = good.clone();
+    r.com.y = f64::NAN;
+    cases.push(r);
+    let mut r = good.clone();
+    r.wrench.force.z = f64::INFINITY;
+    cases.push(r);
+    let mut r = good.clone();
+    r.feet[2].velocity.x = f64::NAN;
+    cases.push(r);
+    let mut r = good.clone();
+    r.angular_momentum.z = f64::NEG_INFINITY;
+    cases.push(r);
+    let mut r = good.clone();
+    r.time = f64::NAN;
+    cases.push(r);
+    for r in &cases {
+        let c = wbc.tick(&q, &[0.0; 18], r).unwrap();
+        assert_eq!(c.status, ControlStatus::NonFiniteReference);
+        assert!(c.torques.iter().all(|t| *t == 0.0));
+    }
+}
+
+#[test]
+fn impossible_references_saturate_at_the_limits() {
+    let solo = Solo12::new().unwrap();
+    let q = common::standing_on_ground(&solo);
+    let mut wbc = common::controller();
+    let mut reference = wbc.hold_reference(&q).unwrap();
+    reference.com += Vector3::new(0.5, -0.3, 0.4);
+    reference.base_orientation = UnitQuaternion::from_euler_angles(1.0, -0.5, 2.0);
+    reference.wrench = Wrench {
+        force: Vector3::new(100.0, 0.0, 500.0),
+        moment: Vector3::new(10.0, 0.0, -10.0),
+    };
+    for f in &mut reference.feet {
+        f.position += Vector3::new(0.3, 0.3, 0.3);
+    }
+    let c = wbc.tick(&q, &[0.0; 18], &reference).unwrap().clone();
+    assert_eq!(c.status, ControlStatus::Ok);
+    assert!(c.clamp.any(), "{c:?}");
+    assert_eq!(c.clamp.count, c.clamp.mask.count_ones() as usize);
+    assert!(c.clamp.max_excess > 0.0);
+    assert!(within_limits(&wbc));
+    let limit = wbc.torque_limits()[0];
+    assert!(c.torques.iter().any(|t| (t.abs() - limit).abs() < 1e-12));
+}
+
+#[test]
+fn bad_settings_and_models_are_rejected() {
+    let mut s = WbcSettings::default();
+    s.centroidal.kc.x = -1.0;
+    assert!(matches!(
+        WholeBodyController::solo12(s),
+        Err(WbcError::InvalidSetting {
+            name: "centroidal.kc",
+            ..
+        })
+    ));
+    let mut s = WbcSettings::default();
+    s.swing.damping.z = f64::NAN;
+    assert!(matches!(
+        WholeBodyController::solo12(s),
+        Err(WbcError::InvalidSetting { .. })
+    ));
+    for friction in [0.0, -0.5, f64::INFINITY] {
+        let s = WbcSettings {
+            allocation: AllocationSettings {
+                friction,
+                ..AllocationSettings::default()
+            },
+            ..WbcSettings::default()
+        };
+        assert!(matches!(
+            WholeBodyController::solo12(s),
+            Err(WbcError::InvalidSetting {
+                name: "allocation.friction",
+                ..
+            })
+        ));
+    }
+    let s = WbcSettings {
+        contact_offset: -0.01,
+        ..WbcSettings::default()
+    };
+    assert!(WholeBodyController::solo12(s).is_err());
+    let solo = Solo12::new().unwrap();
+    let fixed = model_from_str(URDF, BaseKind::Fixed).unwrap();
+    assert!(matches!(
+        WholeBodyController::new(fixed, &solo.feet, WbcSettings::default()),
+        Err(WbcError::FixedBase)
+    ));
+    assert!(matches!(
+        WholeBodyController::new(solo.model.clone(), &[], WbcSettings::default()),
+        Err(WbcError::FootCount { count: 0, .. })
+    ));
+    let nine = [solo.feet[0]; 9];
+    assert!(matches!(
+        WholeBodyController::new(solo.model.clone(), &nine, WbcSettings::default()),
+        Err(WbcError::FootCount { count: 9, .. })
+    ));
+    assert!(matches!(
+        WholeBodyController::new(
+            solo.model.clone(),
+            &[solo12_model::FrameId(10_000)],
+            WbcSettings::default()
+        ),
+        Err(WbcError::Model(_))
+    ));
+}
+
+#[test]
+fn sampler_rejects_mismatched_plans() {
+    let solo = Solo12::new().unwrap();
+    let q0 = common::standing_on_ground(&solo);
+    let plan = common::plans::static_walk(&q0, 1.5, 0.05);
+    let wbc = common::controller();
+    let sampler =
+        PlanSampler::for_controller(&wbc, &plan.centroidal, &plan.whole_body, &plan.contacts)
+            .unwrap();
+    // A shorter centroidal trajectory: grid mismatch.
+    let (t0, dt, mut states, mut wrenches, _) = plan.centroidal.clone().into_parts();
+    states.pop();
+    wrenches.pop();
+    let short = CentroidalTrajectory::new(t0, dt, states, wrenches, None).unwrap();
+    assert!(matches!(
+        PlanSampler::for_controller(&wbc, &short, &plan.whole_body, &plan.contacts),
+        Err(WbcError::GridMismatch { .. })
+    ));
+    // Foot names that do not cover the plan's effectors.
+    let names: Vec<String> = ["a", "b", "c", "d"].iter().map(|s| s.to_string()).collect();
+    assert!(matches!(
+        PlanSampler::new(
+            wbc.model(),
+            wbc.feet(),
+            &names,
+            &plan.centroidal,
+            &plan.whole_body,
+            &plan.contacts
+        ),
+        Err(WbcError::UnknownEffector { .. })
+    ));
+    let mut r = sampler.empty_reference();
+    assert!(matches!(
+        sampler.sample(f64::NAN, &mut r),
+        Err(WbcError::NonFinite { .. })
+    ));
+    r.feet.pop();
+    assert!(matches!(
+        sampler.sample(0.5, &mut r),
+        Err(WbcError::DimensionMismatch { .. })
+    ));
+}
+
+/// A controller and the grounded standing pose, built once for the property below.
+fn template() -> &'static (WholeBodyController, Vec<f64>) {
+    static T: std::sync::OnceLock<(WholeBodyController, Vec<f64>)> = std::sync::OnceLock::new();
+    T.get_or_init(|| {
+        let solo = Solo12::new().unwrap();
+        (common::controller(), common::standing_on_ground(&solo))
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 256,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(5),
+        ..ProptestConfig::default()
+    })]
+
+    /// Any finite state and reference, however extreme: finite torques within the limits.
+    #[test]
+    fn torques_always_finite_and_within_limits(
+        dq in proptest::collection::vec(-1.0f64..1.0, 19),
+        v in proptest::collection::vec(-50.0f64..50.0, 18),
+        scale in 0.0f64..1e3,
+        contacts in proptest::array::uniform4(any::<bool>()),
+        target in proptest::array::uniform3(-1.0f64..1.0),
+    ) {
+        let (template, q0) = template();
+        let mut wbc = template.clone();
+        let mut reference = wbc.hold_reference(q0).unwrap();
+        let mut q = q0.clone();
+        for (x, d) in q.iter_mut().zip(&dq) {
+            *x += d;
+        }
+        let t = Vector3::new(target[0], target[1], target[2]) * scale;
+        reference.com += t;
+        reference.linear_momentum = t;
+        reference.angular_momentum = -t;
+        reference.wrench.force += t * 3.0;
+        reference.wrench.moment += t;
+        for (f, c) in reference.feet.iter_mut().zip(contacts) {
+            f.in_contact = c;
+            f.position += t;
+            f.velocity = -t;
+        }
+        let c = wbc.tick(&q, &v, &reference).unwrap();
+        prop_assert!(matches!(c.status, ControlStatus::Ok | ControlStatus::AllocationFailed));
+        prop_assert!(within_limits(&wbc), "{:?}", wbc.command().torques);
+    }
+}

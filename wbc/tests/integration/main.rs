@@ -1,0 +1,17 @@
+//! The integration tests of this crate, one module per concern, in one test binary (one
+//! link instead of one per file). Tests that install a counting global allocator stay
+//! binaries of their own.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod allocation_optimality;
+mod bad_input;
+mod dense_qp;
+mod equations;
+mod sampler;
+mod so3;
+mod standing;
+mod tracking_diff_ik;
+mod tracking_kinodynamic;
