@@ -228,6 +228,45 @@ impl CentroidalModel {
         }
         CentroidalTrajectory::new(grid.t0(), grid.dt(), states, wrenches, Some(forces))
     }
+
+    /// The trajectory through `states` (sample `i` at `grid.time(i)`) with the wrenches that
+    /// eq. (2b)–(2c) need to move between consecutive samples:
+    ///
+    /// `W_i = [(l_i − l_{i−1})/Δ − m g ; (k_i − k_{i−1})/Δ]` for `i ≥ 1`, and `W_0 = W_1`
+    /// (a single sample gets the wrench that holds it, `[−m g; 0]`).
+    ///
+    /// This makes a reference dynamically consistent in its momenta: a controller that
+    /// applies `W_{i+1}` over `[t_i, t_{i+1}]` reproduces `l` and `k` exactly. The CoM is
+    /// left as given (for a trajectory from the dynamics, `x_i − x_{i−1} = Δ l_i / m`).
+    ///
+    /// # Errors
+    /// [`CentroidalError::Empty`] for no state, [`CentroidalError::NonFinite`] for a non-finite
+    /// state.
+    pub fn through_states(
+        &self,
+        grid: &TimeGrid,
+        states: Vec<CentroidalState>,
+    ) -> Result<CentroidalTrajectory, CentroidalError> {
+        let dt = grid.dt();
+        let hold = Wrench {
+            force: -self.weight(),
+            moment: Vector3::zeros(),
+        };
+        let mut wrenches: Vec<Wrench> = (0..states.len())
+            .map(|i| match i.checked_sub(1) {
+                None => hold,
+                Some(j) => Wrench {
+                    force: (states[i].linear_momentum - states[j].linear_momentum) / dt
+                        - self.weight(),
+                    moment: (states[i].angular_momentum - states[j].angular_momentum) / dt,
+                },
+            })
+            .collect();
+        if wrenches.len() > 1 {
+            wrenches[0] = wrenches[1];
+        }
+        CentroidalTrajectory::new(grid.t0(), dt, states, wrenches, None)
+    }
 }
 
 /// For each force column, the index of its effector in `plan`.

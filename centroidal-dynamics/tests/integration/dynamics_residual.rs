@@ -196,3 +196,51 @@ fn contact_moment_matches_the_paper_terms() {
     assert_eq!(w.force, f);
     assert!((w.moment - kappa).amax() <= TOL);
 }
+
+#[test]
+fn wrenches_through_the_states_of_a_rollout_are_its_wrenches() {
+    // A rollout's momenta change by exactly its wrenches (plus gravity): the wrenches derived
+    // from its states alone are the ones it was driven by, at every sample after the first.
+    let plan = common::stance_plan(10.0);
+    let rows = (0..25)
+        .map(|i| {
+            (0..4)
+                .map(|j| {
+                    let s = (i * 4 + j) as f64;
+                    Some(ContactForce {
+                        force: Vector3::new(0.4 * s.sin(), -0.3 * s.cos(), 6.0 + s.sin()),
+                        cop: Vector2::zeros(),
+                        torque: 0.0,
+                    })
+                })
+                .collect()
+        })
+        .collect();
+    let traj = common::rollout(&plan, rows);
+    let model = common::model();
+    let rebuilt = model
+        .through_states(&traj.grid(), traj.states().to_vec())
+        .unwrap();
+    assert_eq!(rebuilt.states(), traj.states());
+    for (i, (a, b)) in rebuilt
+        .wrenches()
+        .iter()
+        .zip(traj.wrenches())
+        .enumerate()
+        .skip(1)
+    {
+        assert!((a.force - b.force).norm() <= 1e-9, "force {i}: {a:?} {b:?}");
+        assert!(
+            (a.moment - b.moment).norm() <= 1e-9,
+            "moment {i}: {a:?} {b:?}"
+        );
+    }
+    assert_eq!(rebuilt.wrenches()[0], rebuilt.wrenches()[1]);
+    assert!(model.residual(&traj, &plan, &[]).unwrap().max_dynamics() <= TOL);
+    // A single sample is held against gravity; no sample is an error.
+    let one = model
+        .through_states(&traj.grid(), vec![traj.states()[0]])
+        .unwrap();
+    assert_eq!(one.wrenches()[0].force, -GRAVITY * MASS);
+    assert!(model.through_states(&traj.grid(), Vec::new()).is_err());
+}
