@@ -3,7 +3,9 @@
 
 use std::time::Instant;
 
-use centroidal_dynamics::{CentroidalState, CentroidalTrajectory, WholeBodyTrajectory};
+use centroidal_dynamics::{
+    CentroidalModel, CentroidalState, CentroidalTrajectory, WholeBodyTrajectory,
+};
 use centroidal_net::{
     CentroidalNet, Dataset, FeatureEncoder, FeatureLayout, LearnedPlan, LearnedPlanner, MlpConfig,
     TrainConfig, append_samples, train,
@@ -101,12 +103,20 @@ pub fn train_family(
     Ok((outcome.net, summary))
 }
 
-/// A learned plan and the wall time it took, construction included.
+/// A learned plan, the controller's reference made from it, and the wall time it took.
 #[derive(Clone, Debug)]
 pub struct TimedLearnedPlan {
-    /// The plans.
+    /// The plans: the network's predictions (centroidal) and the whole-body plan diff-ik made
+    /// of them.
     pub plan: LearnedPlan,
-    /// Wall time of building the planner and rolling out the whole motion (s).
+    /// The centroidal reference the controller tracks: the motion the whole-body plan realizes
+    /// (`com(q_i)`, `A_g(q_i) v_i`), with the wrenches that move its momenta
+    /// ([`CentroidalModel::through_states`]). The network predicts each step's CoM, momenta
+    /// and wrench separately, and nothing makes them agree; this reference agrees with the
+    /// whole-body plan and with the centroidal dynamics, as the optimizer's plans do.
+    pub reference: CentroidalTrajectory,
+    /// Wall time of building the planner, rolling out the whole motion and making the
+    /// reference (s).
     pub seconds: f64,
 }
 
@@ -131,8 +141,30 @@ pub fn plan_with_network(
     let mut stepper = PlanStepper::new(ik.clone(), motion.gait.contacts().clone(), q0, 0.0)
         .map_err(|e| ExperimentError::stage("planning", motion.name.clone(), e))?;
     let plan = planner.plan(q0, v0, initial, &mut stepper).map_err(err)?;
+    let reference = realized_reference(ik.clone(), &plan.whole_body, &motion.name)?;
     Ok(TimedLearnedPlan {
         plan,
+        reference,
         seconds: start.elapsed().as_secs_f64(),
     })
+}
+
+/// The centroidal trajectory that `whole_body` (of Solo12) realizes, with the wrenches that
+/// move it.
+fn realized_reference(
+    mut ik: DiffIk,
+    whole_body: &WholeBodyTrajectory,
+    name: &str,
+) -> Result<CentroidalTrajectory, ExperimentError> {
+    let ik_err = |e| ExperimentError::stage("planning", name, e);
+    let dyn_err = |e| ExperimentError::stage("planning", name, e);
+    let mut states = Vec::with_capacity(whole_body.len());
+    for i in 0..whole_body.len() {
+        if let (Some(q), Some(v)) = (whole_body.q(i), whole_body.v(i)) {
+            states.push(ik.centroidal_state(q, v).map_err(ik_err)?);
+        }
+    }
+    CentroidalModel::new(kinodynamic_opt::SOLO12_MASS)
+        .and_then(|model| model.through_states(&whole_body.grid(), states))
+        .map_err(dyn_err)
 }

@@ -158,7 +158,7 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
             let network_run = track(
                 options.backend,
                 &motion,
-                &learned.plan.centroidal,
+                &learned.reference,
                 &learned.plan.whole_body,
             )?;
             progress.inc(1);

@@ -78,7 +78,8 @@ fn family_table(md: &mut String, summary: &Summary) {
     let _ = writeln!(
         md,
         "Mean over the test motions of the per-motion mean error; the whole-body controller \
-         tracks each plan at 1 kHz.\n"
+         tracks each plan at 1 kHz. The network plan's reference is the centroidal motion its \
+         whole-body plan realizes, with the wrenches that move it.\n"
     );
     let _ = writeln!(
         md,
