@@ -104,6 +104,24 @@ impl Default for IkSettings {
 }
 
 impl IkSettings {
+    /// The settings for the kinematic half of a kino-dynamic consensus: the momentum tasks
+    /// weighted above the base orientation (linear 1e3, angular 1e4, orientation 0.3), so that
+    /// the legs' angular momentum shows in the kinematics as the centroidal dynamics needs it
+    /// (constant in flight); feet targeted `contact_height_offset` above the plan's contact
+    /// positions (the ball radius for ground points), swing apex `swing_apex_height`; the
+    /// other fields at their defaults.
+    #[must_use]
+    pub fn momentum_first(contact_height_offset: f64, swing_apex_height: f64) -> Self {
+        Self {
+            w_linear_momentum: 1e3,
+            w_angular_momentum: 1e4,
+            w_orientation: 0.3,
+            contact_height_offset,
+            swing_apex_height,
+            ..Self::default()
+        }
+    }
+
     /// Checks every field (see the type's doc).
     ///
     /// # Errors

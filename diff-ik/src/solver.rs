@@ -424,6 +424,24 @@ impl DiffIk {
         })
     }
 
+    /// The robot at rest in its default posture, lowered so that its lowest foot frame is
+    /// `clearance` above the ground plane `z = 0` (for ball feet, the ball radius: the balls
+    /// then touch the ground). Returns `(q, v)` with `v = 0`. Allocates; for setting up.
+    ///
+    /// # Errors
+    /// As [`DiffIk::foot_positions`], and [`IkError::NonFinite`] for a non-finite `clearance`.
+    pub fn at_rest_on_ground(&mut self, clearance: f64) -> Result<(Vec<f64>, Vec<f64>), IkError> {
+        check_finite("ground clearance", &[clearance])?;
+        let mut q = self.posture.clone();
+        let mut feet = vec![Vector3::zeros(); self.feet.len()];
+        self.foot_positions(&q, &mut feet)?;
+        let lowest = feet.iter().map(|f| f.z).fold(f64::INFINITY, f64::min);
+        if lowest.is_finite() {
+            q[2] -= lowest - clearance;
+        }
+        Ok((q, vec![0.0; self.nv]))
+    }
+
     /// Writes the foot frame positions at `q` (world, m) into `out` (one per foot).
     ///
     /// # Errors

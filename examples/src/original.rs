@@ -28,22 +28,14 @@ pub struct OptimizedMotion {
     pub seconds: f64,
 }
 
-/// Solo12's differential IK for `motion`: its swing apex, feet targeted at their ball centres
-/// (the gait's contact positions are ground points), and the momentum tasks weighted above the
-/// base orientation, so that the legs' angular momentum shows in the kinematics as the
-/// dynamics needs it (the weights of kinodynamic-opt's consensus tests and example).
+/// Solo12's differential IK for `motion`: the consensus settings of
+/// [`IkSettings::momentum_first`], feet targeted at their ball centres (the gait's contact
+/// positions are ground points), the gait's swing apex.
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if the settings are rejected.
 pub fn ik_for(motion: &Motion) -> Result<DiffIk, ExperimentError> {
-    let settings = IkSettings {
-        w_linear_momentum: 1e3,
-        w_angular_momentum: 1e4,
-        w_orientation: 0.3,
-        contact_height_offset: SOLO12_FOOT_RADIUS,
-        swing_apex_height: motion.gait.swing_height(),
-        ..IkSettings::default()
-    };
+    let settings = IkSettings::momentum_first(SOLO12_FOOT_RADIUS, motion.gait.swing_height());
     DiffIk::solo12(settings)
         .map_err(|e| ExperimentError::stage("kinematics", motion.name.clone(), e))
 }
@@ -55,12 +47,7 @@ type Start = (Vec<f64>, Vec<f64>, Vector3<f64>);
 /// start, and the CoM offset from the gait's nominal CoM.
 fn standing_start(ik: &mut DiffIk, motion: &Motion) -> Result<Start, ExperimentError> {
     let err = |e| ExperimentError::stage("kinematics", motion.name.clone(), e);
-    let mut q0 = ik.default_posture().to_vec();
-    let v0 = vec![0.0; ik.nv()];
-    let mut feet = [Vector3::zeros(); 4];
-    ik.foot_positions(&q0, &mut feet).map_err(err)?;
-    let lowest = feet.iter().map(|f| f.z).fold(f64::INFINITY, f64::min);
-    q0[2] -= lowest - SOLO12_FOOT_RADIUS;
+    let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS).map_err(err)?;
     let start = ik.centroidal_state(&q0, &v0).map_err(err)?;
     Ok((q0, v0, start.com - motion.gait.com_start()))
 }

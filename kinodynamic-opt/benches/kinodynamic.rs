@@ -17,7 +17,6 @@ use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
     ConsensusStatus, KinodynamicOptimizer, MotionDescription, SOLO12_MASS, solo12_reach_limits,
 };
-use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -36,20 +35,9 @@ fn directions(seed: u64, n: usize) -> Vec<f64> {
 }
 
 fn motion(gait: &GaitPlan) -> Motion {
-    let settings = IkSettings {
-        w_linear_momentum: 1e3,
-        w_angular_momentum: 1e4,
-        w_orientation: 0.3,
-        contact_height_offset: SOLO12_FOOT_RADIUS,
-        swing_apex_height: gait.swing_height(),
-        ..IkSettings::default()
-    };
+    let settings = IkSettings::momentum_first(SOLO12_FOOT_RADIUS, gait.swing_height());
     let mut ik = DiffIk::solo12(settings).unwrap();
-    let mut q0 = ik.default_posture().to_vec();
-    let v0 = vec![0.0; ik.nv()];
-    let mut feet = [Vector3::zeros(); 4];
-    ik.foot_positions(&q0, &mut feet).unwrap();
-    q0[2] -= feet[0].z - SOLO12_FOOT_RADIUS;
+    let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS).unwrap();
     let com = ik.centroidal_state(&q0, &v0).unwrap().com;
     let description = MotionDescription::from_gait(
         gait,

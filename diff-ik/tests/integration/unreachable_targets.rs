@@ -181,3 +181,19 @@ fn non_finite_input_is_an_error_and_leaves_the_state_untouched() {
     ));
     assert_eq!((q, v), (q0, v0));
 }
+
+#[test]
+fn resting_on_the_ground_puts_the_lowest_foot_at_the_clearance() {
+    let mut ik = DiffIk::solo12(diff_ik::IkSettings::default()).unwrap();
+    let (q, v) = ik.at_rest_on_ground(0.016).unwrap();
+    assert!(v.iter().all(|&x| x == 0.0));
+    assert_eq!(q[3..], ik.default_posture()[3..]);
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(&q, &mut feet).unwrap();
+    let lowest = feet.iter().map(|f| f.z).fold(f64::INFINITY, f64::min);
+    assert!((lowest - 0.016).abs() <= 1e-12, "{lowest}");
+    assert!(matches!(
+        ik.at_rest_on_ground(f64::NAN),
+        Err(IkError::NonFinite { .. })
+    ));
+}

@@ -20,27 +20,14 @@ use rand_chacha::ChaCha8Rng;
 /// Largest dynamics residual and constraint violation a plan may have (SI).
 pub const TOLERANCE: f64 = 1e-6;
 
-/// diff-ik for the consensus: the momentum tasks dominate the base-orientation task, so that
-/// the kinematics' angular momentum stays constant in flight as the dynamics' must.
+/// diff-ik for the consensus (see [`IkSettings::momentum_first`]).
 pub fn ik_settings(gait: &GaitPlan) -> IkSettings {
-    IkSettings {
-        w_linear_momentum: 1e3,
-        w_angular_momentum: 1e4,
-        w_orientation: 0.3,
-        contact_height_offset: SOLO12_FOOT_RADIUS,
-        swing_apex_height: gait.swing_height(),
-        ..IkSettings::default()
-    }
+    IkSettings::momentum_first(SOLO12_FOOT_RADIUS, gait.swing_height())
 }
 
 /// The robot standing on its feet (foot frames one ball radius above the ground) and at rest.
 pub fn standing(ik: &mut DiffIk) -> (Vec<f64>, Vec<f64>) {
-    let mut q = ik.default_posture().to_vec();
-    let v = vec![0.0; ik.nv()];
-    let mut feet = [Vector3::zeros(); 4];
-    ik.foot_positions(&q, &mut feet).unwrap();
-    q[2] -= feet[0].z - SOLO12_FOOT_RADIUS;
-    (q, v)
+    ik.at_rest_on_ground(SOLO12_FOOT_RADIUS).unwrap()
 }
 
 /// A gait's description, its CoM moved to the standing robot's, and the kinematics.
