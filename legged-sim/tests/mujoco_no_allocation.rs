@@ -32,7 +32,7 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 #[test]
-fn step_does_not_allocate() {
+fn mujoco_step_does_not_allocate() {
     let mut sim = MujocoSim::solo12(MujocoSettings {
         substeps: 2,
         ..Default::default()
