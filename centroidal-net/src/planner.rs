@@ -28,7 +28,7 @@
 //! row into the frame, then standardises the slots, in layout order, straight into the
 //! network's input. On a pattern change, and after a reset, everything is encoded afresh.
 //! The values are those of [`FeatureEncoder::encode`] bit for bit (the same functions on the
-//! same inputs), which `tests/planner.rs` checks over a rollout through every pattern.
+//! same inputs), which `tests/integration/planner.rs` checks over a rollout through every pattern.
 
 use centroidal_dynamics::{
     CentroidalState, CentroidalTarget, CentroidalTrajectory, ContactPlan, KinematicsStatus,

@@ -45,7 +45,7 @@
 //!
 //! **Integrator.** Semi-implicit (symplectic) Euler on the manifold: `v⁺` from the impulse
 //! solve, then `q⁺ = q ⊕ h v⁺` (`solo12_model::integrate`). First order: in free flight the drift
-//! of energy and momenta over a fixed time is proportional to `h` (`tests/free_flight.rs`; at
+//! of energy and momenta over a fixed time is proportional to `h` (`tests/integration/free_flight.rs`; at
 //! h = 1 ms over 0.5 s, |ΔE| ≈ ½ m g² h t = 0.06 J). Deterministic: no threads, no randomness, a
 //! fixed order of operations — the same inputs give bit-identical states.
 //!
@@ -67,7 +67,7 @@
 //! **Model.** MJCF generated from the parsed [`solo12_model::Model`] by [`mjcf::mjcf`] (no
 //! meshes): one body per joint with the merged inertia, hinge joints, a free joint on the base,
 //! foot spheres at the foot frames, a ground plane, one motor per joint with `ctrlrange` = ± the
-//! effort limit. Its mass matrix equals `solo12_model::crba` to 1e-15 (`tests/mujoco_model.rs`).
+//! effort limit. Its mass matrix equals `solo12_model::crba` to 1e-15 (`tests/integration/mujoco_model.rs`).
 //!
 //! **Conventions.** The interface speaks the workspace's convention; MuJoCo's free joint stores
 //! the quaternion as (w x y z) and the base's linear velocity in the world frame (angular in the

@@ -21,7 +21,7 @@
 //!
 //! Numbers are written in Rust's shortest round-trip form, which MuJoCo parses back exactly: the
 //! mass matrix of the compiled model equals `solo12_model::crba` to rounding
-//! (`tests/mujoco_model.rs`).
+//! (`tests/integration/mujoco_model.rs`).
 
 use std::fmt::Write as _;
 

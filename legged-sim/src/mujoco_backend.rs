@@ -16,7 +16,7 @@
 //!
 //! [`pinocchio_to_mujoco`] and [`mujoco_to_pinocchio`] convert; the velocity map is
 //! `qvel = T v` with `T = diag(R, I₃, I)`, so MuJoCo's mass matrix maps as `M = Tᵀ M_mj T`
-//! (`tests/mujoco_model.rs`).
+//! (`tests/integration/mujoco_model.rs`).
 //!
 //! # Inputs and outputs
 //!

@@ -8,7 +8,7 @@
 //! with `v_c = v − c × ω`, `a_c = a − c × α`. Backward pass: `τ_i = S_iᵀ f_i`, `f_λ += λX*i f_i`.
 //! The free-flyer's `τ` is the base wrench in the base frame. Working in local frames keeps
 //! inertias and motion subspaces constant; congruent joints (the left and right legs) run in pairs
-//! (the `pairs` module). `aba(rnea(a)) = a` and the CRBA's `M` cross-check it (`tests/consistency.rs`).
+//! (the `pairs` module). `aba(rnea(a)) = a` and the CRBA's `M` cross-check it (`tests/integration/consistency.rs`).
 
 use nalgebra::{DVector, Vector3};
 
