@@ -26,7 +26,7 @@ use crate::kinematics::check_configuration;
 use crate::lanes::{F2, Mot2};
 use crate::local::{AxisFrame, AxisSubspace, FrameOps, Subspace, dispatch_joint};
 use crate::model::{Joint, Model};
-use crate::pairs::{Item, PairParent, pair_sin_cos};
+use crate::pairs::{Item, PairParent, fill_pair_sin_cos};
 use crate::rnea::{gravity_acceleration, motion_at};
 use crate::spatial::Motion;
 
@@ -45,13 +45,14 @@ pub fn aba<'a>(
     check_vector("v", v, model.nv)?;
     check_vector("tau", tau, model.nv)?;
     let schedule = &model.schedule;
+    fill_pair_sin_cos(&schedule.pairs, q, &mut data.pair_sc);
     for item in &schedule.items {
         match *item {
             Item::Single(i) => velocity_single(model, data, i, q, v),
             Item::Pair(k) => match schedule.pairs[k].axis {
-                Axis::X => velocity_pair::<AxisX>(model, data, k, q, v),
-                Axis::Y => velocity_pair::<AxisY>(model, data, k, q, v),
-                _ => velocity_pair::<AxisZ>(model, data, k, q, v),
+                Axis::X => velocity_pair::<AxisX>(model, data, k, v),
+                Axis::Y => velocity_pair::<AxisY>(model, data, k, v),
+                _ => velocity_pair::<AxisZ>(model, data, k, v),
             },
         }
     }
@@ -120,16 +121,9 @@ fn velocity_single(model: &Model, data: &mut Data, i: usize, q: &[f64], v: &[f64
 
 /// Pass 1 for pair `k`.
 #[inline(always)]
-fn velocity_pair<A: CoordinateAxis>(
-    model: &Model,
-    data: &mut Data,
-    k: usize,
-    q: &[f64],
-    v: &[f64],
-) {
+fn velocity_pair<A: CoordinateAxis>(model: &Model, data: &mut Data, k: usize, v: &[f64]) {
     let pair = &model.schedule.pairs[k];
-    let (s, c) = pair_sin_cos(q, pair);
-    data.pair_sc[k] = (s, c);
+    let (s, c) = data.pair_sc[k];
     let vp = match pair.parent {
         PairParent::Shared(p) => Mot2::splat(&data.v_local[p]),
         PairParent::Pair(p) => data.pair_v[p],

@@ -21,12 +21,13 @@ use crate::joint::{Axis, AxisX, AxisY, AxisZ, CoordinateAxis, JointMotion, Local
 use crate::kinematics::check_configuration;
 use crate::local::{FrameOps, Subspace, dispatch_joint};
 use crate::model::Model;
-use crate::pairs::{Item, PairParent, pair_sin_cos};
+use crate::pairs::{Item, PairParent, fill_pair_sin_cos};
 use crate::spatial::{Force, Motion};
 
 /// Fills the local placement `λMi(q)` of every joint that has a parent (a root's placement in
 /// the world does not enter `M`), and the angles of the pairs. `q` must have been checked.
 pub(crate) fn local_frame_pass(model: &Model, data: &mut Data, q: &[f64]) {
+    fill_pair_sin_cos(&model.schedule.pairs, q, &mut data.pair_sc);
     for item in &model.schedule.items {
         match *item {
             Item::Single(i) => {
@@ -41,7 +42,7 @@ pub(crate) fn local_frame_pass(model: &Model, data: &mut Data, q: &[f64]) {
                     );
                 }
             }
-            Item::Pair(k) => data.pair_sc[k] = pair_sin_cos(q, &model.schedule.pairs[k]),
+            Item::Pair(_) => {}
         }
     }
 }

@@ -15,7 +15,7 @@ use crate::frames::Kinematics;
 use crate::joint::{Axis, AxisX, AxisY, AxisZ, JointMotion, LocalFrame};
 use crate::lanes::Placement2;
 use crate::model::{JointKind, Model};
-use crate::pairs::{Item, PairParent, pair_sin_cos};
+use crate::pairs::{Item, PairParent, fill_pair_sin_cos};
 use crate::spatial::{Motion, Placement, skew};
 
 /// Rotation by `angle` about the unit `axis` (Rodrigues' formula).
@@ -67,6 +67,7 @@ pub(crate) fn check_configuration(model: &Model, q: &[f64]) -> Result<(), Error>
 /// local placements `λMi(q)` (a pair's angles), and with `jacobian` the world joint Jacobian
 /// columns `oS_i`. `q` must have been checked.
 pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64], jacobian: bool) {
+    fill_pair_sin_cos(&model.schedule.pairs, q, &mut data.pair_sc);
     for item in &model.schedule.items {
         match *item {
             Item::Single(i) => {
@@ -90,8 +91,7 @@ pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64], jacobian
             }
             Item::Pair(k) => {
                 let pair = &model.schedule.pairs[k];
-                let (s, c) = pair_sin_cos(q, pair);
-                data.pair_sc[k] = (s, c);
+                let (s, c) = data.pair_sc[k];
                 let parent = match pair.parent {
                     PairParent::Shared(p) => Placement2::splat(&data.omi[p]),
                     PairParent::Pair(p) => data.pair_omi[p],

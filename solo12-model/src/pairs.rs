@@ -164,9 +164,33 @@ impl Schedule {
 /// `(sin, cos)` of a pair's two joint angles.
 #[inline(always)]
 pub(crate) fn pair_sin_cos(q: &[f64], pair: &Pair) -> (F2, F2) {
-    let (s0, c0) = crate::trig::sin_cos(q[pair.idx_q[0]]);
-    let (s1, c1) = crate::trig::sin_cos(q[pair.idx_q[1]]);
-    (F2([s0, s1]), F2([c0, c1]))
+    let (s, c) = crate::trig::sin_cos_lanes([q[pair.idx_q[0]], q[pair.idx_q[1]]]);
+    (F2(s), F2(c))
+}
+
+/// Fills `out[k]` with [`pair_sin_cos`] of every pair `k`, two pairs at a time: the angles do
+/// not depend on the tree walk, so computing them first lets their polynomial chains overlap
+/// instead of each waiting on its parent's placement.
+pub(crate) fn fill_pair_sin_cos(pairs: &[Pair], q: &[f64], out: &mut [(F2, F2)]) {
+    let mut out_pairs = out.chunks_exact_mut(2);
+    let mut in_pairs = pairs.chunks_exact(2);
+    for (o, p) in (&mut out_pairs).zip(&mut in_pairs) {
+        let (s, c) = crate::trig::sin_cos_lanes([
+            q[p[0].idx_q[0]],
+            q[p[0].idx_q[1]],
+            q[p[1].idx_q[0]],
+            q[p[1].idx_q[1]],
+        ]);
+        o[0] = (F2([s[0], s[1]]), F2([c[0], c[1]]));
+        o[1] = (F2([s[2], s[3]]), F2([c[2], c[3]]));
+    }
+    for (o, p) in out_pairs
+        .into_remainder()
+        .iter_mut()
+        .zip(in_pairs.remainder())
+    {
+        *o = pair_sin_cos(q, p);
+    }
 }
 
 #[cfg(test)]

@@ -19,7 +19,7 @@ use crate::kinematics::check_configuration;
 use crate::lanes::{F2, Mot2};
 use crate::local::{FrameOps, Subspace, dispatch_joint};
 use crate::model::Model;
-use crate::pairs::{Item, Pair, PairParent, pair_sin_cos};
+use crate::pairs::{Item, Pair, PairParent, fill_pair_sin_cos};
 use crate::spatial::Motion;
 
 /// The six coordinates `x[k..k + 6]` as a motion (linear first).
@@ -59,15 +59,18 @@ pub(crate) fn rnea_pass(
     a: Option<&[f64]>,
     world_acceleration: Motion,
 ) {
+    if let Some(q) = q {
+        fill_pair_sin_cos(&model.schedule.pairs, q, &mut data.pair_sc);
+    }
     for item in &model.schedule.items {
         match *item {
             Item::Single(i) => forward_single(model, data, i, q, v, a, &world_acceleration),
             Item::Pair(k) => {
                 let pair = &model.schedule.pairs[k];
                 match pair.axis {
-                    Axis::X => forward_pair::<AxisX>(data, pair, k, q, v, a),
-                    Axis::Y => forward_pair::<AxisY>(data, pair, k, q, v, a),
-                    _ => forward_pair::<AxisZ>(data, pair, k, q, v, a),
+                    Axis::X => forward_pair::<AxisX>(data, pair, k, v, a),
+                    Axis::Y => forward_pair::<AxisY>(data, pair, k, v, a),
+                    _ => forward_pair::<AxisZ>(data, pair, k, v, a),
                 }
             }
         }
@@ -150,15 +153,10 @@ fn forward_pair<A: CoordinateAxis>(
     data: &mut Data,
     pair: &Pair,
     k: usize,
-    q: Option<&[f64]>,
     v: Option<&[f64]>,
     a: Option<&[f64]>,
 ) {
-    let (s, c) = match q {
-        Some(q) => pair_sin_cos(q, pair),
-        None => data.pair_sc[k],
-    };
-    data.pair_sc[k] = (s, c);
+    let (s, c) = data.pair_sc[k];
     let (vp, ap) = match pair.parent {
         PairParent::Shared(p) => (Mot2::splat(&data.v_local[p]), Mot2::splat(&data.a_local[p])),
         PairParent::Pair(p) => (data.pair_v[p], data.pair_a[p]),

@@ -69,9 +69,76 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// `1.5 · 2⁵²`: adding it rounds an `f64` of magnitude below 2⁵¹ to an integer, which then sits
+/// in the low bits of the sum's mantissa.
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+
+/// `(sin x, cos x)` of `N` angles at once: lane by lane the algorithm of [`sin_cos`] without a
+/// branch (the quadrant is read from the rounded multiple's bits, and applied by swapping and
+/// flipping sign bits), so that the lanes' long polynomial chains run side by side. The passes
+/// call it for all joint angles of the leg pairs before they walk the tree.
+#[inline]
+pub(crate) fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    for l in 0..N {
+        let t = x[l] * TWO_OVER_PI + ROUND_MAGIC;
+        let quadrant = t.to_bits();
+        let n = t - ROUND_MAGIC;
+        let r = x[l] - n * PIO2_HI;
+        let w = n * PIO2_LO;
+        let hi = r - w;
+        let lo = (r - hi) - w;
+        let (s, c) = (kernel_sin(hi, lo), kernel_cos(hi, lo));
+        // Quadrant k: sin x = (s, c, −s, −c)[k], cos x = (c, −s, −c, s)[k].
+        let swap = 0u64.wrapping_sub(quadrant & 1);
+        let (sb, cb) = (s.to_bits(), c.to_bits());
+        let first = (sb & !swap) | (cb & swap);
+        let second = (cb & !swap) | (sb & swap);
+        sin[l] = f64::from_bits(first ^ ((quadrant & 2) << 62));
+        cos[l] = f64::from_bits(second ^ (((quadrant + 1) & 2) << 62));
+    }
+    for l in 0..N {
+        if x[l].is_nan() || x[l].abs() > 1_048_576.0 {
+            (sin[l], cos[l]) = x[l].sin_cos();
+        }
+    }
+    (sin, cos)
+}
+
 #[cfg(test)]
 mod tests {
-    use super::sin_cos;
+    use super::{sin_cos, sin_cos_lanes};
+
+    #[test]
+    fn two_lane_version_agrees_with_the_one_lane_version() {
+        let mut worst: f64 = 0.0;
+        let mut x = -40.0;
+        while x <= 40.0 {
+            let y = -0.5 * x + 0.000_113;
+            let (s, c) = sin_cos_lanes([x, y]);
+            for (l, a) in [x, y].into_iter().enumerate() {
+                let (s0, c0) = a.sin_cos();
+                worst = worst.max((s[l] - s0).abs()).max((c[l] - c0).abs());
+            }
+            x += 0.000_731;
+        }
+        assert!(worst <= 4.0 * f64::EPSILON, "worst difference {worst:e}");
+        for a in [
+            0.0,
+            -0.0,
+            std::f64::consts::FRAC_PI_4,
+            1e7,
+            f64::NAN,
+            f64::INFINITY,
+        ] {
+            let (s, c) = sin_cos_lanes([a, 0.3]);
+            let (s0, c0) = sin_cos(a);
+            let close =
+                |u: f64, v: f64| (u - v).abs() <= 4.0 * f64::EPSILON || (u.is_nan() && v.is_nan());
+            assert!(close(s[0], s0) && close(c[0], c0), "{a}");
+        }
+    }
 
     #[test]
     fn agrees_with_the_standard_library() {
