@@ -161,36 +161,33 @@ impl Schedule {
     }
 }
 
-/// `(sin, cos)` of a pair's two joint angles.
-#[inline(always)]
-pub(crate) fn pair_sin_cos(q: &[f64], pair: &Pair) -> (F2, F2) {
-    let (s, c) = crate::trig::sin_cos_lanes([q[pair.idx_q[0]], q[pair.idx_q[1]]]);
-    (F2(s), F2(c))
+/// Fills `out[k]` with `(sin, cos)` of the two joint angles of pair `k` (one per lane), six pairs
+/// (twelve angles) at a time where it can: the angles do not depend on the tree walk, so computing them first and together lets
+/// their polynomial chains overlap instead of each waiting on its parent's placement.
+pub(crate) fn fill_pair_sin_cos(pairs: &[Pair], q: &[f64], out: &mut [(F2, F2)]) {
+    let done = fill_chunks::<6, 12>(pairs, q, out);
+    let done = done + fill_chunks::<2, 4>(&pairs[done..], q, &mut out[done..]);
+    fill_chunks::<1, 2>(&pairs[done..], q, &mut out[done..]);
 }
 
-/// Fills `out[k]` with [`pair_sin_cos`] of every pair `k`, two pairs at a time: the angles do
-/// not depend on the tree walk, so computing them first lets their polynomial chains overlap
-/// instead of each waiting on its parent's placement.
-pub(crate) fn fill_pair_sin_cos(pairs: &[Pair], q: &[f64], out: &mut [(F2, F2)]) {
-    let mut out_pairs = out.chunks_exact_mut(2);
-    let mut in_pairs = pairs.chunks_exact(2);
-    for (o, p) in (&mut out_pairs).zip(&mut in_pairs) {
-        let (s, c) = crate::trig::sin_cos_lanes([
-            q[p[0].idx_q[0]],
-            q[p[0].idx_q[1]],
-            q[p[1].idx_q[0]],
-            q[p[1].idx_q[1]],
-        ]);
-        o[0] = (F2([s[0], s[1]]), F2([c[0], c[1]]));
-        o[1] = (F2([s[2], s[3]]), F2([c[2], c[3]]));
+/// [`fill_pair_sin_cos`] on whole chunks of `P` pairs (`L = 2 P` angles); returns how many pairs
+/// it filled.
+#[inline(always)]
+fn fill_chunks<const P: usize, const L: usize>(
+    pairs: &[Pair],
+    q: &[f64],
+    out: &mut [(F2, F2)],
+) -> usize {
+    let chunks = pairs.chunks_exact(P);
+    let filled = chunks.len() * P;
+    for (o, p) in out.chunks_exact_mut(P).zip(chunks) {
+        let (s, c) =
+            crate::trig::sin_cos_lanes::<L>(std::array::from_fn(|l| q[p[l / 2].idx_q[l % 2]]));
+        for (k, ok) in o.iter_mut().enumerate() {
+            *ok = (F2([s[2 * k], s[2 * k + 1]]), F2([c[2 * k], c[2 * k + 1]]));
+        }
     }
-    for (o, p) in out_pairs
-        .into_remainder()
-        .iter_mut()
-        .zip(in_pairs.remainder())
-    {
-        *o = pair_sin_cos(q, p);
-    }
+    filled
 }
 
 #[cfg(test)]
