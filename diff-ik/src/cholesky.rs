@@ -1,26 +1,37 @@
 //! In-place dense Cholesky factorization `H = L Lᵀ` of a small symmetric positive-definite
 //! matrix stored row-major in a preallocated slice, and the matching solve. No allocation.
 
+/// `Σ_k u_k v_k` over the shorter of the two, in order.
+#[inline(always)]
+fn dot(u: &[f64], v: &[f64]) -> f64 {
+    u.iter().zip(v).fold(0.0, |s, (a, b)| s + a * b)
+}
+
 /// Factors the `n×n` row-major `a` in place (lower triangle read and overwritten with `L`).
-/// Returns `false` if a pivot is not positive and finite (the matrix is not numerically SPD).
+/// Returns `false` if a pivot is not positive and finite (the matrix is not numerically SPD),
+/// or if `a` holds fewer than `n²` entries.
+///
+/// Column by column (the Cholesky–Crout order): `L_jj = √(a_jj − Σ_{k<j} L_jk²)`, then
+/// `L_ij = (a_ij − Σ_{k<j} L_ik L_jk) / L_jj` for `i > j`. Rows are borrowed as slices so that
+/// the inner sums run without index checks.
 pub(crate) fn factor(a: &mut [f64], n: usize) -> bool {
+    if a.len() < n * n {
+        return false;
+    }
     for j in 0..n {
-        let mut d = a[j * n + j];
-        for k in 0..j {
-            d -= a[j * n + k] * a[j * n + k];
-        }
+        let (_, rest) = a.split_at_mut(j * n);
+        let (row_j, below) = rest.split_at_mut(n);
+        let (lj, tail_j) = row_j.split_at_mut(j);
+        let d = tail_j[0] - dot(lj, lj);
         if !(d > 0.0 && d.is_finite()) {
             return false;
         }
         let d = d.sqrt();
-        a[j * n + j] = d;
+        tail_j[0] = d;
         let inv = 1.0 / d;
-        for i in j + 1..n {
-            let mut s = a[i * n + j];
-            for k in 0..j {
-                s -= a[i * n + k] * a[j * n + k];
-            }
-            a[i * n + j] = s * inv;
+        for row_i in below.chunks_exact_mut(n).take(n - j - 1) {
+            let (li, tail_i) = row_i.split_at_mut(j);
+            tail_i[0] = (tail_i[0] - dot(li, lj)) * inv;
         }
     }
     true
@@ -28,12 +39,9 @@ pub(crate) fn factor(a: &mut [f64], n: usize) -> bool {
 
 /// Solves `L Lᵀ x = b` in place (`b` becomes `x`) with the factor written by [`factor`].
 pub(crate) fn solve(l: &[f64], n: usize, b: &mut [f64]) {
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i * n + k] * b[k];
-        }
-        b[i] = s / l[i * n + i];
+    for (i, row) in l.chunks_exact(n).take(n).enumerate() {
+        let (done, rest) = b.split_at_mut(i);
+        rest[0] = (rest[0] - dot(&row[..i], done)) / row[i];
     }
     for i in (0..n).rev() {
         let mut s = b[i];
