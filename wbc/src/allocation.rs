@@ -82,6 +82,24 @@ pub struct ForceAllocation {
 }
 
 /// Writes the 6×3 block of foot lever `r` into the row-major `6 × n` matrix `g` at column `c`.
+/// Checks that `levers` and `in_contact` have one entry per foot (both allocators' entry check).
+pub(crate) fn check_foot_inputs(
+    feet: usize,
+    levers: &[Vector3<f64>],
+    in_contact: &[bool],
+) -> Result<(), WbcError> {
+    for (what, len) in [("levers", levers.len()), ("in_contact", in_contact.len())] {
+        if len != feet {
+            return Err(WbcError::DimensionMismatch {
+                what,
+                expected: feet,
+                actual: len,
+            });
+        }
+    }
+    Ok(())
+}
+
 fn write_wrench_map(g: &mut [f64], n: usize, c: usize, r: &Vector3<f64>) {
     for k in 0..3 {
         g[k * n + c + k] = 1.0;
@@ -225,15 +243,7 @@ impl ForceAllocation {
         levers: &[Vector3<f64>],
         in_contact: &[bool],
     ) -> Result<bool, WbcError> {
-        for (what, len) in [("levers", levers.len()), ("in_contact", in_contact.len())] {
-            if len != self.feet {
-                return Err(WbcError::DimensionMismatch {
-                    what,
-                    expected: self.feet,
-                    actual: len,
-                });
-            }
-        }
+        check_foot_inputs(self.feet, levers, in_contact)?;
         self.contact_feet.clear();
         self.contact_feet
             .extend((0..self.feet).filter(|&i| in_contact[i]));

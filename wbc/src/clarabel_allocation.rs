@@ -20,7 +20,7 @@ use clarabel::solver::{
 };
 use nalgebra::{Vector3, Vector6};
 
-use crate::allocation::AllocationStatus;
+use crate::allocation::{AllocationStatus, check_foot_inputs};
 use crate::dense_qp::QpStatus;
 use crate::error::WbcError;
 use crate::settings::AllocationSettings;
@@ -252,12 +252,9 @@ impl ClarabelAllocation {
         levers: &[Vector3<f64>],
         in_contact: &[bool],
     ) -> Result<AllocationStatus, WbcError> {
-        self.check(levers, in_contact)?;
+        check_foot_inputs(self.feet, levers, in_contact)?;
         if !in_contact.iter().any(|&c| c) {
-            self.forces.fill(Vector3::zeros());
-            self.slack = *wrench;
-            self.status = AllocationStatus::NoContact;
-            return Ok(self.status);
+            return Ok(self.give_up(wrench, AllocationStatus::NoContact));
         }
         let mu = self.settings.friction / std::f64::consts::SQRT_2;
         let exact = self.exact.solve(wrench, levers, in_contact, mu);
@@ -272,12 +269,7 @@ impl ClarabelAllocation {
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
                 self.solve_relaxed(wrench, levers, in_contact)
             }
-            _ => {
-                self.forces.fill(Vector3::zeros());
-                self.slack = *wrench;
-                self.status = AllocationStatus::Failed(QpStatus::IterationLimit);
-                Ok(self.status)
-            }
+            _ => Ok(self.give_up(wrench, AllocationStatus::Failed(QpStatus::IterationLimit))),
         }
     }
 
@@ -291,7 +283,7 @@ impl ClarabelAllocation {
         levers: &[Vector3<f64>],
         in_contact: &[bool],
     ) -> Result<AllocationStatus, WbcError> {
-        self.check(levers, in_contact)?;
+        check_foot_inputs(self.feet, levers, in_contact)?;
         let mu = self.settings.friction / std::f64::consts::SQRT_2;
         let status = self.relaxed.solve(wrench, levers, in_contact, mu);
         self.iterations += self.relaxed.solver.solution.iterations;
@@ -301,25 +293,18 @@ impl ClarabelAllocation {
             let base = 3 * self.feet;
             self.slack = Vector6::from_iterator((0..6).map(|k| x[base + k]));
             self.status = AllocationStatus::Relaxed;
+            Ok(self.status)
         } else {
-            self.forces.fill(Vector3::zeros());
-            self.slack = *wrench;
-            self.status = AllocationStatus::Failed(QpStatus::IterationLimit);
+            Ok(self.give_up(wrench, AllocationStatus::Failed(QpStatus::IterationLimit)))
         }
-        Ok(self.status)
     }
 
-    fn check(&self, levers: &[Vector3<f64>], in_contact: &[bool]) -> Result<(), WbcError> {
-        for (what, len) in [("levers", levers.len()), ("in_contact", in_contact.len())] {
-            if len != self.feet {
-                return Err(WbcError::DimensionMismatch {
-                    what,
-                    expected: self.feet,
-                    actual: len,
-                });
-            }
-        }
-        Ok(())
+    /// No forces, all of `wrench` in the slack, and `status`.
+    fn give_up(&mut self, wrench: &Vector6<f64>, status: AllocationStatus) -> AllocationStatus {
+        self.forces.fill(Vector3::zeros());
+        self.slack = *wrench;
+        self.status = status;
+        status
     }
 
     fn read_forces(&mut self, exact: bool, in_contact: &[bool]) {

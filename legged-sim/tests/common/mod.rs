@@ -92,3 +92,35 @@ pub fn random_state(seed: u64, q_standing: &[f64]) -> (Vec<f64>, Vec<f64>) {
     }
     (q, v)
 }
+
+/// Settles `sim` (built with friction `mu`) under the standing PD for 1.5 s, pushes the base
+/// sideways with `ratio × μ m g` for 0.3 s; returns the largest slip distance of a foot (the
+/// integral of the horizontal speed of its material contact point: rolling is not slip) and the
+/// largest cone violation ‖F_t‖ − μ F_n over the push.
+pub fn push_sideways(sim: &mut dyn Simulator, solo: &Solo12, mu: f64, ratio: f64) -> (f64, f64) {
+    let q_ref = solo.standing.as_slice();
+    for _ in 0..1500 {
+        pd_step(sim, q_ref);
+    }
+    let mut data = Data::new(&solo.model);
+    let mut slip = [0.0; 4];
+    let force = ratio * mu * solo.model.total_mass() * 9.81;
+    sim.apply_base_wrench(&legged_sim::BaseWrench::force(
+        legged_sim::nalgebra::Vector3::new(0.0, force, 0.0),
+        0.3,
+    ))
+    .unwrap();
+    let (mut moved, mut violation): (f64, f64) = (0.0, f64::NEG_INFINITY);
+    for _ in 0..300 {
+        assert_eq!(pd_step(sim, q_ref), StepStatus::Ok);
+        let speeds = slip_velocities(solo, &mut data, sim.q(), sim.v());
+        for (s, v) in slip.iter_mut().zip(speeds) {
+            *s += v * sim.period();
+            moved = moved.max(*s);
+        }
+        for c in sim.contacts() {
+            violation = violation.max(c.force.xy().norm() - mu * c.force.z);
+        }
+    }
+    (moved, violation)
+}

@@ -14,9 +14,7 @@
 use crate::common;
 
 use legged_sim::nalgebra::Vector3;
-use legged_sim::{
-    BaseWrench, MujocoSettings, MujocoSim, RustSettings, RustSim, Simulator, StepStatus,
-};
+use legged_sim::{MujocoSettings, MujocoSim, RustSettings, RustSim, Simulator, StepStatus};
 
 #[test]
 fn standing_normal_forces_carry_the_weight() {
@@ -56,38 +54,16 @@ fn standing_normal_forces_carry_the_weight() {
     assert!(vs_rust_t < 0.05, "tangential forces differ by {vs_rust_t}");
 }
 
-/// Settles, pushes sideways with `ratio × μ m g` for 0.3 s; returns the largest slip distance of
-/// a foot's contact point and the largest cone violation ‖F_t‖ − μ F_n.
+/// The sideways push of [`common::push_sideways`] in MuJoCo.
 fn push(ratio: f64) -> (f64, f64) {
     let mu = 0.5;
     let solo = legged_sim::solo12_model::Solo12::new().unwrap();
-    let q_ref = solo.standing.as_slice();
     let mut sim = MujocoSim::solo12(MujocoSettings {
         friction: mu,
         ..Default::default()
     })
     .unwrap();
-    for _ in 0..1500 {
-        common::pd_step(&mut sim, q_ref);
-    }
-    let mut data = legged_sim::solo12_model::Data::new(&solo.model);
-    let mut slip = [0.0; 4];
-    let force = ratio * mu * solo.model.total_mass() * 9.81;
-    sim.apply_base_wrench(&BaseWrench::force(Vector3::new(0.0, force, 0.0), 0.3))
-        .unwrap();
-    let (mut moved, mut violation): (f64, f64) = (0.0, f64::NEG_INFINITY);
-    for _ in 0..300 {
-        assert_eq!(common::pd_step(&mut sim, q_ref), StepStatus::Ok);
-        let speeds = common::slip_velocities(&solo, &mut data, sim.q(), sim.v());
-        for (s, v) in slip.iter_mut().zip(speeds) {
-            *s += v * sim.period();
-            moved = moved.max(*s);
-        }
-        for c in sim.contacts() {
-            violation = violation.max(c.force.xy().norm() - mu * c.force.z);
-        }
-    }
-    (moved, violation)
+    common::push_sideways(&mut sim, &solo, mu, ratio)
 }
 
 #[test]
