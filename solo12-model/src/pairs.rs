@@ -161,9 +161,10 @@ impl Schedule {
     }
 }
 
-/// Fills `out[k]` with `(sin, cos)` of the two joint angles of pair `k` (one per lane), six pairs
-/// (twelve angles) at a time where it can: the angles do not depend on the tree walk, so computing them first and together lets
-/// their polynomial chains overlap instead of each waiting on its parent's placement.
+/// Fills `out[k]` with `(sin, cos)` of the two joint angles of pair `k` (one per lane), six
+/// pairs (twelve angles) at a time where it can: the angles do not depend on the tree walk, so
+/// computing them first and together lets their polynomial chains overlap instead of each
+/// waiting on its parent's placement.
 pub(crate) fn fill_pair_sin_cos(pairs: &[Pair], q: &[f64], out: &mut [(F2, F2)]) {
     let done = fill_chunks::<6, 12>(pairs, q, out);
     let done = done + fill_chunks::<2, 4>(&pairs[done..], q, &mut out[done..]);

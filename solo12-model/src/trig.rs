@@ -111,19 +111,23 @@ mod tests {
     use super::{sin_cos, sin_cos_lanes};
 
     #[test]
-    fn two_lane_version_agrees_with_the_one_lane_version() {
+    fn lanes_agree_with_the_standard_library() {
+        // Twelve lanes, as the passes use them, each on its own sweep.
         let mut worst: f64 = 0.0;
         let mut x = -40.0;
         while x <= 40.0 {
-            let y = -0.5 * x + 0.000_113;
-            let (s, c) = sin_cos_lanes([x, y]);
-            for (l, a) in [x, y].into_iter().enumerate() {
+            let angles: [f64; 12] =
+                std::array::from_fn(|l| x * (1.0 - 0.17 * l as f64) + 0.01 * l as f64);
+            let (s, c) = sin_cos_lanes(angles);
+            for (l, a) in angles.into_iter().enumerate() {
                 let (s0, c0) = a.sin_cos();
                 worst = worst.max((s[l] - s0).abs()).max((c[l] - c0).abs());
             }
             x += 0.000_731;
         }
         assert!(worst <= 4.0 * f64::EPSILON, "worst difference {worst:e}");
+        let close =
+            |u: f64, v: f64| (u - v).abs() <= 4.0 * f64::EPSILON || (u.is_nan() && v.is_nan());
         for a in [
             0.0,
             -0.0,
@@ -132,12 +136,11 @@ mod tests {
             f64::NAN,
             f64::INFINITY,
         ] {
-            let (s, c) = sin_cos_lanes([a, 0.3]);
+            let (s, c) = sin_cos_lanes([0.3, a]);
             let (s0, c0) = sin_cos(a);
-            let close =
-                |u: f64, v: f64| (u - v).abs() <= 4.0 * f64::EPSILON || (u.is_nan() && v.is_nan());
-            assert!(close(s[0], s0) && close(c[0], c0), "{a}");
+            assert!(close(s[1], s0) && close(c[1], c0), "{a}");
         }
+        assert_eq!(sin_cos_lanes([-0.0]).0[0].to_bits(), (-0.0f64).to_bits());
     }
 
     #[test]
