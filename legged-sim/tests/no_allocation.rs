@@ -1,5 +1,6 @@
 //! `Simulator::step` allocates nothing after construction (counting global allocator), in free
-//! flight and in contact.
+//! flight, at impact and in contact, in both backends (MuJoCo with the `mujoco` feature; MuJoCo
+//! itself works in the arena it allocated with its data).
 #![allow(unsafe_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
@@ -45,6 +46,28 @@ fn step_does_not_allocate() {
     let before = COUNT.with(|c| c.get());
     for _ in 0..1000 {
         // Falls (free flight), lands (impact), stands (contact).
+        common::pd_step(&mut sim, &q_ref);
+    }
+    let after = COUNT.with(|c| c.get());
+    assert!(sim.contacts().iter().all(|c| c.in_contact));
+    assert_eq!(after - before, 0, "step allocated");
+}
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn mujoco_step_does_not_allocate() {
+    use legged_sim::{MujocoSettings, MujocoSim};
+    let mut sim = MujocoSim::solo12(MujocoSettings {
+        substeps: 2,
+        ..Default::default()
+    })
+    .unwrap();
+    let q_ref = sim.q().to_vec();
+    let mut high = q_ref.clone();
+    high[2] = 0.30;
+    sim.set_state(&high, &[0.0; 18]).unwrap();
+    let before = COUNT.with(|c| c.get());
+    for _ in 0..1000 {
         common::pd_step(&mut sim, &q_ref);
     }
     let after = COUNT.with(|c| c.get());
