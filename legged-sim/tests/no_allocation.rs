@@ -31,6 +31,22 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// Drops `sim` from 30 cm above `q_ref` under the standing PD for 1000 steps — free flight,
+/// impact, stance — and checks that it ends standing; returns the allocations those steps made.
+fn allocations_of_a_drop(sim: &mut dyn Simulator, q_ref: &[f64]) -> usize {
+    let mut high = q_ref.to_vec();
+    high[2] = 0.30;
+    sim.set_state(&high, &[0.0; 18]).unwrap();
+    sim.set_joint_torques(&[0.3; 12]).unwrap();
+    let before = COUNT.with(|c| c.get());
+    for _ in 0..1000 {
+        common::pd_step(sim, q_ref);
+    }
+    let after = COUNT.with(|c| c.get());
+    assert!(sim.contacts().iter().all(|c| c.in_contact));
+    after - before
+}
+
 #[test]
 fn step_does_not_allocate() {
     let (mut sim, solo) = common::solo(RustSettings {
@@ -38,19 +54,7 @@ fn step_does_not_allocate() {
         ..Default::default()
     });
     let q_ref = solo.standing.as_slice().to_vec();
-    let mut high = q_ref.clone();
-    high[2] = 0.30;
-    sim.set_state(&high, &[0.0; 18]).unwrap();
-    let tau = [0.3; 12];
-    sim.set_joint_torques(&tau).unwrap();
-    let before = COUNT.with(|c| c.get());
-    for _ in 0..1000 {
-        // Falls (free flight), lands (impact), stands (contact).
-        common::pd_step(&mut sim, &q_ref);
-    }
-    let after = COUNT.with(|c| c.get());
-    assert!(sim.contacts().iter().all(|c| c.in_contact));
-    assert_eq!(after - before, 0, "step allocated");
+    assert_eq!(allocations_of_a_drop(&mut sim, &q_ref), 0, "step allocated");
 }
 
 #[cfg(feature = "mujoco")]
@@ -63,14 +67,5 @@ fn mujoco_step_does_not_allocate() {
     })
     .unwrap();
     let q_ref = sim.q().to_vec();
-    let mut high = q_ref.clone();
-    high[2] = 0.30;
-    sim.set_state(&high, &[0.0; 18]).unwrap();
-    let before = COUNT.with(|c| c.get());
-    for _ in 0..1000 {
-        common::pd_step(&mut sim, &q_ref);
-    }
-    let after = COUNT.with(|c| c.get());
-    assert!(sim.contacts().iter().all(|c| c.in_contact));
-    assert_eq!(after - before, 0, "step allocated");
+    assert_eq!(allocations_of_a_drop(&mut sim, &q_ref), 0, "step allocated");
 }
