@@ -81,7 +81,6 @@ pub struct ForceAllocation {
     qp_iterations: usize,
 }
 
-/// Writes the 6×3 block of foot lever `r` into the row-major `6 × n` matrix `g` at column `c`.
 /// Checks that `levers` and `in_contact` have one entry per foot (both allocators' entry check).
 pub(crate) fn check_foot_inputs(
     feet: usize,
@@ -100,6 +99,7 @@ pub(crate) fn check_foot_inputs(
     Ok(())
 }
 
+/// Writes the 6×3 block of foot lever `r` into the row-major `6 × n` matrix `g` at column `c`.
 fn write_wrench_map(g: &mut [f64], n: usize, c: usize, r: &Vector3<f64>) {
     for k in 0..3 {
         g[k * n + c + k] = 1.0;
