@@ -290,8 +290,9 @@ impl PlanStepper {
             });
         }
         let (mut q, mut v) = (q0.to_vec(), v0.to_vec());
-        let first = self.ik.centroidal_state(&q, &v)?;
-        let (mut qs, mut vs, mut achieved) = (vec![q.clone()], vec![v.clone()], vec![first]);
+        let (mut qs, mut vs) = (vec![q.clone()], vec![v.clone()]);
+        // Each step reports the state it started from; only the last sample's is computed here.
+        let mut achieved = Vec::with_capacity(reference.len());
         let mut status = KinematicsStatus::Tracked;
         for (i, st) in reference.states().iter().enumerate().skip(1) {
             let target = CentroidalTarget {
@@ -304,10 +305,11 @@ impl PlanStepper {
             if report.status != KinematicsStatus::Tracked {
                 status = KinematicsStatus::Damped;
             }
-            achieved.push(self.ik.centroidal_state(&q, &v)?);
+            achieved.push(report.start);
             qs.push(q.clone());
             vs.push(v.clone());
         }
+        achieved.push(self.ik.centroidal_state(&q, &v)?);
         let whole_body =
             WholeBodyTrajectory::new(reference.t0(), dt, self.ik.nq(), self.ik.nv(), qs, vs)?;
         Ok(TrackedMotion {

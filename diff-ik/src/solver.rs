@@ -89,6 +89,10 @@ pub struct StepReport {
     pub com_error: f64,
     /// Base orientation error `‖log(R_ref(t_i) R(q_i)ᵀ)‖` at the start of the step (rad).
     pub orientation_error: f64,
+    /// The centroidal state the step started from, `c(q_i)` and `A_g(q_i) v_i` (world axes,
+    /// about the CoM): what [`DiffIk::centroidal_state`] gives at the step's input, computed
+    /// anyway to linearize.
+    pub start: CentroidalState,
 }
 
 /// The task Jacobians at one configuration, as the solver uses them (see [`DiffIk::linearize`]).
@@ -416,12 +420,17 @@ impl DiffIk {
     pub fn centroidal_state(&mut self, q: &[f64], v: &[f64]) -> Result<CentroidalState, IkError> {
         self.check_state(q, v)?;
         ccrba(&self.model, &mut self.data, q, v)?;
+        Ok(self.last_centroidal_state())
+    }
+
+    /// `c(q)` and `A_g(q) v` of the last CCRBA, read from the workspace.
+    fn last_centroidal_state(&self) -> CentroidalState {
         let h = self.data.centroidal_momentum();
-        Ok(CentroidalState {
+        CentroidalState {
             com: *self.data.com(),
             linear_momentum: Vector3::new(h[0], h[1], h[2]),
             angular_momentum: Vector3::new(h[3], h[4], h[5]),
-        })
+        }
     }
 
     /// The robot at rest in its default posture, lowered so that its lowest foot frame is
@@ -566,6 +575,7 @@ impl DiffIk {
         self.check_state(q, v)?;
         self.check_targets(targets)?;
         self.linearize_into(q, v)?;
+        let start = self.last_centroidal_state();
         let s = self.settings;
         let (n, dt, m) = (self.nv, s.dt, self.mass);
         let mut clamped = false;
@@ -711,6 +721,7 @@ impl DiffIk {
             max_foot_error,
             com_error,
             orientation_error,
+            start,
         })
     }
 }

@@ -4,7 +4,8 @@
 use std::time::Instant;
 
 use centroidal_dynamics::{
-    CentroidalModel, CentroidalState, CentroidalTrajectory, WholeBodyTrajectory,
+    CentroidalModel, CentroidalState, CentroidalTarget, CentroidalTrajectory, KinematicsStatus,
+    KinematicsStep, WholeBodyTrajectory,
 };
 use centroidal_net::{
     CentroidalNet, Dataset, FeatureEncoder, FeatureLayout, LearnedPlan, LearnedPlanner, MlpConfig,
@@ -138,10 +139,14 @@ pub fn plan_with_network(
     let start = Instant::now();
     let encoder = encoder(motion)?;
     let mut planner = LearnedPlanner::new(net.clone(), encoder).map_err(err)?;
-    let mut stepper = PlanStepper::new(ik.clone(), motion.gait.contacts().clone(), q0, 0.0)
+    let stepper = PlanStepper::new(ik.clone(), motion.gait.contacts().clone(), q0, 0.0)
         .map_err(|e| ExperimentError::stage("planning", motion.name.clone(), e))?;
+    let mut stepper = RecordingStepper {
+        starts: Vec::with_capacity(planner.encoder().n_steps() + 1),
+        inner: stepper,
+    };
     let plan = planner.plan(q0, v0, initial, &mut stepper).map_err(err)?;
-    let reference = realized_reference(ik.clone(), &plan.whole_body, &motion.name)?;
+    let reference = realized_reference(ik.clone(), &plan.whole_body, stepper.starts, &motion.name)?;
     Ok(TimedLearnedPlan {
         plan,
         reference,
@@ -149,17 +154,49 @@ pub fn plan_with_network(
     })
 }
 
+/// The IK step of a learned plan, keeping the centroidal state each step started from (which
+/// the step computes to linearize): sample `i` of the whole-body plan is the input of step `i`.
+struct RecordingStepper {
+    inner: PlanStepper,
+    starts: Vec<CentroidalState>,
+}
+
+impl KinematicsStep for RecordingStepper {
+    type Error = diff_ik::IkError;
+
+    fn nq(&self) -> usize {
+        self.inner.nq()
+    }
+
+    fn nv(&self) -> usize {
+        self.inner.nv()
+    }
+
+    fn step(
+        &mut self,
+        target: &CentroidalTarget,
+        q: &mut [f64],
+        v: &mut [f64],
+    ) -> Result<KinematicsStatus, Self::Error> {
+        let report = self.inner.step_with_report(target, q, v)?;
+        self.starts.push(report.start);
+        Ok(report.status)
+    }
+}
+
 /// The centroidal trajectory that `whole_body` (of Solo12) realizes, with the wrenches that
-/// move it.
+/// move it: `states` holds the centroidal states of its first samples (as the IK steps found
+/// them), and those of the samples after them are computed here.
 fn realized_reference(
     mut ik: DiffIk,
     whole_body: &WholeBodyTrajectory,
+    mut states: Vec<CentroidalState>,
     name: &str,
 ) -> Result<CentroidalTrajectory, ExperimentError> {
     let ik_err = |e| ExperimentError::stage("planning", name, e);
     let dyn_err = |e| ExperimentError::stage("planning", name, e);
-    let mut states = Vec::with_capacity(whole_body.len());
-    for i in 0..whole_body.len() {
+    states.truncate(whole_body.len());
+    for i in states.len()..whole_body.len() {
         if let (Some(q), Some(v)) = (whole_body.q(i), whole_body.v(i)) {
             states.push(ik.centroidal_state(q, v).map_err(ik_err)?);
         }

@@ -9,4 +9,5 @@ mod common;
 mod feasible_reference;
 mod jacobians_fd;
 mod static_walk_no_slip;
+mod step_report;
 mod unreachable_targets;
