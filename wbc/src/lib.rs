@@ -20,12 +20,12 @@
 //! QP solver ([`dense_qp`], Goldfarb–Idnani's dual active-set method), not
 //! Clarabel: side by side in `benches/tick.rs` (2026-12-13, one core, idle), an allocation
 //! takes 0.30 µs against Clarabel's 89.7 µs with four feet and a feasible wrench (300×), and
-//! 17.3 µs against 310 µs for an infeasible one (18×). At 12 variables an active-set method
+//! 16.9 µs against 319 µs for an infeasible one (19×). At 12 variables an active-set method
 //! on a dense factorization has nothing to gain from an interior-point method's sparse
 //! linear algebra. Clarabel
 //! ([`ClarabelAllocation`]) stays as the cross-check of the tests. A whole tick (PD, QP and
-//! impedance) takes 2.7 µs (`wbc_tick/stance4`, target 20 µs;
-//! the original controller measured 64 µs).
+//! impedance) takes 1.7 µs on four feet and 2.4 µs with a foot in swing (`wbc_tick/stance4`,
+//! `wbc_tick/swing3`, same run; target 20 µs; the original controller measured 64 µs).
 //!
 //! # Use
 //! - [`WholeBodyController`]: [`tick`](WholeBodyController::tick)`(q, v, reference)` →
