@@ -144,6 +144,19 @@ impl<T: Scalar> Mlp<T> {
     /// Errors if `x`, `y` or the workspace do not match the network's sizes. Non-finite inputs
     /// are not checked here (the caller, [`crate::CentroidalNet`], checks them once).
     pub fn forward_one(&self, ws: &mut Workspace<T>, x: &[T], y: &mut [T]) -> Result<(), NetError> {
+        self.forward_one_shifted(ws, x, None, y)
+    }
+
+    /// [`Mlp::forward_one`] with `shift` added to the first layer's pre-activation,
+    /// `f₁(W₁ x + b₁ + shift)`: the planner computes part of the first layer's product itself
+    /// (see `planner_net`).
+    pub(crate) fn forward_one_shifted(
+        &self,
+        ws: &mut Workspace<T>,
+        x: &[T],
+        shift: Option<&[T]>,
+        y: &mut [T],
+    ) -> Result<(), NetError> {
         check_len("input", x.len(), self.input_dim())?;
         check_len("output", y.len(), self.output_dim())?;
         if ws.input_dim != self.input_dim() || ws.max_width < self.config().max_width() {
@@ -177,6 +190,10 @@ impl<T: Scalar> Mlp<T> {
                 return Err(NetError::Incompatible {
                     reason: "workspace was packed for another SIMD width".into(),
                 });
+            }
+            if let (0, Some(shift)) = (li, shift) {
+                check_len("first-layer shift", shift.len(), out.len())?;
+                out.iter_mut().zip(shift).for_each(|(o, &s)| *o += s);
             }
             o.activation.apply_in_place(*arch, out);
             if li + 1 < n {

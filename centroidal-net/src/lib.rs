@@ -66,7 +66,9 @@
 //! [`LearnedPlanner`] rolls out at 100 Hz: keep the last 10 states in a ring buffer, encode the
 //! features in the current pattern's frame (incrementally: within a pattern a step encodes
 //! only the newest state and the newest contact sample, the rest is kept from the previous
-//! step), standardise them into the network input, predict, move the prediction to world
+//! step), standardise them into the network input (the contact window, 1616 of the 1977 inputs
+//! and mostly repeated samples, enters the first layer over runs, by prefix sums of its folded
+//! weights), predict, move the prediction to world
 //! axes, and call a [`centroidal_dynamics::KinematicsStep`] (differential IK) towards it; it
 //! records the centroidal plan ([`centroidal_dynamics::CentroidalTrajectory`]) and the
 //! whole-body plan ([`centroidal_dynamics::WholeBodyTrajectory`]). A step allocates nothing.
@@ -98,6 +100,7 @@ mod planner;
 mod scalar;
 mod train;
 mod weights;
+mod window_runs;
 
 pub use dataset::{Dataset, INPUTS_FILE, TARGETS_FILE, parse_npy, read_npy, write_npy};
 pub use error::NetError;

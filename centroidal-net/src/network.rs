@@ -144,11 +144,23 @@ impl<T: Scalar> CentroidalNet<T> {
         check_len("workspace input", ws.x.len(), self.input_dim())?;
         check_len("workspace output", ws.y.len(), self.output_dim())?;
         self.mlp.forward_one(&mut ws.mlp, &ws.x, &mut ws.y)?;
+        self.destandardize_output(&ws.y, output)
+    }
+
+    /// Maps standardised outputs `ŷ` back to physical units, `y = f64(ŷ) · σ_out + μ_out`.
+    pub(crate) fn destandardize_output(&self, y: &[T], output: &mut [f64]) -> Result<(), NetError> {
+        check_len("standardised output", y.len(), self.output_dim())?;
+        check_len("output", output.len(), self.output_dim())?;
         let o = &self.output_norm;
-        for (((out, &y), &m), &s) in output.iter_mut().zip(&ws.y).zip(&o.mean).zip(&o.std) {
+        for (((out, &y), &m), &s) in output.iter_mut().zip(y).zip(&o.mean).zip(&o.std) {
             *out = y.to_f64() * s + m;
         }
         Ok(())
+    }
+
+    /// `1/σ_in` of every input column.
+    pub(crate) fn input_inv_std(&self) -> &[f64] {
+        &self.input_inv_std
     }
 
     /// Batched prediction through faer: `input` is `n × input_dim` row-major, the result
@@ -195,16 +207,4 @@ pub struct NetWorkspace<T: Scalar = f32> {
     mlp: Workspace<T>,
     x: Vec<T>,
     y: Vec<T>,
-}
-
-impl<T: Scalar> NetWorkspace<T> {
-    /// The MLP's (standardised) input buffer.
-    pub(crate) fn input_mut(&mut self) -> &mut [T] {
-        &mut self.x
-    }
-
-    /// The instruction set detected when the workspace was built.
-    pub(crate) fn arch(&self) -> Arch {
-        self.mlp.arch()
-    }
 }

@@ -25,10 +25,22 @@
 //! the window of step `i + 1` is that of step `i` shifted by one contact row. The planner
 //! therefore keeps the encoded states (in the slots of its state ring) and the local contact
 //! rows (row `r` in slot `r mod 101`); a step encodes the newest state and moves the newest
-//! row into the frame, then standardises the slots, in layout order, straight into the
+//! row into the frame, then standardises the history slots, in layout order, into the
 //! network's input. On a pattern change, and after a reset, everything is encoded afresh.
 //! The values are those of [`FeatureEncoder::encode`] bit for bit (the same functions on the
-//! same inputs), which `tests/integration/planner.rs` checks over a rollout through every pattern.
+//! same inputs).
+//!
+//! # The contact window in the first layer
+//!
+//! The window is 1616 of Solo12's 1977 inputs, and most of it repeats: a foot's contact
+//! location changes only at lift-off and touchdown, and its time until contact is zero in
+//! contact and falls by `dt` per sample in swing. The planner therefore does not standardise
+//! the window: it folds the standardisation into the first layer's weights and takes their
+//! product with the window over runs of samples, two prefix sums per run (module
+//! `window_runs`, which gives the equations). The encoder finds the runs once, in its
+//! world-frame contact table. The prediction equals [`CentroidalNet::predict`] on the encoded
+//! features to the rounding of the network's type; `tests/integration/planner.rs` checks both
+//! over a rollout through every pattern.
 
 use centroidal_dynamics::{
     CentroidalState, CentroidalTarget, CentroidalTrajectory, ContactPlan, KinematicsStatus,
@@ -41,8 +53,9 @@ use crate::features::{
     CONTACT_ENTRIES, CentroidalSample, FeatureLayout, HISTORY_STEPS, LAST_PATTERN_FLAG, OUTPUT_DIM,
     WINDOW_AHEAD, WINDOW_BACK, WINDOW_SAMPLES, encode_state,
 };
-use crate::network::{CentroidalNet, NetWorkspace};
+use crate::network::CentroidalNet;
 use crate::scalar::Scalar;
+use crate::window_runs::{Run, WindowedNet, contact_runs};
 
 /// Encodes the network input of §III-B for one contact plan and its motion patterns on a
 /// fixed grid `t_i = t0 + i·dt`, `i = 0..=n_steps`.
@@ -54,6 +67,8 @@ pub struct FeatureEncoder {
     n_steps: usize,
     /// Row `r` = grid instant `r − WINDOW_BACK`: per effector `[x, y, z, time until]` (world).
     contacts: Vec<f64>,
+    /// Per effector, the runs of rows of `contacts` with the same location and swing state.
+    runs: Vec<Vec<Run>>,
     /// Per grid instant `0..=n_steps`: (pattern frame, last flag).
     frames: Vec<(Isometry3<f64>, bool)>,
 }
@@ -113,12 +128,14 @@ impl FeatureEncoder {
                 (p.frame().isometry(), p.is_last())
             })
             .collect();
+        let runs = (0..e_n).map(|e| contact_runs(&contacts, e_n, e)).collect();
         Ok(FeatureEncoder {
             layout,
             t0,
             dt,
             n_steps,
             contacts,
+            runs,
             frames,
         })
     }
@@ -179,6 +196,11 @@ impl FeatureEncoder {
     /// Entries per contact-table row: `CONTACT_ENTRIES` per effector.
     fn row_len(&self) -> usize {
         self.layout.n_effectors * CONTACT_ENTRIES
+    }
+
+    /// The runs of effector `e`'s contact rows (empty for an effector the layout lacks).
+    fn runs(&self, e: usize) -> &[Run] {
+        self.runs.get(e).map_or(&[], Vec::as_slice)
     }
 
     /// Contact-table rows `first..first + dst.len() / row_len` (row `r` is grid instant
@@ -263,7 +285,7 @@ pub struct LearnedPlan {
 #[derive(Clone, Debug)]
 pub struct LearnedPlanner<T: Scalar = f32> {
     net: CentroidalNet<T>,
-    ws: NetWorkspace<T>,
+    windowed: WindowedNet<T>,
     encoder: FeatureEncoder,
     cache: FeatureCache,
     prediction: [f64; OUTPUT_DIM],
@@ -305,7 +327,7 @@ impl<T: Scalar> LearnedPlanner<T> {
         }
         let n = encoder.n_steps();
         Ok(LearnedPlanner {
-            ws: net.workspace(),
+            windowed: WindowedNet::new(&net, &l)?,
             cache: FeatureCache {
                 valid_for: None,
                 history: vec![0.0; HISTORY_STEPS * l.step_dim()],
@@ -389,8 +411,8 @@ impl<T: Scalar> LearnedPlanner<T> {
     /// cost.
     ///
     /// The features are those of [`FeatureEncoder::encode`] (bit for bit), updated
-    /// incrementally within a motion pattern (see the module docs), and standardised straight
-    /// into the network's input.
+    /// incrementally within a motion pattern; the contact window enters the first layer over
+    /// runs of equal samples (see the module docs).
     pub fn predict(&mut self) -> Result<&[f64; OUTPUT_DIM], NetError> {
         let l = *self.encoder.layout();
         let (nq, nv, sd) = (l.nq, l.nv, l.step_dim());
@@ -443,26 +465,24 @@ impl<T: Scalar> LearnedPlanner<T> {
         }
         cache.valid_for = Some((pattern, i));
 
-        // Standardise into the network input, in the layout's order.
-        let simd = self.ws.arch();
-        let (net, x) = (&self.net, self.ws.input_mut());
+        // Standardise the history and the flag into the dense input; the window goes to the
+        // first layer as it is (module `window_runs`).
+        let simd = self.windowed.arch();
+        let net = &self.net;
+        let x = self.windowed.dense_input_mut();
         for s in 0..HISTORY_STEPS {
             let k = (self.head + s) % HISTORY_STEPS;
             let src = &cache.history[k * sd..(k + 1) * sd];
             net.standardize_input(simd, s * sd, src, &mut x[s * sd..(s + 1) * sd])?;
         }
-        // Window sample w is row i + w, in slot (i + w) mod 101: the earlier samples fill the
-        // slots from i mod 101 to the end, the later ones those from the start.
-        let c0 = l.contact_columns().start;
-        let (later, earlier) = cache.window.split_at((i % WINDOW_SAMPLES) * re);
-        let mid = c0 + earlier.len();
-        net.standardize_input(simd, c0, earlier, &mut x[c0..mid])?;
-        net.standardize_input(simd, mid, later, &mut x[mid..mid + later.len()])?;
         let flag = [if last { LAST_PATTERN_FLAG } else { 0.0 }];
-        let fc = l.flag_column();
-        net.standardize_input(simd, fc, &flag, &mut x[fc..fc + 1])?;
-        self.net
-            .predict_standardized(&mut self.ws, &mut self.prediction)?;
+        let (fc, c0) = (l.flag_column(), l.contact_columns().start);
+        net.standardize_input(simd, fc, &flag, &mut x[c0..c0 + 1])?;
+        let encoder = &self.encoder;
+        let y = self
+            .windowed
+            .forward(&cache.window, i % WINDOW_SAMPLES, i, |e| encoder.runs(e))?;
+        net.destandardize_output(y, &mut self.prediction)?;
         Ok(&self.prediction)
     }
 

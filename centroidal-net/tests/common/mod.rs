@@ -141,6 +141,11 @@ pub fn untrained_net<T: Scalar>(seed: u64) -> CentroidalNet<T> {
     let mlp = Mlp::<T>::new(&MlpConfig::paper(d), seed).unwrap();
     let mut inorm = Standardization::identity(d);
     inorm.std.iter_mut().for_each(|s| *s = 0.5);
+    // Nonzero means, so that the planner's folding of the window's standardisation into the
+    // first layer is exercised.
+    for (j, m) in inorm.mean.iter_mut().enumerate() {
+        *m = 0.02 * (j % 7) as f64 - 0.05;
+    }
     let mut out_mean = vec![0.0; 15];
     out_mean[0] = 0.02;
     out_mean[2] = 0.235;

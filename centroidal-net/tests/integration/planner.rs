@@ -189,10 +189,12 @@ fn samples_from_a_rollout_reproduce_the_planner_inputs_and_targets() {
     }
 }
 
-/// The planner updates its features incrementally within a motion pattern; every prediction
-/// equals, bit for bit, the network applied to the features `FeatureEncoder::encode` writes
-/// from scratch, across all three patterns and both pattern switches, in f32 and f64.
-fn incremental_features_match_encoding_from_scratch<T: centroidal_net::Scalar>() {
+/// The planner updates its features incrementally within a motion pattern, and takes the
+/// first layer's product with the contact window over runs of equal samples; every prediction
+/// equals the network applied to the features `FeatureEncoder::encode` writes from scratch, to
+/// the rounding of the network's type (`tol`, relative to the output's spread), across all
+/// three patterns and both pattern switches, in f32 and f64.
+fn incremental_features_match_encoding_from_scratch<T: centroidal_net::Scalar>(tol: f64) {
     let world = Isometry3::from_parts(
         Translation3::new(0.4, -1.1, 0.0),
         UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -0.7),
@@ -210,6 +212,7 @@ fn incremental_features_match_encoding_from_scratch<T: centroidal_net::Scalar>()
     let mut ws = net.workspace();
     let mut x = vec![0.0; enc.layout().width()];
     let mut y = [0.0; 15];
+    let mut worst = 0.0_f64;
     for (i, p) in out.local_predictions.iter().enumerate() {
         let hist = |s: usize| {
             let k = (i + s).saturating_sub(9);
@@ -217,9 +220,13 @@ fn incremental_features_match_encoding_from_scratch<T: centroidal_net::Scalar>()
         };
         enc.encode(i, hist, &mut x).unwrap();
         net.predict(&mut ws, &x, &mut y).unwrap();
-        let bits = |a: &[f64]| a.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&y), bits(p), "step {i}");
+        for (k, (a, b)) in y.iter().zip(p).enumerate() {
+            let scale = net.output_norm().std[k];
+            worst = worst.max((a - b).abs() / scale);
+        }
     }
+    println!("worst difference over {n} steps: {worst:.2e} of the output's spread");
+    assert!(worst <= tol, "worst {worst:e} > {tol:e}");
     // Predicting again at the same step (no state change) gives the same answer.
     planner.reset(&q0, &v0, &s0).unwrap();
     let first = *planner.predict().unwrap();
@@ -229,10 +236,10 @@ fn incremental_features_match_encoding_from_scratch<T: centroidal_net::Scalar>()
 
 #[test]
 fn incremental_features_match_encoding_from_scratch_f32() {
-    incremental_features_match_encoding_from_scratch::<f32>();
+    incremental_features_match_encoding_from_scratch::<f32>(1e-5);
 }
 
 #[test]
 fn incremental_features_match_encoding_from_scratch_f64() {
-    incremental_features_match_encoding_from_scratch::<f64>();
+    incremental_features_match_encoding_from_scratch::<f64>(1e-12);
 }
