@@ -36,7 +36,11 @@ use crate::scalar::Scalar;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct InputNoise {
     /// Standard deviation in the inputs' physical units (rad, m, rad/s, m/s), before
-    /// standardisation. Default 0.01 (our choice; the paper does not give its value).
+    /// standardisation. Default 0.03. The paper does not give its value; this one was chosen
+    /// by the experiments' tracking of learned plans on two held-out seeds (1 and 2), among
+    /// 0.01, 0.03, 0.1 (and 0.2, 0.4 on seed 1). At 0.01, 2 and 5 of 8 learned jump sequences
+    /// fell; at 0.03 and 0.1 none did, and 0.03 tracked the walks best (see the repository
+    /// README's Results).
     pub std: f64,
     /// Input columns that receive noise. Default: the position/velocity history block of the
     /// Solo12 feature layout, [`FeatureLayout::history_columns`].
@@ -67,7 +71,7 @@ pub struct TrainConfig {
     pub validation_fraction: f64,
     /// Seed of every random draw. Default 0.
     pub seed: u64,
-    /// Input noise; `None` disables it. Default: std 0.01 on [`FeatureLayout::history_columns`]
+    /// Input noise; `None` disables it. Default: std 0.03 on [`FeatureLayout::history_columns`]
     /// of [`FeatureLayout::solo12`].
     pub noise: Option<InputNoise>,
     /// Output index ranges of the L1 groups; the loss is the sum of the groups' mean absolute
@@ -92,7 +96,7 @@ impl Default for TrainConfig {
             validation_fraction: 0.1,
             seed: 0,
             noise: Some(InputNoise {
-                std: 0.01,
+                std: 0.03,
                 columns: vec![FeatureLayout::solo12().history_columns()],
             }),
             loss_groups: vec![0..3, 3..6, 6..9, 9..15],

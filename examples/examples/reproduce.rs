@@ -41,6 +41,10 @@ struct Args {
     /// Training epochs (default 64, or 16 with --quick).
     #[arg(long)]
     epochs: Option<usize>,
+    /// Standard deviation of the training noise on the position and velocity history
+    /// (default centroidal-net's).
+    #[arg(long)]
+    noise_std: Option<f64>,
     /// No progress bars.
     #[arg(long)]
     no_progress: bool,
@@ -57,6 +61,7 @@ fn main() -> ExitCode {
             BackendArg::Mujoco => Backend::Mujoco,
         },
         epochs: args.epochs,
+        noise_std: args.noise_std,
         counts: None,
         progress: !args.no_progress,
     };

@@ -64,7 +64,8 @@ pub fn record(
 }
 
 /// Trains the network of `family` on `dataset` with centroidal-net's defaults (the paper's
-/// architecture and training settings) apart from the seed and, for quick runs, the epochs.
+/// architecture and training settings) apart from the seed and, where given, the epochs and
+/// the input noise's standard deviation.
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if training fails.
@@ -74,12 +75,18 @@ pub fn train_family(
     motions: usize,
     seed: u64,
     epochs: Option<usize>,
+    noise_std: Option<f64>,
     show_progress: bool,
 ) -> Result<(CentroidalNet<f32>, TrainingSummary), ExperimentError> {
     let defaults = TrainConfig::default();
+    let noise = match (defaults.noise.clone(), noise_std) {
+        (Some(noise), Some(std)) => Some(centroidal_net::InputNoise { std, ..noise }),
+        (noise, _) => noise,
+    };
     let config = TrainConfig {
         seed,
         epochs: epochs.unwrap_or(defaults.epochs),
+        noise,
         show_progress,
         ..defaults
     };
@@ -98,6 +105,7 @@ pub fn train_family(
         train_samples: dataset.len().saturating_sub(validation),
         validation_samples: validation,
         epochs: config.epochs,
+        input_noise_std: config.noise.as_ref().map_or(0.0, |n| n.std),
         train_loss: pair(|e| e.train),
         validation_loss: pair(|e| e.validation.unwrap_or(f64::NAN)),
     };

@@ -53,6 +53,9 @@ pub struct Options {
     pub backend: Backend,
     /// Training epochs (default: centroidal-net's, the paper's 64; quick runs 16).
     pub epochs: Option<usize>,
+    /// Standard deviation of the training noise on the history inputs (default:
+    /// centroidal-net's).
+    pub noise_std: Option<f64>,
     /// Motion counts replacing those of the paper (or of `quick`).
     pub counts: Option<MotionCounts>,
     /// Progress bars on stderr.
@@ -117,6 +120,7 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
             *motions,
             options.seed,
             epochs,
+            options.noise_std,
             options.progress,
         )?;
         let folder = out.join("weights");

@@ -168,18 +168,19 @@ fn training_table(md: &mut String, summary: &Summary) {
     let _ = writeln!(md, "## Training\n");
     let _ = writeln!(
         md,
-        "| family | motions | train / validation samples | epochs | train L1 (first → last) | validation L1 (first → last) |"
+        "| family | motions | train / validation samples | epochs | input noise σ | train L1 (first → last) | validation L1 (first → last) |"
     );
-    let _ = writeln!(md, "|---|---:|---:|---:|---:|---:|");
+    let _ = writeln!(md, "|---|---:|---:|---:|---:|---:|---:|");
     for t in &summary.training {
         let _ = writeln!(
             md,
-            "| {} | {} | {} / {} | {} | {:.4} → {:.4} | {:.4} → {:.4} |",
+            "| {} | {} | {} / {} | {} | {} | {:.4} → {:.4} | {:.4} → {:.4} |",
             t.family.name(),
             t.motions,
             t.train_samples,
             t.validation_samples,
             t.epochs,
+            t.input_noise_std,
             t.train_loss.0,
             t.train_loss.1,
             t.validation_loss.0,

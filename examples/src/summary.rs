@@ -126,6 +126,8 @@ pub struct TrainingSummary {
     pub validation_samples: usize,
     /// Epochs.
     pub epochs: usize,
+    /// Standard deviation of the Gaussian noise on the history inputs (0 for none).
+    pub input_noise_std: f64,
     /// Training L1 loss after the first and the last epoch.
     pub train_loss: (f64, f64),
     /// Validation L1 loss after the first and the last epoch.

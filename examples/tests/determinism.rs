@@ -12,6 +12,7 @@ fn options(out: std::path::PathBuf) -> Options {
         out,
         backend: Backend::Rust,
         epochs: Some(2),
+        noise_std: None,
         counts: Some(MotionCounts {
             training: 2,
             training_cycles: 1,
