@@ -52,7 +52,7 @@ fn setup() -> Setup {
 }
 
 fn plans(c: &mut Criterion, s: &Setup) {
-    let ik = original::ik_for(&s.walk).unwrap();
+    let ik = learned::ik_for_network(&s.walk).unwrap();
     let (q0, v0) = original::initial_robot_state(&s.optimized).unwrap();
     let initial = s.optimized.centroidal.states()[0];
     let mut group = c.benchmark_group("plan_walk_10_cycles");
@@ -69,7 +69,7 @@ fn plans(c: &mut Criterion, s: &Setup) {
 }
 
 fn planner_step(c: &mut Criterion, s: &Setup) {
-    let ik = original::ik_for(&s.walk).unwrap();
+    let ik = learned::ik_for_network(&s.walk).unwrap();
     let (q0, v0) = original::initial_robot_state(&s.optimized).unwrap();
     let initial = s.optimized.centroidal.states()[0];
     let encoder = learned::encoder(&s.walk).unwrap();

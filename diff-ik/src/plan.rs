@@ -134,6 +134,15 @@ impl FootPlan {
         Some((swing.position(s), false))
     }
 
+    /// Whether no foot is in contact at `t0` nor at `t1` (the robot is in flight between them).
+    pub fn airborne(&self, t0: f64, t1: f64) -> bool {
+        (0..self.initial.len()).all(|k| {
+            [t0, t1]
+                .iter()
+                .all(|&t| self.reference(k, t).is_some_and(|(_, contact)| !contact))
+        })
+    }
+
     /// Writes the foot targets of the step to `t_next` (see the module doc) into `out`.
     ///
     /// # Errors
@@ -258,13 +267,16 @@ impl PlanStepper {
         }
         let dt = self.ik.settings().dt;
         self.feet.targets(target.time, dt, &mut self.targets)?;
-        let report = self.ik.step(
+        let ballistic = self.ik.settings().ballistic_flight
+            && self.feet.airborne(target.time - dt, target.time);
+        let report = self.ik.step_with(
             &StepTargets {
                 centroidal: *target,
                 base_orientation: self.orientation,
                 base_angular_velocity: Vector3::zeros(),
                 feet: &self.targets,
             },
+            ballistic,
             q,
             v,
         )?;

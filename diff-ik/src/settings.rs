@@ -66,6 +66,15 @@ pub struct IkSettings {
     pub max_base_rate: f64,
     /// Stance-foot and CoM position error (m) beyond which a step reports `Damped`. Default 5e-3.
     pub tracking_tolerance: f64,
+    /// In flight, follow the centroidal dynamics instead of the centroidal target. Default
+    /// false. With no foot in contact over a step, no contact wrench can change the momenta,
+    /// so eq. (2) fixes the next centroidal state: `l_{i+1} = l_i + m g dt`, `k_{i+1} = k_i`,
+    /// `x_{i+1} = x_i + dt l_{i+1} / m`, from the state `(x_i, l_i, k_i)` the step starts at.
+    /// [`PlanStepper`](crate::PlanStepper) then steers towards that instead of the target it is
+    /// given; the legs still follow their swing references. For targets that are not
+    /// dynamically consistent in flight (a network's predictions), this keeps the plan's
+    /// flight ballistic, as the robot's will be.
+    pub ballistic_flight: bool,
     /// Swing apex height (m) of plan-driven swing trajectories, above the higher of lift-off
     /// and touchdown. Default 0.05 (Solo12 static walk).
     pub swing_apex_height: f64,
@@ -97,6 +106,7 @@ impl Default for IkSettings {
             max_base_speed: 3.0,
             max_base_rate: 10.0,
             tracking_tolerance: 5e-3,
+            ballistic_flight: false,
             swing_apex_height: 0.05,
             contact_height_offset: 0.0,
         }

@@ -10,7 +10,7 @@
 //!    `max_damping`, and past it `v` is scaled down to the bounds;
 //! 5. `q_{i+1} = integrate(q_i, v dt)`, `v_{i+1} = v`.
 
-use centroidal_dynamics::{CentroidalState, CentroidalTarget, KinematicsStatus};
+use centroidal_dynamics::{CentroidalState, CentroidalTarget, GRAVITY, KinematicsStatus};
 use nalgebra::{
     DMatrix, Matrix3, Matrix3xX, Matrix6xX, MatrixView1xX, Quaternion, U1, U3, UnitQuaternion,
     Vector3,
@@ -572,6 +572,18 @@ impl DiffIk {
         q: &mut [f64],
         v: &mut [f64],
     ) -> Result<StepReport, IkError> {
+        self.step_with(targets, false, q, v)
+    }
+
+    /// [`DiffIk::step`] with `targets.centroidal` replaced, if `ballistic`, by the ballistic
+    /// continuation of the state the step starts from (see [`IkSettings::ballistic_flight`]).
+    pub(crate) fn step_with(
+        &mut self,
+        targets: &StepTargets<'_>,
+        ballistic: bool,
+        q: &mut [f64],
+        v: &mut [f64],
+    ) -> Result<StepReport, IkError> {
         self.check_state(q, v)?;
         self.check_targets(targets)?;
         self.linearize_into(q, v)?;
@@ -581,7 +593,17 @@ impl DiffIk {
         let mut clamped = false;
 
         // Centroidal task: l_des = l_ref + m K_com (x_ref − dt l_ref / m − c(q)), k_des = k_ref.
-        let c = &targets.centroidal;
+        let c = &if ballistic {
+            let linear_momentum = start.linear_momentum + GRAVITY * (m * dt);
+            CentroidalTarget {
+                time: targets.centroidal.time,
+                com: start.com + linear_momentum * (dt / m),
+                linear_momentum,
+                angular_momentum: start.angular_momentum,
+            }
+        } else {
+            targets.centroidal
+        };
         let e_com = c.com - c.linear_momentum * (dt / m) - self.com;
         let mut fb_com = e_com * s.k_com;
         clamped |= clamp_norm(&mut fb_com, s.max_com_feedback_speed);

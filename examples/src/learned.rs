@@ -3,6 +3,7 @@
 
 use std::time::Instant;
 
+use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
 use centroidal_dynamics::{
     CentroidalModel, CentroidalState, CentroidalTarget, CentroidalTrajectory, KinematicsStatus,
     KinematicsStep, WholeBodyTrajectory,
@@ -11,7 +12,7 @@ use centroidal_net::{
     CentroidalNet, Dataset, FeatureEncoder, FeatureLayout, LearnedPlan, LearnedPlanner, MlpConfig,
     TrainConfig, append_samples, train,
 };
-use diff_ik::{DiffIk, PlanStepper};
+use diff_ik::{DiffIk, IkSettings, PlanStepper};
 
 use crate::error::ExperimentError;
 use crate::motions::Motion;
@@ -110,6 +111,35 @@ pub fn train_family(
         validation_loss: pair(|e| e.validation.unwrap_or(f64::NAN)),
     };
     Ok((outcome.net, summary))
+}
+
+/// CoM feedback gain (1/s) of the learned planner's IK; the optimizer's kinematic half uses
+/// [`IkSettings::default`]'s 20.
+///
+/// The network predicts each step's CoM and momenta separately, and its CoM predictions jump
+/// by up to a few millimetres from one step to the next, more than its momenta account for.
+/// At 20 /s the IK turned each jump into a CoM acceleration of the plan of up to 13 m/s² in
+/// a static walk (the optimizer's plans stay near 1 m/s²), which the controller then failed to
+/// follow. At 5 /s the IK steers by the predicted momenta and corrects the CoM over about
+/// 0.2 s. Chosen on held-out seeds (1 and 2) among 2, 3.5, 5, 10 and 20; the README's Results
+/// give the numbers.
+pub const NETWORK_K_COM: f64 = 5.0;
+
+/// The learned planner's differential IK for `motion`: the optimizer's kinematic settings
+/// ([`crate::original::ik_for`]) with the CoM gain [`NETWORK_K_COM`] and
+/// [`IkSettings::ballistic_flight`], so that the plan's flight phases follow the centroidal
+/// dynamics exactly instead of the network's predictions (no contact, so nothing to learn).
+///
+/// # Errors
+/// [`ExperimentError::Stage`] if the settings are rejected.
+pub fn ik_for_network(motion: &Motion) -> Result<DiffIk, ExperimentError> {
+    let settings = IkSettings {
+        k_com: NETWORK_K_COM,
+        ballistic_flight: true,
+        ..IkSettings::momentum_first(SOLO12_FOOT_RADIUS, motion.gait.swing_height())
+    };
+    DiffIk::solo12(settings)
+        .map_err(|e| ExperimentError::stage("kinematics", motion.name.clone(), e))
 }
 
 /// A learned plan, the controller's reference made from it, and the wall time it took.

@@ -141,7 +141,7 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
     for motion in tests {
         let optimized = original::optimize(&motion)?;
         let net = net_for(&nets, motion.family)?;
-        let ik = original::ik_for(&motion)?;
+        let ik = learned::ik_for_network(&motion)?;
         let (q0, v0) = original::initial_robot_state(&optimized)?;
         let initial = optimized.centroidal.states()[0];
         let learned = learned::plan_with_network(net, &ik, &motion, q0, v0, &initial)?;

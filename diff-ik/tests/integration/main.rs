@@ -6,6 +6,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod ballistic_flight;
 mod feasible_reference;
 mod jacobians_fd;
 mod static_walk_no_slip;

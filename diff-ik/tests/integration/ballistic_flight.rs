@@ -1,0 +1,84 @@
+//! `IkSettings::ballistic_flight`: with no foot in contact, a step follows the centroidal
+//! dynamics from the state it starts at, whatever its centroidal target; with a foot in
+//! contact, the setting changes nothing.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use centroidal_dynamics::{CentroidalTarget, ContactPhase, ContactPlan, EffectorContacts, GRAVITY};
+use diff_ik::{DiffIk, IkSettings, PlanStepper};
+use nalgebra::Vector3;
+
+/// All four feet on the ground until 0.5 s, in the air until 0.8 s, then down again where
+/// they were.
+fn jump_plan(ik: &mut DiffIk, q0: &[f64]) -> ContactPlan {
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(q0, &mut feet).unwrap();
+    let effectors = ik
+        .foot_names()
+        .iter()
+        .zip(feet)
+        .map(|(name, p)| {
+            let ground = Vector3::new(p.x, p.y, 0.0);
+            let phases = vec![
+                ContactPhase::flat(0.0, 0.5, ground, 0.8).unwrap(),
+                ContactPhase::flat(0.8, 2.0, ground, 0.8).unwrap(),
+            ];
+            EffectorContacts::new(name.clone(), phases).unwrap()
+        })
+        .collect();
+    ContactPlan::new(effectors).unwrap()
+}
+
+/// One step at `t → t + dt` from a rising robot towards a target that is nowhere near the
+/// dynamics; returns the momenta the step starts from and achieves.
+fn step_at(t: f64, ballistic: bool) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, f64) {
+    let settings = IkSettings {
+        ballistic_flight: ballistic,
+        ..IkSettings::momentum_first(0.0, 0.05)
+    };
+    let mut ik = DiffIk::solo12(settings).unwrap();
+    let q0 = ik.default_posture().to_vec();
+    let mut v0 = vec![0.0; ik.nv()];
+    v0[2] = 0.6;
+    let plan = jump_plan(&mut ik, &q0);
+    let start = ik.centroidal_state(&q0, &v0).unwrap();
+    let mass = ik.model().total_mass();
+    let mut stepper = PlanStepper::new(ik.clone(), plan, &q0, t).unwrap();
+    let target = CentroidalTarget {
+        time: t + 0.01,
+        com: start.com + Vector3::new(0.02, 0.0, -0.01),
+        linear_momentum: Vector3::new(0.5, 0.0, 2.0),
+        angular_momentum: Vector3::new(0.0, 0.05, 0.0),
+    };
+    let (mut q, mut v) = (q0.clone(), v0.clone());
+    stepper.step_with_report(&target, &mut q, &mut v).unwrap();
+    let end = ik.centroidal_state(&q, &v).unwrap();
+    (
+        start.linear_momentum,
+        end.linear_momentum,
+        end.angular_momentum - start.angular_momentum,
+        mass,
+    )
+}
+
+#[test]
+fn flight_steps_follow_the_centroidal_dynamics_and_stance_steps_are_unchanged() {
+    let dt = 0.01;
+    let (l0, l1, dk, mass) = step_at(0.6, true);
+    let ballistic = l0 + GRAVITY * (mass * dt);
+    let error = (l1 - ballistic).norm();
+    println!(
+        "flight: |l − (l₀ + m g dt)| = {error:.2e} kg·m/s, |Δk| = {:.2e} kg·m²/s",
+        dk.norm()
+    );
+    // To the first order of the step (the momentum is A_g(q) v at the configuration the step
+    // ends at, not the one it linearized at) and the swing feet's pull.
+    assert!(error < 0.1 * (mass * 9.81 * dt), "{error}");
+    assert!(dk.norm() < 1e-3);
+    // The same step without the setting follows the target instead.
+    let (_, l1_target, _, _) = step_at(0.6, false);
+    let off = (l1_target - ballistic).norm();
+    println!("without the setting: |l − (l₀ + m g dt)| = {off:.2e} kg·m/s");
+    assert!(off > 20.0 * error, "{off}");
+    // In stance the setting changes nothing, bit for bit.
+    assert_eq!(step_at(0.2, true), step_at(0.2, false));
+}
