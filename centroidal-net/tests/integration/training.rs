@@ -3,19 +3,26 @@
 //!
 //! Kept small for CI (2 cores, opt-level 2): 4 000 samples with two latent factors, 32 epochs, the paper's
 //! architecture and batch size; the learning rate is raised to 1e-3 so that the reduction is
-//! reached in few epochs. The paper-size run (20 000 samples × 64 epochs) is timed in
+//! reached in few epochs, and the input noise is fixed at 0.01. The paper-size run (20 000 samples × 64 epochs) is timed in
 //! `benches/training.rs`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test/bench code
 
 use centroidal_net::{Dataset, FeatureLayout, MlpConfig, TrainConfig, train};
 
 fn config() -> TrainConfig {
+    let defaults = TrainConfig::default();
     TrainConfig {
         epochs: 32,
         learning_rate: 1e-3,
         show_progress: false,
         seed: 42,
-        ..TrainConfig::default()
+        // The default noise is sized for Solo12's physical history inputs; the synthetic
+        // inputs here get a fixed 0.01 on the same columns.
+        noise: defaults
+            .noise
+            .clone()
+            .map(|n| centroidal_net::InputNoise { std: 0.01, ..n }),
+        ..defaults
     }
 }
 
