@@ -1,6 +1,7 @@
 //! Invariant: after construction, a step allocates nothing. A counting global allocator counts
 //! the allocations made on this thread while [`DiffIk::step`] and the plan stepper's
-//! [`KinematicsStep::step`] run (stance, swing and damped steps included): zero.
+//! [`KinematicsStep::step`] run (stance, swing, damped and ballistic flight steps included):
+//! zero.
 #![allow(unsafe_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
@@ -8,8 +9,10 @@ mod common;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use centroidal_dynamics::{CentroidalTarget, KinematicsStep};
-use diff_ik::{FootTarget, PlanStepper, StepTargets};
+use centroidal_dynamics::{
+    CentroidalTarget, ContactPhase, ContactPlan, EffectorContacts, KinematicsStep,
+};
+use diff_ik::{DiffIk, FootTarget, IkSettings, PlanStepper, StepTargets};
 use nalgebra::{UnitQuaternion, Vector3};
 
 struct Counting;
@@ -110,5 +113,39 @@ fn steps_allocate_nothing() {
         "PlanStepper::step over a 3 s walk ({} steps): total allocations {total}",
         walk.reference.len() - 1
     );
+    // A jump with ballistic flight: all feet up from 0.3 s to 0.5 s.
+    let ballistic = IkSettings {
+        ballistic_flight: true,
+        ..IkSettings::default()
+    };
+    let ik = DiffIk::solo12(ballistic).unwrap();
+    let effectors = ik
+        .foot_names()
+        .iter()
+        .zip(feet)
+        .map(|(name, p)| {
+            let ground = Vector3::new(p.x, p.y, 0.0);
+            let phases = vec![
+                ContactPhase::flat(0.0, 0.3, ground, 0.8).unwrap(),
+                ContactPhase::flat(0.5, 1.0, ground, 0.8).unwrap(),
+            ];
+            EffectorContacts::new(name.clone(), phases).unwrap()
+        })
+        .collect();
+    let plan = ContactPlan::new(effectors).unwrap();
+    let mut stepper = PlanStepper::new(ik, plan, &q0, 0.0).unwrap();
+    let (mut q, mut v) = (q0.clone(), vec![0.0; q0.len() - 1]);
+    for i in 1..=80 {
+        let target = CentroidalTarget {
+            time: i as f64 * 0.01,
+            com,
+            linear_momentum: Vector3::zeros(),
+            angular_momentum: Vector3::zeros(),
+        };
+        let (r, n) = counted(|| stepper.step(&target, &mut q, &mut v));
+        r.unwrap();
+        total += n;
+    }
+    println!("and 80 steps of a jump with ballistic flight: total allocations {total}");
     assert_eq!(total, 0);
 }
