@@ -9,9 +9,7 @@ mod common;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use centroidal_dynamics::{
-    CentroidalTarget, ContactPhase, ContactPlan, EffectorContacts, KinematicsStep,
-};
+use centroidal_dynamics::{CentroidalTarget, KinematicsStep};
 use diff_ik::{DiffIk, FootTarget, IkSettings, PlanStepper, StepTargets};
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -118,21 +116,8 @@ fn steps_allocate_nothing() {
         ballistic_flight: true,
         ..IkSettings::default()
     };
-    let ik = DiffIk::solo12(ballistic).unwrap();
-    let effectors = ik
-        .foot_names()
-        .iter()
-        .zip(feet)
-        .map(|(name, p)| {
-            let ground = Vector3::new(p.x, p.y, 0.0);
-            let phases = vec![
-                ContactPhase::flat(0.0, 0.3, ground, 0.8).unwrap(),
-                ContactPhase::flat(0.5, 1.0, ground, 0.8).unwrap(),
-            ];
-            EffectorContacts::new(name.clone(), phases).unwrap()
-        })
-        .collect();
-    let plan = ContactPlan::new(effectors).unwrap();
+    let mut ik = DiffIk::solo12(ballistic).unwrap();
+    let plan = common::jump_plan(&mut ik, &q0, 0.3, 0.5, 1.0);
     let mut stepper = PlanStepper::new(ik, plan, &q0, 0.0).unwrap();
     let (mut q, mut v) = (q0.clone(), vec![0.0; q0.len() - 1]);
     for i in 1..=80 {

@@ -3,30 +3,11 @@
 //! contact, the setting changes nothing.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use centroidal_dynamics::{CentroidalTarget, ContactPhase, ContactPlan, EffectorContacts, GRAVITY};
+use centroidal_dynamics::{CentroidalTarget, GRAVITY};
 use diff_ik::{DiffIk, IkSettings, PlanStepper};
-use nalgebra::Vector3;
 
-/// All four feet on the ground until 0.5 s, in the air until 0.8 s, then down again where
-/// they were.
-fn jump_plan(ik: &mut DiffIk, q0: &[f64]) -> ContactPlan {
-    let mut feet = [Vector3::zeros(); 4];
-    ik.foot_positions(q0, &mut feet).unwrap();
-    let effectors = ik
-        .foot_names()
-        .iter()
-        .zip(feet)
-        .map(|(name, p)| {
-            let ground = Vector3::new(p.x, p.y, 0.0);
-            let phases = vec![
-                ContactPhase::flat(0.0, 0.5, ground, 0.8).unwrap(),
-                ContactPhase::flat(0.8, 2.0, ground, 0.8).unwrap(),
-            ];
-            EffectorContacts::new(name.clone(), phases).unwrap()
-        })
-        .collect();
-    ContactPlan::new(effectors).unwrap()
-}
+use crate::common;
+use nalgebra::Vector3;
 
 /// One step at `t → t + dt` from a rising robot towards a target that is nowhere near the
 /// dynamics; returns the momenta the step starts from and achieves.
@@ -39,7 +20,7 @@ fn step_at(t: f64, ballistic: bool) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>
     let q0 = ik.default_posture().to_vec();
     let mut v0 = vec![0.0; ik.nv()];
     v0[2] = 0.6;
-    let plan = jump_plan(&mut ik, &q0);
+    let plan = common::jump_plan(&mut ik, &q0, 0.5, 0.8, 2.0);
     let start = ik.centroidal_state(&q0, &v0).unwrap();
     let mass = ik.model().total_mass();
     let mut stepper = PlanStepper::new(ik.clone(), plan, &q0, t).unwrap();
