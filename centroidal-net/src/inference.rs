@@ -149,7 +149,7 @@ impl<T: Scalar> Mlp<T> {
 
     /// [`Mlp::forward_one`] with `shift` added to the first layer's pre-activation,
     /// `f₁(W₁ x + b₁ + shift)`: the planner computes part of the first layer's product itself
-    /// (see `planner_net`).
+    /// (module `window_runs`).
     pub(crate) fn forward_one_shifted(
         &self,
         ws: &mut Workspace<T>,

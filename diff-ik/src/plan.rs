@@ -134,20 +134,22 @@ impl FootPlan {
         Some((swing.position(s), false))
     }
 
-    /// Whether no foot is in contact at `t0` nor at `t1` (the robot is in flight between them).
-    pub fn airborne(&self, t0: f64, t1: f64) -> bool {
-        (0..self.initial.len()).all(|k| {
-            [t0, t1]
-                .iter()
-                .all(|&t| self.reference(k, t).is_some_and(|(_, contact)| !contact))
-        })
-    }
-
     /// Writes the foot targets of the step to `t_next` (see the module doc) into `out`.
     ///
     /// # Errors
     /// [`IkError::DimensionMismatch`] if `out` does not have one entry per foot.
     pub fn targets(&self, t_next: f64, dt: f64, out: &mut [FootTarget]) -> Result<(), IkError> {
+        self.targets_and_flight(t_next, dt, out).map(|_| ())
+    }
+
+    /// [`FootPlan::targets`], and whether no foot is in contact at `t_next − dt` nor at
+    /// `t_next` (the robot is in flight over the step), from the same foot references.
+    fn targets_and_flight(
+        &self,
+        t_next: f64,
+        dt: f64,
+        out: &mut [FootTarget],
+    ) -> Result<bool, IkError> {
         if out.len() != self.initial.len() {
             return Err(IkError::DimensionMismatch {
                 what: "foot targets",
@@ -155,8 +157,9 @@ impl FootPlan {
                 actual: out.len(),
             });
         }
+        let mut airborne = true;
         for (k, o) in out.iter_mut().enumerate() {
-            if let (Some((p1, c1)), Some((p0, _))) =
+            if let (Some((p1, c1)), Some((p0, c0))) =
                 (self.reference(k, t_next), self.reference(k, t_next - dt))
             {
                 *o = FootTarget {
@@ -164,9 +167,12 @@ impl FootPlan {
                     velocity: (p1 - p0) / dt,
                     in_contact: c1,
                 };
+                airborne &= !c0 && !c1;
+            } else {
+                airborne = false;
             }
         }
-        Ok(())
+        Ok(airborne)
     }
 }
 
@@ -266,9 +272,10 @@ impl PlanStepper {
             });
         }
         let dt = self.ik.settings().dt;
-        self.feet.targets(target.time, dt, &mut self.targets)?;
-        let ballistic = self.ik.settings().ballistic_flight
-            && self.feet.airborne(target.time - dt, target.time);
+        let airborne = self
+            .feet
+            .targets_and_flight(target.time, dt, &mut self.targets)?;
+        let ballistic = self.ik.settings().ballistic_flight && airborne;
         let report = self.ik.step_with(
             &StepTargets {
                 centroidal: *target,

@@ -3,7 +3,6 @@
 
 use std::time::Instant;
 
-use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
 use centroidal_dynamics::{
     CentroidalModel, CentroidalState, CentroidalTarget, CentroidalTrajectory, KinematicsStatus,
     KinematicsStep, WholeBodyTrajectory,
@@ -126,7 +125,7 @@ pub fn train_family(
 pub const NETWORK_K_COM: f64 = 5.0;
 
 /// The learned planner's differential IK for `motion`: the optimizer's kinematic settings
-/// ([`crate::original::ik_for`]) with the CoM gain [`NETWORK_K_COM`] and
+/// ([`crate::original::ik_settings`]) with the CoM gain [`NETWORK_K_COM`] and
 /// [`IkSettings::ballistic_flight`], so that the plan's flight phases follow the centroidal
 /// dynamics exactly instead of the network's predictions (no contact, so nothing to learn).
 ///
@@ -136,7 +135,7 @@ pub fn ik_for_network(motion: &Motion) -> Result<DiffIk, ExperimentError> {
     let settings = IkSettings {
         k_com: NETWORK_K_COM,
         ballistic_flight: true,
-        ..IkSettings::momentum_first(SOLO12_FOOT_RADIUS, motion.gait.swing_height())
+        ..crate::original::ik_settings(motion)
     };
     DiffIk::solo12(settings)
         .map_err(|e| ExperimentError::stage("kinematics", motion.name.clone(), e))

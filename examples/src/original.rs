@@ -28,15 +28,18 @@ pub struct OptimizedMotion {
     pub seconds: f64,
 }
 
-/// Solo12's differential IK for `motion`: the consensus settings of
-/// [`IkSettings::momentum_first`], feet targeted at their ball centres (the gait's contact
-/// positions are ground points), the gait's swing apex.
+/// The settings of [`ik_for`]: [`IkSettings::momentum_first`] with the feet at their ball
+/// centres (the gait's contact positions are ground points) and the gait's swing apex.
+pub fn ik_settings(motion: &Motion) -> IkSettings {
+    IkSettings::momentum_first(SOLO12_FOOT_RADIUS, motion.gait.swing_height())
+}
+
+/// Solo12's differential IK for `motion`, with the consensus settings [`ik_settings`].
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if the settings are rejected.
 pub fn ik_for(motion: &Motion) -> Result<DiffIk, ExperimentError> {
-    let settings = IkSettings::momentum_first(SOLO12_FOOT_RADIUS, motion.gait.swing_height());
-    DiffIk::solo12(settings)
+    DiffIk::solo12(ik_settings(motion))
         .map_err(|e| ExperimentError::stage("kinematics", motion.name.clone(), e))
 }
 
