@@ -59,8 +59,11 @@ fn plans(c: &mut Criterion, s: &Setup) {
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(20));
+    let mut planner = learned::planner(&s.net, &s.walk).unwrap();
     group.bench_function("network_plus_ik", |b| {
-        b.iter(|| learned::plan_with_network(&s.net, &ik, &s.walk, q0, v0, &initial).unwrap())
+        b.iter(|| {
+            learned::plan_with_network(&mut planner, ik.clone(), &s.walk, q0, v0, &initial).unwrap()
+        })
     });
     group.bench_function("kinodynamic_optimizer", |b| {
         b.iter(|| original::optimize(black_box(&s.walk)).unwrap())

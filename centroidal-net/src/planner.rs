@@ -42,6 +42,8 @@
 //! features to the rounding of the network's type; `tests/integration/planner.rs` checks both
 //! over a rollout through every pattern.
 
+use std::sync::Arc;
+
 use centroidal_dynamics::{
     CentroidalState, CentroidalTarget, CentroidalTrajectory, ContactPlan, KinematicsStatus,
     KinematicsStep, MotionPatterns, WholeBodyTrajectory, Wrench,
@@ -284,7 +286,8 @@ pub struct LearnedPlan {
 /// axes; call the kinematics step; record. No allocation after construction.
 #[derive(Clone, Debug)]
 pub struct LearnedPlanner<T: Scalar = f32> {
-    net: CentroidalNet<T>,
+    /// The network, for its input and output standardisations (shared by clones).
+    net: Arc<CentroidalNet<T>>,
     windowed: WindowedNet<T>,
     encoder: FeatureEncoder,
     cache: FeatureCache,
@@ -298,8 +301,9 @@ pub struct LearnedPlanner<T: Scalar = f32> {
     v: Vec<f64>,
     states: Vec<CentroidalState>,
     wrenches: Vec<Wrench>,
-    qs: Vec<Vec<f64>>,
-    vs: Vec<Vec<f64>>,
+    /// The whole-body samples `0..=N`, `nq` (and `nv`) entries each, back to back.
+    qs: Vec<f64>,
+    vs: Vec<f64>,
     local: Vec<[f64; OUTPUT_DIM]>,
     status: RolloutStatus,
 }
@@ -325,8 +329,7 @@ impl<T: Scalar> LearnedPlanner<T> {
                 expected: crate::FEATURE_LAYOUT_VERSION,
             });
         }
-        let n = encoder.n_steps();
-        Ok(LearnedPlanner {
+        let mut planner = LearnedPlanner {
             windowed: WindowedNet::new(&net, &l)?,
             cache: FeatureCache {
                 valid_for: None,
@@ -340,15 +343,59 @@ impl<T: Scalar> LearnedPlanner<T> {
             step: 0,
             q: vec![0.0; l.nq],
             v: vec![0.0; l.nv],
-            states: Vec::with_capacity(n + 1),
-            wrenches: Vec::with_capacity(n + 1),
-            qs: (0..=n).map(|_| vec![0.0; l.nq]).collect(),
-            vs: (0..=n).map(|_| vec![0.0; l.nv]).collect(),
-            local: Vec::with_capacity(n),
+            states: Vec::new(),
+            wrenches: Vec::new(),
+            qs: Vec::new(),
+            vs: Vec::new(),
+            local: Vec::new(),
             status: RolloutStatus::default(),
-            net,
+            net: Arc::new(net),
             encoder,
-        })
+        };
+        planner.size_records();
+        Ok(planner)
+    }
+
+    /// The same network planning another motion: `encoder` replaces the current one (its
+    /// contact plan, patterns and grid), and the planner must be [`reset`](Self::reset)
+    /// before stepping. The network's arrangement for planning is kept, which makes this far
+    /// cheaper than [`LearnedPlanner::new`]; the recording buffers are resized to the new
+    /// horizon (this allocates).
+    ///
+    /// # Errors
+    /// [`NetError::Incompatible`] if `encoder`'s layout is not the current one's; the planner
+    /// is then unchanged.
+    pub fn retarget(&mut self, encoder: FeatureEncoder) -> Result<(), NetError> {
+        if encoder.layout() != self.encoder.layout() {
+            return Err(NetError::Incompatible {
+                reason: format!(
+                    "the planner's layout is {:?}, the encoder's {:?}",
+                    self.encoder.layout(),
+                    encoder.layout()
+                ),
+            });
+        }
+        self.encoder = encoder;
+        self.cache.valid_for = None;
+        self.states.clear();
+        self.wrenches.clear();
+        self.local.clear();
+        self.step = 0;
+        self.size_records();
+        Ok(())
+    }
+
+    /// Sizes the records for the encoder's horizon.
+    fn size_records(&mut self) {
+        let l = *self.encoder.layout();
+        let n = self.encoder.n_steps();
+        self.states
+            .reserve_exact((n + 1).saturating_sub(self.states.len()));
+        self.wrenches
+            .reserve_exact((n + 1).saturating_sub(self.wrenches.len()));
+        self.local.reserve_exact(n.saturating_sub(self.local.len()));
+        self.qs.resize((n + 1) * l.nq, 0.0);
+        self.vs.resize((n + 1) * l.nv, 0.0);
     }
 
     /// The encoder.
@@ -395,8 +442,8 @@ impl<T: Scalar> LearnedPlanner<T> {
         self.cache.valid_for = None;
         self.q.copy_from_slice(q0);
         self.v.copy_from_slice(v0);
-        self.qs[0].copy_from_slice(q0);
-        self.vs[0].copy_from_slice(v0);
+        self.qs[..l.nq].copy_from_slice(q0);
+        self.vs[..l.nv].copy_from_slice(v0);
         self.states.clear();
         self.wrenches.clear();
         self.local.clear();
@@ -541,10 +588,10 @@ impl<T: Scalar> LearnedPlanner<T> {
             self.wrenches[0] = wrench;
         }
         self.wrenches.push(wrench);
-        self.qs[i + 1].copy_from_slice(&self.q);
-        self.vs[i + 1].copy_from_slice(&self.v);
-        // Push into the ring: overwrite the oldest, advance the head.
         let (nq, nv) = (self.q.len(), self.v.len());
+        self.qs[(i + 1) * nq..(i + 2) * nq].copy_from_slice(&self.q);
+        self.vs[(i + 1) * nv..(i + 2) * nv].copy_from_slice(&self.v);
+        // Push into the ring: overwrite the oldest, advance the head.
         let h = self.head;
         self.ring_q[h * nq..(h + 1) * nq].copy_from_slice(&self.q);
         self.ring_v[h * nv..(h + 1) * nv].copy_from_slice(&self.v);
@@ -591,8 +638,14 @@ impl<T: Scalar> LearnedPlanner<T> {
             self.encoder.dt,
             l.nq,
             l.nv,
-            self.qs[..=n].to_vec(),
-            self.vs[..=n].to_vec(),
+            self.qs[..(n + 1) * l.nq]
+                .chunks_exact(l.nq.max(1))
+                .map(<[f64]>::to_vec)
+                .collect(),
+            self.vs[..(n + 1) * l.nv]
+                .chunks_exact(l.nv.max(1))
+                .map(<[f64]>::to_vec)
+                .collect(),
         )
         .map_err(conv)?;
         Ok(LearnedPlan {

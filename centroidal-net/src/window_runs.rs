@@ -24,6 +24,8 @@
 //! world rows give equal local rows, since every row of a window is moved into the frame by
 //! the same function.
 
+use std::sync::Arc;
+
 use faer::traits::pulp::{Simd, WithSimd};
 
 use crate::error::{NetError, check_len};
@@ -80,17 +82,11 @@ pub(crate) fn contact_runs(contacts: &[f64], n_effectors: usize, e: usize) -> Ve
 
 /// The network arranged for the planner: the first layer cut to the dense columns (an
 /// [`Mlp`] of the same layers on `history + flag` inputs), and the window's part of the first
-/// layer as prefix sums (see the module docs).
-#[derive(Clone, Debug)]
-pub(crate) struct WindowedNet<T: Scalar> {
+/// layer as prefix sums (see the module docs). Immutable and shared (behind an [`Arc`]) by
+/// every planner of the same network; each planner has its own buffers.
+#[derive(Debug)]
+struct WindowTables<T: Scalar> {
     dense: Mlp<T>,
-    ws: Workspace<T>,
-    /// Standardised dense input: the history columns, then the flag.
-    x: Vec<T>,
-    /// The window's part of the first layer's pre-activation.
-    shift: Vec<T>,
-    /// Standardised output.
-    y: Vec<T>,
     fan_out: usize,
     n_effectors: usize,
     /// Per effector `e` and sample `w = 0..=WINDOW_SAMPLES`, [`CHANNELS`] prefix sums of
@@ -101,6 +97,20 @@ pub(crate) struct WindowedNet<T: Scalar> {
     prefix: Vec<f64>,
     /// `−Σ_{j∈C} W_j μ_j / σ_j`.
     offset: Vec<f64>,
+}
+
+/// The planner's view of the network: the shared [`WindowTables`] and this planner's
+/// workspace.
+#[derive(Clone, Debug)]
+pub(crate) struct WindowedNet<T: Scalar> {
+    tables: Arc<WindowTables<T>>,
+    ws: Workspace<T>,
+    /// Standardised dense input: the history columns, then the flag.
+    x: Vec<T>,
+    /// The window's part of the first layer's pre-activation.
+    shift: Vec<T>,
+    /// Standardised output.
+    y: Vec<T>,
     acc: Vec<f64>,
     /// The window's runs, collected per step (capacity for every sample of every effector).
     terms: Vec<RunTerm>,
@@ -206,13 +216,15 @@ impl<T: Scalar> WindowedNet<T> {
             x: vec![T::zero_(); dense.input_dim()],
             shift: vec![T::zero_(); fan_out],
             y: vec![T::zero_(); dense.output_dim()],
-            dense,
-            fan_out,
-            n_effectors: e_n,
-            prefix,
-            offset,
             acc: vec![0.0; fan_out],
             terms: Vec::with_capacity(e_n * (WINDOW_SAMPLES + 1)),
+            tables: Arc::new(WindowTables {
+                dense,
+                fan_out,
+                n_effectors: e_n,
+                prefix,
+                offset,
+            }),
         })
     }
 
@@ -236,7 +248,8 @@ impl<T: Scalar> WindowedNet<T> {
         first_row: usize,
         runs: impl Fn(usize) -> &'r [Run],
     ) -> Result<&[T], NetError> {
-        let (e_n, f) = (self.n_effectors, self.fan_out);
+        let tables = &*self.tables;
+        let (e_n, f) = (tables.n_effectors, tables.fan_out);
         let row_len = e_n * CONTACT_ENTRIES;
         check_len("contact window", window.len(), WINDOW_SAMPLES * row_len)?;
         let entry = |w: usize, e: usize| {
@@ -278,16 +291,17 @@ impl<T: Scalar> WindowedNet<T> {
                 });
             }
         }
-        self.acc.copy_from_slice(&self.offset);
+        self.acc.copy_from_slice(&tables.offset);
         self.ws.arch().dispatch(RunSums {
             acc: &mut self.acc,
-            prefix: &self.prefix,
+            prefix: &tables.prefix,
             terms: &self.terms,
         });
         for (s, &a) in self.shift.iter_mut().zip(&self.acc) {
             *s = T::from_f64(a);
         }
-        self.dense
+        tables
+            .dense
             .forward_one_shifted(&mut self.ws, &self.x, Some(&self.shift), &mut self.y)?;
         Ok(&self.y)
     }

@@ -232,6 +232,12 @@ impl PlanStepper {
         &self.ik
     }
 
+    /// The solver, taken back (for further use of its workspace).
+    #[must_use]
+    pub fn into_ik(self) -> DiffIk {
+        self.ik
+    }
+
     /// The foot references.
     #[must_use]
     pub fn foot_plan(&self) -> &FootPlan {

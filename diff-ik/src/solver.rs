@@ -11,10 +11,7 @@
 //! 5. `q_{i+1} = integrate(q_i, v dt)`, `v_{i+1} = v`.
 
 use centroidal_dynamics::{CentroidalState, CentroidalTarget, GRAVITY, KinematicsStatus};
-use nalgebra::{
-    DMatrix, Matrix3, Matrix3xX, Matrix6xX, MatrixView1xX, Quaternion, U1, U3, UnitQuaternion,
-    Vector3,
-};
+use nalgebra::{DMatrix, Matrix3, Matrix3xX, Matrix6xX, Quaternion, UnitQuaternion, Vector3};
 use solo12_model::{
     BaseKind, Data, FrameId, JointKind, Model, Placement, Solo12, ccrba, forward_kinematics,
     integrate,
@@ -537,24 +534,29 @@ impl DiffIk {
         }
     }
 
-    /// Adds `w·rowᵀrow` (lower triangle) and `w·rowᵀ·des` over the columns `cols`.
-    fn accumulate_row(
+    /// Adds one foot's task, `w J_fᵀ J_f` (lower triangle) and `w J_fᵀ ẋ_des`, over the columns
+    /// `cols` that move it: `jac` is its 3×nv Jacobian column-major, so each column's three
+    /// rows are adjacent and every entry of `H` is updated once.
+    fn accumulate_foot(
         h: &mut [f64],
         g: &mut [f64],
         n: usize,
-        row: MatrixView1xX<'_, f64, U1, U3>,
+        jac: &[f64],
         cols: &[usize],
         w: f64,
-        des: f64,
+        des: &Vector3<f64>,
     ) {
         for (ia, &a) in cols.iter().enumerate() {
-            let wa = w * row[a];
-            if wa == 0.0 {
+            let ja = &jac[3 * a..3 * a + 3];
+            let wa = [w * ja[0], w * ja[1], w * ja[2]];
+            if wa == [0.0; 3] {
                 continue;
             }
-            g[a] += wa * des;
+            g[a] += wa[0] * des.x + wa[1] * des.y + wa[2] * des.z;
+            let row = &mut h[a * n..a * n + a + 1];
             for &b in &cols[..=ia] {
-                h[a * n + b] += wa * row[b];
+                let jb = &jac[3 * b..3 * b + 3];
+                row[b] += wa[0] * jb[0] + wa[1] * jb[1] + wa[2] * jb[2];
             }
         }
     }
@@ -663,17 +665,15 @@ impl DiffIk {
             } else {
                 s.w_swing
             };
-            for row in 0..3 {
-                Self::accumulate_row(
-                    &mut self.h0,
-                    &mut self.g,
-                    n,
-                    self.foot_jac[k].row(row),
-                    &self.foot_support[k],
-                    w,
-                    des[row],
-                );
-            }
+            Self::accumulate_foot(
+                &mut self.h0,
+                &mut self.g,
+                n,
+                self.foot_jac[k].as_slice(),
+                &self.foot_support[k],
+                w,
+                &des,
+            );
         }
         // J_R = [0 R 0]: J_Rᵀ J_R = I on the base angular block, J_Rᵀ ω = Rᵀ ω.
         let w_body = self.rotation.transpose() * w_des;

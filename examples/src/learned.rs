@@ -158,14 +158,31 @@ pub struct TimedLearnedPlan {
     pub seconds: f64,
 }
 
-/// Plans `motion` with `net` and differential IK from the robot state `(q0, v0)` with
-/// centroidal state `initial` (the optimizer's first sample, so both plans start alike).
+/// The learned planner of `net`, arranged for planning once per network (the first layer's
+/// contact-window part as prefix sums, the weights packed for the inference kernels), like
+/// loading its weights; [`plan_with_network`] retargets it to each motion. `motion` is any
+/// motion of the network's robot (the planner starts on its grid).
+///
+/// # Errors
+/// [`ExperimentError::Stage`] if the network does not fit Solo12's layout.
+pub fn planner(
+    net: &CentroidalNet<f32>,
+    motion: &Motion,
+) -> Result<LearnedPlanner<f32>, ExperimentError> {
+    LearnedPlanner::new(net.clone(), encoder(motion)?)
+        .map_err(|e| ExperimentError::stage("planning", motion.name.clone(), e))
+}
+
+/// Plans `motion` with `planner` (see [`planner`]) and differential IK from the robot state
+/// `(q0, v0)` with centroidal state `initial` (the optimizer's first sample, so both plans
+/// start alike). Timed end to end: the motion's feature encoder (its contact table and
+/// runs), the IK's foot plan, the rollout and the controller's reference.
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] for a plan the encoder, the network or the IK rejects.
 pub fn plan_with_network(
-    net: &CentroidalNet<f32>,
-    ik: &DiffIk,
+    planner: &mut LearnedPlanner<f32>,
+    ik: DiffIk,
     motion: &Motion,
     q0: &[f64],
     v0: &[f64],
@@ -174,16 +191,20 @@ pub fn plan_with_network(
     let err =
         |e: centroidal_net::NetError| ExperimentError::stage("planning", motion.name.clone(), e);
     let start = Instant::now();
-    let encoder = encoder(motion)?;
-    let mut planner = LearnedPlanner::new(net.clone(), encoder).map_err(err)?;
-    let stepper = PlanStepper::new(ik.clone(), motion.gait.contacts().clone(), q0, 0.0)
+    planner.retarget(encoder(motion)?).map_err(err)?;
+    let stepper = PlanStepper::new(ik, motion.gait.contacts().clone(), q0, 0.0)
         .map_err(|e| ExperimentError::stage("planning", motion.name.clone(), e))?;
     let mut stepper = RecordingStepper {
         starts: Vec::with_capacity(planner.encoder().n_steps() + 1),
         inner: stepper,
     };
     let plan = planner.plan(q0, v0, initial, &mut stepper).map_err(err)?;
-    let reference = realized_reference(ik.clone(), &plan.whole_body, stepper.starts, &motion.name)?;
+    let reference = realized_reference(
+        stepper.inner,
+        &plan.whole_body,
+        stepper.starts,
+        &motion.name,
+    )?;
     Ok(TimedLearnedPlan {
         plan,
         reference,
@@ -225,11 +246,12 @@ impl KinematicsStep for RecordingStepper {
 /// move it: `states` holds the centroidal states of its first samples (as the IK steps found
 /// them), and those of the samples after them are computed here.
 fn realized_reference(
-    mut ik: DiffIk,
+    stepper: PlanStepper,
     whole_body: &WholeBodyTrajectory,
     mut states: Vec<CentroidalState>,
     name: &str,
 ) -> Result<CentroidalTrajectory, ExperimentError> {
+    let mut ik = stepper.into_ik();
     let ik_err = |e| ExperimentError::stage("planning", name, e);
     let dyn_err = |e| ExperimentError::stage("planning", name, e);
     states.truncate(whole_body.len());

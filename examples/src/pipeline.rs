@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use centroidal_dynamics::CentroidalTrajectory;
-use centroidal_net::CentroidalNet;
+use centroidal_net::{CentroidalNet, LearnedPlanner};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use wbc::{WbcSettings, WholeBodyController};
@@ -138,13 +138,23 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
     let tests = generators.test(&counts, options.seed)?;
     let progress = bar(options.progress, tests.len(), "planning test motions");
     let mut planned = Vec::new();
+    let mut planners: Vec<(Family, LearnedPlanner<f32>)> = Vec::new();
     for motion in tests {
         let optimized = original::optimize(&motion)?;
-        let net = net_for(&nets, motion.family)?;
+        // One planner per family, arranged for planning once, as loading the network is.
+        let k = match planners.iter().position(|(f, _)| *f == motion.family) {
+            Some(k) => k,
+            None => {
+                let planner = learned::planner(net_for(&nets, motion.family)?, &motion)?;
+                planners.push((motion.family, planner));
+                planners.len() - 1
+            }
+        };
+        let planner = &mut planners[k].1;
         let ik = learned::ik_for_network(&motion)?;
         let (q0, v0) = original::initial_robot_state(&optimized)?;
         let initial = optimized.centroidal.states()[0];
-        let learned = learned::plan_with_network(net, &ik, &motion, q0, v0, &initial)?;
+        let learned = learned::plan_with_network(planner, ik, &motion, q0, v0, &initial)?;
         planned.push((motion, optimized, learned));
         progress.inc(1);
     }

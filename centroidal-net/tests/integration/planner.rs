@@ -243,3 +243,60 @@ fn incremental_features_match_encoding_from_scratch_f32() {
 fn incremental_features_match_encoding_from_scratch_f64() {
     incremental_features_match_encoding_from_scratch::<f64>(1e-12);
 }
+
+#[test]
+fn a_retargeted_planner_plans_as_a_new_one() {
+    // One planner, arranged for planning once, then retargeted to a longer motion elsewhere:
+    // its plan equals, bit for bit, that of a planner built for that motion.
+    let net = untrained_net::<f32>(4);
+    let here = Isometry3::identity();
+    let there = Isometry3::from_parts(
+        Translation3::new(-2.0, 0.5, 0.0),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 1.1),
+    );
+    let encoder = |world: &Isometry3<f64>, n: usize| {
+        let (plan, patterns) = walk(world);
+        FeatureEncoder::new(FeatureLayout::solo12(), &plan, &patterns, 0.0, 0.01, n).unwrap()
+    };
+    let mut kin = DummyKinematics { dt: 0.01 };
+    let mut planner = LearnedPlanner::new(net.clone(), encoder(&here, 80)).unwrap();
+    let (q0, v0, s0) = initial_state(&here);
+    let first = planner.plan(&q0, &v0, &s0, &mut kin).unwrap();
+    assert_eq!(first.whole_body.len(), 81);
+
+    planner.retarget(encoder(&there, 250)).unwrap();
+    assert_eq!(planner.steps_taken(), 0);
+    assert!(matches!(
+        planner.step(&mut kin),
+        Err(NetError::InvalidSetting { .. })
+    ));
+    let (q1, v1, s1) = initial_state(&there);
+    let retargeted = planner.plan(&q1, &v1, &s1, &mut kin).unwrap();
+    let fresh = LearnedPlanner::new(net, encoder(&there, 250))
+        .unwrap()
+        .plan(&q1, &v1, &s1, &mut kin)
+        .unwrap();
+    assert_eq!(retargeted.whole_body.len(), 251);
+    assert_eq!(retargeted.local_predictions, fresh.local_predictions);
+    assert_eq!(retargeted.whole_body, fresh.whole_body);
+    assert_eq!(retargeted.centroidal, fresh.centroidal);
+
+    // Another layout is refused, and the planner keeps its motion.
+    let (plan, patterns) = walk(&there);
+    let other = FeatureEncoder::new(
+        FeatureLayout::new(25, 24, 4).unwrap(),
+        &plan,
+        &patterns,
+        0.0,
+        0.01,
+        10,
+    )
+    .unwrap();
+    assert!(matches!(
+        planner.retarget(other),
+        Err(NetError::Incompatible { .. })
+    ));
+    assert_eq!(planner.encoder().n_steps(), 250);
+    let again = planner.plan(&q1, &v1, &s1, &mut kin).unwrap();
+    assert_eq!(again.local_predictions, fresh.local_predictions);
+}
