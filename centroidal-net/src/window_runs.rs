@@ -13,12 +13,15 @@
 //!
 //! `p_k (P_{e,k}[b] − P_{e,k}[a])`, with the prefix sums `P_{e,k}[w] = Σ_{w' < w} W_{col(w', e, k)} / σ`,
 //!
-//! and the times contribute only in runs in swing, sample by sample. A window of `n` runs
-//! then costs `3n` differences of two columns and one column per sample in swing, instead of
-//! 1616 columns: a few hundred multiply-adds where the plain product had 52 000 (for the
-//! paper's 32-wide first layer), and the weights it reads fit in L1 instead of streaming
-//! 207 KB from L2. The sums are in `f64`; the result equals the plain product to the
-//! rounding of the network's own type.
+//! and the time until contact contributes only in swing, where it is affine in the sample,
+//! `t_w = α + β w`: through `T_e = Σ W_{col(w', e, 3)} / σ` and `S_e = Σ w' W_{col(w', e, 3)} / σ`
+//! as `α ΔT + β ΔS`. The runs of an effector tile the window and `P[0] = 0`, so the sum over
+//! its runs telescopes: `Σ_r c_r (P[b_r] − P[a_r]) = Σ_{r>0} (c_{r−1} − c_r) P[a_r] + c_last P[end]`,
+//! one block of prefix sums per run boundary. A window of `n` runs then costs `n` blocks of
+//! at most five columns instead of 1616 columns: a few hundred multiply-adds where the plain
+//! product had 52 000 (for the paper's 32-wide first layer), and the weights it reads fit in
+//! L1 instead of streaming 207 KB from L2. The sums are in `f64`; the result equals the plain
+//! product to the rounding of the network's own type.
 //!
 //! The runs come from the encoder's world-frame contact table (`FeatureEncoder::new`): equal
 //! world rows give equal local rows, since every row of a window is moved into the frame by
@@ -92,8 +95,8 @@ struct WindowTables<T: Scalar> {
     /// Per effector `e` and sample `w = 0..=WINDOW_SAMPLES`, [`CHANNELS`] prefix sums of
     /// `fan_out` entries each, at `((e · (WINDOW_SAMPLES + 1) + w) · CHANNELS + ch) · fan_out`:
     /// `P_{e,k}[w]` for the coordinates `k = 0, 1, 2`, then `T_e[w] = Σ_{w' < w} W_{col(w', e, 3)} / σ`
-    /// and `S_e[w] = Σ_{w' < w} w' W_{col(w', e, 3)} / σ` for the times. Both ends of a run
-    /// are then two contiguous blocks.
+    /// and `S_e[w] = Σ_{w' < w} w' W_{col(w', e, 3)} / σ` for the times. A run boundary is
+    /// then one contiguous block.
     prefix: Vec<f64>,
     /// `−Σ_{j∈C} W_j μ_j / σ_j`.
     offset: Vec<f64>,
@@ -113,22 +116,21 @@ pub(crate) struct WindowedNet<T: Scalar> {
     y: Vec<T>,
     acc: Vec<f64>,
     /// The window's runs, collected per step (capacity for every sample of every effector).
-    terms: Vec<RunTerm>,
+    terms: Vec<BoundaryTerm>,
 }
 
-/// One run's part of the window product: `Σ_ch coef[ch] (prefix[hi + ch·f..] − prefix[lo + ch·f..])`.
+/// One boundary's part of the window product: `Σ_ch coef[ch] prefix[at + ch·f..]`.
 #[derive(Clone, Copy, Debug)]
-struct RunTerm {
-    lo: usize,
-    hi: usize,
+struct BoundaryTerm {
+    at: usize,
     coef: [f64; CHANNELS],
 }
 
-/// `acc += Σ_terms Σ_ch coef (P_hi − P_lo)`, compiled for the dispatched instruction set.
+/// `acc += Σ_terms Σ_ch coef P_at`, compiled for the dispatched instruction set.
 struct RunSums<'a> {
     acc: &'a mut [f64],
     prefix: &'a [f64],
-    terms: &'a [RunTerm],
+    terms: &'a [BoundaryTerm],
 }
 
 impl WithSimd for RunSums<'_> {
@@ -138,12 +140,11 @@ impl WithSimd for RunSums<'_> {
     fn with_simd<S: Simd>(self, _simd: S) {
         let f = self.acc.len();
         for t in self.terms {
-            let (lo, hi) = (&self.prefix[t.lo..], &self.prefix[t.hi..]);
-            for (ch, &c) in t.coef.iter().enumerate() {
+            let block = &self.prefix[t.at..t.at + CHANNELS * f];
+            for (&c, column) in t.coef.iter().zip(block.chunks_exact(f)) {
                 if c != 0.0 {
-                    let (lo, hi) = (&lo[ch * f..(ch + 1) * f], &hi[ch * f..(ch + 1) * f]);
-                    for ((acc, &l), &h) in self.acc.iter_mut().zip(lo).zip(hi) {
-                        *acc += c * (h - l);
+                    for (acc, &p) in self.acc.iter_mut().zip(column) {
+                        *acc += c * p;
                     }
                 }
             }
@@ -260,6 +261,8 @@ impl<T: Scalar> WindowedNet<T> {
         let block = CHANNELS * f;
         self.terms.clear();
         for e in 0..e_n {
+            let at = |w: usize| (e * (WINDOW_SAMPLES + 1) + w) * block;
+            let mut previous = [0.0; CHANNELS];
             let runs = runs(e);
             // The run holding sample 0, then every run starting inside the window.
             let first = runs
@@ -283,13 +286,21 @@ impl<T: Scalar> WindowedNet<T> {
                 } else {
                     (0.0, 0.0)
                 };
-                let at = |w: usize| (e * (WINDOW_SAMPLES + 1) + w) * block;
-                self.terms.push(RunTerm {
-                    lo: at(a),
-                    hi: at(b),
-                    coef: [p[0], p[1], p[2], alpha, beta],
-                });
+                // The run's `c (P_b − P_a)`, telescoped with its neighbours': `P_a` is
+                // weighted by the previous run's coefficients minus these (`P_0 = 0`).
+                let coef = [p[0], p[1], p[2], alpha, beta];
+                if a > 0 {
+                    self.terms.push(BoundaryTerm {
+                        at: at(a),
+                        coef: std::array::from_fn(|ch| previous[ch] - coef[ch]),
+                    });
+                }
+                previous = coef;
             }
+            self.terms.push(BoundaryTerm {
+                at: at(WINDOW_SAMPLES),
+                coef: previous,
+            });
         }
         self.acc.copy_from_slice(&tables.offset);
         self.ws.arch().dispatch(RunSums {

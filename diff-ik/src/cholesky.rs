@@ -38,17 +38,28 @@ pub(crate) fn factor(a: &mut [f64], n: usize) -> bool {
 }
 
 /// Solves `L Lᵀ x = b` in place (`b` becomes `x`) with the factor written by [`factor`].
+///
+/// Both substitutions go column by column: once `y_j = b_j / L_jj` is known, it is removed
+/// from every later entry (`b_i −= L_ij y_j`, `i > j`), and once `x_j = y_j / L_jj` is, from
+/// every earlier one (`y_i −= L_ji x_j`, `i < j`). Each unknown then waits on one update
+/// after the previous one, a chain of dependent operations about `2n` long; the
+/// substitutions are bound by that latency, not by arithmetic. (A backward substitution by
+/// rows, which subtracts the newest unknown first, chains all `n²/2` of its operations.)
 pub(crate) fn solve(l: &[f64], n: usize, b: &mut [f64]) {
-    for (i, row) in l.chunks_exact(n).take(n).enumerate() {
-        let (done, rest) = b.split_at_mut(i);
-        rest[0] = (rest[0] - dot(&row[..i], done)) / row[i];
-    }
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= l[k * n + i] * b[k];
+    for j in 0..n {
+        let y = b[j] / l[j * n + j];
+        b[j] = y;
+        for (i, bi) in b.iter_mut().enumerate().take(n).skip(j + 1) {
+            *bi -= l[i * n + j] * y;
         }
-        b[i] = s / l[i * n + i];
+    }
+    for j in (0..n).rev() {
+        let row = &l[j * n..j * n + j + 1];
+        let x = b[j] / row[j];
+        b[j] = x;
+        for (bi, &lji) in b.iter_mut().zip(&row[..j]) {
+            *bi -= lji * x;
+        }
     }
 }
 

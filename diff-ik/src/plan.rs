@@ -139,29 +139,46 @@ impl FootPlan {
     /// # Errors
     /// [`IkError::DimensionMismatch`] if `out` does not have one entry per foot.
     pub fn targets(&self, t_next: f64, dt: f64, out: &mut [FootTarget]) -> Result<(), IkError> {
-        self.targets_and_flight(t_next, dt, out).map(|_| ())
+        self.targets_and_flight(t_next, dt, None, None, out)
+            .map(|_| ())
     }
 
     /// [`FootPlan::targets`], and whether no foot is in contact at `t_next − dt` nor at
-    /// `t_next` (the robot is in flight over the step), from the same foot references.
+    /// `t_next` (the robot is in flight over the step), from the same foot references. The
+    /// references at `t_next − dt` are `start`'s if given (those a previous call left in its
+    /// `end`); those at `t_next` are written into `end` if given.
     fn targets_and_flight(
         &self,
         t_next: f64,
         dt: f64,
+        start: Option<&[Option<FootReference>]>,
+        mut end: Option<&mut [Option<FootReference>]>,
         out: &mut [FootTarget],
     ) -> Result<bool, IkError> {
-        if out.len() != self.initial.len() {
+        let n = self.initial.len();
+        let sizes = [
+            Some(out.len()),
+            start.map(<[_]>::len),
+            end.as_deref().map(<[_]>::len),
+        ];
+        if let Some(actual) = sizes.into_iter().flatten().find(|&len| len != n) {
             return Err(IkError::DimensionMismatch {
                 what: "foot targets",
-                expected: self.initial.len(),
-                actual: out.len(),
+                expected: n,
+                actual,
             });
         }
         let mut airborne = true;
         for (k, o) in out.iter_mut().enumerate() {
-            if let (Some((p1, c1)), Some((p0, c0))) =
-                (self.reference(k, t_next), self.reference(k, t_next - dt))
-            {
+            let r1 = self.reference(k, t_next);
+            let r0 = match start {
+                Some(s) => s[k],
+                None => self.reference(k, t_next - dt),
+            };
+            if let Some(e) = end.as_deref_mut() {
+                e[k] = r1;
+            }
+            if let (Some((p1, c1)), Some((p0, c0))) = (r1, r0) {
                 *o = FootTarget {
                     position: p1,
                     velocity: (p1 - p0) / dt,
@@ -175,6 +192,13 @@ impl FootPlan {
         Ok(airborne)
     }
 }
+
+/// A foot's reference position (world, m) and whether it is in stance.
+type FootReference = (Vector3<f64>, bool);
+
+/// Two grid instants closer than this (s) are the same: a step's start is the previous
+/// step's end to the rounding of `t0 + i·dt`.
+const SAME_INSTANT: f64 = 1e-9;
 
 /// The yaw-only orientation (zero roll and pitch) of the base of configuration `q`.
 fn yaw_of(q: &[f64]) -> UnitQuaternion<f64> {
@@ -191,6 +215,11 @@ pub struct PlanStepper {
     feet: FootPlan,
     orientation: UnitQuaternion<f64>,
     targets: Vec<FootTarget>,
+    /// The foot references at `references_at` (the last step's end), and a buffer for the
+    /// next step's: consecutive steps on a grid share an instant.
+    references: Vec<Option<FootReference>>,
+    next_references: Vec<Option<FootReference>>,
+    references_at: f64,
     last: Option<StepReport>,
 }
 
@@ -222,6 +251,9 @@ impl PlanStepper {
             ik,
             feet,
             targets,
+            references: vec![None; initial.len()],
+            next_references: vec![None; initial.len()],
+            references_at: f64::NAN,
             last: None,
         })
     }
@@ -278,9 +310,16 @@ impl PlanStepper {
             });
         }
         let dt = self.ik.settings().dt;
-        let airborne = self
-            .feet
-            .targets_and_flight(target.time, dt, &mut self.targets)?;
+        let shared = (target.time - dt - self.references_at).abs() <= SAME_INSTANT;
+        let airborne = self.feet.targets_and_flight(
+            target.time,
+            dt,
+            shared.then_some(&self.references[..]),
+            Some(&mut self.next_references),
+            &mut self.targets,
+        )?;
+        std::mem::swap(&mut self.references, &mut self.next_references);
+        self.references_at = target.time;
         let ballistic = self.ik.settings().ballistic_flight && airborne;
         let report = self.ik.step_with(
             &StepTargets {

@@ -45,6 +45,10 @@ struct Args {
     /// (default centroidal-net's).
     #[arg(long)]
     noise_std: Option<f64>,
+    /// Times each test motion is planned by each planner for the timing table, the fastest
+    /// reported (default 3, or 1 with --quick).
+    #[arg(long)]
+    timing_runs: Option<usize>,
     /// No progress bars.
     #[arg(long)]
     no_progress: bool,
@@ -63,6 +67,7 @@ fn main() -> ExitCode {
         epochs: args.epochs,
         noise_std: args.noise_std,
         counts: None,
+        timing_runs: args.timing_runs,
         progress: !args.no_progress,
     };
     match run(&options) {

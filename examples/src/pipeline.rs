@@ -58,9 +58,19 @@ pub struct Options {
     pub noise_std: Option<f64>,
     /// Motion counts replacing those of the paper (or of `quick`).
     pub counts: Option<MotionCounts>,
+    /// How many times each test motion is planned by each planner, alternating, for its
+    /// timing (default [`TIMING_RUNS`]; quick runs 1). The fastest run of each planner is
+    /// reported; the plans of every run are the same.
+    pub timing_runs: Option<usize>,
     /// Progress bars on stderr.
     pub progress: bool,
 }
+
+/// Default [`Options::timing_runs`]. On a shared machine a single run of a plan of a few
+/// milliseconds can take twice as long as the next (other processes, a virtual machine's
+/// stolen time); the fastest of three is the one least disturbed, and both planners are
+/// measured the same way.
+pub const TIMING_RUNS: usize = 3;
 
 /// One test motion's two plans and their tracking.
 struct TestResult {
@@ -111,25 +121,36 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
         datasets.push((family, motions.len(), dataset));
     }
     let datasets_s = datasets_started.elapsed().as_secs_f64();
+    // The families train side by side, each on one thread (its products are single-threaded
+    // and seeded, so the networks do not depend on the threads).
     let training_started = Instant::now();
+    let progress = bar(options.progress, datasets.len(), "training the networks");
+    let trained = datasets
+        .par_iter()
+        .map(|(family, motions, dataset)| {
+            let trained = learned::train_family(
+                *family,
+                dataset,
+                *motions,
+                options.seed,
+                epochs,
+                options.noise_std,
+                false,
+            );
+            progress.inc(1);
+            trained.map(|(net, summary)| (*family, net, summary))
+        })
+        .collect::<Result<Vec<_>, ExperimentError>>()?;
+    progress.finish_and_clear();
     let mut nets = Vec::new();
-    for (family, motions, dataset) in &datasets {
-        let (net, summary) = learned::train_family(
-            *family,
-            dataset,
-            *motions,
-            options.seed,
-            epochs,
-            options.noise_std,
-            options.progress,
-        )?;
+    for (family, net, summary) in trained {
         let folder = out.join("weights");
         create_dir(&folder)?;
         let path = folder.join(format!("{}.safetensors", family.name()));
         net.save(&path)
             .map_err(|e| ExperimentError::stage("saving", family.name(), e))?;
         training.push(summary);
-        nets.push((*family, net));
+        nets.push((family, net));
     }
     let training_s = training_started.elapsed().as_secs_f64();
 
@@ -137,10 +158,14 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
     // timings are not disturbed by each other; then tracked in parallel.
     let tests = generators.test(&counts, options.seed)?;
     let progress = bar(options.progress, tests.len(), "planning test motions");
+    let timing_runs = options
+        .timing_runs
+        .unwrap_or(if options.quick { 1 } else { TIMING_RUNS })
+        .max(1);
     let mut planned = Vec::new();
     let mut planners: Vec<(Family, LearnedPlanner<f32>)> = Vec::new();
     for motion in tests {
-        let optimized = original::optimize(&motion)?;
+        let mut optimized = original::optimize(&motion)?;
         // One planner per family, arranged for planning once, as loading the network is.
         let k = match planners.iter().position(|(f, _)| *f == motion.family) {
             Some(k) => k,
@@ -151,10 +176,18 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
             }
         };
         let planner = &mut planners[k].1;
-        let ik = learned::ik_for_network(&motion)?;
         let (q0, v0) = original::initial_robot_state(&optimized)?;
+        let (q0, v0) = (q0.to_vec(), v0.to_vec());
         let initial = optimized.centroidal.states()[0];
-        let learned = learned::plan_with_network(planner, ik, &motion, q0, v0, &initial)?;
+        let ik = learned::ik_for_network(&motion)?;
+        let mut learned = learned::plan_with_network(planner, ik, &motion, &q0, &v0, &initial)?;
+        for _ in 1..timing_runs {
+            let again = original::optimize(&motion)?;
+            optimized.seconds = optimized.seconds.min(again.seconds);
+            let ik = learned::ik_for_network(&motion)?;
+            let again = learned::plan_with_network(planner, ik, &motion, &q0, &v0, &initial)?;
+            learned.seconds = learned.seconds.min(again.seconds);
+        }
         planned.push((motion, optimized, learned));
         progress.inc(1);
     }
@@ -203,6 +236,7 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
         tasks,
         timing: Timing {
             table,
+            runs: timing_runs,
             datasets_s,
             training_s,
             total_s: started.elapsed().as_secs_f64(),

@@ -179,6 +179,8 @@ pub struct TimingRow {
 pub struct Timing {
     /// The Table I analogue.
     pub table: Vec<TimingRow>,
+    /// Runs of each planner per test motion; each motion's time is its fastest run.
+    pub runs: usize,
     /// Optimizing the training motions (s, all threads).
     pub datasets_s: f64,
     /// Training both networks (s).

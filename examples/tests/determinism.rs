@@ -20,6 +20,7 @@ fn options(out: std::path::PathBuf) -> Options {
             test_cycles: 1,
             marathon_cycles: 0,
         }),
+        timing_runs: Some(2),
         progress: false,
     }
 }
