@@ -80,7 +80,7 @@ impl Activation {
 
     /// `a = σ(z)` elementwise (`a` and `z` of equal length).
     pub(crate) fn apply_slice<T: Scalar>(self, arch: Arch, z: &[T], a: &mut [T]) {
-        // One loop per activation, so that each vectorizes (on AVX-512 or AVX2 when `arch` has it).
+        // One loop per activation, so that each vectorizes (on AVX2 when `arch` has it).
         match self {
             Activation::Linear => map_to(z, a, |z| z),
             Activation::Relu => arch.dispatch(|| map_to(z, a, |z| Activation::Relu.apply(z))),

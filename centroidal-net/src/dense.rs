@@ -1,5 +1,5 @@
 //! The single-sample dense-layer kernels `y = W x + b` on `pulp` SIMD vectors (runtime
-//! dispatch: AVX-512 or AVX2/FMA on x86-64, NEON on aarch64, scalar elsewhere).
+//! dispatch: AVX2/FMA on x86-64, NEON on aarch64, scalar elsewhere).
 //!
 //! Output `j` is the dot product of row `j` of `W` with `x`. Rows go in blocks of eight
 //! (then one of four, then single rows): eight independent FMA chains hide the FMA latency

@@ -28,7 +28,7 @@
 //! (`faer::linalg::matmul::matmul(…, Par::Seq)`, single-threaded for determinism) on free
 //! transposed views of weights stored in PyTorch's `(out, in)` row-major layout. Single-sample
 //! inference is a hand-written SIMD kernel instead (eight weight rows per pass over the input,
-//! runtime-dispatched AVX-512 or AVX2/FMA through `pulp`, faer's own SIMD layer), measured faster than
+//! runtime-dispatched AVX2/FMA through `pulp`, faer's own SIMD layer), measured faster than
 //! faer's GEMV at batch 1 (see the README's table). It is bound by how fast the weights
 //! arrive from L2, so the [`Workspace`] keeps them packed for it (8-row panels, cache-line
 //! aligned), repacking when the parameters change; the row-major form of the same kernel,
@@ -72,6 +72,9 @@
 //! axes, and call a [`centroidal_dynamics::KinematicsStep`] (differential IK) towards it; it
 //! records the centroidal plan ([`centroidal_dynamics::CentroidalTrajectory`]) and the
 //! whole-body plan ([`centroidal_dynamics::WholeBodyTrajectory`]). A step allocates nothing.
+//! [`LearnedPlanner::new`] arranges the network for planning (its window columns as prefix
+//! sums, its weights packed); [`LearnedPlanner::retarget`] points the same planner at another
+//! motion without redoing that, and its clones share the arrangement.
 //!
 //! ```
 //! use centroidal_net::{CentroidalNet, Mlp, MlpConfig, Standardization};

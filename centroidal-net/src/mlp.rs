@@ -7,7 +7,7 @@
 //! column-major order. Hence
 //!
 //! * single-sample inference is `out` dot products, hand-written on `pulp` SIMD vectors
-//!   (runtime-dispatched AVX-512 or AVX2/FMA, no allocation; see [`Scalar::dense`] and the `inference`
+//!   (runtime-dispatched AVX2/FMA, no allocation; see [`Scalar::dense`] and the `inference`
 //!   module, whose workspace keeps the weights packed for that kernel);
 //! * batched products are faer GEMMs on free transposed views:
 //!   `Z = (W_iᵀ)ᵀ A` forward, `∂L/∂W_iᵀ = A_{i-1} (∂L/∂Z_i)ᵀ`, `∂L/∂A_{i-1} = W_iᵀ ∂L/∂Z_i`,

@@ -45,7 +45,7 @@ fn timing_table(md: &mut String, summary: &Summary) {
         md,
         "Mean wall time per motion, both planners measured in this run on this machine \
          (one thread each). Each motion was planned {} times by each planner, alternating, \
-         and its fastest run of each is counted. The optimizer's time includes building its \
+         and each planner's fastest run is counted. The optimizer's time includes building its \
          problem; the network's includes its motion's feature encoder and foot plan, the \
          rollout and the controller's reference (the network is arranged for planning once \
          per family, as loading it is). The paper's numbers are in the last columns.\n",
