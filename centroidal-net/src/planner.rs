@@ -385,15 +385,13 @@ impl<T: Scalar> LearnedPlanner<T> {
         Ok(())
     }
 
-    /// Sizes the records for the encoder's horizon.
+    /// Sizes the (empty) records for the encoder's horizon.
     fn size_records(&mut self) {
         let l = *self.encoder.layout();
         let n = self.encoder.n_steps();
-        self.states
-            .reserve_exact((n + 1).saturating_sub(self.states.len()));
-        self.wrenches
-            .reserve_exact((n + 1).saturating_sub(self.wrenches.len()));
-        self.local.reserve_exact(n.saturating_sub(self.local.len()));
+        self.states.reserve_exact(n + 1);
+        self.wrenches.reserve_exact(n + 1);
+        self.local.reserve_exact(n);
         self.qs.resize((n + 1) * l.nq, 0.0);
         self.vs.resize((n + 1) * l.nv, 0.0);
     }
