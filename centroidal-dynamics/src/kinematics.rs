@@ -64,6 +64,24 @@ pub trait KinematicsStep {
         q: &mut [f64],
         v: &mut [f64],
     ) -> Result<KinematicsStatus, Self::Error>;
+
+    /// The target that the step to `time` from `(q, v)` steers towards whatever target it is
+    /// given, if the solver fixes one itself: in a flight phase no contact wrench acts, and a
+    /// solver may follow the centroidal dynamics there instead of its target. A planner need
+    /// not predict a target for such a step. The default, `None`, is a solver that tracks the
+    /// target it is given.
+    ///
+    /// # Errors
+    /// As [`KinematicsStep::step`], for bad input.
+    fn prescribed_target(
+        &mut self,
+        time: f64,
+        q: &[f64],
+        v: &[f64],
+    ) -> Result<Option<CentroidalTarget>, Self::Error> {
+        let _ = (time, q, v);
+        Ok(None)
+    }
 }
 
 /// The result of tracking a whole centroidal trajectory with a kinematics solver.

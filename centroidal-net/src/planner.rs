@@ -261,19 +261,24 @@ struct FeatureCache {
 pub struct RolloutStatus {
     /// Steps the kinematics step reported as [`KinematicsStatus::Damped`].
     pub damped_steps: usize,
+    /// Steps whose target the kinematics step prescribed
+    /// ([`KinematicsStep::prescribed_target`]), for which the network was not evaluated.
+    pub prescribed_steps: usize,
 }
 
 /// The result of [`LearnedPlanner::plan`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct LearnedPlan {
     /// Centroidal plan on `t0 + i·dt`, `i = 0..=N`: sample 0 is the given initial state,
-    /// sample `i ≥ 1` the network's prediction for `t_i` (world axes). Wrench `i ≥ 1` is the
-    /// predicted centroidal wrench for `t_i`; wrench 0 repeats wrench 1.
+    /// sample `i ≥ 1` the network's prediction for `t_i` (world axes), or the target the
+    /// kinematics prescribed for that step. Wrench `i ≥ 1` is the predicted centroidal
+    /// wrench for `t_i` (zero for a prescribed step); wrench 0 repeats wrench 1.
     pub centroidal: CentroidalTrajectory,
     /// Whole-body plan on the same grid: sample 0 is `(q0, v0)`, sample `i` what the
     /// kinematics step produced tracking prediction `i`.
     pub whole_body: WholeBodyTrajectory,
-    /// The raw predictions in the pattern-local frames, one per step.
+    /// The raw predictions in the pattern-local frames, one per step (for a prescribed step,
+    /// the recorded state and wrench in that frame).
     pub local_predictions: Vec<[f64; OUTPUT_DIM]>,
     /// Numerical outcome.
     pub status: RolloutStatus,
@@ -459,6 +464,36 @@ impl<T: Scalar> LearnedPlanner<T> {
     /// incrementally within a motion pattern; the contact window enters the first layer over
     /// runs of equal samples (see the module docs).
     pub fn predict(&mut self) -> Result<&[f64; OUTPUT_DIM], NetError> {
+        let last = self.refresh_features()?;
+        let l = *self.encoder.layout();
+        let sd = l.step_dim();
+        let i = self.step;
+        let cache = &self.cache;
+        // Standardise the history and the flag into the dense input; the window goes to the
+        // first layer as it is (module `window_runs`).
+        let simd = self.windowed.arch();
+        let net = &self.net;
+        let x = self.windowed.dense_input_mut();
+        for s in 0..HISTORY_STEPS {
+            let k = (self.head + s) % HISTORY_STEPS;
+            let src = &cache.history[k * sd..(k + 1) * sd];
+            net.standardize_input(simd, s * sd, src, &mut x[s * sd..(s + 1) * sd])?;
+        }
+        let flag = [if last { LAST_PATTERN_FLAG } else { 0.0 }];
+        let (fc, c0) = (l.flag_column(), l.contact_columns().start);
+        net.standardize_input(simd, fc, &flag, &mut x[c0..c0 + 1])?;
+        let encoder = &self.encoder;
+        let y = self
+            .windowed
+            .forward(&cache.window, i % WINDOW_SAMPLES, i, |e| encoder.runs(e))?;
+        net.destandardize_output(y, &mut self.prediction)?;
+        Ok(&self.prediction)
+    }
+
+    /// Brings the encoded history and the local contact window up to the current step
+    /// (incrementally within a pattern, afresh otherwise); returns the pattern's last-pattern
+    /// flag.
+    fn refresh_features(&mut self) -> Result<bool, NetError> {
         let l = *self.encoder.layout();
         let (nq, nv, sd) = (l.nq, l.nv, l.step_dim());
         let i = self.step;
@@ -509,30 +544,17 @@ impl<T: Scalar> LearnedPlanner<T> {
             check_finite_f64("features (contact window)", slot)?;
         }
         cache.valid_for = Some((pattern, i));
-
-        // Standardise the history and the flag into the dense input; the window goes to the
-        // first layer as it is (module `window_runs`).
-        let simd = self.windowed.arch();
-        let net = &self.net;
-        let x = self.windowed.dense_input_mut();
-        for s in 0..HISTORY_STEPS {
-            let k = (self.head + s) % HISTORY_STEPS;
-            let src = &cache.history[k * sd..(k + 1) * sd];
-            net.standardize_input(simd, s * sd, src, &mut x[s * sd..(s + 1) * sd])?;
-        }
-        let flag = [if last { LAST_PATTERN_FLAG } else { 0.0 }];
-        let (fc, c0) = (l.flag_column(), l.contact_columns().start);
-        net.standardize_input(simd, fc, &flag, &mut x[c0..c0 + 1])?;
-        let encoder = &self.encoder;
-        let y = self
-            .windowed
-            .forward(&cache.window, i % WINDOW_SAMPLES, i, |e| encoder.runs(e))?;
-        net.destandardize_output(y, &mut self.prediction)?;
-        Ok(&self.prediction)
+        Ok(last)
     }
 
     /// One planning step: [`LearnedPlanner::predict`], then the kinematics step towards the
     /// prediction (world axes) at `t_{i+1}`, then record. Allocation-free.
+    ///
+    /// If the kinematics prescribes the step's target ([`KinematicsStep::prescribed_target`]:
+    /// a flight phase that it follows ballistically), the network is not evaluated. The plan
+    /// then records the prescribed state with a zero contact wrench, which is what the
+    /// centroidal dynamics give with nothing in contact, and the features stay current for
+    /// the next step.
     pub fn step<K: KinematicsStep>(&mut self, kin: &mut K) -> Result<KinematicsStatus, NetError> {
         let i = self.step;
         if i >= self.encoder.n_steps() {
@@ -548,24 +570,59 @@ impl<T: Scalar> LearnedPlanner<T> {
                 reason: "call reset before step".into(),
             });
         }
-        self.predict()?;
+        let kinematics_error = |e: K::Error| NetError::Kinematics {
+            step: i,
+            source: Box::new(e),
+        };
+        let time = self.encoder.time(i + 1);
+        let prescribed = kin
+            .prescribed_target(time, &self.q, &self.v)
+            .map_err(kinematics_error)?;
         let frame = match self.encoder.pattern(i) {
             Some(p) => p.0,
             None => Isometry3::identity(),
         };
-        let world = CentroidalSample::from_local(&self.prediction, &frame);
-        let target = CentroidalTarget {
-            time: self.encoder.time(i + 1),
-            com: world.com,
-            linear_momentum: world.linear_momentum,
-            angular_momentum: world.angular_momentum,
+        let (target, world) = match prescribed {
+            // The kinematics follows the centroidal dynamics (a flight phase, where no contact
+            // wrench acts): the network's prediction would not be used. The features are kept
+            // current for the steps after it, and the plan records the prescribed state.
+            Some(target) => {
+                let state = [target.com, target.linear_momentum, target.angular_momentum];
+                if !(target.time.is_finite()
+                    && state.iter().all(|x| x.iter().all(|a| a.is_finite())))
+                {
+                    return Err(NetError::NonFinite {
+                        what: "prescribed target of the kinematics step",
+                        index: 0,
+                    });
+                }
+                self.refresh_features()?;
+                let world = CentroidalSample {
+                    com: target.com,
+                    linear_momentum: target.linear_momentum,
+                    angular_momentum: target.angular_momentum,
+                    force: Vector3::zeros(),
+                    moment: Vector3::zeros(),
+                };
+                self.prediction = world.to_local(&frame);
+                self.status.prescribed_steps += 1;
+                (target, world)
+            }
+            None => {
+                self.predict()?;
+                let world = CentroidalSample::from_local(&self.prediction, &frame);
+                let target = CentroidalTarget {
+                    time,
+                    com: world.com,
+                    linear_momentum: world.linear_momentum,
+                    angular_momentum: world.angular_momentum,
+                };
+                (target, world)
+            }
         };
-        let status =
-            kin.step(&target, &mut self.q, &mut self.v)
-                .map_err(|e| NetError::Kinematics {
-                    step: i,
-                    source: Box::new(e),
-                })?;
+        let status = kin
+            .step(&target, &mut self.q, &mut self.v)
+            .map_err(kinematics_error)?;
         if status != KinematicsStatus::Tracked {
             self.status.damped_steps += 1;
         }

@@ -143,6 +143,18 @@ impl FootPlan {
             .map(|_| ())
     }
 
+    /// Whether no foot is in contact at `t_next − dt` nor at `t_next`: the robot is in
+    /// flight over the step to `t_next`. A foot without an effector in the plan counts as in
+    /// contact, as in [`FootPlan::reference`].
+    #[must_use]
+    pub fn in_flight(&self, t_next: f64, dt: f64) -> bool {
+        self.effector.iter().all(|e| {
+            e.and_then(|e| self.plan.effector(e)).is_some_and(|eff| {
+                eff.active_phase(t_next - dt).is_none() && eff.active_phase(t_next).is_none()
+            })
+        })
+    }
+
     /// [`FootPlan::targets`], and whether no foot is in contact at `t_next − dt` nor at
     /// `t_next` (the robot is in flight over the step), from the same foot references. The
     /// references at `t_next − dt` are `start`'s if given (those a previous call left in its
@@ -402,6 +414,29 @@ impl KinematicsStep for PlanStepper {
         v: &mut [f64],
     ) -> Result<KinematicsStatus, IkError> {
         self.step_with_report(target, q, v).map(|r| r.status)
+    }
+
+    /// In flight with [`IkSettings::ballistic_flight`](crate::IkSettings::ballistic_flight),
+    /// the ballistic continuation of `(q, v)` ([`DiffIk::ballistic_target`]), which the step
+    /// to `time` then tracks whatever its target; otherwise `None`.
+    fn prescribed_target(
+        &mut self,
+        time: f64,
+        q: &[f64],
+        v: &[f64],
+    ) -> Result<Option<CentroidalTarget>, IkError> {
+        let dt = self.ik.settings().dt;
+        if !time.is_finite() {
+            return Err(IkError::NonFinite {
+                what: "centroidal target time",
+                index: 0,
+            });
+        }
+        if self.ik.settings().ballistic_flight && self.feet.in_flight(time, dt) {
+            self.ik.ballistic_target(q, v, time).map(Some)
+        } else {
+            Ok(None)
+        }
     }
 }
 

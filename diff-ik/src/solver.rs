@@ -157,6 +157,12 @@ pub struct DiffIk {
     rotation: Matrix3<f64>,
     foot_jac: Vec<Matrix3xX<f64>>,
     foot_pos: Vec<Vector3<f64>>,
+    /// The centroidal state at the linearization point, and that point: a step from the
+    /// configuration just linearized (for [`DiffIk::ballistic_target`]) reuses it.
+    start: CentroidalState,
+    linearized: bool,
+    linearized_q: Vec<f64>,
+    linearized_v: Vec<f64>,
     h0: Vec<f64>,
     h: Vec<f64>,
     g: Vec<f64>,
@@ -284,6 +290,14 @@ impl DiffIk {
             rotation: Matrix3::identity(),
             foot_jac: vec![Matrix3xX::zeros(nv); feet.len()],
             foot_pos: vec![Vector3::zeros(); feet.len()],
+            start: CentroidalState {
+                com: Vector3::zeros(),
+                linear_momentum: Vector3::zeros(),
+                angular_momentum: Vector3::zeros(),
+            },
+            linearized: false,
+            linearized_q: vec![0.0; nq],
+            linearized_v: vec![0.0; nv],
             h0: vec![0.0; nv * nv],
             h: vec![0.0; nv * nv],
             g: vec![0.0; nv],
@@ -370,6 +384,11 @@ impl DiffIk {
     /// moving the foot, with `(v_O, ω)` the world joint Jacobian column (velocity of the point
     /// at the world origin, angular velocity), `J_f[:, k] = v_O + ω × p_f`.
     fn linearize_into(&mut self, q: &[f64], v: &[f64]) -> Result<(), IkError> {
+        if self.linearized && self.linearized_q[..] == *q && self.linearized_v[..] == *v {
+            return Ok(());
+        }
+        // Unset while the workspace is rewritten: an error below leaves it unset.
+        self.linearized = false;
         let ag = ccrba(&self.model, &mut self.data, q, v)?;
         self.ag.copy_from(ag);
         self.com = *self.data.com();
@@ -389,6 +408,10 @@ impl DiffIk {
             }
         }
         self.rotation = base_rotation(q).to_rotation_matrix().into_inner();
+        self.start = self.last_centroidal_state();
+        self.linearized_q.copy_from_slice(q);
+        self.linearized_v.copy_from_slice(v);
+        self.linearized = true;
         Ok(())
     }
 
@@ -418,6 +441,39 @@ impl DiffIk {
         self.check_state(q, v)?;
         ccrba(&self.model, &mut self.data, q, v)?;
         Ok(self.last_centroidal_state())
+    }
+
+    /// The state the centroidal dynamics lead to at `time`, one step `dt` after `(q, v)`, with
+    /// no contact wrench (a flight phase): eq. (2) with `f = 0`, `τ = 0`,
+    /// `l_{i+1} = l_i + m g dt`, `k_{i+1} = k_i`, `x_{i+1} = x_i + dt l_{i+1} / m`, from
+    /// `(x_i, l_i, k_i) = (c(q), A_g(q) v)` (world axes, about the CoM). What a ballistic
+    /// step of [`PlanStepper`](crate::PlanStepper) steers towards; a step from this `(q, v)`
+    /// reuses the linearization it computes.
+    ///
+    /// # Errors
+    /// [`IkError::DimensionMismatch`], [`IkError::NonFinite`], [`IkError::DegenerateQuaternion`].
+    pub fn ballistic_target(
+        &mut self,
+        q: &[f64],
+        v: &[f64],
+        time: f64,
+    ) -> Result<CentroidalTarget, IkError> {
+        self.check_state(q, v)?;
+        check_finite("target time", &[time])?;
+        self.linearize_into(q, v)?;
+        Ok(self.ballistic_continuation(time))
+    }
+
+    /// [`DiffIk::ballistic_target`] from the linearization point.
+    fn ballistic_continuation(&self, time: f64) -> CentroidalTarget {
+        let (dt, m) = (self.settings.dt, self.mass);
+        let linear_momentum = self.start.linear_momentum + GRAVITY * (m * dt);
+        CentroidalTarget {
+            time,
+            com: self.start.com + linear_momentum * (dt / m),
+            linear_momentum,
+            angular_momentum: self.start.angular_momentum,
+        }
     }
 
     /// `c(q)` and `A_g(q) v` of the last CCRBA, read from the workspace.
@@ -589,20 +645,14 @@ impl DiffIk {
         self.check_state(q, v)?;
         self.check_targets(targets)?;
         self.linearize_into(q, v)?;
-        let start = self.last_centroidal_state();
+        let start = self.start;
         let s = self.settings;
         let (n, dt, m) = (self.nv, s.dt, self.mass);
         let mut clamped = false;
 
         // Centroidal task: l_des = l_ref + m K_com (x_ref − dt l_ref / m − c(q)), k_des = k_ref.
         let c = &if ballistic {
-            let linear_momentum = start.linear_momentum + GRAVITY * (m * dt);
-            CentroidalTarget {
-                time: targets.centroidal.time,
-                com: start.com + linear_momentum * (dt / m),
-                linear_momentum,
-                angular_momentum: start.angular_momentum,
-            }
+            self.ballistic_continuation(targets.centroidal.time)
         } else {
             targets.centroidal
         };

@@ -127,10 +127,16 @@ fn steps_allocate_nothing() {
             linear_momentum: Vector3::zeros(),
             angular_momentum: Vector3::zeros(),
         };
+        let (r, n) = counted(|| stepper.prescribed_target(target.time, &q, &v));
+        r.unwrap();
+        total += n;
         let (r, n) = counted(|| stepper.step(&target, &mut q, &mut v));
         r.unwrap();
         total += n;
     }
-    println!("and 80 steps of a jump with ballistic flight: total allocations {total}");
+    println!(
+        "and 80 steps of a jump with ballistic flight, each asked for its prescribed target: \
+         total allocations {total}"
+    );
     assert_eq!(total, 0);
 }

@@ -240,6 +240,15 @@ impl KinematicsStep for RecordingStepper {
         self.starts.push(report.start);
         Ok(report.status)
     }
+
+    fn prescribed_target(
+        &mut self,
+        time: f64,
+        q: &[f64],
+        v: &[f64],
+    ) -> Result<Option<CentroidalTarget>, Self::Error> {
+        self.inner.prescribed_target(time, q, v)
+    }
 }
 
 /// The centroidal trajectory that `whole_body` (of Solo12) realizes, with the wrenches that

@@ -300,3 +300,106 @@ fn a_retargeted_planner_plans_as_a_new_one() {
     let again = planner.plan(&q1, &v1, &s1, &mut kin).unwrap();
     assert_eq!(again.local_predictions, fresh.local_predictions);
 }
+
+/// [`DummyKinematics`], except over the steps to the grid instants in `flight`, where it
+/// steers towards the ballistic continuation of the last target it reached, whatever it is
+/// given. With `prescribes`, it tells the planner so.
+struct Ballistic {
+    inner: DummyKinematics,
+    flight: std::ops::Range<usize>,
+    last: Option<centroidal_dynamics::CentroidalTarget>,
+    prescribes: bool,
+}
+
+impl Ballistic {
+    fn continuation(&self, time: f64) -> Option<centroidal_dynamics::CentroidalTarget> {
+        let step = (time / self.inner.dt).round() as usize;
+        let last = self.last?;
+        self.flight.contains(&step).then(|| {
+            let dt = self.inner.dt;
+            let linear_momentum = last.linear_momentum + Vector3::new(0.0, 0.0, -9.81 * MASS * dt);
+            centroidal_dynamics::CentroidalTarget {
+                time,
+                com: last.com + linear_momentum * (dt / MASS),
+                linear_momentum,
+                angular_momentum: last.angular_momentum,
+            }
+        })
+    }
+}
+
+impl centroidal_dynamics::KinematicsStep for Ballistic {
+    type Error = Never;
+    fn nq(&self) -> usize {
+        19
+    }
+    fn nv(&self) -> usize {
+        18
+    }
+    fn step(
+        &mut self,
+        target: &centroidal_dynamics::CentroidalTarget,
+        q: &mut [f64],
+        v: &mut [f64],
+    ) -> Result<centroidal_dynamics::KinematicsStatus, Never> {
+        let steered = self.continuation(target.time).unwrap_or(*target);
+        self.last = Some(steered);
+        self.inner.step(&steered, q, v)
+    }
+    fn prescribed_target(
+        &mut self,
+        time: f64,
+        _q: &[f64],
+        _v: &[f64],
+    ) -> Result<Option<centroidal_dynamics::CentroidalTarget>, Never> {
+        Ok(self.continuation(time).filter(|_| self.prescribes))
+    }
+}
+
+#[test]
+fn a_prescribed_step_skips_the_network_and_keeps_the_features_current() {
+    // Two flights, the second across the pattern switch at 1 s. A planner told of the
+    // prescribed targets plans the same whole-body motion as one that is not told; it records
+    // the prescribed states with a zero wrench, and after each flight it predicts, bit for
+    // bit, what the planner that evaluated the network throughout predicts.
+    let (plan, patterns) = walk(&Isometry3::identity());
+    let n = 160;
+    let enc = FeatureEncoder::new(FeatureLayout::solo12(), &plan, &patterns, 0.0, 0.01, n).unwrap();
+    let net = untrained_net::<f32>(6);
+    let (q0, v0, s0) = initial_state(&Isometry3::identity());
+    let run = |flight: std::ops::Range<usize>, prescribes: bool| {
+        let mut kin = Ballistic {
+            inner: DummyKinematics { dt: 0.01 },
+            flight,
+            last: None,
+            prescribes,
+        };
+        LearnedPlanner::new(net.clone(), enc.clone())
+            .unwrap()
+            .plan(&q0, &v0, &s0, &mut kin)
+            .unwrap()
+    };
+    for flight in [30..45, 95..110] {
+        let told = run(flight.clone(), true);
+        let untold = run(flight.clone(), false);
+        assert_eq!(told.status.prescribed_steps, flight.len());
+        assert_eq!(untold.status.prescribed_steps, 0);
+        assert_eq!(told.whole_body, untold.whole_body);
+        for i in 1..=n {
+            let (state, wrench) = (told.centroidal.states()[i], told.centroidal.wrenches()[i]);
+            if flight.contains(&i) {
+                // The dummy kinematics puts the base at the CoM it steers to.
+                let reached = &told.whole_body.q(i).unwrap()[..3];
+                assert_eq!(state.com.as_slice(), reached, "step to {i}");
+                assert_eq!(wrench.force, Vector3::zeros());
+                assert_eq!(wrench.moment, Vector3::zeros());
+            } else {
+                assert_eq!(
+                    told.local_predictions[i - 1],
+                    untold.local_predictions[i - 1]
+                );
+                assert_eq!(state, untold.centroidal.states()[i]);
+            }
+        }
+    }
+}

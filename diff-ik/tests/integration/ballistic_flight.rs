@@ -3,7 +3,7 @@
 //! contact, the setting changes nothing.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use centroidal_dynamics::{CentroidalTarget, GRAVITY};
+use centroidal_dynamics::{CentroidalTarget, GRAVITY, KinematicsStep};
 use diff_ik::{DiffIk, IkSettings, PlanStepper};
 
 use crate::common;
@@ -62,4 +62,65 @@ fn flight_steps_follow_the_centroidal_dynamics_and_stance_steps_are_unchanged() 
     assert!(off > 20.0 * error, "{off}");
     // In stance the setting changes nothing, bit for bit.
     assert_eq!(step_at(0.2, true), step_at(0.2, false));
+}
+
+#[test]
+fn a_stepper_prescribes_the_ballistic_target_exactly_in_flight() {
+    // Flight from 0.5 s to 0.8 s. The prescribed target is the ballistic continuation of the
+    // state the step starts at, and stepping towards it or towards anything else gives the same
+    // motion, bit for bit; in stance, or without the setting, nothing is prescribed.
+    let settings = IkSettings {
+        ballistic_flight: true,
+        ..IkSettings::momentum_first(0.0, 0.05)
+    };
+    let mut ik = DiffIk::solo12(settings).unwrap();
+    let q0 = ik.default_posture().to_vec();
+    let mut v0 = vec![0.0; ik.nv()];
+    v0[2] = 0.6;
+    v0[4] = 0.3;
+    let plan = common::jump_plan(&mut ik, &q0, 0.5, 0.8, 2.0);
+    let (dt, mass) = (0.01, ik.model().total_mass());
+    let start = ik.centroidal_state(&q0, &v0).unwrap();
+    let mut stepper = PlanStepper::new(ik.clone(), plan.clone(), &q0, 0.6).unwrap();
+    let prescribed = stepper.prescribed_target(0.61, &q0, &v0).unwrap().unwrap();
+    let l = start.linear_momentum + GRAVITY * (mass * dt);
+    assert_eq!(prescribed.time, 0.61);
+    assert!((prescribed.linear_momentum - l).norm() < 1e-12);
+    assert!((prescribed.com - (start.com + l * (dt / mass))).norm() < 1e-12);
+    assert!((prescribed.angular_momentum - start.angular_momentum).norm() < 1e-12);
+
+    let elsewhere = CentroidalTarget {
+        time: 0.61,
+        com: start.com + Vector3::new(0.1, 0.0, -0.05),
+        linear_momentum: Vector3::new(1.0, 0.0, -2.0),
+        angular_momentum: Vector3::new(0.0, 0.2, 0.0),
+    };
+    let step = |stepper: &mut PlanStepper, target: &CentroidalTarget| {
+        let (mut q, mut v) = (q0.clone(), v0.clone());
+        stepper.step(target, &mut q, &mut v).unwrap();
+        (q, v)
+    };
+    // After the query (which linearized at (q0, v0)), and on a fresh stepper.
+    let towards_prescribed = step(&mut stepper, &prescribed);
+    let mut fresh = PlanStepper::new(ik.clone(), plan.clone(), &q0, 0.6).unwrap();
+    assert_eq!(step(&mut fresh, &elsewhere), towards_prescribed);
+
+    // The step to 0.5 s starts in stance, the one to 0.81 s ends in it.
+    for t in [0.5, 0.81, 1.2] {
+        let mut stepper = PlanStepper::new(ik.clone(), plan.clone(), &q0, t - dt).unwrap();
+        assert_eq!(stepper.prescribed_target(t, &q0, &v0).unwrap(), None, "{t}");
+    }
+    let plain = IkSettings {
+        ballistic_flight: false,
+        ..settings
+    };
+    let mut stepper =
+        PlanStepper::new(DiffIk::solo12(plain).unwrap(), plan.clone(), &q0, 0.6).unwrap();
+    assert_eq!(stepper.prescribed_target(0.61, &q0, &v0).unwrap(), None);
+    // Bad input is an error.
+    let mut nan = v0.clone();
+    nan[3] = f64::NAN;
+    let mut stepper = PlanStepper::new(ik, plan, &q0, 0.6).unwrap();
+    assert!(stepper.prescribed_target(0.61, &q0, &nan).is_err());
+    assert!(stepper.prescribed_target(f64::NAN, &q0, &v0).is_err());
 }
