@@ -442,7 +442,9 @@ fn write_figures(
         )
         .write(&out.join("fig4_prediction"))?;
         plots.push((
-            "Fig. 4: network prediction against the optimizer, first 2 s of a jump".into(),
+            "Fig. 4: network prediction against the optimizer, first 2 s of a jump (in flight, the \
+             ballistic continuation the IK follows)"
+                .into(),
             "fig4_prediction.png".into(),
         ));
         joint_figure(

@@ -115,7 +115,9 @@ fn family_table(md: &mut String, summary: &Summary) {
     );
     let _ = writeln!(
         md,
-        "RMS over the steps of the difference between the network's plan and the optimizer's.\n"
+        "RMS over the steps of the difference between the network's plan and the optimizer's. In \
+         flight, where the IK follows the centroidal dynamics, the network's plan is the \
+         ballistic continuation of the state the IK reached, with a zero contact wrench.\n"
     );
     let _ = writeln!(
         md,
