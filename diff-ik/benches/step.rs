@@ -16,6 +16,9 @@ fn bench_step(c: &mut Criterion) {
     let mut ik = DiffIk::solo12(IkSettings::default()).unwrap();
     let q0 = ik.default_posture().to_vec();
     let v0 = vec![0.0; ik.nv()];
+    let mut v1 = v0.clone();
+    v1[6] = 1e-3;
+    let starts = [v0.clone(), v1];
     let mut feet = [Vector3::zeros(); 4];
     ik.foot_positions(&q0, &mut feet).unwrap();
     let com = ik.centroidal_state(&q0, &v0).unwrap().com;
@@ -42,11 +45,15 @@ fn bench_step(c: &mut Criterion) {
             feet: targets,
         };
         let (mut q, mut v) = (q0.clone(), v0.clone());
+        let mut k = 0;
         c.bench_function(name, |b| {
             b.iter(|| {
-                // Restart from the same state (a copy of 37 numbers, negligible).
+                // Restart from one of two states (a copy of 37 numbers, negligible): the solver
+                // keeps the linearization of the state it last linearized, and a step from
+                // the other one computes it afresh, as every step of a plan does.
+                k ^= 1;
                 q.copy_from_slice(&q0);
-                v.copy_from_slice(&v0);
+                v.copy_from_slice(&starts[k]);
                 black_box(ik.step(black_box(&step), &mut q, &mut v).unwrap())
             });
         });
@@ -76,10 +83,12 @@ fn bench_step(c: &mut Criterion) {
         ..centroidal
     };
     let (mut q, mut v) = (q0.clone(), v0.clone());
+    let mut k = 0;
     c.bench_function("plan_stepper_step_swing", |b| {
         b.iter(|| {
+            k ^= 1;
             q.copy_from_slice(&q0);
-            v.copy_from_slice(&v0);
+            v.copy_from_slice(&starts[k]);
             black_box(stepper.step(black_box(&target), &mut q, &mut v).unwrap())
         });
     });
