@@ -3,15 +3,15 @@
 //! contact, the setting changes nothing.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use centroidal_dynamics::{CentroidalTarget, GRAVITY, KinematicsStep};
+use centroidal_dynamics::{CentroidalTarget, ContactPlan, GRAVITY, KinematicsStep};
 use diff_ik::{DiffIk, IkSettings, PlanStepper};
 
 use crate::common;
 use nalgebra::Vector3;
 
-/// One step at `t → t + dt` from a rising robot towards a target that is nowhere near the
-/// dynamics; returns the momenta the step starts from and achieves.
-fn step_at(t: f64, ballistic: bool) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, f64) {
+/// Solo12's IK (with or without ballistic flight), its standing pose, rising at 0.6 m/s and
+/// pitching at `pitch_rate` (base frame), and a jump plan with its flight from 0.5 s to 0.8 s.
+fn rising_robot(ballistic: bool, pitch_rate: f64) -> (DiffIk, Vec<f64>, Vec<f64>, ContactPlan) {
     let settings = IkSettings {
         ballistic_flight: ballistic,
         ..IkSettings::momentum_first(0.0, 0.05)
@@ -20,7 +20,15 @@ fn step_at(t: f64, ballistic: bool) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>
     let q0 = ik.default_posture().to_vec();
     let mut v0 = vec![0.0; ik.nv()];
     v0[2] = 0.6;
+    v0[4] = pitch_rate;
     let plan = common::jump_plan(&mut ik, &q0, 0.5, 0.8, 2.0);
+    (ik, q0, v0, plan)
+}
+
+/// One step at `t → t + dt` from a rising robot towards a target that is nowhere near the
+/// dynamics; returns the momenta the step starts from and achieves.
+fn step_at(t: f64, ballistic: bool) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, f64) {
+    let (mut ik, q0, v0, plan) = rising_robot(ballistic, 0.0);
     let start = ik.centroidal_state(&q0, &v0).unwrap();
     let mass = ik.model().total_mass();
     let mut stepper = PlanStepper::new(ik.clone(), plan, &q0, t).unwrap();
@@ -69,16 +77,8 @@ fn a_stepper_prescribes_the_ballistic_target_exactly_in_flight() {
     // Flight from 0.5 s to 0.8 s. The prescribed target is the ballistic continuation of the
     // state the step starts at, and stepping towards it or towards anything else gives the same
     // motion, bit for bit; in stance, or without the setting, nothing is prescribed.
-    let settings = IkSettings {
-        ballistic_flight: true,
-        ..IkSettings::momentum_first(0.0, 0.05)
-    };
-    let mut ik = DiffIk::solo12(settings).unwrap();
-    let q0 = ik.default_posture().to_vec();
-    let mut v0 = vec![0.0; ik.nv()];
-    v0[2] = 0.6;
-    v0[4] = 0.3;
-    let plan = common::jump_plan(&mut ik, &q0, 0.5, 0.8, 2.0);
+    let (mut ik, q0, v0, plan) = rising_robot(true, 0.3);
+    let settings = *ik.settings();
     let (dt, mass) = (0.01, ik.model().total_mass());
     let start = ik.centroidal_state(&q0, &v0).unwrap();
     let mut stepper = PlanStepper::new(ik.clone(), plan.clone(), &q0, 0.6).unwrap();
