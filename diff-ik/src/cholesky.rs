@@ -1,5 +1,15 @@
 //! In-place dense Cholesky factorization `H = L Lᵀ` of a small symmetric positive-definite
-//! matrix stored row-major in a preallocated slice, and the matching solve. No allocation.
+//! matrix stored by rows in a preallocated slice, and the matching solve. No allocation.
+//!
+//! Rows have the stride [`stride`]`(n)` (`H_ij` at `i·stride + j`), a multiple of every SIMD
+//! width, so that a row's lower part can be assembled in whole vectors from its start
+//! (`crate::momentum_block`); the entries past the diagonal are scratch, never read.
+
+/// Row stride of an `n×n` matrix: `n` rounded up to a multiple of 8 (every SIMD width of
+/// `f64`, in lanes, divides it).
+pub(crate) fn stride(n: usize) -> usize {
+    n.div_ceil(8) * 8
+}
 
 /// `Σ_k u_k v_k` over the shorter of the two, in order.
 #[inline(always)]
@@ -7,20 +17,21 @@ fn dot(u: &[f64], v: &[f64]) -> f64 {
     u.iter().zip(v).fold(0.0, |s, (a, b)| s + a * b)
 }
 
-/// Factors the `n×n` row-major `a` in place (lower triangle read and overwritten with `L`).
+/// Factors the `n×n` matrix `a` (rows of stride `ld ≥ n`) in place (lower triangle read and
+/// overwritten with `L`), and writes the reciprocals `1/L_jj` into `inv_diag` for [`solve`].
 /// Returns `false` if a pivot is not positive and finite (the matrix is not numerically SPD),
-/// or if `a` holds fewer than `n²` entries.
+/// or if `ld < n`, `a` holds fewer than `n·ld` entries or `inv_diag` fewer than `n`.
 ///
 /// Column by column (the Cholesky–Crout order): `L_jj = √(a_jj − Σ_{k<j} L_jk²)`, then
 /// `L_ij = (a_ij − Σ_{k<j} L_ik L_jk) / L_jj` for `i > j`. Rows are borrowed as slices so that
 /// the inner sums run without index checks.
-pub(crate) fn factor(a: &mut [f64], n: usize) -> bool {
-    if a.len() < n * n {
+pub(crate) fn factor(a: &mut [f64], n: usize, ld: usize, inv_diag: &mut [f64]) -> bool {
+    if ld < n || a.len() < n * ld || inv_diag.len() < n {
         return false;
     }
-    for j in 0..n {
-        let (_, rest) = a.split_at_mut(j * n);
-        let (row_j, below) = rest.split_at_mut(n);
+    for (j, inv_j) in inv_diag.iter_mut().enumerate().take(n) {
+        let (_, rest) = a.split_at_mut(j * ld);
+        let (row_j, below) = rest.split_at_mut(ld);
         let (lj, tail_j) = row_j.split_at_mut(j);
         let d = tail_j[0] - dot(lj, lj);
         if !(d > 0.0 && d.is_finite()) {
@@ -29,7 +40,8 @@ pub(crate) fn factor(a: &mut [f64], n: usize) -> bool {
         let d = d.sqrt();
         tail_j[0] = d;
         let inv = 1.0 / d;
-        for row_i in below.chunks_exact_mut(n).take(n - j - 1) {
+        *inv_j = inv;
+        for row_i in below.chunks_exact_mut(ld).take(n - j - 1) {
             let (li, tail_i) = row_i.split_at_mut(j);
             tail_i[0] = (tail_i[0] - dot(li, lj)) * inv;
         }
@@ -37,25 +49,28 @@ pub(crate) fn factor(a: &mut [f64], n: usize) -> bool {
     true
 }
 
-/// Solves `L Lᵀ x = b` in place (`b` becomes `x`) with the factor written by [`factor`].
+/// Solves `L Lᵀ x = b` in place (`b` becomes `x`) with the factor and the reciprocals of its
+/// diagonal written by [`factor`].
 ///
 /// Both substitutions go column by column: once `y_j = b_j / L_jj` is known, it is removed
 /// from every later entry (`b_i −= L_ij y_j`, `i > j`), and once `x_j = y_j / L_jj` is, from
 /// every earlier one (`y_i −= L_ji x_j`, `i < j`). Each unknown then waits on one update
 /// after the previous one, a chain of dependent operations about `2n` long; the
-/// substitutions are bound by that latency, not by arithmetic. (A backward substitution by
-/// rows, which subtracts the newest unknown first, chains all `n²/2` of its operations.)
-pub(crate) fn solve(l: &[f64], n: usize, b: &mut [f64]) {
+/// substitutions are bound by that latency, not by arithmetic, and each unknown multiplies by
+/// the reciprocal `1/L_jj` rather than divides, a division taking several times a
+/// multiplication's latency. (A backward substitution by rows, which subtracts the newest
+/// unknown first, chains all `n²/2` of its operations.)
+pub(crate) fn solve(l: &[f64], n: usize, ld: usize, inv_diag: &[f64], b: &mut [f64]) {
     for j in 0..n {
-        let y = b[j] / l[j * n + j];
+        let y = b[j] * inv_diag[j];
         b[j] = y;
         for (i, bi) in b.iter_mut().enumerate().take(n).skip(j + 1) {
-            *bi -= l[i * n + j] * y;
+            *bi -= l[i * ld + j] * y;
         }
     }
     for j in (0..n).rev() {
-        let row = &l[j * n..j * n + j + 1];
-        let x = b[j] / row[j];
+        let row = &l[j * ld..j * ld + j];
+        let x = b[j] * inv_diag[j];
         b[j] = x;
         for (bi, &lji) in b.iter_mut().zip(&row[..j]) {
             *bi -= lji * x;
@@ -81,13 +96,21 @@ mod tests {
         let mut b: Vec<f64> = (0..n)
             .map(|i| (0..n).map(|j| m[i * n + j] * x[j]).sum())
             .collect();
-        let mut l = m.clone();
-        assert!(factor(&mut l, n));
-        solve(&l, n, &mut b);
+        // Padded rows; the entries past the diagonal are not read.
+        let ld = stride(n);
+        let mut l = vec![f64::NAN; n * ld];
+        for i in 0..n {
+            l[i * ld..i * ld + i + 1].copy_from_slice(&m[i * n..i * n + i + 1]);
+        }
+        let mut inv = vec![0.0; n];
+        assert!(factor(&mut l, n, ld, &mut inv));
+        solve(&l, n, ld, &inv, &mut b);
         for i in 0..n {
             assert!((b[i] - x[i]).abs() < 1e-12);
         }
         let mut bad = vec![1.0, 2.0, 2.0, 1.0];
-        assert!(!factor(&mut bad, 2));
+        assert!(!factor(&mut bad, 2, 2, &mut inv));
+        assert!(!factor(&mut m.clone(), n, n, &mut [0.0; 2]));
+        assert!(!factor(&mut m.clone(), n, n - 1, &mut inv));
     }
 }

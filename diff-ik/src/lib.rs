@@ -93,6 +93,7 @@
 
 mod cholesky;
 mod error;
+mod momentum_block;
 pub mod plan;
 mod settings;
 pub mod solver;

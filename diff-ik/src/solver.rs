@@ -19,6 +19,7 @@ use solo12_model::{
 
 use crate::cholesky;
 use crate::error::IkError;
+use crate::momentum_block::MomentumBlock;
 use crate::settings::IkSettings;
 
 /// The target of one foot at the instant `t_{i+1}` a step advances to (world axes).
@@ -163,8 +164,16 @@ pub struct DiffIk {
     linearized: bool,
     linearized_q: Vec<f64>,
     linearized_v: Vec<f64>,
+    /// The SIMD instruction set of the dense kernels, detected once.
+    arch: pulp::Arch,
+    /// `A_g` by rows (6 × nv, stride `cholesky::stride(nv)`, zero padding).
+    ag_rows: Vec<f64>,
+    /// The normal equations' matrix without the damping and with it (by rows of stride
+    /// `cholesky::stride(nv)`, lower triangle used).
     h0: Vec<f64>,
     h: Vec<f64>,
+    /// `1/L_jj` of the factor of `h`.
+    inv_diag: Vec<f64>,
     g: Vec<f64>,
     sol: Vec<f64>,
     v_dt: Vec<f64>,
@@ -298,8 +307,11 @@ impl DiffIk {
             linearized: false,
             linearized_q: vec![0.0; nq],
             linearized_v: vec![0.0; nv],
-            h0: vec![0.0; nv * nv],
-            h: vec![0.0; nv * nv],
+            arch: pulp::Arch::new(),
+            ag_rows: vec![0.0; 6 * cholesky::stride(nv)],
+            h0: vec![0.0; nv * cholesky::stride(nv)],
+            h: vec![0.0; nv * cholesky::stride(nv)],
+            inv_diag: vec![0.0; nv],
             g: vec![0.0; nv],
             sol: vec![0.0; nv],
             v_dt: vec![0.0; nv],
@@ -596,7 +608,7 @@ impl DiffIk {
     fn accumulate_foot(
         h: &mut [f64],
         g: &mut [f64],
-        n: usize,
+        ld: usize,
         jac: &[f64],
         cols: &[usize],
         w: f64,
@@ -609,7 +621,7 @@ impl DiffIk {
                 continue;
             }
             g[a] += wa[0] * des.x + wa[1] * des.y + wa[2] * des.z;
-            let row = &mut h[a * n..a * n + a + 1];
+            let row = &mut h[a * ld..a * ld + a + 1];
             for &b in &cols[..=ia] {
                 let jb = &jac[3 * b..3 * b + 3];
                 row[b] += wa[0] * jb[0] + wa[1] * jb[1] + wa[2] * jb[2];
@@ -671,38 +683,25 @@ impl DiffIk {
         clamped |= clamp_norm(&mut fb_rot, s.max_orientation_rate);
         let w_des = targets.base_angular_velocity + fb_rot;
 
-        // Assemble the normal equations (lower triangle).
-        self.h0.fill(0.0);
-        self.g.fill(0.0);
-        // Centroidal rows: H[a][b] += Σ_r w_r A[r][a] A[r][b], over contiguous 6-row columns.
-        let wr = [
-            s.w_linear_momentum,
-            s.w_linear_momentum,
-            s.w_linear_momentum,
-            s.w_angular_momentum,
-            s.w_angular_momentum,
-            s.w_angular_momentum,
-        ];
-        let hd = [l_des.x, l_des.y, l_des.z, k_des.x, k_des.y, k_des.z];
-        let ag = self.ag.as_slice();
-        for a in 0..n {
-            let ca = &ag[6 * a..6 * a + 6];
-            let mut wa = [0.0; 6];
-            for r in 0..6 {
-                wa[r] = wr[r] * ca[r];
-            }
-            self.g[a] += (0..6).map(|r| wa[r] * hd[r]).sum::<f64>();
-            let row = &mut self.h0[a * n..a * n + a + 1];
-            for (b, hab) in row.iter_mut().enumerate() {
-                let cb = &ag[6 * b..6 * b + 6];
-                *hab += wa[0] * cb[0]
-                    + wa[1] * cb[1]
-                    + wa[2] * cb[2]
-                    + wa[3] * cb[3]
-                    + wa[4] * cb[4]
-                    + wa[5] * cb[5];
+        // Assemble the normal equations: H by rows of stride ld, lower triangle.
+        let ld = cholesky::stride(n);
+        for (b, col) in self.ag.column_iter().enumerate() {
+            for (r, &a) in col.iter().enumerate() {
+                self.ag_rows[r * ld + b] = a;
             }
         }
+        let (wl, wk) = (s.w_linear_momentum, s.w_angular_momentum);
+        // The first term: it writes the lower triangle of H and all of g.
+        MomentumBlock {
+            h: &mut self.h0,
+            g: &mut self.g,
+            a_rows: &self.ag_rows,
+            w: [wl, wl, wl, wk, wk, wk],
+            desired: [l_des.x, l_des.y, l_des.z, k_des.x, k_des.y, k_des.z],
+            n,
+            ld,
+        }
+        .add(self.arch);
         let mut max_foot_error = 0.0_f64;
         for (k, foot) in targets.feet.iter().enumerate() {
             // ẋ_des = v_ref + K_foot (p_ref − dt v_ref − p_f(q)), bounded in norm.
@@ -718,7 +717,7 @@ impl DiffIk {
             Self::accumulate_foot(
                 &mut self.h0,
                 &mut self.g,
-                n,
+                ld,
                 self.foot_jac[k].as_slice(),
                 &self.foot_support[k],
                 w,
@@ -728,12 +727,12 @@ impl DiffIk {
         // J_R = [0 R 0]: J_Rᵀ J_R = I on the base angular block, J_Rᵀ ω = Rᵀ ω.
         let w_body = self.rotation.transpose() * w_des;
         for i in 0..3 {
-            self.h0[(3 + i) * n + 3 + i] += s.w_orientation;
+            self.h0[(3 + i) * ld + 3 + i] += s.w_orientation;
             self.g[3 + i] += s.w_orientation * w_body[i];
         }
         // Posture: q̇_j = K_q (q_default − q) on each joint.
         for &(iq, iv) in &self.joint_columns {
-            self.h0[iv * n + iv] += s.w_posture;
+            self.h0[iv * ld + iv] += s.w_posture;
             self.g[iv] += s.w_posture * s.k_posture * (self.posture[iq] - q[iq]);
         }
 
@@ -742,12 +741,12 @@ impl DiffIk {
         loop {
             self.h.copy_from_slice(&self.h0);
             for i in 0..n {
-                self.h[i * n + i] += lambda;
+                self.h[i * ld + i] += lambda;
             }
             self.sol.copy_from_slice(&self.g);
-            let ok = cholesky::factor(&mut self.h, n);
+            let ok = cholesky::factor(&mut self.h, n, ld, &mut self.inv_diag);
             if ok {
-                cholesky::solve(&self.h, n, &mut self.sol);
+                cholesky::solve(&self.h, n, ld, &self.inv_diag, &mut self.sol);
             }
             if ok && self.within_bounds(&self.sol) {
                 break;
