@@ -432,7 +432,11 @@ impl KinematicsStep for PlanStepper {
                 index: 0,
             });
         }
-        if self.ik.settings().ballistic_flight && self.feet.in_flight(time, dt) {
+        // The foot references kept from the last step's end, at `time − dt`, answer at once
+        // for a foot in contact there.
+        let shared = (time - dt - self.references_at).abs() <= SAME_INSTANT;
+        let grounded = shared && self.references.iter().any(|r| matches!(r, Some((_, true))));
+        if self.ik.settings().ballistic_flight && !grounded && self.feet.in_flight(time, dt) {
             self.ik.ballistic_target(q, v, time).map(Some)
         } else {
             Ok(None)
