@@ -168,10 +168,11 @@ pub struct DiffIk {
     arch: pulp::Arch,
     /// `A_g` by rows (6 × nv, stride `cholesky::stride(nv)`, zero padding).
     ag_rows: Vec<f64>,
-    /// The normal equations' matrix without the damping and with it (by rows of stride
-    /// `cholesky::stride(nv)`, lower triangle used).
-    h0: Vec<f64>,
+    /// The normal equations' matrix with the damping, then its Cholesky factor (by rows of
+    /// stride `cholesky::stride(nv)`, lower triangle used).
     h: Vec<f64>,
+    /// Per foot, the desired velocity and the weight of its task.
+    foot_tasks: Vec<(Vector3<f64>, f64)>,
     /// `1/L_jj` of the factor of `h`.
     inv_diag: Vec<f64>,
     g: Vec<f64>,
@@ -309,8 +310,8 @@ impl DiffIk {
             linearized_v: vec![0.0; nv],
             arch: pulp::Arch::new(),
             ag_rows: vec![0.0; 6 * cholesky::stride(nv)],
-            h0: vec![0.0; nv * cholesky::stride(nv)],
             h: vec![0.0; nv * cholesky::stride(nv)],
+            foot_tasks: vec![(Vector3::zeros(), 0.0); feet.len()],
             inv_diag: vec![0.0; nv],
             g: vec![0.0; nv],
             sol: vec![0.0; nv],
@@ -602,6 +603,54 @@ impl DiffIk {
         }
     }
 
+    /// Writes the normal equations without the damping, `H = Σ_i w_i J_iᵀ J_i` and
+    /// `g = Σ_i w_i J_iᵀ ẋ_i`, into `h` (by rows of stride `cholesky::stride(nv)`, lower
+    /// triangle) and `g`, from the linearization and the desired task velocities: the momentum
+    /// `desired_momentum`, the base angular velocity `w_body` (base frame), the feet's
+    /// `foot_tasks`, the posture's at `q`.
+    fn assemble(&mut self, desired_momentum: &[f64; 6], w_body: &Vector3<f64>, q: &[f64]) {
+        let s = &self.settings;
+        let n = self.nv;
+        let ld = cholesky::stride(n);
+        for (b, col) in self.ag.column_iter().enumerate() {
+            for (r, &a) in col.iter().enumerate() {
+                self.ag_rows[r * ld + b] = a;
+            }
+        }
+        let (wl, wk) = (s.w_linear_momentum, s.w_angular_momentum);
+        // The first term: it writes the lower triangle of H and all of g.
+        MomentumBlock {
+            h: &mut self.h,
+            g: &mut self.g,
+            a_rows: &self.ag_rows,
+            w: [wl, wl, wl, wk, wk, wk],
+            desired: *desired_momentum,
+            n,
+            ld,
+        }
+        .add(self.arch);
+        for (k, (des, w)) in self.foot_tasks.iter().enumerate() {
+            Self::accumulate_foot(
+                &mut self.h,
+                &mut self.g,
+                ld,
+                self.foot_jac[k].as_slice(),
+                &self.foot_support[k],
+                *w,
+                des,
+            );
+        }
+        for i in 0..3 {
+            self.h[(3 + i) * ld + 3 + i] += s.w_orientation;
+            self.g[3 + i] += s.w_orientation * w_body[i];
+        }
+        // Posture: q̇_j = K_q (q_default − q) on each joint.
+        for &(iq, iv) in &self.joint_columns {
+            self.h[iv * ld + iv] += s.w_posture;
+            self.g[iv] += s.w_posture * s.k_posture * (self.posture[iq] - q[iq]);
+        }
+    }
+
     /// Adds one foot's task, `w J_fᵀ J_f` (lower triangle) and `w J_fᵀ ẋ_des`, over the columns
     /// `cols` that move it: `jac` is its 3×nv Jacobian column-major, so each column's three
     /// rows are adjacent and every entry of `H` is updated once.
@@ -683,25 +732,6 @@ impl DiffIk {
         clamped |= clamp_norm(&mut fb_rot, s.max_orientation_rate);
         let w_des = targets.base_angular_velocity + fb_rot;
 
-        // Assemble the normal equations: H by rows of stride ld, lower triangle.
-        let ld = cholesky::stride(n);
-        for (b, col) in self.ag.column_iter().enumerate() {
-            for (r, &a) in col.iter().enumerate() {
-                self.ag_rows[r * ld + b] = a;
-            }
-        }
-        let (wl, wk) = (s.w_linear_momentum, s.w_angular_momentum);
-        // The first term: it writes the lower triangle of H and all of g.
-        MomentumBlock {
-            h: &mut self.h0,
-            g: &mut self.g,
-            a_rows: &self.ag_rows,
-            w: [wl, wl, wl, wk, wk, wk],
-            desired: [l_des.x, l_des.y, l_des.z, k_des.x, k_des.y, k_des.z],
-            n,
-            ld,
-        }
-        .add(self.arch);
         let mut max_foot_error = 0.0_f64;
         for (k, foot) in targets.feet.iter().enumerate() {
             // ẋ_des = v_ref + K_foot (p_ref − dt v_ref − p_f(q)), bounded in norm.
@@ -714,32 +744,18 @@ impl DiffIk {
             } else {
                 s.w_swing
             };
-            Self::accumulate_foot(
-                &mut self.h0,
-                &mut self.g,
-                ld,
-                self.foot_jac[k].as_slice(),
-                &self.foot_support[k],
-                w,
-                &des,
-            );
+            self.foot_tasks[k] = (des, w);
         }
         // J_R = [0 R 0]: J_Rᵀ J_R = I on the base angular block, J_Rᵀ ω = Rᵀ ω.
         let w_body = self.rotation.transpose() * w_des;
-        for i in 0..3 {
-            self.h0[(3 + i) * ld + 3 + i] += s.w_orientation;
-            self.g[3 + i] += s.w_orientation * w_body[i];
-        }
-        // Posture: q̇_j = K_q (q_default − q) on each joint.
-        for &(iq, iv) in &self.joint_columns {
-            self.h0[iv * ld + iv] += s.w_posture;
-            self.g[iv] += s.w_posture * s.k_posture * (self.posture[iq] - q[iq]);
-        }
+        let desired_momentum = [l_des.x, l_des.y, l_des.z, k_des.x, k_des.y, k_des.z];
 
-        // Damped solve, damping grown until the velocity is within bounds.
+        // Damped solve, damping grown until the velocity is within bounds. The factorization
+        // overwrites H, so a retry assembles it again (rarer than a copy per step is dear).
+        let ld = cholesky::stride(n);
         let mut lambda = s.damping;
         loop {
-            self.h.copy_from_slice(&self.h0);
+            self.assemble(&desired_momentum, &w_body, q);
             for i in 0..n {
                 self.h[i * ld + i] += lambda;
             }
