@@ -9,12 +9,24 @@
 //! bias. This order is the same in both layouts and whatever the block size, so the two
 //! kernels give the same bits.
 //!
-//! * Row-major (`W` as stored, PyTorch's `(out, in)`): [`DenseF32`], [`DenseF64`].
+//! A layer whose outputs fill passes of eight vectors exactly (`out` a multiple of `8·L`: the
+//! paper's 128-wide layers in `f32` on AVX2) runs in the column form instead: per pass, eight
+//! vector accumulators of outputs, and for each input `x_i` in order one broadcast and eight
+//! FMAs with the pass's column of weights. There is no horizontal reduction, which in the row
+//! form cost more than the products for a 32-input layer, and every output is the in-order
+//! sum of its products in one lane, then the bias. The planner's per-step network
+//! (features and MLP, `planner_step_features_and_mlp`) measured 2.19 µs before this form and
+//! 1.92–1.97 µs with it, in one sitting.
+//!
+//! * Row-major (`W` as stored, PyTorch's `(out, in)`): [`DenseF32`], [`DenseF64`]. A layer in
+//!   the column form gathers each column from the rows, for the packed kernel's bits.
 //! * Packed ([`pack`]): per block of `R` rows, the panel `[v₀(row j) … v₀(row j+R−1),
 //!   v₁(row j) …]` of their vectors interleaved, then their tails, each part starting on a
 //!   64-byte line. A block streams from one address range, and with a 64-byte-aligned start
 //!   no vector load straddles two cache lines: the kernel is bound by how fast the weights
 //!   (253 KB for the paper's first layer) arrive from L2, and this layout makes that faster.
+//!   In the column form, per pass, the columns one after the other (`8·L` weights each), from
+//!   a line boundary.
 
 use std::mem::size_of;
 
@@ -67,9 +79,26 @@ impl Packing {
     }
 }
 
+/// Outputs per pass of the column form: eight vectors.
+const COLUMN_VECTORS: usize = 8;
+
+/// The widest vector, in lanes, the column form runs on (AVX-512's sixteen `f32`).
+const MAX_LANES: usize = 16;
+
+/// Whether an `out`-output layer runs in the column form on vectors of `lanes` lanes: when
+/// its outputs fill passes of [`COLUMN_VECTORS`] vectors exactly.
+fn by_columns(out: usize, lanes: usize) -> bool {
+    let pass = COLUMN_VECTORS * lanes.max(1);
+    lanes > 1 && lanes <= MAX_LANES && out >= pass && out.is_multiple_of(pass)
+}
+
 /// Length of the packed form of an `out × n` layer for vectors of `lanes` lanes of `T`.
 pub(crate) fn packed_len<T>(out: usize, n: usize, lanes: usize) -> usize {
     let p = Packing::new::<T>(n, lanes);
+    if by_columns(out, lanes) {
+        let pass = COLUMN_VECTORS * lanes;
+        return (out / pass) * p.padded(n * pass);
+    }
     blocks(out).map(|r| p.block_len(r)).sum()
 }
 
@@ -77,6 +106,19 @@ pub(crate) fn packed_len<T>(out: usize, n: usize, lanes: usize) -> usize {
 /// [`packed_len`] long; padding is zeroed).
 pub(crate) fn pack<T: Copy + Default>(w: &[T], out: usize, n: usize, lanes: usize, dst: &mut [T]) {
     let p = Packing::new::<T>(n, lanes);
+    if by_columns(out, lanes) {
+        let pass = COLUMN_VECTORS * lanes;
+        let len = p.padded(n * pass);
+        for (k, panel) in dst.chunks_exact_mut(len).take(out / pass).enumerate() {
+            panel.fill(T::default());
+            for (i, column) in panel.chunks_exact_mut(pass).take(n).enumerate() {
+                for (o, c) in column.iter_mut().enumerate() {
+                    *c = w[(k * pass + o) * n + i];
+                }
+            }
+        }
+        return;
+    }
     let (l, m) = (p.lanes, p.m);
     let mut at = 0;
     let mut j = 0;
@@ -102,7 +144,27 @@ pub(crate) fn pack<T: Copy + Default>(w: &[T], out: usize, n: usize, lanes: usiz
 }
 
 macro_rules! dense_kernels {
-    ($t:ty, $rowmajor:ident, $packed:ident, $lanes:ident, $rows:ident, $prows:ident, $vec:ident, $splat:ident, $fma:ident, $as_simd:ident, $reduce:ident) => {
+    ($t:ty, $rowmajor:ident, $packed:ident, $lanes:ident, $rows:ident, $prows:ident, $cols:ident, $vec:ident, $splat:ident, $fma:ident, $add:ident, $as_simd:ident, $as_mut_simd:ident, $reduce:ident) => {
+        /// Column form on one pass of [`COLUMN_VECTORS`] vectors of outputs: `panel` holds,
+        /// input by input, the pass's column of weights; every output is the in-order sum
+        /// `Σ_i w_i x_i` in one vector lane, then the bias.
+        #[inline(always)]
+        fn $cols<S: Simd>(simd: S, panel: &[$t], x: &[$t], b: &[$t], y: &mut [$t]) {
+            let (pv, _) = S::$as_simd(panel);
+            let mut acc = [simd.$splat(0.0); COLUMN_VECTORS];
+            for (c, &xi) in pv.chunks_exact(COLUMN_VECTORS).zip(x) {
+                let v = simd.$splat(xi);
+                for (a, &u) in acc.iter_mut().zip(c) {
+                    *a = simd.$fma(u, v, *a);
+                }
+            }
+            let (bv, _) = S::$as_simd(b);
+            let (yv, _) = S::$as_mut_simd(y);
+            for ((yk, a), &bk) in yv.iter_mut().zip(acc).zip(bv) {
+                *yk = simd.$add(a, bk);
+            }
+        }
+
         /// Row-major kernel on `R` rows: `w` holds exactly `R` rows of `x.len()` entries.
         #[inline(always)]
         fn $rows<S: Simd, const R: usize>(simd: S, w: &[$t], b: &[$t], x: &[$t], y: &mut [$t]) {
@@ -170,6 +232,34 @@ macro_rules! dense_kernels {
             #[inline(always)]
             fn with_simd<S: Simd>(self, simd: S) {
                 let n = self.x.len();
+                let lanes = size_of::<S::$vec>() / size_of::<$t>();
+                if by_columns(self.y.len(), lanes) {
+                    // The packed kernel's operations in its order, on each column of a pass
+                    // gathered from the rows.
+                    let pass = COLUMN_VECTORS * lanes;
+                    let mut column = [0.0; COLUMN_VECTORS * MAX_LANES];
+                    let column = &mut column[..pass];
+                    for k in 0..self.y.len() / pass {
+                        let mut acc = [simd.$splat(0.0); COLUMN_VECTORS];
+                        for (i, &xi) in self.x.iter().enumerate() {
+                            for (o, c) in column.iter_mut().enumerate() {
+                                *c = self.w[(k * pass + o) * n + i];
+                            }
+                            let (cv, _) = S::$as_simd(column);
+                            let v = simd.$splat(xi);
+                            for (a, &u) in acc.iter_mut().zip(cv) {
+                                *a = simd.$fma(u, v, *a);
+                            }
+                        }
+                        let range = k * pass..(k + 1) * pass;
+                        let (bv, _) = S::$as_simd(&self.b[range.clone()]);
+                        let (yv, _) = S::$as_mut_simd(&mut self.y[range]);
+                        for ((yk, a), &bk) in yv.iter_mut().zip(acc).zip(bv) {
+                            *yk = simd.$add(a, bk);
+                        }
+                    }
+                    return;
+                }
                 let mut j = 0;
                 for r in blocks(self.y.len()) {
                     let (w, b) = (&self.w[j * n..(j + r) * n], &self.b[j..j + r]);
@@ -203,6 +293,26 @@ macro_rules! dense_kernels {
                     return false;
                 }
                 let p = Packing::new::<$t>(self.x.len(), self.lanes);
+                if by_columns(self.y.len(), self.lanes) {
+                    let pass = COLUMN_VECTORS * self.lanes;
+                    let len = p.padded(self.x.len() * pass);
+                    for (k, panel) in self
+                        .w
+                        .chunks_exact(len)
+                        .take(self.y.len() / pass)
+                        .enumerate()
+                    {
+                        let range = k * pass..(k + 1) * pass;
+                        $cols(
+                            simd,
+                            panel,
+                            self.x,
+                            &self.b[range.clone()],
+                            &mut self.y[range],
+                        );
+                    }
+                    return true;
+                }
                 let (mut at, mut j) = (0, 0);
                 for r in blocks(self.y.len()) {
                     let (panel_len, tail_len) = p.parts(r);
@@ -242,10 +352,13 @@ dense_kernels!(
     LanesF32,
     rows_f32,
     packed_rows_f32,
+    columns_f32,
     f32s,
     splat_f32s,
     mul_add_e_f32s,
+    add_f32s,
     as_simd_f32s,
+    as_mut_simd_f32s,
     reduce_sum_f32s
 );
 dense_kernels!(
@@ -255,9 +368,12 @@ dense_kernels!(
     LanesF64,
     rows_f64,
     packed_rows_f64,
+    columns_f64,
     f64s,
     splat_f64s,
     mul_add_e_f64s,
+    add_f64s,
     as_simd_f64s,
+    as_mut_simd_f64s,
     reduce_sum_f64s
 );

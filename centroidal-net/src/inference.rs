@@ -1,8 +1,8 @@
 //! Single-sample inference: the reusable workspace and [`Mlp::forward_one`].
 //!
 //! The workspace holds, besides two activation buffers, the network's weights in the packed
-//! layout of the dense kernel (see `dense`): 8-row panels, 64-byte aligned, for the SIMD
-//! width of the CPU. Like the packing buffers of a GEMM, but kept between calls: it is
+//! layout of the dense kernel (see `dense`): 8-row or column panels, 64-byte aligned, for the
+//! SIMD width of the CPU. Like the packing buffers of a GEMM, but kept between calls: it is
 //! rebuilt (without allocating) only when the network's parameter version differs from the
 //! one packed, i.e. after [`Mlp::params_mut`], or when the workspace is used with another
 //! network of the same shape. The results are the same bits as the row-major kernel

@@ -28,10 +28,11 @@
 //! (`faer::linalg::matmul::matmul(…, Par::Seq)`, single-threaded for determinism) on free
 //! transposed views of weights stored in PyTorch's `(out, in)` row-major layout. Single-sample
 //! inference is a hand-written SIMD kernel instead (eight weight rows per pass over the input,
-//! runtime-dispatched AVX2/FMA through `pulp`, faer's own SIMD layer), measured faster than
+//! or for the 128-wide layers eight vectors of outputs per pass, runtime-dispatched AVX2/FMA
+//! through `pulp`, faer's own SIMD layer), measured faster than
 //! faer's GEMV at batch 1 (see the README's table). It is bound by how fast the weights
-//! arrive from L2, so the [`Workspace`] keeps them packed for it (8-row panels, cache-line
-//! aligned), repacking when the parameters change; the row-major form of the same kernel,
+//! arrive from L2, so the [`Workspace`] keeps them packed for it (8-row panels or column
+//! panels, cache-line aligned), repacking when the parameters change; the row-major form of the same kernel,
 //! with the same results bit for bit, is [`Scalar::dense`]. The network runs in `f32`: it
 //! halves the memory the first layer streams per inference (253 KB instead of 506 KB) and
 //! doubles the SIMD width; the f64 path measured about twice as slow. Everything is generic

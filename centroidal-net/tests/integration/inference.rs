@@ -1,7 +1,8 @@
-//! Single-sample inference runs on weights the workspace keeps packed (8-row panels, aligned
-//! for the SIMD width). It gives the same bits as the row-major kernel `Scalar::dense`
-//! applied layer by layer, for shapes that exercise every block size (8, 4, 1 rows) and
-//! every vector tail; and it stays right when the parameters change under a workspace (the
+//! Single-sample inference runs on weights the workspace keeps packed (8-row panels, or
+//! column panels for layers of a multiple of eight vectors of outputs, aligned for the SIMD
+//! width). It gives the same bits as the row-major kernel `Scalar::dense` applied layer by
+//! layer, for shapes that exercise every block size (8, 4, 1 rows), the column form (the
+//! 128- and 64-wide layers) and every vector tail; and it stays right when the parameters change under a workspace (the
 //! workspace repacks), in cloned workspaces, and with a workspace of another network.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test/bench code
 
