@@ -88,8 +88,8 @@ const MAX_LANES: usize = 16;
 /// Whether an `out`-output layer runs in the column form on vectors of `lanes` lanes: when
 /// its outputs fill passes of [`COLUMN_VECTORS`] vectors exactly.
 fn by_columns(out: usize, lanes: usize) -> bool {
-    let pass = COLUMN_VECTORS * lanes.max(1);
-    lanes > 1 && lanes <= MAX_LANES && out >= pass && out.is_multiple_of(pass)
+    let pass = COLUMN_VECTORS * lanes;
+    (2..=MAX_LANES).contains(&lanes) && out >= pass && out.is_multiple_of(pass)
 }
 
 /// Length of the packed form of an `out × n` layer for vectors of `lanes` lanes of `T`.
@@ -144,7 +144,7 @@ pub(crate) fn pack<T: Copy + Default>(w: &[T], out: usize, n: usize, lanes: usiz
 }
 
 macro_rules! dense_kernels {
-    ($t:ty, $rowmajor:ident, $packed:ident, $lanes:ident, $rows:ident, $prows:ident, $cols:ident, $vec:ident, $splat:ident, $fma:ident, $add:ident, $as_simd:ident, $as_mut_simd:ident, $reduce:ident) => {
+    ($t:ty, $rowmajor:ident, $packed:ident, $lanes:ident, $rows:ident, $prows:ident, $cols:ident, $col_step:ident, $col_store:ident, $vec:ident, $splat:ident, $fma:ident, $add:ident, $as_simd:ident, $as_mut_simd:ident, $reduce:ident) => {
         /// Column form on one pass of [`COLUMN_VECTORS`] vectors of outputs: `panel` holds,
         /// input by input, the pass's column of weights; every output is the in-order sum
         /// `Σ_i w_i x_i` in one vector lane, then the bias.
@@ -152,12 +152,29 @@ macro_rules! dense_kernels {
         fn $cols<S: Simd>(simd: S, panel: &[$t], x: &[$t], b: &[$t], y: &mut [$t]) {
             let (pv, _) = S::$as_simd(panel);
             let mut acc = [simd.$splat(0.0); COLUMN_VECTORS];
-            for (c, &xi) in pv.chunks_exact(COLUMN_VECTORS).zip(x) {
-                let v = simd.$splat(xi);
-                for (a, &u) in acc.iter_mut().zip(c) {
-                    *a = simd.$fma(u, v, *a);
-                }
+            for (column, &xi) in pv.chunks_exact(COLUMN_VECTORS).zip(x) {
+                $col_step(simd, &mut acc, column, xi);
             }
+            $col_store(simd, acc, b, y);
+        }
+
+        /// One input of the column form: `acc += column · x_i`.
+        #[inline(always)]
+        fn $col_step<S: Simd>(
+            simd: S,
+            acc: &mut [S::$vec; COLUMN_VECTORS],
+            column: &[S::$vec],
+            xi: $t,
+        ) {
+            let v = simd.$splat(xi);
+            for (a, &u) in acc.iter_mut().zip(column) {
+                *a = simd.$fma(u, v, *a);
+            }
+        }
+
+        /// The end of a column-form pass: `y = acc + b`.
+        #[inline(always)]
+        fn $col_store<S: Simd>(simd: S, acc: [S::$vec; COLUMN_VECTORS], b: &[$t], y: &mut [$t]) {
             let (bv, _) = S::$as_simd(b);
             let (yv, _) = S::$as_mut_simd(y);
             for ((yk, a), &bk) in yv.iter_mut().zip(acc).zip(bv) {
@@ -245,18 +262,10 @@ macro_rules! dense_kernels {
                             for (o, c) in column.iter_mut().enumerate() {
                                 *c = self.w[(k * pass + o) * n + i];
                             }
-                            let (cv, _) = S::$as_simd(column);
-                            let v = simd.$splat(xi);
-                            for (a, &u) in acc.iter_mut().zip(cv) {
-                                *a = simd.$fma(u, v, *a);
-                            }
+                            $col_step(simd, &mut acc, S::$as_simd(column).0, xi);
                         }
                         let range = k * pass..(k + 1) * pass;
-                        let (bv, _) = S::$as_simd(&self.b[range.clone()]);
-                        let (yv, _) = S::$as_mut_simd(&mut self.y[range]);
-                        for ((yk, a), &bk) in yv.iter_mut().zip(acc).zip(bv) {
-                            *yk = simd.$add(a, bk);
-                        }
+                        $col_store(simd, acc, &self.b[range.clone()], &mut self.y[range]);
                     }
                     return;
                 }
@@ -353,6 +362,8 @@ dense_kernels!(
     rows_f32,
     packed_rows_f32,
     columns_f32,
+    column_step_f32,
+    column_store_f32,
     f32s,
     splat_f32s,
     mul_add_e_f32s,
@@ -369,6 +380,8 @@ dense_kernels!(
     rows_f64,
     packed_rows_f64,
     columns_f64,
+    column_step_f64,
+    column_store_f64,
     f64s,
     splat_f64s,
     mul_add_e_f64s,

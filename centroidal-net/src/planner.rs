@@ -587,15 +587,11 @@ impl<T: Scalar> LearnedPlanner<T> {
             // wrench acts): the network's prediction would not be used. The features are kept
             // current for the steps after it, and the plan records the prescribed state.
             Some(target) => {
-                let state = [target.com, target.linear_momentum, target.angular_momentum];
-                if !(target.time.is_finite()
-                    && state.iter().all(|x| x.iter().all(|a| a.is_finite())))
-                {
-                    return Err(NetError::NonFinite {
-                        what: "prescribed target of the kinematics step",
-                        index: 0,
-                    });
-                }
+                let (c, l, k) = (target.com, target.linear_momentum, target.angular_momentum);
+                check_finite_f64(
+                    "prescribed target of the kinematics step (time, CoM, momenta)",
+                    &[target.time, c.x, c.y, c.z, l.x, l.y, l.z, k.x, k.y, k.z],
+                )?;
                 self.refresh_features()?;
                 let world = CentroidalSample {
                     com: target.com,

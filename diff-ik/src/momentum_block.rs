@@ -3,21 +3,20 @@
 //! tasks' terms are then added to.
 //!
 //! `H` is stored as [`crate::cholesky`] stores it: by rows of stride `ld`, lower triangle
-//! used. Row `a` is set to `Σ_r (w_r A_ra) A_r`, over the rows `r` of `A_g` (6 × nv, stored by rows
-//! with the same stride and zero padding), in whole vectors from the row's start to the first
-//! vector boundary past the diagonal: six fused multiply-adds per vector, and no scalar
-//! tail. The entries past the diagonal it also covers are scratch. The scalar form of this
+//! used. Row `a` is set to `Σ_r (w_r A_ra) A_r`, over the rows `r` of `A_g` (6 × nv, stored
+//! by rows with the same stride and zero padding), in whole vectors from the row's start to
+//! the first vector boundary past the diagonal: six fused multiply-adds per vector, and no
+//! scalar tail. The entries past the diagonal it also covers are scratch. The scalar form of this
 //! sum, 171 sums of six products for Solo12, took about a quarter of the assembly.
 
 use std::mem::size_of;
 
 use pulp::{Arch, Simd, WithSimd};
 
-/// Writes the centroidal task into `h` (`n` rows of stride `ld`; the lower triangle and `g`
-/// need not be cleared first): `a_rows` holds `A_g` by
-/// rows (6 rows of stride `ld`, zero past column `n`), `w` the weight of each row, `desired`
-/// the desired momentum `h_des = [l_des; k_des]`. `ld` is a multiple of 8; the sizes are the
-/// caller's to check.
+/// The centroidal task, to write into `h` (`n` rows of stride `ld`; the lower triangle and
+/// `g` need not be cleared first): `a_rows` holds `A_g` by rows (6 rows of stride `ld`, zero
+/// past column `n`), `w` the weight of each row, `desired` the desired momentum
+/// `h_des = [l_des; k_des]`. `ld` is a multiple of 8; the sizes are the caller's to check.
 pub(crate) struct MomentumBlock<'a> {
     pub(crate) h: &'a mut [f64],
     pub(crate) g: &'a mut [f64],
@@ -29,8 +28,8 @@ pub(crate) struct MomentumBlock<'a> {
 }
 
 impl MomentumBlock<'_> {
-    /// Runs on the instruction set `arch` stands for.
-    pub(crate) fn add(self, arch: Arch) {
+    /// Writes `h` and `g`, on the instruction set `arch` stands for.
+    pub(crate) fn write(self, arch: Arch) {
         arch.dispatch(self);
     }
 }

@@ -404,6 +404,12 @@ impl DiffIk {
         self.linearized = false;
         let ag = ccrba(&self.model, &mut self.data, q, v)?;
         self.ag.copy_from(ag);
+        let ld = cholesky::stride(self.nv);
+        for (b, col) in self.ag.column_iter().enumerate() {
+            for (r, &a) in col.iter().enumerate() {
+                self.ag_rows[r * ld + b] = a;
+            }
+        }
         self.com = *self.data.com();
         let placements = self.data.joint_placements();
         let columns = self.data.joint_jacobians();
@@ -612,11 +618,6 @@ impl DiffIk {
         let s = &self.settings;
         let n = self.nv;
         let ld = cholesky::stride(n);
-        for (b, col) in self.ag.column_iter().enumerate() {
-            for (r, &a) in col.iter().enumerate() {
-                self.ag_rows[r * ld + b] = a;
-            }
-        }
         let (wl, wk) = (s.w_linear_momentum, s.w_angular_momentum);
         // The first term: it writes the lower triangle of H and all of g.
         MomentumBlock {
@@ -628,7 +629,7 @@ impl DiffIk {
             n,
             ld,
         }
-        .add(self.arch);
+        .write(self.arch);
         for (k, (des, w)) in self.foot_tasks.iter().enumerate() {
             Self::accumulate_foot(
                 &mut self.h,
@@ -751,7 +752,8 @@ impl DiffIk {
         let desired_momentum = [l_des.x, l_des.y, l_des.z, k_des.x, k_des.y, k_des.z];
 
         // Damped solve, damping grown until the velocity is within bounds. The factorization
-        // overwrites H, so a retry assembles it again (rarer than a copy per step is dear).
+        // overwrites H, so a retry (rare) assembles it again: cheaper over a plan than a copy
+        // of H for every factorization.
         let ld = cholesky::stride(n);
         let mut lambda = s.damping;
         loop {
