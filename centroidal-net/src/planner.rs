@@ -474,11 +474,12 @@ impl<T: Scalar> LearnedPlanner<T> {
         let simd = self.windowed.arch();
         let net = &self.net;
         let x = self.windowed.dense_input_mut();
-        for s in 0..HISTORY_STEPS {
-            let k = (self.head + s) % HISTORY_STEPS;
-            let src = &cache.history[k * sd..(k + 1) * sd];
-            net.standardize_input(simd, s * sd, src, &mut x[s * sd..(s + 1) * sd])?;
-        }
+        // The ring's slots `head..` are the oldest steps, then `..head`: two runs of whole
+        // slots, each contiguous in the ring and in the input.
+        let (newer, older) = cache.history.split_at(self.head * sd);
+        let split = older.len();
+        net.standardize_input(simd, 0, older, &mut x[..split])?;
+        net.standardize_input(simd, split, newer, &mut x[split..HISTORY_STEPS * sd])?;
         let flag = [if last { LAST_PATTERN_FLAG } else { 0.0 }];
         let (fc, c0) = (l.flag_column(), l.contact_columns().start);
         net.standardize_input(simd, fc, &flag, &mut x[c0..c0 + 1])?;

@@ -27,6 +27,7 @@
 //! world rows give equal local rows, since every row of a window is moved into the frame by
 //! the same function.
 
+use std::mem::size_of;
 use std::sync::Arc;
 
 use faer::traits::pulp::{Simd, WithSimd};
@@ -127,24 +128,61 @@ struct BoundaryTerm {
 }
 
 /// `acc += Σ_terms Σ_ch coef P_at`, compiled for the dispatched instruction set.
+///
+/// The outputs are taken eight vectors at a time, held in registers over every term and
+/// channel, so that each block of prefix sums is only loaded (a sum kept in memory would be
+/// loaded and stored again for each of the few dozen blocks). Each output still adds its
+/// products in term and channel order, each product rounded before it is added, so the sums
+/// are those of the plain loop bit for bit.
 struct RunSums<'a> {
     acc: &'a mut [f64],
     prefix: &'a [f64],
     terms: &'a [BoundaryTerm],
 }
 
+/// Output vectors per pass of [`RunSums`]: four for the paper's 32-wide first layer on AVX2.
+const RUN_SUM_VECTORS: usize = 8;
+
 impl WithSimd for RunSums<'_> {
     type Output = ();
 
     #[inline(always)]
-    fn with_simd<S: Simd>(self, _simd: S) {
-        let f = self.acc.len();
-        for t in self.terms {
-            let block = &self.prefix[t.at..t.at + CHANNELS * f];
-            for (&c, column) in t.coef.iter().zip(block.chunks_exact(f)) {
-                if c != 0.0 {
-                    for (acc, &p) in self.acc.iter_mut().zip(column) {
-                        *acc += c * p;
+    fn with_simd<S: Simd>(self, simd: S) {
+        let RunSums { acc, prefix, terms } = self;
+        let f = acc.len();
+        let lanes = (size_of::<S::f64s>() / size_of::<f64>()).max(1);
+        let done = {
+            let (vectors, _) = S::as_mut_simd_f64s(acc);
+            let (passes, _) = vectors.as_chunks_mut::<RUN_SUM_VECTORS>();
+            for (pass, out) in passes.iter_mut().enumerate() {
+                let first = pass * RUN_SUM_VECTORS;
+                let mut sums = *out;
+                for t in terms {
+                    let block = &prefix[t.at..t.at + CHANNELS * f];
+                    for (&c, column) in t.coef.iter().zip(block.chunks_exact(f)) {
+                        if c != 0.0 {
+                            let c = simd.splat_f64s(c);
+                            let (column, _) = S::as_simd_f64s(column);
+                            let column = &column[first..first + RUN_SUM_VECTORS];
+                            for (s, &p) in sums.iter_mut().zip(column) {
+                                *s = simd.add_f64s(*s, simd.mul_f64s(c, p));
+                            }
+                        }
+                    }
+                }
+                *out = sums;
+            }
+            passes.len() * RUN_SUM_VECTORS * lanes
+        };
+        // The outputs past the whole passes, by the plain loop.
+        if done < f {
+            for t in terms {
+                let block = &prefix[t.at..t.at + CHANNELS * f];
+                for (&c, column) in t.coef.iter().zip(block.chunks_exact(f)) {
+                    if c != 0.0 {
+                        for (acc, &p) in acc[done..].iter_mut().zip(&column[done..]) {
+                            *acc += c * p;
+                        }
                     }
                 }
             }
@@ -321,6 +359,56 @@ impl<T: Scalar> WindowedNet<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use faer::traits::pulp::Arch;
+    use rand::{RngExt, SeedableRng};
+
+    /// The register-held passes and the scalar rest give the plain loop's sums bit for bit,
+    /// for widths below, at and past a whole pass, with some zero coefficients skipped.
+    #[test]
+    fn run_sums_equal_the_plain_loop_bit_for_bit() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for f in [3, 12, 32, 40, 75] {
+            let prefix: Vec<f64> = (0..7 * CHANNELS * f)
+                .map(|_| rng.random_range(-2.0..2.0))
+                .collect();
+            let terms: Vec<BoundaryTerm> = (0..6)
+                .map(|k| BoundaryTerm {
+                    at: k * CHANNELS * f,
+                    coef: std::array::from_fn(|ch| {
+                        if (k + ch) % 3 == 0 {
+                            0.0
+                        } else {
+                            rng.random_range(-1.0..1.0)
+                        }
+                    }),
+                })
+                .collect();
+            let start: Vec<f64> = (0..f).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let mut plain = start.clone();
+            for t in &terms {
+                for (ch, &c) in t.coef.iter().enumerate() {
+                    let column = &prefix[t.at + ch * f..t.at + (ch + 1) * f];
+                    if c != 0.0 {
+                        for (a, &p) in plain.iter_mut().zip(column) {
+                            *a += c * p;
+                        }
+                    }
+                }
+            }
+            let mut acc = start;
+            Arch::new().dispatch(RunSums {
+                acc: &mut acc,
+                prefix: &prefix,
+                terms: &terms,
+            });
+            assert!(
+                acc.iter()
+                    .zip(&plain)
+                    .all(|(a, b)| a.to_bits() == b.to_bits()),
+                "width {f}"
+            );
+        }
+    }
 
     /// One effector: in contact at p for rows 0..3, in swing towards q for rows 3..6 (times
     /// falling by 0.01), in contact at q for rows 6..8, then a time that jumps (a clamped row).

@@ -102,7 +102,12 @@ pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64], jacobian
                     Axis::Y => (parent.after::<AxisY>(s, c, t), 1),
                     _ => (parent.after::<AxisZ>(s, c, t), 2),
                 };
-                data.pair_omi[k] = omi;
+                // By parts: a whole `Placement2` is copied by a call to `memcpy`.
+                let slot = &mut data.pair_omi[k];
+                slot.rotation[0] = omi.rotation[0];
+                slot.rotation[1] = omi.rotation[1];
+                slot.rotation[2] = omi.rotation[2];
+                slot.translation = omi.translation;
                 for lane in 0..2 {
                     data.omi[pair.joints[lane]] = omi.lane(lane);
                 }
