@@ -3,7 +3,7 @@
 //!
 //! Rows have the stride [`stride`]`(n)` (`H_ij` at `i·stride + j`), a multiple of every SIMD
 //! width, so that a row's lower part can be assembled in whole vectors from its start
-//! (`crate::momentum_block`); the entries past the diagonal are scratch, never read.
+//! (`crate::task_blocks`); the entries past the diagonal are scratch, never read.
 
 /// Row stride of an `n×n` matrix: `n` rounded up to a multiple of 8 (every SIMD width of
 /// `f64`, in lanes, divides it).

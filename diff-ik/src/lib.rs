@@ -93,11 +93,11 @@
 
 mod cholesky;
 mod error;
-mod momentum_block;
 pub mod plan;
 mod settings;
 pub mod solver;
 pub mod swing;
+mod task_blocks;
 
 pub use error::IkError;
 pub use plan::{FootPlan, PlanStepper, track_plan};

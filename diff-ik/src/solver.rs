@@ -19,8 +19,8 @@ use solo12_model::{
 
 use crate::cholesky;
 use crate::error::IkError;
-use crate::momentum_block::MomentumBlock;
 use crate::settings::IkSettings;
+use crate::task_blocks::{FootBlocks, MomentumBlock};
 
 /// The target of one foot at the instant `t_{i+1}` a step advances to (world axes).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -168,6 +168,9 @@ pub struct DiffIk {
     arch: pulp::Arch,
     /// `A_g` by rows (6 × nv, stride `cholesky::stride(nv)`, zero padding).
     ag_rows: Vec<f64>,
+    /// The feet's Jacobians by rows, three per foot in foot order (same stride, zero outside
+    /// each foot's columns).
+    foot_rows: Vec<f64>,
     /// The normal equations' matrix with the damping, then its Cholesky factor (by rows of
     /// stride `cholesky::stride(nv)`, lower triangle used).
     h: Vec<f64>,
@@ -310,6 +313,7 @@ impl DiffIk {
             linearized_v: vec![0.0; nv],
             arch: pulp::Arch::new(),
             ag_rows: vec![0.0; 6 * cholesky::stride(nv)],
+            foot_rows: vec![0.0; 3 * feet.len() * cholesky::stride(nv)],
             h: vec![0.0; nv * cholesky::stride(nv)],
             foot_tasks: vec![(Vector3::zeros(), 0.0); feet.len()],
             inv_diag: vec![0.0; nv],
@@ -417,6 +421,7 @@ impl DiffIk {
             let p = placements[*joint].compose(placement).translation;
             self.foot_pos[k] = p;
             let jac = &mut self.foot_jac[k];
+            let rows = &mut self.foot_rows[3 * k * ld..3 * (k + 1) * ld];
             for &c in &self.foot_support[k] {
                 let col = columns.column(c);
                 let lin = Vector3::new(col[0], col[1], col[2])
@@ -424,6 +429,9 @@ impl DiffIk {
                 jac[(0, c)] = lin.x;
                 jac[(1, c)] = lin.y;
                 jac[(2, c)] = lin.z;
+                rows[c] = lin.x;
+                rows[ld + c] = lin.y;
+                rows[2 * ld + c] = lin.z;
             }
         }
         self.rotation = base_rotation(q).to_rotation_matrix().into_inner();
@@ -630,17 +638,15 @@ impl DiffIk {
             ld,
         }
         .write(self.arch);
-        for (k, (des, w)) in self.foot_tasks.iter().enumerate() {
-            Self::accumulate_foot(
-                &mut self.h,
-                &mut self.g,
-                ld,
-                self.foot_jac[k].as_slice(),
-                &self.foot_support[k],
-                *w,
-                des,
-            );
+        FootBlocks {
+            h: &mut self.h,
+            g: &mut self.g,
+            rows: &self.foot_rows,
+            support: &self.foot_support,
+            tasks: &self.foot_tasks,
+            ld,
         }
+        .add(self.arch);
         for i in 0..3 {
             self.h[(3 + i) * ld + 3 + i] += s.w_orientation;
             self.g[3 + i] += s.w_orientation * w_body[i];
@@ -649,33 +655,6 @@ impl DiffIk {
         for &(iq, iv) in &self.joint_columns {
             self.h[iv * ld + iv] += s.w_posture;
             self.g[iv] += s.w_posture * s.k_posture * (self.posture[iq] - q[iq]);
-        }
-    }
-
-    /// Adds one foot's task, `w J_fᵀ J_f` (lower triangle) and `w J_fᵀ ẋ_des`, over the columns
-    /// `cols` that move it: `jac` is its 3×nv Jacobian column-major, so each column's three
-    /// rows are adjacent and every entry of `H` is updated once.
-    fn accumulate_foot(
-        h: &mut [f64],
-        g: &mut [f64],
-        ld: usize,
-        jac: &[f64],
-        cols: &[usize],
-        w: f64,
-        des: &Vector3<f64>,
-    ) {
-        for (ia, &a) in cols.iter().enumerate() {
-            let ja = &jac[3 * a..3 * a + 3];
-            let wa = [w * ja[0], w * ja[1], w * ja[2]];
-            if wa == [0.0; 3] {
-                continue;
-            }
-            g[a] += wa[0] * des.x + wa[1] * des.y + wa[2] * des.z;
-            let row = &mut h[a * ld..a * ld + a + 1];
-            for &b in &cols[..=ia] {
-                let jb = &jac[3 * b..3 * b + 3];
-                row[b] += wa[0] * jb[0] + wa[1] * jb[1] + wa[2] * jb[2];
-            }
         }
     }
 
