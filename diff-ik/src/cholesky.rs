@@ -17,16 +17,20 @@ fn dot(u: &[f64], v: &[f64]) -> f64 {
     u.iter().zip(v).fold(0.0, |s, (a, b)| s + a * b)
 }
 
-/// Factors the `n×n` matrix `a` (rows of stride `ld ≥ n`) in place (lower triangle read and
-/// overwritten with `L`), and writes the reciprocals `1/L_jj` into `inv_diag` for [`solve`].
-/// Returns `false` if a pivot is not positive and finite (the matrix is not numerically SPD),
-/// or if `ld < n`, `a` holds fewer than `n·ld` entries or `inv_diag` fewer than `n`.
+/// Factors the `n×n` matrix at the top of `a` (rows of stride `ld ≥ n`) in place (lower
+/// triangle read and overwritten with `L`), writes the reciprocals `1/L_jj` into `inv_diag`
+/// for [`solve_upper`], and solves `L y = b` for the right-hand side `b` held in row `n` of
+/// `a` (its first `n` entries, overwritten with `y`). Returns `false` if a pivot is not
+/// positive and finite (the matrix is not numerically SPD), or if `ld < n`, `a` holds fewer
+/// than `(n + 1)·ld` entries or `inv_diag` fewer than `n`.
 ///
 /// Column by column (the Cholesky–Crout order): `L_jj = √(a_jj − Σ_{k<j} L_jk²)`, then
 /// `L_ij = (a_ij − Σ_{k<j} L_ik L_jk) / L_jj` for `i > j`. Rows are borrowed as slices so that
-/// the inner sums run without index checks.
+/// the inner sums run without index checks. For row `n` the same step is the forward
+/// substitution `y_j = (b_j − Σ_{k<j} L_jk y_k) / L_jj`: taken with the other rows of each
+/// column, it runs beside the pivots' chain of square roots and divisions instead of after it.
 pub(crate) fn factor(a: &mut [f64], n: usize, ld: usize, inv_diag: &mut [f64]) -> bool {
-    if ld < n || a.len() < n * ld || inv_diag.len() < n {
+    if ld < n || a.len() < (n + 1) * ld || inv_diag.len() < n {
         return false;
     }
     for (j, inv_j) in inv_diag.iter_mut().enumerate().take(n) {
@@ -41,7 +45,7 @@ pub(crate) fn factor(a: &mut [f64], n: usize, ld: usize, inv_diag: &mut [f64]) -
         tail_j[0] = d;
         let inv = 1.0 / d;
         *inv_j = inv;
-        for row_i in below.chunks_exact_mut(ld).take(n - j - 1) {
+        for row_i in below.chunks_exact_mut(ld).take(n - j) {
             let (li, tail_i) = row_i.split_at_mut(j);
             tail_i[0] = (tail_i[0] - dot(li, lj)) * inv;
         }
@@ -49,31 +53,22 @@ pub(crate) fn factor(a: &mut [f64], n: usize, ld: usize, inv_diag: &mut [f64]) -
     true
 }
 
-/// Solves `L Lᵀ x = b` in place (`b` becomes `x`) with the factor and the reciprocals of its
-/// diagonal written by [`factor`].
+/// Solves `Lᵀ x = y` in place (`y` becomes `x`) with the factor and the reciprocals of its
+/// diagonal written by [`factor`]: with [`factor`]'s `y`, `x` solves `L Lᵀ x = b`.
 ///
-/// Both substitutions go column by column: once `y_j = b_j / L_jj` is known, it is removed
-/// from every later entry (`b_i −= L_ij y_j`, `i > j`), and once `x_j = y_j / L_jj` is, from
-/// every earlier one (`y_i −= L_ji x_j`, `i < j`). Each unknown then waits on one update
-/// after the previous one, a chain of dependent operations about `2n` long; the
-/// substitutions are bound by that latency, not by arithmetic, and each unknown multiplies by
-/// the reciprocal `1/L_jj` rather than divides, a division taking several times a
-/// multiplication's latency. (A backward substitution by rows, which subtracts the newest
-/// unknown first, chains all `n²/2` of its operations.)
-pub(crate) fn solve(l: &[f64], n: usize, ld: usize, inv_diag: &[f64], b: &mut [f64]) {
-    for j in 0..n {
-        let y = b[j] * inv_diag[j];
-        b[j] = y;
-        for (i, bi) in b.iter_mut().enumerate().take(n).skip(j + 1) {
-            *bi -= l[i * ld + j] * y;
-        }
-    }
+/// Column by column: once `x_j = y_j / L_jj` is known, it is removed from every earlier entry
+/// (`y_i −= L_ji x_j`, `i < j`). Each unknown then waits on one update after the previous
+/// one, a chain of dependent operations about `n` long, bound by latency, not arithmetic;
+/// each unknown multiplies by the reciprocal `1/L_jj` rather than divides, a division taking
+/// several times a multiplication's latency. (A substitution by rows, which subtracts the
+/// newest unknown first, chains all `n²/2` of its operations.)
+pub(crate) fn solve_upper(l: &[f64], n: usize, ld: usize, inv_diag: &[f64], y: &mut [f64]) {
     for j in (0..n).rev() {
         let row = &l[j * ld..j * ld + j];
-        let x = b[j] * inv_diag[j];
-        b[j] = x;
-        for (bi, &lji) in b.iter_mut().zip(&row[..j]) {
-            *bi -= lji * x;
+        let x = y[j] * inv_diag[j];
+        y[j] = x;
+        for (yi, &lji) in y.iter_mut().zip(&row[..j]) {
+            *yi -= lji * x;
         }
     }
 }
@@ -93,24 +88,34 @@ mod tests {
             }
         }
         let x: Vec<f64> = (0..n).map(|i| i as f64 - 1.5).collect();
-        let mut b: Vec<f64> = (0..n)
+        let b: Vec<f64> = (0..n)
             .map(|i| (0..n).map(|j| m[i * n + j] * x[j]).sum())
             .collect();
-        // Padded rows; the entries past the diagonal are not read.
+        // Padded rows, the right-hand side in row n; the entries past the diagonal are not
+        // read.
         let ld = stride(n);
-        let mut l = vec![f64::NAN; n * ld];
+        let mut l = vec![f64::NAN; (n + 1) * ld];
         for i in 0..n {
             l[i * ld..i * ld + i + 1].copy_from_slice(&m[i * n..i * n + i + 1]);
         }
+        l[n * ld..n * ld + n].copy_from_slice(&b);
         let mut inv = vec![0.0; n];
         assert!(factor(&mut l, n, ld, &mut inv));
-        solve(&l, n, ld, &inv, &mut b);
+        let mut y = l[n * ld..n * ld + n].to_vec();
+        solve_upper(&l, n, ld, &inv, &mut y);
         for i in 0..n {
-            assert!((b[i] - x[i]).abs() < 1e-12);
+            assert!((y[i] - x[i]).abs() < 1e-12);
         }
-        let mut bad = vec![1.0, 2.0, 2.0, 1.0];
+        let mut bad = vec![1.0, 2.0, 2.0, 1.0, 0.0, 0.0];
         assert!(!factor(&mut bad, 2, 2, &mut inv));
-        assert!(!factor(&mut m.clone(), n, n, &mut [0.0; 2]));
-        assert!(!factor(&mut m.clone(), n, n - 1, &mut inv));
+        let mut padded = vec![0.0; (n + 1) * n];
+        padded[..n * n].copy_from_slice(&m);
+        assert!(factor(&mut padded.clone(), n, n, &mut inv));
+        assert!(!factor(&mut padded.clone(), n, n, &mut [0.0; 2]));
+        assert!(!factor(&mut padded.clone(), n, n - 1, &mut inv));
+        assert!(
+            !factor(&mut m.clone(), n, n, &mut inv),
+            "no row for the right-hand side"
+        );
     }
 }

@@ -172,13 +172,13 @@ pub struct DiffIk {
     /// each foot's columns).
     foot_rows: Vec<f64>,
     /// The normal equations' matrix with the damping, then its Cholesky factor (by rows of
-    /// stride `cholesky::stride(nv)`, lower triangle used).
+    /// stride `cholesky::stride(nv)`, lower triangle used), and in row `nv` their right-hand
+    /// side `g`, then `L⁻¹ g`.
     h: Vec<f64>,
     /// Per foot, the desired velocity and the weight of its task.
     foot_tasks: Vec<(Vector3<f64>, f64)>,
     /// `1/L_jj` of the factor of `h`.
     inv_diag: Vec<f64>,
-    g: Vec<f64>,
     sol: Vec<f64>,
     v_dt: Vec<f64>,
     q_next: Vec<f64>,
@@ -314,10 +314,9 @@ impl DiffIk {
             arch: pulp::Arch::new(),
             ag_rows: vec![0.0; 6 * cholesky::stride(nv)],
             foot_rows: vec![0.0; 3 * feet.len() * cholesky::stride(nv)],
-            h: vec![0.0; nv * cholesky::stride(nv)],
+            h: vec![0.0; (nv + 1) * cholesky::stride(nv)],
             foot_tasks: vec![(Vector3::zeros(), 0.0); feet.len()],
             inv_diag: vec![0.0; nv],
-            g: vec![0.0; nv],
             sol: vec![0.0; nv],
             v_dt: vec![0.0; nv],
             q_next: vec![0.0; nq],
@@ -618,19 +617,21 @@ impl DiffIk {
     }
 
     /// Writes the normal equations without the damping, `H = Σ_i w_i J_iᵀ J_i` and
-    /// `g = Σ_i w_i J_iᵀ ẋ_i`, into `h` (by rows of stride `cholesky::stride(nv)`, lower
-    /// triangle) and `g`, from the linearization and the desired task velocities: the momentum
-    /// `desired_momentum`, the base angular velocity `w_body` (base frame), the feet's
-    /// `foot_tasks`, the posture's at `q`.
+    /// `g = Σ_i w_i J_iᵀ ẋ_i`, into `h` (by rows of stride `cholesky::stride(nv)`: `H`'s lower
+    /// triangle, then `g` in row `nv`), from the linearization and the desired task
+    /// velocities: the momentum `desired_momentum`, the base angular velocity `w_body` (base
+    /// frame), the feet's `foot_tasks`, the posture's at `q`.
     fn assemble(&mut self, desired_momentum: &[f64; 6], w_body: &Vector3<f64>, q: &[f64]) {
         let s = &self.settings;
         let n = self.nv;
         let ld = cholesky::stride(n);
         let (wl, wk) = (s.w_linear_momentum, s.w_angular_momentum);
+        let (h, g) = self.h.split_at_mut(n * ld);
+        let g = &mut g[..n];
         // The first term: it writes the lower triangle of H and all of g.
         MomentumBlock {
-            h: &mut self.h,
-            g: &mut self.g,
+            h,
+            g,
             a_rows: &self.ag_rows,
             w: [wl, wl, wl, wk, wk, wk],
             desired: *desired_momentum,
@@ -639,8 +640,8 @@ impl DiffIk {
         }
         .write(self.arch);
         FootBlocks {
-            h: &mut self.h,
-            g: &mut self.g,
+            h,
+            g,
             rows: &self.foot_rows,
             support: &self.foot_support,
             tasks: &self.foot_tasks,
@@ -648,13 +649,13 @@ impl DiffIk {
         }
         .add(self.arch);
         for i in 0..3 {
-            self.h[(3 + i) * ld + 3 + i] += s.w_orientation;
-            self.g[3 + i] += s.w_orientation * w_body[i];
+            h[(3 + i) * ld + 3 + i] += s.w_orientation;
+            g[3 + i] += s.w_orientation * w_body[i];
         }
         // Posture: q̇_j = K_q (q_default − q) on each joint.
         for &(iq, iv) in &self.joint_columns {
-            self.h[iv * ld + iv] += s.w_posture;
-            self.g[iv] += s.w_posture * s.k_posture * (self.posture[iq] - q[iq]);
+            h[iv * ld + iv] += s.w_posture;
+            g[iv] += s.w_posture * s.k_posture * (self.posture[iq] - q[iq]);
         }
     }
 
@@ -740,10 +741,10 @@ impl DiffIk {
             for i in 0..n {
                 self.h[i * ld + i] += lambda;
             }
-            self.sol.copy_from_slice(&self.g);
             let ok = cholesky::factor(&mut self.h, n, ld, &mut self.inv_diag);
             if ok {
-                cholesky::solve(&self.h, n, ld, &self.inv_diag, &mut self.sol);
+                self.sol.copy_from_slice(&self.h[n * ld..n * ld + n]);
+                cholesky::solve_upper(&self.h, n, ld, &self.inv_diag, &mut self.sol);
             }
             if ok && self.within_bounds(&self.sol) {
                 break;
