@@ -389,7 +389,11 @@ impl EffectorContacts {
     /// after the last lift-off.
     #[must_use]
     pub fn next_contact(&self, t: f64) -> Option<NextContact> {
-        let k = self.first_unfinished(t);
+        self.next_from(self.first_unfinished(t), t)
+    }
+
+    /// [`EffectorContacts::next_contact`] at `t`, given the first phase `k` unfinished at `t`.
+    fn next_from(&self, k: usize, t: f64) -> Option<NextContact> {
         let p = self.phases.get(k)?;
         let time_until = if p.contains(t) {
             0.0
@@ -404,6 +408,18 @@ impl EffectorContacts {
         })
     }
 
+    /// [`EffectorContacts::previous_phase`], [`EffectorContacts::active_phase`] and
+    /// [`EffectorContacts::next_contact`] at `t`, from one search of the phases.
+    #[must_use]
+    pub fn around(&self, t: f64) -> PhasesAround<'_> {
+        let k = self.first_unfinished(t);
+        PhasesAround {
+            previous: k.checked_sub(1).and_then(|p| self.phases.get(p)),
+            active: self.phases.get(k).filter(|p| p.contains(t)),
+            next: self.next_from(k, t),
+        }
+    }
+
     /// The last phase that ended at or before `t`, if any.
     #[must_use]
     pub fn previous_phase(&self, t: f64) -> Option<&ContactPhase> {
@@ -411,6 +427,17 @@ impl EffectorContacts {
             .checked_sub(1)
             .and_then(|k| self.phases.get(k))
     }
+}
+
+/// An effector's phases around some time `t` (see [`EffectorContacts::around`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PhasesAround<'a> {
+    /// The last phase that ended at or before `t`.
+    pub previous: Option<&'a ContactPhase>,
+    /// The phase active at `t`.
+    pub active: Option<&'a ContactPhase>,
+    /// The current or next contact at `t`.
+    pub next: Option<NextContact>,
 }
 
 /// The current or next contact of an effector at some time.

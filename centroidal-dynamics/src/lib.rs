@@ -92,7 +92,7 @@ pub mod tracking;
 pub mod trajectory;
 pub mod whole_body;
 
-pub use contact::{ContactPhase, ContactPlan, CopBox, EffectorContacts, NextContact};
+pub use contact::{ContactPhase, ContactPlan, CopBox, EffectorContacts, NextContact, PhasesAround};
 pub use dynamics::{AppliedForce, CentroidalModel, contact_wrench};
 pub use error::CentroidalError;
 pub use forces::{ContactForce, ContactForces};

@@ -1,6 +1,5 @@
 //! The crate's one error type.
 
-use faer::traits::pulp::Arch;
 use thiserror::Error;
 
 /// Everything that can go wrong on bad input: sizes, non-finite values, settings, and files.
@@ -150,13 +149,14 @@ pub(crate) fn check_len(what: &'static str, got: usize, expected: usize) -> Resu
 }
 
 pub(crate) fn check_finite_f64(what: &'static str, x: &[f64]) -> Result<(), NetError> {
-    // A branch-free pass (NaN and ±∞ have all exponent bits set), vectorized through the
-    // runtime dispatch; the search for the index only runs when something is wrong.
+    // A branch-free pass (NaN and ±∞ have all exponent bits set), which the compiler
+    // vectorizes on the base instruction set: the planner checks a few dozen values at a time,
+    // too few for a runtime dispatch to pay. The search for the index only runs when
+    // something is wrong.
     const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-    let bad = Arch::new().dispatch(|| {
-        x.iter()
-            .fold(false, |bad, v| bad | (v.to_bits() & EXPONENT == EXPONENT))
-    });
+    let bad = x
+        .iter()
+        .fold(false, |bad, v| bad | (v.to_bits() & EXPONENT == EXPONENT));
     if !bad {
         return Ok(());
     }

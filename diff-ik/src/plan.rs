@@ -115,13 +115,14 @@ impl FootPlan {
         let Some(eff) = self.effector[foot].and_then(|e| self.plan.effector(e)) else {
             return Some((initial, true));
         };
-        if let Some(phase) = eff.active_phase(t) {
+        let around = eff.around(t);
+        if let Some(phase) = around.active {
             return Some((phase.position() + lift, true));
         }
-        let (p0, t0) = eff
-            .previous_phase(t)
+        let (p0, t0) = around
+            .previous
             .map_or((initial, self.t_start), |p| (p.position() + lift, p.end()));
-        let Some(next) = eff.next_contact(t) else {
+        let Some(next) = around.next else {
             return Some((p0, false));
         };
         let t1 = t + next.time_until;

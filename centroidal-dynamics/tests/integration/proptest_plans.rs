@@ -92,6 +92,11 @@ proptest! {
                     }
                 }
             }
+            // One search answers the three queries alike.
+            let around = eff.around(t);
+            prop_assert_eq!(around.previous, eff.previous_phase(t));
+            prop_assert_eq!(around.active, eff.active_phase(t));
+            prop_assert_eq!(around.next, next);
         }
     }
 
