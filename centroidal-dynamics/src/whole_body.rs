@@ -1,6 +1,7 @@
 //! The whole-body trajectory: generalized positions and velocities on a uniform grid.
 
-use serde::{Deserialize, Serialize};
+use serde::ser::{SerializeSeq, SerializeStruct};
+use serde::{Deserialize, Serialize, Serializer};
 
 use crate::{CentroidalError, TimeGrid, check};
 
@@ -10,15 +11,20 @@ use crate::{CentroidalError, TimeGrid, check};
 /// entries) and `v = [base linear velocity (base frame), base angular velocity (base frame),
 /// joint rates…]` (nv entries). This type does not know the robot: it checks sizes and
 /// finiteness only.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+///
+/// The rows are stored one after the other in one buffer per quantity (a planner writes a
+/// plan of a thousand samples with two allocations, not two thousand); the JSON form keeps
+/// one array per row.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(try_from = "WholeBodyTrajectoryData")]
 pub struct WholeBodyTrajectory {
     t0: f64,
     dt: f64,
     nq: usize,
     nv: usize,
-    q: Vec<Vec<f64>>,
-    v: Vec<Vec<f64>>,
+    len: usize,
+    q: Vec<f64>,
+    v: Vec<f64>,
 }
 
 #[derive(Deserialize)]
@@ -39,14 +45,50 @@ impl TryFrom<WholeBodyTrajectoryData> for WholeBodyTrajectory {
     }
 }
 
+/// `len` rows of `width` values laid end to end, serialized as a sequence of arrays.
+struct Rows<'a> {
+    data: &'a [f64],
+    width: usize,
+    len: usize,
+}
+
+impl Serialize for Rows<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut seq = serializer.serialize_seq(Some(self.len))?;
+        for i in 0..self.len {
+            seq.serialize_element(&self.data[i * self.width..(i + 1) * self.width])?;
+        }
+        seq.end()
+    }
+}
+
+impl Serialize for WholeBodyTrajectory {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut st = serializer.serialize_struct("WholeBodyTrajectory", 6)?;
+        st.serialize_field("t0", &self.t0)?;
+        st.serialize_field("dt", &self.dt)?;
+        st.serialize_field("nq", &self.nq)?;
+        st.serialize_field("nv", &self.nv)?;
+        let rows = |data, width| Rows {
+            data,
+            width,
+            len: self.len,
+        };
+        st.serialize_field("q", &rows(&self.q, self.nq))?;
+        st.serialize_field("v", &rows(&self.v, self.nv))?;
+        st.end()
+    }
+}
+
 crate::json::json_io!(WholeBodyTrajectory, WholeBodyTrajectoryData);
 
 impl WholeBodyTrajectory {
-    /// A trajectory of `q.len() == v.len() >= 1` samples, rows of `nq` and `nv` finite values.
+    /// A trajectory of `q.len() == v.len() >= 1` samples, rows of `nq >= 1` and `nv` finite
+    /// values.
     ///
     /// # Errors
     /// [`CentroidalError::NonFinite`], [`CentroidalError::NonPositiveTimeStep`],
-    /// [`CentroidalError::Empty`], [`CentroidalError::LengthMismatch`].
+    /// [`CentroidalError::Empty`] (also for `nq = 0`), [`CentroidalError::LengthMismatch`].
     pub fn new(
         t0: f64,
         dt: f64,
@@ -55,27 +97,50 @@ impl WholeBodyTrajectory {
         q: Vec<Vec<f64>>,
         v: Vec<Vec<f64>>,
     ) -> Result<Self, CentroidalError> {
-        TimeGrid::new(t0, dt)?;
-        if q.is_empty() {
-            return Err(CentroidalError::Empty {
-                what: "whole-body trajectory".to_owned(),
-            });
-        }
         check::length(q.len(), v.len(), || "velocity rows".to_owned())?;
         for (i, (qi, vi)) in q.iter().zip(&v).enumerate() {
             check::length(nq, qi.len(), || format!("q row {i}"))?;
             check::length(nv, vi.len(), || format!("v row {i}"))?;
-            check::finite_slice(qi, || format!("q row {i}"))?;
-            check::finite_slice(vi, || format!("v row {i}"))?;
         }
-        Ok(Self {
+        Self::from_flat(t0, dt, nq, nv, q.concat(), v.concat())
+    }
+
+    /// A trajectory from its rows laid end to end: `q` holds `len` rows of `nq >= 1` values
+    /// and `v` as many rows of `nv`, all finite, `len >= 1`.
+    ///
+    /// # Errors
+    /// As [`WholeBodyTrajectory::new`].
+    pub fn from_flat(
+        t0: f64,
+        dt: f64,
+        nq: usize,
+        nv: usize,
+        q: Vec<f64>,
+        v: Vec<f64>,
+    ) -> Result<Self, CentroidalError> {
+        TimeGrid::new(t0, dt)?;
+        let len = q.len().checked_div(nq).unwrap_or(0);
+        if len == 0 {
+            return Err(CentroidalError::Empty {
+                what: "whole-body trajectory (no position row of nq ≥ 1 entries)".to_owned(),
+            });
+        }
+        check::length(len * nq, q.len(), || "positions (samples × nq)".to_owned())?;
+        check::length(len * nv, v.len(), || "velocities (samples × nv)".to_owned())?;
+        let this = Self {
             t0,
             dt,
             nq,
             nv,
+            len,
             q,
             v,
-        })
+        };
+        for (i, (qi, vi)) in this.positions().zip(this.velocities()).enumerate() {
+            check::finite_slice(qi, || format!("q row {i}"))?;
+            check::finite_slice(vi, || format!("v row {i}"))?;
+        }
+        Ok(this)
     }
 
     /// Time of sample 0 (s).
@@ -111,36 +176,46 @@ impl WholeBodyTrajectory {
     /// Number of samples (at least 1).
     #[must_use]
     pub fn len(&self) -> usize {
-        self.q.len()
+        self.len
     }
 
     /// Always `false`: a trajectory has at least one sample.
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.q.is_empty()
+        self.len == 0
     }
 
     /// `q_i`, if `i < len`.
     #[must_use]
     pub fn q(&self, i: usize) -> Option<&[f64]> {
-        self.q.get(i).map(Vec::as_slice)
+        self.q.get(i * self.nq..(i + 1) * self.nq)
     }
 
     /// `v_i`, if `i < len`.
     #[must_use]
     pub fn v(&self, i: usize) -> Option<&[f64]> {
-        self.v.get(i).map(Vec::as_slice)
+        (i < self.len).then(|| &self.v[i * self.nv..(i + 1) * self.nv])
     }
 
-    /// All position rows.
+    /// All position rows, in order.
+    pub fn positions(&self) -> impl ExactSizeIterator<Item = &[f64]> + DoubleEndedIterator {
+        (0..self.len).map(|i| &self.q[i * self.nq..(i + 1) * self.nq])
+    }
+
+    /// All velocity rows, in order.
+    pub fn velocities(&self) -> impl ExactSizeIterator<Item = &[f64]> + DoubleEndedIterator {
+        (0..self.len).map(|i| &self.v[i * self.nv..(i + 1) * self.nv])
+    }
+
+    /// The position rows end to end (`len · nq` values).
     #[must_use]
-    pub fn positions(&self) -> &[Vec<f64>] {
+    pub fn positions_flat(&self) -> &[f64] {
         &self.q
     }
 
-    /// All velocity rows.
+    /// The velocity rows end to end (`len · nv` values).
     #[must_use]
-    pub fn velocities(&self) -> &[Vec<f64>] {
+    pub fn velocities_flat(&self) -> &[f64] {
         &self.v
     }
 }

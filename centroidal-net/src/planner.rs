@@ -685,19 +685,13 @@ impl<T: Scalar> LearnedPlanner<T> {
             None,
         )
         .map_err(conv)?;
-        let whole_body = WholeBodyTrajectory::new(
+        let whole_body = WholeBodyTrajectory::from_flat(
             self.encoder.time(0),
             self.encoder.dt,
             l.nq,
             l.nv,
-            self.qs[..(n + 1) * l.nq]
-                .chunks_exact(l.nq.max(1))
-                .map(<[f64]>::to_vec)
-                .collect(),
-            self.vs[..(n + 1) * l.nv]
-                .chunks_exact(l.nv.max(1))
-                .map(<[f64]>::to_vec)
-                .collect(),
+            self.qs[..(n + 1) * l.nq].to_vec(),
+            self.vs[..(n + 1) * l.nv].to_vec(),
         )
         .map_err(conv)?;
         Ok(LearnedPlan {

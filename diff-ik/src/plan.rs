@@ -367,7 +367,13 @@ impl PlanStepper {
             });
         }
         let (mut q, mut v) = (q0.to_vec(), v0.to_vec());
-        let (mut qs, mut vs) = (vec![q.clone()], vec![v.clone()]);
+        let n = reference.len();
+        let (mut qs, mut vs) = (
+            Vec::with_capacity(n * q.len()),
+            Vec::with_capacity(n * v.len()),
+        );
+        qs.extend_from_slice(&q);
+        vs.extend_from_slice(&v);
         // Each step reports the state it started from; only the last sample's is computed here.
         let mut achieved = Vec::with_capacity(reference.len());
         let mut status = KinematicsStatus::Tracked;
@@ -383,12 +389,12 @@ impl PlanStepper {
                 status = KinematicsStatus::Damped;
             }
             achieved.push(report.start);
-            qs.push(q.clone());
-            vs.push(v.clone());
+            qs.extend_from_slice(&q);
+            vs.extend_from_slice(&v);
         }
         achieved.push(self.ik.centroidal_state(&q, &v)?);
         let whole_body =
-            WholeBodyTrajectory::new(reference.t0(), dt, self.ik.nq(), self.ik.nv(), qs, vs)?;
+            WholeBodyTrajectory::from_flat(reference.t0(), dt, self.ik.nq(), self.ik.nv(), qs, vs)?;
         Ok(TrackedMotion {
             whole_body,
             achieved,
