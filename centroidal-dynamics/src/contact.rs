@@ -412,7 +412,30 @@ impl EffectorContacts {
     /// [`EffectorContacts::next_contact`] at `t`, from one search of the phases.
     #[must_use]
     pub fn around(&self, t: f64) -> PhasesAround<'_> {
-        let k = self.first_unfinished(t);
+        self.around_index(self.first_unfinished(t), t)
+    }
+
+    /// [`EffectorContacts::around`], searching forward from `cursor`, which it leaves at the
+    /// first phase unfinished at `t`: for times that move forward, as a planner's steps do,
+    /// the search is a step or none. Any `cursor` gives the same answer (one past `t`, or
+    /// out of range, falls back to the binary search).
+    #[must_use]
+    pub fn around_from(&self, t: f64, cursor: &mut usize) -> PhasesAround<'_> {
+        let finished = |k: usize| t >= self.phases[k].end - TIME_TOLERANCE;
+        let mut k = *cursor;
+        if k > self.phases.len() || (k > 0 && !finished(k - 1)) {
+            k = self.first_unfinished(t);
+        } else {
+            while k < self.phases.len() && finished(k) {
+                k += 1;
+            }
+        }
+        *cursor = k;
+        self.around_index(k, t)
+    }
+
+    /// The phases around `t`, given the first phase `k` unfinished at `t`.
+    fn around_index(&self, k: usize, t: f64) -> PhasesAround<'_> {
         PhasesAround {
             previous: k.checked_sub(1).and_then(|p| self.phases.get(p)),
             active: self.phases.get(k).filter(|p| p.contains(t)),

@@ -110,12 +110,24 @@ impl FootPlan {
     /// `None` if `foot` is out of range.
     #[must_use]
     pub fn reference(&self, foot: usize, t: f64) -> Option<(Vector3<f64>, bool)> {
+        let mut fresh = usize::MAX;
+        self.reference_from(foot, t, &mut fresh)
+    }
+
+    /// [`FootPlan::reference`], searching the foot's phases from `cursor` (see
+    /// [`EffectorContacts::around_from`](centroidal_dynamics::EffectorContacts::around_from)).
+    fn reference_from(
+        &self,
+        foot: usize,
+        t: f64,
+        cursor: &mut usize,
+    ) -> Option<(Vector3<f64>, bool)> {
         let initial = *self.initial.get(foot)?;
         let lift = Vector3::new(0.0, 0.0, self.offset);
         let Some(eff) = self.effector[foot].and_then(|e| self.plan.effector(e)) else {
             return Some((initial, true));
         };
-        let around = eff.around(t);
+        let around = eff.around_from(t, cursor);
         if let Some(phase) = around.active {
             return Some((phase.position() + lift, true));
         }
@@ -140,7 +152,7 @@ impl FootPlan {
     /// # Errors
     /// [`IkError::DimensionMismatch`] if `out` does not have one entry per foot.
     pub fn targets(&self, t_next: f64, dt: f64, out: &mut [FootTarget]) -> Result<(), IkError> {
-        self.targets_and_flight(t_next, dt, None, None, out)
+        self.targets_and_flight(t_next, dt, None, None, None, out)
             .map(|_| ())
     }
 
@@ -159,13 +171,15 @@ impl FootPlan {
     /// [`FootPlan::targets`], and whether no foot is in contact at `t_next − dt` nor at
     /// `t_next` (the robot is in flight over the step), from the same foot references. The
     /// references at `t_next − dt` are `start`'s if given (those a previous call left in its
-    /// `end`); those at `t_next` are written into `end` if given.
+    /// `end`); those at `t_next` are written into `end` if given. The feet's phases are
+    /// searched from `cursors` if given (one per foot, left at `t_next`'s phases).
     fn targets_and_flight(
         &self,
         t_next: f64,
         dt: f64,
         start: Option<&[Option<FootReference>]>,
         mut end: Option<&mut [Option<FootReference>]>,
+        mut cursors: Option<&mut [usize]>,
         out: &mut [FootTarget],
     ) -> Result<bool, IkError> {
         let n = self.initial.len();
@@ -173,6 +187,7 @@ impl FootPlan {
             Some(out.len()),
             start.map(<[_]>::len),
             end.as_deref().map(<[_]>::len),
+            cursors.as_deref().map(<[_]>::len),
         ];
         if let Some(actual) = sizes.into_iter().flatten().find(|&len| len != n) {
             return Err(IkError::DimensionMismatch {
@@ -183,11 +198,13 @@ impl FootPlan {
         }
         let mut airborne = true;
         for (k, o) in out.iter_mut().enumerate() {
-            let r1 = self.reference(k, t_next);
+            let mut fresh = usize::MAX;
+            let cursor = cursors.as_deref_mut().map_or(&mut fresh, |c| &mut c[k]);
             let r0 = match start {
                 Some(s) => s[k],
-                None => self.reference(k, t_next - dt),
+                None => self.reference_from(k, t_next - dt, cursor),
             };
+            let r1 = self.reference_from(k, t_next, cursor);
             if let Some(e) = end.as_deref_mut() {
                 e[k] = r1;
             }
@@ -233,6 +250,8 @@ pub struct PlanStepper {
     references: Vec<Option<FootReference>>,
     next_references: Vec<Option<FootReference>>,
     references_at: f64,
+    /// Per foot, where the search of its phases starts (see [`FootPlan::reference_from`]).
+    cursors: Vec<usize>,
     last: Option<StepReport>,
 }
 
@@ -267,6 +286,7 @@ impl PlanStepper {
             references: vec![None; initial.len()],
             next_references: vec![None; initial.len()],
             references_at: f64::NAN,
+            cursors: vec![usize::MAX; initial.len()],
             last: None,
         })
     }
@@ -329,6 +349,7 @@ impl PlanStepper {
             dt,
             shared.then_some(&self.references[..]),
             Some(&mut self.next_references),
+            Some(&mut self.cursors),
             &mut self.targets,
         )?;
         std::mem::swap(&mut self.references, &mut self.next_references);

@@ -97,6 +97,11 @@ proptest! {
             prop_assert_eq!(around.previous, eff.previous_phase(t));
             prop_assert_eq!(around.active, eff.active_phase(t));
             prop_assert_eq!(around.next, next);
+            for start in [0, 1, 3, eff.phases().len(), eff.phases().len() + 2] {
+                let mut cursor = start;
+                prop_assert_eq!(eff.around_from(t, &mut cursor), around);
+                prop_assert_eq!(eff.around_from(t, &mut cursor), around);
+            }
         }
     }
 
