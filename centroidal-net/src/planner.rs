@@ -101,12 +101,15 @@ impl FeatureEncoder {
         let e_n = layout.n_effectors;
         let rows = n_steps + 1 + WINDOW_BACK + WINDOW_AHEAD;
         let mut contacts = vec![0.0; rows * e_n * CONTACT_ENTRIES];
+        // The rows' times only grow: each effector's phases are searched from the last row's.
+        let mut cursors = vec![0; e_n];
         for r in 0..rows {
             // Before t0 the robot is taken to have been standing as at t0.
             let t = t0 + (r as f64 - WINDOW_BACK as f64).max(0.0) * dt;
-            for e in 0..e_n {
+            for (e, cursor) in cursors.iter_mut().enumerate() {
                 let row = &mut contacts[(r * e_n + e) * CONTACT_ENTRIES..][..CONTACT_ENTRIES];
-                let (p, tu) = match plan.next_contact(e, t) {
+                let next = plan.effector(e).and_then(|c| c.around_from(t, cursor).next);
+                let (p, tu) = match next {
                     Some(nc) => (nc.position, nc.time_until),
                     None => match plan.effector(e).and_then(|c| c.phases().last()) {
                         Some(last) => (last.position(), 0.0),

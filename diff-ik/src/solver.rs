@@ -153,10 +153,12 @@ pub struct DiffIk {
     nq: usize,
     nv: usize,
     // Workspace.
+    /// `A_g` and the feet's Jacobians as matrices, for [`DiffIk::linearize`] only (copied
+    /// from `ag_rows` and `foot_rows` when it is called).
     ag: Matrix6xX<f64>,
+    foot_jac: Vec<Matrix3xX<f64>>,
     com: Vector3<f64>,
     rotation: Matrix3<f64>,
-    foot_jac: Vec<Matrix3xX<f64>>,
     foot_pos: Vec<Vector3<f64>>,
     /// The centroidal state at the linearization point, and that point: a step from the
     /// configuration just linearized (for [`DiffIk::ballistic_target`]) reuses it.
@@ -406,9 +408,8 @@ impl DiffIk {
         // Unset while the workspace is rewritten: an error below leaves it unset.
         self.linearized = false;
         let ag = ccrba(&self.model, &mut self.data, q, v)?;
-        self.ag.copy_from(ag);
         let ld = cholesky::stride(self.nv);
-        for (b, col) in self.ag.column_iter().enumerate() {
+        for (b, col) in ag.column_iter().enumerate() {
             for (r, &a) in col.iter().enumerate() {
                 self.ag_rows[r * ld + b] = a;
             }
@@ -419,15 +420,11 @@ impl DiffIk {
         for (k, (joint, placement)) in self.foot_frames.iter().enumerate() {
             let p = placements[*joint].compose(placement).translation;
             self.foot_pos[k] = p;
-            let jac = &mut self.foot_jac[k];
             let rows = &mut self.foot_rows[3 * k * ld..3 * (k + 1) * ld];
             for &c in &self.foot_support[k] {
                 let col = columns.column(c);
                 let lin = Vector3::new(col[0], col[1], col[2])
                     + Vector3::new(col[3], col[4], col[5]).cross(&p);
-                jac[(0, c)] = lin.x;
-                jac[(1, c)] = lin.y;
-                jac[(2, c)] = lin.z;
                 rows[c] = lin.x;
                 rows[ld + c] = lin.y;
                 rows[2 * ld + c] = lin.z;
@@ -448,6 +445,24 @@ impl DiffIk {
     pub fn linearize(&mut self, q: &[f64], v: &[f64]) -> Result<Linearization<'_>, IkError> {
         self.check_state(q, v)?;
         self.linearize_into(q, v)?;
+        // The step reads the Jacobians by rows; the matrices are laid out for this view only.
+        let ld = cholesky::stride(self.nv);
+        for (r, row) in self.ag_rows.chunks_exact(ld).enumerate() {
+            for (c, &a) in row[..self.nv].iter().enumerate() {
+                self.ag[(r, c)] = a;
+            }
+        }
+        for (jac, rows) in self
+            .foot_jac
+            .iter_mut()
+            .zip(self.foot_rows.chunks_exact(3 * ld))
+        {
+            for (r, row) in rows.chunks_exact(ld).enumerate() {
+                for (c, &a) in row[..self.nv].iter().enumerate() {
+                    jac[(r, c)] = a;
+                }
+            }
+        }
         Ok(Linearization {
             momentum: &self.ag,
             com: self.com,
