@@ -111,10 +111,13 @@ pub fn ccrba<'a>(
                 let motion = &model.motions[i];
                 match motion {
                     JointMotion::FreeFlyer => {
-                        for col in 0..6 {
-                            let mut unit = Vector6::zeros();
-                            unit[col] = 1.0;
-                            let f = y.apply(&Motion::from_vector(&unit));
+                        // The unit motions as constants: a unit vector written by index and
+                        // read back by halves would stall on store forwarding.
+                        let (o, x, yy, z) =
+                            (Vector3::zeros(), Vector3::x(), Vector3::y(), Vector3::z());
+                        let units = [(x, o), (yy, o), (z, o), (o, x), (o, yy), (o, z)];
+                        for (col, (linear, angular)) in units.into_iter().enumerate() {
+                            let f = y.apply(&Motion::new(linear, angular));
                             set_column(data, i, k + col, &f, &c);
                         }
                     }
