@@ -29,6 +29,11 @@ pub(crate) struct MomentumBlock<'a> {
     pub(crate) ld: usize,
 }
 
+/// `f64` lanes per vector of the instruction set `S`.
+fn lanes<S: Simd>() -> usize {
+    (size_of::<S::f64s>() / size_of::<f64>()).max(1)
+}
+
 impl MomentumBlock<'_> {
     /// Writes `h` and `g`, on the instruction set `arch` stands for.
     pub(crate) fn write(self, arch: Arch) {
@@ -50,7 +55,7 @@ impl WithSimd for MomentumBlock<'_> {
             n,
             ld,
         } = self;
-        let lanes = (size_of::<S::f64s>() / size_of::<f64>()).max(1);
+        let lanes = lanes::<S>();
         let row = |r: usize| &a_rows[r * ld..(r + 1) * ld];
         let (r0, r1, r2, r3, r4, r5) = (row(0), row(1), row(2), row(3), row(4), row(5));
         // No closure or array map touches a vector: they would not be compiled for the
@@ -136,7 +141,7 @@ impl WithSimd for FootBlocks<'_> {
             tasks,
             ld,
         } = self;
-        let lanes = (size_of::<S::f64s>() / size_of::<f64>()).max(1);
+        let lanes = lanes::<S>();
         for ((jac, cols), (des, w)) in rows.chunks_exact(3 * ld).zip(support).zip(tasks) {
             let (j0, j1, j2) = (&jac[..ld], &jac[ld..2 * ld], &jac[2 * ld..]);
             let (v0, v1, v2) = (
