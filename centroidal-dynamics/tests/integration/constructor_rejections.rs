@@ -207,6 +207,44 @@ fn empty_trajectories() {
         WholeBodyTrajectory::new(0.0, 0.01, 1, 1, vec![], vec![]),
         Err(CentroidalError::Empty { .. })
     ));
+    assert!(matches!(
+        WholeBodyTrajectory::from_flat(0.0, 0.01, 2, 1, vec![], vec![]),
+        Err(CentroidalError::Empty { .. })
+    ));
+    // Rows of no position cannot be counted.
+    assert!(matches!(
+        WholeBodyTrajectory::new(0.0, 0.01, 0, 1, vec![vec![]], vec![vec![0.0]]),
+        Err(CentroidalError::Empty { .. })
+    ));
+}
+
+#[test]
+fn flat_rows_of_the_wrong_length_or_not_finite() {
+    // Three values are not whole rows of two; two rows of q need two rows of v.
+    assert!(matches!(
+        WholeBodyTrajectory::from_flat(0.0, 0.01, 2, 1, vec![0.0; 3], vec![0.0]),
+        Err(CentroidalError::LengthMismatch {
+            expected: 2,
+            found: 3,
+            ..
+        })
+    ));
+    assert!(matches!(
+        WholeBodyTrajectory::from_flat(0.0, 0.01, 2, 1, vec![0.0; 4], vec![0.0]),
+        Err(CentroidalError::LengthMismatch {
+            expected: 2,
+            found: 1,
+            ..
+        })
+    ));
+    assert!(matches!(
+        WholeBodyTrajectory::from_flat(0.0, 0.01, 1, 1, vec![0.0, 1.0], vec![0.0, f64::NAN]),
+        Err(CentroidalError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        WholeBodyTrajectory::from_flat(0.0, 0.0, 1, 1, vec![0.0], vec![0.0]),
+        Err(CentroidalError::NonPositiveTimeStep { .. })
+    ));
 }
 
 #[test]

@@ -169,6 +169,28 @@ fn trajectory_types_round_trip() {
         WholeBodyTrajectory::from_json(&wb.to_json().unwrap()).unwrap(),
         wb
     );
+    // Stored end to end, written one array per row, and the same as built from flat rows.
+    assert_eq!(
+        wb.to_json().unwrap(),
+        r#"{"t0":0.0,"dt":0.01,"nq":3,"nv":2,"q":[[0.1,0.2,0.3],[0.4,0.5,0.6]],"v":[[1.0,-1.0],[0.5,0.25]]}"#
+    );
+    let flat = WholeBodyTrajectory::from_flat(
+        0.0,
+        0.01,
+        3,
+        2,
+        wb.positions_flat().to_vec(),
+        wb.velocities_flat().to_vec(),
+    )
+    .unwrap();
+    assert_eq!(flat, wb);
+    let rows: Vec<&[f64]> = wb.positions().collect();
+    assert_eq!(rows, [&[0.1, 0.2, 0.3][..], &[0.4, 0.5, 0.6][..]]);
+    assert_eq!(wb.velocities().rev().next(), Some(&[0.5, 0.25][..]));
+    assert_eq!(
+        (wb.q(1), wb.q(2), wb.v(2)),
+        (Some(&[0.4, 0.5, 0.6][..]), None, None)
+    );
     round_trip(&TrackedMotion {
         whole_body: wb,
         achieved: vec![state(), state()],
