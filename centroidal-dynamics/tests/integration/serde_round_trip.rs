@@ -186,7 +186,7 @@ fn trajectory_types_round_trip() {
     assert_eq!(flat, wb);
     let rows: Vec<&[f64]> = wb.positions().collect();
     assert_eq!(rows, [&[0.1, 0.2, 0.3][..], &[0.4, 0.5, 0.6][..]]);
-    assert_eq!(wb.velocities().rev().next(), Some(&[0.5, 0.25][..]));
+    assert_eq!(wb.velocities().next_back(), Some(&[0.5, 0.25][..]));
     assert_eq!(
         (wb.q(1), wb.q(2), wb.v(2)),
         (Some(&[0.4, 0.5, 0.6][..]), None, None)
