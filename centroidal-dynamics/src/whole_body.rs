@@ -45,18 +45,23 @@ impl TryFrom<WholeBodyTrajectoryData> for WholeBodyTrajectory {
     }
 }
 
-/// `len` rows of `width` values laid end to end, serialized as a sequence of arrays.
-struct Rows<'a> {
-    data: &'a [f64],
+/// The `len` rows of `width` values that `data` holds end to end.
+fn rows(
+    data: &[f64],
     width: usize,
     len: usize,
+) -> impl ExactSizeIterator<Item = &[f64]> + DoubleEndedIterator + Clone {
+    (0..len).map(move |i| &data[i * width..(i + 1) * width])
 }
 
-impl Serialize for Rows<'_> {
+/// Rows serialized as a sequence of arrays.
+struct Rows<I>(I);
+
+impl<'a, I: ExactSizeIterator<Item = &'a [f64]> + Clone> Serialize for Rows<I> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut seq = serializer.serialize_seq(Some(self.len))?;
-        for i in 0..self.len {
-            seq.serialize_element(&self.data[i * self.width..(i + 1) * self.width])?;
+        let mut seq = serializer.serialize_seq(Some(self.0.len()))?;
+        for row in self.0.clone() {
+            seq.serialize_element(row)?;
         }
         seq.end()
     }
@@ -69,13 +74,8 @@ impl Serialize for WholeBodyTrajectory {
         st.serialize_field("dt", &self.dt)?;
         st.serialize_field("nq", &self.nq)?;
         st.serialize_field("nv", &self.nv)?;
-        let rows = |data, width| Rows {
-            data,
-            width,
-            len: self.len,
-        };
-        st.serialize_field("q", &rows(&self.q, self.nq))?;
-        st.serialize_field("v", &rows(&self.v, self.nv))?;
+        st.serialize_field("q", &Rows(self.positions()))?;
+        st.serialize_field("v", &Rows(self.velocities()))?;
         st.end()
     }
 }
@@ -188,23 +188,25 @@ impl WholeBodyTrajectory {
     /// `q_i`, if `i < len`.
     #[must_use]
     pub fn q(&self, i: usize) -> Option<&[f64]> {
-        self.q.get(i * self.nq..(i + 1) * self.nq)
+        self.positions().nth(i)
     }
 
     /// `v_i`, if `i < len`.
     #[must_use]
     pub fn v(&self, i: usize) -> Option<&[f64]> {
-        (i < self.len).then(|| &self.v[i * self.nv..(i + 1) * self.nv])
+        self.velocities().nth(i)
     }
 
     /// All position rows, in order.
-    pub fn positions(&self) -> impl ExactSizeIterator<Item = &[f64]> + DoubleEndedIterator {
-        (0..self.len).map(|i| &self.q[i * self.nq..(i + 1) * self.nq])
+    pub fn positions(&self) -> impl ExactSizeIterator<Item = &[f64]> + DoubleEndedIterator + Clone {
+        rows(&self.q, self.nq, self.len)
     }
 
     /// All velocity rows, in order.
-    pub fn velocities(&self) -> impl ExactSizeIterator<Item = &[f64]> + DoubleEndedIterator {
-        (0..self.len).map(|i| &self.v[i * self.nv..(i + 1) * self.nv])
+    pub fn velocities(
+        &self,
+    ) -> impl ExactSizeIterator<Item = &[f64]> + DoubleEndedIterator + Clone {
+        rows(&self.v, self.nv, self.len)
     }
 
     /// The position rows end to end (`len · nq` values).

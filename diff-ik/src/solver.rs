@@ -214,6 +214,22 @@ fn check_quaternion(what: &'static str, x: &[f64]) -> Result<(), IkError> {
     Ok(())
 }
 
+/// Fills `m` from its rows, held in `rows` with the stride `ld`.
+fn copy_rows<R: nalgebra::Dim>(
+    rows: &[f64],
+    ld: usize,
+    m: &mut nalgebra::OMatrix<f64, R, nalgebra::Dyn>,
+) where
+    nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<R, nalgebra::Dyn>,
+{
+    let n = m.ncols();
+    for (r, row) in rows.chunks_exact(ld).take(m.nrows()).enumerate() {
+        for (c, &a) in row[..n].iter().enumerate() {
+            m[(r, c)] = a;
+        }
+    }
+}
+
 /// Scales `x` down to norm `max` if longer; returns whether it did.
 fn clamp_norm(x: &mut Vector3<f64>, max: f64) -> bool {
     let n = x.norm();
@@ -447,21 +463,13 @@ impl DiffIk {
         self.linearize_into(q, v)?;
         // The step reads the Jacobians by rows; the matrices are laid out for this view only.
         let ld = cholesky::stride(self.nv);
-        for (r, row) in self.ag_rows.chunks_exact(ld).enumerate() {
-            for (c, &a) in row[..self.nv].iter().enumerate() {
-                self.ag[(r, c)] = a;
-            }
-        }
+        copy_rows(&self.ag_rows, ld, &mut self.ag);
         for (jac, rows) in self
             .foot_jac
             .iter_mut()
             .zip(self.foot_rows.chunks_exact(3 * ld))
         {
-            for (r, row) in rows.chunks_exact(ld).enumerate() {
-                for (c, &a) in row[..self.nv].iter().enumerate() {
-                    jac[(r, c)] = a;
-                }
-            }
+            copy_rows(rows, ld, jac);
         }
         Ok(Linearization {
             momentum: &self.ag,
