@@ -90,6 +90,7 @@ pub mod state;
 pub mod time;
 pub mod tracking;
 pub mod trajectory;
+pub mod validate;
 pub mod whole_body;
 
 pub use contact::{ContactPhase, ContactPlan, CopBox, EffectorContacts, NextContact, PhasesAround};
@@ -110,6 +111,7 @@ pub use state::{CentroidalState, GRAVITY, Wrench};
 pub use time::{GRID_TOLERANCE, TIME_TOLERANCE, TimeGrid, interval_contains};
 pub use tracking::{FootReference, TrackingReference};
 pub use trajectory::CentroidalTrajectory;
+pub use validate::InputError;
 pub use whole_body::WholeBodyTrajectory;
 
 #[cfg(doctest)]

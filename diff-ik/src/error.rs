@@ -13,7 +13,7 @@ use centroidal_dynamics::CentroidalError;
 pub enum IkError {
     /// The rigid-body model rejected its input (bad frame, bad configuration).
     #[error("model: {0}")]
-    Model(#[from] solo12_model::Error),
+    Model(#[from] solo12_model::ModelError),
     /// A contact plan query or a trajectory constructor rejected its input.
     #[error("centroidal data: {0}")]
     Centroidal(#[from] CentroidalError),

@@ -39,7 +39,7 @@ pub fn track_plan(
     contacts: &ContactPlan,
 ) -> Result<TrackedRun, ExperimentError> {
     let err = |e: wbc::WbcError| ExperimentError::stage("tracking", name, e);
-    let sim_err = |e: legged_sim::Error| ExperimentError::stage("tracking", name, e);
+    let sim_err = |e: legged_sim::SimError| ExperimentError::stage("tracking", name, e);
     let sampler =
         PlanSampler::for_controller(wbc, centroidal, whole_body, contacts).map_err(err)?;
     let (q0, v0) = match (whole_body.q(0), whole_body.v(0)) {

@@ -7,7 +7,7 @@
 /// [`crate::StepStatus`].
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
-pub enum Error {
+pub enum SimError {
     /// An input slice has the wrong length.
     #[error("`{input}` has {actual} entries, {expected} required")]
     SizeMismatch {
@@ -50,7 +50,7 @@ pub enum Error {
     },
     /// The rigid-body library rejected an input.
     #[error(transparent)]
-    Model(#[from] solo12_model::Error),
+    Model(#[from] solo12_model::ModelError),
     /// MuJoCo rejected the generated model or failed to allocate its data.
     #[cfg(feature = "mujoco")]
     #[error("MuJoCo: {message}")]
@@ -61,9 +61,9 @@ pub enum Error {
 }
 
 /// Checks the length of an input.
-pub(crate) fn check_len(input: &'static str, x: &[f64], expected: usize) -> Result<(), Error> {
+pub(crate) fn check_len(input: &'static str, x: &[f64], expected: usize) -> Result<(), SimError> {
     if x.len() != expected {
-        return Err(Error::SizeMismatch {
+        return Err(SimError::SizeMismatch {
             input,
             expected,
             actual: x.len(),
@@ -73,9 +73,9 @@ pub(crate) fn check_len(input: &'static str, x: &[f64], expected: usize) -> Resu
 }
 
 /// Checks that every entry is finite.
-pub(crate) fn check_finite(input: &'static str, x: &[f64]) -> Result<(), Error> {
+pub(crate) fn check_finite(input: &'static str, x: &[f64]) -> Result<(), SimError> {
     match x.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(Error::NonFinite {
+        Some(index) => Err(SimError::NonFinite {
             input,
             index,
             value: x[index],

@@ -4,7 +4,7 @@
 //! One interface, [`Simulator`]: set the state, set joint torques (clamped to the model's effort
 //! limits, clamping reported), apply a wrench on the base for a while, [`Simulator::step`] by the
 //! control period (1 ms), read `q`, `v` and per-foot contact flags and forces (world frame). Bad
-//! input is an [`Error`] and changes nothing; numerical outcomes are a [`StepStatus`] (a step
+//! input is a [`SimError`] and changes nothing; numerical outcomes are a [`StepStatus`] (a step
 //! that diverges is undone: no NaN ever enters the state).
 //!
 //! # The default backend, [`RustSim`]
@@ -100,7 +100,7 @@
 //! }
 //! let weight: f64 = sim.contacts().iter().map(|c| c.force.z).sum();
 //! assert!((weight - 2.50000279 * 9.81).abs() < 0.5);
-//! # Ok::<(), legged_sim::Error>(())
+//! # Ok::<(), legged_sim::SimError>(())
 //! ```
 
 mod error;
@@ -111,7 +111,7 @@ pub mod rust_backend;
 pub mod simulator;
 mod tree_factor;
 
-pub use error::Error;
+pub use error::SimError;
 pub use mjcf::{Cone, Integrator, MujocoSettings};
 #[cfg(feature = "mujoco")]
 pub use mujoco_backend::MujocoSim;

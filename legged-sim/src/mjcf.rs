@@ -29,7 +29,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use solo12_model::{FrameId, JointKind, Model, Placement};
 
-use crate::error::Error;
+use crate::error::SimError;
 
 /// MuJoCo's friction cone.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -127,14 +127,14 @@ impl Default for MujocoSettings {
 
 impl MujocoSettings {
     /// Checks every field's range.
-    pub fn validate(&self) -> Result<(), Error> {
+    pub fn validate(&self) -> Result<(), SimError> {
         crate::simulator::validate_common(
             self.period,
             self.substeps,
             self.friction,
             self.max_speed,
         )?;
-        let bad = |field, reason| Err(Error::InvalidSettings { field, reason });
+        let bad = |field, reason| Err(SimError::InvalidSettings { field, reason });
         if !(self.solref.iter().all(|x| x.is_finite() && *x > 0.0)) {
             return bad(
                 "solref",
@@ -204,17 +204,17 @@ pub fn mjcf(
     feet: &[FrameId],
     foot_radius: f64,
     settings: &MujocoSettings,
-) -> Result<String, Error> {
+) -> Result<String, SimError> {
     settings.validate()?;
     if !(foot_radius > 0.0 && foot_radius.is_finite()) {
-        return Err(Error::InvalidSettings {
+        return Err(SimError::InvalidSettings {
             field: "foot_radius",
             reason: "must be finite and > 0",
         });
     }
     crate::rust_backend::check_floating(model)?;
     if !is_identity(&model.joints()[0].placement) {
-        return Err(Error::UnsupportedModel {
+        return Err(SimError::UnsupportedModel {
             reason: "the free-flyer's placement in the world must be the identity".into(),
         });
     }
@@ -226,7 +226,7 @@ pub fn mjcf(
         match frame.joint {
             Some(j) => foot_of_joint[j].push(f),
             None => {
-                return Err(Error::UnsupportedModel {
+                return Err(SimError::UnsupportedModel {
                     reason: format!("foot frame `{}` is fixed to the world", frame.name),
                 });
             }
@@ -246,7 +246,7 @@ pub fn mjcf(
         stack.extend(children[j].iter().rev());
     }
     if order.iter().enumerate().any(|(i, &j)| i != j) {
-        return Err(Error::UnsupportedModel {
+        return Err(SimError::UnsupportedModel {
             reason: "the joints are not in depth-first order".into(),
         });
     }

@@ -41,7 +41,7 @@ use mujoco_rs::prelude::{MjData, MjModel, MjtObjBase, MjtWarning};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use solo12_model::{FrameId, Model, Solo12};
 
-use crate::error::Error;
+use crate::error::SimError;
 use crate::mjcf::{MujocoSettings, body_name, foot_geom_name, mjcf};
 use crate::simulator::{
     BaseWrench, FootContact, Simulator, StepStatus, TorqueClamp, check_state, check_torques,
@@ -133,8 +133,8 @@ impl std::fmt::Debug for MujocoSim {
     }
 }
 
-fn mj_err(message: impl std::fmt::Display) -> Error {
-    Error::Mujoco {
+fn mj_err(message: impl std::fmt::Display) -> SimError {
+    SimError::Mujoco {
         message: message.to_string(),
     }
 }
@@ -144,14 +144,14 @@ impl MujocoSim {
     /// centred on the frames `feet`. The state starts at the model's neutral configuration 1 m
     /// up, at rest.
     ///
-    /// Errors: those of [`crate::mjcf::mjcf`]; [`Error::Mujoco`] when the linked library is not
+    /// Errors: those of [`crate::mjcf::mjcf`]; [`SimError::Mujoco`] when the linked library is not
     /// MuJoCo [`MUJOCO_VERSION`], or MuJoCo rejects the model.
     pub fn new(
         model: Model,
         feet: &[FrameId],
         foot_radius: f64,
         settings: MujocoSettings,
-    ) -> Result<Self, Error> {
+    ) -> Result<Self, SimError> {
         let version = mujoco_rs::mujoco_version();
         if version != MUJOCO_VERSION {
             return Err(mj_err(format!(
@@ -218,7 +218,7 @@ impl MujocoSim {
 
     /// Solo12 with its foot balls ([`solo12_model::solo12::FOOT_RADIUS`]), at the standing pose
     /// (feet ≈ 3 mm above the ground), at rest.
-    pub fn solo12(settings: MujocoSettings) -> Result<Self, Error> {
+    pub fn solo12(settings: MujocoSettings) -> Result<Self, SimError> {
         let solo = Solo12::new()?;
         let mut sim = Self::new(
             solo.model,
@@ -266,7 +266,7 @@ impl MujocoSim {
     /// `mj_fullM`) and mapped to the workspace's velocity convention: `M = Tᵀ M_mj T` with
     /// `T = diag(R, I₃, I)` (see the module docs). Row-major `nv × nv` into `out`. Allocates
     /// nothing; runs a full `mj_forward`, so it is for checks, not for the hot loop.
-    pub fn mass_matrix(&mut self, out: &mut [f64]) -> Result<(), Error> {
+    pub fn mass_matrix(&mut self, out: &mut [f64]) -> Result<(), SimError> {
         let nv = self.nv;
         crate::error::check_len("out", out, nv * nv)?;
         self.forward();
@@ -397,7 +397,7 @@ impl Simulator for MujocoSim {
         self.nv
     }
 
-    fn set_state(&mut self, q: &[f64], v: &[f64]) -> Result<(), Error> {
+    fn set_state(&mut self, q: &[f64], v: &[f64]) -> Result<(), SimError> {
         let norm = check_state(q, v, self.model.nq(), self.nv)?;
         self.q.copy_from_slice(q);
         for x in &mut self.q[3..7] {
@@ -426,7 +426,7 @@ impl Simulator for MujocoSim {
         Ok(())
     }
 
-    fn set_joint_torques(&mut self, tau: &[f64]) -> Result<TorqueClamp, Error> {
+    fn set_joint_torques(&mut self, tau: &[f64]) -> Result<TorqueClamp, SimError> {
         check_torques(tau, self.joint_tau.len())?;
         let report = clamp_torques(tau, &self.limits, &mut self.joint_tau);
         let (ctrl, tau) = (self.data.ctrl_mut(), &self.joint_tau);
@@ -434,7 +434,7 @@ impl Simulator for MujocoSim {
         Ok(report)
     }
 
-    fn apply_base_wrench(&mut self, wrench: &BaseWrench) -> Result<(), Error> {
+    fn apply_base_wrench(&mut self, wrench: &BaseWrench) -> Result<(), SimError> {
         wrench.check()?;
         self.wrench = *wrench;
         self.wrench_left = wrench.duration;

@@ -9,7 +9,7 @@ use solo12_model::{
     integrate,
 };
 
-use crate::error::Error;
+use crate::error::SimError;
 use crate::simulator::{
     BaseWrench, FootContact, Simulator, StepStatus, TorqueClamp, check_state, check_torques,
     clamp_torques,
@@ -63,14 +63,14 @@ impl Default for RustSettings {
 
 impl RustSettings {
     /// Checks every field's range.
-    pub fn validate(&self) -> Result<(), Error> {
+    pub fn validate(&self) -> Result<(), SimError> {
         crate::simulator::validate_common(
             self.period,
             self.substeps,
             self.friction,
             self.max_speed,
         )?;
-        let bad = |field, reason| Err(Error::InvalidSettings { field, reason });
+        let bad = |field, reason| Err(SimError::InvalidSettings { field, reason });
         if !(self.baumgarte > 0.0 && self.baumgarte <= 1.0) {
             return bad("baumgarte", "must be in (0, 1]");
         }
@@ -160,10 +160,10 @@ impl RustSim {
         feet: &[FrameId],
         foot_radius: f64,
         settings: RustSettings,
-    ) -> Result<Self, Error> {
+    ) -> Result<Self, SimError> {
         settings.validate()?;
         if !(foot_radius >= 0.0 && foot_radius.is_finite()) {
-            return Err(Error::InvalidSettings {
+            return Err(SimError::InvalidSettings {
                 field: "foot_radius",
                 reason: "must be finite and ≥ 0",
             });
@@ -177,7 +177,7 @@ impl RustSim {
         let nc = 3 * feet.len();
         let limits = model.effort_limit().as_slice()[6..].to_vec();
         let Some(factor) = TreeFactor::new(&dof_parents(&model)) else {
-            return Err(Error::UnsupportedModel {
+            return Err(SimError::UnsupportedModel {
                 reason: "the joints are not in depth-first order".into(),
             });
         };
@@ -185,7 +185,7 @@ impl RustSim {
         let mut support_len = vec![0; feet.len()];
         for (i, &f) in feet.iter().enumerate() {
             let Some(joint) = model.frame(f)?.joint else {
-                return Err(Error::UnsupportedModel {
+                return Err(SimError::UnsupportedModel {
                     reason: "a foot frame is fixed to the world".into(),
                 });
             };
@@ -259,7 +259,7 @@ impl RustSim {
 
     /// Solo12 with its foot balls ([`solo12_model::solo12::FOOT_RADIUS`]), at the standing pose
     /// (feet ≈ 3 mm above the ground), at rest.
-    pub fn solo12(settings: RustSettings) -> Result<Self, Error> {
+    pub fn solo12(settings: RustSettings) -> Result<Self, SimError> {
         let solo = Solo12::new()?;
         let mut sim = Self::new(
             solo.model,
@@ -302,7 +302,7 @@ impl RustSim {
     /// from this state). Near the ground (a foot was within twice the margin) the next sub-step
     /// will need `M` and `C v + g` at this state too, and one pass computes them with the
     /// kinematics.
-    fn update_contact_geometry(&mut self) -> Result<(), Error> {
+    fn update_contact_geometry(&mut self) -> Result<(), SimError> {
         let nv = self.model.nv();
         let r = self.radius;
         let margin = self.settings.contact_margin;
@@ -344,7 +344,7 @@ impl RustSim {
     }
 
     /// One sub-step of length `h`. Returns whether the contact solver converged.
-    fn substep(&mut self, h: f64) -> Result<bool, Error> {
+    fn substep(&mut self, h: f64) -> Result<bool, SimError> {
         if !self.ws.kinematics_valid {
             self.update_contact_geometry()?;
         }
@@ -406,7 +406,7 @@ impl RustSim {
                 solo12_model::nonlinear_effects(model, data, q, v)?;
             }
             if !ws.factor.factor(data.mass_matrix()) {
-                return Err(Error::UnsupportedModel {
+                return Err(SimError::UnsupportedModel {
                     reason: "the mass matrix is not positive definite".into(),
                 });
             }
@@ -523,7 +523,7 @@ impl RustSim {
     }
 }
 
-pub(crate) fn check_floating(model: &Model) -> Result<(), Error> {
+pub(crate) fn check_floating(model: &Model) -> Result<(), SimError> {
     let floating = model
         .joints()
         .first()
@@ -534,7 +534,7 @@ pub(crate) fn check_floating(model: &Model) -> Result<(), Error> {
             .skip(1)
             .all(|j| j.kind != JointKind::FreeFlyer);
     if !floating {
-        return Err(Error::UnsupportedModel {
+        return Err(SimError::UnsupportedModel {
             reason: "the model needs a free-flyer root joint (floating base) and 1-DoF joints"
                 .into(),
         });
@@ -563,7 +563,7 @@ impl Simulator for RustSim {
         self.model.nv()
     }
 
-    fn set_state(&mut self, q: &[f64], v: &[f64]) -> Result<(), Error> {
+    fn set_state(&mut self, q: &[f64], v: &[f64]) -> Result<(), SimError> {
         let norm = check_state(q, v, self.model.nq(), self.model.nv())?;
         // Check the geometry on a copy first so that a failure leaves the state untouched.
         self.q_prev.copy_from_slice(q);
@@ -593,12 +593,12 @@ impl Simulator for RustSim {
         Ok(())
     }
 
-    fn set_joint_torques(&mut self, tau: &[f64]) -> Result<TorqueClamp, Error> {
+    fn set_joint_torques(&mut self, tau: &[f64]) -> Result<TorqueClamp, SimError> {
         check_torques(tau, self.joint_tau.len())?;
         Ok(clamp_torques(tau, &self.limits, &mut self.joint_tau))
     }
 
-    fn apply_base_wrench(&mut self, wrench: &BaseWrench) -> Result<(), Error> {
+    fn apply_base_wrench(&mut self, wrench: &BaseWrench) -> Result<(), SimError> {
         wrench.check()?;
         self.wrench = *wrench;
         self.wrench_left = wrench.duration;

@@ -4,14 +4,14 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, check_finite, check_len};
+use crate::error::{SimError, check_finite, check_len};
 
 /// A simulator of a floating-base robot with foot–ground contact, stepped at the control period.
 ///
 /// State conventions are the workspace's (Pinocchio's): `q = [x, y, z, qx, qy, qz, qw, joints…]`,
 /// `v = [base linear velocity (base frame), base angular velocity (base frame), joint rates…]`.
 /// Inputs are zero-order held: joint torques and base wrenches stay applied until replaced (a base
-/// wrench for its duration). Every method that returns an [`Error`] leaves the simulator
+/// wrench for its duration). Every method that returns a [`SimError`] leaves the simulator
 /// untouched.
 pub trait Simulator {
     /// A short name of the backend (`"rust"`, `"mujoco"`).
@@ -26,13 +26,13 @@ pub trait Simulator {
     fn nv(&self) -> usize;
     /// Sets the state (and the time to zero; contact forces and warm starts are reset). The
     /// quaternion must be unit to 1e-3; it is normalised.
-    fn set_state(&mut self, q: &[f64], v: &[f64]) -> Result<(), Error>;
+    fn set_state(&mut self, q: &[f64], v: &[f64]) -> Result<(), SimError>;
     /// Sets the joint torques (`nv − 6` entries, v order), held until replaced. Each is clamped to
     /// the model's effort limit; the report says which were.
-    fn set_joint_torques(&mut self, tau: &[f64]) -> Result<TorqueClamp, Error>;
+    fn set_joint_torques(&mut self, tau: &[f64]) -> Result<TorqueClamp, SimError>;
     /// Applies a wrench on the base for `wrench.duration` seconds of simulated time, replacing the
     /// previous one.
-    fn apply_base_wrench(&mut self, wrench: &BaseWrench) -> Result<(), Error>;
+    fn apply_base_wrench(&mut self, wrench: &BaseWrench) -> Result<(), SimError>;
     /// Advances the simulation by one control period.
     fn step(&mut self) -> StepStatus;
     /// The configuration.
@@ -84,12 +84,12 @@ impl BaseWrench {
         }
     }
 
-    pub(crate) fn check(&self) -> Result<(), Error> {
+    pub(crate) fn check(&self) -> Result<(), SimError> {
         check_finite("wrench.force", self.force.as_slice())?;
         check_finite("wrench.torque", self.torque.as_slice())?;
         check_finite("wrench.duration", &[self.duration])?;
         if self.duration < 0.0 {
-            return Err(Error::NonFinite {
+            return Err(SimError::NonFinite {
                 input: "wrench.duration (must be ≥ 0)",
                 index: 0,
                 value: self.duration,
@@ -145,20 +145,20 @@ pub(crate) fn clamp_torques(tau: &[f64], limit: &[f64], out: &mut [f64]) -> Torq
 }
 
 /// Checks a state (sizes, finiteness, quaternion norm) and returns the quaternion norm.
-pub(crate) fn check_state(q: &[f64], v: &[f64], nq: usize, nv: usize) -> Result<f64, Error> {
+pub(crate) fn check_state(q: &[f64], v: &[f64], nq: usize, nv: usize) -> Result<f64, SimError> {
     check_len("q", q, nq)?;
     check_len("v", v, nv)?;
     check_finite("q", q)?;
     check_finite("v", v)?;
     let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
     if (norm - 1.0).abs() > 1e-3 {
-        return Err(Error::NotUnitQuaternion { norm });
+        return Err(SimError::NotUnitQuaternion { norm });
     }
     Ok(norm)
 }
 
 /// Checks joint torques (sizes, finiteness).
-pub(crate) fn check_torques(tau: &[f64], n: usize) -> Result<(), Error> {
+pub(crate) fn check_torques(tau: &[f64], n: usize) -> Result<(), SimError> {
     check_len("tau", tau, n)?;
     check_finite("tau", tau)
 }
@@ -170,8 +170,8 @@ pub(crate) fn validate_common(
     substeps: usize,
     friction: f64,
     max_speed: f64,
-) -> Result<(), Error> {
-    let bad = |field, reason| Err(Error::InvalidSettings { field, reason });
+) -> Result<(), SimError> {
+    let bad = |field, reason| Err(SimError::InvalidSettings { field, reason });
     if !(period > 0.0 && period.is_finite()) {
         return bad("period", "must be finite and > 0");
     }

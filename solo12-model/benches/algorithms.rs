@@ -71,7 +71,7 @@ fn algorithms(c: &mut Criterion) {
             for &foot in &solo.feet {
                 kin.frame_jacobian(foot, ReferenceFrame::LocalWorldAligned, &mut jac)?;
             }
-            Ok::<f64, solo12_model::Error>(jac[(0, 0)])
+            Ok::<f64, solo12_model::ModelError>(jac[(0, 0)])
         })
     });
     c.bench_function("center_of_mass", |b| {

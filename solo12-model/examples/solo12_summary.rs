@@ -5,7 +5,7 @@
 
 use solo12_model::{Data, Solo12, ccrba, crba, forward_kinematics, generalized_gravity, solo12};
 
-fn main() -> Result<(), solo12_model::Error> {
+fn main() -> Result<(), solo12_model::ModelError> {
     let solo = Solo12::new()?;
     let model = &solo.model;
     let q = solo.standing.as_slice();

@@ -17,7 +17,7 @@
 use nalgebra::DVector;
 
 use crate::data::Data;
-use crate::error::{Error, check_vector};
+use crate::error::{ModelError, check_vector};
 use crate::inertia::{ArticulatedInertia, Columns};
 use crate::joint::{
     Axis, AxisPlacement, AxisX, AxisY, AxisZ, CoordinateAxis, JointMotion, LocalFrame,
@@ -39,7 +39,7 @@ pub fn aba<'a>(
     q: &[f64],
     v: &[f64],
     tau: &[f64],
-) -> Result<&'a DVector<f64>, Error> {
+) -> Result<&'a DVector<f64>, ModelError> {
     check_configuration(model, q)?;
     data.check(model)?;
     check_vector("v", v, model.nv)?;
@@ -261,7 +261,12 @@ fn inertia_pair<A: CoordinateAxis>(
 
 /// Pass 3 for joint `i` alone.
 #[inline(always)]
-fn acceleration_single(model: &Model, data: &mut Data, i: usize, tau: &[f64]) -> Result<(), Error> {
+fn acceleration_single(
+    model: &Model,
+    data: &mut Data,
+    i: usize,
+    tau: &[f64],
+) -> Result<(), ModelError> {
     let joint = &model.joints[i];
     let k = joint.idx_v;
     let ap = match joint.parent {
@@ -311,8 +316,8 @@ fn acceleration_pair<A: CoordinateAxis>(model: &Model, data: &mut Data, k: usize
     data.pair_a[k] = a_prime.plus_axis::<A>(qdd);
 }
 
-fn singular(joint: &Joint) -> Error {
-    Error::SingularArticulatedInertia {
+fn singular(joint: &Joint) -> ModelError {
+    ModelError::SingularArticulatedInertia {
         joint: joint.name.clone(),
     }
 }

@@ -9,7 +9,7 @@
 
 use crate::crba::mass_matrix_pass;
 use crate::data::Data;
-use crate::error::{Error, check_vector};
+use crate::error::{ModelError, check_vector};
 use crate::frames::Kinematics;
 use crate::kinematics::{check_configuration, placement_pass};
 use crate::model::Model;
@@ -23,7 +23,7 @@ pub fn compute_all_terms<'a>(
     data: &'a mut Data,
     q: &[f64],
     v: &[f64],
-) -> Result<Kinematics<'a>, Error> {
+) -> Result<Kinematics<'a>, ModelError> {
     check_configuration(model, q)?;
     data.check(model)?;
     check_vector("v", v, model.nv)?;

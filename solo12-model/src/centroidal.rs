@@ -15,7 +15,7 @@
 use nalgebra::{Matrix6xX, Vector3, Vector6};
 
 use crate::data::Data;
-use crate::error::{Error, check_vector};
+use crate::error::{ModelError, check_vector};
 use crate::inertia::Columns;
 use crate::joint::{Axis, AxisPlacement, AxisX, AxisY, AxisZ, JointMotion, LocalFrame};
 use crate::kinematics::{check_configuration, placement_pass};
@@ -48,7 +48,7 @@ pub fn ccrba<'a>(
     data: &'a mut Data,
     q: &[f64],
     v: &[f64],
-) -> Result<&'a Matrix6xX<f64>, Error> {
+) -> Result<&'a Matrix6xX<f64>, ModelError> {
     check_configuration(model, q)?;
     data.check(model)?;
     check_vector("v", v, model.nv)?;
@@ -225,7 +225,7 @@ pub fn centroidal_drift(
     data: &mut Data,
     q: &[f64],
     v: &[f64],
-) -> Result<Vector6<f64>, Error> {
+) -> Result<Vector6<f64>, ModelError> {
     check_configuration(model, q)?;
     data.check(model)?;
     check_vector("v", v, model.nv)?;
@@ -243,7 +243,7 @@ pub fn centroidal_momentum_rate(
     q: &[f64],
     v: &[f64],
     a: &[f64],
-) -> Result<Vector6<f64>, Error> {
+) -> Result<Vector6<f64>, ModelError> {
     check_configuration(model, q)?;
     data.check(model)?;
     check_vector("v", v, model.nv)?;

@@ -8,7 +8,7 @@
 use nalgebra::Vector3;
 
 use crate::data::Data;
-use crate::error::Error;
+use crate::error::ModelError;
 use crate::kinematics::{check_configuration, placement_pass};
 use crate::model::Model;
 
@@ -42,7 +42,11 @@ pub(crate) fn subtree_pass(model: &Model, data: &mut Data) {
 }
 
 /// The centre of mass of the robot in the world frame at configuration `q`.
-pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vector3<f64>, Error> {
+pub fn center_of_mass(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+) -> Result<Vector3<f64>, ModelError> {
     check_configuration(model, q)?;
     data.check(model)?;
     placement_pass(model, data, q, false);
@@ -56,7 +60,7 @@ pub fn jacobian_center_of_mass<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
-) -> Result<&'a nalgebra::Matrix3xX<f64>, Error> {
+) -> Result<&'a nalgebra::Matrix3xX<f64>, ModelError> {
     check_configuration(model, q)?;
     data.check(model)?;
     placement_pass(model, data, q, true);

@@ -10,7 +10,7 @@
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 use rand::{Rng, RngExt};
 
-use crate::error::{Error, check_vector};
+use crate::error::{ModelError, check_vector};
 use crate::kinematics::{check_configuration, quaternion_rotation};
 use crate::model::{JointKind, Model};
 use crate::spatial::skew;
@@ -54,11 +54,11 @@ fn write_quaternion(out: &mut [f64], q: &UnitQuaternion<f64>) {
 
 /// `q ⊕ v`: the configuration reached from `q` by following the tangent vector `v` for unit
 /// time, written into `out`.
-pub fn integrate(model: &Model, q: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), Error> {
+pub fn integrate(model: &Model, q: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), ModelError> {
     check_configuration(model, q)?;
     check_vector("v", v, model.nv)?;
     if out.len() != model.nq {
-        return Err(Error::DimensionMismatch {
+        return Err(ModelError::DimensionMismatch {
             what: "integrate output",
             expected: model.nq,
             actual: out.len(),
@@ -88,11 +88,16 @@ pub fn integrate(model: &Model, q: &[f64], v: &[f64], out: &mut [f64]) -> Result
 }
 
 /// `q1 ⊖ q0`: the tangent vector `v` with `integrate(q0, v) = q1`, written into `out`.
-pub fn difference(model: &Model, q0: &[f64], q1: &[f64], out: &mut [f64]) -> Result<(), Error> {
+pub fn difference(
+    model: &Model,
+    q0: &[f64],
+    q1: &[f64],
+    out: &mut [f64],
+) -> Result<(), ModelError> {
     check_configuration(model, q0)?;
     check_configuration(model, q1)?;
     if out.len() != model.nv {
-        return Err(Error::DimensionMismatch {
+        return Err(ModelError::DimensionMismatch {
             what: "difference output",
             expected: model.nv,
             actual: out.len(),
@@ -172,7 +177,7 @@ pub fn random_configuration<R: Rng + ?Sized>(model: &Model, rng: &mut R) -> Vec<
 }
 
 /// Normalises the free-flyer quaternion of `q` in place.
-pub fn normalize(model: &Model, q: &mut [f64]) -> Result<(), Error> {
+pub fn normalize(model: &Model, q: &mut [f64]) -> Result<(), ModelError> {
     check_configuration(model, q)?;
     for joint in &model.joints {
         if joint.kind == JointKind::FreeFlyer {

@@ -15,7 +15,7 @@
 use nalgebra::DMatrix;
 
 use crate::data::Data;
-use crate::error::Error;
+use crate::error::ModelError;
 use crate::inertia::{Columns, OriginInertia};
 use crate::joint::{Axis, AxisX, AxisY, AxisZ, CoordinateAxis, JointMotion, LocalFrame};
 use crate::kinematics::check_configuration;
@@ -179,7 +179,11 @@ fn backward_pair<A: CoordinateAxis>(model: &Model, data: &mut Data, ms: &mut [f6
 }
 
 /// The joint-space mass matrix `M(q)` (CRBA). Read it with [`Data::mass_matrix`].
-pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>, Error> {
+pub fn crba<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+) -> Result<&'a DMatrix<f64>, ModelError> {
     check_configuration(model, q)?;
     data.check(model)?;
     local_frame_pass(model, data, q);

@@ -2,7 +2,7 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6xX, Vector3, Vector6};
 
-use crate::error::Error;
+use crate::error::ModelError;
 use crate::inertia::{ArticulatedInertia, OriginInertia};
 use crate::joint::LocalFrame;
 use crate::lane_inertia::{Artic2, Origin2};
@@ -189,12 +189,12 @@ impl Data {
     }
 
     /// Checks that this workspace was built for `model`.
-    pub(crate) fn check(&self, model: &Model) -> Result<(), Error> {
+    pub(crate) fn check(&self, model: &Model) -> Result<(), ModelError> {
         if self.nv != model.nv
             || self.joints != model.joints.len()
             || self.pairs != model.schedule.pairs.len()
         {
-            return Err(Error::DataModelMismatch);
+            return Err(ModelError::DataModelMismatch);
         }
         Ok(())
     }

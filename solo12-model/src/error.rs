@@ -8,7 +8,7 @@ use std::path::PathBuf;
 /// and always produce a result for valid input.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
-pub enum Error {
+pub enum ModelError {
     /// The URDF file could not be read.
     #[error("cannot read URDF file {path:?}: {source}")]
     Io {
@@ -196,16 +196,20 @@ pub enum Error {
 }
 
 /// Checks a slice's length and that every entry is finite.
-pub(crate) fn check_vector(what: &'static str, x: &[f64], expected: usize) -> Result<(), Error> {
+pub(crate) fn check_vector(
+    what: &'static str,
+    x: &[f64],
+    expected: usize,
+) -> Result<(), ModelError> {
     if x.len() != expected {
-        return Err(Error::DimensionMismatch {
+        return Err(ModelError::DimensionMismatch {
             what,
             expected,
             actual: x.len(),
         });
     }
     match x.iter().position(|value| !value.is_finite()) {
-        Some(index) => Err(Error::NonFiniteInput { what, index }),
+        Some(index) => Err(ModelError::NonFiniteInput { what, index }),
         None => Ok(()),
     }
 }

@@ -12,7 +12,7 @@
 use nalgebra::{Matrix6xX, Vector3};
 
 use crate::data::Data;
-use crate::error::Error;
+use crate::error::ModelError;
 use crate::model::{FrameId, Model};
 use crate::spatial::Placement;
 
@@ -46,7 +46,7 @@ impl<'a> Kinematics<'a> {
     }
 
     /// World placement `oMf` of a frame.
-    pub fn frame_placement(&self, frame: FrameId) -> Result<Placement, Error> {
+    pub fn frame_placement(&self, frame: FrameId) -> Result<Placement, ModelError> {
         let f = self.model.frame(frame)?;
         Ok(match f.joint {
             Some(i) => self.data.omi[i].compose(&f.placement),
@@ -61,10 +61,10 @@ impl<'a> Kinematics<'a> {
         frame: FrameId,
         reference: ReferenceFrame,
         out: &mut Matrix6xX<f64>,
-    ) -> Result<(), Error> {
+    ) -> Result<(), ModelError> {
         let f = self.model.frame(frame)?;
         if out.ncols() != self.model.nv {
-            return Err(Error::DimensionMismatch {
+            return Err(ModelError::DimensionMismatch {
                 what: "frame Jacobian columns",
                 expected: self.model.nv,
                 actual: out.ncols(),

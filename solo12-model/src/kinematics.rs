@@ -10,7 +10,7 @@
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 use crate::data::Data;
-use crate::error::{Error, check_vector};
+use crate::error::{ModelError, check_vector};
 use crate::frames::Kinematics;
 use crate::joint::{Axis, AxisX, AxisY, AxisZ, JointMotion, LocalFrame};
 use crate::lanes::Placement2;
@@ -49,14 +49,14 @@ pub(crate) fn joint_transform(kind: &JointKind, q: &[f64]) -> Placement {
 }
 
 /// Checks a configuration: size, finiteness, and a usable base quaternion.
-pub(crate) fn check_configuration(model: &Model, q: &[f64]) -> Result<(), Error> {
+pub(crate) fn check_configuration(model: &Model, q: &[f64]) -> Result<(), ModelError> {
     check_vector("q", q, model.nq)?;
     for joint in &model.joints {
         if joint.kind == JointKind::FreeFlyer {
             let quat = &q[joint.idx_q + 3..joint.idx_q + 7];
             let norm = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
             if norm < 1e-6 {
-                return Err(Error::DegenerateQuaternion { norm });
+                return Err(ModelError::DegenerateQuaternion { norm });
             }
         }
     }
@@ -173,7 +173,7 @@ pub fn forward_kinematics<'a>(
     model: &'a Model,
     data: &'a mut Data,
     q: &[f64],
-) -> Result<Kinematics<'a>, Error> {
+) -> Result<Kinematics<'a>, ModelError> {
     check_configuration(model, q)?;
     data.check(model)?;
     placement_pass(model, data, q, true);

@@ -35,7 +35,7 @@ pub use configuration::{
 };
 pub use crba::crba;
 pub use data::Data;
-pub use error::Error;
+pub use error::ModelError;
 pub use frames::{Kinematics, ReferenceFrame};
 pub use kinematics::forward_kinematics;
 pub use model::{BaseKind, Frame, FrameId, Joint, JointKind, Model};

@@ -3,7 +3,7 @@
 
 use nalgebra::{DVector, Unit, Vector3};
 
-use crate::error::Error;
+use crate::error::ModelError;
 use crate::inertia::{CentroidalInertia, OriginInertia};
 use crate::joint::JointMotion;
 use crate::pairs::Schedule;
@@ -190,7 +190,7 @@ impl Model {
         lower: f64,
         upper: f64,
         effort: f64,
-    ) -> Result<(), Error> {
+    ) -> Result<(), ModelError> {
         let joint = self.joint_index(name)?;
         let j = &self.joints[joint];
         if lower.is_nan()
@@ -200,7 +200,7 @@ impl Model {
             || effort < 0.0
             || j.kind.nq() != 1
         {
-            return Err(Error::InvalidLimits {
+            return Err(ModelError::InvalidLimits {
                 joint: name.to_owned(),
                 lower,
                 upper,
@@ -213,31 +213,33 @@ impl Model {
     }
 
     /// Index in [`Model::joints`] of the joint with this name.
-    pub fn joint_index(&self, name: &str) -> Result<usize, Error> {
+    pub fn joint_index(&self, name: &str) -> Result<usize, ModelError> {
         self.joints
             .iter()
             .position(|j| j.name == name)
-            .ok_or_else(|| Error::UnknownJoint {
+            .ok_or_else(|| ModelError::UnknownJoint {
                 name: name.to_owned(),
             })
     }
 
     /// The frame with this name.
-    pub fn frame_id(&self, name: &str) -> Result<FrameId, Error> {
+    pub fn frame_id(&self, name: &str) -> Result<FrameId, ModelError> {
         self.frames
             .iter()
             .position(|f| f.name == name)
             .map(FrameId)
-            .ok_or_else(|| Error::UnknownFrame {
+            .ok_or_else(|| ModelError::UnknownFrame {
                 name: name.to_owned(),
             })
     }
 
     /// The frame of an id, if it belongs to this model.
-    pub fn frame(&self, id: FrameId) -> Result<&Frame, Error> {
-        self.frames.get(id.0).ok_or_else(|| Error::UnknownFrame {
-            name: format!("#{}", id.0),
-        })
+    pub fn frame(&self, id: FrameId) -> Result<&Frame, ModelError> {
+        self.frames
+            .get(id.0)
+            .ok_or_else(|| ModelError::UnknownFrame {
+                name: format!("#{}", id.0),
+            })
     }
 
     /// Names of the one-degree-of-freedom joints in `v` order (the actuated joints of a legged robot).
@@ -249,7 +251,7 @@ impl Model {
             .collect()
     }
 
-    pub(crate) fn finish(mut self) -> Result<Model, Error> {
+    pub(crate) fn finish(mut self) -> Result<Model, ModelError> {
         let mut nq = 0;
         let mut nv = 0;
         for j in &mut self.joints {
@@ -314,7 +316,7 @@ impl Model {
         );
         self.total_mass = self.joints.iter().map(|j| j.inertia.mass).sum();
         if self.base == BaseKind::Floating && (self.total_mass.is_nan() || self.total_mass <= 0.0) {
-            return Err(Error::NonPositiveTotalMass {
+            return Err(ModelError::NonPositiveTotalMass {
                 mass: self.total_mass,
             });
         }

@@ -13,7 +13,7 @@
 use nalgebra::{DVector, Vector3};
 
 use crate::data::Data;
-use crate::error::{Error, check_vector};
+use crate::error::{ModelError, check_vector};
 use crate::joint::{Axis, AxisX, AxisY, AxisZ, CoordinateAxis, JointMotion, LocalFrame};
 use crate::kinematics::check_configuration;
 use crate::lanes::{F2, Mot2};
@@ -220,7 +220,7 @@ pub fn rnea<'a>(
     q: &[f64],
     v: &[f64],
     a: &[f64],
-) -> Result<&'a DVector<f64>, Error> {
+) -> Result<&'a DVector<f64>, ModelError> {
     check_configuration(model, q)?;
     data.check(model)?;
     check_vector("v", v, model.nv)?;
@@ -242,7 +242,7 @@ pub fn nonlinear_effects<'a>(
     data: &'a mut Data,
     q: &[f64],
     v: &[f64],
-) -> Result<&'a DVector<f64>, Error> {
+) -> Result<&'a DVector<f64>, ModelError> {
     check_configuration(model, q)?;
     data.check(model)?;
     check_vector("v", v, model.nv)?;
@@ -262,7 +262,7 @@ pub fn generalized_gravity<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
-) -> Result<&'a DVector<f64>, Error> {
+) -> Result<&'a DVector<f64>, ModelError> {
     check_configuration(model, q)?;
     data.check(model)?;
     rnea_pass(

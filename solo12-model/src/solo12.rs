@@ -7,7 +7,7 @@
 
 use nalgebra::DVector;
 
-use crate::error::Error;
+use crate::error::ModelError;
 use crate::model::{BaseKind, FrameId, Model};
 use crate::srdf::group_state_configuration;
 use crate::urdf::model_from_str;
@@ -53,7 +53,7 @@ pub struct Solo12 {
 
 impl Solo12 {
     /// Builds the floating-base model from the vendored files.
-    pub fn new() -> Result<Self, Error> {
+    pub fn new() -> Result<Self, ModelError> {
         let mut model = model_from_str(URDF, BaseKind::Floating)?;
         for name in JOINT_NAMES {
             let range = if name.ends_with("HAA") {

@@ -5,7 +5,7 @@
 //! `x y z qx qy qz qw`. Joints the state does not mention keep their neutral value.
 
 use crate::configuration::neutral;
-use crate::error::Error;
+use crate::error::ModelError;
 use crate::model::Model;
 
 /// The attributes `name="…"` of one XML start tag.
@@ -28,8 +28,8 @@ fn attribute<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
     None
 }
 
-fn srdf_error(message: impl Into<String>) -> Error {
-    Error::Srdf {
+fn srdf_error(message: impl Into<String>) -> ModelError {
+    ModelError::Srdf {
         message: message.into(),
     }
 }
@@ -39,7 +39,7 @@ pub fn group_state_configuration(
     model: &Model,
     srdf: &str,
     state: &str,
-) -> Result<Vec<f64>, Error> {
+) -> Result<Vec<f64>, ModelError> {
     let mut search = srdf;
     let body = loop {
         let start = search

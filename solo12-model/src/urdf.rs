@@ -18,35 +18,35 @@ use std::path::Path;
 
 use nalgebra::{DVector, Matrix3, SymmetricEigen, Unit, Vector3};
 
-use crate::error::Error;
+use crate::error::ModelError;
 use crate::model::{BaseKind, Frame, Joint, JointKind, Model};
 use crate::spatial::{Inertia, Placement};
 
 /// Loads a model from URDF text.
-pub fn model_from_str(urdf: &str, base: BaseKind) -> Result<Model, Error> {
+pub fn model_from_str(urdf: &str, base: BaseKind) -> Result<Model, ModelError> {
     let robot = parse(urdf)?;
     build(&robot, base)
 }
 
 /// Loads a model from a URDF file.
-pub fn model_from_file(path: impl AsRef<Path>, base: BaseKind) -> Result<Model, Error> {
+pub fn model_from_file(path: impl AsRef<Path>, base: BaseKind) -> Result<Model, ModelError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+    let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
         path: path.to_owned(),
         source,
     })?;
     model_from_str(&text, base)
 }
 
-fn parse(urdf: &str) -> Result<urdf_rs::Robot, Error> {
+fn parse(urdf: &str) -> Result<urdf_rs::Robot, ModelError> {
     // urdf-rs reports an unknown joint type as a deserialisation error naming the variant;
     // it is a distinct mistake from malformed XML, so it gets its own error.
     urdf_rs::read_from_string(urdf).map_err(|e| {
         let message = e.to_string();
         if message.contains("unknown variant") {
-            Error::UnknownJointType { message }
+            ModelError::UnknownJointType { message }
         } else {
-            Error::Xml { message }
+            ModelError::Xml { message }
         }
     })
 }
@@ -55,10 +55,10 @@ fn all_finite(values: &[f64]) -> bool {
     values.iter().all(|v| v.is_finite())
 }
 
-fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, Error> {
+fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
     let inertial = &link.inertial;
     let i = &inertial.inertia;
-    let nonfinite = |field| Error::NonFiniteValue {
+    let nonfinite = |field| ModelError::NonFiniteValue {
         element: "link",
         name: link.name.clone(),
         field,
@@ -74,7 +74,7 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, Error> {
     }
     let mass = inertial.mass.value;
     if mass < 0.0 {
-        return Err(Error::NegativeMass {
+        return Err(ModelError::NegativeMass {
             link: link.name.clone(),
             mass,
         });
@@ -88,7 +88,7 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, Error> {
     // Principal moments of a real body are non-negative and obey the triangle inequality.
     let tol = 1e-12 * (1.0 + e[2].abs());
     if e[0] < -tol || e[0] + e[1] < e[2] - tol {
-        return Err(Error::InvalidInertia {
+        return Err(ModelError::InvalidInertia {
             link: link.name.clone(),
             eigenvalues: e,
         });
@@ -101,9 +101,9 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, Error> {
     ))
 }
 
-fn joint_origin(joint: &urdf_rs::Joint) -> Result<Placement, Error> {
+fn joint_origin(joint: &urdf_rs::Joint) -> Result<Placement, ModelError> {
     if !all_finite(&joint.origin.xyz[..]) || !all_finite(&joint.origin.rpy[..]) {
-        return Err(Error::NonFiniteValue {
+        return Err(ModelError::NonFiniteValue {
             element: "joint",
             name: joint.name.clone(),
             field: "origin",
@@ -115,16 +115,16 @@ fn joint_origin(joint: &urdf_rs::Joint) -> Result<Placement, Error> {
     ))
 }
 
-fn joint_axis(joint: &urdf_rs::Joint) -> Result<Unit<Vector3<f64>>, Error> {
+fn joint_axis(joint: &urdf_rs::Joint) -> Result<Unit<Vector3<f64>>, ModelError> {
     let axis = Vector3::from(*joint.axis.xyz);
     if !all_finite(axis.as_slice()) {
-        return Err(Error::NonFiniteValue {
+        return Err(ModelError::NonFiniteValue {
             element: "joint",
             name: joint.name.clone(),
             field: "axis",
         });
     }
-    Unit::try_new(axis, 1e-9).ok_or_else(|| Error::ZeroAxis {
+    Unit::try_new(axis, 1e-9).ok_or_else(|| ModelError::ZeroAxis {
         joint: joint.name.clone(),
     })
 }
@@ -143,14 +143,14 @@ struct Limits {
     velocity: Vec<f64>,
 }
 
-fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, Error> {
+fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, ModelError> {
     if robot.links.is_empty() {
-        return Err(Error::NoLinks);
+        return Err(ModelError::NoLinks);
     }
     let mut link_index = HashMap::new();
     for (i, link) in robot.links.iter().enumerate() {
         if link_index.insert(link.name.as_str(), i).is_some() {
-            return Err(Error::DuplicateLink {
+            return Err(ModelError::DuplicateLink {
                 name: link.name.clone(),
             });
         }
@@ -160,11 +160,11 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, Error> {
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
     for (j, joint) in robot.joints.iter().enumerate() {
         if joint_names.insert(joint.name.as_str(), j).is_some() {
-            return Err(Error::DuplicateJoint {
+            return Err(ModelError::DuplicateJoint {
                 name: joint.name.clone(),
             });
         }
-        let missing = |link: &str| Error::MissingLink {
+        let missing = |link: &str| ModelError::MissingLink {
             joint: joint.name.clone(),
             link: link.to_owned(),
         };
@@ -175,13 +175,13 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, Error> {
             .get(joint.child.link.as_str())
             .ok_or_else(|| missing(&joint.child.link))?;
         if parent == child {
-            return Err(Error::SelfLoop {
+            return Err(ModelError::SelfLoop {
                 joint: joint.name.clone(),
                 link: joint.child.link.clone(),
             });
         }
         if let Some(first) = parent_joint[child] {
-            return Err(Error::MultipleParents {
+            return Err(ModelError::MultipleParents {
                 link: joint.child.link.clone(),
                 first: robot.joints[first].name.clone(),
                 second: joint.name.clone(),
@@ -196,12 +196,12 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, Error> {
     let root = match roots.as_slice() {
         [root] => *root,
         [] => {
-            return Err(Error::JointCycle {
+            return Err(ModelError::JointCycle {
                 link: robot.links[0].name.clone(),
             });
         }
         _ => {
-            return Err(Error::MultipleRoots {
+            return Err(ModelError::MultipleRoots {
                 roots: roots.iter().map(|&l| robot.links[l].name.clone()).collect(),
             });
         }
@@ -273,7 +273,7 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, Error> {
         }
     }
     if let Some(unreached) = visited.iter().position(|v| !v) {
-        return Err(Error::JointCycle {
+        return Err(ModelError::JointCycle {
             link: robot.links[unreached].name.clone(),
         });
     }
@@ -307,7 +307,7 @@ fn attach_child(
     parent: Attachment,
     joints: &mut Vec<Joint>,
     limits: &mut Limits,
-) -> Result<Attachment, Error> {
+) -> Result<Attachment, ModelError> {
     let origin = parent.placement.compose(&joint_origin(joint)?);
     let kind = match joint.joint_type {
         urdf_rs::JointType::Fixed => {
@@ -323,7 +323,7 @@ fn attach_child(
             axis: joint_axis(joint)?,
         },
         ref other => {
-            return Err(Error::UnsupportedJointType {
+            return Err(ModelError::UnsupportedJointType {
                 joint: joint.name.clone(),
                 kind: format!("{other:?}").to_lowercase(),
             });
@@ -334,7 +334,7 @@ fn attach_child(
         _ => (joint.limit.lower, joint.limit.upper),
     };
     if lower.is_nan() || upper.is_nan() || lower > upper {
-        return Err(Error::InvalidLimits {
+        return Err(ModelError::InvalidLimits {
             joint: joint.name.clone(),
             lower,
             upper,

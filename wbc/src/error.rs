@@ -13,7 +13,7 @@ use centroidal_dynamics::CentroidalError;
 pub enum WbcError {
     /// The rigid-body model rejected its input (unknown frame, bad configuration).
     #[error("model: {0}")]
-    Model(#[from] solo12_model::Error),
+    Model(#[from] solo12_model::ModelError),
     /// A plan or trajectory rejected its input.
     #[error("centroidal data: {0}")]
     Centroidal(#[from] CentroidalError),

@@ -5,7 +5,7 @@
 use crate::common;
 
 use legged_sim::nalgebra::Vector3;
-use legged_sim::{BaseWrench, Error, RustSettings, RustSim, Simulator, StepStatus};
+use legged_sim::{BaseWrench, RustSettings, RustSim, SimError, Simulator, StepStatus};
 
 fn snapshot(sim: &RustSim) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     (
@@ -24,7 +24,7 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
     tau[4] = f64::NAN;
     assert!(matches!(
         sim.set_joint_torques(&tau),
-        Err(Error::NonFinite {
+        Err(SimError::NonFinite {
             input: "tau",
             index: 4,
             ..
@@ -33,11 +33,11 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
     tau[4] = f64::INFINITY;
     assert!(matches!(
         sim.set_joint_torques(&tau),
-        Err(Error::NonFinite { .. })
+        Err(SimError::NonFinite { .. })
     ));
     assert!(matches!(
         sim.set_joint_torques(&[0.0; 11]),
-        Err(Error::SizeMismatch {
+        Err(SimError::SizeMismatch {
             expected: 12,
             actual: 11,
             ..
@@ -47,7 +47,7 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
     q[9] = f64::NAN;
     assert!(matches!(
         sim.set_state(&q, &[0.0; 18]),
-        Err(Error::NonFinite {
+        Err(SimError::NonFinite {
             input: "q",
             index: 9,
             ..
@@ -58,22 +58,22 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
     v[0] = f64::NEG_INFINITY;
     assert!(matches!(
         sim.set_state(&q, &v),
-        Err(Error::NonFinite { input: "v", .. })
+        Err(SimError::NonFinite { input: "v", .. })
     ));
     assert!(matches!(
         sim.set_state(&q[..18], &[0.0; 18]),
-        Err(Error::SizeMismatch { .. })
+        Err(SimError::SizeMismatch { .. })
     ));
     let mut q2 = q.clone();
     q2[6] = 0.5;
     assert!(matches!(
         sim.set_state(&q2, &[0.0; 18]),
-        Err(Error::NotUnitQuaternion { .. })
+        Err(SimError::NotUnitQuaternion { .. })
     ));
     let w = BaseWrench::force(Vector3::new(f64::NAN, 0.0, 0.0), 0.1);
     assert!(matches!(
         sim.apply_base_wrench(&w),
-        Err(Error::NonFinite { .. })
+        Err(SimError::NonFinite { .. })
     ));
     let w = BaseWrench::force(Vector3::new(1.0, 0.0, 0.0), -1.0);
     assert!(sim.apply_base_wrench(&w).is_err());
@@ -128,7 +128,7 @@ fn invalid_settings_are_errors() {
         },
     ] {
         assert!(
-            matches!(RustSim::solo12(s), Err(Error::InvalidSettings { .. })),
+            matches!(RustSim::solo12(s), Err(SimError::InvalidSettings { .. })),
             "{s:?}"
         );
     }

@@ -5,7 +5,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use legged_sim::nalgebra::Vector3;
-use legged_sim::{BaseWrench, Error, MujocoSettings, MujocoSim, Simulator, StepStatus};
+use legged_sim::{BaseWrench, MujocoSettings, MujocoSim, SimError, Simulator, StepStatus};
 
 fn snapshot(sim: &MujocoSim) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
     (
@@ -25,7 +25,7 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
     tau[4] = f64::NAN;
     assert!(matches!(
         sim.set_joint_torques(&tau),
-        Err(Error::NonFinite {
+        Err(SimError::NonFinite {
             input: "tau",
             index: 4,
             ..
@@ -33,28 +33,28 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
     ));
     assert!(matches!(
         sim.set_joint_torques(&[0.0; 13]),
-        Err(Error::SizeMismatch { .. })
+        Err(SimError::SizeMismatch { .. })
     ));
     let mut q = sim.q().to_vec();
     q[0] = f64::INFINITY;
     assert!(matches!(
         sim.set_state(&q, &[0.0; 18]),
-        Err(Error::NonFinite { .. })
+        Err(SimError::NonFinite { .. })
     ));
     q[0] = 0.0;
     q[6] = 3.0;
     assert!(matches!(
         sim.set_state(&q, &[0.0; 18]),
-        Err(Error::NotUnitQuaternion { .. })
+        Err(SimError::NotUnitQuaternion { .. })
     ));
     assert!(matches!(
         sim.set_state(&q[..18], &[0.0; 18]),
-        Err(Error::SizeMismatch { .. })
+        Err(SimError::SizeMismatch { .. })
     ));
     let w = BaseWrench::force(Vector3::new(f64::NAN, 0.0, 0.0), 0.1);
     assert!(matches!(
         sim.apply_base_wrench(&w),
-        Err(Error::NonFinite { .. })
+        Err(SimError::NonFinite { .. })
     ));
     assert_eq!(snapshot(&sim), before);
     assert!(matches!(
@@ -62,7 +62,7 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
             solref: [0.0, 1.0],
             ..Default::default()
         }),
-        Err(Error::InvalidSettings {
+        Err(SimError::InvalidSettings {
             field: "solref",
             ..
         })
@@ -72,7 +72,7 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
             substeps: 0,
             ..Default::default()
         }),
-        Err(Error::InvalidSettings { .. })
+        Err(SimError::InvalidSettings { .. })
     ));
 }
 

@@ -65,7 +65,7 @@ fn bad_inputs_are_typed_errors() {
     let mut q: Vec<f64> = solo.standing.iter().copied().collect();
     assert!(matches!(
         center_of_mass(&solo.model, &mut data, &q[..10]),
-        Err(solo12_model::Error::DimensionMismatch {
+        Err(solo12_model::ModelError::DimensionMismatch {
             expected: 19,
             actual: 10,
             ..
@@ -74,18 +74,18 @@ fn bad_inputs_are_typed_errors() {
     q[8] = f64::NAN;
     assert!(matches!(
         center_of_mass(&solo.model, &mut data, &q),
-        Err(solo12_model::Error::NonFiniteInput { index: 8, .. })
+        Err(solo12_model::ModelError::NonFiniteInput { index: 8, .. })
     ));
     q[8] = 0.8;
     q[3..7].copy_from_slice(&[0.0; 4]);
     assert!(matches!(
         center_of_mass(&solo.model, &mut data, &q),
-        Err(solo12_model::Error::DegenerateQuaternion { .. })
+        Err(solo12_model::ModelError::DegenerateQuaternion { .. })
     ));
     let other = solo12_model::model_from_str(solo12::URDF, BaseKind::Fixed).expect("fixed base");
     let mut wrong = Data::new(&other);
     assert!(matches!(
         center_of_mass(&solo.model, &mut wrong, solo.standing.as_slice()),
-        Err(solo12_model::Error::DataModelMismatch)
+        Err(solo12_model::ModelError::DataModelMismatch)
     ));
 }

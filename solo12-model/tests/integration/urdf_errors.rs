@@ -3,7 +3,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use proptest::prelude::*;
-use solo12_model::{BaseKind, Error, model_from_file, model_from_str, solo12};
+use solo12_model::{BaseKind, ModelError, model_from_file, model_from_str, solo12};
 
 const INERTIAL: &str = r#"<inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="1.0"/>
   <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
@@ -32,7 +32,7 @@ fn two_link(kind: &str) -> String {
     ))
 }
 
-fn load(text: &str) -> Result<solo12_model::Model, Error> {
+fn load(text: &str) -> Result<solo12_model::Model, ModelError> {
     model_from_str(text, BaseKind::Floating)
 }
 
@@ -45,7 +45,7 @@ fn a_valid_two_link_robot_loads() {
 #[test]
 fn truncated_xml() {
     let text = &solo12::URDF[..solo12::URDF.len() / 2];
-    assert!(matches!(load(text), Err(Error::Xml { .. })));
+    assert!(matches!(load(text), Err(ModelError::Xml { .. })));
 }
 
 #[test]
@@ -55,7 +55,7 @@ fn missing_link() {
         link("a"),
         joint("j", "revolute", "a", "ghost")
     ));
-    assert!(matches!(load(&text), Err(Error::MissingLink { link, .. }) if link == "ghost"));
+    assert!(matches!(load(&text), Err(ModelError::MissingLink { link, .. }) if link == "ghost"));
 }
 
 #[test]
@@ -67,7 +67,7 @@ fn joint_cycle() {
         joint("ab", "revolute", "a", "b"),
         joint("ba", "revolute", "b", "a")
     ));
-    assert!(matches!(load(&text), Err(Error::JointCycle { .. })));
+    assert!(matches!(load(&text), Err(ModelError::JointCycle { .. })));
 }
 
 #[test]
@@ -82,7 +82,7 @@ fn cycle_below_a_root() {
         joint("cb", "revolute", "c", "b")
     ));
     // The first problem found is the missing link of `rb`.
-    assert!(matches!(load(&text), Err(Error::MissingLink { .. })));
+    assert!(matches!(load(&text), Err(ModelError::MissingLink { .. })));
     let text = robot(&format!(
         "{}{}{}{}{}",
         link("root"),
@@ -91,13 +91,13 @@ fn cycle_below_a_root() {
         joint("bc", "revolute", "b", "c"),
         joint("cb", "revolute", "c", "b")
     ));
-    assert!(matches!(load(&text), Err(Error::JointCycle { .. })));
+    assert!(matches!(load(&text), Err(ModelError::JointCycle { .. })));
 }
 
 #[test]
 fn two_roots() {
     let text = robot(&format!("{}{}", link("a"), link("b")));
-    assert!(matches!(load(&text), Err(Error::MultipleRoots { roots }) if roots.len() == 2));
+    assert!(matches!(load(&text), Err(ModelError::MultipleRoots { roots }) if roots.len() == 2));
 }
 
 #[test]
@@ -105,7 +105,7 @@ fn nan_origin() {
     let text = two_link("revolute").replace(r#"xyz="0 0 0.1""#, r#"xyz="0 NaN 0.1""#);
     assert!(matches!(
         load(&text),
-        Err(Error::NonFiniteValue {
+        Err(ModelError::NonFiniteValue {
             element: "joint",
             field: "origin",
             ..
@@ -117,26 +117,32 @@ fn nan_origin() {
 fn negative_mass() {
     let text =
         two_link("revolute").replacen(r#"<mass value="1.0"/>"#, r#"<mass value="-1.0"/>"#, 1);
-    assert!(matches!(load(&text), Err(Error::NegativeMass { mass, .. }) if mass == -1.0));
+    assert!(matches!(load(&text), Err(ModelError::NegativeMass { mass, .. }) if mass == -1.0));
 }
 
 #[test]
 fn non_positive_definite_inertia() {
     let text = two_link("revolute").replacen(r#"ixx="0.01""#, r#"ixx="-0.01""#, 1);
-    assert!(matches!(load(&text), Err(Error::InvalidInertia { .. })));
+    assert!(matches!(
+        load(&text),
+        Err(ModelError::InvalidInertia { .. })
+    ));
 }
 
 #[test]
 fn inertia_violating_the_triangle_inequality() {
     let text = two_link("revolute").replacen(r#"izz="0.01""#, r#"izz="0.05""#, 1);
-    assert!(matches!(load(&text), Err(Error::InvalidInertia { .. })));
+    assert!(matches!(
+        load(&text),
+        Err(ModelError::InvalidInertia { .. })
+    ));
 }
 
 #[test]
 fn unknown_joint_type() {
     assert!(matches!(
         load(&two_link("hinge")),
-        Err(Error::UnknownJointType { .. })
+        Err(ModelError::UnknownJointType { .. })
     ));
 }
 
@@ -144,20 +150,20 @@ fn unknown_joint_type() {
 fn unsupported_joint_type() {
     assert!(matches!(
         load(&two_link("planar")),
-        Err(Error::UnsupportedJointType { kind, .. }) if kind == "planar"
+        Err(ModelError::UnsupportedJointType { kind, .. }) if kind == "planar"
     ));
 }
 
 #[test]
 fn zero_axis() {
     let text = two_link("revolute").replace(r#"<axis xyz="0 1 0"/>"#, r#"<axis xyz="0 0 0"/>"#);
-    assert!(matches!(load(&text), Err(Error::ZeroAxis { joint }) if joint == "j"));
+    assert!(matches!(load(&text), Err(ModelError::ZeroAxis { joint }) if joint == "j"));
 }
 
 #[test]
 fn duplicate_link() {
     let text = robot(&format!("{}{}", link("a"), link("a")));
-    assert!(matches!(load(&text), Err(Error::DuplicateLink { name }) if name == "a"));
+    assert!(matches!(load(&text), Err(ModelError::DuplicateLink { name }) if name == "a"));
 }
 
 #[test]
@@ -170,7 +176,10 @@ fn duplicate_joint() {
         joint("j", "revolute", "a", "b"),
         joint("j", "revolute", "a", "c")
     ));
-    assert!(matches!(load(&text), Err(Error::DuplicateJoint { .. })));
+    assert!(matches!(
+        load(&text),
+        Err(ModelError::DuplicateJoint { .. })
+    ));
 }
 
 #[test]
@@ -183,7 +192,7 @@ fn link_with_two_parents() {
         joint("ac", "revolute", "a", "c"),
         joint("bc", "revolute", "b", "c")
     ));
-    assert!(matches!(load(&text), Err(Error::MultipleParents { link, .. }) if link == "c"));
+    assert!(matches!(load(&text), Err(ModelError::MultipleParents { link, .. }) if link == "c"));
 }
 
 #[test]
@@ -193,18 +202,18 @@ fn joint_connecting_a_link_to_itself() {
         link("a"),
         joint("j", "revolute", "a", "a")
     ));
-    assert!(matches!(load(&text), Err(Error::SelfLoop { .. })));
+    assert!(matches!(load(&text), Err(ModelError::SelfLoop { .. })));
 }
 
 #[test]
 fn inverted_limits() {
     let text = two_link("revolute").replace(r#"lower="-1" upper="1""#, r#"lower="1" upper="-1""#);
-    assert!(matches!(load(&text), Err(Error::InvalidLimits { .. })));
+    assert!(matches!(load(&text), Err(ModelError::InvalidLimits { .. })));
 }
 
 #[test]
 fn no_links() {
-    assert!(matches!(load(&robot("")), Err(Error::NoLinks)));
+    assert!(matches!(load(&robot("")), Err(ModelError::NoLinks)));
 }
 
 #[test]
@@ -212,7 +221,7 @@ fn massless_floating_robot() {
     let text = two_link("revolute").replace(r#"<mass value="1.0"/>"#, r#"<mass value="0"/>"#);
     assert!(matches!(
         load(&text),
-        Err(Error::NonPositiveTotalMass { .. })
+        Err(ModelError::NonPositiveTotalMass { .. })
     ));
     // A fixed-base robot may be massless (a kinematic chain).
     assert!(model_from_str(&text, BaseKind::Fixed).is_ok());
@@ -222,7 +231,7 @@ fn massless_floating_robot() {
 fn missing_file() {
     assert!(matches!(
         model_from_file("no/such/robot.urdf", BaseKind::Floating),
-        Err(Error::Io { .. })
+        Err(ModelError::Io { .. })
     ));
 }
 
