@@ -45,7 +45,6 @@ use crate::error::SimError;
 use crate::mjcf::{MujocoSettings, body_name, foot_geom_name, mjcf};
 use crate::simulator::{
     BaseWrench, FootContact, Simulator, StepStatus, TorqueClamp, check_state, check_torques,
-    clamp_torques,
 };
 
 /// The MuJoCo version this backend is written and checked against (`mujoco-rs` 7.0.0).
@@ -428,7 +427,8 @@ impl Simulator for MujocoSim {
 
     fn set_joint_torques(&mut self, tau: &[f64]) -> Result<TorqueClamp, SimError> {
         check_torques(tau, self.joint_tau.len())?;
-        let report = clamp_torques(tau, &self.limits, &mut self.joint_tau);
+        self.joint_tau.copy_from_slice(tau);
+        let report = TorqueClamp::apply(&mut self.joint_tau, &self.limits);
         let (ctrl, tau) = (self.data.ctrl_mut(), &self.joint_tau);
         ctrl.copy_from_slice(tau);
         Ok(report)

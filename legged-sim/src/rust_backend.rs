@@ -12,7 +12,6 @@ use solo12_model::{
 use crate::error::SimError;
 use crate::simulator::{
     BaseWrench, FootContact, Simulator, StepStatus, TorqueClamp, check_state, check_torques,
-    clamp_torques,
 };
 use crate::tree_factor::{TreeFactor, dot};
 
@@ -595,7 +594,8 @@ impl Simulator for RustSim {
 
     fn set_joint_torques(&mut self, tau: &[f64]) -> Result<TorqueClamp, SimError> {
         check_torques(tau, self.joint_tau.len())?;
-        Ok(clamp_torques(tau, &self.limits, &mut self.joint_tau))
+        self.joint_tau.copy_from_slice(tau);
+        Ok(TorqueClamp::apply(&mut self.joint_tau, &self.limits))
     }
 
     fn apply_base_wrench(&mut self, wrench: &BaseWrench) -> Result<(), SimError> {

@@ -1,6 +1,7 @@
 //! The backend-independent interface of a floating-base robot simulator, and the plain-data types
 //! it exchanges.
 
+pub use centroidal_dynamics::TorqueClamp;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -41,24 +42,6 @@ pub trait Simulator {
     fn v(&self) -> &[f64];
     /// Per foot (in the order given at construction), its contact state after the last step.
     fn contacts(&self) -> &[FootContact];
-}
-
-/// Which joint torques were clamped to their effort limit.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct TorqueClamp {
-    /// Bit `j` is set when joint `j` (actuated-joint order, up to 64) was clamped.
-    pub mask: u64,
-    /// Number of clamped joints.
-    pub count: usize,
-    /// The largest `|τ_requested| − limit` among them (N·m), 0 when none.
-    pub max_excess: f64,
-}
-
-impl TorqueClamp {
-    /// Whether any torque was clamped.
-    pub fn any(&self) -> bool {
-        self.count > 0
-    }
 }
 
 /// A wrench applied on the robot's base for a while: a world-frame force through the base frame's
@@ -124,24 +107,6 @@ pub enum StepStatus {
     /// The state became non-finite or exceeded the speed bound: the step was undone, the state is
     /// the one before the step.
     Diverged,
-}
-
-/// Clamps `tau` to `±limit`, writing into `out`, and reports what was clamped. Sizes are checked by
-/// the caller.
-pub(crate) fn clamp_torques(tau: &[f64], limit: &[f64], out: &mut [f64]) -> TorqueClamp {
-    let mut report = TorqueClamp::default();
-    for (j, ((t, l), o)) in tau.iter().zip(limit).zip(out.iter_mut()).enumerate() {
-        let c = t.clamp(-l, *l);
-        if c != *t {
-            report.count += 1;
-            if j < 64 {
-                report.mask |= 1 << j;
-            }
-            report.max_excess = report.max_excess.max(t.abs() - l);
-        }
-        *o = c;
-    }
-    report
 }
 
 /// Checks a state (sizes, finiteness, quaternion norm) and returns the quaternion norm.

@@ -25,7 +25,7 @@
 //! Non-finite measurements or references do not reach the computation: the command is then the
 //! safe joint damping `τ = −d q̇` (zero where `q̇` is not finite), with a status saying why.
 
-use centroidal_dynamics::{TrackingReference, Wrench};
+use centroidal_dynamics::{TorqueClamp, TrackingReference, Wrench};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 use solo12_model::{
     BaseKind, Data, FrameId, JointKind, Model, Placement, Solo12, ccrba, forward_kinematics,
@@ -54,25 +54,6 @@ pub enum ControlStatus {
     NonFiniteMeasurement,
     /// The reference contains NaN or infinity: the command is the safe joint damping.
     NonFiniteReference,
-}
-
-/// Which torques were clamped to their limit in a tick.
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct TorqueClamp {
-    /// Bit `j` is set when actuated joint `j` (up to 64) was clamped.
-    pub mask: u64,
-    /// Number of clamped joints.
-    pub count: usize,
-    /// The largest `|τ_requested| − limit` among them (N·m), 0 when none.
-    pub max_excess: f64,
-}
-
-impl TorqueClamp {
-    /// Whether any torque was clamped.
-    #[must_use]
-    pub fn any(&self) -> bool {
-        self.count > 0
-    }
 }
 
 /// The output of a tick: joint torques and everything the controller computed on the way.
@@ -481,19 +462,7 @@ impl WholeBodyController {
             }
         }
         // 5. Limits.
-        let mut clamp = TorqueClamp::default();
-        for (j, (t, &limit)) in c.torques.iter_mut().zip(&self.limits).enumerate() {
-            let clamped = t.clamp(-limit, limit);
-            if clamped != *t {
-                clamp.count += 1;
-                if j < 64 {
-                    clamp.mask |= 1 << j;
-                }
-                clamp.max_excess = clamp.max_excess.max(t.abs() - limit);
-            }
-            *t = clamped;
-        }
-        c.clamp = clamp;
+        c.clamp = TorqueClamp::apply(&mut c.torques, &self.limits);
         c.status = if matches!(allocation, AllocationStatus::Failed(_)) {
             ControlStatus::AllocationFailed
         } else {

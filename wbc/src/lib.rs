@@ -66,7 +66,8 @@ pub mod so3;
 
 pub use allocation::{AllocationStatus, ForceAllocation};
 pub use clarabel_allocation::ClarabelAllocation;
-pub use controller::{Command, ControlStatus, MAX_FEET, TorqueClamp, WholeBodyController};
+pub use centroidal_dynamics::TorqueClamp;
+pub use controller::{Command, ControlStatus, MAX_FEET, WholeBodyController};
 pub use dense_qp::{DenseQp, QpStatus};
 pub use error::WbcError;
 pub use metrics::{Fall, FallDetector, TrackingMetrics, TrackingSample, TrackingSummary};
