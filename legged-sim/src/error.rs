@@ -1,47 +1,57 @@
 //! The crate's error type: bad input, reported before anything changes.
 
+use centroidal_dynamics::InputError;
+
 /// Everything that can be wrong with the input of a simulator.
 ///
-/// Every method that returns this error leaves the simulator exactly as it was. Numerical outcomes
-/// of a step (a contact solve that hit its iteration cap, a divergence) are not errors but a
+/// The variants for a wrong size, a non-finite value and a value out of its range are those of
+/// every crate of the workspace (see [`centroidal_dynamics::validate`]). Every method that
+/// returns this error leaves the simulator exactly as it was. Numerical outcomes of a step (a
+/// contact solve that hit its iteration cap, a divergence) are not errors but a
 /// [`crate::StepStatus`].
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SimError {
     /// An input slice has the wrong length.
-    #[error("`{input}` has {actual} entries, {expected} required")]
-    SizeMismatch {
+    #[error("{what} has size {actual}, expected {expected}")]
+    DimensionMismatch {
         /// Which input.
-        input: &'static str,
+        what: String,
         /// The required length.
         expected: usize,
         /// The length given.
         actual: usize,
     },
     /// An input holds NaN or an infinity.
-    #[error("`{input}[{index}]` is not finite ({value})")]
+    #[error("{what} is not finite at index {index}")]
     NonFinite {
         /// Which input.
-        input: &'static str,
-        /// The first offending index.
+        what: String,
+        /// The first offending index (0 for a scalar).
         index: usize,
+    },
+    /// A setting or an input value is outside its valid range (a setting, the norm of the base
+    /// quaternion, a wrench's duration).
+    #[error("{what} = {value} is outside its valid range ({valid})")]
+    OutOfRange {
+        /// The setting or input.
+        what: String,
         /// Its value.
         value: f64,
+        /// The valid range, in words.
+        valid: String,
     },
-    /// The base quaternion of a configuration is not (close to) unit length.
-    #[error("the base quaternion has norm {norm}, not 1 (tolerance 1e-3)")]
-    NotUnitQuaternion {
-        /// Its norm.
-        norm: f64,
+    /// A setting that is not one number is invalid (MuJoCo's `solref`, `solimp`).
+    #[error("setting {what} is invalid: {reason}")]
+    InvalidSetting {
+        /// The setting.
+        what: String,
+        /// Why, with its valid range.
+        reason: String,
     },
-    /// A setting is out of its range.
-    #[error("setting `{field}` is invalid: {reason}")]
-    InvalidSettings {
-        /// The field.
-        field: &'static str,
-        /// What its range is.
-        reason: &'static str,
-    },
+    /// Another failed input check of [`centroidal_dynamics::validate`].
+    #[error(transparent)]
+    Input(InputError),
     /// The model cannot be simulated by this crate (e.g. it has a fixed base).
     #[error("unsupported model: {reason}")]
     UnsupportedModel {
@@ -60,26 +70,21 @@ pub enum SimError {
     },
 }
 
-/// Checks the length of an input.
-pub(crate) fn check_len(input: &'static str, x: &[f64], expected: usize) -> Result<(), SimError> {
-    if x.len() != expected {
-        return Err(SimError::SizeMismatch {
-            input,
-            expected,
-            actual: x.len(),
-        });
-    }
-    Ok(())
-}
-
-/// Checks that every entry is finite.
-pub(crate) fn check_finite(input: &'static str, x: &[f64]) -> Result<(), SimError> {
-    match x.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(SimError::NonFinite {
-            input,
-            index,
-            value: x[index],
-        }),
-        None => Ok(()),
+impl From<InputError> for SimError {
+    fn from(e: InputError) -> Self {
+        match e {
+            InputError::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            } => Self::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            },
+            InputError::NonFinite { what, index } => Self::NonFinite { what, index },
+            InputError::OutOfRange { what, value, valid } => Self::OutOfRange { what, value, valid },
+            other => Self::Input(other),
+        }
     }
 }

@@ -25,6 +25,7 @@
 
 use std::fmt::Write as _;
 
+use centroidal_dynamics::validate::{check_positive, check_range};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use solo12_model::{FrameId, JointKind, Model, Placement};
@@ -134,7 +135,12 @@ impl MujocoSettings {
             self.friction,
             self.max_speed,
         )?;
-        let bad = |field, reason| Err(SimError::InvalidSettings { field, reason });
+        let bad = |what: &str, reason: &str| {
+            Err(SimError::InvalidSetting {
+                what: what.to_owned(),
+                reason: reason.to_owned(),
+            })
+        };
         if !(self.solref.iter().all(|x| x.is_finite() && *x > 0.0)) {
             return bad(
                 "solref",
@@ -158,15 +164,10 @@ impl MujocoSettings {
                 "d0, dwidth and midpoint in (0, 1), width > 0, power ≥ 1",
             );
         }
-        if !(self.impratio >= 1.0 && self.impratio.is_finite()) {
-            return bad("impratio", "must be finite and ≥ 1");
-        }
-        if self.solver_iterations == 0 || self.solver_iterations > i32::MAX as usize {
-            return bad("solver_iterations", "must be ≥ 1");
-        }
-        if !(self.solver_tolerance >= 0.0 && self.solver_tolerance.is_finite()) {
-            return bad("solver_tolerance", "must be finite and ≥ 0");
-        }
+        check_range("impratio", self.impratio, 1.0, f64::INFINITY)?;
+        let iterations = self.solver_iterations as f64;
+        check_range("solver_iterations", iterations, 1.0, f64::from(i32::MAX))?;
+        check_range("solver_tolerance", self.solver_tolerance, 0.0, f64::INFINITY)?;
         Ok(())
     }
 }
@@ -206,12 +207,7 @@ pub fn mjcf(
     settings: &MujocoSettings,
 ) -> Result<String, SimError> {
     settings.validate()?;
-    if !(foot_radius > 0.0 && foot_radius.is_finite()) {
-        return Err(SimError::InvalidSettings {
-            field: "foot_radius",
-            reason: "must be finite and > 0",
-        });
-    }
+    check_positive("foot_radius", foot_radius)?;
     crate::rust_backend::check_floating(model)?;
     if !is_identity(&model.joints()[0].placement) {
         return Err(SimError::UnsupportedModel {

@@ -267,7 +267,7 @@ impl MujocoSim {
     /// nothing; runs a full `mj_forward`, so it is for checks, not for the hot loop.
     pub fn mass_matrix(&mut self, out: &mut [f64]) -> Result<(), SimError> {
         let nv = self.nv;
-        crate::error::check_len("out", out, nv * nv)?;
+        centroidal_dynamics::validate::check_dimension("out", nv * nv, out.len())?;
         self.forward();
         self.data.full_m(out).map_err(mj_err)?;
         let qp = self.data.qpos();

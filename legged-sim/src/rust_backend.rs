@@ -9,6 +9,8 @@ use solo12_model::{
     integrate,
 };
 
+use centroidal_dynamics::validate::{check_positive, check_range};
+
 use crate::error::SimError;
 use crate::simulator::{
     BaseWrench, FootContact, Simulator, StepStatus, TorqueClamp, check_state, check_torques,
@@ -69,19 +71,11 @@ impl RustSettings {
             self.friction,
             self.max_speed,
         )?;
-        let bad = |field, reason| Err(SimError::InvalidSettings { field, reason });
-        if !(self.baumgarte > 0.0 && self.baumgarte <= 1.0) {
-            return bad("baumgarte", "must be in (0, 1]");
-        }
-        if !(self.contact_margin >= 0.0 && self.contact_margin.is_finite()) {
-            return bad("contact_margin", "must be finite and ≥ 0");
-        }
-        if self.max_iterations == 0 {
-            return bad("max_iterations", "must be ≥ 1");
-        }
-        if !(self.tolerance > 0.0 && self.tolerance.is_finite()) {
-            return bad("tolerance", "must be finite and > 0");
-        }
+        check_positive("baumgarte", self.baumgarte)?;
+        check_range("baumgarte", self.baumgarte, 0.0, 1.0)?;
+        check_range("contact_margin", self.contact_margin, 0.0, f64::INFINITY)?;
+        check_range("max_iterations", self.max_iterations as f64, 1.0, f64::INFINITY)?;
+        check_positive("tolerance", self.tolerance)?;
         Ok(())
     }
 }
@@ -161,12 +155,7 @@ impl RustSim {
         settings: RustSettings,
     ) -> Result<Self, SimError> {
         settings.validate()?;
-        if !(foot_radius >= 0.0 && foot_radius.is_finite()) {
-            return Err(SimError::InvalidSettings {
-                field: "foot_radius",
-                reason: "must be finite and ≥ 0",
-            });
-        }
+        check_range("foot_radius", foot_radius, 0.0, f64::INFINITY)?;
         check_floating(&model)?;
         for &f in feet {
             model.frame(f)?;

@@ -5,7 +5,9 @@ pub use centroidal_dynamics::TorqueClamp;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{SimError, check_finite, check_len};
+use centroidal_dynamics::validate::{check_dimension, check_finite, check_positive, check_range};
+
+use crate::error::SimError;
 
 /// A simulator of a floating-base robot with foot–ground contact, stepped at the control period.
 ///
@@ -70,14 +72,7 @@ impl BaseWrench {
     pub(crate) fn check(&self) -> Result<(), SimError> {
         check_finite("wrench.force", self.force.as_slice())?;
         check_finite("wrench.torque", self.torque.as_slice())?;
-        check_finite("wrench.duration", &[self.duration])?;
-        if self.duration < 0.0 {
-            return Err(SimError::NonFinite {
-                input: "wrench.duration (must be ≥ 0)",
-                index: 0,
-                value: self.duration,
-            });
-        }
+        check_range("wrench.duration", self.duration, 0.0, f64::INFINITY)?;
         Ok(())
     }
 }
@@ -111,21 +106,19 @@ pub enum StepStatus {
 
 /// Checks a state (sizes, finiteness, quaternion norm) and returns the quaternion norm.
 pub(crate) fn check_state(q: &[f64], v: &[f64], nq: usize, nv: usize) -> Result<f64, SimError> {
-    check_len("q", q, nq)?;
-    check_len("v", v, nv)?;
+    check_dimension("q", nq, q.len())?;
+    check_dimension("v", nv, v.len())?;
     check_finite("q", q)?;
     check_finite("v", v)?;
     let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-    if (norm - 1.0).abs() > 1e-3 {
-        return Err(SimError::NotUnitQuaternion { norm });
-    }
+    check_range("base quaternion norm", norm, 1.0 - 1e-3, 1.0 + 1e-3)?;
     Ok(norm)
 }
 
 /// Checks joint torques (sizes, finiteness).
 pub(crate) fn check_torques(tau: &[f64], n: usize) -> Result<(), SimError> {
-    check_len("tau", tau, n)?;
-    check_finite("tau", tau)
+    check_dimension("tau", n, tau.len())?;
+    Ok(check_finite("tau", tau)?)
 }
 
 /// Checks the settings every backend has: the control period, the sub-step count, the friction
@@ -136,18 +129,9 @@ pub(crate) fn validate_common(
     friction: f64,
     max_speed: f64,
 ) -> Result<(), SimError> {
-    let bad = |field, reason| Err(SimError::InvalidSettings { field, reason });
-    if !(period > 0.0 && period.is_finite()) {
-        return bad("period", "must be finite and > 0");
-    }
-    if substeps == 0 {
-        return bad("substeps", "must be ≥ 1");
-    }
-    if !(friction >= 0.0 && friction.is_finite()) {
-        return bad("friction", "must be finite and ≥ 0");
-    }
-    if !(max_speed.is_finite() && max_speed > 0.0) {
-        return bad("max_speed", "must be finite and > 0");
-    }
+    check_positive("period", period)?;
+    check_range("substeps", substeps as f64, 1.0, f64::INFINITY)?;
+    check_range("friction", friction, 0.0, f64::INFINITY)?;
+    check_positive("max_speed", max_speed)?;
     Ok(())
 }

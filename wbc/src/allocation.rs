@@ -37,6 +37,7 @@
 //! [`crate::ClarabelAllocation`] solves the same problems with Clarabel, for cross-checks and
 //! the side-by-side bench.
 
+use centroidal_dynamics::validate::{check_dimension, check_range};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use crate::dense_qp::{DenseQp, QpStatus};
@@ -82,20 +83,19 @@ pub struct ForceAllocation {
 }
 
 /// Checks that `levers` and `in_contact` have one entry per foot (both allocators' entry check).
+/// Checks that a controller or an allocation has 1 to [`MAX_FEET`](crate::MAX_FEET) feet.
+pub(crate) fn check_foot_count(feet: usize) -> Result<(), WbcError> {
+    check_range("foot count", feet as f64, 1.0, crate::MAX_FEET as f64)?;
+    Ok(())
+}
+
 pub(crate) fn check_foot_inputs(
     feet: usize,
     levers: &[Vector3<f64>],
     in_contact: &[bool],
 ) -> Result<(), WbcError> {
-    for (what, len) in [("levers", levers.len()), ("in_contact", in_contact.len())] {
-        if len != feet {
-            return Err(WbcError::DimensionMismatch {
-                what,
-                expected: feet,
-                actual: len,
-            });
-        }
-    }
+    check_dimension("levers", feet, levers.len())?;
+    check_dimension("in_contact", feet, in_contact.len())?;
     Ok(())
 }
 
@@ -131,14 +131,9 @@ impl ForceAllocation {
     /// An allocation for `feet` feet (1 to [`crate::MAX_FEET`]).
     ///
     /// # Errors
-    /// [`WbcError::FootCount`], [`WbcError::InvalidSetting`].
+    /// [`WbcError::OutOfRange`] for a foot count or a setting out of its range.
     pub fn new(feet: usize, settings: AllocationSettings) -> Result<Self, WbcError> {
-        if feet == 0 || feet > crate::MAX_FEET {
-            return Err(WbcError::FootCount {
-                count: feet,
-                max: crate::MAX_FEET,
-            });
-        }
+        check_foot_count(feet)?;
         settings.validate()?;
         Ok(Self {
             settings,

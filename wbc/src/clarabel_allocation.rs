@@ -82,10 +82,9 @@ fn solver_settings() -> Result<DefaultSettings<f64>, WbcError> {
         .tol_gap_rel(1e-10)
         .tol_feas(1e-10)
         .build()
-        .map_err(|_| WbcError::InvalidSetting {
-            name: "clarabel settings",
-            value: f64::NAN,
-            requirement: "accepted by Clarabel",
+        .map_err(|e| WbcError::InvalidSetting {
+            what: "clarabel settings".to_owned(),
+            reason: e.to_string(),
         })
 }
 
@@ -159,11 +158,10 @@ impl Stage {
             SupportedConeT::NonnegativeConeT(4 * feet),
         ];
         let solver =
-            DefaultSolver::new(&p, &q, &a, &b, &cones, solver_settings()?).map_err(|_| {
+            DefaultSolver::new(&p, &q, &a, &b, &cones, solver_settings()?).map_err(|e| {
                 WbcError::InvalidSetting {
-                    name: "clarabel problem",
-                    value: nnz as f64,
-                    requirement: "accepted by Clarabel",
+                    what: format!("clarabel problem ({nnz} nonzeros)"),
+                    reason: e.to_string(),
                 }
             })?;
         Ok(Self {
@@ -216,14 +214,10 @@ impl ClarabelAllocation {
     /// An allocation for `feet` feet (1 to [`crate::MAX_FEET`]).
     ///
     /// # Errors
-    /// [`WbcError::FootCount`], [`WbcError::InvalidSetting`].
+    /// [`WbcError::OutOfRange`] for a foot count or a setting out of its range,
+    /// [`WbcError::InvalidSetting`] if Clarabel rejects the problem.
     pub fn new(feet: usize, settings: AllocationSettings) -> Result<Self, WbcError> {
-        if feet == 0 || feet > crate::MAX_FEET {
-            return Err(WbcError::FootCount {
-                count: feet,
-                max: crate::MAX_FEET,
-            });
-        }
+        crate::allocation::check_foot_count(feet)?;
         settings.validate()?;
         let (wf, wt) = (settings.force_slack_weight, settings.moment_slack_weight);
         let weights = [wf, wf, wf, wt, wt, wt];

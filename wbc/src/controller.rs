@@ -25,6 +25,7 @@
 //! Non-finite measurements or references do not reach the computation: the command is then the
 //! safe joint damping `τ = −d q̇` (zero where `q̇` is not finite), with a status saying why.
 
+use centroidal_dynamics::validate::check_dimension;
 use centroidal_dynamics::{TorqueClamp, TrackingReference, Wrench};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 use solo12_model::{
@@ -120,8 +121,8 @@ impl WholeBodyController {
     /// A controller for `model` (floating base) with feet `feet` (1 to [`MAX_FEET`] frames).
     ///
     /// # Errors
-    /// [`WbcError::FixedBase`], [`WbcError::FootCount`], [`WbcError::FootFixedToWorld`],
-    /// [`WbcError::Model`] (unknown frame), [`WbcError::InvalidSetting`].
+    /// [`WbcError::FixedBase`], [`WbcError::OutOfRange`] (foot count, settings),
+    /// [`WbcError::FootFixedToWorld`], [`WbcError::Model`] (unknown frame).
     pub fn new(model: Model, feet: &[FrameId], settings: WbcSettings) -> Result<Self, WbcError> {
         settings.validate()?;
         let floating = model.base() == BaseKind::Floating
@@ -132,12 +133,7 @@ impl WholeBodyController {
         if !floating {
             return Err(WbcError::FixedBase);
         }
-        if feet.is_empty() || feet.len() > MAX_FEET {
-            return Err(WbcError::FootCount {
-                count: feet.len(),
-                max: MAX_FEET,
-            });
-        }
+        crate::allocation::check_foot_count(feet.len())?;
         let mut foot_names = Vec::with_capacity(feet.len());
         let mut foot_joint = Vec::with_capacity(feet.len());
         let mut foot_placement = Vec::with_capacity(feet.len());
@@ -277,7 +273,7 @@ impl WholeBodyController {
     /// # Errors
     /// [`WbcError::DimensionMismatch`], [`WbcError::Model`] (non-finite or degenerate `q`).
     pub fn hold_reference(&mut self, q: &[f64]) -> Result<TrackingReference, WbcError> {
-        self.check_len("q", q.len(), self.model.nq())?;
+        check_dimension("q", self.model.nq(), q.len())?;
         let com = solo12_model::center_of_mass(&self.model, &mut self.data, q)?;
         let kin = forward_kinematics(&self.model, &mut self.data, q)?;
         let mut feet = Vec::with_capacity(self.feet.len());
@@ -303,23 +299,6 @@ impl WholeBodyController {
         })
     }
 
-    fn check_len(
-        &self,
-        what: &'static str,
-        actual: usize,
-        expected: usize,
-    ) -> Result<(), WbcError> {
-        if actual == expected {
-            Ok(())
-        } else {
-            Err(WbcError::DimensionMismatch {
-                what,
-                expected,
-                actual,
-            })
-        }
-    }
-
     /// One control tick from the measured `q`, `v` (the workspace's conventions) and the
     /// reference sample (feet in the controller's foot order). Allocates nothing.
     ///
@@ -333,9 +312,9 @@ impl WholeBodyController {
         v: &[f64],
         reference: &TrackingReference,
     ) -> Result<&Command, WbcError> {
-        self.check_len("q", q.len(), self.model.nq())?;
-        self.check_len("v", v.len(), self.model.nv())?;
-        self.check_len("reference feet", reference.feet.len(), self.feet.len())?;
+        check_dimension("q", self.model.nq(), q.len())?;
+        check_dimension("v", self.model.nv(), v.len())?;
+        check_dimension("reference feet", self.feet.len(), reference.feet.len())?;
         let quat_norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
         if !(q.iter().chain(v).all(|x| x.is_finite()) && quat_norm > 1e-6) {
             self.safe_command(v, ControlStatus::NonFiniteMeasurement);

@@ -185,7 +185,7 @@ impl DenseQp {
     pub fn resize(&mut self, n: usize, m_eq: usize, m_in: usize) -> Result<(), WbcError> {
         if n > self.n_cap {
             return Err(WbcError::Capacity {
-                what: "QP variables",
+                what: "QP variables".to_owned(),
                 capacity: self.n_cap,
                 actual: n,
             });
@@ -193,7 +193,7 @@ impl DenseQp {
         let m = m_eq + m_in;
         if m > self.m_cap {
             return Err(WbcError::Capacity {
-                what: "QP constraints",
+                what: "QP constraints".to_owned(),
                 capacity: self.m_cap,
                 actual: m,
             });

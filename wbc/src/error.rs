@@ -1,9 +1,11 @@
 //! The crate's error type: bad input, reported before anything is computed or written.
 
-use centroidal_dynamics::CentroidalError;
+use centroidal_dynamics::{CentroidalError, InputError};
 
 /// Bad input to a constructor or a computation of this crate.
 ///
+/// The variants for a wrong size, a non-finite value, a value out of its range and an unknown
+/// name are those of every crate of the workspace (see [`centroidal_dynamics::validate`]).
 /// Numerical outcomes are not errors: an infeasible desired wrench, a failed allocation, a
 /// non-finite measurement or reference, clamped torques are reported on the
 /// [`Command`](crate::Command) (see [`ControlStatus`](crate::ControlStatus)), which always holds
@@ -21,51 +23,57 @@ pub enum WbcError {
     #[error("{what} has size {actual}, expected {expected}")]
     DimensionMismatch {
         /// What was passed.
-        what: &'static str,
+        what: String,
         /// The required size.
         expected: usize,
         /// The size given.
         actual: usize,
     },
     /// An input that must be finite contains NaN or infinity.
-    #[error("{what} contains a non-finite value at index {index}")]
+    #[error("{what} is not finite at index {index}")]
     NonFinite {
         /// What was passed.
-        what: &'static str,
-        /// The first offending index (of the flattened input).
+        what: String,
+        /// The first offending index (of the flattened input; 0 for a scalar).
         index: usize,
     },
-    /// A setting is out of its valid range.
-    #[error("setting `{name}` = {value} is invalid: must be {requirement}")]
-    InvalidSetting {
-        /// The field's name.
-        name: &'static str,
+    /// A setting or an input value is outside its valid range.
+    #[error("{what} = {value} is outside its valid range ({valid})")]
+    OutOfRange {
+        /// The setting or input.
+        what: String,
         /// Its value.
         value: f64,
-        /// What it must satisfy.
-        requirement: &'static str,
+        /// The valid range, in words.
+        valid: String,
+    },
+    /// Another failed input check of [`centroidal_dynamics::validate`].
+    #[error(transparent)]
+    Input(InputError),
+    /// A setting that is not a number is rejected.
+    #[error("setting {what} is invalid: {reason}")]
+    InvalidSetting {
+        /// The setting.
+        what: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// A name matches nothing of its kind: a contact-plan effector that is no foot of the
+    /// controller (`kind` "effector").
+    #[error("unknown {kind} `{name}`")]
+    UnknownName {
+        /// What kind of name (`"effector"`).
+        kind: String,
+        /// The name.
+        name: String,
     },
     /// The model has a fixed base; the controller needs a free-flyer root joint.
     #[error("the model must have a floating base (free-flyer root joint)")]
     FixedBase,
-    /// No foot frame was given, or more than [`MAX_FEET`](crate::MAX_FEET).
-    #[error("{count} foot frames given, the controller takes 1 to {max}")]
-    FootCount {
-        /// Number of feet given.
-        count: usize,
-        /// The largest number supported.
-        max: usize,
-    },
     /// A foot frame is fixed to the world (attached to no joint).
     #[error("foot frame `{name}` is fixed to the world")]
     FootFixedToWorld {
         /// The frame's name.
-        name: String,
-    },
-    /// A contact-plan effector, or a contact-force column, names no foot of the controller.
-    #[error("effector `{name}` is not a foot of the controller")]
-    UnknownEffector {
-        /// The effector's name.
         name: String,
     },
     /// The centroidal and whole-body trajectories are not on the same time grid.
@@ -90,10 +98,29 @@ pub enum WbcError {
     #[error("{what}: {actual} exceeds the capacity {capacity}")]
     Capacity {
         /// What overflowed.
-        what: &'static str,
+        what: String,
         /// The capacity.
         capacity: usize,
         /// The size asked for.
         actual: usize,
     },
+}
+
+impl From<InputError> for WbcError {
+    fn from(e: InputError) -> Self {
+        match e {
+            InputError::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            } => Self::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            },
+            InputError::NonFinite { what, index } => Self::NonFinite { what, index },
+            InputError::OutOfRange { what, value, valid } => Self::OutOfRange { what, value, valid },
+            other => Self::Input(other),
+        }
+    }
 }

@@ -25,6 +25,7 @@ use centroidal_dynamics::{
     CentroidalState, CentroidalTrajectory, ContactPlan, FootReference, GRID_TOLERANCE,
     TrackingReference, WholeBodyTrajectory, Wrench,
 };
+use centroidal_dynamics::validate::{check_dimension, check_finite};
 use nalgebra::{UnitQuaternion, Vector3};
 use solo12_model::{Data, FrameId, Model, forward_kinematics};
 
@@ -53,7 +54,7 @@ impl PlanSampler {
     /// # Errors
     /// [`WbcError::GridMismatch`] if the two trajectories differ in `t0`, `dt` (beyond 1e-9 s)
     /// or length; [`WbcError::DimensionMismatch`] if the whole-body rows do not fit the model
-    /// or `foot_names` does not match `feet`; [`WbcError::UnknownEffector`] if a plan effector
+    /// or `foot_names` does not match `feet`; [`WbcError::UnknownName`] if a plan effector
     /// is not a foot; [`WbcError::Model`] for a frame or configuration the model rejects.
     pub fn new(
         model: &Model,
@@ -76,22 +77,13 @@ impl PlanSampler {
                 whole_body_len: whole_body.len(),
             });
         }
-        for (what, expected, actual) in [
-            ("whole-body nq", model.nq(), whole_body.nq()),
-            ("whole-body nv", model.nv(), whole_body.nv()),
-            ("foot names", feet.len(), foot_names.len()),
-        ] {
-            if expected != actual {
-                return Err(WbcError::DimensionMismatch {
-                    what,
-                    expected,
-                    actual,
-                });
-            }
-        }
+        check_dimension("whole-body nq", model.nq(), whole_body.nq())?;
+        check_dimension("whole-body nv", model.nv(), whole_body.nv())?;
+        check_dimension("foot names", feet.len(), foot_names.len())?;
         for name in contacts.names() {
             if !foot_names.iter().any(|f| f == name) {
-                return Err(WbcError::UnknownEffector {
+                return Err(WbcError::UnknownName {
+                    kind: "effector".to_owned(),
                     name: name.to_owned(),
                 });
             }
@@ -212,19 +204,8 @@ impl PlanSampler {
     /// `out.feet` does not have one entry per foot (make it with
     /// [`empty_reference`](Self::empty_reference)).
     pub fn sample(&self, t: f64, out: &mut TrackingReference) -> Result<(), WbcError> {
-        if !t.is_finite() {
-            return Err(WbcError::NonFinite {
-                what: "sample time",
-                index: 0,
-            });
-        }
-        if out.feet.len() != self.feet {
-            return Err(WbcError::DimensionMismatch {
-                what: "reference feet",
-                expected: self.feet,
-                actual: out.feet.len(),
-            });
-        }
+        check_finite("sample time", &[t])?;
+        check_dimension("reference feet", self.feet, out.feet.len())?;
         let last = self.states.len() - 1;
         // Grid position, snapped as `TimeGrid::floor_index` does: a time within
         // `GRID_TOLERANCE` steps before a sample counts as that sample (`i·dt` rounds).

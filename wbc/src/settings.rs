@@ -2,6 +2,7 @@
 //! safety behaviour. Plain `Copy` data with documented defaults for Solo12, validated once at
 //! construction.
 
+use centroidal_dynamics::validate::{check_positive, check_range};
 use nalgebra::Vector3;
 
 use crate::error::WbcError;
@@ -134,43 +135,27 @@ impl Default for WbcSettings {
     }
 }
 
-/// `Err(InvalidSetting)` unless every component is finite and `>= 0`.
-fn nonneg3(name: &'static str, v: &Vector3<f64>) -> Result<(), WbcError> {
+/// `Err(OutOfRange)` (or `NonFinite`) unless every component is finite and `>= 0`.
+fn nonneg3(name: &str, v: &Vector3<f64>) -> Result<(), WbcError> {
     for &x in v.iter() {
         nonneg(name, x)?;
     }
     Ok(())
 }
 
-fn nonneg(name: &'static str, x: f64) -> Result<(), WbcError> {
-    if x.is_finite() && x >= 0.0 {
-        Ok(())
-    } else {
-        Err(WbcError::InvalidSetting {
-            name,
-            value: x,
-            requirement: "finite and >= 0",
-        })
-    }
+fn nonneg(name: &str, x: f64) -> Result<(), WbcError> {
+    Ok(check_range(name, x, 0.0, f64::INFINITY)?)
 }
 
-fn positive(name: &'static str, x: f64) -> Result<(), WbcError> {
-    if x.is_finite() && x > 0.0 {
-        Ok(())
-    } else {
-        Err(WbcError::InvalidSetting {
-            name,
-            value: x,
-            requirement: "finite and > 0",
-        })
-    }
+fn positive(name: &str, x: f64) -> Result<(), WbcError> {
+    Ok(check_positive(name, x)?)
 }
 
 impl AllocationSettings {
     /// Checks every field: `friction`, the weights finite and `> 0`.
     ///
     /// # Errors
-    /// [`WbcError::InvalidSetting`] naming the first bad field.
+    /// [`WbcError::OutOfRange`] (or [`WbcError::NonFinite`]) naming the first bad field.
     pub fn validate(&self) -> Result<(), WbcError> {
         positive("allocation.friction", self.friction)?;
         positive("allocation.force_slack_weight", self.force_slack_weight)?;
@@ -183,7 +168,7 @@ impl WbcSettings {
     /// [`AllocationSettings::validate`], `contact_offset` and `safe_damping` finite and `>= 0`.
     ///
     /// # Errors
-    /// [`WbcError::InvalidSetting`] naming the first bad field.
+    /// [`WbcError::OutOfRange`] (or [`WbcError::NonFinite`]) naming the first bad field.
     pub fn validate(&self) -> Result<(), WbcError> {
         let c = &self.centroidal;
         nonneg3("centroidal.kc", &c.kc)?;

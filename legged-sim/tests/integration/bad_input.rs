@@ -24,11 +24,7 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
     tau[4] = f64::NAN;
     assert!(matches!(
         sim.set_joint_torques(&tau),
-        Err(SimError::NonFinite {
-            input: "tau",
-            index: 4,
-            ..
-        })
+        Err(SimError::NonFinite { ref what, index: 4 }) if what == "tau"
     ));
     tau[4] = f64::INFINITY;
     assert!(matches!(
@@ -37,7 +33,7 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
     ));
     assert!(matches!(
         sim.set_joint_torques(&[0.0; 11]),
-        Err(SimError::SizeMismatch {
+        Err(SimError::DimensionMismatch {
             expected: 12,
             actual: 11,
             ..
@@ -47,28 +43,24 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
     q[9] = f64::NAN;
     assert!(matches!(
         sim.set_state(&q, &[0.0; 18]),
-        Err(SimError::NonFinite {
-            input: "q",
-            index: 9,
-            ..
-        })
+        Err(SimError::NonFinite { ref what, index: 9 }) if what == "q"
     ));
     let q = solo.standing.as_slice().to_vec();
     let mut v = [0.0; 18];
     v[0] = f64::NEG_INFINITY;
     assert!(matches!(
         sim.set_state(&q, &v),
-        Err(SimError::NonFinite { input: "v", .. })
+        Err(SimError::NonFinite { ref what, .. }) if what == "v"
     ));
     assert!(matches!(
         sim.set_state(&q[..18], &[0.0; 18]),
-        Err(SimError::SizeMismatch { .. })
+        Err(SimError::DimensionMismatch { .. })
     ));
     let mut q2 = q.clone();
     q2[6] = 0.5;
     assert!(matches!(
         sim.set_state(&q2, &[0.0; 18]),
-        Err(SimError::NotUnitQuaternion { .. })
+        Err(SimError::OutOfRange { ref what, .. }) if what == "base quaternion norm"
     ));
     let w = BaseWrench::force(Vector3::new(f64::NAN, 0.0, 0.0), 0.1);
     assert!(matches!(
@@ -76,7 +68,10 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
         Err(SimError::NonFinite { .. })
     ));
     let w = BaseWrench::force(Vector3::new(1.0, 0.0, 0.0), -1.0);
-    assert!(sim.apply_base_wrench(&w).is_err());
+    assert!(matches!(
+        sim.apply_base_wrench(&w),
+        Err(SimError::OutOfRange { ref what, value: -1.0, .. }) if what == "wrench.duration"
+    ));
     assert_eq!(
         snapshot(&sim),
         before,
@@ -128,7 +123,10 @@ fn invalid_settings_are_errors() {
         },
     ] {
         assert!(
-            matches!(RustSim::solo12(s), Err(SimError::InvalidSettings { .. })),
+            matches!(
+                RustSim::solo12(s),
+                Err(SimError::OutOfRange { .. } | SimError::NonFinite { .. })
+            ),
             "{s:?}"
         );
     }

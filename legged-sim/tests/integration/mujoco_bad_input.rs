@@ -25,15 +25,11 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
     tau[4] = f64::NAN;
     assert!(matches!(
         sim.set_joint_torques(&tau),
-        Err(SimError::NonFinite {
-            input: "tau",
-            index: 4,
-            ..
-        })
+        Err(SimError::NonFinite { ref what, index: 4 }) if what == "tau"
     ));
     assert!(matches!(
         sim.set_joint_torques(&[0.0; 13]),
-        Err(SimError::SizeMismatch { .. })
+        Err(SimError::DimensionMismatch { .. })
     ));
     let mut q = sim.q().to_vec();
     q[0] = f64::INFINITY;
@@ -45,11 +41,11 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
     q[6] = 3.0;
     assert!(matches!(
         sim.set_state(&q, &[0.0; 18]),
-        Err(SimError::NotUnitQuaternion { .. })
+        Err(SimError::OutOfRange { ref what, .. }) if what == "base quaternion norm"
     ));
     assert!(matches!(
         sim.set_state(&q[..18], &[0.0; 18]),
-        Err(SimError::SizeMismatch { .. })
+        Err(SimError::DimensionMismatch { .. })
     ));
     let w = BaseWrench::force(Vector3::new(f64::NAN, 0.0, 0.0), 0.1);
     assert!(matches!(
@@ -62,17 +58,14 @@ fn non_finite_and_mis_sized_inputs_are_errors() {
             solref: [0.0, 1.0],
             ..Default::default()
         }),
-        Err(SimError::InvalidSettings {
-            field: "solref",
-            ..
-        })
+        Err(SimError::InvalidSetting { ref what, .. }) if what == "solref"
     ));
     assert!(matches!(
         MujocoSim::solo12(MujocoSettings {
             substeps: 0,
             ..Default::default()
         }),
-        Err(SimError::InvalidSettings { .. })
+        Err(SimError::OutOfRange { ref what, .. }) if what == "substeps"
     ));
 }
 

@@ -151,16 +151,13 @@ fn bad_settings_and_models_are_rejected() {
     s.centroidal.kc.x = -1.0;
     assert!(matches!(
         WholeBodyController::solo12(s),
-        Err(WbcError::InvalidSetting {
-            name: "centroidal.kc",
-            ..
-        })
+        Err(WbcError::OutOfRange { ref what, value, .. }) if what == "centroidal.kc" && value == -1.0
     ));
     let mut s = WbcSettings::default();
     s.swing.damping.z = f64::NAN;
     assert!(matches!(
         WholeBodyController::solo12(s),
-        Err(WbcError::InvalidSetting { .. })
+        Err(WbcError::NonFinite { ref what, index: 0 }) if what == "swing.damping"
     ));
     for friction in [0.0, -0.5, f64::INFINITY] {
         let s = WbcSettings {
@@ -172,10 +169,8 @@ fn bad_settings_and_models_are_rejected() {
         };
         assert!(matches!(
             WholeBodyController::solo12(s),
-            Err(WbcError::InvalidSetting {
-                name: "allocation.friction",
-                ..
-            })
+            Err(WbcError::OutOfRange { ref what, .. } | WbcError::NonFinite { ref what, .. })
+                if what == "allocation.friction"
         ));
     }
     let s = WbcSettings {
@@ -191,12 +186,12 @@ fn bad_settings_and_models_are_rejected() {
     ));
     assert!(matches!(
         WholeBodyController::new(solo.model.clone(), &[], WbcSettings::default()),
-        Err(WbcError::FootCount { count: 0, .. })
+        Err(WbcError::OutOfRange { ref what, value, .. }) if what == "foot count" && value == 0.0
     ));
     let nine = [solo.feet[0]; 9];
     assert!(matches!(
         WholeBodyController::new(solo.model.clone(), &nine, WbcSettings::default()),
-        Err(WbcError::FootCount { count: 9, .. })
+        Err(WbcError::OutOfRange { ref what, value, .. }) if what == "foot count" && value == 9.0
     ));
     assert!(matches!(
         WholeBodyController::new(
@@ -237,7 +232,7 @@ fn sampler_rejects_mismatched_plans() {
             &plan.whole_body,
             &plan.contacts
         ),
-        Err(WbcError::UnknownEffector { .. })
+        Err(WbcError::UnknownName { ref kind, .. }) if kind == "effector"
     ));
     let mut r = sampler.empty_reference();
     assert!(matches!(
