@@ -167,7 +167,12 @@ impl MujocoSettings {
         check_range("impratio", self.impratio, 1.0, f64::INFINITY)?;
         let iterations = self.solver_iterations as f64;
         check_range("solver_iterations", iterations, 1.0, f64::from(i32::MAX))?;
-        check_range("solver_tolerance", self.solver_tolerance, 0.0, f64::INFINITY)?;
+        check_range(
+            "solver_tolerance",
+            self.solver_tolerance,
+            0.0,
+            f64::INFINITY,
+        )?;
         Ok(())
     }
 }
@@ -214,6 +219,25 @@ pub fn mjcf(
             reason: "the free-flyer's placement in the world must be the identity".into(),
         });
     }
+    let (children, foot_of_joint) = joint_tree(model, feet)?;
+
+    let mut s = String::with_capacity(16 * 1024);
+    write_header(&mut s, model, settings);
+    s.push_str("  <worldbody>\n");
+    s.push_str("    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\"/>\n");
+    write_body(&mut s, model, 0, &children, &foot_of_joint, foot_radius, 2);
+    s.push_str("  </worldbody>\n  <actuator>\n");
+    write_motors(&mut s, model);
+    s.push_str("  </actuator>\n</mujoco>\n");
+    Ok(s)
+}
+
+/// Per joint, its children and the foot frames it carries; the joints must be in depth-first
+/// order (MuJoCo's dofs are then in `v` order) and no foot fixed to the world.
+fn joint_tree(
+    model: &Model,
+    feet: &[FrameId],
+) -> Result<(Vec<Vec<usize>>, Vec<Vec<FrameId>>), SimError> {
     let joints = model.joints();
     // Foot geoms per joint.
     let mut foot_of_joint: Vec<Vec<FrameId>> = vec![Vec::new(); joints.len()];
@@ -247,9 +271,13 @@ pub fn mjcf(
         });
     }
 
+    Ok((children, foot_of_joint))
+}
+
+/// The model line, the compiler and option elements and the geom defaults.
+fn write_header(s: &mut String, model: &Model, settings: &MujocoSettings) {
     let g = model.gravity();
     let h = settings.period / settings.substeps as f64;
-    let mut s = String::with_capacity(16 * 1024);
     // `write!` into a String cannot fail.
     let _ = writeln!(s, "<mujoco model=\"{}\">", xml(model.name()));
     s.push_str(
@@ -286,12 +314,12 @@ pub fn mjcf(
         num(i3),
         num(i4)
     );
-    s.push_str("  <worldbody>\n");
-    s.push_str("    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\"/>\n");
-    write_body(&mut s, model, 0, &children, &foot_of_joint, foot_radius, 2);
-    s.push_str("  </worldbody>\n  <actuator>\n");
+}
+
+/// One motor per joint, limited to ± its effort limit when that is finite.
+fn write_motors(s: &mut String, model: &Model) {
     let limits = model.effort_limit();
-    for joint in joints.iter().skip(1) {
+    for joint in model.joints().iter().skip(1) {
         let limit = limits[joint.idx_v];
         if limit.is_finite() {
             let _ = writeln!(
@@ -309,8 +337,6 @@ pub fn mjcf(
             );
         }
     }
-    s.push_str("  </actuator>\n</mujoco>\n");
-    Ok(s)
 }
 
 fn write_body(

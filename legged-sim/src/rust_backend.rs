@@ -74,7 +74,12 @@ impl RustSettings {
         check_positive("baumgarte", self.baumgarte)?;
         check_range("baumgarte", self.baumgarte, 0.0, 1.0)?;
         check_range("contact_margin", self.contact_margin, 0.0, f64::INFINITY)?;
-        check_range("max_iterations", self.max_iterations as f64, 1.0, f64::INFINITY)?;
+        check_range(
+            "max_iterations",
+            self.max_iterations as f64,
+            1.0,
+            f64::INFINITY,
+        )?;
         check_positive("tolerance", self.tolerance)?;
         Ok(())
     }
@@ -145,6 +150,220 @@ struct Workspace {
     impulse: Vec<Vector3<f64>>,
 }
 
+impl Workspace {
+    /// The buffers of a sub-step for `model` with feet `feet`, and each foot's support.
+    fn new(model: &Model, feet: &[FrameId]) -> Result<Self, SimError> {
+        let (nq, nv, nf) = (model.nq(), model.nv(), feet.len());
+        let nc = 3 * nf;
+        let Some(factor) = TreeFactor::new(&dof_parents(model)) else {
+            return Err(SimError::UnsupportedModel {
+                reason: "the joints are not in depth-first order".into(),
+            });
+        };
+        let (support, support_len) = foot_supports(model, feet, &factor)?;
+        let shared = shared_tails(&support, &support_len, nv);
+        Ok(Self {
+            tau: vec![0.0; nv],
+            vfree: vec![0.0; nv],
+            dq: vec![0.0; nv],
+            qnext: vec![0.0; nq],
+            factor,
+            support,
+            support_len,
+            shared,
+            jc: vec![[0.0; 3]; nf * nv],
+            kinematics_valid: false,
+            terms_valid: false,
+            y: vec![[0.0; 3]; nf * nv],
+            g: vec![0.0; nc * nc],
+            u: vec![0.0; nc],
+            rhs: vec![0.0; nf],
+            lambda: vec![0.0; nc],
+            active: Vec::with_capacity(nf),
+            warm: vec![Vector3::zeros(); nf],
+            impulse: vec![Vector3::zeros(); nf],
+        })
+    }
+
+    /// `v_free = v + h M⁻¹ (τ − C v − g)` through the factor (`nle` = `C v + g`).
+    fn free_velocity_from_factor(&mut self, nle: &[f64], v: &[f64], h: f64) {
+        for ((x, t), b) in self.dq.iter_mut().zip(&self.tau).zip(nle) {
+            *x = t - b;
+        }
+        self.factor.solve_lt(&mut self.dq);
+        self.factor.solve_l(&mut self.dq);
+        for ((vf, vi), ai) in self.vfree.iter_mut().zip(v).zip(&self.dq) {
+            *vf = vi + h * ai;
+        }
+    }
+
+    /// Per active contact, over its foot's support: the free contact velocity `u = J_c v_free`
+    /// and `Z = L⁻ᵀ J_cᵀ`.
+    fn contact_velocities_and_z(&mut self, nv: usize) {
+        for (k, &foot) in self.active.iter().enumerate() {
+            let len = self.support_len[foot];
+            let coords = &self.support[foot * nv..foot * nv + len];
+            let src = &self.jc[foot * nv..foot * nv + len];
+            let mut u = [0.0; 3];
+            for (j, &i) in src.iter().zip(coords) {
+                let vi = self.vfree[i];
+                u[0] += j[0] * vi;
+                u[1] += j[1] * vi;
+                u[2] += j[2] * vi;
+            }
+            self.u[3 * k..3 * k + 3].copy_from_slice(&u);
+            let z = &mut self.y[k * nv..k * nv + len];
+            z.copy_from_slice(src);
+            self.factor.solve_lt_support(coords[0], z);
+        }
+    }
+
+    /// `G = Zᵀ Z` in 3 × 3 blocks: two feet share only the coordinates that move both, the
+    /// common tail of their supports.
+    fn assemble_delassus(&mut self, nv: usize) {
+        let (na, nf) = (self.active.len(), self.support_len.len());
+        let m = 3 * na;
+        for k in 0..na {
+            let (fa, la) = (self.active[k], self.support_len[self.active[k]]);
+            for l in k..na {
+                let (fb, lb) = (self.active[l], self.support_len[self.active[l]]);
+                let n = self.shared[fa * nf + fb];
+                let za = &self.y[k * nv + la - n..k * nv + la];
+                let zb = &self.y[l * nv + lb - n..l * nv + lb];
+                let block = block_product(za, zb);
+                for (ra, row) in block.iter().enumerate() {
+                    for (cb, gij) in row.iter().enumerate() {
+                        let (r, c) = (3 * k + ra, 3 * l + cb);
+                        self.g[r * m + c] = *gij;
+                        self.g[c * m + r] = *gij;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The contact impulses by projected Gauss-Seidel, warm-started with the previous
+    /// sub-step's; `iterations` receives the sweeps used. Returns whether it converged.
+    fn solve_impulses(
+        &mut self,
+        settings: &RustSettings,
+        tol: f64,
+        iterations: &mut usize,
+    ) -> bool {
+        let na = self.active.len();
+        let m = 3 * na;
+        for k in 0..na {
+            let w = self.warm[self.active[k]];
+            self.lambda[3 * k..3 * k + 3].copy_from_slice(w.as_slice());
+        }
+        let (its, converged) = projected_gauss_seidel(
+            &self.g[..m * m],
+            &self.u[..m],
+            &self.rhs[..na],
+            &mut self.lambda[..m],
+            settings.friction,
+            settings.max_iterations,
+            tol,
+        );
+        *iterations = its;
+        converged
+    }
+
+    /// `v⁺ = v_free + M⁻¹ J_cᵀ λ = v_free + L⁻¹ (Z λ)`, into `vfree`.
+    fn apply_impulses(&mut self, nv: usize) {
+        self.dq.fill(0.0);
+        for (k, &foot) in self.active.iter().enumerate() {
+            let l = &self.lambda[3 * k..3 * k + 3];
+            let len = self.support_len[foot];
+            let coords = &self.support[foot * nv..foot * nv + len];
+            for (&i, z) in coords.iter().zip(&self.y[k * nv..k * nv + len]) {
+                self.dq[i] += z[0] * l[0] + z[1] * l[1] + z[2] * l[2];
+            }
+        }
+        self.factor.solve_l(&mut self.dq);
+        for (vf, d) in self.vfree.iter_mut().zip(&self.dq) {
+            *vf += d;
+        }
+    }
+
+    /// The impulses of this sub-step: the next sub-step's warm start (zero for a foot out of
+    /// contact), added to the step's total.
+    fn store_impulses(&mut self) {
+        for w in self.warm.iter_mut() {
+            *w = Vector3::zeros();
+        }
+        for (k, &foot) in self.active.iter().enumerate() {
+            let l = Vector3::new(
+                self.lambda[3 * k],
+                self.lambda[3 * k + 1],
+                self.lambda[3 * k + 2],
+            );
+            self.warm[foot] = l;
+            self.impulse[foot] += l;
+        }
+    }
+}
+
+/// Per foot, the velocity coordinates that move it: the last coordinate of its joint, then that
+/// coordinate's ancestors, nearest first (foot `i`'s list is `support[i * nv..i * nv + len[i]]`).
+fn foot_supports(
+    model: &Model,
+    feet: &[FrameId],
+    factor: &TreeFactor,
+) -> Result<(Vec<usize>, Vec<usize>), SimError> {
+    let nv = model.nv();
+    let mut support = vec![0; feet.len() * nv];
+    let mut support_len = vec![0; feet.len()];
+    for (i, &f) in feet.iter().enumerate() {
+        let Some(joint) = model.frame(f)?.joint else {
+            return Err(SimError::UnsupportedModel {
+                reason: "a foot frame is fixed to the world".into(),
+            });
+        };
+        let j = &model.joints()[joint];
+        let c = j.idx_v + j.kind.nv() - 1;
+        let list = &mut support[i * nv..(i + 1) * nv];
+        list[0] = c;
+        let ancestors = factor.ancestors(c);
+        list[1..=ancestors.len()].copy_from_slice(ancestors);
+        support_len[i] = ancestors.len() + 1;
+    }
+    Ok((support, support_len))
+}
+
+/// Per pair of feet `(a, b)` (row-major), how many coordinates their supports share: the common
+/// tail of both lists.
+fn shared_tails(support: &[usize], support_len: &[usize], nv: usize) -> Vec<usize> {
+    let nf = support_len.len();
+    let mut shared = vec![0; nf * nf];
+    for a in 0..nf {
+        for b in 0..nf {
+            let la = &support[a * nv..a * nv + support_len[a]];
+            let lb = &support[b * nv..b * nv + support_len[b]];
+            shared[a * nf + b] = la
+                .iter()
+                .rev()
+                .zip(lb.iter().rev())
+                .take_while(|(x, y)| x == y)
+                .count();
+        }
+    }
+    shared
+}
+
+/// The 3 × 3 block `Σ_p a_pᵀ b_p` of two contacts' `Z` rows over their shared coordinates.
+fn block_product(za: &[[f64; 3]], zb: &[[f64; 3]]) -> [[f64; 3]; 3] {
+    let mut block = [[0.0; 3]; 3];
+    for (a, b) in za.iter().zip(zb) {
+        for (row, ai) in block.iter_mut().zip(a) {
+            row[0] += ai * b[0];
+            row[1] += ai * b[1];
+            row[2] += ai * b[2];
+        }
+    }
+    block
+}
+
 impl RustSim {
     /// A simulator of a floating-base `model` whose feet are spheres of `foot_radius` centred on
     /// the frames `feet`. The state starts at the model's neutral configuration, at rest.
@@ -160,45 +379,9 @@ impl RustSim {
         for &f in feet {
             model.frame(f)?;
         }
-        let nq = model.nq();
         let nv = model.nv();
-        let nc = 3 * feet.len();
         let limits = model.effort_limit().as_slice()[6..].to_vec();
-        let Some(factor) = TreeFactor::new(&dof_parents(&model)) else {
-            return Err(SimError::UnsupportedModel {
-                reason: "the joints are not in depth-first order".into(),
-            });
-        };
-        let mut support = vec![0; feet.len() * nv];
-        let mut support_len = vec![0; feet.len()];
-        for (i, &f) in feet.iter().enumerate() {
-            let Some(joint) = model.frame(f)?.joint else {
-                return Err(SimError::UnsupportedModel {
-                    reason: "a foot frame is fixed to the world".into(),
-                });
-            };
-            let j = &model.joints()[joint];
-            let c = j.idx_v + j.kind.nv() - 1;
-            let list = &mut support[i * nv..(i + 1) * nv];
-            list[0] = c;
-            let ancestors = factor.ancestors(c);
-            list[1..=ancestors.len()].copy_from_slice(ancestors);
-            support_len[i] = ancestors.len() + 1;
-        }
-        let nf = feet.len();
-        let mut shared = vec![0; nf * nf];
-        for a in 0..nf {
-            for b in 0..nf {
-                let la = &support[a * nv..a * nv + support_len[a]];
-                let lb = &support[b * nv..b * nv + support_len[b]];
-                shared[a * nf + b] = la
-                    .iter()
-                    .rev()
-                    .zip(lb.iter().rev())
-                    .take_while(|(x, y)| x == y)
-                    .count();
-            }
-        }
+        let ws = Workspace::new(&model, feet)?;
         let mut q = solo12_model::neutral(&model);
         q[2] = 1.0;
         let data = Data::new(&model);
@@ -218,27 +401,7 @@ impl RustSim {
             time: 0.0,
             contacts: vec![FootContact::default(); feet.len()],
             iterations: 0,
-            ws: Workspace {
-                tau: vec![0.0; nv],
-                vfree: vec![0.0; nv],
-                dq: vec![0.0; nv],
-                qnext: vec![0.0; nq],
-                factor,
-                support,
-                support_len,
-                shared,
-                jc: vec![[0.0; 3]; feet.len() * nv],
-                kinematics_valid: false,
-                terms_valid: false,
-                y: vec![[0.0; 3]; feet.len() * nv],
-                g: vec![0.0; nc * nc],
-                u: vec![0.0; nc],
-                rhs: vec![0.0; feet.len()],
-                lambda: vec![0.0; nc],
-                active: Vec::with_capacity(feet.len()),
-                warm: vec![Vector3::zeros(); feet.len()],
-                impulse: vec![Vector3::zeros(); feet.len()],
-            },
+            ws,
             model,
         };
         sim.update_contact_geometry()?;
@@ -331,40 +494,47 @@ impl RustSim {
         Ok(())
     }
 
-    /// One sub-step of length `h`. Returns whether the contact solver converged.
+    /// One sub-step of length `h` (semi-implicit Euler with contact impulses, see the crate
+    /// docs). Returns whether the contact solver converged.
     fn substep(&mut self, h: f64) -> Result<bool, SimError> {
         if !self.ws.kinematics_valid {
             self.update_contact_geometry()?;
         }
-        let nv = self.model.nv();
-        let Self {
-            model,
-            data,
-            settings,
-            q,
-            v,
-            joint_tau,
-            wrench,
-            wrench_left,
-            iterations,
-            contacts,
-            ws,
-            ..
-        } = self;
-        // Generalized forces: the base wrench moved to the base frame, then the joint torques.
-        ws.tau.fill(0.0);
-        if *wrench_left > 0.5 * h {
+        self.generalized_forces(h);
+        self.select_active_contacts(h);
+        self.iterations = 0;
+        let converged = if self.ws.active.is_empty() {
+            self.free_velocity_without_contact(h)?;
+            true
+        } else {
+            self.velocity_with_contacts(h)?
+        };
+        self.ws.store_impulses();
+        self.integrate_positions(h)?;
+        Ok(converged)
+    }
+
+    /// `ws.tau`: the base wrench moved to the base frame (while it lasts), then the joint torques.
+    fn generalized_forces(&mut self, h: f64) {
+        let (q, tau) = (&self.q, &mut self.ws.tau);
+        tau.fill(0.0);
+        if self.wrench_left > 0.5 * h {
             let rot = UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5]));
-            let f = rot.inverse_transform_vector(&wrench.force);
-            let t = rot.inverse_transform_vector(&wrench.torque);
-            ws.tau[0..3].copy_from_slice(f.as_slice());
-            ws.tau[3..6].copy_from_slice(t.as_slice());
-            *wrench_left -= h;
+            let f = rot.inverse_transform_vector(&self.wrench.force);
+            let t = rot.inverse_transform_vector(&self.wrench.torque);
+            tau[0..3].copy_from_slice(f.as_slice());
+            tau[3..6].copy_from_slice(t.as_slice());
+            self.wrench_left -= h;
         }
-        ws.tau[6..].copy_from_slice(joint_tau);
-        // Active contacts (gap below the margin) and their velocity bounds.
+        tau[6..].copy_from_slice(&self.joint_tau);
+    }
+
+    /// The active contacts (gap below the margin) and their normal-velocity bounds `b`:
+    /// speculative `φ/h` above the ground, Baumgarte `β φ/h` in penetration.
+    fn select_active_contacts(&mut self, h: f64) {
+        let (settings, ws) = (&self.settings, &mut self.ws);
         ws.active.clear();
-        for (i, c) in contacts.iter().enumerate() {
+        for (i, c) in self.contacts.iter().enumerate() {
             if c.gap < settings.contact_margin {
                 let k = ws.active.len();
                 ws.active.push(i);
@@ -375,131 +545,66 @@ impl RustSim {
                 };
             }
         }
-        let na = ws.active.len();
-        *iterations = 0;
-        let mut converged = true;
-        if na == 0 {
-            // Free motion: v_free = v + h ABA(q, v, τ).
-            let a = aba(model, data, q, v, &ws.tau)?;
-            for ((vf, vi), ai) in ws.vfree.iter_mut().zip(v.iter()).zip(a.iter()) {
-                *vf = vi + h * ai;
-            }
-        } else {
-            // In contact the mass matrix is needed anyway: factor M = Lᵀ L once (tree-sparse, no
-            // fill-in) and use it both for the free acceleration M⁻¹ (τ − C v − g) and for the
-            // Delassus matrix J_c M⁻¹ J_cᵀ = Zᵀ Z with Z = L⁻ᵀ J_cᵀ.
-            let m = 3 * na;
-            if !ws.terms_valid {
-                crba(model, data, q)?;
-                solo12_model::nonlinear_effects(model, data, q, v)?;
-            }
-            if !ws.factor.factor(data.mass_matrix()) {
-                return Err(SimError::UnsupportedModel {
-                    reason: "the mass matrix is not positive definite".into(),
-                });
-            }
-            let nle = data.tau();
-            for ((x, t), b) in ws.dq.iter_mut().zip(&ws.tau).zip(nle.iter()) {
-                *x = t - b;
-            }
-            ws.factor.solve_lt(&mut ws.dq);
-            ws.factor.solve_l(&mut ws.dq);
-            for ((vf, vi), ai) in ws.vfree.iter_mut().zip(v.iter()).zip(&ws.dq) {
-                *vf = vi + h * ai;
-            }
-            // Per contact, over its foot's support: u = J_c v_free and Z = L⁻ᵀ J_cᵀ.
-            for (k, &foot) in ws.active.iter().enumerate() {
-                let len = ws.support_len[foot];
-                let coords = &ws.support[foot * nv..foot * nv + len];
-                let src = &ws.jc[foot * nv..foot * nv + len];
-                let mut u = [0.0; 3];
-                for (j, &i) in src.iter().zip(coords) {
-                    let vi = ws.vfree[i];
-                    u[0] += j[0] * vi;
-                    u[1] += j[1] * vi;
-                    u[2] += j[2] * vi;
-                }
-                ws.u[3 * k..3 * k + 3].copy_from_slice(&u);
-                let z = &mut ws.y[k * nv..k * nv + len];
-                z.copy_from_slice(src);
-                ws.factor.solve_lt_support(coords[0], z);
-            }
-            // G = Zᵀ Z in 3 × 3 blocks: two feet share only the coordinates that move both, the
-            // common tail of their supports.
-            let nf = ws.support_len.len();
-            for k in 0..na {
-                let (fa, la) = (ws.active[k], ws.support_len[ws.active[k]]);
-                for l in k..na {
-                    let (fb, lb) = (ws.active[l], ws.support_len[ws.active[l]]);
-                    let n = ws.shared[fa * nf + fb];
-                    let za = &ws.y[k * nv + la - n..k * nv + la];
-                    let zb = &ws.y[l * nv + lb - n..l * nv + lb];
-                    let mut block = [[0.0; 3]; 3];
-                    for (a, b) in za.iter().zip(zb) {
-                        for (row, ai) in block.iter_mut().zip(a) {
-                            row[0] += ai * b[0];
-                            row[1] += ai * b[1];
-                            row[2] += ai * b[2];
-                        }
-                    }
-                    for (ra, row) in block.iter().enumerate() {
-                        for (cb, gij) in row.iter().enumerate() {
-                            let (r, c) = (3 * k + ra, 3 * l + cb);
-                            ws.g[r * m + c] = *gij;
-                            ws.g[c * m + r] = *gij;
-                        }
-                    }
-                }
-            }
-            for k in 0..na {
-                let w = ws.warm[ws.active[k]];
-                ws.lambda[3 * k..3 * k + 3].copy_from_slice(w.as_slice());
-            }
-            let tol = settings.tolerance * model.total_mass() * model.gravity().norm().max(1.0) * h;
-            let (its, ok) = projected_gauss_seidel(
-                &ws.g[..m * m],
-                &ws.u[..m],
-                &ws.rhs[..na],
-                &mut ws.lambda[..m],
-                settings.friction,
-                settings.max_iterations,
-                tol,
-            );
-            *iterations = its;
-            converged = ok;
-            // v⁺ = v_free + M⁻¹ J_cᵀ λ = v_free + L⁻¹ (Z λ).
-            ws.dq.fill(0.0);
-            for (k, &foot) in ws.active.iter().enumerate() {
-                let l = &ws.lambda[3 * k..3 * k + 3];
-                let len = ws.support_len[foot];
-                let coords = &ws.support[foot * nv..foot * nv + len];
-                for (&i, z) in coords.iter().zip(&ws.y[k * nv..k * nv + len]) {
-                    ws.dq[i] += z[0] * l[0] + z[1] * l[1] + z[2] * l[2];
-                }
-            }
-            ws.factor.solve_l(&mut ws.dq);
-            for (vf, d) in ws.vfree.iter_mut().zip(&ws.dq) {
-                *vf += d;
-            }
+    }
+
+    /// Free motion: `v_free = v + h ABA(q, v, τ)`.
+    fn free_velocity_without_contact(&mut self, h: f64) -> Result<(), SimError> {
+        let a = aba(&self.model, &mut self.data, &self.q, &self.v, &self.ws.tau)?;
+        for ((vf, vi), ai) in self.ws.vfree.iter_mut().zip(&self.v).zip(a.iter()) {
+            *vf = vi + h * ai;
         }
-        for w in ws.warm.iter_mut() {
-            *w = Vector3::zeros();
+        Ok(())
+    }
+
+    /// Motion with contacts: the mass matrix is needed anyway, so `M = Lᵀ L` is factored once
+    /// (tree-sparse, no fill-in) and serves both the free velocity `v + h M⁻¹ (τ − C v − g)` and
+    /// the Delassus matrix `J_c M⁻¹ J_cᵀ = Zᵀ Z`, `Z = L⁻ᵀ J_cᵀ`; the impulses `λ` then give
+    /// `v⁺ = v_free + M⁻¹ J_cᵀ λ`. Returns whether the contact solver converged.
+    fn velocity_with_contacts(&mut self, h: f64) -> Result<bool, SimError> {
+        self.factor_mass_matrix()?;
+        self.ws
+            .free_velocity_from_factor(self.data.tau().as_slice(), &self.v, h);
+        let nv = self.model.nv();
+        self.ws.contact_velocities_and_z(nv);
+        self.ws.assemble_delassus(nv);
+        let model = &self.model;
+        let tol =
+            self.settings.tolerance * model.total_mass() * model.gravity().norm().max(1.0) * h;
+        let converged = self
+            .ws
+            .solve_impulses(&self.settings, tol, &mut self.iterations);
+        self.ws.apply_impulses(nv);
+        Ok(converged)
+    }
+
+    /// `M` and `C v + g` at the current state (unless the last kinematics pass computed them),
+    /// and the factor `M = Lᵀ L`.
+    fn factor_mass_matrix(&mut self) -> Result<(), SimError> {
+        let (model, data) = (&self.model, &mut self.data);
+        if !self.ws.terms_valid {
+            crba(model, data, &self.q)?;
+            solo12_model::nonlinear_effects(model, data, &self.q, &self.v)?;
         }
-        for k in 0..na {
-            let l = Vector3::new(ws.lambda[3 * k], ws.lambda[3 * k + 1], ws.lambda[3 * k + 2]);
-            ws.warm[ws.active[k]] = l;
-            ws.impulse[ws.active[k]] += l;
+        if !self.ws.factor.factor(data.mass_matrix()) {
+            return Err(SimError::UnsupportedModel {
+                reason: "the mass matrix is not positive definite".into(),
+            });
         }
-        // Semi-implicit Euler on the manifold: q ← q ⊕ h v⁺.
-        v.copy_from_slice(&ws.vfree);
-        for (d, vi) in ws.dq.iter_mut().zip(v.iter()) {
+        Ok(())
+    }
+
+    /// Semi-implicit Euler on the manifold: `v ← v⁺`, `q ← q ⊕ h v⁺`.
+    fn integrate_positions(&mut self, h: f64) -> Result<(), SimError> {
+        let ws = &mut self.ws;
+        self.v.copy_from_slice(&ws.vfree);
+        for (d, vi) in ws.dq.iter_mut().zip(&self.v) {
             *d = h * vi;
         }
-        integrate(model, q, &ws.dq, &mut ws.qnext)?;
-        q.copy_from_slice(&ws.qnext);
+        integrate(&self.model, &self.q, &ws.dq, &mut ws.qnext)?;
+        self.q.copy_from_slice(&ws.qnext);
         ws.kinematics_valid = false;
         ws.terms_valid = false;
-        Ok(converged)
+        Ok(())
     }
 
     fn state_is_sane(&self) -> bool {

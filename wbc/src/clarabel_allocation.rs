@@ -88,57 +88,68 @@ fn solver_settings() -> Result<DefaultSettings<f64>, WbcError> {
         })
 }
 
+/// The sparsity pattern of `A` (CSC: column pointers, row indices) and what each entry holds:
+/// per foot its three force columns (the wrench rows, then its four pyramid rows), then the six
+/// slack columns when `with_slack`.
+fn constraint_pattern(
+    feet: usize,
+    with_slack: bool,
+) -> (Vec<usize>, Vec<usize>, Vec<(Option<usize>, Entry)>) {
+    let mut colptr = vec![0];
+    let mut rowval = Vec::new();
+    let mut entries = Vec::new();
+    for i in 0..feet {
+        let p = 6 + 4 * i;
+        let lever = |component, sign| Entry::Lever { component, sign };
+        let pyr = |coeff, scaled| Entry::Pyramid { coeff, scaled };
+        let columns: [&[(usize, Entry)]; 3] = [
+            &[
+                (0, Entry::Force),
+                (4, lever(2, 1.0)),
+                (5, lever(1, -1.0)),
+                (p, pyr(-1.0, false)),
+                (p + 1, pyr(1.0, false)),
+            ],
+            &[
+                (1, Entry::Force),
+                (3, lever(2, -1.0)),
+                (5, lever(0, 1.0)),
+                (p + 2, pyr(-1.0, false)),
+                (p + 3, pyr(1.0, false)),
+            ],
+            &[
+                (2, Entry::Force),
+                (3, lever(1, 1.0)),
+                (4, lever(0, -1.0)),
+                (p, pyr(1.0, true)),
+                (p + 1, pyr(1.0, true)),
+                (p + 2, pyr(1.0, true)),
+                (p + 3, pyr(1.0, true)),
+            ],
+        ];
+        for col in columns {
+            for &(r, e) in col {
+                rowval.push(r);
+                entries.push((Some(i), e));
+            }
+            colptr.push(rowval.len());
+        }
+    }
+    if with_slack {
+        for k in 0..6 {
+            rowval.push(k);
+            entries.push((None, Entry::Slack));
+            colptr.push(rowval.len());
+        }
+    }
+    (colptr, rowval, entries)
+}
+
 impl Stage {
     fn new(feet: usize, with_slack: bool, slack_weights: [f64; 6]) -> Result<Self, WbcError> {
         let n = 3 * feet + if with_slack { 6 } else { 0 };
         let m = 6 + 4 * feet;
-        let mut colptr = vec![0];
-        let mut rowval = Vec::new();
-        let mut entries = Vec::new();
-        for i in 0..feet {
-            let p = 6 + 4 * i;
-            let lever = |component, sign| Entry::Lever { component, sign };
-            let pyr = |coeff, scaled| Entry::Pyramid { coeff, scaled };
-            let columns: [&[(usize, Entry)]; 3] = [
-                &[
-                    (0, Entry::Force),
-                    (4, lever(2, 1.0)),
-                    (5, lever(1, -1.0)),
-                    (p, pyr(-1.0, false)),
-                    (p + 1, pyr(1.0, false)),
-                ],
-                &[
-                    (1, Entry::Force),
-                    (3, lever(2, -1.0)),
-                    (5, lever(0, 1.0)),
-                    (p + 2, pyr(-1.0, false)),
-                    (p + 3, pyr(1.0, false)),
-                ],
-                &[
-                    (2, Entry::Force),
-                    (3, lever(1, 1.0)),
-                    (4, lever(0, -1.0)),
-                    (p, pyr(1.0, true)),
-                    (p + 1, pyr(1.0, true)),
-                    (p + 2, pyr(1.0, true)),
-                    (p + 3, pyr(1.0, true)),
-                ],
-            ];
-            for col in columns {
-                for &(r, e) in col {
-                    rowval.push(r);
-                    entries.push((Some(i), e));
-                }
-                colptr.push(rowval.len());
-            }
-        }
-        if with_slack {
-            for k in 0..6 {
-                rowval.push(k);
-                entries.push((None, Entry::Slack));
-                colptr.push(rowval.len());
-            }
-        }
+        let (colptr, rowval, entries) = constraint_pattern(feet, with_slack);
         let nnz = rowval.len();
         // Initial values: every foot in contact at a unit lever, so no value starts at zero.
         let values: Vec<f64> = entries

@@ -26,7 +26,7 @@
 //! safe joint damping `τ = −d q̇` (zero where `q̇` is not finite), with a status saying why.
 
 use centroidal_dynamics::validate::check_dimension;
-use centroidal_dynamics::{TorqueClamp, TrackingReference, Wrench};
+use centroidal_dynamics::{CentroidalState, TorqueClamp, TrackingReference, Wrench};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 use solo12_model::{
     BaseKind, Data, FrameId, JointKind, Model, Placement, Solo12, ccrba, forward_kinematics,
@@ -34,7 +34,7 @@ use solo12_model::{
 
 use crate::allocation::{AllocationStatus, ForceAllocation};
 use crate::error::WbcError;
-use crate::settings::WbcSettings;
+use crate::settings::{CentroidalGains, WbcSettings};
 use crate::so3::orientation_error;
 
 /// The largest number of feet a controller takes.
@@ -89,6 +89,25 @@ pub struct Command {
     pub feet: Vec<Vector3<f64>>,
 }
 
+impl Command {
+    /// The command before the first tick: zero torques and forces for `na` joints and `nf` feet.
+    fn zeroed(na: usize, nf: usize) -> Self {
+        Self {
+            torques: vec![0.0; na],
+            status: ControlStatus::Ok,
+            allocation: AllocationStatus::NoContact,
+            clamp: TorqueClamp::default(),
+            desired_wrench: Wrench::zero(),
+            slack: Wrench::zero(),
+            forces: vec![Vector3::zeros(); nf],
+            com: Vector3::zeros(),
+            com_error: Vector3::zeros(),
+            orientation_error: Vector3::zeros(),
+            feet: vec![Vector3::zeros(); nf],
+        }
+    }
+}
+
 /// The whole-body controller: an immutable description (model, feet, settings, limits) and
 /// the workspace of a tick, allocated once (see the [module docs](self)).
 #[derive(Clone, Debug)]
@@ -134,49 +153,19 @@ impl WholeBodyController {
             return Err(WbcError::FixedBase);
         }
         crate::allocation::check_foot_count(feet.len())?;
-        let mut foot_names = Vec::with_capacity(feet.len());
-        let mut foot_joint = Vec::with_capacity(feet.len());
-        let mut foot_placement = Vec::with_capacity(feet.len());
-        let mut support = Vec::with_capacity(feet.len());
-        for &f in feet {
-            let frame = model.frame(f)?;
-            let Some(joint) = frame.joint else {
-                return Err(WbcError::FootFixedToWorld {
-                    name: frame.name.clone(),
-                });
-            };
-            foot_names.push(frame.name.clone());
-            foot_joint.push(joint);
-            foot_placement.push(frame.placement);
-            let mut columns = Vec::new();
-            let mut next = Some(joint);
-            while let Some(j) = next {
-                let jt = &model.joints()[j];
-                columns.extend((jt.idx_v..jt.idx_v + jt.kind.nv()).rev());
-                next = jt.parent;
-            }
-            columns.reverse();
-            support.push(columns);
-        }
+        let FootChains {
+            names: foot_names,
+            joints: foot_joint,
+            placements: foot_placement,
+            support,
+        } = foot_chains(&model, feet)?;
         let nv = model.nv();
         let na = nv - 6;
         let limits = model.effort_limit().as_slice()[6..].to_vec();
         let nf = feet.len();
         let mass = model.total_mass();
         let data = Data::new(&model);
-        let command = Command {
-            torques: vec![0.0; na],
-            status: ControlStatus::Ok,
-            allocation: AllocationStatus::NoContact,
-            clamp: TorqueClamp::default(),
-            desired_wrench: Wrench::zero(),
-            slack: Wrench::zero(),
-            forces: vec![Vector3::zeros(); nf],
-            com: Vector3::zeros(),
-            com_error: Vector3::zeros(),
-            orientation_error: Vector3::zeros(),
-            feet: vec![Vector3::zeros(); nf],
-        };
+        let command = Command::zeroed(na, nf);
         let jac_linear = support
             .iter()
             .map(|c| vec![Vector3::zeros(); c.len()])
@@ -353,37 +342,75 @@ impl WholeBodyController {
         c.slack = Wrench::zero();
     }
 
+    /// Steps 1–5 of the [module docs](self) at a finite `(q, v)` and reference.
     fn compute(
         &mut self,
         q: &[f64],
         v: &[f64],
         reference: &TrackingReference,
     ) -> Result<(), WbcError> {
-        let s = self.settings;
-        // 1. Measured centroidal state, gravity torques, foot kinematics: one CCRBA pass at
-        // this (q, v).
+        let measured = self.measure(q, v, reference)?;
+        let pd = centroidal_pd(
+            &self.settings.centroidal,
+            reference,
+            &measured,
+            &base_orientation(q),
+        );
+        let (f, m) = (&pd.wrench.force, &pd.wrench.moment);
+        let wrench = Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
+        let allocation = self
+            .allocation
+            .solve(&wrench, &self.levers, &self.contact)?;
+        self.leg_torques(reference);
+        self.command.clamp = TorqueClamp::apply(&mut self.command.torques, &self.limits);
+        self.record(allocation, &measured, &pd);
+        Ok(())
+    }
+
+    /// Step 1: one CCRBA pass at `(q, v)` gives the measured centroidal state, the gravity
+    /// torques and, per foot, its position, Jacobian rows, velocity, moment arm and contact flag.
+    fn measure(
+        &mut self,
+        q: &[f64],
+        v: &[f64],
+        reference: &TrackingReference,
+    ) -> Result<CentroidalState, WbcError> {
         ccrba(&self.model, &mut self.data, q, v)?;
-        let com = *self.data.com();
         let h = *self.data.centroidal_momentum();
-        let l = Vector3::new(h[0], h[1], h[2]);
-        let k = Vector3::new(h[3], h[4], h[5]);
-        if s.gravity_compensation {
-            // g(q) = −A_g,linᵀ g: A_g's linear rows are m J_com.
-            let gravity = self.model.gravity();
-            let ag = self.data.centroidal_map().as_slice();
-            for (c, g) in self.gravity.iter_mut().enumerate() {
-                let col = &ag[6 * c..6 * c + 3];
-                *g = -(gravity.x * col[0] + gravity.y * col[1] + gravity.z * col[2]);
-            }
+        let measured = CentroidalState {
+            com: *self.data.com(),
+            linear_momentum: Vector3::new(h[0], h[1], h[2]),
+            angular_momentum: Vector3::new(h[3], h[4], h[5]),
+        };
+        if self.settings.gravity_compensation {
+            self.gravity_torques();
         }
+        self.foot_kinematics(v, &measured.com, reference);
+        Ok(measured)
+    }
+
+    /// `g(q) = −A_g,linᵀ g` from the last CCRBA pass: `A_g`'s linear rows are `m J_com`.
+    fn gravity_torques(&mut self) {
+        let gravity = self.model.gravity();
+        let ag = self.data.centroidal_map().as_slice();
+        for (c, g) in self.gravity.iter_mut().enumerate() {
+            let col = &ag[6 * c..6 * c + 3];
+            *g = -(gravity.x * col[0] + gravity.y * col[1] + gravity.z * col[2]);
+        }
+    }
+
+    /// Per foot, from the last CCRBA pass's joint placements and world joint Jacobian: its
+    /// position `p_i`, its `LocalWorldAligned` Jacobian rows on its supporting columns
+    /// (`(v_O + ω × p, ω)` per world column), its velocity `J_i v`, the moment arm `c_i − x` of
+    /// its contact point, and whether the reference has it in contact.
+    fn foot_kinematics(&mut self, v: &[f64], com: &Vector3<f64>, reference: &TrackingReference) {
         let placements = self.data.joint_placements();
         let columns = self.data.joint_jacobians().as_slice();
-        let offset = Vector3::new(0.0, 0.0, -s.contact_offset);
+        let offset = Vector3::new(0.0, 0.0, -self.settings.contact_offset);
         for i in 0..self.feet.len() {
             let p = placements[self.foot_joint[i]]
                 .compose(&self.foot_placement[i])
                 .translation;
-            // LocalWorldAligned columns from the world joint Jacobian: (v_O + ω × p, ω).
             let mut vel = Vector3::zeros();
             for (n, &c) in self.support[i].iter().enumerate() {
                 let col = &columns[6 * c..6 * c + 6];
@@ -398,23 +425,14 @@ impl WholeBodyController {
             self.levers[i] = p + offset - com;
             self.contact[i] = reference.feet[i].in_contact;
         }
-        // 2. Eq. (3).
-        let rotation = base_orientation(q);
-        let e_com = reference.com - com;
-        let e_rot = orientation_error(&reference.base_orientation, &rotation);
-        let g = &s.centroidal;
-        let force = reference.wrench.force
-            + g.kc.component_mul(&e_com)
-            + g.dc.component_mul(&(reference.linear_momentum - l));
-        let moment = reference.wrench.moment
-            + g.kb.component_mul(&e_rot)
-            + g.db.component_mul(&(reference.angular_momentum - k));
-        let wrench = Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
-        // 3. Eq. (4).
-        let allocation = self
-            .allocation
-            .solve(&wrench, &self.levers, &self.contact)?;
-        // 4. Eq. (5) on the actuated columns.
+    }
+
+    /// Step 4, eq. (5) on the actuated columns, into the command's torques:
+    /// `τ = g(q) + Σ_i J_c,iᵀ(−F_i) + J_iᵀ(K∘(p_ref,i − p_i) + D∘(ṗ_ref,i − ṗ_i))`, with the
+    /// stance gains and the allocated force for a foot in contact, the swing gains and `F_i = 0`
+    /// otherwise.
+    fn leg_torques(&mut self, reference: &TrackingReference) {
+        let s = &self.settings;
         let c = &mut self.command;
         if s.gravity_compensation {
             c.torques.copy_from_slice(&self.gravity[6..]);
@@ -440,23 +458,110 @@ impl WholeBodyController {
                 c.torques[col - 6] += jc.dot(&push) + lin.dot(&impedance);
             }
         }
-        // 5. Limits.
-        c.clamp = TorqueClamp::apply(&mut c.torques, &self.limits);
+    }
+
+    /// Writes the tick's outcome, wrenches, forces and errors into the command (its torques and
+    /// clamp are already written).
+    fn record(
+        &mut self,
+        allocation: AllocationStatus,
+        measured: &CentroidalState,
+        pd: &CentroidalPd,
+    ) {
+        let c = &mut self.command;
         c.status = if matches!(allocation, AllocationStatus::Failed(_)) {
             ControlStatus::AllocationFailed
         } else {
             ControlStatus::Ok
         };
         c.allocation = allocation;
-        c.desired_wrench = Wrench { force, moment };
-        let eta = self.allocation.slack();
-        c.slack = Wrench::from_vector(eta);
+        c.desired_wrench = pd.wrench;
+        c.slack = Wrench::from_vector(self.allocation.slack());
         c.forces.copy_from_slice(self.allocation.forces());
-        c.com = com;
-        c.com_error = e_com;
-        c.orientation_error = e_rot;
-        Ok(())
+        c.com = measured.com;
+        c.com_error = pd.com_error;
+        c.orientation_error = pd.orientation_error;
     }
+}
+
+/// The desired wrench of eq. (3) and the errors it acts on.
+struct CentroidalPd {
+    /// `W` (world axes, about the measured CoM, gravity excluded).
+    wrench: Wrench,
+    /// `x_ref − x` (world, m).
+    com_error: Vector3<f64>,
+    /// `log(R_ref Rᵀ)` (world, rad).
+    orientation_error: Vector3<f64>,
+}
+
+/// Step 2, eq. (3): `W = W_ref + [Kc∘(x_ref − x) + Dc∘(l_ref − l); Kb∘log(R_ref Rᵀ) +
+/// Db∘(k_ref − k)]` from the measured centroidal state and base orientation `rotation`.
+fn centroidal_pd(
+    gains: &CentroidalGains,
+    reference: &TrackingReference,
+    measured: &CentroidalState,
+    rotation: &UnitQuaternion<f64>,
+) -> CentroidalPd {
+    let com_error = reference.com - measured.com;
+    let orientation_error = orientation_error(&reference.base_orientation, rotation);
+    let force = reference.wrench.force
+        + gains.kc.component_mul(&com_error)
+        + gains
+            .dc
+            .component_mul(&(reference.linear_momentum - measured.linear_momentum));
+    let moment = reference.wrench.moment
+        + gains.kb.component_mul(&orientation_error)
+        + gains
+            .db
+            .component_mul(&(reference.angular_momentum - measured.angular_momentum));
+    CentroidalPd {
+        wrench: Wrench { force, moment },
+        com_error,
+        orientation_error,
+    }
+}
+
+/// Per foot: its frame's name, its joint, its placement in that joint's frame, and the velocity
+/// columns of the joints that move it (root first).
+struct FootChains {
+    names: Vec<String>,
+    joints: Vec<usize>,
+    placements: Vec<Placement>,
+    support: Vec<Vec<usize>>,
+}
+
+/// The [`FootChains`] of `feet` in `model`.
+fn foot_chains(model: &Model, feet: &[FrameId]) -> Result<FootChains, WbcError> {
+    let mut foot_names = Vec::with_capacity(feet.len());
+    let mut foot_joint = Vec::with_capacity(feet.len());
+    let mut foot_placement = Vec::with_capacity(feet.len());
+    let mut support = Vec::with_capacity(feet.len());
+    for &f in feet {
+        let frame = model.frame(f)?;
+        let Some(joint) = frame.joint else {
+            return Err(WbcError::FootFixedToWorld {
+                name: frame.name.clone(),
+            });
+        };
+        foot_names.push(frame.name.clone());
+        foot_joint.push(joint);
+        foot_placement.push(frame.placement);
+        let mut columns = Vec::new();
+        let mut next = Some(joint);
+        while let Some(j) = next {
+            let jt = &model.joints()[j];
+            columns.extend((jt.idx_v..jt.idx_v + jt.kind.nv()).rev());
+            next = jt.parent;
+        }
+        columns.reverse();
+        support.push(columns);
+    }
+    Ok(FootChains {
+        names: foot_names,
+        joints: foot_joint,
+        placements: foot_placement,
+        support,
+    })
 }
 
 /// The base orientation of `q` (world from base), normalised.

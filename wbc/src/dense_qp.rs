@@ -548,8 +548,26 @@ impl DenseQp {
         }
     }
 
+    /// Goldfarb–Idnani's dual method: the equalities first, then, while an inequality is
+    /// violated, the most violated one is added (dropping the active ones that block it).
     fn run(&mut self) -> QpStatus {
-        // Equalities: always a full step (of either sign); dependent ones must be consistent.
+        if let Err(status) = self.add_equalities() {
+            return status;
+        }
+        let q_eq = self.q;
+        loop {
+            let Some(p) = self.most_violated() else {
+                return QpStatus::Optimal;
+            };
+            if let Err(status) = self.add_inequality(p, q_eq) {
+                return status;
+            }
+        }
+    }
+
+    /// The equalities, each with a full step (of either sign); dependent ones must be
+    /// consistent, else the problem is infeasible.
+    fn add_equalities(&mut self) -> Result<(), QpStatus> {
         for p in 0..self.m_eq {
             let (null, total) = self.directions(p);
             let s = self.residual(p);
@@ -557,88 +575,90 @@ impl DenseQp {
                 if s.abs() <= self.tolerance(p, self.x_norm()) {
                     continue;
                 }
-                return QpStatus::Infeasible;
+                return Err(QpStatus::Infeasible);
             }
             let t = -s / null;
             self.take_step(t, true);
             self.add(p, t);
             self.iterations += 1;
         }
-        let q_eq = self.q;
-        loop {
-            // The most violated inequality (scaled by its normal's length).
-            let x_norm = self.x_norm();
-            let mut worst = None;
-            let mut worst_value = 0.0;
-            for p in self.m_eq..self.m {
-                if self.is_active[p] {
-                    continue;
-                }
-                let s = self.residual(p);
-                if s < -self.tolerance(p, x_norm) {
-                    let v = s / self.norms[p].max(f64::MIN_POSITIVE);
-                    if v < worst_value {
-                        worst_value = v;
-                        worst = Some(p);
-                    }
+        Ok(())
+    }
+
+    /// The most violated inactive inequality, its residual scaled by its normal's length.
+    fn most_violated(&self) -> Option<usize> {
+        let x_norm = self.x_norm();
+        let mut worst = None;
+        let mut worst_value = 0.0;
+        for p in self.m_eq..self.m {
+            if self.is_active[p] {
+                continue;
+            }
+            let s = self.residual(p);
+            if s < -self.tolerance(p, x_norm) {
+                let v = s / self.norms[p].max(f64::MIN_POSITIVE);
+                if v < worst_value {
+                    worst_value = v;
+                    worst = Some(p);
                 }
             }
-            let Some(p) = worst else {
-                return QpStatus::Optimal;
+        }
+        worst
+    }
+
+    /// The partial step length: the first active inequality (from `q_eq` on) whose multiplier
+    /// reaches zero along the dual step, and the step that takes it there.
+    fn blocking_constraint(&self, q_eq: usize) -> (f64, Option<usize>) {
+        let rmax = self.dual_step[..self.q]
+            .iter()
+            .fold(0.0_f64, |a, v| a.max(v.abs()));
+        let mut t1 = f64::INFINITY;
+        let mut blocking = None;
+        for k in q_eq..self.q {
+            let rk = self.dual_step[k];
+            if rk > 1e-12 * rmax.max(1.0) {
+                let ratio = self.u[k] / rk;
+                if ratio < t1 {
+                    t1 = ratio;
+                    blocking = Some(k);
+                }
+            }
+        }
+        (t1, blocking)
+    }
+
+    /// Makes inequality `p` active: full steps when nothing blocks, else partial steps that
+    /// drop the blocking constraint, until `p` is satisfied.
+    fn add_inequality(&mut self, p: usize, q_eq: usize) -> Result<(), QpStatus> {
+        let mut up = 0.0;
+        loop {
+            if self.iterations >= self.max_iterations {
+                return Err(QpStatus::IterationLimit);
+            }
+            self.iterations += 1;
+            let (null, total) = self.directions(p);
+            let s = self.residual(p);
+            let (t1, blocking) = self.blocking_constraint(q_eq);
+            // Full step: makes p active.
+            let has_primal = null > 1e-20 * total.max(f64::MIN_POSITIVE) && total > 0.0;
+            let t2 = if has_primal {
+                (-s / null).max(0.0)
+            } else {
+                f64::INFINITY
             };
-            let mut up = 0.0;
-            loop {
-                if self.iterations >= self.max_iterations {
-                    return QpStatus::IterationLimit;
-                }
-                self.iterations += 1;
-                let (null, total) = self.directions(p);
-                let s = self.residual(p);
-                // Partial step: the first active inequality whose multiplier reaches zero.
-                let rmax = self.dual_step[..self.q]
-                    .iter()
-                    .fold(0.0_f64, |a, v| a.max(v.abs()));
-                let mut t1 = f64::INFINITY;
-                let mut blocking = None;
-                for k in q_eq..self.q {
-                    let rk = self.dual_step[k];
-                    if rk > 1e-12 * rmax.max(1.0) {
-                        let ratio = self.u[k] / rk;
-                        if ratio < t1 {
-                            t1 = ratio;
-                            blocking = Some(k);
-                        }
-                    }
-                }
-                // Full step: makes p active.
-                let has_primal = null > 1e-20 * total.max(f64::MIN_POSITIVE) && total > 0.0;
-                let t2 = if has_primal {
-                    (-s / null).max(0.0)
-                } else {
-                    f64::INFINITY
-                };
-                let t = t1.min(t2);
-                if !t.is_finite() {
-                    return QpStatus::Infeasible;
-                }
-                if !has_primal {
-                    // Dual step only: shift multipliers, drop the blocking constraint.
-                    self.take_step(t, false);
-                    up += t;
-                    if let Some(k) = blocking {
-                        self.drop_at(k);
-                    }
-                    continue;
-                }
-                self.take_step(t, true);
-                up += t;
-                if t2 <= t1 {
-                    self.add(p, up);
-                    break;
-                }
-                if let Some(k) = blocking {
-                    self.drop_at(k);
-                }
+            let t = t1.min(t2);
+            if !t.is_finite() {
+                return Err(QpStatus::Infeasible);
+            }
+            // Without a primal direction only the multipliers move.
+            self.take_step(t, has_primal);
+            up += t;
+            if has_primal && t2 <= t1 {
+                self.add(p, up);
+                return Ok(());
+            }
+            if let Some(k) = blocking {
+                self.drop_at(k);
             }
         }
     }

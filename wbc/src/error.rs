@@ -119,7 +119,9 @@ impl From<InputError> for WbcError {
                 actual,
             },
             InputError::NonFinite { what, index } => Self::NonFinite { what, index },
-            InputError::OutOfRange { what, value, valid } => Self::OutOfRange { what, value, valid },
+            InputError::OutOfRange { what, value, valid } => {
+                Self::OutOfRange { what, value, valid }
+            }
             other => Self::Input(other),
         }
     }

@@ -65,8 +65,8 @@ mod settings;
 pub mod so3;
 
 pub use allocation::{AllocationStatus, ForceAllocation};
-pub use clarabel_allocation::ClarabelAllocation;
 pub use centroidal_dynamics::TorqueClamp;
+pub use clarabel_allocation::ClarabelAllocation;
 pub use controller::{Command, ControlStatus, MAX_FEET, WholeBodyController};
 pub use dense_qp::{DenseQp, QpStatus};
 pub use error::WbcError;

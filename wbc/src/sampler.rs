@@ -21,11 +21,11 @@
 //! given at construction (the controller's order); plan effectors are matched by name, and a
 //! foot the plan does not name is never in contact.
 
+use centroidal_dynamics::validate::{check_dimension, check_finite};
 use centroidal_dynamics::{
     CentroidalState, CentroidalTrajectory, ContactPlan, FootReference, GRID_TOLERANCE,
     TrackingReference, WholeBodyTrajectory, Wrench,
 };
-use centroidal_dynamics::validate::{check_dimension, check_finite};
 use nalgebra::{UnitQuaternion, Vector3};
 use solo12_model::{Data, FrameId, Model, forward_kinematics};
 
