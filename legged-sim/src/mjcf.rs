@@ -25,6 +25,7 @@
 
 use std::fmt::Write as _;
 
+use centroidal_dynamics::validate::{check_positive, check_range};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use solo12_model::{FrameId, JointKind, Model, Placement};
@@ -134,7 +135,12 @@ impl MujocoSettings {
             self.friction,
             self.max_speed,
         )?;
-        let bad = |field, reason| Err(SimError::InvalidSettings { field, reason });
+        let bad = |what: &str, reason: &str| {
+            Err(SimError::InvalidSetting {
+                what: what.to_owned(),
+                reason: reason.to_owned(),
+            })
+        };
         if !(self.solref.iter().all(|x| x.is_finite() && *x > 0.0)) {
             return bad(
                 "solref",
@@ -158,15 +164,15 @@ impl MujocoSettings {
                 "d0, dwidth and midpoint in (0, 1), width > 0, power ≥ 1",
             );
         }
-        if !(self.impratio >= 1.0 && self.impratio.is_finite()) {
-            return bad("impratio", "must be finite and ≥ 1");
-        }
-        if self.solver_iterations == 0 || self.solver_iterations > i32::MAX as usize {
-            return bad("solver_iterations", "must be ≥ 1");
-        }
-        if !(self.solver_tolerance >= 0.0 && self.solver_tolerance.is_finite()) {
-            return bad("solver_tolerance", "must be finite and ≥ 0");
-        }
+        check_range("impratio", self.impratio, 1.0, f64::INFINITY)?;
+        let iterations = self.solver_iterations as f64;
+        check_range("solver_iterations", iterations, 1.0, f64::from(i32::MAX))?;
+        check_range(
+            "solver_tolerance",
+            self.solver_tolerance,
+            0.0,
+            f64::INFINITY,
+        )?;
         Ok(())
     }
 }
@@ -206,18 +212,32 @@ pub fn mjcf(
     settings: &MujocoSettings,
 ) -> Result<String, SimError> {
     settings.validate()?;
-    if !(foot_radius > 0.0 && foot_radius.is_finite()) {
-        return Err(SimError::InvalidSettings {
-            field: "foot_radius",
-            reason: "must be finite and > 0",
-        });
-    }
+    check_positive("foot_radius", foot_radius)?;
     crate::rust_backend::check_floating(model)?;
     if !is_identity(&model.joints()[0].placement) {
         return Err(SimError::UnsupportedModel {
             reason: "the free-flyer's placement in the world must be the identity".into(),
         });
     }
+    let (children, foot_of_joint) = joint_tree(model, feet)?;
+
+    let mut s = String::with_capacity(16 * 1024);
+    write_header(&mut s, model, settings);
+    s.push_str("  <worldbody>\n");
+    s.push_str("    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\"/>\n");
+    write_body(&mut s, model, 0, &children, &foot_of_joint, foot_radius, 2);
+    s.push_str("  </worldbody>\n  <actuator>\n");
+    write_motors(&mut s, model);
+    s.push_str("  </actuator>\n</mujoco>\n");
+    Ok(s)
+}
+
+/// Per joint, its children and the foot frames it carries; the joints must be in depth-first
+/// order (MuJoCo's dofs are then in `v` order) and no foot fixed to the world.
+fn joint_tree(
+    model: &Model,
+    feet: &[FrameId],
+) -> Result<(Vec<Vec<usize>>, Vec<Vec<FrameId>>), SimError> {
     let joints = model.joints();
     // Foot geoms per joint.
     let mut foot_of_joint: Vec<Vec<FrameId>> = vec![Vec::new(); joints.len()];
@@ -251,9 +271,13 @@ pub fn mjcf(
         });
     }
 
+    Ok((children, foot_of_joint))
+}
+
+/// The model line, the compiler and option elements and the geom defaults.
+fn write_header(s: &mut String, model: &Model, settings: &MujocoSettings) {
     let g = model.gravity();
     let h = settings.period / settings.substeps as f64;
-    let mut s = String::with_capacity(16 * 1024);
     // `write!` into a String cannot fail.
     let _ = writeln!(s, "<mujoco model=\"{}\">", xml(model.name()));
     s.push_str(
@@ -290,12 +314,12 @@ pub fn mjcf(
         num(i3),
         num(i4)
     );
-    s.push_str("  <worldbody>\n");
-    s.push_str("    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\"/>\n");
-    write_body(&mut s, model, 0, &children, &foot_of_joint, foot_radius, 2);
-    s.push_str("  </worldbody>\n  <actuator>\n");
+}
+
+/// One motor per joint, limited to ± its effort limit when that is finite.
+fn write_motors(s: &mut String, model: &Model) {
     let limits = model.effort_limit();
-    for joint in joints.iter().skip(1) {
+    for joint in model.joints().iter().skip(1) {
         let limit = limits[joint.idx_v];
         if limit.is_finite() {
             let _ = writeln!(
@@ -313,8 +337,6 @@ pub fn mjcf(
             );
         }
     }
-    s.push_str("  </actuator>\n</mujoco>\n");
-    Ok(s)
 }
 
 fn write_body(

@@ -82,64 +82,74 @@ fn solver_settings() -> Result<DefaultSettings<f64>, WbcError> {
         .tol_gap_rel(1e-10)
         .tol_feas(1e-10)
         .build()
-        .map_err(|_| WbcError::InvalidSetting {
-            name: "clarabel settings",
-            value: f64::NAN,
-            requirement: "accepted by Clarabel",
+        .map_err(|e| WbcError::InvalidSetting {
+            what: "clarabel settings".to_owned(),
+            reason: e.to_string(),
         })
+}
+
+/// The sparsity pattern of `A` (CSC: column pointers, row indices) and what each entry holds:
+/// per foot its three force columns (the wrench rows, then its four pyramid rows), then the six
+/// slack columns when `with_slack`.
+fn constraint_pattern(
+    feet: usize,
+    with_slack: bool,
+) -> (Vec<usize>, Vec<usize>, Vec<(Option<usize>, Entry)>) {
+    let mut colptr = vec![0];
+    let mut rowval = Vec::new();
+    let mut entries = Vec::new();
+    for i in 0..feet {
+        let p = 6 + 4 * i;
+        let lever = |component, sign| Entry::Lever { component, sign };
+        let pyr = |coeff, scaled| Entry::Pyramid { coeff, scaled };
+        let columns: [&[(usize, Entry)]; 3] = [
+            &[
+                (0, Entry::Force),
+                (4, lever(2, 1.0)),
+                (5, lever(1, -1.0)),
+                (p, pyr(-1.0, false)),
+                (p + 1, pyr(1.0, false)),
+            ],
+            &[
+                (1, Entry::Force),
+                (3, lever(2, -1.0)),
+                (5, lever(0, 1.0)),
+                (p + 2, pyr(-1.0, false)),
+                (p + 3, pyr(1.0, false)),
+            ],
+            &[
+                (2, Entry::Force),
+                (3, lever(1, 1.0)),
+                (4, lever(0, -1.0)),
+                (p, pyr(1.0, true)),
+                (p + 1, pyr(1.0, true)),
+                (p + 2, pyr(1.0, true)),
+                (p + 3, pyr(1.0, true)),
+            ],
+        ];
+        for col in columns {
+            for &(r, e) in col {
+                rowval.push(r);
+                entries.push((Some(i), e));
+            }
+            colptr.push(rowval.len());
+        }
+    }
+    if with_slack {
+        for k in 0..6 {
+            rowval.push(k);
+            entries.push((None, Entry::Slack));
+            colptr.push(rowval.len());
+        }
+    }
+    (colptr, rowval, entries)
 }
 
 impl Stage {
     fn new(feet: usize, with_slack: bool, slack_weights: [f64; 6]) -> Result<Self, WbcError> {
         let n = 3 * feet + if with_slack { 6 } else { 0 };
         let m = 6 + 4 * feet;
-        let mut colptr = vec![0];
-        let mut rowval = Vec::new();
-        let mut entries = Vec::new();
-        for i in 0..feet {
-            let p = 6 + 4 * i;
-            let lever = |component, sign| Entry::Lever { component, sign };
-            let pyr = |coeff, scaled| Entry::Pyramid { coeff, scaled };
-            let columns: [&[(usize, Entry)]; 3] = [
-                &[
-                    (0, Entry::Force),
-                    (4, lever(2, 1.0)),
-                    (5, lever(1, -1.0)),
-                    (p, pyr(-1.0, false)),
-                    (p + 1, pyr(1.0, false)),
-                ],
-                &[
-                    (1, Entry::Force),
-                    (3, lever(2, -1.0)),
-                    (5, lever(0, 1.0)),
-                    (p + 2, pyr(-1.0, false)),
-                    (p + 3, pyr(1.0, false)),
-                ],
-                &[
-                    (2, Entry::Force),
-                    (3, lever(1, 1.0)),
-                    (4, lever(0, -1.0)),
-                    (p, pyr(1.0, true)),
-                    (p + 1, pyr(1.0, true)),
-                    (p + 2, pyr(1.0, true)),
-                    (p + 3, pyr(1.0, true)),
-                ],
-            ];
-            for col in columns {
-                for &(r, e) in col {
-                    rowval.push(r);
-                    entries.push((Some(i), e));
-                }
-                colptr.push(rowval.len());
-            }
-        }
-        if with_slack {
-            for k in 0..6 {
-                rowval.push(k);
-                entries.push((None, Entry::Slack));
-                colptr.push(rowval.len());
-            }
-        }
+        let (colptr, rowval, entries) = constraint_pattern(feet, with_slack);
         let nnz = rowval.len();
         // Initial values: every foot in contact at a unit lever, so no value starts at zero.
         let values: Vec<f64> = entries
@@ -159,11 +169,10 @@ impl Stage {
             SupportedConeT::NonnegativeConeT(4 * feet),
         ];
         let solver =
-            DefaultSolver::new(&p, &q, &a, &b, &cones, solver_settings()?).map_err(|_| {
+            DefaultSolver::new(&p, &q, &a, &b, &cones, solver_settings()?).map_err(|e| {
                 WbcError::InvalidSetting {
-                    name: "clarabel problem",
-                    value: nnz as f64,
-                    requirement: "accepted by Clarabel",
+                    what: format!("clarabel problem ({nnz} nonzeros)"),
+                    reason: e.to_string(),
                 }
             })?;
         Ok(Self {
@@ -216,14 +225,10 @@ impl ClarabelAllocation {
     /// An allocation for `feet` feet (1 to [`crate::MAX_FEET`]).
     ///
     /// # Errors
-    /// [`WbcError::FootCount`], [`WbcError::InvalidSetting`].
+    /// [`WbcError::OutOfRange`] for a foot count or a setting out of its range,
+    /// [`WbcError::InvalidSetting`] if Clarabel rejects the problem.
     pub fn new(feet: usize, settings: AllocationSettings) -> Result<Self, WbcError> {
-        if feet == 0 || feet > crate::MAX_FEET {
-            return Err(WbcError::FootCount {
-                count: feet,
-                max: crate::MAX_FEET,
-            });
-        }
+        crate::allocation::check_foot_count(feet)?;
         settings.validate()?;
         let (wf, wt) = (settings.force_slack_weight, settings.moment_slack_weight);
         let weights = [wf, wf, wf, wt, wt, wt];
