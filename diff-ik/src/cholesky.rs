@@ -1,15 +1,8 @@
 //! In-place dense Cholesky factorization `H = L Lᵀ` of a small symmetric positive-definite
 //! matrix stored by rows in a preallocated slice, and the matching solve. No allocation.
 //!
-//! Rows have the stride [`stride`]`(n)` (`H_ij` at `i·stride + j`), a multiple of every SIMD
-//! width, so that a row's lower part can be assembled in whole vectors from its start
-//! (`crate::task_blocks`); the entries past the diagonal are scratch, never read.
-
-/// Row stride of an `n×n` matrix: `n` rounded up to a multiple of 8 (every SIMD width of
-/// `f64`, in lanes, divides it).
-pub(crate) fn stride(n: usize) -> usize {
-    n.div_ceil(8) * 8
-}
+//! Rows have a stride `ld ≥ n` (`H_ij` at `i·ld + j`, as LAPACK's leading dimension); only the
+//! lower triangle is read, the entries past the diagonal are never read.
 
 /// `Σ_k u_k v_k` over the shorter of the two, in order.
 #[inline(always)]
@@ -93,7 +86,7 @@ mod tests {
             .collect();
         // Padded rows, the right-hand side in row n; the entries past the diagonal are not
         // read.
-        let ld = stride(n);
+        let ld = 8;
         let mut l = vec![f64::NAN; (n + 1) * ld];
         for i in 0..n {
             l[i * ld..i * ld + i + 1].copy_from_slice(&m[i * n..i * n + i + 1]);

@@ -1,13 +1,15 @@
 //! The crate's error type: bad input, reported before anything is computed or written.
 
-use centroidal_dynamics::CentroidalError;
+use centroidal_dynamics::{CentroidalError, InputError};
 
 /// Bad input to a constructor or a step of this crate.
 ///
-/// Numerical outcomes (a target that cannot be reached, a singular leg) are not errors: they
-/// are reported as [`KinematicsStatus::Damped`](centroidal_dynamics::KinematicsStatus::Damped)
-/// on a [`StepReport`](crate::StepReport), with a bounded, finite motion. When a step returns
-/// an error, `q` and `v` are untouched.
+/// The size, finiteness and range variants have the names and fields of every crate of the
+/// workspace (see [`centroidal_dynamics::validate`]). Numerical outcomes (a target that cannot
+/// be reached, a singular leg) are not errors: they are reported as
+/// [`KinematicsStatus::Damped`](centroidal_dynamics::KinematicsStatus::Damped) on a
+/// [`StepReport`](crate::StepReport), with a bounded, finite motion. When a step returns an
+/// error, `q` and `v` are untouched.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum IkError {
@@ -21,37 +23,38 @@ pub enum IkError {
     #[error("{what} has size {actual}, expected {expected}")]
     DimensionMismatch {
         /// What was passed.
-        what: &'static str,
+        what: String,
         /// The required size.
         expected: usize,
         /// The size given.
         actual: usize,
     },
     /// An input contains NaN or infinity.
-    #[error("{what} contains a non-finite value at index {index}")]
+    #[error("{what} is not finite at index {index}")]
     NonFinite {
         /// What was passed.
-        what: &'static str,
-        /// The first offending index (component of the vector or of the flattened input).
+        what: String,
+        /// The first offending index (component of the vector or of the flattened input; 0
+        /// for a scalar).
         index: usize,
+    },
+    /// A setting or an input value lies outside its valid range.
+    #[error("{what} = {value} is outside its valid range ({valid})")]
+    OutOfRange {
+        /// The setting (a field of [`IkSettings`](crate::IkSettings)) or input.
+        what: String,
+        /// Its value.
+        value: f64,
+        /// The valid range, in words.
+        valid: String,
     },
     /// A quaternion (base of `q`, or a reference orientation) has (nearly) zero norm.
     #[error("{what} has norm {norm}, which cannot be normalized")]
     DegenerateQuaternion {
         /// What was passed.
-        what: &'static str,
+        what: String,
         /// Its norm.
         norm: f64,
-    },
-    /// A setting is out of its valid range.
-    #[error("setting `{name}` = {value} is invalid: must be {requirement}")]
-    InvalidSetting {
-        /// The field of [`IkSettings`](crate::IkSettings).
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// What it must satisfy.
-        requirement: &'static str,
     },
     /// The model has a fixed base; the solver needs a free-flyer root joint.
     #[error("the model must have a floating base (free-flyer root joint)")]
@@ -65,10 +68,13 @@ pub enum IkError {
         /// The frame's name.
         name: String,
     },
-    /// A contact-plan effector name matches no foot frame of the solver.
-    #[error("contact plan effector `{name}` is not a foot frame of the solver")]
-    UnknownEffector {
-        /// The effector's name.
+    /// A name matches nothing it should (kind `"effector"`: a contact-plan effector that is
+    /// not a foot frame of the solver).
+    #[error("unknown {kind} `{name}`")]
+    UnknownName {
+        /// What the name stands for.
+        kind: String,
+        /// The name.
         name: String,
     },
     /// A centroidal reference's time step differs from the solver's `dt`.
@@ -79,4 +85,30 @@ pub enum IkError {
         /// The solver's dt (s).
         solver: f64,
     },
+}
+
+impl From<InputError> for IkError {
+    fn from(e: InputError) -> Self {
+        match e {
+            InputError::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            } => Self::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            },
+            InputError::NonFinite { what, index } => Self::NonFinite { what, index },
+            InputError::OutOfRange { what, value, valid } => {
+                Self::OutOfRange { what, value, valid }
+            }
+            // `InputError` is non-exhaustive: a check added to it later reads as out of range.
+            other => Self::OutOfRange {
+                what: other.to_string(),
+                value: f64::NAN,
+                valid: "a valid input".to_owned(),
+            },
+        }
+    }
 }

@@ -91,19 +91,26 @@
 //! # Ok::<(), diff_ik::IkError>(())
 //! ```
 
+mod checks;
 mod cholesky;
 mod error;
-pub mod plan;
+mod layout;
+mod linearization;
+mod plan;
+mod realized;
 mod settings;
-pub mod solver;
-pub mod swing;
-mod task_blocks;
+mod solver;
+mod swing;
+mod targets;
 
 pub use error::IkError;
+pub use linearization::Linearization;
 pub use plan::{FootPlan, PlanStepper, track_plan};
+pub use realized::RecordingStepper;
 pub use settings::IkSettings;
-pub use solver::{DiffIk, FootTarget, Linearization, StepReport, StepTargets};
+pub use solver::DiffIk;
 pub use swing::{SwingSample, SwingTrajectory};
+pub use targets::{FootTarget, StepReport, StepTargets};
 
 /// The linear-algebra crate of this crate's public types.
 pub use nalgebra;

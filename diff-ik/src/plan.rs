@@ -12,6 +12,7 @@
 //!
 //! A step to `t_{i+1}` targets `p_ref(t_{i+1})` with velocity `(p_ref(t_{i+1}) − p_ref(t_i))/dt`.
 
+use centroidal_dynamics::validate::{check_dimension, check_finite};
 use centroidal_dynamics::{
     CentroidalTarget, CentroidalTrajectory, ContactPlan, KinematicsStatus, KinematicsStep,
     TrackedMotion, TrajectoryKinematics, WholeBodyTrajectory,
@@ -20,8 +21,9 @@ use nalgebra::{UnitQuaternion, Vector3};
 use solo12_model::quaternion_to_rpy;
 
 use crate::error::IkError;
-use crate::solver::{DiffIk, FootTarget, StepReport, StepTargets};
+use crate::solver::DiffIk;
 use crate::swing::SwingTrajectory;
+use crate::targets::{FootTarget, StepReport, StepTargets};
 
 /// Foot references of a contact plan for the feet of a [`DiffIk`].
 #[derive(Clone, Debug, PartialEq)]
@@ -39,8 +41,8 @@ impl FootPlan {
     /// (world, m) at time `t_start` (s).
     ///
     /// # Errors
-    /// [`IkError::UnknownEffector`] if a plan effector is not a foot;
-    /// [`IkError::DimensionMismatch`], [`IkError::NonFinite`], [`IkError::InvalidSetting`].
+    /// [`IkError::UnknownName`] (kind `"effector"`) if a plan effector is not a foot;
+    /// [`IkError::DimensionMismatch`], [`IkError::NonFinite`].
     pub fn new(
         plan: ContactPlan,
         foot_names: &[String],
@@ -49,43 +51,26 @@ impl FootPlan {
         apex_height: f64,
         contact_height_offset: f64,
     ) -> Result<Self, IkError> {
-        if foot_names.len() != initial_positions.len() {
-            return Err(IkError::DimensionMismatch {
-                what: "initial foot positions",
-                expected: foot_names.len(),
-                actual: initial_positions.len(),
-            });
-        }
-        for name in plan.names() {
-            if !foot_names.iter().any(|f| f == name) {
-                return Err(IkError::UnknownEffector {
-                    name: name.to_owned(),
-                });
-            }
-        }
-        if let Some(index) = initial_positions
-            .iter()
-            .flat_map(|p| p.iter())
-            .chain([&t_start])
-            .position(|a| !a.is_finite())
+        check_dimension(
+            "initial foot positions",
+            foot_names.len(),
+            initial_positions.len(),
+        )?;
+        if let Some(name) = plan
+            .names()
+            .find(|name| !foot_names.iter().any(|f| f == name))
         {
-            return Err(IkError::NonFinite {
-                what: "initial foot positions, then start time",
-                index,
+            return Err(IkError::UnknownName {
+                kind: "effector".to_owned(),
+                name: name.to_owned(),
             });
         }
-        for (name, value) in [
-            ("swing_apex_height", apex_height),
-            ("contact_height_offset", contact_height_offset),
-        ] {
-            if !value.is_finite() {
-                return Err(IkError::InvalidSetting {
-                    name,
-                    value,
-                    requirement: "finite",
-                });
-            }
+        for (k, p) in initial_positions.iter().enumerate() {
+            check_finite(&format!("initial position of foot {k}"), p.as_slice())?;
         }
+        check_finite("start time", &[t_start])?;
+        check_finite("swing_apex_height", &[apex_height])?;
+        check_finite("contact_height_offset", &[contact_height_offset])?;
         let effector = foot_names
             .iter()
             .map(|f| plan.effector_index(f).ok())
@@ -190,11 +175,7 @@ impl FootPlan {
             cursors.as_deref().map(<[_]>::len),
         ];
         if let Some(actual) = sizes.into_iter().flatten().find(|&len| len != n) {
-            return Err(IkError::DimensionMismatch {
-                what: "foot targets",
-                expected: n,
-                actual,
-            });
+            check_dimension("foot targets", n, actual)?;
         }
         let mut airborne = true;
         for (k, o) in out.iter_mut().enumerate() {
@@ -297,6 +278,12 @@ impl PlanStepper {
         &self.ik
     }
 
+    /// The solver, for further use of its workspace (e.g.
+    /// [`DiffIk::realized_centroidal`] of the plan this stepper made).
+    pub fn ik_mut(&mut self) -> &mut DiffIk {
+        &mut self.ik
+    }
+
     /// The solver, taken back (for further use of its workspace).
     #[must_use]
     pub fn into_ik(self) -> DiffIk {
@@ -336,12 +323,7 @@ impl PlanStepper {
         q: &mut [f64],
         v: &mut [f64],
     ) -> Result<StepReport, IkError> {
-        if !target.time.is_finite() {
-            return Err(IkError::NonFinite {
-                what: "centroidal target time",
-                index: 0,
-            });
-        }
+        check_finite("centroidal target time", &[target.time])?;
         let dt = self.ik.settings().dt;
         let shared = (target.time - dt - self.references_at).abs() <= SAME_INSTANT;
         let airborne = self.feet.targets_and_flight(
@@ -454,12 +436,7 @@ impl KinematicsStep for PlanStepper {
         v: &[f64],
     ) -> Result<Option<CentroidalTarget>, IkError> {
         let dt = self.ik.settings().dt;
-        if !time.is_finite() {
-            return Err(IkError::NonFinite {
-                what: "centroidal target time",
-                index: 0,
-            });
-        }
+        check_finite("centroidal target time", &[time])?;
         // The foot references kept from the last step's end, at `time − dt`, answer at once
         // for a foot in contact there.
         let shared = (time - dt - self.references_at).abs() <= SAME_INSTANT;

@@ -1,5 +1,7 @@
 //! Settings of the solver: gains, weights, damping and bounds, plain `Copy` data.
 
+use centroidal_dynamics::validate::{check_finite, check_positive, check_range};
+
 use crate::error::IkError;
 
 /// Gains, weights, damping and bounds of [`DiffIk`](crate::DiffIk).
@@ -132,19 +134,58 @@ impl IkSettings {
         }
     }
 
+    /// The CoM feedback gain `K_com` (1/s) of [`IkSettings::learned_planner`].
+    ///
+    /// A centroidal network predicts each step's CoM and momenta separately, and its CoM
+    /// predictions jump by up to a few millimetres from one step to the next, more than its
+    /// momenta account for. At the default 20 /s the IK turns each jump into a CoM
+    /// acceleration of the plan of up to 13 m/s² in a static walk of Solo12 (an optimizer's
+    /// plans stay near 1 m/s²), which a whole-body controller cannot follow. At 5 /s the IK
+    /// steers by the predicted momenta and corrects the CoM over about 0.2 s. (Among 2, 3.5, 5,
+    /// 10 and 20 /s, 5 gives the smallest tracking error of the learned plans in simulation on
+    /// held-out seeds.)
+    pub const LEARNED_PLANNER_K_COM: f64 = 5.0;
+
+    /// The settings of the learned planner's kinematics step (a
+    /// [`PlanStepper`](crate::PlanStepper) driven by a centroidal network's predictions):
+    /// [`IkSettings::momentum_first`] with the CoM gain
+    /// [`LEARNED_PLANNER_K_COM`](Self::LEARNED_PLANNER_K_COM) and
+    /// [`ballistic_flight`](Self::ballistic_flight).
+    ///
+    /// - The low CoM gain lets the IK follow the predicted momenta rather than the CoM
+    ///   predictions' step-to-step jumps (see the constant's doc).
+    /// - With ballistic flight, a step with no foot in contact follows the centroidal dynamics
+    ///   from the state it starts at, not the network's prediction: with no contact wrench
+    ///   there is nothing to learn, and the plan's flight is then exactly the robot's.
+    ///
+    /// `contact_height_offset` and `swing_apex_height` as in [`IkSettings::momentum_first`].
+    ///
+    /// ```
+    /// use diff_ik::{DiffIk, IkSettings};
+    ///
+    /// let settings = IkSettings::learned_planner(0.016, 0.05);
+    /// assert_eq!(settings.k_com, IkSettings::LEARNED_PLANNER_K_COM);
+    /// assert!(settings.ballistic_flight);
+    /// let ik = DiffIk::solo12(settings)?;
+    /// # let _ = ik;
+    /// # Ok::<(), diff_ik::IkError>(())
+    /// ```
+    #[must_use]
+    pub fn learned_planner(contact_height_offset: f64, swing_apex_height: f64) -> Self {
+        Self {
+            k_com: Self::LEARNED_PLANNER_K_COM,
+            ballistic_flight: true,
+            ..Self::momentum_first(contact_height_offset, swing_apex_height)
+        }
+    }
+
     /// Checks every field (see the type's doc).
     ///
     /// # Errors
-    /// [`IkError::InvalidSetting`] naming the first bad field.
+    /// [`IkError::OutOfRange`] (or [`IkError::NonFinite`]) naming the first bad field.
     pub fn validate(&self) -> Result<(), IkError> {
-        let bad = |name, value, requirement| {
-            Err(IkError::InvalidSetting {
-                name,
-                value,
-                requirement,
-            })
-        };
-        let nonneg = [
+        check_finite("contact_height_offset", &[self.contact_height_offset])?;
+        for (name, value) in [
             ("w_linear_momentum", self.w_linear_momentum),
             ("w_angular_momentum", self.w_angular_momentum),
             ("w_orientation", self.w_orientation),
@@ -156,8 +197,10 @@ impl IkSettings {
             ("k_orientation", self.k_orientation),
             ("k_posture", self.k_posture),
             ("swing_apex_height", self.swing_apex_height),
-        ];
-        let positive = [
+        ] {
+            check_range(name, value, 0.0, f64::INFINITY)?;
+        }
+        for (name, value) in [
             ("dt", self.dt),
             ("damping", self.damping),
             ("max_damping", self.max_damping),
@@ -168,40 +211,19 @@ impl IkSettings {
             ("max_base_speed", self.max_base_speed),
             ("max_base_rate", self.max_base_rate),
             ("tracking_tolerance", self.tracking_tolerance),
-        ];
-        if !self.contact_height_offset.is_finite() {
-            return bad(
-                "contact_height_offset",
-                self.contact_height_offset,
-                "finite",
-            );
+        ] {
+            check_positive(name, value)?;
         }
-        for (name, value) in nonneg {
-            if !(value.is_finite() && value >= 0.0) {
-                return bad(name, value, "finite and >= 0");
-            }
-        }
-        for (name, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return bad(name, value, "finite and > 0");
-            }
-        }
-        if self.max_damping < self.damping {
-            return bad("max_damping", self.max_damping, ">= damping");
-        }
+        check_range("max_damping", self.max_damping, self.damping, f64::INFINITY)?;
+        // Feedback of gain K over a step dt removes the fraction K·dt of an error: beyond 1 it
+        // overshoots.
         for (name, gain) in [
             ("k_com", self.k_com),
             ("k_foot", self.k_foot),
             ("k_orientation", self.k_orientation),
             ("k_posture", self.k_posture),
         ] {
-            if gain * self.dt > 1.0 {
-                return bad(
-                    name,
-                    gain,
-                    "<= 1/dt (else the discrete feedback overshoots)",
-                );
-            }
+            check_range(name, gain, 0.0, 1.0 / self.dt)?;
         }
         Ok(())
     }

@@ -164,10 +164,7 @@ fn non_finite_input_is_an_error_and_leaves_the_state_untouched() {
     };
     assert!(matches!(
         ik.step(&targets, &mut q, &mut v),
-        Err(IkError::NonFinite {
-            what: "v",
-            index: 7
-        })
+        Err(IkError::NonFinite { what, index: 7 }) if what == "v"
     ));
     assert_eq!(q, q0);
     let mut v = v0.clone();
