@@ -9,9 +9,10 @@
 
 use crate::crba::mass_matrix_pass;
 use crate::data::Data;
-use crate::error::{ModelError, check_vector};
+use crate::error::ModelError;
 use crate::frames::Kinematics;
-use crate::kinematics::{check_configuration, placement_pass};
+use crate::input::{check_configuration, check_vector};
+use crate::kinematics::placement_pass;
 use crate::model::Model;
 use crate::rnea::{gravity_acceleration, rnea_pass};
 
@@ -28,7 +29,7 @@ pub fn compute_all_terms<'a>(
     data.check(model)?;
     check_vector("v", v, model.nv)?;
     placement_pass(model, data, q, true);
-    mass_matrix_pass(model, data);
+    mass_matrix_pass(data);
     rnea_pass(
         model,
         data,

@@ -15,26 +15,19 @@
 use nalgebra::{Matrix6xX, Vector3, Vector6};
 
 use crate::data::Data;
-use crate::error::{ModelError, check_vector};
-use crate::inertia::Columns;
-use crate::joint::{Axis, AxisPlacement, AxisX, AxisY, AxisZ, JointMotion, LocalFrame};
-use crate::kinematics::{check_configuration, placement_pass};
-use crate::lanes::V3;
-use crate::local::{FrameOps, Subspace, dispatch_joint};
+use crate::error::ModelError;
+use crate::frame::FrameOps;
+use crate::inertia::{Columns, OriginInertia};
+use crate::input::{check_configuration, check_vector};
+use crate::joint::OneDof;
+use crate::kinematics::placement_pass;
+use crate::lane::Lane;
 use crate::model::Model;
-use crate::pairs::{Item, PairParent};
+use crate::plan::{Item, Plan, dispatch_item};
 use crate::rnea::rnea_pass;
 use crate::spatial::{Force, Motion};
-
-/// Writes the world-frame momentum `oX*i f` of a local force, moved to the centre of mass `c`,
-/// into column `k` of `A_g`.
-#[inline(always)]
-fn set_column(data: &mut Data, i: usize, k: usize, f: &Force, c: &Vector3<f64>) {
-    let world = data.omi[i].act_force(f).moment_about(c);
-    let col = &mut data.ag.as_mut_slice()[6 * k..6 * k + 6];
-    col[..3].copy_from_slice(world.linear.as_slice());
-    col[3..].copy_from_slice(world.angular.as_slice());
-}
+use crate::symmetric::Sym3;
+use crate::vector::{Frc, Mot, Packed, Pose, V3, accumulate};
 
 /// The centroidal momentum matrix `A_g(q)` and momentum `h_g = A_g v` (CCRBA); also updates the
 /// centre of mass, the joint placements and the world joint Jacobian
@@ -53,102 +46,37 @@ pub fn ccrba<'a>(
     data.check(model)?;
     check_vector("v", v, model.nv)?;
     placement_pass(model, data, q, true);
-    data.ic.copy_from_slice(&model.origin_inertias);
-    for (y, pair) in data.pair_ic.iter_mut().zip(&model.schedule.pairs) {
-        *y = pair.origin;
-    }
-    for item in model.schedule.items.iter().rev() {
-        match *item {
-            Item::Single(i) => {
-                if let Some(p) = model.joints[i].parent {
-                    let y = data.ic[i];
-                    let moved =
-                        dispatch_joint!(&data.local_frames[i], &model.motions[i], |x, _s| y
-                            .in_parent(&x));
-                    data.ic[p] += moved;
-                }
-            }
-            Item::Pair(k) => {
-                let pair = &model.schedule.pairs[k];
-                let (s, c) = data.pair_sc[k];
-                let t = &pair.translation;
-                let y = &data.pair_ic[k];
-                let moved = match pair.axis {
-                    Axis::X => y.in_parent::<AxisX>(s, c, t),
-                    Axis::Y => y.in_parent::<AxisY>(s, c, t),
-                    _ => y.in_parent::<AxisZ>(s, c, t),
-                };
-                match pair.parent {
-                    PairParent::Shared(p) => data.ic[p] += moved.lane_sum(),
-                    PairParent::Pair(p) => data.pair_ic[p] += moved,
-                }
+    data.with_plan(|plan, data| {
+        for (ic, item) in data.ic.iter_mut().zip(&plan.items) {
+            *ic = item.origin;
+        }
+        for k in (0..plan.items.len()).rev() {
+            let item = &plan.items[k];
+            if item.parent.is_some() {
+                dispatch_item!(
+                    item,
+                    data.sin_cos[k],
+                    data.local[k],
+                    |joint| composite_to_parent(data, item, k, &joint),
+                    free_flyer => {
+                        let x = data.local[k];
+                        composite_to_parent(data, item, k, &x)
+                    }
+                );
             }
         }
-    }
-    // The centre of mass from the roots' composite first moments, world frame.
-    let mut mc = Vector3::zeros();
-    let mut mass = 0.0;
-    for (i, joint) in model.joints.iter().enumerate() {
-        if joint.parent.is_none() {
-            let (y, o) = (&data.ic[i], &data.omi[i]);
-            mc += o.rotation * y.h + o.translation * y.mass;
-            mass += y.mass;
+        data.com = com_of_roots(plan, data);
+        let com = V3::from(&data.com);
+        for (k, item) in plan.items.iter().enumerate() {
+            dispatch_item!(
+                item,
+                data.sin_cos[k],
+                data.local[k],
+                |joint| momentum_columns(data, item, k, &joint, &com),
+                free_flyer => free_flyer_momentum_columns(data, item, k, &com)
+            );
         }
-    }
-    let c = if mass > 0.0 {
-        mc / mass
-    } else {
-        Vector3::zeros()
-    };
-    data.com = c;
-    let c2 = V3::splat(&c);
-    for item in &model.schedule.items {
-        match *item {
-            Item::Single(i) => {
-                let joint = &model.joints[i];
-                let y = data.ic[i];
-                let k = joint.idx_v;
-                let motion = &model.motions[i];
-                match motion {
-                    JointMotion::FreeFlyer => {
-                        // The unit motions as constants: a unit vector written by index and
-                        // read back by halves would stall on store forwarding.
-                        let (o, x, yy, z) =
-                            (Vector3::zeros(), Vector3::x(), Vector3::y(), Vector3::z());
-                        let units = [(x, o), (yy, o), (z, o), (o, x), (o, yy), (o, z)];
-                        for (col, (linear, angular)) in units.into_iter().enumerate() {
-                            let f = y.apply(&Motion::new(linear, angular));
-                            set_column(data, i, k + col, &f, &c);
-                        }
-                    }
-                    _ => {
-                        let f =
-                            dispatch_joint!(&data.local_frames[i], motion, |_x, s| s.column(&y));
-                        set_column(data, i, k, &f, &c);
-                    }
-                }
-            }
-            Item::Pair(k) => {
-                let pair = &model.schedule.pairs[k];
-                let y = &data.pair_ic[k];
-                let f = match pair.axis {
-                    Axis::X => y.angular_column::<AxisX>(),
-                    Axis::Y => y.angular_column::<AxisY>(),
-                    _ => y.angular_column::<AxisZ>(),
-                };
-                let world = data.pair_omi[k].act_force(&f);
-                // n_G = n_O − c × f.
-                let angular = world.angular - c2.cross(&world.linear);
-                for (lane, &col) in pair.idx_v.iter().enumerate() {
-                    let out = &mut data.ag.as_mut_slice()[6 * col..6 * col + 6];
-                    for r in 0..3 {
-                        out[r] = world.linear.at(r).lane(lane);
-                        out[3 + r] = angular.at(r).lane(lane);
-                    }
-                }
-            }
-        }
-    }
+    });
     let mut h = Vector6::zeros();
     for (k, vk) in v.iter().enumerate() {
         h += data.ag.column(k) * *vk;
@@ -157,62 +85,138 @@ pub fn ccrba<'a>(
     Ok(&data.ag)
 }
 
-/// The centre of mass from the local placements of the last RNEA pass: first moments `(m, h)`
-/// accumulated towards the roots (`h_λ += E h_i + m_i r`), then taken to the world by the roots'
-/// placements.
-/// The local placement of joint `i` from the last RNEA pass (a paired joint's from its pair's
-/// angles).
-fn local_frame_of(model: &Model, data: &Data, i: usize) -> LocalFrame {
-    match model.schedule.lane_of[i] {
-        Some((k, lane)) => {
-            let (s, c) = data.pair_sc[k];
-            LocalFrame::Axis(AxisPlacement {
-                axis: model.schedule.pairs[k].axis,
-                sin: s.lane(lane),
-                cos: c.lane(lane),
-                translation: model.joints[i].placement.translation,
-            })
-        }
-        None => data.local_frames[i],
+/// `I^c_λ += λX*i I^c_i iXλ`.
+#[inline(always)]
+fn composite_to_parent<L: Lane, F: FrameOps<L>>(data: &mut Data, item: &Item, k: usize, x: &F) {
+    if let Some(p) = item.parent {
+        let y = OriginInertia::<L>::load(&data.ic[k]);
+        accumulate(&mut data.ic[p], &y.in_parent(x), item.lone_parent);
     }
 }
 
-fn com_from_local_frames(model: &Model, data: &mut Data) -> Vector3<f64> {
-    for (y, body) in data.ic.iter_mut().zip(&model.origin_inertias) {
-        y.mass = body.mass;
-        y.h = body.h;
-    }
-    let mut mc = Vector3::zeros();
+/// The centre of mass from the roots' composite first moments, world frame.
+fn com_of_roots(plan: &Plan, data: &Data) -> Vector3<f64> {
+    let mut mc = V3([0.0; 3]);
     let mut mass = 0.0;
-    for i in (0..model.joints.len()).rev() {
-        let (m, h) = (data.ic[i].mass, data.ic[i].h);
-        match model.joints[i].parent {
-            Some(p) => {
-                let frame = local_frame_of(model, data, i);
-                let moved = dispatch_joint!(&frame, &model.motions[i], |x, _s| x.rotate(&h)
-                    + x.translation() * m);
-                data.ic[p].mass += m;
-                data.ic[p].h += moved;
-            }
-            None => {
-                let o = &data.omi[i];
-                mc += o.rotation * h + o.translation * m;
-                mass += m;
-            }
+    for (k, item) in plan.items.iter().enumerate() {
+        if item.parent.is_none() {
+            let y = OriginInertia::<f64>::load(&data.ic[k]);
+            let o = Pose::<f64>::load(&data.world[k]);
+            mc += o.rotate(&y.h) + o.translation * y.mass;
+            mass += y.mass;
         }
     }
     if mass > 0.0 {
-        mc / mass
+        Vector3::from(mc) / mass
     } else {
         Vector3::zeros()
     }
 }
 
-fn total_force_at_com(model: &Model, data: &Data) -> Vector6<f64> {
+/// Writes the world-frame momentum `oX*i f` of a local force, moved to the centre of mass `c`
+/// (`n_G = n_O − c × f`), into column `col` of `A_g`.
+#[inline(always)]
+fn set_column(data: &mut Data, col: usize, f: &Frc<f64>) {
+    let out = &mut data.ag.as_mut_slice()[6 * col..6 * col + 6];
+    out[..3].copy_from_slice(&f.linear.0);
+    out[3..].copy_from_slice(&f.angular.0);
+}
+
+/// The columns `gX*o oX*i (I^c_i S_i)` of a one-degree-of-freedom item.
+#[inline(always)]
+fn momentum_columns<L: Lane, J: OneDof<L>>(
+    data: &mut Data,
+    item: &Item,
+    k: usize,
+    joint: &J,
+    com: &V3<f64>,
+) {
+    let y = OriginInertia::<L>::load(&data.ic[k]);
+    let f = joint.column(&y);
+    let world = Pose::<L>::load(&data.world[k])
+        .act_force(&f)
+        .moment_about(&com.map(L::splat));
+    for l in 0..L::WIDTH {
+        set_column(data, item.idx_v[l], &world.map(|x| x.lane(l)));
+    }
+}
+
+/// The six columns `gX*o oX*i I^c_i` of a free-flyer.
+fn free_flyer_momentum_columns(data: &mut Data, item: &Item, k: usize, com: &V3<f64>) {
+    let y = OriginInertia::<f64>::load(&data.ic[k]);
+    let o = Pose::<f64>::load(&data.world[k]);
+    // The unit motions as constants: a unit vector written by index and read back by halves
+    // would stall on store forwarding.
+    let (z, x, yy, zz) = (
+        V3([0.0; 3]),
+        V3([1.0, 0.0, 0.0]),
+        V3([0.0, 1.0, 0.0]),
+        V3([0.0, 0.0, 1.0]),
+    );
+    let units = [(x, z), (yy, z), (zz, z), (z, x), (z, yy), (z, zz)];
+    for (c, (linear, angular)) in units.into_iter().enumerate() {
+        let f = y.apply(&Mot { linear, angular });
+        set_column(data, item.idx_v[0] + c, &o.act_force(&f).moment_about(com));
+    }
+}
+
+/// `h_λ += E h_i + m_i r`, `m_λ += m_i`: the first moments of the subtrees, towards the roots.
+#[inline(always)]
+fn first_moment_to_parent<L: Lane, F: FrameOps<L>>(data: &mut Data, item: &Item, k: usize, x: &F) {
+    if let Some(p) = item.parent {
+        let y = OriginInertia::<L>::load(&data.ic[k]);
+        let moved = OriginInertia {
+            mass: y.mass,
+            h: x.rotate(&y.h) + x.translation() * y.mass,
+            rotational: Sym3::default(),
+        };
+        accumulate(&mut data.ic[p], &moved, item.lone_parent);
+    }
+}
+
+/// The centre of mass from the local placements of the last RNEA pass: first moments `(m, h)`
+/// accumulated towards the roots, then taken to the world by the roots' placements.
+fn com_from_local_frames(data: &mut Data) -> Vector3<f64> {
+    data.with_plan(|plan, data| {
+        for (ic, item) in data.ic.iter_mut().zip(&plan.items) {
+            *ic = item.origin;
+        }
+        let mut mc = Vector3::zeros();
+        let mut mass = 0.0;
+        for k in (0..plan.items.len()).rev() {
+            let item = &plan.items[k];
+            if item.parent.is_none() {
+                let y = OriginInertia::<f64>::load(&data.ic[k]);
+                let o = &data.omi[item.joints[0]];
+                mc += o.rotation * Vector3::from(y.h) + o.translation * y.mass;
+                mass += y.mass;
+                continue;
+            }
+            dispatch_item!(
+                item,
+                data.sin_cos[k],
+                data.local[k],
+                |joint| first_moment_to_parent(data, item, k, &joint),
+                free_flyer => {
+                    let x = data.local[k];
+                    first_moment_to_parent(data, item, k, &x)
+                }
+            );
+        }
+        if mass > 0.0 {
+            mc / mass
+        } else {
+            Vector3::zeros()
+        }
+    })
+}
+
+fn total_force_at_com(data: &Data) -> Vector6<f64> {
     let mut total = Force::zero();
-    for (i, joint) in model.joints.iter().enumerate() {
-        if joint.parent.is_none() {
-            total += data.omi[i].act_force(&data.f_local[i]);
+    for (k, item) in data.plan.items.iter().enumerate() {
+        if item.parent.is_none() {
+            let f = Force::from(Frc::<f64>::load(&data.f[k]));
+            total += data.omi[item.joints[0]].act_force(&f);
         }
     }
     total.moment_about(&data.com).to_vector()
@@ -230,8 +234,8 @@ pub fn centroidal_drift(
     data.check(model)?;
     check_vector("v", v, model.nv)?;
     rnea_pass(model, data, Some(q), Some(v), None, Motion::zero());
-    data.com = com_from_local_frames(model, data);
-    data.dag_v = total_force_at_com(model, data);
+    data.com = com_from_local_frames(data);
+    data.dag_v = total_force_at_com(data);
     Ok(data.dag_v)
 }
 
@@ -249,6 +253,6 @@ pub fn centroidal_momentum_rate(
     check_vector("v", v, model.nv)?;
     check_vector("a", a, model.nv)?;
     rnea_pass(model, data, Some(q), Some(v), Some(a), Motion::zero());
-    data.com = com_from_local_frames(model, data);
-    Ok(total_force_at_com(model, data))
+    data.com = com_from_local_frames(data);
+    Ok(total_force_at_com(data))
 }

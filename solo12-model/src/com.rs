@@ -9,7 +9,8 @@ use nalgebra::Vector3;
 
 use crate::data::Data;
 use crate::error::ModelError;
-use crate::kinematics::{check_configuration, placement_pass};
+use crate::input::check_configuration;
+use crate::kinematics::placement_pass;
 use crate::model::Model;
 
 /// Fills the subtree masses and mass-weighted centres, and the robot's centre of mass.

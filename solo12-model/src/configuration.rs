@@ -10,9 +10,12 @@
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 use rand::{Rng, RngExt};
 
-use crate::error::{ModelError, check_vector};
-use crate::kinematics::{check_configuration, quaternion_rotation};
+use centroidal_dynamics::validate::check_dimension;
+
+use crate::error::ModelError;
+use crate::input::{check_configuration, check_vector};
 use crate::model::{JointKind, Model};
+use crate::spatial::quaternion_rotation;
 use crate::spatial::skew;
 
 /// `V(ω)`, the left Jacobian of SO(3): `exp6([v; ω]) = (exp3(ω), V(ω) v)`.
@@ -57,13 +60,7 @@ fn write_quaternion(out: &mut [f64], q: &UnitQuaternion<f64>) {
 pub fn integrate(model: &Model, q: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), ModelError> {
     check_configuration(model, q)?;
     check_vector("v", v, model.nv)?;
-    if out.len() != model.nq {
-        return Err(ModelError::DimensionMismatch {
-            what: "integrate output",
-            expected: model.nq,
-            actual: out.len(),
-        });
-    }
+    check_dimension("integrate output", model.nq, out.len())?;
     for joint in &model.joints {
         let (iq, iv) = (joint.idx_q, joint.idx_v);
         match joint.kind {
@@ -96,13 +93,7 @@ pub fn difference(
 ) -> Result<(), ModelError> {
     check_configuration(model, q0)?;
     check_configuration(model, q1)?;
-    if out.len() != model.nv {
-        return Err(ModelError::DimensionMismatch {
-            what: "difference output",
-            expected: model.nv,
-            actual: out.len(),
-        });
-    }
+    check_dimension("difference output", model.nv, out.len())?;
     for joint in &model.joints {
         let (iq, iv) = (joint.idx_q, joint.idx_v);
         match joint.kind {

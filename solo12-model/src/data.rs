@@ -4,11 +4,11 @@ use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6xX, Vector3, Vector6};
 
 use crate::error::ModelError;
 use crate::inertia::{ArticulatedInertia, OriginInertia};
-use crate::joint::LocalFrame;
-use crate::lane_inertia::{Artic2, Origin2};
-use crate::lanes::{F2, Frc2, Mot2, Placement2};
+use crate::lane::F2;
 use crate::model::Model;
-use crate::spatial::{Force, Motion, Placement};
+use crate::plan::Plan;
+use crate::spatial::Placement;
+use crate::vector::{Frc, Mot, Pose, SinCos};
 
 /// Workspace and results of the algorithms for one [`Model`].
 ///
@@ -16,45 +16,36 @@ use crate::spatial::{Force, Motion, Placement};
 /// read through the accessors; each documents the algorithm that fills it.
 #[derive(Clone, Debug)]
 pub struct Data {
+    nq: usize,
     nv: usize,
-    joints: usize,
-    pairs: usize,
+    /// The order in which the passes visit the joints, one or two at a time.
+    pub(crate) plan: Plan,
     /// World placement of each joint frame.
     pub(crate) omi: Vec<Placement>,
-    /// Placement of each joint frame in its parent's, in its cheapest form (RNEA).
-    pub(crate) local_frames: Vec<LocalFrame>,
-    /// Spatial velocity, acceleration and force of each body in its own joint frame (RNEA).
-    pub(crate) v_local: Vec<Motion>,
-    pub(crate) a_local: Vec<Motion>,
-    pub(crate) f_local: Vec<Force>,
-    /// Velocity-product acceleration `c_i = v_i ×m (S_i q̇_i)` of each joint, own frame (ABA).
-    pub(crate) c_local: Vec<Motion>,
-    /// Composite inertia of each subtree about its joint frame's origin (CRBA, CCRBA).
-    pub(crate) ic: Vec<OriginInertia>,
-    /// Articulated inertia and bias force of each subtree, own frame (ABA).
-    pub(crate) ia: Vec<ArticulatedInertia>,
-    pub(crate) pa: Vec<Force>,
-    /// Per pair of the model's schedule: `(sin, cos)` of its joint angles, and its joints'
-    /// velocities, accelerations and forces (RNEA), in two lanes.
-    pub(crate) pair_sc: Vec<(F2, F2)>,
-    pub(crate) pair_v: Vec<Mot2>,
-    pub(crate) pair_a: Vec<Mot2>,
-    pub(crate) pair_f: Vec<Frc2>,
-    /// Per pair, its joints' world placements.
-    pub(crate) pair_omi: Vec<Placement2>,
-    /// Per pair, its joints' composite inertias (CRBA).
-    pub(crate) pair_ic: Vec<Origin2>,
-    /// Per pair, ABA's velocity products, articulated inertias and bias forces, `U`, `D⁻¹`, `u`.
-    pub(crate) pair_c: Vec<Mot2>,
-    pub(crate) pair_ia: Vec<Artic2>,
-    pub(crate) pair_pa: Vec<Frc2>,
-    pub(crate) pair_u: Vec<Frc2>,
-    pub(crate) pair_dinv: Vec<F2>,
-    pub(crate) pair_bias: Vec<F2>,
-    /// ABA's `U_i = I^A_i S_i`, `D_i⁻¹` and `u_i = τ_i − S_iᵀ p^A_i` of each 1-DoF joint.
-    pub(crate) aba_u: Vec<Force>,
-    pub(crate) aba_dinv: Vec<f64>,
-    pub(crate) aba_bias: Vec<f64>,
+    /// Per work item of the plan (two lanes; a lone joint's value in both): `(sin, cos)` of a
+    /// coordinate-axis joint's angle, or the local placement `λMi(q)` of any other joint (of a
+    /// root free-flyer, its world placement).
+    pub(crate) sin_cos: Vec<SinCos>,
+    pub(crate) local: Vec<Pose<f64>>,
+    /// Per item, its world placement `oMi`.
+    pub(crate) world: Vec<Pose<F2>>,
+    /// Per item, spatial velocity, acceleration and force of each body in its own joint frame
+    /// (RNEA, ABA).
+    pub(crate) v: Vec<Mot<F2>>,
+    pub(crate) a: Vec<Mot<F2>>,
+    pub(crate) f: Vec<Frc<F2>>,
+    /// Per item, the velocity-product acceleration `c_i = v_i ×m (S_i q̇_i)`, own frame (ABA).
+    pub(crate) c: Vec<Mot<F2>>,
+    /// Per item, the composite inertia of each subtree about its joint frame's origin (CRBA,
+    /// CCRBA).
+    pub(crate) ic: Vec<OriginInertia<F2>>,
+    /// Per item, ABA's articulated inertia and bias force of each subtree (own frame),
+    /// `U_i = I^A_i S_i`, `D_i⁻¹` and `u_i = τ_i − S_iᵀ p^A_i`.
+    pub(crate) ia: Vec<ArticulatedInertia<F2>>,
+    pub(crate) pa: Vec<Frc<F2>>,
+    pub(crate) u: Vec<Frc<F2>>,
+    pub(crate) dinv: Vec<F2>,
+    pub(crate) bias: Vec<F2>,
     /// World-frame joint motion subspaces, one column per velocity coordinate.
     pub(crate) j: Matrix6xX<f64>,
     /// Joint-space mass matrix (full, symmetric).
@@ -80,39 +71,34 @@ pub struct Data {
 }
 
 impl Data {
-    /// Allocates a workspace for `model`.
+    /// Allocates a workspace for `model`, and plans the order of its passes.
     pub fn new(model: &Model) -> Self {
+        Self::planned(model, Plan::new(model))
+    }
+
+    /// Allocates a workspace for `model` that runs its passes in the order of `plan`.
+    pub(crate) fn planned(model: &Model, plan: Plan) -> Self {
         let n = model.joints.len();
         let nv = model.nv;
-        let pairs = model.schedule.pairs.len();
+        let items = plan.items.len();
         Self {
+            nq: model.nq,
             nv,
-            joints: n,
-            pairs,
+            plan,
             omi: vec![Placement::identity(); n],
-            local_frames: vec![LocalFrame::default(); n],
-            v_local: vec![Motion::zero(); n],
-            a_local: vec![Motion::zero(); n],
-            f_local: vec![Force::zero(); n],
-            c_local: vec![Motion::zero(); n],
-            ic: vec![OriginInertia::default(); n],
-            ia: vec![ArticulatedInertia::default(); n],
-            pa: vec![Force::zero(); n],
-            pair_sc: vec![Default::default(); pairs],
-            pair_v: vec![Mot2::default(); pairs],
-            pair_a: vec![Mot2::default(); pairs],
-            pair_f: vec![Frc2::default(); pairs],
-            pair_omi: vec![Placement2::default(); pairs],
-            pair_ic: vec![Origin2::default(); pairs],
-            pair_c: vec![Mot2::default(); pairs],
-            pair_ia: vec![Artic2::default(); pairs],
-            pair_pa: vec![Frc2::default(); pairs],
-            pair_u: vec![Frc2::default(); pairs],
-            pair_dinv: vec![F2::default(); pairs],
-            pair_bias: vec![F2::default(); pairs],
-            aba_u: vec![Force::zero(); n],
-            aba_dinv: vec![0.0; n],
-            aba_bias: vec![0.0; n],
+            sin_cos: vec![SinCos::default(); items],
+            local: vec![Pose::from(&Placement::identity()); items],
+            world: vec![Pose::default(); items],
+            v: vec![Mot::default(); items],
+            a: vec![Mot::default(); items],
+            f: vec![Frc::default(); items],
+            c: vec![Mot::default(); items],
+            ic: vec![OriginInertia::default(); items],
+            ia: vec![ArticulatedInertia::default(); items],
+            pa: vec![Frc::default(); items],
+            u: vec![Frc::default(); items],
+            dinv: vec![F2::default(); items],
+            bias: vec![F2::default(); items],
             j: Matrix6xX::zeros(nv),
             m: DMatrix::zeros(nv, nv),
             tau: DVector::zeros(nv),
@@ -188,12 +174,18 @@ impl Data {
         &self.jcom
     }
 
+    /// Runs `pass` with the plan beside the workspace it fills.
+    #[inline(always)]
+    pub(crate) fn with_plan<R>(&mut self, pass: impl FnOnce(&Plan, &mut Data) -> R) -> R {
+        let plan = std::mem::take(&mut self.plan);
+        let result = pass(&plan, self);
+        self.plan = plan;
+        result
+    }
+
     /// Checks that this workspace was built for `model`.
     pub(crate) fn check(&self, model: &Model) -> Result<(), ModelError> {
-        if self.nv != model.nv
-            || self.joints != model.joints.len()
-            || self.pairs != model.schedule.pairs.len()
-        {
+        if self.nq != model.nq || self.nv != model.nv || self.omi.len() != model.joints.len() {
             return Err(ModelError::DataModelMismatch);
         }
         Ok(())

@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use centroidal_dynamics::InputError;
+
 /// Everything that can be wrong with a model description or with an algorithm's input.
 ///
 /// Numerical outcomes are not errors: the algorithms of this crate are direct (non-iterative)
@@ -145,19 +147,29 @@ pub enum ModelError {
     #[error("{what} has size {actual}, expected {expected}")]
     DimensionMismatch {
         /// What was passed.
-        what: &'static str,
+        what: String,
         /// The required size.
         expected: usize,
         /// The size given.
         actual: usize,
     },
     /// An input contains NaN or infinity.
-    #[error("{what} contains a non-finite value at index {index}")]
-    NonFiniteInput {
+    #[error("{what} is not finite at index {index}")]
+    NonFinite {
         /// What was passed.
-        what: &'static str,
-        /// The first offending index.
+        what: String,
+        /// The first offending index (0 for a scalar).
         index: usize,
+    },
+    /// A value lies outside its valid range.
+    #[error("{what} = {value} is outside its valid range ({valid})")]
+    OutOfRange {
+        /// What was passed.
+        what: String,
+        /// The value given.
+        value: f64,
+        /// The valid range, in words.
+        valid: String,
     },
     /// A configuration's base quaternion has (nearly) zero norm.
     #[error("the base quaternion of the configuration has norm {norm}")]
@@ -168,15 +180,11 @@ pub enum ModelError {
     /// The [`crate::Data`] was built for another model.
     #[error("the Data workspace was built for a different model")]
     DataModelMismatch,
-    /// No frame of that name.
-    #[error("no frame named `{name}`")]
-    UnknownFrame {
-        /// The name.
-        name: String,
-    },
-    /// No joint of that name.
-    #[error("no joint named `{name}`")]
-    UnknownJoint {
+    /// No frame or joint of that name.
+    #[error("no {kind} named `{name}`")]
+    UnknownName {
+        /// What was looked up: "frame" or "joint".
+        kind: String,
         /// The name.
         name: String,
     },
@@ -187,6 +195,12 @@ pub enum ModelError {
         /// The joint.
         joint: String,
     },
+    /// A failed input check of a kind the variants above do not name.
+    #[error("invalid input: {message}")]
+    InvalidInput {
+        /// The check's message.
+        message: String,
+    },
     /// The SRDF could not be read or lacks what was asked for.
     #[error("SRDF: {message}")]
     Srdf {
@@ -195,21 +209,26 @@ pub enum ModelError {
     },
 }
 
-/// Checks a slice's length and that every entry is finite.
-pub(crate) fn check_vector(
-    what: &'static str,
-    x: &[f64],
-    expected: usize,
-) -> Result<(), ModelError> {
-    if x.len() != expected {
-        return Err(ModelError::DimensionMismatch {
-            what,
-            expected,
-            actual: x.len(),
-        });
-    }
-    match x.iter().position(|value| !value.is_finite()) {
-        Some(index) => Err(ModelError::NonFiniteInput { what, index }),
-        None => Ok(()),
+/// A failed shared input check, as the variant of the same name.
+impl From<InputError> for ModelError {
+    fn from(e: InputError) -> Self {
+        match e {
+            InputError::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            } => ModelError::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            },
+            InputError::NonFinite { what, index } => ModelError::NonFinite { what, index },
+            InputError::OutOfRange { what, value, valid } => {
+                ModelError::OutOfRange { what, value, valid }
+            }
+            other => ModelError::InvalidInput {
+                message: other.to_string(),
+            },
+        }
     }
 }

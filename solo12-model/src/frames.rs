@@ -9,6 +9,7 @@
 //!   origin and the angular velocity on world axes;
 //! - [`ReferenceFrame::Local`]: `(Rᵀ(v_O + ω × p_f), Rᵀ ω)`, the same on the frame's own axes.
 
+use centroidal_dynamics::validate::check_dimension;
 use nalgebra::{Matrix6xX, Vector3};
 
 use crate::data::Data;
@@ -63,13 +64,7 @@ impl<'a> Kinematics<'a> {
         out: &mut Matrix6xX<f64>,
     ) -> Result<(), ModelError> {
         let f = self.model.frame(frame)?;
-        if out.ncols() != self.model.nv {
-            return Err(ModelError::DimensionMismatch {
-                what: "frame Jacobian columns",
-                expected: self.model.nv,
-                actual: out.ncols(),
-            });
-        }
+        check_dimension("frame Jacobian columns", self.model.nv, out.ncols())?;
         out.as_mut_slice().fill(0.0);
         let Some(joint) = f.joint else {
             return Ok(());

@@ -1,268 +1,185 @@
-//! Joint models specialised for speed: a revolute joint about a coordinate axis rotates two
-//! columns of its parent's rotation with one `sin_cos`, instead of a general Rodrigues product.
+//! One-degree-of-freedom joints at a configuration, as every kernel uses them ([`OneDof`]): the
+//! placement `λMi` of the joint frame in its parent's and the motion subspace `S_i` (a unit
+//! 6-vector of the joint frame).
+//!
+//! A revolute joint about a coordinate axis whose fixed placement has no rotation (every joint
+//! of Solo12) is an [`AxisFrame`]: `λRi` is a plane rotation applied through `(sin θ, cos θ)` and
+//! `S_i = [0; e_A]`, so `I S` is a column of `I` and `Sᵀ f` one entry; it comes in one lane or
+//! two. Every other one-degree-of-freedom joint is a [`GeneralJoint`]: a general placement and
+//! subspace, one lane. The free-flyer (six degrees of freedom) is handled by each algorithm.
 
-use nalgebra::{Matrix3, Vector3};
+use crate::axis::CoordinateAxis;
+use crate::frame::{AxisFrame, FrameOps};
+use crate::inertia::{ArticulatedInertia, Columns};
+use crate::lane::Lane;
+use crate::symmetric::Sym3;
+use crate::vector::{Frc, Mot, Pose, V3};
 
-use crate::model::JointKind;
-use crate::spatial::{Placement, skew};
-
-/// The axis of a one-degree-of-freedom joint.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Axis {
-    X,
-    Y,
-    Z,
-    General(Vector3<f64>),
+/// A one-degree-of-freedom joint: its placement in the parent frame ([`FrameOps`]) and its
+/// motion subspace `S`.
+pub(crate) trait OneDof<L: Lane>: FrameOps<L> {
+    /// `Sᵀ f`.
+    fn project(&self, f: &Frc<L>) -> L;
+    /// `m + S x`.
+    fn add_rate(&self, m: &Mot<L>, x: L) -> Mot<L>;
+    /// `m ×m (S x)`, the velocity-product acceleration of a joint moving at rate `x`.
+    fn cross_rate(&self, m: &Mot<L>, x: L) -> Mot<L>;
+    /// `I S`.
+    fn column<I: Columns<L>>(&self, inertia: &I) -> Frc<L>;
+    /// `I − U D⁻¹ Uᵀ` for `U = I S`, `D⁻¹ = dinv` (ABA's articulated inertia with the joint's
+    /// own motion removed).
+    fn reduce(&self, ia: &ArticulatedInertia<L>, u: &Frc<L>, dinv: L) -> ArticulatedInertia<L>;
+    /// `I^a m` for an inertia from [`OneDof::reduce`] and a velocity product `m`.
+    fn apply_reduced(&self, reduced: &ArticulatedInertia<L>, m: &Mot<L>) -> Frc<L>;
+    /// `λX*i I^a iXλ` for an inertia from [`OneDof::reduce`].
+    fn reduced_in_parent(&self, reduced: &ArticulatedInertia<L>) -> ArticulatedInertia<L>;
+    /// `oMi = oMλ · λMi`.
+    fn after(&self, parent: &Pose<L>) -> Pose<L>;
+    /// `oS_i = oXi S_i`, the world-frame motion subspace, from `oMi`.
+    fn world_subspace(&self, omi: &Pose<L>) -> Mot<L>;
 }
 
-impl Axis {
-    pub(crate) fn new(axis: &Vector3<f64>) -> Self {
-        if *axis == Vector3::x() {
-            Axis::X
-        } else if *axis == Vector3::y() {
-            Axis::Y
-        } else if *axis == Vector3::z() {
-            Axis::Z
-        } else {
-            Axis::General(*axis)
-        }
-    }
-
-    #[inline]
-    pub(crate) fn vector(&self) -> Vector3<f64> {
-        match self {
-            Axis::X => Vector3::x(),
-            Axis::Y => Vector3::y(),
-            Axis::Z => Vector3::z(),
-            Axis::General(a) => *a,
-        }
-    }
-
-    /// `u × (axis · r)`.
+impl<A: CoordinateAxis, L: Lane> OneDof<L> for AxisFrame<A, L> {
     #[inline(always)]
-    pub(crate) fn cross_with(&self, u: &Vector3<f64>, r: f64) -> Vector3<f64> {
-        match self {
-            Axis::X => Vector3::new(0.0, u.z * r, -u.y * r),
-            Axis::Y => Vector3::new(-u.z * r, 0.0, u.x * r),
-            Axis::Z => Vector3::new(u.y * r, -u.x * r, 0.0),
-            Axis::General(a) => u.cross(a) * r,
-        }
+    fn project(&self, f: &Frc<L>) -> L {
+        f.angular.at(A::INDEX)
     }
 
-    /// `u += axis · r`.
     #[inline(always)]
-    pub(crate) fn add_to(&self, u: &mut Vector3<f64>, r: f64) {
-        match self {
-            Axis::X => u.x += r,
-            Axis::Y => u.y += r,
-            Axis::Z => u.z += r,
-            Axis::General(a) => *u += a * r,
-        }
+    fn add_rate(&self, m: &Mot<L>, x: L) -> Mot<L> {
+        m.plus_axis::<A>(x)
     }
 
-    /// `axis · u`.
     #[inline(always)]
-    pub(crate) fn component(&self, u: &Vector3<f64>) -> f64 {
-        match self {
-            Axis::X => u.x,
-            Axis::Y => u.y,
-            Axis::Z => u.z,
-            Axis::General(a) => a.dot(u),
-        }
+    fn cross_rate(&self, m: &Mot<L>, x: L) -> Mot<L> {
+        m.cross_axis::<A>(x)
     }
 
-    /// `Rot(axis, θ) v` from `(sin θ, cos θ)`.
     #[inline(always)]
-    pub(crate) fn rotate_vector(&self, s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
-        match self {
-            Axis::X => Vector3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z),
-            Axis::Y => Vector3::new(c * v.x + s * v.z, v.y, c * v.z - s * v.x),
-            Axis::Z => Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z),
-            Axis::General(a) => v * c + a.cross(v) * s + a * (a.dot(v) * (1.0 - c)),
-        }
+    fn column<I: Columns<L>>(&self, inertia: &I) -> Frc<L> {
+        inertia.angular_column::<A>()
     }
 
-    /// `r · Rot(axis, θ)` from `(sin θ, cos θ)`.
-    #[inline]
-    pub(crate) fn rotate(&self, r: &Matrix3<f64>, s: f64, c: f64) -> Matrix3<f64> {
-        let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
-        match self {
-            Axis::X => Matrix3::from_columns(&[c0.into(), c1 * c + c2 * s, c2 * c - c1 * s]),
-            Axis::Y => Matrix3::from_columns(&[c0 * c - c2 * s, c1.into(), c0 * s + c2 * c]),
-            Axis::Z => Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, c2.into()]),
-            Axis::General(a) => {
-                let k = skew(a);
-                r * (Matrix3::identity() + k * s + k * k * (1.0 - c))
-            }
-        }
-    }
-}
-
-/// How a joint moves, in the form the algorithms use.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum JointMotion {
-    FreeFlyer,
-    Revolute(Axis),
-    Prismatic(Vector3<f64>),
-}
-
-impl JointMotion {
-    pub(crate) fn new(kind: &JointKind) -> Self {
-        match kind {
-            JointKind::FreeFlyer => JointMotion::FreeFlyer,
-            JointKind::Revolute { axis } => JointMotion::Revolute(Axis::new(axis)),
-            JointKind::Prismatic { axis } => JointMotion::Prismatic(axis.into_inner()),
-        }
-    }
-}
-
-/// The placement `λMi = (Rot(axis, θ), t)` of a revolute joint whose fixed placement has no
-/// rotation, applied through `(sin θ, cos θ)` rather than a rotation matrix.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct AxisPlacement {
-    pub(crate) axis: Axis,
-    pub(crate) sin: f64,
-    pub(crate) cos: f64,
-    pub(crate) translation: Vector3<f64>,
-}
-
-/// A joint's placement in its parent, in the cheapest form the joint allows.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum LocalFrame {
-    Axis(AxisPlacement),
-    General(Placement),
-}
-
-impl Default for LocalFrame {
-    fn default() -> Self {
-        LocalFrame::General(Placement::identity())
-    }
-}
-
-impl LocalFrame {
-    /// `λMi(q)` for a joint with fixed placement `placement`, of which `q` holds the coordinates.
-    #[inline]
-    pub(crate) fn new(
-        motion: &JointMotion,
-        placement: &Placement,
-        rotation_free: bool,
-        kind: &JointKind,
-        q: &[f64],
-    ) -> Self {
-        match motion {
-            JointMotion::Revolute(axis) if rotation_free && !matches!(axis, Axis::General(_)) => {
-                let (sin, cos) = crate::trig::sin_cos(q[0]);
-                LocalFrame::Axis(AxisPlacement {
-                    axis: *axis,
-                    sin,
-                    cos,
-                    translation: placement.translation,
-                })
-            }
-            _ => {
-                let own = crate::kinematics::joint_transform(kind, q);
-                // `rotation_free` already says the rotation is the identity.
-                LocalFrame::General(
-                    if rotation_free && placement.translation == Vector3::zeros() {
-                        own
-                    } else {
-                        placement.compose(&own)
-                    },
-                )
-            }
-        }
-    }
-
-    /// `oMλ · λMi`, the joint's world placement from its parent's.
-    #[inline]
-    pub(crate) fn after(&self, parent: &Placement) -> Placement {
-        match self {
-            LocalFrame::Axis(a) => Placement::new(
-                a.axis.rotate(&parent.rotation, a.sin, a.cos),
-                parent.rotation * a.translation + parent.translation,
-            ),
-            LocalFrame::General(p) => parent.compose(p),
-        }
-    }
-
-    /// As a placement.
-    #[inline]
-    pub(crate) fn placement(&self) -> Placement {
-        match self {
-            LocalFrame::Axis(a) => Placement::new(
-                a.axis.rotate(&Matrix3::identity(), a.sin, a.cos),
-                a.translation,
-            ),
-            LocalFrame::General(p) => *p,
-        }
-    }
-}
-
-/// A coordinate axis known at compile time, so that the per-joint kernels are branch-free.
-pub(crate) trait CoordinateAxis {
-    /// The axis as a run-time value.
-    const AXIS: Axis;
-    /// Its index (x 0, y 1, z 2).
-    const INDEX: usize;
-
-    /// `E M Eᵀ` for `E = Rot(axis, θ)` and `M` given by its columns: every column turns (`E M`),
-    /// then columns `p, q` (the plane normal to the axis) mix (`(E M) Eᵀ`).
+    /// The result's column `A` of `B` and row and column `A` of `C` vanish (`I^a S = 0`).
     #[inline(always)]
-    fn conjugate(s: f64, c: f64, m: &[Vector3<f64>; 3]) -> [Vector3<f64>; 3] {
-        let a = Self::INDEX;
-        let (p, q) = ((a + 1) % 3, (a + 2) % 3);
-        let mut r = [
-            Self::rotate(s, c, &m[0]),
-            Self::rotate(s, c, &m[1]),
-            Self::rotate(s, c, &m[2]),
-        ];
-        let (mp, mq) = (r[p], r[q]);
-        r[p] = mp * c - mq * s;
-        r[q] = mp * s + mq * c;
-        r
+    fn reduce(&self, ia: &ArticulatedInertia<L>, _u: &Frc<L>, dinv: L) -> ArticulatedInertia<L> {
+        ia.project_out_axis::<A>(dinv)
     }
 
-    /// `Rot(axis, θ) v`.
     #[inline(always)]
-    fn rotate(s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
-        Self::AXIS.rotate_vector(s, c, v)
+    fn apply_reduced(&self, reduced: &ArticulatedInertia<L>, m: &Mot<L>) -> Frc<L> {
+        reduced.apply_projected::<A>(m)
     }
 
-    /// `u × (axis · r)`.
     #[inline(always)]
-    fn cross_with(u: &Vector3<f64>, r: f64) -> Vector3<f64> {
-        Self::AXIS.cross_with(u, r)
+    fn reduced_in_parent(&self, reduced: &ArticulatedInertia<L>) -> ArticulatedInertia<L> {
+        reduced.projected_in_parent(self)
     }
 
-    /// `u += axis · r`.
     #[inline(always)]
-    fn add_to(u: &mut Vector3<f64>, r: f64) {
-        Self::AXIS.add_to(u, r)
+    fn after(&self, parent: &Pose<L>) -> Pose<L> {
+        parent.after_axis::<A>(self.sin, self.cos, &self.translation)
     }
 
-    /// `axis · u`.
+    /// `oS = (t × R e_A, R e_A)`.
     #[inline(always)]
-    fn component(u: &Vector3<f64>) -> f64 {
-        Self::AXIS.component(u)
+    fn world_subspace(&self, omi: &Pose<L>) -> Mot<L> {
+        let angular = omi.rotation[A::INDEX];
+        Mot {
+            linear: omi.translation.cross(&angular),
+            angular,
+        }
     }
 }
 
-/// The x axis.
-pub(crate) struct AxisX;
-/// The y axis.
-pub(crate) struct AxisY;
-/// The z axis.
-pub(crate) struct AxisZ;
+/// A one-degree-of-freedom joint with a general placement `λMi(q)` and subspace `S`
+/// (`[0; a]` revolute about `a`, `[a; 0]` prismatic along `a`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct GeneralJoint {
+    pub(crate) placement: Pose<f64>,
+    pub(crate) subspace: Mot<f64>,
+}
 
-impl CoordinateAxis for AxisX {
-    const AXIS: Axis = Axis::X;
-    const INDEX: usize = 0;
+impl FrameOps<f64> for GeneralJoint {
+    #[inline(always)]
+    fn rotate(&self, v: &V3<f64>) -> V3<f64> {
+        self.placement.rotate(v)
+    }
+
+    #[inline(always)]
+    fn rotate_back(&self, v: &V3<f64>) -> V3<f64> {
+        self.placement.rotate_back(v)
+    }
+
+    #[inline(always)]
+    fn conjugate(&self, m: &[V3<f64>; 3]) -> [V3<f64>; 3] {
+        FrameOps::conjugate(&self.placement, m)
+    }
+
+    #[inline(always)]
+    fn conjugate_sym(&self, m: &Sym3<f64>) -> Sym3<f64> {
+        self.placement.conjugate_sym(m)
+    }
+
+    #[inline(always)]
+    fn translation(&self) -> V3<f64> {
+        self.placement.translation
+    }
 }
-impl CoordinateAxis for AxisY {
-    const AXIS: Axis = Axis::Y;
-    const INDEX: usize = 1;
-}
-impl CoordinateAxis for AxisZ {
-    const AXIS: Axis = Axis::Z;
-    const INDEX: usize = 2;
+
+impl OneDof<f64> for GeneralJoint {
+    #[inline(always)]
+    fn project(&self, f: &Frc<f64>) -> f64 {
+        f.dot(&self.subspace)
+    }
+
+    #[inline(always)]
+    fn add_rate(&self, m: &Mot<f64>, x: f64) -> Mot<f64> {
+        *m + self.subspace * x
+    }
+
+    #[inline(always)]
+    fn cross_rate(&self, m: &Mot<f64>, x: f64) -> Mot<f64> {
+        m.cross_motion(&(self.subspace * x))
+    }
+
+    #[inline(always)]
+    fn column<I: Columns<f64>>(&self, inertia: &I) -> Frc<f64> {
+        inertia.apply(&self.subspace)
+    }
+
+    #[inline(always)]
+    fn reduce(
+        &self,
+        ia: &ArticulatedInertia<f64>,
+        u: &Frc<f64>,
+        dinv: f64,
+    ) -> ArticulatedInertia<f64> {
+        ia.downdate(u, dinv)
+    }
+
+    #[inline(always)]
+    fn apply_reduced(&self, reduced: &ArticulatedInertia<f64>, m: &Mot<f64>) -> Frc<f64> {
+        reduced.apply(m)
+    }
+
+    #[inline(always)]
+    fn reduced_in_parent(&self, reduced: &ArticulatedInertia<f64>) -> ArticulatedInertia<f64> {
+        reduced.in_parent(self)
+    }
+
+    #[inline(always)]
+    fn after(&self, parent: &Pose<f64>) -> Pose<f64> {
+        parent.compose(&self.placement)
+    }
+
+    /// `oS = (R s_lin + t × R s_ang, R s_ang)`.
+    #[inline(always)]
+    fn world_subspace(&self, omi: &Pose<f64>) -> Mot<f64> {
+        let angular = omi.rotate(&self.subspace.angular);
+        Mot {
+            linear: omi.rotate(&self.subspace.linear) + omi.translation.cross(&angular),
+            angular,
+        }
+    }
 }

@@ -7,162 +7,158 @@
 //! joint Jacobian is the spatial velocity, at the world origin on world axes, that unit `v_k`
 //! gives the bodies it moves.
 
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
-
 use crate::data::Data;
-use crate::error::{ModelError, check_vector};
+use crate::error::ModelError;
 use crate::frames::Kinematics;
-use crate::joint::{Axis, AxisX, AxisY, AxisZ, JointMotion, LocalFrame};
-use crate::lanes::Placement2;
-use crate::model::{JointKind, Model};
-use crate::pairs::{Item, PairParent, fill_pair_sin_cos};
-use crate::spatial::{Motion, Placement, skew};
+use crate::input::check_configuration;
+use crate::joint::OneDof;
+use crate::lane::Lane;
+use crate::model::Model;
+use crate::plan::{Item, ItemKind, Plan, dispatch_item};
+use crate::spatial::Placement;
+use crate::trig::sin_cos_lanes;
+use crate::vector::{Mot, Packed, Pose, SinCos};
 
-/// Rotation by `angle` about the unit `axis` (Rodrigues' formula).
-#[inline]
-pub(crate) fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
-    let k = skew(axis);
-    Matrix3::identity() + k * s + k * k * (1.0 - c)
-}
-
-/// The rotation of the free-flyer's quaternion `(x, y, z, w)`, normalised.
-#[inline]
-pub(crate) fn quaternion_rotation(q: &[f64]) -> Matrix3<f64> {
-    let quat = UnitQuaternion::from_quaternion(Quaternion::new(q[3], q[0], q[1], q[2]));
-    quat.to_rotation_matrix().into_inner()
-}
-
-/// The joint's own placement `jMi(q)` for its configuration coordinates.
-#[inline]
-pub(crate) fn joint_transform(kind: &JointKind, q: &[f64]) -> Placement {
-    match kind {
-        JointKind::FreeFlyer => Placement::new(
-            quaternion_rotation(&q[3..7]),
-            Vector3::new(q[0], q[1], q[2]),
-        ),
-        JointKind::Revolute { axis } => Placement::new(axis_rotation(axis, q[0]), Vector3::zeros()),
-        JointKind::Prismatic { axis } => {
-            Placement::new(Matrix3::identity(), axis.into_inner() * q[0])
+/// Fills the local placements `λMi(q)` of the plan's items: `(sin, cos)` of every
+/// coordinate-axis joint angle (twelve at a time: the angles do not depend on the tree walk, so
+/// computing them first and together lets their polynomial chains overlap instead of each
+/// waiting on its parent's placement), and the placement of every other joint (with `roots`,
+/// also of the roots, whose placement in the world does not enter the local-frame algorithms).
+/// `q` must have been checked.
+pub(crate) fn local_frame_pass(model: &Model, data: &mut Data, q: &[f64], roots: bool) {
+    let Data {
+        plan,
+        sin_cos,
+        local,
+        ..
+    } = data;
+    let done = fill_sin_cos::<6, 12>(plan, &plan.axis_items, q, sin_cos);
+    let done = done + fill_sin_cos::<2, 4>(plan, &plan.axis_items[done..], q, sin_cos);
+    fill_sin_cos::<1, 2>(plan, &plan.axis_items[done..], q, sin_cos);
+    for (item, local) in plan.items.iter().zip(local.iter_mut()) {
+        if matches!(item.kind, ItemKind::Axis(_)) || (!roots && item.parent.is_none()) {
+            continue;
         }
+        let joint = &model.joints[item.joints[0]];
+        let own = joint
+            .kind
+            .transform(&q[joint.idx_q..joint.idx_q + joint.kind.nq()]);
+        *local = Pose::from(&if joint.placement == Placement::identity() {
+            own
+        } else {
+            joint.placement.compose(&own)
+        });
     }
 }
 
-/// Checks a configuration: size, finiteness, and a usable base quaternion.
-pub(crate) fn check_configuration(model: &Model, q: &[f64]) -> Result<(), ModelError> {
-    check_vector("q", q, model.nq)?;
-    for joint in &model.joints {
-        if joint.kind == JointKind::FreeFlyer {
-            let quat = &q[joint.idx_q + 3..joint.idx_q + 7];
-            let norm = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if norm < 1e-6 {
-                return Err(ModelError::DegenerateQuaternion { norm });
-            }
-        }
-    }
-    Ok(())
-}
-
-/// The placement pass shared by the world-frame algorithms: fills `oMi = oMλ(i) · λMi(q)`, the
-/// local placements `λMi(q)` (a pair's angles), and with `jacobian` the world joint Jacobian
-/// columns `oS_i`. `q` must have been checked.
-pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64], jacobian: bool) {
-    fill_pair_sin_cos(&model.schedule.pairs, q, &mut data.pair_sc);
-    for item in &model.schedule.items {
-        match *item {
-            Item::Single(i) => {
-                let joint = &model.joints[i];
-                let local = LocalFrame::new(
-                    &model.motions[i],
-                    &joint.placement,
-                    model.rotation_free[i],
-                    &joint.kind,
-                    &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
-                );
-                let omi = match joint.parent {
-                    Some(p) => local.after(&data.omi[p]),
-                    None => local.placement(),
-                };
-                data.omi[i] = omi;
-                data.local_frames[i] = local;
-                if jacobian {
-                    jacobian_columns(model, data, i, &omi);
-                }
-            }
-            Item::Pair(k) => {
-                let pair = &model.schedule.pairs[k];
-                let (s, c) = data.pair_sc[k];
-                let parent = match pair.parent {
-                    PairParent::Shared(p) => Placement2::splat(&data.omi[p]),
-                    PairParent::Pair(p) => data.pair_omi[p],
-                };
-                let t = &pair.translation;
-                let (omi, a) = match pair.axis {
-                    Axis::X => (parent.after::<AxisX>(s, c, t), 0),
-                    Axis::Y => (parent.after::<AxisY>(s, c, t), 1),
-                    _ => (parent.after::<AxisZ>(s, c, t), 2),
-                };
-                // By parts: a whole `Placement2` is copied by a call to `memcpy`.
-                let slot = &mut data.pair_omi[k];
-                slot.rotation[0] = omi.rotation[0];
-                slot.rotation[1] = omi.rotation[1];
-                slot.rotation[2] = omi.rotation[2];
-                slot.translation = omi.translation;
-                for lane in 0..2 {
-                    data.omi[pair.joints[lane]] = omi.lane(lane);
-                }
-                if jacobian {
-                    // oS = (t × R e_A, R e_A).
-                    let w = omi.rotation[a];
-                    let v = omi.translation.cross(&w);
-                    for (lane, &k) in pair.idx_v.iter().enumerate() {
-                        let col = &mut data.j.as_mut_slice()[6 * k..6 * k + 6];
-                        for r in 0..3 {
-                            col[r] = v.at(r).lane(lane);
-                            col[3 + r] = w.at(r).lane(lane);
-                        }
-                    }
-                }
-            }
-        }
-    }
-}
-
-/// Writes the world Jacobian columns `oS_i = oXi S_i` of joint `i` from its placement `oMi`.
+/// `(sin, cos)` of the joint angles of whole chunks of `P` axis items (`L = 2 P` angles); returns
+/// how many items it filled.
 #[inline(always)]
-fn jacobian_columns(model: &Model, data: &mut Data, i: usize, omi: &Placement) {
-    let k = model.joints[i].idx_v;
-    match &model.motions[i] {
-        JointMotion::FreeFlyer => {
-            // oX_i = [[R, [t]× R], [0, R]], column by column.
-            for c in 0..3 {
-                let r = omi.rotation.column(c).into_owned();
-                set_column(data, k + c, &Motion::new(r, Vector3::zeros()));
-                set_column(data, k + 3 + c, &Motion::new(omi.translation.cross(&r), r));
-            }
+fn fill_sin_cos<const P: usize, const L: usize>(
+    plan: &Plan,
+    items: &[usize],
+    q: &[f64],
+    out: &mut [SinCos],
+) -> usize {
+    let chunks = items.chunks_exact(P);
+    let filled = chunks.len() * P;
+    for chunk in chunks {
+        let (s, c) = sin_cos_lanes::<L>(std::array::from_fn(|l| {
+            q[plan.items[chunk[l / 2]].idx_q[l % 2]]
+        }));
+        for (k, &item) in chunk.iter().enumerate() {
+            out[item] = (
+                crate::lane::F2([s[2 * k], s[2 * k + 1]]),
+                crate::lane::F2([c[2 * k], c[2 * k + 1]]),
+            );
         }
-        JointMotion::Revolute(axis) => {
-            let w = match axis {
-                Axis::X => omi.rotation.column(0).into_owned(),
-                Axis::Y => omi.rotation.column(1).into_owned(),
-                Axis::Z => omi.rotation.column(2).into_owned(),
-                Axis::General(a) => omi.rotation * a,
-            };
-            let v = omi.translation.cross(&w);
-            set_column(data, k, &Motion::new(v, w));
+    }
+    filled
+}
+
+/// The placement pass shared by the world-frame algorithms: fills the local placements
+/// `λMi(q)`, the world placements `oMi = oMλ(i) · λMi(q)`, and with `jacobian` the world joint
+/// Jacobian columns `oS_i`. `q` must have been checked.
+pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64], jacobian: bool) {
+    local_frame_pass(model, data, q, true);
+    data.with_plan(|plan, data| {
+        for (k, item) in plan.items.iter().enumerate() {
+            dispatch_item!(
+                item,
+                data.sin_cos[k],
+                data.local[k],
+                |joint| place(data, item, k, &joint, jacobian),
+                free_flyer => place_free_flyer(data, item, k, jacobian)
+            );
         }
-        JointMotion::Prismatic(axis) => {
-            let v = omi.rotation * axis;
-            set_column(data, k, &Motion::new(v, Vector3::zeros()));
+    });
+}
+
+/// `oMi` of a one-degree-of-freedom item, and its Jacobian columns.
+#[inline(always)]
+fn place<L: Lane, J: OneDof<L>>(data: &mut Data, item: &Item, k: usize, joint: &J, jacobian: bool) {
+    let parent = match item.parent {
+        Some(p) => Pose::<L>::load(&data.world[p]),
+        None => Pose::splat(&Placement::identity()),
+    };
+    let omi = joint.after(&parent);
+    store_world(data, item, k, &omi);
+    if jacobian {
+        let s = joint.world_subspace(&omi);
+        for l in 0..L::WIDTH {
+            set_column(data, item.idx_v[l], &s.map(|x| x.lane(l)));
         }
     }
 }
 
-#[inline]
-fn set_column(data: &mut Data, k: usize, m: &Motion) {
+/// `oMi` of a free-flyer, and its Jacobian columns `oX_i = [[R, [t]× R], [0, R]]`.
+fn place_free_flyer(data: &mut Data, item: &Item, k: usize, jacobian: bool) {
+    let local = data.local[k];
+    let omi = match item.parent {
+        Some(p) => Pose::<f64>::load(&data.world[p]).compose(&local),
+        None => local,
+    };
+    store_world(data, item, k, &omi);
+    if jacobian {
+        for c in 0..3 {
+            let r = omi.rotation[c];
+            let zero = Default::default();
+            let col = item.idx_v[0];
+            set_column(
+                data,
+                col + c,
+                &Mot {
+                    linear: r,
+                    angular: zero,
+                },
+            );
+            let linear = omi.translation.cross(&r);
+            set_column(data, col + 3 + c, &Mot { linear, angular: r });
+        }
+    }
+}
+
+/// Stores an item's world placement, in the plan's buffer and per joint.
+#[inline(always)]
+fn store_world<L: Lane>(data: &mut Data, item: &Item, k: usize, omi: &Pose<L>) {
+    // By parts: a whole two-lane placement is copied by a call to `memcpy`.
+    let stored = omi.store();
+    let slot = &mut data.world[k];
+    slot.rotation[0] = stored.rotation[0];
+    slot.rotation[1] = stored.rotation[1];
+    slot.rotation[2] = stored.rotation[2];
+    slot.translation = stored.translation;
+    for l in 0..L::WIDTH {
+        data.omi[item.joints[l]] = omi.lane(l);
+    }
+}
+
+/// Writes column `k` of the world joint Jacobian.
+#[inline(always)]
+fn set_column(data: &mut Data, k: usize, m: &Mot<f64>) {
     let col = &mut data.j.as_mut_slice()[6 * k..6 * k + 6];
-    col[..3].copy_from_slice(m.linear.as_slice());
-    col[3..].copy_from_slice(m.angular.as_slice());
+    col[..3].copy_from_slice(&m.linear.0);
+    col[3..].copy_from_slice(&m.angular.0);
 }
 
 /// Forward kinematics: the world placement of every joint and the world joint Jacobian.

@@ -2,21 +2,22 @@
 
 pub mod aba;
 pub mod all_terms;
+mod axis;
 pub mod centroidal;
 pub mod com;
 pub mod configuration;
 pub mod crba;
 mod data;
 mod error;
+mod frame;
 pub mod frames;
 mod inertia;
+mod input;
 mod joint;
 pub mod kinematics;
-mod lane_inertia;
-mod lanes;
-mod local;
+mod lane;
 mod model;
-mod pairs;
+mod plan;
 pub mod rnea;
 pub mod solo12;
 pub mod spatial;
@@ -24,6 +25,7 @@ pub mod srdf;
 mod symmetric;
 mod trig;
 pub mod urdf;
+mod vector;
 
 pub use aba::aba;
 pub use all_terms::compute_all_terms;

@@ -4,10 +4,7 @@
 use nalgebra::{DVector, Unit, Vector3};
 
 use crate::error::ModelError;
-use crate::inertia::{CentroidalInertia, OriginInertia};
-use crate::joint::JointMotion;
-use crate::pairs::Schedule;
-use crate::spatial::{Inertia, Placement};
+use crate::spatial::{Inertia, Placement, axis_rotation, quaternion_rotation};
 
 /// How the tree is attached to the world.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -50,6 +47,23 @@ impl JointKind {
         match self {
             JointKind::FreeFlyer => 6,
             _ => 1,
+        }
+    }
+
+    /// The joint's own placement `jMi(q)` for its configuration coordinates.
+    #[inline]
+    pub(crate) fn transform(&self, q: &[f64]) -> Placement {
+        match self {
+            JointKind::FreeFlyer => Placement::new(
+                quaternion_rotation(&q[3..7]),
+                Vector3::new(q[0], q[1], q[2]),
+            ),
+            JointKind::Revolute { axis } => {
+                Placement::new(axis_rotation(axis, q[0]), Vector3::zeros())
+            }
+            JointKind::Prismatic { axis } => {
+                Placement::new(nalgebra::Matrix3::identity(), axis.into_inner() * q[0])
+            }
         }
     }
 }
@@ -106,15 +120,6 @@ pub struct Model {
     pub(crate) total_mass: f64,
     /// Per joint, the velocity columns of its supporting joints (itself included), root first.
     pub(crate) support_columns: Vec<Vec<usize>>,
-    /// Per joint, its motion in the algorithms' specialised form.
-    pub(crate) motions: Vec<JointMotion>,
-    /// Per joint, whether its placement in the parent has an identity rotation.
-    pub(crate) rotation_free: Vec<bool>,
-    /// Per joint, its body inertia about the joint frame's origin, and about its centre of mass.
-    pub(crate) origin_inertias: Vec<OriginInertia>,
-    pub(crate) centroidal_inertias: Vec<CentroidalInertia>,
-    /// The joints evaluated in pairs, and the order of the passes' work items.
-    pub(crate) schedule: Schedule,
 }
 
 impl Model {
@@ -217,7 +222,8 @@ impl Model {
         self.joints
             .iter()
             .position(|j| j.name == name)
-            .ok_or_else(|| ModelError::UnknownJoint {
+            .ok_or_else(|| ModelError::UnknownName {
+                kind: "joint".to_owned(),
                 name: name.to_owned(),
             })
     }
@@ -228,7 +234,8 @@ impl Model {
             .iter()
             .position(|f| f.name == name)
             .map(FrameId)
-            .ok_or_else(|| ModelError::UnknownFrame {
+            .ok_or_else(|| ModelError::UnknownName {
+                kind: "frame".to_owned(),
                 name: name.to_owned(),
             })
     }
@@ -237,7 +244,8 @@ impl Model {
     pub fn frame(&self, id: FrameId) -> Result<&Frame, ModelError> {
         self.frames
             .get(id.0)
-            .ok_or_else(|| ModelError::UnknownFrame {
+            .ok_or_else(|| ModelError::UnknownName {
+                kind: "frame".to_owned(),
                 name: format!("#{}", id.0),
             })
     }
@@ -287,33 +295,6 @@ impl Model {
                     .collect()
             })
             .collect();
-        self.motions = self
-            .joints
-            .iter()
-            .map(|j| JointMotion::new(&j.kind))
-            .collect();
-        self.rotation_free = self
-            .joints
-            .iter()
-            .map(|j| j.placement.rotation == nalgebra::Matrix3::identity())
-            .collect();
-        self.origin_inertias = self
-            .joints
-            .iter()
-            .map(|j| OriginInertia::from(&j.inertia))
-            .collect();
-        self.centroidal_inertias = self
-            .joints
-            .iter()
-            .map(|j| CentroidalInertia::from(&j.inertia))
-            .collect();
-        self.schedule = Schedule::new(
-            &self.joints,
-            &self.motions,
-            &self.rotation_free,
-            &self.centroidal_inertias,
-            &self.origin_inertias,
-        );
         self.total_mass = self.joints.iter().map(|j| j.inertia.mass).sum();
         if self.base == BaseKind::Floating && (self.total_mass.is_nan() || self.total_mass <= 0.0) {
             return Err(ModelError::NonPositiveTotalMass {

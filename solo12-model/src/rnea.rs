@@ -8,43 +8,30 @@
 //! with `v_c = v − c × ω`, `a_c = a − c × α`. Backward pass: `τ_i = S_iᵀ f_i`, `f_λ += λX*i f_i`.
 //! The free-flyer's `τ` is the base wrench in the base frame. Working in local frames keeps
 //! inertias and motion subspaces constant; congruent joints (the left and right legs) run in pairs
-//! (the `pairs` module). `aba(rnea(a)) = a` and the CRBA's `M` cross-check it (`tests/integration/consistency.rs`).
+//! (the plan of [`crate::Data`]). `aba(rnea(a)) = a` and the CRBA's `M` cross-check it (`tests/integration/consistency.rs`).
 
 use nalgebra::{DVector, Vector3};
 
 use crate::data::Data;
-use crate::error::{ModelError, check_vector};
-use crate::joint::{Axis, AxisX, AxisY, AxisZ, CoordinateAxis, JointMotion, LocalFrame};
-use crate::kinematics::check_configuration;
-use crate::lanes::{F2, Mot2};
-use crate::local::{FrameOps, Subspace, dispatch_joint};
+use crate::error::ModelError;
+use crate::frame::FrameOps;
+use crate::inertia::CentroidalInertia;
+use crate::input::{check_configuration, check_vector};
+use crate::joint::OneDof;
+use crate::kinematics::local_frame_pass;
+use crate::lane::Lane;
 use crate::model::Model;
-use crate::pairs::{Item, Pair, PairParent, fill_pair_sin_cos};
+use crate::plan::{Item, Plan, dispatch_item};
 use crate::spatial::Motion;
+use crate::vector::{Frc, Mot, Packed, Pose, V3, accumulate};
 
 /// The six coordinates `x[k..k + 6]` as a motion (linear first).
 #[inline(always)]
-pub(crate) fn motion_at(x: &[f64], k: usize) -> Motion {
-    Motion::new(
-        Vector3::new(x[k], x[k + 1], x[k + 2]),
-        Vector3::new(x[k + 3], x[k + 4], x[k + 5]),
-    )
-}
-
-/// The forward step of a one-degree-of-freedom joint: `v_i = iXλ v_λ + S q̇`,
-/// `a_i = iXλ a_λ + S q̈ + v_i ×m S q̇`.
-#[inline(always)]
-fn forward<F: FrameOps, S: Subspace>(
-    x: &F,
-    s: &S,
-    vp: &Motion,
-    ap: &Motion,
-    rate: f64,
-    acc: f64,
-) -> (Motion, Motion) {
-    let vi = s.add(&x.motion_to_child(vp), rate);
-    let ai = s.add(&x.motion_to_child(ap), acc) + s.cross(&vi, rate);
-    (vi, ai)
+pub(crate) fn motion_at(x: &[f64], k: usize) -> Mot<f64> {
+    Mot {
+        linear: V3([x[k], x[k + 1], x[k + 2]]),
+        angular: V3([x[k + 3], x[k + 4], x[k + 5]]),
+    }
 }
 
 /// Core of RNEA with a configurable world acceleration (gravity or none) and optional velocity and
@@ -60,152 +47,131 @@ pub(crate) fn rnea_pass(
     world_acceleration: Motion,
 ) {
     if let Some(q) = q {
-        fill_pair_sin_cos(&model.schedule.pairs, q, &mut data.pair_sc);
+        local_frame_pass(model, data, q, true);
     }
-    for item in &model.schedule.items {
-        match *item {
-            Item::Single(i) => forward_single(model, data, i, q, v, a, &world_acceleration),
-            Item::Pair(k) => {
-                let pair = &model.schedule.pairs[k];
-                match pair.axis {
-                    Axis::X => forward_pair::<AxisX>(data, pair, k, v, a),
-                    Axis::Y => forward_pair::<AxisY>(data, pair, k, v, a),
-                    _ => forward_pair::<AxisZ>(data, pair, k, v, a),
-                }
-            }
+    let world = Mot::from(&world_acceleration);
+    data.with_plan(|plan, data| {
+        for k in 0..plan.items.len() {
+            forward_item(plan, data, k, v, a, &world);
         }
-    }
-    for item in model.schedule.items.iter().rev() {
-        match *item {
-            Item::Single(i) => backward_single(model, data, i),
-            Item::Pair(k) => {
-                let pair = &model.schedule.pairs[k];
-                match pair.axis {
-                    Axis::X => backward_pair::<AxisX>(data, pair, k),
-                    Axis::Y => backward_pair::<AxisY>(data, pair, k),
-                    _ => backward_pair::<AxisZ>(data, pair, k),
-                }
-            }
+        for k in (0..plan.items.len()).rev() {
+            backward_item(plan, data, k);
         }
-    }
+    });
 }
 
-/// The forward step of joint `i` alone.
+/// The forward step of item `k`.
 #[inline(always)]
-fn forward_single(
-    model: &Model,
+fn forward_item(
+    plan: &Plan,
     data: &mut Data,
-    i: usize,
-    q: Option<&[f64]>,
-    v: Option<&[f64]>,
-    a: Option<&[f64]>,
-    world_acceleration: &Motion,
-) {
-    let zero = Motion::zero();
-    let joint = &model.joints[i];
-    let motion = &model.motions[i];
-    let limi = match q {
-        Some(q) => LocalFrame::new(
-            motion,
-            &joint.placement,
-            model.rotation_free[i],
-            &joint.kind,
-            &q[joint.idx_q..joint.idx_q + joint.kind.nq()],
-        ),
-        None => data.local_frames[i],
-    };
-    let (vp, ap) = match joint.parent {
-        Some(p) => (data.v_local[p], data.a_local[p]),
-        None => (zero, *world_acceleration),
-    };
-    let k = joint.idx_v;
-    let (vi, ai) = match (motion, &limi) {
-        (JointMotion::FreeFlyer, LocalFrame::General(x)) => {
-            // S = 1 in the joint frame, and v ×m S ν = v × v = 0.
-            let nu = v.map_or(zero, |v| motion_at(v, k));
-            let mut ai = x.motion_to_child(&ap);
-            if let Some(a) = a {
-                ai = ai + motion_at(a, k);
-            }
-            match joint.parent {
-                Some(_) => (x.motion_to_child(&vp) + nu, ai),
-                None => (nu, ai),
-            }
-        }
-        _ => {
-            let rate = v.map_or(0.0, |v| v[k]);
-            let acc = a.map_or(0.0, |a| a[k]);
-            dispatch_joint!(&limi, motion, |x, s| forward(&x, &s, &vp, &ap, rate, acc))
-        }
-    };
-    if joint.parent.is_none() {
-        data.omi[i] = limi.placement();
-    }
-    data.local_frames[i] = limi;
-    data.v_local[i] = vi;
-    data.a_local[i] = ai;
-    data.f_local[i] = model.centroidal_inertias[i].newton_euler(&vi, &ai);
-}
-
-/// The forward step of a pair of joints about the axis `A`, in two lanes.
-#[inline(always)]
-fn forward_pair<A: CoordinateAxis>(
-    data: &mut Data,
-    pair: &Pair,
     k: usize,
     v: Option<&[f64]>,
     a: Option<&[f64]>,
+    world: &Mot<f64>,
 ) {
-    let (s, c) = data.pair_sc[k];
-    let (vp, ap) = match pair.parent {
-        PairParent::Shared(p) => (Mot2::splat(&data.v_local[p]), Mot2::splat(&data.a_local[p])),
-        PairParent::Pair(p) => (data.pair_v[p], data.pair_a[p]),
-    };
-    let [k0, k1] = pair.idx_v;
-    let t = &pair.translation;
-    let rate = v.map_or(F2::default(), |v| F2([v[k0], v[k1]]));
-    let acc = a.map_or(F2::default(), |a| F2([a[k0], a[k1]]));
-    let vi = vp.in_child::<A>(s, c, t).plus_axis::<A>(rate);
-    let ai = ap.in_child::<A>(s, c, t).plus_axis::<A>(acc) + vi.cross_axis::<A>(rate);
-    data.pair_v[k] = vi;
-    data.pair_a[k] = ai;
-    data.pair_f[k] = pair.centroidal.newton_euler(&vi, &ai);
+    let item = &plan.items[k];
+    dispatch_item!(
+        item,
+        data.sin_cos[k],
+        data.local[k],
+        |joint| forward(data, item, k, &joint, v, a, world),
+        free_flyer => forward_free_flyer(data, item, k, v, a, world)
+    );
 }
 
-/// The backward step of joint `i` alone: `τ_i = S_iᵀ f_i`, `f_λ += λX*i f_i`.
+/// The forward step of a one-degree-of-freedom item: `v_i = iXλ v_λ + S q̇`,
+/// `a_i = iXλ a_λ + S q̈ + v_i ×m S q̇`, `f_i = I_i a_i + v_i ×* (I_i v_i)`.
 #[inline(always)]
-fn backward_single(model: &Model, data: &mut Data, i: usize) {
-    let joint = &model.joints[i];
-    let f = data.f_local[i];
-    let k = joint.idx_v;
-    let motion = &model.motions[i];
-    let moved = match (motion, &data.local_frames[i]) {
-        (JointMotion::FreeFlyer, LocalFrame::General(x)) => {
-            data.tau.rows_mut(k, 6).copy_from(&f.to_vector());
-            joint.parent.map(|_| x.force_to_parent(&f))
+fn forward<L: Lane, J: OneDof<L>>(
+    data: &mut Data,
+    item: &Item,
+    k: usize,
+    joint: &J,
+    v: Option<&[f64]>,
+    a: Option<&[f64]>,
+    world: &Mot<f64>,
+) {
+    let (vp, ap) = match item.parent {
+        Some(p) => (Mot::<L>::load(&data.v[p]), Mot::<L>::load(&data.a[p])),
+        None => {
+            let omi = joint.after(&Pose::splat(&crate::spatial::Placement::identity()));
+            data.omi[item.joints[0]] = omi.lane(0);
+            (Mot::default(), world.map(L::splat))
         }
-        (_, frame) => dispatch_joint!(frame, motion, |x, s| {
-            data.tau[k] = s.project(&f);
-            joint.parent.map(|_| x.force_to_parent(&f))
-        }),
     };
-    if let (Some(p), Some(moved)) = (joint.parent, moved) {
-        data.f_local[p] += moved;
-    }
+    let rate = v.map_or(L::default(), |v| L::gather(v, item.idx_v));
+    let acc = a.map_or(L::default(), |a| L::gather(a, item.idx_v));
+    let vi = joint.add_rate(&joint.motion_to_child(&vp), rate);
+    let ai = joint.add_rate(&joint.motion_to_child(&ap), acc) + joint.cross_rate(&vi, rate);
+    let body = CentroidalInertia::<L>::load(&item.centroidal);
+    data.v[k] = vi.store();
+    data.a[k] = ai.store();
+    data.f[k] = body.newton_euler(&vi, &ai).store();
 }
 
-/// The backward step of a pair.
+/// The forward step of a free-flyer: `S = 1` in the joint frame, `v_i = iXλ v_λ + ν`,
+/// `a_i = iXλ a_λ + ν̇ + v_i ×m ν` (the last term vanishes at a root, where `v_i = ν`).
+fn forward_free_flyer(
+    data: &mut Data,
+    item: &Item,
+    k: usize,
+    v: Option<&[f64]>,
+    a: Option<&[f64]>,
+    world: &Mot<f64>,
+) {
+    let x = data.local[k];
+    let col = item.idx_v[0];
+    let nu = v.map_or(Mot::default(), |v| motion_at(v, col));
+    let mut ai = a.map_or(Mot::default(), |a| motion_at(a, col));
+    let vi = match item.parent {
+        Some(p) => {
+            let vi = x.motion_to_child(&Mot::<f64>::load(&data.v[p])) + nu;
+            ai += x.motion_to_child(&Mot::<f64>::load(&data.a[p])) + vi.cross_motion(&nu);
+            vi
+        }
+        None => {
+            data.omi[item.joints[0]] = x.lane(0);
+            ai += x.motion_to_child(world);
+            nu
+        }
+    };
+    let body = CentroidalInertia::<f64>::load(&item.centroidal);
+    data.v[k] = vi.store();
+    data.a[k] = ai.store();
+    data.f[k] = body.newton_euler(&vi, &ai).store();
+}
+
+/// The backward step of item `k`: `τ_i = S_iᵀ f_i`, `f_λ += λX*i f_i`.
 #[inline(always)]
-fn backward_pair<A: CoordinateAxis>(data: &mut Data, pair: &Pair, k: usize) {
-    let f = data.pair_f[k];
-    let a = A::INDEX;
-    data.tau[pair.idx_v[0]] = f.angular.at(a).lane(0);
-    data.tau[pair.idx_v[1]] = f.angular.at(a).lane(1);
-    let (s, c) = data.pair_sc[k];
-    let moved = f.in_parent::<A>(s, c, &pair.translation);
-    match pair.parent {
-        PairParent::Shared(p) => data.f_local[p] += moved.lane_sum(),
-        PairParent::Pair(p) => data.pair_f[p] += moved,
+fn backward_item(plan: &Plan, data: &mut Data, k: usize) {
+    let item = &plan.items[k];
+    dispatch_item!(
+        item,
+        data.sin_cos[k],
+        data.local[k],
+        |joint| backward(data, item, k, &joint),
+        free_flyer => {
+            let f = Frc::<f64>::load(&data.f[k]);
+            let col = item.idx_v[0];
+            data.tau.as_mut_slice()[col..col + 3].copy_from_slice(&f.linear.0);
+            data.tau.as_mut_slice()[col + 3..col + 6].copy_from_slice(&f.angular.0);
+            if let Some(p) = item.parent {
+                let moved = data.local[k].force_to_parent(&f);
+                accumulate(&mut data.f[p], &moved, false);
+            }
+        }
+    );
+}
+
+#[inline(always)]
+fn backward<L: Lane, J: OneDof<L>>(data: &mut Data, item: &Item, k: usize, joint: &J) {
+    let f = Frc::<L>::load(&data.f[k]);
+    joint
+        .project(&f)
+        .scatter(data.tau.as_mut_slice(), item.idx_v);
+    if let Some(p) = item.parent {
+        accumulate(&mut data.f[p], &joint.force_to_parent(&f), item.lone_parent);
     }
 }
 

@@ -5,7 +5,22 @@
 //! `p_a = R p_b + t`. Motions and forces are expressed at the origin of, and on the axes of, the
 //! frame they are given in (Featherstone, *Rigid Body Dynamics Algorithms*, 2008, ch. 2).
 
-use nalgebra::{Matrix3, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Quaternion, Rotation3, UnitQuaternion, Vector3, Vector6};
+
+/// Rotation by `angle` about the unit `axis` (Rodrigues' formula).
+#[inline]
+pub(crate) fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let k = skew(axis);
+    Matrix3::identity() + k * s + k * k * (1.0 - c)
+}
+
+/// The rotation of the free-flyer's quaternion `(x, y, z, w)`, normalised.
+#[inline]
+pub(crate) fn quaternion_rotation(q: &[f64]) -> Matrix3<f64> {
+    let quat = UnitQuaternion::from_quaternion(Quaternion::new(q[3], q[0], q[1], q[2]));
+    quat.to_rotation_matrix().into_inner()
+}
 
 /// The skew-symmetric matrix `[a]×` with `[a]× b = a × b`.
 #[inline]

@@ -45,35 +45,11 @@ fn kernel_cos(x: f64, y: f64) -> f64 {
     w + (((1.0 - w) - hz) + (z * r - x * y))
 }
 
-/// `(sin x, cos x)`.
-#[inline]
-pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    if x.is_nan() || x.abs() > 1_048_576.0 {
-        return x.sin_cos();
-    }
-    // Nearest multiple of π/2 by truncation (SSE2 has no rounding instruction; `round` would be a
-    // library call).
-    let k = (x * TWO_OVER_PI + 0.5_f64.copysign(x)) as i64;
-    let n = k as f64;
-    // Two-step reduction: r = x − n·π/2 as the unevaluated sum hi + lo.
-    let t = x - n * PIO2_HI;
-    let w = n * PIO2_LO;
-    let hi = t - w;
-    let lo = (t - hi) - w;
-    let (s, c) = (kernel_sin(hi, lo), kernel_cos(hi, lo));
-    match k & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
-}
-
 /// `1.5 · 2⁵²`: adding it rounds an `f64` of magnitude below 2⁵¹ to an integer, which then sits
 /// in the low bits of the sum's mantissa.
 const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 
-/// `(sin x, cos x)` of `N` angles at once: lane by lane the algorithm of [`sin_cos`] without a
+/// `(sin x, cos x)` of `N` angles at once: lane by lane, without a
 /// branch (the quadrant is read from the rounded multiple's bits, and applied by swapping and
 /// flipping sign bits), so that the lanes' long polynomial chains run side by side. The passes
 /// call it for all joint angles of the leg pairs before they walk the tree.
@@ -108,7 +84,7 @@ pub(crate) fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N])
 
 #[cfg(test)]
 mod tests {
-    use super::{sin_cos, sin_cos_lanes};
+    use super::sin_cos_lanes;
 
     #[test]
     fn lanes_agree_with_the_standard_library() {
@@ -137,42 +113,9 @@ mod tests {
             f64::INFINITY,
         ] {
             let (s, c) = sin_cos_lanes([0.3, a]);
-            let (s0, c0) = sin_cos(a);
+            let (s0, c0) = a.sin_cos();
             assert!(close(s[1], s0) && close(c[1], c0), "{a}");
         }
         assert_eq!(sin_cos_lanes([-0.0]).0[0].to_bits(), (-0.0f64).to_bits());
-    }
-
-    #[test]
-    fn agrees_with_the_standard_library() {
-        let mut worst: f64 = 0.0;
-        let mut x = -40.0;
-        while x <= 40.0 {
-            let (s, c) = sin_cos(x);
-            let (s0, c0) = x.sin_cos();
-            worst = worst.max((s - s0).abs()).max((c - c0).abs());
-            x += 0.000_731;
-        }
-        assert!(worst <= 4.0 * f64::EPSILON, "worst difference {worst:e}");
-        for x in [
-            0.0,
-            -0.0,
-            1e-300,
-            std::f64::consts::FRAC_PI_4,
-            1e7,
-            f64::NAN,
-            f64::INFINITY,
-        ] {
-            let (s, c) = sin_cos(x);
-            let (s0, c0) = x.sin_cos();
-            assert!(
-                s == s0 || (s - s0).abs() <= 4.0 * f64::EPSILON || (s.is_nan() && s0.is_nan()),
-                "{x}"
-            );
-            assert!(
-                c == c0 || (c - c0).abs() <= 4.0 * f64::EPSILON || (c.is_nan() && c0.is_nan()),
-                "{x}"
-            );
-        }
     }
 }

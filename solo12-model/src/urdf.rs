@@ -291,11 +291,6 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, ModelError> {
         velocity_limit: DVector::from_vec(limits.velocity),
         total_mass: 0.0,
         support_columns: Vec::new(),
-        motions: Vec::new(),
-        rotation_free: Vec::new(),
-        origin_inertias: Vec::new(),
-        centroidal_inertias: Vec::new(),
-        schedule: Default::default(),
     };
     model.finish()
 }

@@ -74,7 +74,7 @@ fn bad_inputs_are_typed_errors() {
     q[8] = f64::NAN;
     assert!(matches!(
         center_of_mass(&solo.model, &mut data, &q),
-        Err(solo12_model::ModelError::NonFiniteInput { index: 8, .. })
+        Err(solo12_model::ModelError::NonFinite { index: 8, .. })
     ));
     q[8] = 0.8;
     q[3..7].copy_from_slice(&[0.0; 4]);
