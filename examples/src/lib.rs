@@ -12,5 +12,6 @@ pub mod report;
 pub mod sim;
 pub mod summary;
 pub mod track;
+pub mod viewer;
 
 pub use error::ExperimentError;

@@ -20,6 +20,8 @@ use crate::summary::{
     Family, FamilySummary, PredictionError, Summary, TaskSummary, TaskTiming, Timing, TimingRow,
 };
 use crate::track::{TrackedRun, track_plan};
+use crate::viewer::experiment::{TestMotion, motion_view};
+use crate::viewer::{self, RobotView};
 
 /// Simulator used for tracking.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -227,6 +229,7 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
         .collect();
     let table = timing_table(&tasks);
     let plots = write_figures(out, &results)?;
+    write_viewer(out, &results, &tasks)?;
     let summary = Summary {
         seed: options.seed,
         quick: options.quick,
@@ -461,6 +464,29 @@ fn write_figures(
         ));
     }
     Ok(plots)
+}
+
+/// Writes `viewer.html`: every test motion's plans and runs in 3D.
+fn write_viewer(
+    out: &Path,
+    results: &[TestResult],
+    tasks: &[TaskSummary],
+) -> Result<(), ExperimentError> {
+    let motions: Vec<_> = results
+        .iter()
+        .zip(tasks)
+        .map(|(r, task)| {
+            motion_view(&TestMotion {
+                motion: &r.motion,
+                optimized: &r.optimized,
+                learned: &r.learned,
+                original_run: &r.original_run,
+                network_run: &r.network_run,
+                task,
+            })
+        })
+        .collect();
+    viewer::write(out, &RobotView::solo12()?, &motions).map(|_| ())
 }
 
 fn bar(show: bool, len: usize, message: &str) -> ProgressBar {

@@ -21,6 +21,28 @@ pub struct TrackedRun {
     pub summary: TrackingSummary,
     /// `(time s, CoM error m, orientation error rad)` every [`SERIES_PERIOD`].
     pub series: Vec<(f64, f64, f64)>,
+    /// The simulated robot at the times of `series`.
+    pub trace: RunTrace,
+}
+
+/// The simulated robot every [`SERIES_PERIOD`]: what the viewer draws.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RunTrace {
+    /// Configurations, `nq` per sample, end to end.
+    pub q: Vec<f64>,
+    /// Per sample and foot (the simulator's foot order), the mean force of the ground on the
+    /// foot over the step before the sample (N, world axes), end to end.
+    pub foot_forces: Vec<f64>,
+}
+
+impl RunTrace {
+    /// Appends the simulator's current configuration and foot forces.
+    fn record(&mut self, sim: &dyn Simulator) {
+        self.q.extend_from_slice(sim.q());
+        for contact in sim.contacts() {
+            self.foot_forces.extend(contact.force.iter());
+        }
+    }
 }
 
 /// Tracks the plan `(centroidal, whole_body, contacts)` from its first whole-body sample, for
@@ -60,6 +82,7 @@ pub fn track_plan(
     let mut metrics = TrackingMetrics::new();
     let mut reference = sampler.empty_reference();
     let mut series = Vec::with_capacity(ticks / decimation + 1);
+    let mut trace = RunTrace::default();
     let mut fell = false;
     let mut degraded = 0;
     for tick in 0..ticks {
@@ -82,6 +105,7 @@ pub fn track_plan(
                 command.com_error.norm(),
                 command.orientation_error.norm(),
             ));
+            trace.record(sim);
         }
         sim.set_joint_torques(&command.torques).map_err(sim_err)?;
         if sim.step() != StepStatus::Ok {
@@ -100,5 +124,6 @@ pub fn track_plan(
             degraded_ticks: degraded,
         },
         series,
+        trace,
     })
 }

@@ -39,6 +39,9 @@ fn same_seed_same_summary() {
         "fig3_jump.png",
         "fig4_prediction.png",
         "fig5_joints.svg",
+        "viewer.html",
+        "viewer/data.js",
+        "viewer/three.min.js",
     ] {
         assert!(root.join("a").join(file).is_file(), "{file} missing");
     }
