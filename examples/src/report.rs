@@ -26,6 +26,11 @@ pub fn render(summary: &Summary, plots: &[(String, String)]) -> String {
         if summary.quick { "quick" } else { "full" },
         summary.backend
     );
+    let _ = writeln!(
+        md,
+        "Every test motion in 3D — both plans and the simulated robot tracking each: open \
+         `viewer.html` (beside this report) in a browser.\n"
+    );
     timing_table(&mut md, summary);
     family_table(&mut md, summary);
     task_table(&mut md, summary);

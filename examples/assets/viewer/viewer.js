@@ -26,6 +26,8 @@
     basePosition: null,
     followed: null,
     firstFrameMs: null,
+    /** Milestones of the first load (ms since navigation start). */
+    timings: { script: performance.now() },
     framesDrawn: 0,
   };
   window.viewerState = state;
@@ -61,14 +63,19 @@
     return out;
   }
 
+  // Every surface is Lambert-shaded and every line vertex-coloured: two shader programs, which
+  // a software renderer compiles before the first frame.
+
   // ---- scene -------------------------------------------------------------------------------
 
   const container = document.getElementById('scene');
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(window.devicePixelRatio || 1);
+  const renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
   renderer.setSize(container.clientWidth, container.clientHeight);
-  renderer.shadowMap.enabled = true;
-  renderer.shadowMap.type = THREE.PCFSoftShadowMap;
+  // The first frame is drawn without shadows, whose shaders take a software renderer (headless
+  // Chromium) about half a second to compile; the next frame has them (enableShadows).
+  renderer.shadowMap.enabled = false;
+  renderer.shadowMap.type = THREE.PCFShadowMap;
   container.appendChild(renderer.domElement);
 
   const scene = new THREE.Scene();
@@ -83,18 +90,45 @@
   scene.add(new THREE.HemisphereLight('#ffffff', '#8d8d8d', 0.75));
   const sun = new THREE.DirectionalLight('#ffffff', 0.8);
   sun.castShadow = true;
-  sun.shadow.mapSize.set(2048, 2048);
+  sun.shadow.mapSize.set(1024, 1024);
   Object.assign(sun.shadow.camera, { left: -1.5, right: 1.5, top: 1.5, bottom: -1.5, near: 0.1, far: 12 });
   scene.add(sun, sun.target);
 
   const ground = new THREE.Mesh(new THREE.PlaneGeometry(400, 400),
-    new THREE.MeshStandardMaterial({ color: '#f4f6f8', roughness: 1 }));
+    new THREE.MeshLambertMaterial({ color: '#f4f6f8' }));
   ground.receiveShadow = true;
   scene.add(ground);
-  const grid = new THREE.GridHelper(100, 400, '#9aa5b1', '#c5ccd4');
-  grid.rotation.x = Math.PI / 2;
-  grid.position.z = 0.0005;
+  const grid = makeGrid(8, 0.25, 4);
   scene.add(grid);
+
+  /**
+   * Lines on the ground every `step` (m) within ±`half`, every `major`-th one darker, cut in
+   * pieces of one `step` (a software rasterizer drops a long line that passes behind the camera).
+   */
+  function makeGrid(half, step, major) {
+    const n = Math.round(half / step);
+    const points = [];
+    const colors = [];
+    const minorColor = new THREE.Color('#c3cad3');
+    const majorColor = new THREE.Color('#8f9aa6');
+    for (let i = -n; i <= n; i++) {
+      const c = i % major === 0 ? majorColor : minorColor;
+      const x = i * step;
+      for (let k = -n; k < n; k++) {
+        const a = k * step;
+        const b = a + step;
+        points.push(x, a, 0, x, b, 0, a, x, 0, b, x, 0);
+        for (let v = 0; v < 4; v++) colors.push(c.r, c.g, c.b);
+      }
+    }
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.Float32BufferAttribute(points, 3));
+    geometry.setAttribute('color', new THREE.Float32BufferAttribute(colors, 3));
+    const lines = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ vertexColors: true }));
+    lines.position.z = 0.0005;
+    lines.userData.major = major * step;
+    return lines;
+  }
 
   let dirty = true;
   controls.addEventListener('change', () => { dirty = true; });
@@ -129,13 +163,13 @@
 
   function material(visual, track) {
     if (track.kind === 'plan') {
-      return new THREE.MeshStandardMaterial({
-        color: track.color, transparent: true, opacity: 0.3, depthWrite: false, roughness: 0.8,
+      return new THREE.MeshLambertMaterial({
+        color: track.color, transparent: true, opacity: 0.3, depthWrite: false,
       });
     }
     const color = new THREE.Color().setRGB(visual.color[0], visual.color[1], visual.color[2])
       .lerp(new THREE.Color(track.color || '#888888'), 0.3);
-    return new THREE.MeshStandardMaterial({ color, roughness: 0.55, metalness: 0.1 });
+    return new THREE.MeshLambertMaterial({ color });
   }
 
   /** The joint tree: per joint a fixed placement and a moving child, per link its frame. */
@@ -198,7 +232,7 @@
   const headGeometry = new THREE.ConeGeometry(1, 1, 16).translate(0, 0.5, 0);
 
   function makeArrow(color, radius, opacity) {
-    const mat = new THREE.MeshStandardMaterial({ color, transparent: opacity < 1, opacity, roughness: 0.6 });
+    const mat = new THREE.MeshLambertMaterial({ color, transparent: opacity < 1, opacity });
     const arrow = new THREE.Group();
     const shaft = new THREE.Mesh(shaftGeometry, mat);
     const head = new THREE.Mesh(headGeometry, mat);
@@ -249,9 +283,13 @@
     for (let i = 0; i < track.frames; i++) {
       for (let c = 0; c < 3; c++) points[3 * i + c] = values[(track.com + c) * motion.frames + i];
     }
+    const color = new THREE.Color(track.color);
+    const colors = new Float32Array(3 * track.frames);
+    for (let i = 0; i < track.frames; i++) color.toArray(colors, 3 * i);
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute('position', new THREE.BufferAttribute(points, 3));
-    return new THREE.Line(geometry, new THREE.LineBasicMaterial({ color: track.color }));
+    geometry.setAttribute('color', new THREE.BufferAttribute(colors, 3));
+    return new THREE.Line(geometry, new THREE.LineBasicMaterial({ vertexColors: true }));
   }
 
   function contactMarkers(motion) {
@@ -259,8 +297,9 @@
     const discs = [];
     motion.contacts.forEach((phases, e) => {
       phases.forEach((p) => {
-        const mat = new THREE.MeshBasicMaterial({
-          color: FOOT_COLORS[e % FOOT_COLORS.length], transparent: true, opacity: 0.35, depthWrite: false,
+        const color = FOOT_COLORS[e % FOOT_COLORS.length];
+        const mat = new THREE.MeshLambertMaterial({
+          color, emissive: color, emissiveIntensity: 0.5, transparent: true, opacity: 0.35, depthWrite: false,
         });
         const disc = new THREE.Mesh(new THREE.CircleGeometry(0.018, 24), mat);
         disc.position.set(p.position[0], p.position[1], p.position[2] + 0.001);
@@ -279,7 +318,7 @@
     scene.add(line);
     const simulated = track.kind === 'simulated';
     const comMarker = new THREE.Mesh(new THREE.SphereGeometry(0.012, 16, 12),
-      new THREE.MeshBasicMaterial({ color: track.color }));
+      new THREE.MeshLambertMaterial({ color: track.color, emissive: track.color, emissiveIntensity: 0.5 }));
     scene.add(comMarker);
     const feet = track.foot_forces === null ? [] : motion.effectors.map(() =>
       makeArrow(track.color, simulated ? 0.006 : 0.003, simulated ? 1 : 0.6));
@@ -398,6 +437,8 @@
     camera.position.add(delta);
     controls.update();
     sun.target.position.copy(target);
+    const cell = grid.userData.major;
+    grid.position.set(Math.round(target.x / cell) * cell, Math.round(target.y / cell) * cell, grid.position.z);
     sun.position.copy(target).add(new THREE.Vector3(1.5, -1.0, 4.0));
   }
 
@@ -546,10 +587,27 @@
       renderer.render(scene, camera);
       dirty = false;
       state.framesDrawn += 1;
-      if (state.firstFrameMs === null) state.firstFrameMs = performance.now();
+      if (state.firstFrameMs === null) {
+        // Reading a pixel waits until the frame is drawn, not only issued.
+        const gl = renderer.getContext();
+        gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+        state.firstFrameMs = performance.now();
+        state.timings.firstFrame = state.firstFrameMs;
+        enableShadows();
+      } else if (state.timings.shadows === undefined) {
+        state.timings.shadows = performance.now();
+      }
       state.ready = true;
     }
     requestAnimationFrame(frame);
+  }
+
+  function enableShadows() {
+    renderer.shadowMap.enabled = true;
+    scene.traverse((o) => {
+      if (o.material) o.material.needsUpdate = true;
+    });
+    dirty = true;
   }
 
   function report(error) {
@@ -586,8 +644,10 @@
   async function main() {
     buildMenu();
     await loadMeshes();
+    state.timings.meshes = performance.now();
     if (DATA.motions.length === 0) throw new Error('the data hold no motion');
     await selectMotion(DATA.motions[0].name);
+    state.timings.motion = performance.now();
     requestAnimationFrame(frame);
   }
 
