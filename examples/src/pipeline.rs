@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use centroidal_dynamics::CentroidalTrajectory;
-use centroidal_net::{CentroidalNet, LearnedPlanner};
+use centroidal_net::{CentroidalNet, Dataset, LearnedPlanner};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use wbc::{WbcSettings, WholeBodyController};
@@ -18,6 +18,7 @@ use crate::original::{self, OptimizedMotion};
 use crate::report;
 use crate::summary::{
     Family, FamilySummary, PredictionError, Summary, TaskSummary, TaskTiming, Timing, TimingRow,
+    TrainingSummary,
 };
 use crate::track::{TrackedRun, track_plan};
 use crate::viewer::experiment::{TestMotion, motion_view};
@@ -97,35 +98,74 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
     } else {
         MotionCounts::paper()
     });
-    let epochs = options.epochs.or(options.quick.then_some(16));
     let generators = Generators::solo12(Default::default(), Default::default())?;
+    let networks = train_networks(options, &generators, &counts)?;
+    let tests = generators.test(&counts, options.seed)?;
+    let timing_runs = options
+        .timing_runs
+        .unwrap_or(if options.quick { 1 } else { TIMING_RUNS })
+        .max(1);
+    let planned = plan_tests(options, tests, &networks.nets, timing_runs)?;
+    let results = track_tests(options, planned)?;
 
-    // Datasets and training, one network per family.
+    let tasks: Vec<TaskSummary> = results.iter().map(task_summary).collect();
+    let families = Family::ALL
+        .iter()
+        .map(|&f| family_summary(f, &tasks))
+        .collect();
+    let table = timing_table(&tasks);
+    let plots = write_figures(out, &results)?;
+    write_viewer(out, &results, &tasks)?;
+    let summary = Summary {
+        seed: options.seed,
+        quick: options.quick,
+        backend: options.backend.name().into(),
+        training: networks.training,
+        families,
+        tasks,
+        timing: Timing {
+            table,
+            runs: timing_runs,
+            datasets_s: networks.datasets_s,
+            training_s: networks.training_s,
+            total_s: started.elapsed().as_secs_f64(),
+        },
+    };
+    write(
+        &out.join("summary.json"),
+        &serde_json::to_string_pretty(&summary).unwrap_or_default(),
+    )?;
+    write(&out.join("report.md"), &report::render(&summary, &plots))?;
+    Ok(summary)
+}
+
+/// One network per family, with its training summary and the stages' wall-clock times.
+struct TrainedNetworks {
+    nets: Vec<(Family, CentroidalNet<f32>)>,
+    training: Vec<TrainingSummary>,
+    datasets_s: f64,
+    training_s: f64,
+}
+
+/// Records each family's dataset from the optimizer's plans of its training motions (saved as
+/// npy), trains one network per family on it and saves the weights.
+fn train_networks(
+    options: &Options,
+    generators: &Generators,
+    counts: &MotionCounts,
+) -> Result<TrainedNetworks, ExperimentError> {
     let datasets_started = Instant::now();
-    let mut training = Vec::new();
     let mut datasets = Vec::new();
     for family in Family::ALL {
-        let motions = generators.training(family, &counts, options.seed)?;
-        let optimized = optimize_all(
-            &motions,
-            options.progress,
-            &format!("optimizing {} training motions", family.name()),
-        )?;
-        let mut dataset = learned::empty_dataset()?;
-        for (motion, plan) in motions.iter().zip(&optimized) {
-            learned::record(&mut dataset, motion, &plan.whole_body, &plan.centroidal)?;
-        }
-        let folder = out.join("datasets").join(family.name());
-        create_dir(&folder)?;
-        dataset
-            .save_npy(&folder)
-            .map_err(|e| ExperimentError::stage("saving", family.name(), e))?;
+        let motions = generators.training(family, counts, options.seed)?;
+        let dataset = record_dataset(options, family, &motions)?;
         datasets.push((family, motions.len(), dataset));
     }
     let datasets_s = datasets_started.elapsed().as_secs_f64();
     // The families train side by side, each on one thread (its products are single-threaded
     // and seeded, so the networks do not depend on the threads).
     let training_started = Instant::now();
+    let epochs = options.epochs.or(options.quick.then_some(16));
     let progress = bar(options.progress, datasets.len(), "training the networks");
     let trained = datasets
         .par_iter()
@@ -145,25 +185,57 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
         .collect::<Result<Vec<_>, ExperimentError>>()?;
     progress.finish_and_clear();
     let mut nets = Vec::new();
+    let mut training = Vec::new();
+    let folder = options.out.join("weights");
+    create_dir(&folder)?;
     for (family, net, summary) in trained {
-        let folder = out.join("weights");
-        create_dir(&folder)?;
         let path = folder.join(format!("{}.safetensors", family.name()));
         net.save(&path)
             .map_err(|e| ExperimentError::stage("saving", family.name(), e))?;
         training.push(summary);
         nets.push((family, net));
     }
-    let training_s = training_started.elapsed().as_secs_f64();
+    Ok(TrainedNetworks {
+        nets,
+        training,
+        datasets_s,
+        training_s: training_started.elapsed().as_secs_f64(),
+    })
+}
 
-    // Test motions: each planned by the optimizer and by the network, one at a time so the
-    // timings are not disturbed by each other; then tracked in parallel.
-    let tests = generators.test(&counts, options.seed)?;
+/// The dataset of one family: its training motions optimized, recorded, saved as npy.
+fn record_dataset(
+    options: &Options,
+    family: Family,
+    motions: &[Motion],
+) -> Result<Dataset, ExperimentError> {
+    let optimized = optimize_all(
+        motions,
+        options.progress,
+        &format!("optimizing {} training motions", family.name()),
+    )?;
+    let mut dataset = learned::empty_dataset()?;
+    for (motion, plan) in motions.iter().zip(&optimized) {
+        learned::record(&mut dataset, motion, &plan.whole_body, &plan.centroidal)?;
+    }
+    let folder = options.out.join("datasets").join(family.name());
+    create_dir(&folder)?;
+    dataset
+        .save_npy(&folder)
+        .map_err(|e| ExperimentError::stage("saving", family.name(), e))?;
+    Ok(dataset)
+}
+
+/// Each test motion planned by the optimizer and by the network, `timing_runs` times each,
+/// alternating, one at a time so that the timings do not disturb each other; the fastest run
+/// of each planner is kept (the plans of every run are the same).
+fn plan_tests(
+    options: &Options,
+    tests: Vec<Motion>,
+    nets: &[(Family, CentroidalNet<f32>)],
+    timing_runs: usize,
+) -> Result<Vec<(Motion, OptimizedMotion, TimedLearnedPlan)>, ExperimentError> {
     let progress = bar(options.progress, tests.len(), "planning test motions");
-    let timing_runs = options
-        .timing_runs
-        .unwrap_or(if options.quick { 1 } else { TIMING_RUNS })
-        .max(1);
     let mut planned = Vec::new();
     let mut planners: Vec<(Family, LearnedPlanner<f32>)> = Vec::new();
     for motion in tests {
@@ -172,7 +244,7 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
         let k = match planners.iter().position(|(f, _)| *f == motion.family) {
             Some(k) => k,
             None => {
-                let planner = learned::planner(net_for(&nets, motion.family)?, &motion)?;
+                let planner = learned::planner(net_for(nets, motion.family)?, &motion)?;
                 planners.push((motion.family, planner));
                 planners.len() - 1
             }
@@ -194,6 +266,14 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
         progress.inc(1);
     }
     progress.finish_and_clear();
+    Ok(planned)
+}
+
+/// Both plans of each test motion tracked in simulation, the motions in parallel.
+fn track_tests(
+    options: &Options,
+    planned: Vec<(Motion, OptimizedMotion, TimedLearnedPlan)>,
+) -> Result<Vec<TestResult>, ExperimentError> {
     let progress = bar(options.progress, planned.len(), "tracking in simulation");
     let results = planned
         .into_par_iter()
@@ -219,38 +299,9 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
                 network_run,
             })
         })
-        .collect::<Result<Vec<_>, ExperimentError>>()?;
+        .collect::<Result<Vec<_>, ExperimentError>>();
     progress.finish_and_clear();
-
-    let tasks: Vec<TaskSummary> = results.iter().map(task_summary).collect();
-    let families = Family::ALL
-        .iter()
-        .map(|&f| family_summary(f, &tasks))
-        .collect();
-    let table = timing_table(&tasks);
-    let plots = write_figures(out, &results)?;
-    write_viewer(out, &results, &tasks)?;
-    let summary = Summary {
-        seed: options.seed,
-        quick: options.quick,
-        backend: options.backend.name().into(),
-        training,
-        families,
-        tasks,
-        timing: Timing {
-            table,
-            runs: timing_runs,
-            datasets_s,
-            training_s,
-            total_s: started.elapsed().as_secs_f64(),
-        },
-    };
-    write(
-        &out.join("summary.json"),
-        &serde_json::to_string_pretty(&summary).unwrap_or_default(),
-    )?;
-    write(&out.join("report.md"), &report::render(&summary, &plots))?;
-    Ok(summary)
+    results
 }
 
 fn optimize_all(
