@@ -1,12 +1,9 @@
 //! Tracking a plan in closed loop: the whole-body controller at the simulator's period (1 ms)
-//! on a simulated Solo12, with the paper's Fig. 3 metrics.
+//! on a simulated Solo12 ([`wbc::PlanTracker`]), with the paper's Fig. 3 metrics.
 
 use centroidal_dynamics::{CentroidalTrajectory, ContactPlan, WholeBodyTrajectory};
-use legged_sim::{Simulator, StepStatus};
-use wbc::{
-    AllocationStatus, ControlStatus, FallDetector, PlanSampler, TrackingMetrics,
-    WholeBodyController,
-};
+use legged_sim::Simulator;
+use wbc::{PlanTracker, WholeBodyController};
 
 use crate::error::ExperimentError;
 use crate::summary::TrackingSummary;
@@ -39,65 +36,29 @@ pub fn track_plan(
     contacts: &ContactPlan,
 ) -> Result<TrackedRun, ExperimentError> {
     let err = |e: wbc::WbcError| ExperimentError::stage("tracking", name, e);
-    let sim_err = |e: legged_sim::SimError| ExperimentError::stage("tracking", name, e);
-    let sampler =
-        PlanSampler::for_controller(wbc, centroidal, whole_body, contacts).map_err(err)?;
-    let (q0, v0) = match (whole_body.q(0), whole_body.v(0)) {
-        (Some(q), Some(v)) => (q, v),
-        _ => {
-            return Err(ExperimentError::InvalidOption {
-                name: "plan",
-                reason: format!("{name}: the whole-body plan is empty"),
-            });
-        }
-    };
-    sim.set_state(q0, v0).map_err(sim_err)?;
-    let t0 = sim.time();
-    let period = sim.period();
-    let ticks = ((sampler.end_time() - sampler.start_time()) / period).round() as usize;
-    let decimation = ((SERIES_PERIOD / period).round() as usize).max(1);
-    let detector = FallDetector::default();
-    let mut metrics = TrackingMetrics::new();
-    let mut reference = sampler.empty_reference();
-    let mut series = Vec::with_capacity(ticks / decimation + 1);
-    let mut fell = false;
-    let mut degraded = 0;
-    for tick in 0..ticks {
-        let t = sampler.start_time() + (sim.time() - t0);
-        sampler.sample(t, &mut reference).map_err(err)?;
-        let command = wbc.tick(sim.q(), sim.v(), &reference).map_err(err)?;
-        metrics.push_command(t, command);
-        if command.status != ControlStatus::Ok
-            || matches!(
-                command.allocation,
-                AllocationStatus::Relaxed | AllocationStatus::Failed(_)
-            )
-            || command.clamp.any()
-        {
-            degraded += 1;
-        }
-        if tick % decimation == 0 {
-            series.push((
-                t,
-                command.com_error.norm(),
-                command.orientation_error.norm(),
-            ));
-        }
-        sim.set_joint_torques(&command.torques).map_err(sim_err)?;
-        if sim.step() != StepStatus::Ok {
-            degraded += 1;
-        }
-        fell |= detector.check(sim.q()).is_some();
-    }
-    let s = metrics.summary();
+    let mut tracker = PlanTracker::new(wbc, centroidal, whole_body, contacts).map_err(err)?;
+    let decimation = ((SERIES_PERIOD / sim.period()).round() as usize).max(1);
+    let mut series = Vec::with_capacity(tracker.ticks(sim.period()) / decimation + 1);
+    let outcome = tracker
+        .run(sim, wbc, |tick| {
+            if tick.index % decimation == 0 {
+                series.push((
+                    tick.time,
+                    tick.command.com_error.norm(),
+                    tick.command.orientation_error.norm(),
+                ));
+            }
+        })
+        .map_err(err)?;
+    let s = outcome.errors;
     Ok(TrackedRun {
         summary: TrackingSummary {
             com_mean_mm: s.mean_com_error * 1e3,
             com_max_mm: s.max_com_error * 1e3,
             orientation_mean_deg: s.mean_orientation_error.to_degrees(),
             orientation_max_deg: s.max_orientation_error.to_degrees(),
-            fell,
-            degraded_ticks: degraded,
+            fell: outcome.fell(),
+            degraded_ticks: outcome.degraded_ticks,
         },
         series,
     })

@@ -34,12 +34,12 @@
 //! ```
 //!
 //! by block projected Gauss-Seidel, warm-started with the previous sub-step's impulses.
-//! Why this and not a spring-damper: the acceptance asks planted feet to creep ≤ 1 mm/s and the
-//! feet of Solo12 are light. A penalty normal force stiff enough for sub-millimetre penetration
+//! Why this and not a spring-damper: planted feet must creep less than 1 mm/s, and the feet of
+//! Solo12 are light. A penalty normal force stiff enough for sub-millimetre penetration
 //! and a regularised Coulomb friction whose slip velocity is below 1 mm/s would need sub-steps of
 //! tens of microseconds (the friction regularisation acts like a damper `μ N / v_ε` on a link of
-//! a few tens of grams); the impulse solver is exact in static friction (creep measured ~1e-8 m/s),
-//! keeps penetration at rounding level (~1e-12 m at rest) and is stable at the 1 ms control period
+//! a few tens of grams); the impulse solver is exact in static friction (creep at rounding level),
+//! keeps penetration at rounding level at rest and is stable at the 1 ms control period
 //! without sub-steps, at the price of assembling `J_c` and factoring `M` each sub-step. Contacts
 //! are inelastic (no restitution); there is no rolling friction, so a sphere foot may roll.
 //!
@@ -76,16 +76,16 @@
 //! **Contact and integrator** ([`MujocoSettings`]): MuJoCo's soft contact, `condim` 3 (normal +
 //! 2-D Coulomb friction) with the exact elliptic cone, μ 0.8, `solref` (0.002 s, 1) — the
 //! stiffest MuJoCo allows at a 1 ms step —, `solimp` (0.99, 0.999, 0.001, 0.5, 2) and
-//! `impratio` 100, which make MuJoCo's regularised contact nearly rigid: resting penetration
-//! 3 µm, planted-foot creep 3 µm/s, settled height within 0.01 mm of [`RustSim`]'s; semi-implicit
+//! `impratio` 100, which make MuJoCo's regularised contact nearly rigid (resting penetration and
+//! planted-foot creep of micrometres, the settled height of [`RustSim`]); semi-implicit
 //! Euler (MuJoCo's `Euler`) at 1 ms, like [`RustSim`]; Newton solver, tolerance 1e-10. With
 //! MuJoCo's defaults (`solref` 0.02 s, `solimp` (0.9, 0.95, …), `impratio` 1) Solo12 sinks 1.6 mm
 //! and its feet creep 6 mm/s under the standing PD.
 //!
-//! **Agreement with [`RustSim`]** (`tests/mujoco_*.rs`): in free flight over 0.5 s the
-//! trajectories differ by 2.9e-4 (configuration) and 2.2e-3 (velocity) at 1 ms, four times less
-//! at 0.25 ms (both first order, on different coordinates of the base); standing and after a drop
-//! the settled base heights differ by < 1e-5 m; per-foot forces at rest by < 1e-7 N (normal).
+//! **Agreement with [`RustSim`]** (`tests/integration/mujoco_*.rs`; the values are in the
+//! README's measurements): free-flight trajectories agree to first order in the step (both
+//! integrators are first order, on different coordinates of the base), and so do the settled
+//! base heights standing and after a drop, and the per-foot forces at rest.
 //!
 //! ```
 //! use legged_sim::{RustSettings, RustSim, Simulator};
@@ -125,3 +125,8 @@ pub use mujoco_rs;
 pub use solo12_model;
 /// The linear-algebra crate of this crate's public types.
 pub use solo12_model::nalgebra;
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

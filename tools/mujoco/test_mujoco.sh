@@ -18,4 +18,4 @@ ROOT="$(cd "$HERE/../.." && pwd)"
 source "$HERE/.cache/env.sh"
 
 cd "$ROOT"
-exec cargo test --workspace --features legged-sim/mujoco,wbc/mujoco,experiments/mujoco -- mujoco "$@"
+exec cargo test --workspace --features legged-sim/mujoco,legged-wbc/mujoco,experiments/mujoco -- mujoco "$@"

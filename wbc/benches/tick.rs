@@ -16,12 +16,12 @@ use centroidal_dynamics::{
 use criterion::{Criterion, criterion_group, criterion_main};
 use diff_ik::{DiffIk, IkSettings};
 use legged_sim::{RustSettings, RustSim, Simulator};
-use nalgebra::{Vector3, Vector6};
-use solo12_model::{Solo12, forward_kinematics, solo12::FOOT_RADIUS};
-use wbc::{
+use legged_wbc::{
     AllocationSettings, ClarabelAllocation, ForceAllocation, PlanSampler, WbcSettings,
     WholeBodyController,
 };
+use nalgebra::{Vector3, Vector6};
+use solo12_model::{Solo12, forward_kinematics, solo12::FOOT_RADIUS};
 
 /// A measured state and its reference.
 struct Sample {

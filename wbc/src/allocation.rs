@@ -34,7 +34,7 @@
 //! [`crate::dense_qp`]. The exact stage first tries its closed form: when no friction row binds
 //! its optimum is the minimum-norm solution `F = Gᵀ (G Gᵀ)⁻¹ W` (a 6 × 6 Cholesky), the usual
 //! case in stance; the QP runs only when that solution leaves a cone (or `G Gᵀ` is singular).
-//! [`crate::ClarabelAllocation`] solves the same problems with Clarabel, for cross-checks and
+//! `ClarabelAllocation` (feature `clarabel`) solves the same problems with Clarabel, for cross-checks and
 //! the side-by-side bench.
 
 use centroidal_dynamics::validate::{check_dimension, check_range};

@@ -19,6 +19,10 @@ pub enum WbcError {
     /// A plan or trajectory rejected its input.
     #[error("centroidal data: {0}")]
     Centroidal(#[from] CentroidalError),
+    /// The simulator rejected its input (feature `sim`).
+    #[cfg(feature = "sim")]
+    #[error("simulator: {0}")]
+    Simulator(#[from] legged_sim::SimError),
     /// An input has the wrong size.
     #[error("{what} has size {actual}, expected {expected}")]
     DimensionMismatch {

@@ -17,15 +17,12 @@
 //! `g(q)`: joint gravity torques (not in the paper, on by default). Eq. (4) is solved with the
 //! slack penalty at its limit (`α → ∞`): exactly (`η = 0`) when the wrench is feasible, else
 //! with the least weighted quadratic slack; see [`allocation`]. The controller uses the dense
-//! QP solver ([`dense_qp`], Goldfarb–Idnani's dual active-set method), not
-//! Clarabel: side by side in `benches/tick.rs` (2026-12-13, one core, idle), an allocation
-//! takes 0.30 µs against Clarabel's 89.7 µs with four feet and a feasible wrench (300×), and
-//! 16.9 µs against 319 µs for an infeasible one (19×). At 12 variables an active-set method
-//! on a dense factorization has nothing to gain from an interior-point method's sparse
-//! linear algebra. Clarabel
-//! ([`ClarabelAllocation`]) stays as the cross-check of the tests. A whole tick (PD, QP and
-//! impedance) takes 1.7 µs on four feet and 2.4 µs with a foot in swing (`wbc_tick/stance4`,
-//! `wbc_tick/swing3`, same run; target 20 µs; the original controller measured 64 µs).
+//! QP solver ([`dense_qp`], Goldfarb–Idnani's dual active-set method): at 12 variables an
+//! active-set method on a dense factorization solves the allocation in a fraction of a
+//! microsecond, where an interior-point method's sparse linear algebra spends tens to hundreds
+//! of microseconds (the README's table and `benches/tick.rs` compare them). Clarabel
+//! (`ClarabelAllocation`, feature `clarabel`) solves the same problems as the cross-check of
+//! the tests.
 //!
 //! # Use
 //! - [`WholeBodyController`]: [`tick`](WholeBodyController::tick)`(q, v, reference)` →
@@ -36,9 +33,20 @@
 //!   planner.
 //! - [`TrackingMetrics`] (the paper's Fig. 3: CoM and base-orientation errors, mean and max)
 //!   and [`FallDetector`].
+//! - `PlanTracker` (feature `sim`, module `tracking_loop`): the closed loop sampler →
+//!   controller → simulator of the experiments, on any `legged_sim::Simulator`. The loop is
+//!   the controller's use of a simulator, so it lives here behind an optional dependency on
+//!   `legged-sim` (which depends on `solo12-model` and `centroidal-dynamics` only: no cycle);
+//!   without the feature the crate needs no simulator.
+//!
+//! # Features
+//! - `clarabel`: `ClarabelAllocation`, eq. (4) on Clarabel (adds Clarabel to the build).
+//! - `sim`: `tracking_loop` (`PlanTracker`, `TickRecord`, `TrackingOutcome`) and
+//!   `WbcError::Simulator` (adds `legged-sim` to the build).
+//! - `mujoco`: `sim`, and the tracking tests on legged-sim's MuJoCo backend.
 //!
 //! ```
-//! use wbc::{WbcSettings, WholeBodyController};
+//! use legged_wbc::{WbcSettings, WholeBodyController};
 //! use solo12_model::Solo12;
 //!
 //! let solo = Solo12::new()?;
@@ -51,10 +59,11 @@
 //! let weight: f64 = command.forces.iter().map(|f| f.z).sum();
 //! assert!((weight - mass * 9.81).abs() < 1e-6);
 //! assert!(command.torques.iter().all(|t| t.abs() <= 2.7));
-//! # Ok::<(), wbc::WbcError>(())
+//! # Ok::<(), legged_wbc::WbcError>(())
 //! ```
 
 pub mod allocation;
+#[cfg(feature = "clarabel")]
 pub mod clarabel_allocation;
 pub mod controller;
 pub mod dense_qp;
@@ -63,9 +72,12 @@ pub mod metrics;
 pub mod sampler;
 mod settings;
 pub mod so3;
+#[cfg(feature = "sim")]
+pub mod tracking_loop;
 
 pub use allocation::{AllocationStatus, ForceAllocation};
 pub use centroidal_dynamics::TorqueClamp;
+#[cfg(feature = "clarabel")]
 pub use clarabel_allocation::ClarabelAllocation;
 pub use controller::{Command, ControlStatus, MAX_FEET, WholeBodyController};
 pub use dense_qp::{DenseQp, QpStatus};
@@ -74,6 +86,13 @@ pub use metrics::{Fall, FallDetector, TrackingMetrics, TrackingSample, TrackingS
 pub use sampler::PlanSampler;
 pub use settings::{AllocationSettings, CentroidalGains, ImpedanceGains, WbcSettings};
 pub use so3::{orientation_error, quaternion_log};
+#[cfg(feature = "sim")]
+pub use tracking_loop::{PlanTracker, TickRecord, TrackingOutcome};
 
 /// The linear-algebra crate of this crate's public types.
 pub use nalgebra;
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -1,6 +1,7 @@
 //! After construction, a control tick allocates nothing, whatever the allocation does (exact,
 //! relaxed, no contact, failed) and on the safe path (non-finite measurement); nor does
-//! sampling the reference or recording the metrics within their reserved capacity. A counting
+//! sampling the reference or recording the metrics within their reserved capacity, nor a whole
+//! run of the tracking loop (`PlanTracker::run`: sampler, controller, simulator). A counting
 //! global allocator sees every allocation of this test binary (one test, so no other thread).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -9,8 +10,9 @@ mod common;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use legged_sim::{RustSettings, RustSim};
+use legged_wbc::{AllocationStatus, ControlStatus, PlanSampler, PlanTracker, TrackingMetrics};
 use solo12_model::Solo12;
-use wbc::{AllocationStatus, ControlStatus, PlanSampler, TrackingMetrics};
 
 struct Counting;
 
@@ -99,4 +101,22 @@ fn tick_sampler_and_metrics_do_not_allocate() {
             .any(|s| s.0 == ControlStatus::NonFiniteReference)
     );
     assert!(metrics.summary().ticks > 0);
+
+    // The tracking loop, built outside the counted region.
+    let mut tracker =
+        PlanTracker::new(&wbc, &plan.centroidal, &plan.whole_body, &plan.contacts).unwrap();
+    let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
+    let mut observed = 0;
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let outcome = tracker.run(&mut sim, &mut wbc, |_| observed += 1).unwrap();
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_eq!(
+        after - before,
+        0,
+        "{} allocations in the tracking loop",
+        after - before
+    );
+    assert_eq!(observed, outcome.ticks);
+    assert!(outcome.ticks >= 2900, "{outcome:?}");
+    assert!(!outcome.fell(), "{outcome:?}");
 }

@@ -6,12 +6,12 @@ pub mod plans;
 
 use centroidal_dynamics::TrackingReference;
 use legged_sim::{Simulator, StepStatus};
-use nalgebra::Vector3;
-use solo12_model::{Solo12, forward_kinematics, solo12::FOOT_RADIUS};
-use wbc::{
+use legged_wbc::{
     Command, ControlStatus, Fall, FallDetector, PlanSampler, TrackingMetrics, TrackingSummary,
     WbcSettings, WholeBodyController,
 };
+use nalgebra::Vector3;
+use solo12_model::{Solo12, forward_kinematics, solo12::FOOT_RADIUS};
 
 /// The standing pose lowered so that the lowest foot ball touches the ground (the SRDF pose
 /// holds the balls ~3 mm above it).
@@ -93,7 +93,7 @@ pub fn run(
         if command.status != ControlStatus::Ok {
             out.not_ok += 1;
         }
-        if command.allocation == wbc::AllocationStatus::Relaxed {
+        if command.allocation == legged_wbc::AllocationStatus::Relaxed {
             out.relaxed += 1;
         }
         if command.clamp.any() {

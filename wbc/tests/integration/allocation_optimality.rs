@@ -13,10 +13,10 @@
 //!   achieved wrench (its forces are ill-conditioned for an interior-point method, see below).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+use legged_wbc::{AllocationSettings, AllocationStatus, ClarabelAllocation, ForceAllocation};
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use wbc::{AllocationSettings, AllocationStatus, ClarabelAllocation, ForceAllocation};
 
 const MU: f64 = 0.6;
 

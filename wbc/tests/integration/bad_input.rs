@@ -7,13 +7,13 @@
 use crate::common;
 
 use centroidal_dynamics::{CentroidalTrajectory, Wrench};
-use nalgebra::{UnitQuaternion, Vector3};
-use proptest::prelude::*;
-use solo12_model::{BaseKind, Solo12, model_from_str, solo12::URDF};
-use wbc::{
+use legged_wbc::{
     AllocationSettings, AllocationStatus, ControlStatus, PlanSampler, WbcError, WbcSettings,
     WholeBodyController,
 };
+use nalgebra::{UnitQuaternion, Vector3};
+use proptest::prelude::*;
+use solo12_model::{BaseKind, Solo12, model_from_str, solo12::URDF};
 
 fn within_limits(wbc: &WholeBodyController) -> bool {
     let c = wbc.command();

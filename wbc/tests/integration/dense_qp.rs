@@ -8,11 +8,11 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
+use legged_wbc::{DenseQp, QpStatus, WbcError};
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use wbc::{DenseQp, QpStatus, WbcError};
 
 /// A QP in dense form: min ½xᵀHx + gᵀx, A_eq x = b_eq, A_in x >= b_in.
 struct Problem {

@@ -7,11 +7,11 @@
 
 use crate::common;
 
+use legged_wbc::{AllocationStatus, ControlStatus, WbcSettings};
 use nalgebra::{DMatrix, Matrix3xX, Quaternion, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use solo12_model::{Data, Solo12, ccrba, forward_kinematics, generalized_gravity, integrate};
-use wbc::{AllocationStatus, ControlStatus, WbcSettings};
 
 fn rotation(q: &[f64]) -> UnitQuaternion<f64> {
     UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5]))

@@ -6,9 +6,9 @@
 use crate::common;
 
 use centroidal_dynamics::{ContactPlan, EffectorContacts};
+use legged_wbc::{PlanSampler, orientation_error};
 use nalgebra::Vector3;
 use solo12_model::{Data, Solo12, forward_kinematics};
-use wbc::{PlanSampler, orientation_error};
 
 fn setup() -> (common::plans::Plan, PlanSampler, Solo12) {
     let solo = Solo12::new().unwrap();

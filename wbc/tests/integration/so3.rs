@@ -4,11 +4,11 @@
 //! is the angle between the orientations.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+use legged_wbc::so3::tilt;
+use legged_wbc::{orientation_error, quaternion_log};
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use wbc::so3::tilt;
-use wbc::{orientation_error, quaternion_log};
 
 fn random_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
     loop {

@@ -1,4 +1,4 @@
-//! Acceptance 1: Solo12 standing at the standing pose for 10 s under the controller, in both
+//! Solo12 standing at the standing pose for 10 s under the controller, in both
 //! simulator backends. Invariants: the CoM stays within 1 mm of the reference; the allocated
 //! forces sum to the weight `m g`; the forces the simulator applies at the feet are the
 //! allocated ones (the controller's torques realise its wrench); after a drop onto the ground
@@ -8,9 +8,9 @@
 use crate::common;
 
 use legged_sim::{BaseWrench, RustSettings, RustSim, Simulator};
+use legged_wbc::{ControlStatus, FallDetector, TrackingMetrics, WbcSettings, WholeBodyController};
 use nalgebra::Vector3;
 use solo12_model::Solo12;
-use wbc::{ControlStatus, FallDetector, TrackingMetrics, WbcSettings, WholeBodyController};
 
 /// What a standing run measured.
 struct Standing {

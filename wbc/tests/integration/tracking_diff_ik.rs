@@ -8,8 +8,8 @@
 use crate::common;
 
 use legged_sim::{RustSettings, RustSim, Simulator};
+use legged_wbc::PlanSampler;
 use solo12_model::Solo12;
-use wbc::PlanSampler;
 
 /// Error bounds `(max CoM error m, max orientation error rad)` of a plan.
 struct Bounds {

@@ -1,12 +1,11 @@
-//! Acceptance 3: tracking plans of the kino-dynamic optimizer (`kinodynamic-opt`: the
+//! Tracking plans of the kino-dynamic optimizer (`kinodynamic-opt`: the
 //! centroidal SOCP in consensus with diff-ik, on the gait generators' motion descriptions) in
 //! both simulator backends — a 10-cycle static walk (14.1 s) and a sequence of 10 jumps
 //! (11 s), each cycle or jump in a random direction (seeded), as in the paper's §IV.
 //! Invariants: no fall, every tick normal, torques within the limits; the paper's Fig. 3
 //! metrics (CoM and base-orientation errors, mean and max) printed.
 //!
-//! Each plan is optimized once per test binary (≈ 4 s for the walk, ≈ 9 s for the jumps on
-//! the project machine, test profile) and shared by the backends' tests.
+//! Each plan is optimized once per test binary and shared by the backends' tests.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use crate::common;
@@ -23,9 +22,9 @@ use kinodynamic_opt::{
     KinodynamicOptimizer, KinodynamicPlan, MotionDescription, SOLO12_MASS, solo12_reach_limits,
 };
 use legged_sim::{RustSettings, RustSim, Simulator};
+use legged_wbc::PlanSampler;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use wbc::PlanSampler;
 
 /// `n` directions drawn uniformly in `[-π, π)`.
 fn directions(seed: u64, n: usize) -> Vec<f64> {

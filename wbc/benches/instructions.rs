@@ -2,26 +2,28 @@
 //! do not depend on the machine's load:
 //!
 //! ```sh
-//! cargo build --release -p wbc --example instructions
+//! cargo bench -p legged-wbc --bench instructions -- tick 3 1000     # runs it once
+//! bin=$(cargo bench -p legged-wbc --bench instructions --no-run --message-format=json \
+//!     | grep -o '"executable":"[^"]*instructions[^"]*"' | cut -d'"' -f4)
 //! for n in 0 1000; do valgrind --tool=callgrind --callgrind-out-file=/dev/null \
-//!     target/release/examples/instructions tick 3 $n; done   # (I(1000) − I(0)) / 1000
+//!     "$bin" tick 3 $n; done   # (I(1000) − I(0)) / 1000
 //! ```
 //!
 //! Arguments: `tick|dense|dense_relaxed|clarabel`, the number of feet in contact (3 or 4), `N`,
 //! and the scale of the offsets between state and reference (1: an infeasible wrench; 0.1: a
-//! feasible one).
+//! feasible one). Arguments starting with `--` (the `--bench` cargo passes) are ignored.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::hint::black_box;
 
-use nalgebra::{UnitQuaternion, Vector3, Vector6};
-use solo12_model::{Solo12, integrate};
-use wbc::{
+use legged_wbc::{
     AllocationSettings, ClarabelAllocation, ForceAllocation, WbcSettings, WholeBodyController,
 };
+use nalgebra::{UnitQuaternion, Vector3, Vector6};
+use solo12_model::{Solo12, integrate};
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
+    let args: Vec<String> = std::env::args().filter(|a| !a.starts_with("--")).collect();
     let what = args.get(1).map_or("tick", String::as_str).to_owned();
     let feet: usize = args.get(2).map_or(4, |s| s.parse().unwrap());
     let n: usize = args.get(3).map_or(1000, |s| s.parse().unwrap());
