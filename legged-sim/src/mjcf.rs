@@ -232,12 +232,12 @@ pub fn mjcf(
     Ok(s)
 }
 
+/// Per joint: its children, and the foot frames it carries.
+type JointTree = (Vec<Vec<usize>>, Vec<Vec<FrameId>>);
+
 /// Per joint, its children and the foot frames it carries; the joints must be in depth-first
 /// order (MuJoCo's dofs are then in `v` order) and no foot fixed to the world.
-fn joint_tree(
-    model: &Model,
-    feet: &[FrameId],
-) -> Result<(Vec<Vec<usize>>, Vec<Vec<FrameId>>), SimError> {
+fn joint_tree(model: &Model, feet: &[FrameId]) -> Result<JointTree, SimError> {
     let joints = model.joints();
     // Foot geoms per joint.
     let mut foot_of_joint: Vec<Vec<FrameId>> = vec![Vec::new(); joints.len()];

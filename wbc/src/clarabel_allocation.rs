@@ -88,13 +88,13 @@ fn solver_settings() -> Result<DefaultSettings<f64>, WbcError> {
         })
 }
 
+/// `A`'s column pointers, row indices and, per entry, its foot (`None` for a slack) and value.
+type Pattern = (Vec<usize>, Vec<usize>, Vec<(Option<usize>, Entry)>);
+
 /// The sparsity pattern of `A` (CSC: column pointers, row indices) and what each entry holds:
 /// per foot its three force columns (the wrench rows, then its four pyramid rows), then the six
 /// slack columns when `with_slack`.
-fn constraint_pattern(
-    feet: usize,
-    with_slack: bool,
-) -> (Vec<usize>, Vec<usize>, Vec<(Option<usize>, Entry)>) {
+fn constraint_pattern(feet: usize, with_slack: bool) -> Pattern {
     let mut colptr = vec![0];
     let mut rowval = Vec::new();
     let mut entries = Vec::new();
