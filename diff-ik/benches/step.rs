@@ -1,6 +1,7 @@
 //! One differential-IK step on Solo12 (target: ≤ 10 µs): [`DiffIk::step`] with explicit
-//! targets (four planted feet, and FL swinging), and the plan stepper's `KinematicsStep::step`
-//! during a static walk. Models and inputs are built outside the timed closure.
+//! targets (four planted feet, and FL swinging), the plan stepper's `KinematicsStep::step`
+//! during a static walk, and the CCRBA pass a step linearizes with (its share of the step).
+//! Models and inputs are built outside the timed closure.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use std::hint::black_box;
@@ -94,5 +95,25 @@ fn bench_step(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_step);
+/// The CCRBA a step linearizes with, alone, alternating the same two states as the steps.
+fn bench_ccrba(c: &mut Criterion) {
+    let ik = DiffIk::solo12(IkSettings::default()).unwrap();
+    let model = ik.model().clone();
+    let mut data = solo12_model::Data::new(&model);
+    let q = ik.default_posture().to_vec();
+    let v0 = vec![0.0; ik.nv()];
+    let mut v1 = v0.clone();
+    v1[6] = 1e-3;
+    let starts = [v0, v1];
+    let mut k = 0;
+    c.bench_function("ccrba_of_a_step", |b| {
+        b.iter(|| {
+            k ^= 1;
+            let ag = solo12_model::ccrba(&model, &mut data, black_box(&q), &starts[k]).unwrap();
+            black_box(ag[(0, 0)])
+        });
+    });
+}
+
+criterion_group!(benches, bench_step, bench_ccrba);
 criterion_main!(benches);

@@ -14,9 +14,10 @@
 //!   the instruction set (`pulp`), which is detected at run time: AVX2 + FMA where the CPU has
 //!   them (Intel and AMD alike), scalar code otherwise.
 //!
-//! Writes to the rows happen element by element at linearization, long before the kernels
-//! read them by vectors; the kernels read and write `H` by whole vectors and the
-//! factorization reads it by elements, so no load waits on a narrower store it overlaps.
+//! The kernels load and store `H` by whole, aligned vectors, and the factorization then reads
+//! it by elements: a narrower load inside a wider store, which store forwarding serves on every
+//! x86-64 core. The Jacobian rows are written by elements at linearization and read by vectors
+//! only after the task velocities are computed, not straight after their stores.
 
 use std::mem::size_of;
 

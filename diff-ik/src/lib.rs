@@ -50,19 +50,32 @@
 //! `q` and `v` are always finite; non-finite or mis-sized input is an [`IkError`] and leaves
 //! them untouched.
 //!
+//! `Damped` is a per-step flag, not a failure: a single bounded feedback term (a touchdown
+//! seen a step late, a CoM reference that jumps) makes a step `Damped`, and a whole-plan
+//! [`TrackedMotion`](centroidal_dynamics::TrackedMotion) is `Damped` if any one of its steps
+//! was. A kino-dynamic consensus can therefore report `Converged` while the kinematics status
+//! of its last pass is `Damped`: convergence measures how far the centroidal and the
+//! whole-body plans disagree over the whole plan, and a few bounded steps leave that within
+//! the consensus tolerances. [`StepReport`] gives the damping, whether a term was clamped,
+//! and the errors of each step.
+//!
 //! # Use
 //! - [`DiffIk`]: the solver and its workspace; [`DiffIk::step`] with explicit [`StepTargets`].
 //! - [`PlanStepper`]: a [`DiffIk`] with a contact plan's foot references ([`FootPlan`]);
 //!   implements [`KinematicsStep`](centroidal_dynamics::KinematicsStep) for the learned planner.
 //! - [`track_plan`] and `impl TrajectoryKinematics for DiffIk`: a whole centroidal plan into a
 //!   whole-body plan, for the optimizer's consensus loop.
+//! - The learned planner's flow: [`IkSettings::learned_planner`] for its kinematics step (a
+//!   low CoM gain and ballistic flight), and [`DiffIk::realized_centroidal`] (or a
+//!   [`RecordingStepper`]) for the reference a whole-body controller tracks the plan against:
+//!   the centroidal motion the whole-body plan realizes, with the wrenches that move it.
 //!
 //! Neither step allocates after construction (tested with a counting allocator).
 //!
 //! ```
 //! use diff_ik::{DiffIk, FootTarget, IkSettings, StepTargets};
 //! use centroidal_dynamics::CentroidalTarget;
-//! use nalgebra::{UnitQuaternion, Vector3};
+//! use diff_ik::nalgebra::{UnitQuaternion, Vector3};
 //!
 //! let mut ik = DiffIk::solo12(IkSettings::default())?;
 //! let mut q = ik.default_posture().to_vec();

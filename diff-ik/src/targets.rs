@@ -56,7 +56,9 @@ pub struct StepTargets<'a> {
 pub struct StepReport {
     /// [`KinematicsStatus::Tracked`], or [`KinematicsStatus::Damped`] if a task velocity or the
     /// solution was bounded, the damping had to grow, or an error exceeded
-    /// `tracking_tolerance`.
+    /// `tracking_tolerance`. A flag of this step, not a failure: the motion is finite and
+    /// bounded either way (see the crate doc on why a converged consensus can carry `Damped`
+    /// kinematics).
     pub status: KinematicsStatus,
     /// The damping `λ` of the accepted solution.
     pub damping: f64,
