@@ -3,15 +3,13 @@
 
 use std::time::Instant;
 
-use centroidal_dynamics::{
-    CentroidalModel, CentroidalState, CentroidalTarget, CentroidalTrajectory, KinematicsStatus,
-    KinematicsStep, WholeBodyTrajectory,
-};
+use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
+use centroidal_dynamics::{CentroidalState, CentroidalTrajectory, WholeBodyTrajectory};
 use centroidal_net::{
     CentroidalNet, Dataset, FeatureEncoder, FeatureLayout, LearnedPlan, LearnedPlanner, MlpConfig,
     TrainConfig, append_samples, train,
 };
-use diff_ik::{DiffIk, IkSettings, PlanStepper};
+use diff_ik::{DiffIk, IkSettings, PlanStepper, RecordingStepper};
 
 use crate::error::ExperimentError;
 use crate::motions::Motion;
@@ -112,31 +110,14 @@ pub fn train_family(
     Ok((outcome.net, summary))
 }
 
-/// CoM feedback gain (1/s) of the learned planner's IK; the optimizer's kinematic half uses
-/// [`IkSettings::default`]'s 20.
-///
-/// The network predicts each step's CoM and momenta separately, and its CoM predictions jump
-/// by up to a few millimetres from one step to the next, more than its momenta account for.
-/// At 20 /s the IK turned each jump into a CoM acceleration of the plan of up to 13 m/s² in
-/// a static walk (the optimizer's plans stay near 1 m/s²), which the controller then failed to
-/// follow. At 5 /s the IK steers by the predicted momenta and corrects the CoM over about
-/// 0.2 s. Chosen on held-out seeds (1 and 2) among 2, 3.5, 5, 10 and 20; the README's Results
-/// give the numbers.
-pub const NETWORK_K_COM: f64 = 5.0;
-
-/// The learned planner's differential IK for `motion`: the optimizer's kinematic settings
-/// ([`crate::original::ik_settings`]) with the CoM gain [`NETWORK_K_COM`] and
-/// [`IkSettings::ballistic_flight`], so that the plan's flight phases follow the centroidal
-/// dynamics exactly instead of the network's predictions (no contact, so nothing to learn).
+/// The learned planner's differential IK for `motion`:
+/// [`IkSettings::learned_planner`] with the feet at their ball centres and the gait's swing
+/// apex, as the optimizer's kinematic half ([`crate::original::ik_settings`]).
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if the settings are rejected.
 pub fn ik_for_network(motion: &Motion) -> Result<DiffIk, ExperimentError> {
-    let settings = IkSettings {
-        k_com: NETWORK_K_COM,
-        ballistic_flight: true,
-        ..crate::original::ik_settings(motion)
-    };
+    let settings = IkSettings::learned_planner(SOLO12_FOOT_RADIUS, motion.gait.swing_height());
     DiffIk::solo12(settings)
         .map_err(|e| ExperimentError::stage("kinematics", motion.name.clone(), e))
 }
@@ -148,10 +129,7 @@ pub struct TimedLearnedPlan {
     /// of them.
     pub plan: LearnedPlan,
     /// The centroidal reference the controller tracks: the motion the whole-body plan realizes
-    /// (`com(q_i)`, `A_g(q_i) v_i`), with the wrenches that move its momenta
-    /// ([`CentroidalModel::through_states`]). The network predicts each step's CoM, momenta
-    /// and wrench separately, and nothing makes them agree; this reference agrees with the
-    /// whole-body plan and with the centroidal dynamics, as the optimizer's plans do.
+    /// ([`DiffIk::realized_centroidal`]).
     pub reference: CentroidalTrajectory,
     /// Wall time of building the planner, rolling out the whole motion and making the
     /// reference (s).
@@ -194,82 +172,14 @@ pub fn plan_with_network(
     planner.retarget(encoder(motion)?).map_err(err)?;
     let stepper = PlanStepper::new(ik, motion.gait.contacts().clone(), q0, 0.0)
         .map_err(|e| ExperimentError::stage("planning", motion.name.clone(), e))?;
-    let mut stepper = RecordingStepper {
-        starts: Vec::with_capacity(planner.encoder().n_steps() + 1),
-        inner: stepper,
-    };
+    let mut stepper = RecordingStepper::new(stepper, planner.encoder().n_steps() + 1);
     let plan = planner.plan(q0, v0, initial, &mut stepper).map_err(err)?;
-    let reference = realized_reference(
-        stepper.inner,
-        &plan.whole_body,
-        stepper.starts,
-        &motion.name,
-    )?;
+    let reference = stepper
+        .realized_centroidal(&plan.whole_body)
+        .map_err(|e| ExperimentError::stage("planning", motion.name.clone(), e))?;
     Ok(TimedLearnedPlan {
         plan,
         reference,
         seconds: start.elapsed().as_secs_f64(),
     })
-}
-
-/// The IK step of a learned plan, keeping the centroidal state each step started from (which
-/// the step computes to linearize): sample `i` of the whole-body plan is the input of step `i`.
-struct RecordingStepper {
-    inner: PlanStepper,
-    starts: Vec<CentroidalState>,
-}
-
-impl KinematicsStep for RecordingStepper {
-    type Error = diff_ik::IkError;
-
-    fn nq(&self) -> usize {
-        self.inner.nq()
-    }
-
-    fn nv(&self) -> usize {
-        self.inner.nv()
-    }
-
-    fn step(
-        &mut self,
-        target: &CentroidalTarget,
-        q: &mut [f64],
-        v: &mut [f64],
-    ) -> Result<KinematicsStatus, Self::Error> {
-        let report = self.inner.step_with_report(target, q, v)?;
-        self.starts.push(report.start);
-        Ok(report.status)
-    }
-
-    fn prescribed_target(
-        &mut self,
-        time: f64,
-        q: &[f64],
-        v: &[f64],
-    ) -> Result<Option<CentroidalTarget>, Self::Error> {
-        self.inner.prescribed_target(time, q, v)
-    }
-}
-
-/// The centroidal trajectory that `whole_body` (of Solo12) realizes, with the wrenches that
-/// move it: `states` holds the centroidal states of its first samples (as the IK steps found
-/// them), and those of the samples after them are computed here.
-fn realized_reference(
-    stepper: PlanStepper,
-    whole_body: &WholeBodyTrajectory,
-    mut states: Vec<CentroidalState>,
-    name: &str,
-) -> Result<CentroidalTrajectory, ExperimentError> {
-    let mut ik = stepper.into_ik();
-    let ik_err = |e| ExperimentError::stage("planning", name, e);
-    let dyn_err = |e| ExperimentError::stage("planning", name, e);
-    states.truncate(whole_body.len());
-    for i in states.len()..whole_body.len() {
-        if let (Some(q), Some(v)) = (whole_body.q(i), whole_body.v(i)) {
-            states.push(ik.centroidal_state(q, v).map_err(ik_err)?);
-        }
-    }
-    CentroidalModel::new(kinodynamic_opt::SOLO12_MASS)
-        .and_then(|model| model.through_states(&whole_body.grid(), states))
-        .map_err(dyn_err)
 }

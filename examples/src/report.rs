@@ -86,8 +86,8 @@ fn family_table(md: &mut String, summary: &Summary) {
          tracks each plan at 1 kHz. The network plan's reference is the centroidal motion its \
          whole-body plan realizes, with the wrenches that move it. The network's whole-body \
          plan comes from differential IK with a CoM gain of {} /s, and in flight from the \
-         centroidal dynamics (`experiments::learned::ik_for_network`).\n",
-        crate::learned::NETWORK_K_COM
+         centroidal dynamics (`diff_ik::IkSettings::learned_planner`).\n",
+        diff_ik::IkSettings::LEARNED_PLANNER_K_COM
     );
     let _ = writeln!(
         md,
