@@ -144,20 +144,32 @@ impl<T: Scalar> Mlp<T> {
     /// Errors if `x`, `y` or the workspace do not match the network's sizes. Non-finite inputs
     /// are not checked here (the caller, [`crate::CentroidalNet`], checks them once).
     pub fn forward_one(&self, ws: &mut Workspace<T>, x: &[T], y: &mut [T]) -> Result<(), NetError> {
-        self.forward_one_shifted(ws, x, None, y)
+        check_len("input", x.len(), self.input_dim())?;
+        self.forward_layers(ws, FirstLayer::Input(x), y)
     }
 
-    /// [`Mlp::forward_one`] with `shift` added to the first layer's pre-activation,
-    /// `f₁(W₁ x + b₁ + shift)`: the planner computes part of the first layer's product itself
-    /// (module `window_runs`).
-    pub(crate) fn forward_one_shifted(
+    /// [`Mlp::forward_one`] from the first layer's pre-activation `z₁ = W₁ x + b₁`, computed
+    /// by the caller: `y = f_L(… f₂(W₂ f₁(z₁) + b₂) …)`. The planner takes the first layer's
+    /// product in its own form (module `windowed`) and the network's layers do the rest.
+    pub(crate) fn forward_one_from_preactivation(
         &self,
         ws: &mut Workspace<T>,
-        x: &[T],
-        shift: Option<&[T]>,
+        z1: &[T],
         y: &mut [T],
     ) -> Result<(), NetError> {
-        check_len("input", x.len(), self.input_dim())?;
+        let fan_out = self.offsets().first().map_or(0, |o| o.fan_out);
+        check_len("first-layer pre-activation", z1.len(), fan_out)?;
+        self.forward_layers(ws, FirstLayer::PreActivation(z1), y)
+    }
+
+    /// The layers in order, the first from `first`, each through the packed dense kernel and
+    /// its activation, ping-ponging between the workspace's two buffers.
+    fn forward_layers(
+        &self,
+        ws: &mut Workspace<T>,
+        first: FirstLayer<'_, T>,
+        y: &mut [T],
+    ) -> Result<(), NetError> {
         check_len("output", y.len(), self.output_dim())?;
         if ws.input_dim != self.input_dim() || ws.max_width < self.config().max_width() {
             return Err(NetError::Incompatible {
@@ -178,22 +190,26 @@ impl<T: Scalar> Mlp<T> {
         } = ws;
         let params = self.params();
         for ((li, o), &start) in self.offsets().iter().enumerate().zip(layer_start.iter()) {
-            let w = &packed[start..start + packed_len::<T>(o.fan_out, o.fan_in, *lanes)];
-            let bias = &params[o.bias..o.bias + o.fan_out];
-            let input: &[T] = if li == 0 { x } else { &a[..o.fan_in] };
             let out: &mut [T] = if li + 1 == n {
                 &mut *y
             } else {
                 &mut b[..o.fan_out]
             };
-            if !T::dense_packed(*arch, *lanes, w, bias, input, out) {
-                return Err(NetError::Incompatible {
-                    reason: "workspace was packed for another SIMD width".into(),
-                });
-            }
-            if let (0, Some(shift)) = (li, shift) {
-                check_len("first-layer shift", shift.len(), out.len())?;
-                out.iter_mut().zip(shift).for_each(|(o, &s)| *o += s);
+            let dense = |input: &[T], out: &mut [T]| {
+                let w = &packed[start..start + packed_len::<T>(o.fan_out, o.fan_in, *lanes)];
+                let bias = &params[o.bias..o.bias + o.fan_out];
+                if T::dense_packed(*arch, *lanes, w, bias, input, out) {
+                    Ok(())
+                } else {
+                    Err(NetError::Incompatible {
+                        reason: "workspace was packed for another SIMD width".into(),
+                    })
+                }
+            };
+            match (li, first) {
+                (0, FirstLayer::PreActivation(z1)) => out.copy_from_slice(z1),
+                (0, FirstLayer::Input(x)) => dense(x, out)?,
+                _ => dense(&a[..o.fan_in], out)?,
             }
             o.activation.apply_in_place(*arch, out);
             if li + 1 < n {
@@ -201,5 +217,70 @@ impl<T: Scalar> Mlp<T> {
             }
         }
         Ok(())
+    }
+}
+
+/// Where the first layer of [`Mlp::forward_layers`] starts.
+#[derive(Clone, Copy)]
+enum FirstLayer<'a, T> {
+    /// From the network's input `x`: `z₁ = W₁ x + b₁`.
+    Input(&'a [T]),
+    /// From `z₁` itself.
+    PreActivation(&'a [T]),
+}
+
+/// One dense layer's weights in the packed layout of the single-sample kernel, starting on a
+/// cache line, for a weight matrix that is not a whole layer of an [`Mlp`] (the planner's
+/// first-layer columns, module `windowed`).
+#[derive(Debug)]
+pub(crate) struct PackedLayer<T: Scalar> {
+    arch: Arch,
+    lanes: usize,
+    out: usize,
+    fan_in: usize,
+    /// The packed weights from `start`, with one line of slack for the alignment.
+    packed: Vec<T>,
+    start: usize,
+}
+
+impl<T: Scalar> PackedLayer<T> {
+    /// Packs the row-major `out × fan_in` matrix `w` for this CPU's SIMD width.
+    pub(crate) fn new(w: &[T], out: usize, fan_in: usize) -> Result<Self, NetError> {
+        check_len("layer weights", w.len(), out * fan_in)?;
+        let arch = Arch::new();
+        let lanes = T::lanes(arch);
+        let len = packed_len::<T>(out, fan_in, lanes);
+        let mut packed = vec![T::zero_(); len + line::<T>()];
+        let start = aligned_start(&packed);
+        pack(w, out, fan_in, lanes, &mut packed[start..start + len]);
+        Ok(PackedLayer {
+            arch,
+            lanes,
+            out,
+            fan_in,
+            packed,
+            start,
+        })
+    }
+
+    /// The instruction set the kernel dispatches to.
+    pub(crate) fn arch(&self) -> Arch {
+        self.arch
+    }
+
+    /// `y = W x + b`, the bits [`Scalar::dense`] gives on the row-major `W`.
+    pub(crate) fn apply(&self, b: &[T], x: &[T], y: &mut [T]) -> Result<(), NetError> {
+        check_len("layer input", x.len(), self.fan_in)?;
+        check_len("layer bias", b.len(), self.out)?;
+        check_len("layer output", y.len(), self.out)?;
+        let len = packed_len::<T>(self.out, self.fan_in, self.lanes);
+        let w = &self.packed[self.start..self.start + len];
+        if T::dense_packed(self.arch, self.lanes, w, b, x, y) {
+            Ok(())
+        } else {
+            Err(NetError::Incompatible {
+                reason: "layer was packed for another SIMD width".into(),
+            })
+        }
     }
 }

@@ -1,22 +1,4 @@
-//! The feature encoder (shared by dataset generation and the planner) and the learned planner
-//! loop at 100 Hz (§III, Fig. 3 right).
-//!
-//! # Contact and pattern queries
-//!
-//! [`centroidal_dynamics::ContactPlan::next_contact`] answers "where and in how long is the
-//! current or next contact" (time 0 while in contact), which is exactly the feature. Because a
-//! query costs a binary search and the window has 101 × E samples per step, the encoder
-//! evaluates it once per grid instant at construction (a table from `t0 − 50·dt` to
-//! `t0 + (N + 50)·dt`, world frame); [`FeatureEncoder::encode`] then only transforms
-//! 101 × E rows into the current pattern's frame. After an effector's last lift-off there is
-//! no next contact: the encoder then uses the last contact's location and a time of 0 (a foot
-//! that stays up).
-//! Window samples before `t0` repeat the contacts at `t0` (the robot is taken to have stood
-//! as at `t0`, consistent with the history padding).
-//!
-//! The current motion pattern at `t` is the one active at `t`; in a gap between patterns (or
-//! before the first, after the last) it is the nearest pattern that started before `t` (or the
-//! first pattern if none did).
+//! The learned planner loop at 100 Hz (§III, Fig. 3 right).
 //!
 //! # Incremental features in the planner
 //!
@@ -30,217 +12,32 @@
 //! The values are those of [`FeatureEncoder::encode`] bit for bit (the same functions on the
 //! same inputs).
 //!
-//! # The contact window in the first layer
+//! # The network's evaluation
 //!
-//! The window is 1616 of Solo12's 1977 inputs, and most of it repeats: a foot's contact
-//! location changes only at lift-off and touchdown, and its time until contact is zero in
-//! contact and falls by `dt` per sample in swing. The planner therefore does not standardise
-//! the window: it folds the standardisation into the first layer's weights and takes their
-//! product with the window over runs of samples, two prefix sums per run (module
-//! `window_runs`, which gives the equations). The encoder finds the runs once, in its
-//! world-frame contact table. The prediction equals [`CentroidalNet::predict`] on the encoded
-//! features to the rounding of the network's type; `tests/integration/planner.rs` checks both
-//! over a rollout through every pattern.
+//! A step evaluates [`CentroidalNet::predict`] on these features, restructured for the
+//! sliding window (module `windowed`): the history slots and the flag are standardised as
+//! `predict` does, and the contact window, 1616 of Solo12's 1977 inputs and mostly repeated
+//! samples, enters the first layer over runs of equal samples, two prefix sums per run. The
+//! encoder finds the runs once, in its world-frame contact table. The prediction equals
+//! `predict` on the encoded features to the rounding of the network's type.
 
 use std::sync::Arc;
 
 use centroidal_dynamics::{
-    CentroidalState, CentroidalTarget, CentroidalTrajectory, ContactPlan, KinematicsStatus,
-    KinematicsStep, MotionPatterns, WholeBodyTrajectory, Wrench,
+    CentroidalState, CentroidalTarget, CentroidalTrajectory, KinematicsStatus, KinematicsStep,
+    WholeBodyTrajectory, Wrench,
 };
 use nalgebra::{Isometry3, Vector3};
 
+use crate::encoder::FeatureEncoder;
 use crate::error::{NetError, check_finite_f64, check_len};
 use crate::features::{
-    CONTACT_ENTRIES, CentroidalSample, FeatureLayout, HISTORY_STEPS, LAST_PATTERN_FLAG, OUTPUT_DIM,
-    WINDOW_AHEAD, WINDOW_BACK, WINDOW_SAMPLES, encode_state,
+    CONTACT_ENTRIES, CentroidalSample, HISTORY_STEPS, LAST_PATTERN_FLAG, OUTPUT_DIM,
+    WINDOW_SAMPLES, encode_state,
 };
 use crate::network::CentroidalNet;
 use crate::scalar::Scalar;
-use crate::window_runs::{Run, WindowedNet, contact_runs};
-
-/// Encodes the network input of §III-B for one contact plan and its motion patterns on a
-/// fixed grid `t_i = t0 + i·dt`, `i = 0..=n_steps`.
-#[derive(Clone, Debug)]
-pub struct FeatureEncoder {
-    layout: FeatureLayout,
-    t0: f64,
-    dt: f64,
-    n_steps: usize,
-    /// Row `r` = grid instant `r − WINDOW_BACK`: per effector `[x, y, z, time until]` (world).
-    contacts: Vec<f64>,
-    /// Per effector, the runs of rows of `contacts` with the same location and swing state.
-    runs: Vec<Vec<Run>>,
-    /// Per grid instant `0..=n_steps`: (pattern frame, last flag).
-    frames: Vec<(Isometry3<f64>, bool)>,
-}
-
-impl FeatureEncoder {
-    /// Precomputes the contact table and the pattern of every grid instant.
-    pub fn new(
-        layout: FeatureLayout,
-        plan: &ContactPlan,
-        patterns: &MotionPatterns,
-        t0: f64,
-        dt: f64,
-        n_steps: usize,
-    ) -> Result<Self, NetError> {
-        check_len("contact plan effectors", plan.len(), layout.n_effectors)?;
-        if patterns.is_empty() {
-            return Err(NetError::InvalidSetting {
-                name: "motion patterns",
-                reason: "at least one motion pattern is required".into(),
-            });
-        }
-        if !(t0.is_finite() && dt.is_finite() && dt > 0.0) {
-            return Err(NetError::InvalidSetting {
-                name: "time grid",
-                reason: format!("t0 {t0}, dt {dt}"),
-            });
-        }
-        let e_n = layout.n_effectors;
-        let rows = n_steps + 1 + WINDOW_BACK + WINDOW_AHEAD;
-        let mut contacts = vec![0.0; rows * e_n * CONTACT_ENTRIES];
-        // The rows' times only grow: each effector's phases are searched from the last row's.
-        let mut cursors = vec![0; e_n];
-        for r in 0..rows {
-            // Before t0 the robot is taken to have been standing as at t0.
-            let t = t0 + (r as f64 - WINDOW_BACK as f64).max(0.0) * dt;
-            for (e, cursor) in cursors.iter_mut().enumerate() {
-                let row = &mut contacts[(r * e_n + e) * CONTACT_ENTRIES..][..CONTACT_ENTRIES];
-                let next = plan.effector(e).and_then(|c| c.around_from(t, cursor).next);
-                let (p, tu) = match next {
-                    Some(nc) => (nc.position, nc.time_until),
-                    None => match plan.effector(e).and_then(|c| c.phases().last()) {
-                        Some(last) => (last.position(), 0.0),
-                        None => (Vector3::zeros(), 0.0),
-                    },
-                };
-                row[..3].copy_from_slice(p.as_slice());
-                row[3] = tu;
-            }
-        }
-        let list = patterns.patterns();
-        let frames = (0..=n_steps)
-            .map(|i| {
-                let t = t0 + i as f64 * dt;
-                let k = patterns.active_index(t).unwrap_or_else(|| {
-                    list.iter()
-                        .rposition(|p| p.start() <= t)
-                        .unwrap_or_default()
-                });
-                let p = &list[k.min(list.len() - 1)];
-                (p.frame().isometry(), p.is_last())
-            })
-            .collect();
-        let runs = (0..e_n).map(|e| contact_runs(&contacts, e_n, e)).collect();
-        Ok(FeatureEncoder {
-            layout,
-            t0,
-            dt,
-            n_steps,
-            contacts,
-            runs,
-            frames,
-        })
-    }
-
-    /// The layout.
-    pub fn layout(&self) -> &FeatureLayout {
-        &self.layout
-    }
-
-    /// Number of steps of the grid (instants `0..=n_steps`).
-    pub fn n_steps(&self) -> usize {
-        self.n_steps
-    }
-
-    /// Time of instant `i`.
-    pub fn time(&self, i: usize) -> f64 {
-        self.t0 + i as f64 * self.dt
-    }
-
-    /// The current pattern's frame (local → world) and last flag at instant `i`.
-    pub fn pattern(&self, i: usize) -> Option<&(Isometry3<f64>, bool)> {
-        self.frames.get(i)
-    }
-
-    /// Writes the input of instant `i` into `out` (`layout.width()` entries). `history(s)`
-    /// returns `(q, v)` (world, Pinocchio layout) of step `i − 9 + s`, `s = 0..10`; the caller
-    /// decides what precedes the start (the planner repeats the initial state).
-    /// Allocation-free.
-    pub fn encode<'h>(
-        &self,
-        i: usize,
-        history: impl Fn(usize) -> (&'h [f64], &'h [f64]),
-        out: &mut [f64],
-    ) -> Result<(), NetError> {
-        let l = &self.layout;
-        check_len("features", out.len(), l.width())?;
-        let Some(&(frame, last)) = self.frames.get(i) else {
-            return Err(NetError::SizeMismatch {
-                what: "step index (beyond the encoder's grid)",
-                got: i,
-                expected: self.n_steps,
-            });
-        };
-        let sd = l.step_dim();
-        for s in 0..HISTORY_STEPS {
-            let (q, v) = history(s);
-            encode_state(l, &frame, q, v, &mut out[s * sd..(s + 1) * sd])?;
-        }
-        let c0 = l.contact_columns().start;
-        let block = WINDOW_SAMPLES * self.row_len();
-        self.contact_rows_local(&frame, i, &mut out[c0..c0 + block])?;
-        out[l.flag_column()] = if last { LAST_PATTERN_FLAG } else { 0.0 };
-        Ok(())
-    }
-}
-
-impl FeatureEncoder {
-    /// Entries per contact-table row: `CONTACT_ENTRIES` per effector.
-    fn row_len(&self) -> usize {
-        self.layout.n_effectors * CONTACT_ENTRIES
-    }
-
-    /// The runs of effector `e`'s contact rows (empty for an effector the layout lacks).
-    fn runs(&self, e: usize) -> &[Run] {
-        self.runs.get(e).map_or(&[], Vec::as_slice)
-    }
-
-    /// Contact-table rows `first..first + dst.len() / row_len` (row `r` is grid instant
-    /// `r − WINDOW_BACK`, so the window of instant `i` is rows `i..i + WINDOW_SAMPLES`) moved
-    /// into `frame`: locations `Rᵀ (p − o)`, times unchanged.
-    fn contact_rows_local(
-        &self,
-        frame: &Isometry3<f64>,
-        first: usize,
-        dst: &mut [f64],
-    ) -> Result<(), NetError> {
-        let start = first * self.row_len();
-        let Some(src) = self.contacts.get(start..start + dst.len()) else {
-            return Err(NetError::SizeMismatch {
-                what: "contact-table rows",
-                got: start + dst.len(),
-                expected: self.contacts.len(),
-            });
-        };
-        // Rᵀ and the origin once; then 9 multiply-adds per contact entry.
-        let rt = frame.rotation.to_rotation_matrix().into_inner().transpose();
-        let o = frame.translation.vector;
-        for (dst, row) in dst
-            .chunks_exact_mut(CONTACT_ENTRIES)
-            .zip(src.chunks_exact(CONTACT_ENTRIES))
-        {
-            let d = [row[0] - o.x, row[1] - o.y, row[2] - o.z];
-            for (k, dk) in dst.iter_mut().take(3).enumerate() {
-                *dk = rt[(k, 0)] * d[0] + rt[(k, 1)] * d[1] + rt[(k, 2)] * d[2];
-            }
-            dst[3] = row[3];
-        }
-        Ok(())
-    }
-}
+use crate::windowed::{WindowedInput, WindowedPredict};
 
 /// The planner's features of the current motion pattern, kept from one step to the next.
 ///
@@ -294,9 +91,8 @@ pub struct LearnedPlan {
 /// axes; call the kinematics step; record. No allocation after construction.
 #[derive(Clone, Debug)]
 pub struct LearnedPlanner<T: Scalar = f32> {
-    /// The network, for its input and output standardisations (shared by clones).
-    net: Arc<CentroidalNet<T>>,
-    windowed: WindowedNet<T>,
+    /// The network, evaluated as the planner keeps its features (shared by clones).
+    windowed: WindowedPredict<T>,
     encoder: FeatureEncoder,
     cache: FeatureCache,
     prediction: [f64; OUTPUT_DIM],
@@ -338,7 +134,7 @@ impl<T: Scalar> LearnedPlanner<T> {
             });
         }
         let mut planner = LearnedPlanner {
-            windowed: WindowedNet::new(&net, &l)?,
+            windowed: WindowedPredict::new(Arc::new(net), &l)?,
             cache: FeatureCache {
                 valid_for: None,
                 history: vec![0.0; HISTORY_STEPS * l.step_dim()],
@@ -357,7 +153,6 @@ impl<T: Scalar> LearnedPlanner<T> {
             vs: Vec::new(),
             local: Vec::new(),
             status: RolloutStatus::default(),
-            net: Arc::new(net),
             encoder,
         };
         planner.size_records();
@@ -468,29 +263,20 @@ impl<T: Scalar> LearnedPlanner<T> {
     /// runs of equal samples (see the module docs).
     pub fn predict(&mut self) -> Result<&[f64; OUTPUT_DIM], NetError> {
         let last = self.refresh_features()?;
-        let l = *self.encoder.layout();
-        let sd = l.step_dim();
+        let sd = self.encoder.layout().step_dim();
         let i = self.step;
-        let cache = &self.cache;
-        // Standardise the history and the flag into the dense input; the window goes to the
-        // first layer as it is (module `window_runs`).
-        let simd = self.windowed.arch();
-        let net = &self.net;
-        let x = self.windowed.dense_input_mut();
         // The ring's slots `head..` are the oldest steps, then `..head`: two runs of whole
         // slots, each contiguous in the ring and in the input.
-        let (newer, older) = cache.history.split_at(self.head * sd);
-        let split = older.len();
-        net.standardize_input(simd, 0, older, &mut x[..split])?;
-        net.standardize_input(simd, split, newer, &mut x[split..HISTORY_STEPS * sd])?;
-        let flag = [if last { LAST_PATTERN_FLAG } else { 0.0 }];
-        let (fc, c0) = (l.flag_column(), l.contact_columns().start);
-        net.standardize_input(simd, fc, &flag, &mut x[c0..c0 + 1])?;
-        let encoder = &self.encoder;
-        let y = self
-            .windowed
-            .forward(&cache.window, i % WINDOW_SAMPLES, i, |e| encoder.runs(e))?;
-        net.destandardize_output(y, &mut self.prediction)?;
+        let (newer, older) = self.cache.history.split_at(self.head * sd);
+        let input = WindowedInput {
+            history: [older, newer],
+            flag: if last { LAST_PATTERN_FLAG } else { 0.0 },
+            window: &self.cache.window,
+            first_slot: i % WINDOW_SAMPLES,
+            first_row: i,
+            runs: self.encoder.all_runs(),
+        };
+        self.windowed.predict(&input, &mut self.prediction)?;
         Ok(&self.prediction)
     }
 
@@ -561,64 +347,22 @@ impl<T: Scalar> LearnedPlanner<T> {
     /// the next step.
     pub fn step<K: KinematicsStep>(&mut self, kin: &mut K) -> Result<KinematicsStatus, NetError> {
         let i = self.step;
-        if i >= self.encoder.n_steps() {
-            return Err(NetError::SizeMismatch {
-                what: "steps (the planner's horizon is exhausted)",
-                got: i + 1,
-                expected: self.encoder.n_steps(),
-            });
-        }
-        if self.states.is_empty() {
-            return Err(NetError::InvalidSetting {
-                name: "planner",
-                reason: "call reset before step".into(),
-            });
-        }
+        self.check_can_step()?;
         let kinematics_error = |e: K::Error| NetError::Kinematics {
             step: i,
             source: Box::new(e),
         };
         let time = self.encoder.time(i + 1);
+        let frame = self
+            .encoder
+            .pattern(i)
+            .map_or(Isometry3::identity(), |p| p.0);
         let prescribed = kin
             .prescribed_target(time, &self.q, &self.v)
             .map_err(kinematics_error)?;
-        let frame = match self.encoder.pattern(i) {
-            Some(p) => p.0,
-            None => Isometry3::identity(),
-        };
         let (target, world) = match prescribed {
-            // The kinematics follows the centroidal dynamics (a flight phase, where no contact
-            // wrench acts): the network's prediction would not be used. The features are kept
-            // current for the steps after it, and the plan records the prescribed state.
-            Some(target) => {
-                let (c, l, k) = (target.com, target.linear_momentum, target.angular_momentum);
-                check_finite_f64(
-                    "prescribed target of the kinematics step (time, CoM, momenta)",
-                    &[target.time, c.x, c.y, c.z, l.x, l.y, l.z, k.x, k.y, k.z],
-                )?;
-                self.refresh_features()?;
-                let world = CentroidalSample {
-                    com: target.com,
-                    linear_momentum: target.linear_momentum,
-                    angular_momentum: target.angular_momentum,
-                    force: Vector3::zeros(),
-                    moment: Vector3::zeros(),
-                };
-                self.prediction = world.to_local(&frame);
-                self.status.prescribed_steps += 1;
-                (target, world)
-            }
-            None => {
-                self.predict()?;
-                let world = CentroidalSample::from_local(&self.prediction, &frame);
-                let target = CentroidalTarget {
-                    time,
-                    com: world.com,
-                    linear_momentum: world.linear_momentum,
-                    angular_momentum: world.angular_momentum,
-                };
-                (target, world)
-            }
+            Some(target) => (target, self.follow_prescribed(&target, &frame)?),
+            None => self.follow_prediction(time, &frame)?,
         };
         let status = kin
             .step(&target, &mut self.q, &mut self.v)
@@ -628,7 +372,77 @@ impl<T: Scalar> LearnedPlanner<T> {
         }
         check_finite_f64("q after the kinematics step", &self.q)?;
         check_finite_f64("v after the kinematics step", &self.v)?;
-        // Record.
+        self.record(&world);
+        Ok(status)
+    }
+
+    /// Errors unless a step can be taken: after a reset, within the horizon.
+    fn check_can_step(&self) -> Result<(), NetError> {
+        if self.step >= self.encoder.n_steps() {
+            return Err(NetError::SizeMismatch {
+                what: "steps (the planner's horizon is exhausted)",
+                got: self.step + 1,
+                expected: self.encoder.n_steps(),
+            });
+        }
+        if self.states.is_empty() {
+            return Err(NetError::InvalidSetting {
+                name: "planner",
+                reason: "call reset before step".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// A step whose target the kinematics prescribes (a flight phase, where no contact wrench
+    /// acts): the network's prediction would not be used, so it is not evaluated. The features
+    /// are kept current for the steps after it, and the plan records the prescribed state with
+    /// a zero wrench (world axes).
+    fn follow_prescribed(
+        &mut self,
+        target: &CentroidalTarget,
+        frame: &Isometry3<f64>,
+    ) -> Result<CentroidalSample, NetError> {
+        let (c, l, k) = (target.com, target.linear_momentum, target.angular_momentum);
+        check_finite_f64(
+            "prescribed target of the kinematics step (time, CoM, momenta)",
+            &[target.time, c.x, c.y, c.z, l.x, l.y, l.z, k.x, k.y, k.z],
+        )?;
+        self.refresh_features()?;
+        let world = CentroidalSample {
+            com: target.com,
+            linear_momentum: target.linear_momentum,
+            angular_momentum: target.angular_momentum,
+            force: Vector3::zeros(),
+            moment: Vector3::zeros(),
+        };
+        self.prediction = world.to_local(frame);
+        self.status.prescribed_steps += 1;
+        Ok(world)
+    }
+
+    /// A step towards the network's prediction: the kinematics target for `time` and the
+    /// prediction, both in world axes.
+    fn follow_prediction(
+        &mut self,
+        time: f64,
+        frame: &Isometry3<f64>,
+    ) -> Result<(CentroidalTarget, CentroidalSample), NetError> {
+        self.predict()?;
+        let world = CentroidalSample::from_local(&self.prediction, frame);
+        let target = CentroidalTarget {
+            time,
+            com: world.com,
+            linear_momentum: world.linear_momentum,
+            angular_momentum: world.angular_momentum,
+        };
+        Ok((target, world))
+    }
+
+    /// Records the step's centroidal sample (world) and the state the kinematics reached, and
+    /// pushes that state into the history ring.
+    fn record(&mut self, world: &CentroidalSample) {
+        let i = self.step;
         self.local.push(self.prediction);
         self.states.push(CentroidalState {
             com: world.com,
@@ -646,13 +460,12 @@ impl<T: Scalar> LearnedPlanner<T> {
         let (nq, nv) = (self.q.len(), self.v.len());
         self.qs[(i + 1) * nq..(i + 2) * nq].copy_from_slice(&self.q);
         self.vs[(i + 1) * nv..(i + 2) * nv].copy_from_slice(&self.v);
-        // Push into the ring: overwrite the oldest, advance the head.
+        // Overwrite the oldest state of the ring and advance its head.
         let h = self.head;
         self.ring_q[h * nq..(h + 1) * nq].copy_from_slice(&self.q);
         self.ring_v[h * nv..(h + 1) * nv].copy_from_slice(&self.v);
         self.head = (h + 1) % HISTORY_STEPS;
         self.step += 1;
-        Ok(status)
     }
 
     /// Resets and runs all `N` steps, then returns the plans (which allocates once, at the end).
@@ -682,7 +495,7 @@ impl<T: Scalar> LearnedPlanner<T> {
         };
         let centroidal = CentroidalTrajectory::new(
             self.encoder.time(0),
-            self.encoder.dt,
+            self.encoder.dt(),
             self.states.clone(),
             self.wrenches.clone(),
             None,
@@ -690,7 +503,7 @@ impl<T: Scalar> LearnedPlanner<T> {
         .map_err(conv)?;
         let whole_body = WholeBodyTrajectory::from_flat(
             self.encoder.time(0),
-            self.encoder.dt,
+            self.encoder.dt(),
             l.nq,
             l.nv,
             self.qs[..(n + 1) * l.nq].to_vec(),
@@ -704,44 +517,4 @@ impl<T: Scalar> LearnedPlanner<T> {
             status: self.status,
         })
     }
-}
-
-/// Builds training samples from an optimized motion: for every instant `i < N` of the
-/// whole-body plan (on the encoder's grid), the input of instant `i` (history padded with
-/// sample 0 before the start) and the target of instant `i + 1`, both in the pattern frame of
-/// instant `i` — exactly what the planner sees and predicts.
-pub fn append_samples(
-    dataset: &mut crate::Dataset,
-    encoder: &FeatureEncoder,
-    whole_body: &WholeBodyTrajectory,
-    centroidal: &CentroidalTrajectory,
-) -> Result<(), NetError> {
-    let n = whole_body
-        .len()
-        .min(centroidal.len())
-        .min(encoder.n_steps() + 1);
-    let mut x = vec![0.0; encoder.layout().width()];
-    for i in 0..n.saturating_sub(1) {
-        let hist = |s: usize| {
-            let k = (i + s).saturating_sub(HISTORY_STEPS - 1);
-            (
-                whole_body.q(k).unwrap_or(&[]),
-                whole_body.v(k).unwrap_or(&[]),
-            )
-        };
-        encoder.encode(i, hist, &mut x)?;
-        let frame = encoder.pattern(i).map_or(Isometry3::identity(), |p| p.0);
-        let s = &centroidal.states()[i + 1];
-        let w = &centroidal.wrenches()[i + 1];
-        let y = CentroidalSample {
-            com: s.com,
-            linear_momentum: s.linear_momentum,
-            angular_momentum: s.angular_momentum,
-            force: w.force,
-            moment: w.moment,
-        }
-        .to_local(&frame);
-        dataset.push(&x, &y)?;
-    }
-    Ok(())
 }

@@ -12,3 +12,4 @@ mod inference;
 mod planner;
 mod training;
 mod weights;
+mod windowed;
