@@ -169,6 +169,24 @@ async function checkDrawnAt(page, label, tracks, base, what) {
   }, [label, others]);
 }
 
+/** Force arrows where the data have forces, and a push arrow during a push. */
+async function checkArrows(page, motion) {
+  const t = 0.5 * (motion.frames - 1) * motion.dt;
+  await scrubTo(page, t);
+  const arrows = await page.evaluate(() => window.viewerState.arrows());
+  const withFeet = motion.tracks.some((tr) => tr.visible && tr.foot_forces !== null);
+  check(!withFeet || arrows.feet > 0, `${motion.name} at ${t.toFixed(2)} s: ${arrows.feet} foot force arrows, ${arrows.net} at the CoM`);
+  for (const track of motion.tracks.filter((tr) => tr.visible)) {
+    for (const push of track.pushes) {
+      await scrubTo(page, push.start - motion.t0 + 0.5 * push.duration);
+      const during = await page.evaluate(() => window.viewerState.arrows().pushes);
+      await scrubTo(page, push.start - motion.t0 + push.duration + 0.1);
+      const after = await page.evaluate(() => window.viewerState.arrows().pushes);
+      check(during > 0 && after === 0, `${motion.name}: the push on "${track.label}" at ${push.start.toFixed(2)} s drawn during it (${during} arrow), not after (${after})`);
+    }
+  }
+}
+
 async function main() {
   const options = parseArgs(process.argv.slice(2));
   const folder = path.resolve(options.folder);
@@ -217,6 +235,8 @@ async function main() {
     const first = data.motions[0];
     check((await page.evaluate(() => window.viewerState.motion)) === first.name, `opens on motion ${first.name}`);
     await checkBase(page, first, unpack(first.packed));
+
+    await checkArrows(page, first);
 
     await page.click('#play');
     const before = await page.evaluate(() => window.viewerState.time);

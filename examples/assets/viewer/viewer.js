@@ -630,6 +630,15 @@
       const p = track.robot.links[link].getWorldPosition(new THREE.Vector3());
       return [p.x, p.y, p.z];
     },
+    /** How many arrows are shown: contact forces per foot and at the CoM, pushes. */
+    arrows: () => {
+      const shown = (list) => list.filter((a) => a.visible).length;
+      return current.tracks.reduce((n, t) => ({
+        feet: n.feet + shown(t.feet),
+        net: n.net + (t.net && t.net.visible ? 1 : 0),
+        pushes: n.pushes + shown(t.pushes),
+      }), { feet: 0, net: 0, pushes: 0 });
+    },
     /** Page coordinates (CSS px) of a world point. */
     project: (p) => {
       const v = new THREE.Vector3().fromArray(p).project(camera);
