@@ -19,6 +19,8 @@ import path from 'node:path';
 import { pathToFileURL } from 'node:url';
 import zlib from 'node:zlib';
 
+// No background networking, updates or sync (the closed network refuses them); WebGL on
+// SwiftShader, the software renderer, as on a machine without a GPU.
 const CHROMIUM_ARGS = [
   '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync',
