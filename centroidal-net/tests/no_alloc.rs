@@ -1,62 +1,19 @@
 //! Hot paths allocate nothing after construction: single-sample inference of the paper's
 //! network (also when the workspace has to repack the weights after a parameter change) and
 //! the learned planner's step (features + MLP + the frame transforms; the dummy
-//! kinematics step allocates nothing either). Proven with a counting global allocator; this
-//! file is its own test binary so no other test's allocations interfere.
+//! kinematics step allocates nothing either). Proven with the counting global allocator of
+//! `test-support`, which counts the allocations made on the test's thread.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-// test/bench code
-
-// A counting global allocator needs `unsafe impl GlobalAlloc`; test binary only.
-#![allow(unsafe_code)]
 
 mod common;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use centroidal_net::{FeatureEncoder, FeatureLayout, LearnedPlanner};
 use common::*;
 use nalgebra::Isometry3;
-
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Only allocations of the thread under test count (the harness's other threads may
-    /// allocate at any time).
-    static ON: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-fn note() {
-    if ON.try_with(|c| c.get()).unwrap_or(false) {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        note();
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        note();
-        unsafe { System.realloc(p, l, n) }
-    }
-}
+use test_support::{CountingAllocator, count_allocations as count};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn count<R>(f: impl FnOnce() -> R) -> (R, usize) {
-    let before = ALLOCS.load(Ordering::SeqCst);
-    ON.with(|c| c.set(true));
-    let r = f();
-    ON.with(|c| c.set(false));
-    (r, ALLOCS.load(Ordering::SeqCst) - before)
-}
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn inference_and_planner_steps_do_not_allocate() {

@@ -1,35 +1,15 @@
 //! `Simulator::step` allocates nothing after construction (counting global allocator), in free
 //! flight, at impact and in contact, in both backends (MuJoCo with the `mujoco` feature; MuJoCo
 //! itself works in the arena it allocated with its data).
-#![allow(unsafe_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use legged_sim::{RustSettings, Simulator};
-
-struct Counting;
-
-thread_local! {
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: forwards to the system allocator; only counts (per thread, so the harness's other
-// threads do not interfere).
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+use test_support::{CountingAllocator, count_allocations};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 /// Drops `sim` from 30 cm above `q_ref` under the standing PD for 1000 steps — free flight,
 /// impact, stance — and checks that it ends standing; returns the allocations those steps made.
@@ -38,13 +18,13 @@ fn allocations_of_a_drop(sim: &mut dyn Simulator, q_ref: &[f64]) -> usize {
     high[2] = 0.30;
     sim.set_state(&high, &[0.0; 18]).unwrap();
     sim.set_joint_torques(&[0.3; 12]).unwrap();
-    let before = COUNT.with(|c| c.get());
-    for _ in 0..1000 {
-        common::pd_step(sim, q_ref);
-    }
-    let after = COUNT.with(|c| c.get());
+    let ((), allocations) = count_allocations(|| {
+        for _ in 0..1000 {
+            common::pd_step(sim, q_ref);
+        }
+    });
     assert!(sim.contacts().iter().all(|c| c.in_contact));
-    after - before
+    allocations
 }
 
 #[test]

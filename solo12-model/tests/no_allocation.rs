@@ -2,41 +2,16 @@
 //! allocation while they run.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use nalgebra::Matrix6xX;
 use solo12_model::{
     Data, ReferenceFrame, Solo12, aba, ccrba, center_of_mass, centroidal_drift, compute_all_terms,
     crba, difference, forward_kinematics, generalized_gravity, integrate, jacobian_center_of_mass,
     nonlinear_effects, rnea,
 };
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator, only counting calls.
-#[allow(unsafe_code)]
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use test_support::{CountingAllocator, count_allocations};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn algorithms_do_not_allocate() {
@@ -50,29 +25,29 @@ fn algorithms_do_not_allocate() {
     let mut q_next = vec![0.0; model.nq()];
     let mut dq = vec![0.0; model.nv()];
 
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    for _ in 0..3 {
-        {
-            let kin = forward_kinematics(model, &mut data, &q).expect("fk");
-            for &foot in &solo.feet {
-                kin.frame_jacobian(foot, ReferenceFrame::LocalWorldAligned, &mut jac)
-                    .expect("J");
-                let _ = kin.frame_placement(foot).expect("frame");
+    let ((), allocations) = count_allocations(|| {
+        for _ in 0..3 {
+            {
+                let kin = forward_kinematics(model, &mut data, &q).expect("fk");
+                for &foot in &solo.feet {
+                    kin.frame_jacobian(foot, ReferenceFrame::LocalWorldAligned, &mut jac)
+                        .expect("J");
+                    let _ = kin.frame_placement(foot).expect("frame");
+                }
             }
+            center_of_mass(model, &mut data, &q).expect("com");
+            jacobian_center_of_mass(model, &mut data, &q).expect("jcom");
+            crba(model, &mut data, &q).expect("crba");
+            compute_all_terms(model, &mut data, &q, &v).expect("all terms");
+            rnea(model, &mut data, &q, &v, &a).expect("rnea");
+            nonlinear_effects(model, &mut data, &q, &v).expect("nle");
+            generalized_gravity(model, &mut data, &q).expect("g");
+            aba(model, &mut data, &q, &v, &a).expect("aba");
+            ccrba(model, &mut data, &q, &v).expect("ccrba");
+            centroidal_drift(model, &mut data, &q, &v).expect("drift");
+            integrate(model, &q, &v, &mut q_next).expect("integrate");
+            difference(model, &q, &q_next, &mut dq).expect("difference");
         }
-        center_of_mass(model, &mut data, &q).expect("com");
-        jacobian_center_of_mass(model, &mut data, &q).expect("jcom");
-        crba(model, &mut data, &q).expect("crba");
-        compute_all_terms(model, &mut data, &q, &v).expect("all terms");
-        rnea(model, &mut data, &q, &v, &a).expect("rnea");
-        nonlinear_effects(model, &mut data, &q, &v).expect("nle");
-        generalized_gravity(model, &mut data, &q).expect("g");
-        aba(model, &mut data, &q, &v, &a).expect("aba");
-        ccrba(model, &mut data, &q, &v).expect("ccrba");
-        centroidal_drift(model, &mut data, &q, &v).expect("drift");
-        integrate(model, &q, &v, &mut q_next).expect("integrate");
-        difference(model, &q, &q_next, &mut dq).expect("difference");
-    }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
-    assert_eq!(after - before, 0, "allocations during the algorithms");
+    });
+    assert_eq!(allocations, 0, "allocations during the algorithms");
 }

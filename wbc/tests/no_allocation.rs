@@ -2,43 +2,18 @@
 //! relaxed, no contact, failed) and on the safe path (non-finite measurement); nor does
 //! sampling the reference or recording the metrics within their reserved capacity, nor a whole
 //! run of the tracking loop (`PlanTracker::run`: sampler, controller, simulator). A counting
-//! global allocator sees every allocation of this test binary (one test, so no other thread).
+//! global allocator counts the allocations made on the test's thread.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use legged_sim::{RustSettings, RustSim};
 use legged_wbc::{AllocationStatus, ControlStatus, PlanSampler, PlanTracker, TrackingMetrics};
 use solo12_model::Solo12;
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator, only counting calls.
-#[allow(unsafe_code)]
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use test_support::{CountingAllocator, count_allocations};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn tick_sampler_and_metrics_do_not_allocate() {
@@ -59,36 +34,31 @@ fn tick_sampler_and_metrics_do_not_allocate() {
     bad[7] = f64::NAN;
     let mut seen = Vec::with_capacity(8);
 
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    for k in 0..300 {
-        let t = 0.01 * k as f64;
-        sampler.sample(t, &mut reference).unwrap();
-        match k % 5 {
-            // A pull on the robot: infeasible, relaxed allocation.
-            1 => reference.wrench.force.z = -5.0,
-            // Flight: no foot in contact.
-            2 => reference.feet.iter_mut().for_each(|f| f.in_contact = false),
-            // A non-finite reference wrench reaches the safe path.
-            3 => reference.wrench.moment.x = f64::NAN,
-            _ => {}
+    let ((), allocations) = count_allocations(|| {
+        for k in 0..300 {
+            let t = 0.01 * k as f64;
+            sampler.sample(t, &mut reference).unwrap();
+            match k % 5 {
+                // A pull on the robot: infeasible, relaxed allocation.
+                1 => reference.wrench.force.z = -5.0,
+                // Flight: no foot in contact.
+                2 => reference.feet.iter_mut().for_each(|f| f.in_contact = false),
+                // A non-finite reference wrench reaches the safe path.
+                3 => reference.wrench.moment.x = f64::NAN,
+                _ => {}
+            }
+            let command = wbc.tick(&q0, &v, &reference).unwrap();
+            metrics.push_command(t, command);
+            let outcome = (command.status, command.allocation);
+            if !seen.contains(&outcome) && seen.len() < seen.capacity() {
+                seen.push(outcome);
+            }
+            let command = wbc.tick(&q0, &bad, &reference).unwrap();
+            assert_eq!(command.status, ControlStatus::NonFiniteMeasurement);
         }
-        let command = wbc.tick(&q0, &v, &reference).unwrap();
-        metrics.push_command(t, command);
-        let outcome = (command.status, command.allocation);
-        if !seen.contains(&outcome) && seen.len() < seen.capacity() {
-            seen.push(outcome);
-        }
-        let command = wbc.tick(&q0, &bad, &reference).unwrap();
-        assert_eq!(command.status, ControlStatus::NonFiniteMeasurement);
-    }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    });
     println!("outcomes exercised: {seen:?}");
-    assert_eq!(
-        after - before,
-        0,
-        "{} allocations in 600 ticks",
-        after - before
-    );
+    assert_eq!(allocations, 0, "{allocations} allocations in 600 ticks");
     for needed in [
         (ControlStatus::Ok, AllocationStatus::Exact),
         (ControlStatus::Ok, AllocationStatus::Relaxed),
@@ -107,14 +77,11 @@ fn tick_sampler_and_metrics_do_not_allocate() {
         PlanTracker::new(&wbc, &plan.centroidal, &plan.whole_body, &plan.contacts).unwrap();
     let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
     let mut observed = 0;
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    let outcome = tracker.run(&mut sim, &mut wbc, |_| observed += 1).unwrap();
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let (outcome, allocations) =
+        count_allocations(|| tracker.run(&mut sim, &mut wbc, |_| observed += 1).unwrap());
     assert_eq!(
-        after - before,
-        0,
-        "{} allocations in the tracking loop",
-        after - before
+        allocations, 0,
+        "{allocations} allocations in the tracking loop"
     );
     assert_eq!(observed, outcome.ticks);
     assert!(outcome.ticks >= 2900, "{outcome:?}");
