@@ -1,29 +1,24 @@
-//! Private validation helpers shared by the constructors and the JSON loaders.
+//! Private validation helpers shared by the constructors and the JSON loaders: the shared
+//! checks of [`crate::validate`] with names built only on failure, and the checks particular
+//! to this crate's types (unit quaternions, time intervals).
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector2, Vector3};
 
+use crate::validate::{check_dimension_with, check_finite_with, check_positive};
 use crate::{CentroidalError, TIME_TOLERANCE};
 
 /// How far from 1 the norm of a quaternion may be before it is rejected.
 const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
 
 pub(crate) fn finite(value: f64, what: impl FnOnce() -> String) -> Result<(), CentroidalError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(CentroidalError::NonFinite { what: what() })
-    }
+    finite_slice(std::slice::from_ref(&value), what)
 }
 
 pub(crate) fn finite_slice(
     values: &[f64],
     what: impl FnOnce() -> String,
 ) -> Result<(), CentroidalError> {
-    if values.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(CentroidalError::NonFinite { what: what() })
-    }
+    Ok(check_finite_with(values, what)?)
 }
 
 pub(crate) fn finite3(
@@ -77,30 +72,25 @@ pub(crate) fn interval(
     }
 }
 
-pub(crate) fn time_step(dt: f64) -> Result<(), CentroidalError> {
-    if dt.is_finite() && dt > 0.0 {
+/// A finite, positive value.
+pub(crate) fn positive(value: f64, what: impl FnOnce() -> String) -> Result<(), CentroidalError> {
+    if value.is_finite() && value > 0.0 {
         Ok(())
-    } else if dt.is_finite() {
-        Err(CentroidalError::NonPositiveTimeStep { dt })
     } else {
-        Err(CentroidalError::NonFinite {
-            what: "time step".to_owned(),
-        })
+        Ok(check_positive(&what(), value)?)
     }
 }
 
+/// A finite, positive time step.
+pub(crate) fn time_step(dt: f64) -> Result<(), CentroidalError> {
+    positive(dt, || "time step".to_owned())
+}
+
+/// `found` entries where `expected` are required.
 pub(crate) fn length(
     expected: usize,
     found: usize,
     what: impl FnOnce() -> String,
 ) -> Result<(), CentroidalError> {
-    if expected == found {
-        Ok(())
-    } else {
-        Err(CentroidalError::LengthMismatch {
-            what: what(),
-            expected,
-            found,
-        })
-    }
+    Ok(check_dimension_with(expected, found, what)?)
 }

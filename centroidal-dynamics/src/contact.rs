@@ -153,7 +153,7 @@ impl ContactPhase {
     ///
     /// # Errors
     /// [`CentroidalError::NonFinite`], [`CentroidalError::InvalidInterval`],
-    /// [`CentroidalError::NonPositiveFriction`].
+    /// [`CentroidalError::OutOfRange`].
     pub fn new(
         start: f64,
         end: f64,
@@ -206,13 +206,7 @@ impl ContactPhase {
         check::finite3(&d.position, || format!("{}, position", what()))?;
         let orientation =
             check::unit_quaternion(d.orientation, || format!("{}, orientation", what()))?;
-        check::finite(d.friction, || format!("{}, friction", what()))?;
-        if d.friction <= 0.0 {
-            return Err(CentroidalError::NonPositiveFriction {
-                what: what(),
-                friction: d.friction,
-            });
-        }
+        check::positive(d.friction, || format!("{}, friction", what()))?;
         let cop = CopBox::checked(d.cop.min, d.cop.max, &|| format!("{}, CoP box", what()))?;
         Ok(Self {
             start: d.start,
@@ -541,13 +535,11 @@ impl ContactPlan {
     /// A plan from the effectors' phase lists, in the effector order to use everywhere.
     ///
     /// # Errors
-    /// [`CentroidalError::DuplicateEffector`] if two effectors have the same name.
+    /// [`CentroidalError::DuplicateName`] if two effectors have the same name.
     pub fn new(effectors: Vec<EffectorContacts>) -> Result<Self, CentroidalError> {
         for (k, e) in effectors.iter().enumerate() {
             if effectors[..k].iter().any(|o| o.name == e.name) {
-                return Err(CentroidalError::DuplicateEffector {
-                    name: e.name.clone(),
-                });
+                return Err(CentroidalError::duplicate_effector(e.name.clone()));
             }
         }
         Ok(Self { effectors })
@@ -585,14 +577,12 @@ impl ContactPlan {
     /// The index of effector `name`.
     ///
     /// # Errors
-    /// [`CentroidalError::UnknownEffector`].
+    /// [`CentroidalError::UnknownName`].
     pub fn effector_index(&self, name: &str) -> Result<usize, CentroidalError> {
         self.effectors
             .iter()
             .position(|e| e.name == name)
-            .ok_or_else(|| CentroidalError::UnknownEffector {
-                name: name.to_owned(),
-            })
+            .ok_or_else(|| CentroidalError::unknown_effector(name))
     }
 
     /// The phase of effector `e` active at `t` (`None` in swing, or if `e` is out of range).
@@ -616,7 +606,7 @@ impl ContactPlan {
     /// Writes the contact flags at `t` into `flags` without allocating.
     ///
     /// # Errors
-    /// [`CentroidalError::LengthMismatch`] if `flags.len()` is not the number of effectors.
+    /// [`CentroidalError::DimensionMismatch`] if `flags.len()` is not the number of effectors.
     pub fn contact_flags_into(&self, t: f64, flags: &mut [bool]) -> Result<(), CentroidalError> {
         check::length(self.effectors.len(), flags.len(), || {
             "contact flags".to_owned()

@@ -53,6 +53,7 @@ impl TryFrom<AppliedForceData> for AppliedForce {
         if !d.contact.is_finite() {
             return Err(CentroidalError::NonFinite {
                 what: "applied force, contact".to_owned(),
+                index: 0,
             });
         }
         Ok(Self {
@@ -128,15 +129,12 @@ impl TryFrom<CentroidalModelData> for CentroidalModel {
 }
 
 impl CentroidalModel {
-    /// A model of total mass `mass` (kg, finite and positive; Solo12: 2.50000279).
+    /// A model of total mass `mass` (kg, finite and positive): the robot model's.
     ///
     /// # Errors
-    /// [`CentroidalError::NonFinite`], [`CentroidalError::NonPositiveMass`].
+    /// [`CentroidalError::NonFinite`], [`CentroidalError::OutOfRange`] for `mass <= 0`.
     pub fn new(mass: f64) -> Result<Self, CentroidalError> {
-        check::finite(mass, || "mass".to_owned())?;
-        if mass <= 0.0 {
-            return Err(CentroidalError::NonPositiveMass { mass });
-        }
+        check::positive(mass, || "mass".to_owned())?;
         Ok(Self { mass })
     }
 
@@ -156,7 +154,7 @@ impl CentroidalModel {
     /// contacts in force during the step. Allocates nothing.
     ///
     /// # Errors
-    /// [`CentroidalError::NonPositiveTimeStep`] or [`CentroidalError::NonFinite`] (for a
+    /// [`CentroidalError::OutOfRange`] for `dt <= 0`, or [`CentroidalError::NonFinite`] (for a
     /// non-finite `dt`, or if the new state is not finite because an input was not).
     pub fn step(
         &self,
@@ -186,6 +184,7 @@ impl CentroidalModel {
         } else {
             Err(CentroidalError::NonFinite {
                 what: "centroidal step result".to_owned(),
+                index: 0,
             })
         }
     }
@@ -199,7 +198,7 @@ impl CentroidalModel {
     /// and is left out of the dynamics (the residual checker reports it as a swing force).
     ///
     /// # Errors
-    /// [`CentroidalError::Empty`] if `forces` has no row, [`CentroidalError::UnknownEffector`]
+    /// [`CentroidalError::Empty`] if `forces` has no row, [`CentroidalError::UnknownName`]
     /// if a force column is not in `plan`, [`CentroidalError::NonFinite`].
     pub fn rollout(
         &self,

@@ -1,5 +1,7 @@
 //! The crate's error type: bad input, reported with structured fields.
 
+use crate::InputError;
+
 /// Bad input to a constructor, a loader or a computation of this crate.
 ///
 /// Every constructor and every `from_json` loader validates its input and reports the first
@@ -8,11 +10,51 @@
 #[derive(Clone, Debug, PartialEq, thiserror::Error, serde::Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub enum CentroidalError {
+    /// Two sizes that must agree do not.
+    #[error("{what} has size {actual}, expected {expected}")]
+    DimensionMismatch {
+        /// Which sequence.
+        what: String,
+        /// The size required.
+        expected: usize,
+        /// The size given.
+        actual: usize,
+    },
     /// A value that must be finite is NaN or infinite.
-    #[error("{what} is not finite")]
+    #[error("{what} is not finite at index {index}")]
     NonFinite {
         /// Where the value is.
         what: String,
+        /// The first non-finite entry (0 for a scalar).
+        index: usize,
+    },
+    /// A value lies outside its valid range: a time step, a mass, a friction coefficient or a
+    /// length that is not positive, a gait generator's setting or input outside its documented
+    /// range (see [`crate::gait`]).
+    #[error("{what} = {value} is outside its valid range ({valid})")]
+    OutOfRange {
+        /// Which value.
+        what: String,
+        /// The value given (an index or a count for non-real inputs).
+        value: f64,
+        /// The valid range, in words (`"> 0"`, `"[0, 1]"`).
+        valid: String,
+    },
+    /// A name that the contact plan (or the footholds) does not know.
+    #[error("unknown {kind} {name}")]
+    UnknownName {
+        /// What the name names (`"effector"`).
+        kind: String,
+        /// The name.
+        name: String,
+    },
+    /// A name given twice where names must be unique.
+    #[error("{kind} {name} is listed twice")]
+    DuplicateName {
+        /// What the name names (`"effector"`).
+        kind: String,
+        /// The name.
+        name: String,
     },
     /// A time interval `[start, end)` is empty or decreasing (`end <= start`, up to
     /// [`TIME_TOLERANCE`](crate::TIME_TOLERANCE)).
@@ -55,14 +97,6 @@ pub enum CentroidalError {
         /// Start of the later pattern (s).
         second_start: f64,
     },
-    /// A friction coefficient is zero or negative.
-    #[error("{what}: friction coefficient {friction} is not positive")]
-    NonPositiveFriction {
-        /// Where the coefficient is.
-        what: String,
-        /// The coefficient.
-        friction: f64,
-    },
     /// A centre-of-pressure box has `min > max` along one axis.
     #[error("{what}: CoP box axis {axis} has min {min} > max {max}")]
     InvalidCopBox {
@@ -75,53 +109,11 @@ pub enum CentroidalError {
         /// Upper bound (m).
         max: f64,
     },
-    /// A time step is zero or negative.
-    #[error("time step {dt} s is not positive")]
-    NonPositiveTimeStep {
-        /// The time step (s).
-        dt: f64,
-    },
-    /// A mass is zero or negative.
-    #[error("mass {mass} kg is not positive")]
-    NonPositiveMass {
-        /// The mass (kg).
-        mass: f64,
-    },
-    /// A length that must be positive is zero or negative.
-    #[error("{what}: length {length} m is not positive")]
-    NonPositiveLength {
-        /// Where the length is.
-        what: String,
-        /// The length (m).
-        length: f64,
-    },
-    /// Two sizes that must agree do not.
-    #[error("{what}: expected length {expected}, found {found}")]
-    LengthMismatch {
-        /// Which sequence.
-        what: String,
-        /// The length required.
-        expected: usize,
-        /// The length given.
-        found: usize,
-    },
     /// A sequence that must hold at least one element is empty.
     #[error("{what} is empty")]
     Empty {
         /// Which sequence.
         what: String,
-    },
-    /// An effector name that the contact plan does not know.
-    #[error("unknown effector {name}")]
-    UnknownEffector {
-        /// The name.
-        name: String,
-    },
-    /// An effector name given twice.
-    #[error("effector {name} is listed twice")]
-    DuplicateEffector {
-        /// The name.
-        name: String,
     },
     /// A quaternion that must be a unit quaternion is not (its norm differs from 1 by more than
     /// 1e-6).
@@ -132,16 +124,6 @@ pub enum CentroidalError {
         /// Its norm.
         norm: f64,
     },
-    /// A gait generator's setting or input outside its documented range (see [`crate::gait`]).
-    #[error("{what} = {value}: must be {requirement}")]
-    InvalidGaitSetting {
-        /// Which setting or input.
-        what: String,
-        /// The value given (an index or a count for non-real inputs).
-        value: f64,
-        /// The documented requirement.
-        requirement: String,
-    },
     /// The residual checker needs the trajectory's contact forces, and it has none.
     #[error("the trajectory holds no contact forces")]
     MissingContactForces,
@@ -151,6 +133,44 @@ pub enum CentroidalError {
         /// The parser's message (with line and column).
         message: String,
     },
+}
+
+impl CentroidalError {
+    /// [`CentroidalError::UnknownName`] of an effector.
+    pub(crate) fn unknown_effector(name: impl Into<String>) -> Self {
+        Self::UnknownName {
+            kind: "effector".to_owned(),
+            name: name.into(),
+        }
+    }
+
+    /// [`CentroidalError::DuplicateName`] of an effector.
+    pub(crate) fn duplicate_effector(name: impl Into<String>) -> Self {
+        Self::DuplicateName {
+            kind: "effector".to_owned(),
+            name: name.into(),
+        }
+    }
+}
+
+impl From<InputError> for CentroidalError {
+    fn from(e: InputError) -> Self {
+        match e {
+            InputError::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            } => Self::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            },
+            InputError::NonFinite { what, index } => Self::NonFinite { what, index },
+            InputError::OutOfRange { what, value, valid } => {
+                Self::OutOfRange { what, value, valid }
+            }
+        }
+    }
 }
 
 impl From<serde_json::Error> for CentroidalError {

@@ -68,7 +68,7 @@ impl ContactForces {
     /// effector.
     ///
     /// # Errors
-    /// [`CentroidalError::DuplicateEffector`], [`CentroidalError::LengthMismatch`],
+    /// [`CentroidalError::DuplicateName`], [`CentroidalError::DimensionMismatch`],
     /// [`CentroidalError::NonFinite`].
     pub fn new(
         effectors: Vec<String>,
@@ -76,7 +76,7 @@ impl ContactForces {
     ) -> Result<Self, CentroidalError> {
         for (k, e) in effectors.iter().enumerate() {
             if effectors[..k].contains(e) {
-                return Err(CentroidalError::DuplicateEffector { name: e.clone() });
+                return Err(CentroidalError::duplicate_effector(e.clone()));
             }
         }
         for (i, row) in samples.iter().enumerate() {
@@ -86,7 +86,8 @@ impl ContactForces {
             for (j, c) in row.iter().enumerate() {
                 if c.is_some_and(|c| !c.is_finite()) {
                     return Err(CentroidalError::NonFinite {
-                        what: format!("contact force of {} at step {i}", effectors[j]),
+                        what: format!("contact forces of {}, by step", effectors[j]),
+                        index: i,
                     });
                 }
             }

@@ -62,21 +62,15 @@ impl ReachLimit {
     /// in momentumopt: `(±0.2, ±0.142, 0)` with `max_length` 0.3).
     ///
     /// # Errors
-    /// [`CentroidalError::NonFinite`], [`CentroidalError::NonPositiveLength`].
+    /// [`CentroidalError::NonFinite`], [`CentroidalError::OutOfRange`].
     pub fn new(
         effector: impl Into<String>,
         max_length: f64,
         offset: Vector3<f64>,
     ) -> Result<Self, CentroidalError> {
         let effector = effector.into();
-        check::finite(max_length, || format!("reach limit of {effector}"))?;
+        check::positive(max_length, || format!("reach limit of {effector}"))?;
         check::finite3(&offset, || format!("reach offset of {effector}"))?;
-        if max_length <= 0.0 {
-            return Err(CentroidalError::NonPositiveLength {
-                what: format!("reach limit of {effector}"),
-                length: max_length,
-            });
-        }
         Ok(Self {
             effector,
             max_length,
@@ -183,7 +177,7 @@ impl CentroidalModel {
     ///
     /// # Errors
     /// [`CentroidalError::MissingContactForces`] if the trajectory has no forces;
-    /// [`CentroidalError::UnknownEffector`] if a force column or a reach limit names an
+    /// [`CentroidalError::UnknownName`] if a force column or a reach limit names an
     /// effector that `plan` does not have.
     pub fn residual(
         &self,

@@ -51,7 +51,7 @@ impl TimeGrid {
     /// A grid starting at `t0` (s, finite) with step `dt` (s, finite and positive).
     ///
     /// # Errors
-    /// [`CentroidalError::NonFinite`] or [`CentroidalError::NonPositiveTimeStep`].
+    /// [`CentroidalError::NonFinite`] or [`CentroidalError::OutOfRange`].
     pub fn new(t0: f64, dt: f64) -> Result<Self, CentroidalError> {
         check::finite(t0, || "grid start time".to_owned())?;
         check::time_step(dt)?;

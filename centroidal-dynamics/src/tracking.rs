@@ -92,6 +92,7 @@ impl TrackingReference {
         if !self.wrench.is_finite() {
             return Err(CentroidalError::NonFinite {
                 what: "tracking reference, wrench".to_owned(),
+                index: 0,
             });
         }
         for (j, f) in self.feet.iter().enumerate() {

@@ -47,8 +47,8 @@ impl CentroidalTrajectory {
     /// `wrenches` and the rows of `forces` (if any) as many as `states`.
     ///
     /// # Errors
-    /// [`CentroidalError::NonFinite`], [`CentroidalError::NonPositiveTimeStep`],
-    /// [`CentroidalError::Empty`], [`CentroidalError::LengthMismatch`].
+    /// [`CentroidalError::NonFinite`], [`CentroidalError::OutOfRange`],
+    /// [`CentroidalError::Empty`], [`CentroidalError::DimensionMismatch`].
     pub fn new(
         t0: f64,
         dt: f64,
@@ -68,12 +68,14 @@ impl CentroidalTrajectory {
         }
         if let Some(i) = states.iter().position(|s| !s.is_finite()) {
             return Err(CentroidalError::NonFinite {
-                what: format!("centroidal state {i}"),
+                what: "centroidal states".to_owned(),
+                index: i,
             });
         }
         if let Some(i) = wrenches.iter().position(|w| !w.is_finite()) {
             return Err(CentroidalError::NonFinite {
-                what: format!("wrench {i}"),
+                what: "wrenches".to_owned(),
+                index: i,
             });
         }
         Ok(Self {

@@ -3,7 +3,8 @@
 //!
 //! Each check returns an [`InputError`]; every crate's error type converts it into its own
 //! variant of the same name (`DimensionMismatch`, `NonFinite`, `OutOfRange`), so a caller
-//! matches one vocabulary across the crates.
+//! matches one vocabulary across the crates. The `_with` forms take the input's name as a
+//! closure, called only when the check fails.
 //!
 //! ```
 //! use centroidal_dynamics::validate::{check_dimension, check_finite, check_range};
@@ -53,11 +54,21 @@ pub enum InputError {
 
 /// Checks that an input of `actual` entries has the `expected` size.
 pub fn check_dimension(what: &str, expected: usize, actual: usize) -> Result<(), InputError> {
+    check_dimension_with(expected, actual, || what.to_owned())
+}
+
+/// As [`check_dimension`], with the input's name built only on failure (a name formatted with
+/// an index costs an allocation that a check on a hot path must not make when it passes).
+pub fn check_dimension_with(
+    expected: usize,
+    actual: usize,
+    what: impl FnOnce() -> String,
+) -> Result<(), InputError> {
     if expected == actual {
         Ok(())
     } else {
         Err(InputError::DimensionMismatch {
-            what: what.to_owned(),
+            what: what(),
             expected,
             actual,
         })
@@ -66,14 +77,20 @@ pub fn check_dimension(what: &str, expected: usize, actual: usize) -> Result<(),
 
 /// Checks that every value is finite; the error names the first entry that is not.
 pub fn check_finite(what: &str, values: &[f64]) -> Result<(), InputError> {
-    // A branch-free sum over the slice is the fast path; the position is searched only on failure.
-    let all_finite = values.iter().fold(0.0_f64, |acc, v| acc + (v - v)) == 0.0;
+    check_finite_with(values, || what.to_owned())
+}
+
+/// As [`check_finite`], with the input's name built only on failure.
+pub fn check_finite_with(values: &[f64], what: impl FnOnce() -> String) -> Result<(), InputError> {
+    // A branch-free sum over the slice is the fast path (`v · 0` is 0 for a finite `v` and NaN
+    // otherwise); the position is searched only on failure.
+    let all_finite = values.iter().fold(0.0_f64, |acc, v| acc + v * 0.0) == 0.0;
     if all_finite {
         return Ok(());
     }
     let index = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
     Err(InputError::NonFinite {
-        what: what.to_owned(),
+        what: what(),
         index,
     })
 }
@@ -124,6 +141,7 @@ fn describe_range(min: f64, max: f64) -> String {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
@@ -165,5 +183,25 @@ mod tests {
             Err(InputError::OutOfRange { .. })
         ));
         assert!(check_positive("dt", 1e-3).is_ok());
+    }
+
+    #[test]
+    fn lazy_names_are_built_only_on_failure() {
+        let unused = || -> String { unreachable!("the check passes") };
+        assert!(check_finite_with(&[1.0, 2.0], unused).is_ok());
+        assert!(check_dimension_with(3, 3, unused).is_ok());
+        assert_eq!(
+            check_finite_with(&[1.0, f64::NAN], || format!("row {}", 4)),
+            Err(InputError::NonFinite {
+                what: "row 4".into(),
+                index: 1
+            })
+        );
+        assert_eq!(
+            check_dimension_with(3, 2, || "q row 1".into())
+                .unwrap_err()
+                .to_string(),
+            "q row 1 has size 2, expected 3"
+        );
     }
 }

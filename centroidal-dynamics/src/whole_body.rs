@@ -87,8 +87,8 @@ impl WholeBodyTrajectory {
     /// values.
     ///
     /// # Errors
-    /// [`CentroidalError::NonFinite`], [`CentroidalError::NonPositiveTimeStep`],
-    /// [`CentroidalError::Empty`] (also for `nq = 0`), [`CentroidalError::LengthMismatch`].
+    /// [`CentroidalError::NonFinite`], [`CentroidalError::OutOfRange`],
+    /// [`CentroidalError::Empty`] (also for `nq = 0`), [`CentroidalError::DimensionMismatch`].
     pub fn new(
         t0: f64,
         dt: f64,

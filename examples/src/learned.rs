@@ -269,7 +269,7 @@ fn realized_reference(
             states.push(ik.centroidal_state(q, v).map_err(ik_err)?);
         }
     }
-    CentroidalModel::new(kinodynamic_opt::SOLO12_MASS)
+    CentroidalModel::new(ik.model().total_mass())
         .and_then(|model| model.through_states(&whole_body.grid(), states))
         .map_err(dyn_err)
 }

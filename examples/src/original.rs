@@ -7,7 +7,7 @@ use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
 use centroidal_dynamics::{CentroidalTrajectory, WholeBodyTrajectory};
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
-    ConsensusStatus, KinodynamicOptimizer, MotionDescription, SOLO12_MASS, solo12_reach_limits,
+    ConsensusStatus, KinodynamicOptimizer, MotionDescription, solo12_reach_limits,
 };
 use nalgebra::Vector3;
 
@@ -66,7 +66,8 @@ pub fn optimize(motion: &Motion) -> Result<OptimizedMotion, ExperimentError> {
     let (q0, v0, offset) = standing_start(&mut ik, motion)?;
     let started = Instant::now();
     let reach = solo12_reach_limits(motion.gait.start_pose().yaw).map_err(err)?;
-    let description = MotionDescription::from_gait(&motion.gait, SOLO12_MASS, reach, offset);
+    let description =
+        MotionDescription::from_gait(&motion.gait, ik.model().total_mass(), reach, offset);
     let mut optimizer = KinodynamicOptimizer::new(&description).map_err(err)?;
     let plan = optimizer.optimize(&mut ik, &q0, &v0).map_err(err)?;
     let seconds = started.elapsed().as_secs_f64();

@@ -15,7 +15,7 @@ use centroidal_dynamics::gait::{
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
-    ConsensusStatus, KinodynamicOptimizer, MotionDescription, SOLO12_MASS, solo12_reach_limits,
+    ConsensusStatus, KinodynamicOptimizer, MotionDescription, solo12_reach_limits,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -41,7 +41,7 @@ fn motion(gait: &GaitPlan) -> Motion {
     let com = ik.centroidal_state(&q0, &v0).unwrap().com;
     let description = MotionDescription::from_gait(
         gait,
-        SOLO12_MASS,
+        ik.model().total_mass(),
         solo12_reach_limits(0.0).unwrap(),
         com - gait.com_start(),
     );

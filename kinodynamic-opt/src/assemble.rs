@@ -279,11 +279,32 @@ pub(crate) fn for_each_term(
     inputs: &CostInputs<'_>,
     mut f: impl FnMut(Term),
 ) {
+    let mut term = |expr: Expr, weight: f64, target: f64| {
+        f(Term {
+            expr,
+            weight,
+            target,
+        });
+    };
+    state_terms(p, l, inputs, &mut term);
+    force_terms(p, l, &mut term);
+    cop_and_torque_terms(p, l, inputs, &mut term);
+    force_rate_terms(p, l, &mut term);
+    via_point_terms(p, l, &mut term);
+}
+
+/// The terms of the CoM and the momenta at every step: consensus tracking, the proximal term,
+/// the running momenta, their rates, and the final terms at step `N`.
+fn state_terms(
+    p: &Problem,
+    l: &Layout,
+    inputs: &CostInputs<'_>,
+    term: &mut impl FnMut(Expr, f64, f64),
+) {
     let w = &p.weights;
     let m = p.mass;
     let m2 = m * m;
     let dt2 = p.grid.dt() * p.grid.dt();
-    let fs2 = (m * G) * (m * G);
     let zero = Vector3::zeros();
     let (wx_track, wl_track, wk_track) = if inputs.tracking.is_some() {
         (
@@ -293,13 +314,6 @@ pub(crate) fn for_each_term(
         )
     } else {
         (zero, zero, zero)
-    };
-    let mut term = |expr: Expr, weight: f64, target: f64| {
-        f(Term {
-            expr,
-            weight,
-            target,
-        });
     };
     for i in 1..=p.steps {
         let s = l.state[i];
@@ -328,17 +342,36 @@ pub(crate) fn for_each_term(
             }
         }
     }
+}
+
+/// Each contact force towards an equal share of the weight: no pull on the total force, so
+/// standing still is exactly static.
+fn force_terms(p: &Problem, l: &Layout, term: &mut impl FnMut(Expr, f64, f64)) {
+    let fs2 = (p.mass * G) * (p.mass * G);
     for i in 1..=p.steps {
-        // Towards an equal share of the weight: no pull on the total force, so standing
-        // still is exactly static.
         let share = 1.0 / (p.offsets[i + 1] - p.offsets[i]).max(1) as f64;
         for vars in &l.vars[p.offsets[i]..p.offsets[i + 1]] {
             for a in 0..3 {
                 let target = if a == 2 { share } else { 0.0 };
-                term(Expr::var(vars.force + a, 1.0), fs2 * w.force, target);
+                term(
+                    Expr::var(vars.force + a, 1.0),
+                    fs2 * p.weights.force,
+                    target,
+                );
             }
         }
     }
+}
+
+/// The free CoPs (their weight and the proximal term) and the yaw torques.
+fn cop_and_torque_terms(
+    p: &Problem,
+    l: &Layout,
+    inputs: &CostInputs<'_>,
+    term: &mut impl FnMut(Expr, f64, f64),
+) {
+    let w = &p.weights;
+    let fs2 = (p.mass * G) * (p.mass * G);
     for vars in &l.vars {
         if let Some(z) = vars.cop {
             for a in 0..2 {
@@ -351,8 +384,14 @@ pub(crate) fn for_each_term(
             term(Expr::var(t, 1.0), fs2 * w.yaw_torque, 0.0);
         }
     }
+}
+
+/// Each effector's force change per step (zero force out of contact), from step 2: step 0's
+/// forces are not variables (see `crate::layout`). None when the weight is zero on every axis.
+fn force_rate_terms(p: &Problem, l: &Layout, term: &mut impl FnMut(Expr, f64, f64)) {
+    let w = &p.weights;
+    let fs2 = (p.mass * G) * (p.mass * G);
     let force_rate = w.force_rate.iter().any(|&v| v > 0.0);
-    // From step 2: step 0's forces are not variables (see `crate::layout`).
     for i in (2..=p.steps).filter(|_| force_rate) {
         for e in 0..l.effectors {
             let cur = l.contact_of(i, e).map(|k| l.vars[k].force);
@@ -366,10 +405,11 @@ pub(crate) fn for_each_term(
             }
         }
     }
-    for via in &p.via {
-        if via.step == 0 {
-            continue;
-        }
+}
+
+/// The CoM via points (a via point at step 0 is the given initial CoM, a constant).
+fn via_point_terms(p: &Problem, l: &Layout, term: &mut impl FnMut(Expr, f64, f64)) {
+    for via in p.via.iter().filter(|v| v.step > 0) {
         for a in 0..3 {
             term(com(p, l, via.step, a), via.weight[a], via.com[a]);
         }

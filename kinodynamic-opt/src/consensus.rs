@@ -30,6 +30,7 @@
 
 use std::time::Instant;
 
+use centroidal_dynamics::validate::{check_dimension, check_finite};
 use centroidal_dynamics::{
     CentroidalState, CentroidalTrajectory, ContactPlan, DynamicsResidual, KinematicsStatus,
     MotionPatterns, TrackedMotion, TrajectoryKinematics, WholeBodyTrajectory, Worst, Wrench,
@@ -199,6 +200,86 @@ struct Pair {
     merit: f64,
 }
 
+/// Where every kinematics pass starts: the contact plan and the initial configuration.
+struct Start<'a> {
+    plan: &'a ContactPlan,
+    q0: &'a [f64],
+    v0: &'a [f64],
+}
+
+impl Start<'_> {
+    /// Tracks `reference` from the start, checking the [`TrajectoryKinematics`] contract.
+    fn track<K: TrajectoryKinematics>(
+        &self,
+        kinematics: &mut K,
+        reference: &CentroidalTrajectory,
+    ) -> Result<TrackedMotion, KinoError> {
+        track(kinematics, reference, self.plan, self.q0, self.v0)
+    }
+}
+
+/// The consensus loop's state between its iterations.
+struct Run {
+    iterations: Vec<ConsensusIteration>,
+    best: Option<Pair>,
+    /// The kinematics' achieved states, which the next subproblem's consensus terms pull
+    /// towards (`None` before the first kinematics pass).
+    tracking: Option<Vec<CentroidalState>>,
+    status: ConsensusStatus,
+    /// Number of subproblems so far whose CoM was released to follow the kinematics.
+    free_steps: i32,
+    /// Whether the next subproblem's CoM follows the kinematics.
+    follow: bool,
+    timings: Timings,
+}
+
+impl Run {
+    fn new(timings: Timings) -> Self {
+        Self {
+            iterations: Vec::new(),
+            best: None,
+            tracking: None,
+            status: ConsensusStatus::MaxIterations,
+            free_steps: 0,
+            follow: false,
+            timings,
+        }
+    }
+
+    /// The proximal weight of the next subproblem: the dynamics pass's (the CoM held, exact
+    /// angular dynamics) unless the CoM must follow the kinematics; then the warm weight,
+    /// growing by `β` with every such subproblem.
+    fn next_rho(&mut self, settings: &SolverSettings, dynamics: &DynamicsOptimizer) -> f64 {
+        if self.follow {
+            self.free_steps += 1;
+            settings.warm_trust_region_weight
+                * settings
+                    .trust_region_growth
+                    .powi((self.free_steps - 1).min(30))
+        } else {
+            dynamics.next_rho()
+        }
+    }
+}
+
+/// How far a pair is from agreement: the largest ratio of a residual (consensus or exact
+/// dynamics) to its tolerance, at most 1 in consensus. A coarse iterate is only a
+/// linearization point: any other pair is better.
+fn merit(
+    sub: &Subproblem,
+    consensus: &ConsensusResidual,
+    residual: f64,
+    settings: &SolverSettings,
+) -> f64 {
+    if sub.coarse {
+        f64::MAX
+    } else {
+        consensus
+            .relative(settings)
+            .max(residual / settings.dynamics_tolerance)
+    }
+}
+
 fn kinematics_error(e: impl std::fmt::Display) -> KinoError {
     KinoError::Kinematics {
         message: e.to_string(),
@@ -226,13 +307,15 @@ impl KinodynamicOptimizer {
 
     /// Runs the consensus loop with `kinematics` from the configuration `q0`, `v0` (whose
     /// centroidal state must be the description's initial state, within the consensus
-    /// tolerances).
+    /// tolerances): one dynamics subproblem, then the kinematics of its plan, until the two
+    /// agree (see the [module docs](self)).
     ///
     /// # Errors
-    /// [`KinoError::Kinematics`] for a mis-sized or non-finite `q0`/`v0`, an error of the
-    /// kinematics solver, or a result that breaks the [`TrajectoryKinematics`] contract;
-    /// [`KinoError::InitialStateMismatch`] (checked before any solve); and as
-    /// [`DynamicsOptimizer::solve`].
+    /// [`KinoError::DimensionMismatch`] or [`KinoError::NonFinite`] for a mis-sized or
+    /// non-finite `q0`/`v0`, or for a kinematics result that breaks the
+    /// [`TrajectoryKinematics`] contract; [`KinoError::Kinematics`] for an error of the
+    /// kinematics solver; [`KinoError::InitialStateMismatch`] (checked before any solve); and
+    /// as [`DynamicsOptimizer::solve`].
     pub fn optimize<K: TrajectoryKinematics>(
         &mut self,
         kinematics: &mut K,
@@ -243,119 +326,137 @@ impl KinodynamicOptimizer {
         self.check_initial(kinematics, q0, v0)?;
         let settings = *self.dynamics.settings();
         let plan = self.dynamics.contact_plan().clone();
+        let from = Start {
+            plan: &plan,
+            q0,
+            v0,
+        };
         // The optimizer's setup (in `new`) counts towards this run.
-        let mut timings = self.dynamics.take_timings();
-        let setup_before = timings.setup;
+        let mut run = Run::new(self.dynamics.take_timings());
+        let setup_before = run.timings.setup;
         self.dynamics.reset()?;
-
-        let mut iterations = Vec::new();
-        let mut best: Option<Pair> = None;
-        let mut tracking: Option<Vec<CentroidalState>> = None;
-        let mut status = ConsensusStatus::MaxIterations;
-        let mut free_steps: i32 = 0;
-        let mut follow = false;
         for j in 0..settings.max_consensus_iterations {
-            // Hold the CoM (exact angular dynamics) unless it must follow the kinematics.
-            let rho = if follow {
-                free_steps += 1;
-                settings.warm_trust_region_weight
-                    * settings.trust_region_growth.powi((free_steps - 1).min(30))
-            } else {
-                self.dynamics.next_rho()
-            };
-            let sub = self.dynamics.subproblem(tracking.as_deref(), rho)?;
+            let rho = run.next_rho(&settings, &self.dynamics);
+            let sub = self.dynamics.subproblem(run.tracking.as_deref(), rho)?;
             if !sub.status.is_solved() {
-                status = ConsensusStatus::DynamicsFailed(DynamicsStatus::SubproblemFailed {
-                    status: sub.status,
-                    subproblem: j,
-                });
-                if best.is_none() {
-                    // Nothing better: the last iterate (or the guess) and its kinematics.
-                    let (centroidal, check, residual) = self.dynamics.current()?;
-                    let t = Instant::now();
-                    let motion = track(kinematics, &centroidal, &plan, q0, v0)?;
-                    timings.kinematics += t.elapsed().as_secs_f64();
-                    let consensus =
-                        ConsensusResidual::between(centroidal.states(), &motion.achieved);
-                    best = Some(Pair {
-                        residual,
-                        merit: f64::INFINITY,
-                        centroidal,
-                        check,
-                        motion,
-                        consensus,
-                    });
-                }
-                iterations.push(ConsensusIteration {
-                    subproblem: sub,
-                    consensus: None,
-                    kinematics: None,
-                    kinematics_time: 0.0,
-                });
+                self.record_failure(&mut run, kinematics, &from, sub, j)?;
                 break;
             }
+            if self.record_solved(&mut run, kinematics, &from, sub, &settings)? {
+                break;
+            }
+        }
+        run.timings += self.dynamics.take_timings();
+        run.timings.total = start.elapsed().as_secs_f64() + setup_before;
+        self.plan_of(run, plan)
+    }
+
+    /// Records subproblem `j`, which was not solved and ends the loop. Without a better pair,
+    /// the last iterate (or the initial guess) and its kinematics are the result.
+    fn record_failure<K: TrajectoryKinematics>(
+        &mut self,
+        run: &mut Run,
+        kinematics: &mut K,
+        from: &Start<'_>,
+        sub: Subproblem,
+        j: usize,
+    ) -> Result<(), KinoError> {
+        run.status = ConsensusStatus::DynamicsFailed(DynamicsStatus::SubproblemFailed {
+            status: sub.status,
+            subproblem: j,
+        });
+        if run.best.is_none() {
             let (centroidal, check, residual) = self.dynamics.current()?;
             let t = Instant::now();
-            let motion = track(kinematics, &centroidal, &plan, q0, v0)?;
-            let kinematics_time = t.elapsed().as_secs_f64();
-            timings.kinematics += kinematics_time;
-            let t = Instant::now();
+            let motion = from.track(kinematics, &centroidal)?;
+            run.timings.kinematics += t.elapsed().as_secs_f64();
             let consensus = ConsensusResidual::between(centroidal.states(), &motion.achieved);
-            timings.residual += t.elapsed().as_secs_f64();
-            iterations.push(ConsensusIteration {
-                subproblem: sub,
-                consensus: Some(consensus),
-                kinematics: Some(motion.status),
-                kinematics_time,
+            run.best = Some(Pair {
+                residual,
+                merit: f64::INFINITY,
+                centroidal,
+                check,
+                motion,
+                consensus,
             });
-            // A coarse iterate is only a linearization point: any other pair is better.
-            let merit = if sub.coarse {
-                f64::MAX
-            } else {
-                consensus
-                    .relative(&settings)
-                    .max(residual / settings.dynamics_tolerance)
-            };
-            let converged = merit <= 1.0;
-            let achieved = motion.achieved.clone();
-            if best.as_ref().is_none_or(|b| merit < b.merit) {
-                best = Some(Pair {
-                    centroidal,
-                    check,
-                    residual,
-                    motion,
-                    consensus,
-                    merit,
-                });
-            }
-            if converged {
-                status = ConsensusStatus::Converged;
-                break;
-            }
-            follow = consensus.com.value > settings.consensus_com_tolerance
-                || consensus.linear_momentum.value > settings.consensus_linear_momentum_tolerance;
-            tracking = Some(achieved);
         }
-        timings += self.dynamics.take_timings();
-        timings.total = start.elapsed().as_secs_f64() + setup_before;
+        run.iterations.push(ConsensusIteration {
+            subproblem: sub,
+            consensus: None,
+            kinematics: None,
+            kinematics_time: 0.0,
+        });
+        Ok(())
+    }
+
+    /// Records a solved subproblem: the kinematics of its plan, their consensus residual and
+    /// the best pair so far. Returns whether the pair agrees (the loop ends); otherwise sets
+    /// what the next subproblem tracks and whether its CoM follows the kinematics (when the
+    /// CoM or the linear momentum disagree beyond their tolerances).
+    fn record_solved<K: TrajectoryKinematics>(
+        &mut self,
+        run: &mut Run,
+        kinematics: &mut K,
+        from: &Start<'_>,
+        sub: Subproblem,
+        settings: &SolverSettings,
+    ) -> Result<bool, KinoError> {
+        let (centroidal, check, residual) = self.dynamics.current()?;
+        let t = Instant::now();
+        let motion = from.track(kinematics, &centroidal)?;
+        let kinematics_time = t.elapsed().as_secs_f64();
+        run.timings.kinematics += kinematics_time;
+        let t = Instant::now();
+        let consensus = ConsensusResidual::between(centroidal.states(), &motion.achieved);
+        run.timings.residual += t.elapsed().as_secs_f64();
+        run.iterations.push(ConsensusIteration {
+            subproblem: sub,
+            consensus: Some(consensus),
+            kinematics: Some(motion.status),
+            kinematics_time,
+        });
+        let merit = merit(&sub, &consensus, residual, settings);
+        let achieved = motion.achieved.clone();
+        if run.best.as_ref().is_none_or(|b| merit < b.merit) {
+            run.best = Some(Pair {
+                centroidal,
+                check,
+                residual,
+                motion,
+                consensus,
+                merit,
+            });
+        }
+        if merit <= 1.0 {
+            run.status = ConsensusStatus::Converged;
+            return Ok(true);
+        }
+        run.follow = consensus.com.value > settings.consensus_com_tolerance
+            || consensus.linear_momentum.value > settings.consensus_linear_momentum_tolerance;
+        run.tracking = Some(achieved);
+        Ok(false)
+    }
+
+    /// The plan of the loop's best pair.
+    fn plan_of(&self, run: Run, contact_plan: ContactPlan) -> Result<KinodynamicPlan, KinoError> {
         // Unreachable for validated settings (at least one iteration always runs).
-        let best = best.ok_or(KinoError::InvalidSetting {
-            name: "max_consensus_iterations",
+        let best = run.best.ok_or_else(|| KinoError::OutOfRange {
+            what: "max_consensus_iterations".to_owned(),
             value: 0.0,
-            requirement: ">= 1",
+            valid: ">= 1".to_owned(),
         })?;
         Ok(KinodynamicPlan {
             centroidal: best.centroidal,
             whole_body: best.motion.whole_body,
-            contact_plan: plan,
+            contact_plan,
             motion_patterns: self.patterns.clone(),
-            status,
+            status: run.status,
             kinematics_status: best.motion.status,
             dynamics_residual: best.residual,
             dynamics_check: best.check,
             consensus_residual: best.consensus,
-            iterations,
-            timings,
+            iterations: run.iterations,
+            timings: run.timings,
         })
     }
 
@@ -367,22 +468,10 @@ impl KinodynamicOptimizer {
         q0: &[f64],
         v0: &[f64],
     ) -> Result<(), KinoError> {
-        if q0.len() != kinematics.nq() || v0.len() != kinematics.nv() {
-            return Err(KinoError::Kinematics {
-                message: format!(
-                    "initial configuration has nq {} and nv {}, the kinematics expects {} and {}",
-                    q0.len(),
-                    v0.len(),
-                    kinematics.nq(),
-                    kinematics.nv()
-                ),
-            });
-        }
-        if !q0.iter().chain(v0).all(|v| v.is_finite()) {
-            return Err(KinoError::NonFinite {
-                what: "initial configuration".to_owned(),
-            });
-        }
+        check_dimension("initial configuration q0", kinematics.nq(), q0.len())?;
+        check_dimension("initial velocity v0", kinematics.nv(), v0.len())?;
+        check_finite("initial configuration q0", q0)?;
+        check_finite("initial velocity v0", v0)?;
         let grid = self.dynamics.grid();
         let one = CentroidalTrajectory::new(
             grid.t0(),
@@ -404,7 +493,8 @@ impl KinodynamicOptimizer {
     }
 }
 
-/// Tracks `reference` and checks the [`TrajectoryKinematics`] contract.
+/// Tracks `reference` and checks the [`TrajectoryKinematics`] contract: one whole-body sample
+/// and one finite achieved state per reference sample.
 fn track<K: TrajectoryKinematics>(
     kinematics: &mut K,
     reference: &CentroidalTrajectory,
@@ -415,19 +505,20 @@ fn track<K: TrajectoryKinematics>(
     let motion = kinematics
         .track(reference, plan, q0, v0)
         .map_err(kinematics_error)?;
-    if motion.whole_body.len() != reference.len() || motion.achieved.len() != reference.len() {
-        return Err(KinoError::Kinematics {
-            message: format!(
-                "the kinematics returned {} samples and {} achieved states for {} reference samples",
-                motion.whole_body.len(),
-                motion.achieved.len(),
-                reference.len()
-            ),
-        });
-    }
-    if let Some(i) = motion.achieved.iter().position(|s| !s.is_finite()) {
-        return Err(KinoError::Kinematics {
-            message: format!("achieved state {i} is not finite"),
+    check_dimension(
+        "whole-body samples returned by the kinematics",
+        reference.len(),
+        motion.whole_body.len(),
+    )?;
+    check_dimension(
+        "achieved states returned by the kinematics",
+        reference.len(),
+        motion.achieved.len(),
+    )?;
+    if let Some(index) = motion.achieved.iter().position(|s| !s.is_finite()) {
+        return Err(KinoError::NonFinite {
+            what: "achieved states returned by the kinematics".to_owned(),
+            index,
         });
     }
     Ok(motion)

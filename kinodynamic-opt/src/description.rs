@@ -1,6 +1,8 @@
 //! The motion description: everything the optimizer needs, readable from TOML or JSON.
 
-use centroidal_dynamics::{CentroidalState, ContactPlan, CopBox, MotionPatterns, ReachLimit};
+use centroidal_dynamics::{
+    CentroidalError, CentroidalState, ContactPlan, CopBox, MotionPatterns, ReachLimit,
+};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -69,7 +71,12 @@ pub struct MotionDescription {
     pub contact_plan: ContactPlan,
     /// The motion patterns (passed through to the plan, for the learned planner).
     pub motion_patterns: MotionPatterns,
-    /// Total mass `m` (kg, positive).
+    /// Total mass `m` (kg, positive): the robot model's, for instance
+    /// `solo12_model::Model::total_mass` (this crate holds no robot's mass; the kinematics of
+    /// the consensus must describe a robot of this mass, or the linear momenta cannot agree).
+    /// A file may leave it out, so that it describes the motion and the robot model supplies
+    /// the mass: it then reads as 0, which validation rejects until it is set.
+    #[serde(default)]
     pub mass: f64,
     /// Time step `Δ` (s, positive). Default [`DEFAULT_DT`].
     #[serde(default = "default_dt")]
@@ -147,26 +154,30 @@ impl MotionDescription {
     /// is validated by [`DynamicsOptimizer::new`](crate::DynamicsOptimizer::new).
     ///
     /// # Errors
-    /// [`KinoError::Parse`] with the parser's message for malformed text or any other invalid
-    /// field, [`KinoError::Centroidal`] for an invalid contact plan or motion patterns.
+    /// [`KinoError::Parse`] for malformed text or any other invalid field, with the TOML
+    /// parser's message, which names the line and column; [`KinoError::Centroidal`] for an
+    /// invalid contact plan or motion patterns.
     pub fn from_toml(text: &str) -> Result<Self, KinoError> {
-        let raw: Raw = toml::from_str(text).map_err(|e| KinoError::Parse {
-            format: "TOML",
-            message: e.to_string(),
-        })?;
-        raw.into_description("TOML")
+        toml::from_str(text).map_err(|e| {
+            let shared = toml::from_str::<SharedParts>(text).ok();
+            shared
+                .and_then(SharedParts::validation_error)
+                .unwrap_or_else(|| parse_error("TOML", e))
+        })
     }
 
-    /// Reads a description from JSON (see [`Self::from_toml`]).
+    /// Reads a description from JSON (see [`Self::from_toml`]; the parser's message names
+    /// the line and column of the JSON text).
     ///
     /// # Errors
     /// As [`Self::from_toml`].
     pub fn from_json(text: &str) -> Result<Self, KinoError> {
-        let raw: Raw = serde_json::from_str(text).map_err(|e| KinoError::Parse {
-            format: "JSON",
-            message: e.to_string(),
-        })?;
-        raw.into_description("JSON")
+        serde_json::from_str(text).map_err(|e| {
+            let shared = serde_json::from_str::<SharedParts>(text).ok();
+            shared
+                .and_then(SharedParts::validation_error)
+                .unwrap_or_else(|| parse_error("JSON", e))
+        })
     }
 
     /// Writes the description as TOML.
@@ -192,34 +203,36 @@ impl MotionDescription {
     }
 }
 
-/// A description whose contact plan and motion patterns are not parsed yet, so that their
-/// validation errors keep their type (a serde deserializer can only carry a message).
-#[derive(Deserialize)]
-struct Raw {
-    contact_plan: serde_json::Value,
-    motion_patterns: serde_json::Value,
-    #[serde(flatten)]
-    rest: serde_json::Map<String, serde_json::Value>,
+fn parse_error(format: &'static str, e: impl std::fmt::Display) -> KinoError {
+    KinoError::Parse {
+        format,
+        message: e.to_string(),
+    }
 }
 
-impl Raw {
-    fn into_description(self, format: &'static str) -> Result<MotionDescription, KinoError> {
-        let contact_plan = ContactPlan::from_json(&self.contact_plan.to_string())?;
-        let motion_patterns = MotionPatterns::from_json(&self.motion_patterns.to_string())?;
-        // The shared types are valid: parse the whole description (one definition of the
-        // format; validating them once more is cheap).
-        let mut whole = self.rest;
-        whole.insert("contact_plan".to_owned(), self.contact_plan);
-        whole.insert("motion_patterns".to_owned(), self.motion_patterns);
-        let d: MotionDescription = serde_json::from_value(serde_json::Value::Object(whole))
-            .map_err(|e| KinoError::Parse {
-                format,
-                message: e.to_string(),
-            })?;
-        Ok(MotionDescription {
-            contact_plan,
-            motion_patterns,
-            ..d
-        })
+/// The contact plan and the motion patterns of a description that did not parse, as plain
+/// values, so that a validation error of theirs keeps its type (a serde deserializer carries
+/// only a message).
+#[derive(Deserialize)]
+struct SharedParts {
+    contact_plan: serde_json::Value,
+    motion_patterns: serde_json::Value,
+}
+
+impl SharedParts {
+    /// The typed error of the contact plan or of the motion patterns, if one of them has a
+    /// well-formed shape and an invalid value (`None` for a shape error: the parser's own
+    /// message names where it is).
+    fn validation_error(self) -> Option<KinoError> {
+        let typed = |e: CentroidalError| match e {
+            CentroidalError::Json { .. } => None,
+            e => Some(KinoError::Centroidal(e)),
+        };
+        if let Err(e) = ContactPlan::from_json(&self.contact_plan.to_string()) {
+            return typed(e);
+        }
+        MotionPatterns::from_json(&self.motion_patterns.to_string())
+            .err()
+            .and_then(typed)
     }
 }

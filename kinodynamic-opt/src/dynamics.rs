@@ -25,7 +25,7 @@
 //! costs only), and the held-CoM subproblem reaches the exact dynamics in one step instead of a
 //! shrinking sequence. Every subproblem has the same sparsity, so the solver's symbolic
 //! factorization is built once and its data refilled in place (`update_P/q/A/b` with presolve
-//! and zero-dropping off); measured, the two subproblems of a 1410-step walk take 11
+//! and zero-dropping off); the two subproblems of a ten-cycle walk take about a dozen
 //! interior-point iterations in all.
 //!
 //! # Reach cones, generated where needed
@@ -41,6 +41,7 @@
 
 use std::time::Instant;
 
+use centroidal_dynamics::validate::check_dimension;
 use centroidal_dynamics::{
     CentroidalModel, CentroidalState, CentroidalTrajectory, ContactPlan, DynamicsResidual,
     ReachLimit, TimeGrid,
@@ -214,7 +215,8 @@ impl DynamicsOptimizer {
     /// tolerance.
     ///
     /// # Errors
-    /// [`KinoError::Kinematics`] if `achieved` does not have one finite state per sample; and
+    /// [`KinoError::DimensionMismatch`] or [`KinoError::NonFinite`] if `achieved` does not
+    /// have one finite state per sample; and
     /// as [`Self::solve`].
     pub fn solve_tracking(
         &mut self,
@@ -225,18 +227,11 @@ impl DynamicsOptimizer {
     }
 
     pub(crate) fn check_tracking(&self, achieved: &[CentroidalState]) -> Result<(), KinoError> {
-        if achieved.len() != self.problem.steps + 1 {
-            return Err(KinoError::Kinematics {
-                message: format!(
-                    "{} achieved states for {} samples",
-                    achieved.len(),
-                    self.problem.steps + 1
-                ),
-            });
-        }
-        if let Some(i) = achieved.iter().position(|s| !s.is_finite()) {
-            return Err(KinoError::Kinematics {
-                message: format!("achieved state {i} is not finite"),
+        check_dimension("achieved states", self.problem.steps + 1, achieved.len())?;
+        if let Some(index) = achieved.iter().position(|s| !s.is_finite()) {
+            return Err(KinoError::NonFinite {
+                what: "achieved states".to_owned(),
+                index,
             });
         }
         Ok(())

@@ -1,6 +1,6 @@
 //! The crate's error type: bad input, reported before any solve.
 
-use centroidal_dynamics::CentroidalError;
+use centroidal_dynamics::{CentroidalError, InputError};
 
 /// Bad input to the optimizer: a motion description, settings or an initial configuration that
 /// cannot describe a well-posed problem.
@@ -15,17 +15,38 @@ pub enum KinoError {
     /// trajectory constructor did.
     #[error("centroidal data: {0}")]
     Centroidal(#[from] CentroidalError),
+    /// Two sizes that must agree do not (the initial configuration against the kinematics'
+    /// `nq`, `nv`; the states or samples a kinematics solver returns against the grid).
+    #[error("{what} has size {actual}, expected {expected}")]
+    DimensionMismatch {
+        /// Which input.
+        what: String,
+        /// The size required.
+        expected: usize,
+        /// The size given.
+        actual: usize,
+    },
     /// A value that must be finite is NaN or infinite.
-    #[error("{what} is not finite")]
+    #[error("{what} is not finite at index {index}")]
     NonFinite {
         /// Where the value is.
         what: String,
+        /// The first non-finite entry (0 for a scalar).
+        index: usize,
     },
-    /// The time step is zero or negative.
-    #[error("time step {dt} s is not positive")]
-    NonPositiveTimeStep {
-        /// The time step (s).
-        dt: f64,
+    /// A value of the description or of the settings is outside its valid range: the mass or
+    /// the time step not positive, a negative cost weight, a friction override that is not
+    /// positive, a negative yaw-torque limit, a via point outside the horizon, a setting out
+    /// of its range.
+    #[error("{what} = {value} is outside its valid range ({valid})")]
+    OutOfRange {
+        /// Which value: a setting by its field, a cost weight by its field and axis
+        /// (for instance ``cost weight `angular_momentum.y` ``).
+        what: String,
+        /// Its value.
+        value: f64,
+        /// The valid range, in words (`"> 0"`, `">= 0"`, `"[0, 1.5]"`).
+        valid: String,
     },
     /// The horizon is not a positive whole number of time steps (within 1e-6 of a step).
     #[error("horizon {horizon} s is not a positive whole number of {dt} s steps")]
@@ -35,57 +56,25 @@ pub enum KinoError {
         /// The time step (s).
         dt: f64,
     },
-    /// A cost weight is negative.
-    #[error("cost weight `{name}` = {value} is negative")]
-    NegativeWeight {
-        /// The field of [`CostWeights`](crate::CostWeights) (with the axis for vector weights).
+    /// A reach limit names an effector the contact plan does not have.
+    #[error("unknown {kind} {name}")]
+    UnknownName {
+        /// What the name names (`"reach-limit effector"`).
+        kind: String,
+        /// The name.
         name: String,
-        /// Its value.
-        value: f64,
     },
-    /// A setting is outside its valid range.
-    #[error("setting `{name}` = {value} is invalid: must be {requirement}")]
-    InvalidSetting {
-        /// The setting's name.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// What it must satisfy.
-        requirement: &'static str,
-    },
-    /// A scalar of the description is outside its valid range (mass, friction, torque limit).
-    #[error("{what} = {value} is invalid: must be {requirement}")]
-    InvalidValue {
-        /// Which value.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-        /// What it must satisfy.
-        requirement: &'static str,
-    },
-    /// A reach limit names an effector the contact plan does not have, or names one twice.
-    #[error("reach limit for effector {name}: {problem}")]
-    BadReachLimit {
-        /// The effector's name.
+    /// A name given twice where names must be unique (two reach limits of one effector).
+    #[error("{kind} {name} is listed twice")]
+    DuplicateName {
+        /// What the name names (`"reach-limit effector"`).
+        kind: String,
+        /// The name.
         name: String,
-        /// What is wrong.
-        problem: &'static str,
     },
     /// The contact plan has no effector.
     #[error("the contact plan has no effector")]
     NoEffector,
-    /// A CoM via point lies outside the horizon.
-    #[error("via point {index} at {time} s lies outside the horizon [{start}, {end}] s")]
-    ViaPointOutsideHorizon {
-        /// Index of the via point.
-        index: usize,
-        /// Its time (s).
-        time: f64,
-        /// Start of the horizon (s).
-        start: f64,
-        /// End of the horizon (s).
-        end: f64,
-    },
     /// A contact cannot be reached: the initial CoM is farther than the effector's maximum
     /// length from a contact active at the start, or two contacts active at the same time are
     /// farther apart than the sum of their maximum lengths (no CoM reaches both).
@@ -113,8 +102,9 @@ pub enum KinoError {
         /// `‖k_0 − (A_g(q_0) v_0)_ang‖` (kg·m²/s).
         angular_momentum: f64,
     },
-    /// The kinematics solver returned an error, or a result that breaks the
-    /// [`TrajectoryKinematics`](centroidal_dynamics::TrajectoryKinematics) contract.
+    /// The kinematics solver returned an error. (A result that breaks the
+    /// [`TrajectoryKinematics`](centroidal_dynamics::TrajectoryKinematics) contract is a
+    /// [`KinoError::DimensionMismatch`] or a [`KinoError::NonFinite`] naming what it returned.)
     #[error("kinematics: {message}")]
     Kinematics {
         /// The solver's message.
@@ -135,4 +125,26 @@ pub enum KinoError {
         /// The parser's message (with the location).
         message: String,
     },
+}
+
+impl From<InputError> for KinoError {
+    fn from(e: InputError) -> Self {
+        match e {
+            InputError::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            } => Self::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            },
+            InputError::NonFinite { what, index } => Self::NonFinite { what, index },
+            InputError::OutOfRange { what, value, valid } => {
+                Self::OutOfRange { what, value, valid }
+            }
+            // `InputError` is non-exhaustive: a check added later still converts.
+            other => Self::Centroidal(CentroidalError::from(other)),
+        }
+    }
 }

@@ -1,13 +1,11 @@
 //! Motion descriptions from the gait generators of `centroidal_dynamics::gait`, and Solo12's
 //! reach limits.
 
+use centroidal_dynamics::validate::check_finite;
 use centroidal_dynamics::{GaitPlan, ReachLimit};
 use nalgebra::{Rotation3, Vector3};
 
 use crate::{KinoError, MotionDescription, ViaPoint};
-
-/// Solo12's total mass (kg).
-pub const SOLO12_MASS: f64 = 2.50000279;
 
 /// Solo12's maximum distance between a hip point and its foot's contact (m). Tighter than
 /// momentumopt's 0.3: with the hip points at the CoM's height, 0.3 lets a jump's push-off
@@ -28,13 +26,9 @@ pub const DEFAULT_VIA_WEIGHT: [f64; 3] = [100.0, 100.0, 10.0];
 /// [`SOLO12_MAX_LEG_LENGTH`].
 ///
 /// # Errors
-/// [`KinoError::Centroidal`] for a non-finite `yaw`.
+/// [`KinoError::NonFinite`] for a non-finite `yaw`.
 pub fn solo12_reach_limits(yaw: f64) -> Result<Vec<ReachLimit>, KinoError> {
-    if !yaw.is_finite() {
-        return Err(KinoError::NonFinite {
-            what: "heading".to_owned(),
-        });
-    }
+    check_finite("heading", &[yaw])?;
     let r = Rotation3::from_axis_angle(&Vector3::z_axis(), yaw);
     let [x, y] = SOLO12_HIP_OFFSET;
     let feet = [
@@ -56,7 +50,8 @@ pub fn solo12_reach_limits(yaw: f64) -> Result<Vec<ReachLimit>, KinoError> {
 }
 
 impl MotionDescription {
-    /// The description of a gait plan for a robot of mass `mass`: its contacts, patterns,
+    /// The description of a gait plan for a robot of total mass `mass` (kg, the robot
+    /// model's, e.g. `solo12_model::Model::total_mass`): its contacts, patterns,
     /// grid, CoM start (at rest), goal and via points (weight [`DEFAULT_VIA_WEIGHT`]), with the
     /// reach limits `reach` and default weights and settings. `com_offset` (world, m) is added
     /// to every CoM of the plan: the difference between the robot's actual initial CoM and the

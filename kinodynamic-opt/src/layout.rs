@@ -69,89 +69,15 @@ pub(crate) struct Layout {
 impl Layout {
     /// The layout with the reach cones of the contacts `k` with `reach_set[k]` (and a limit).
     pub fn new(p: &Problem, reach_set: &[bool]) -> Self {
-        let steps = p.steps;
-        let torque_free = p.torque_free();
-        let mut n = 0;
-        let mut state = vec![NONE; steps + 1];
-        let mut vars = Vec::with_capacity(p.contacts.len());
-        for (i, s) in state.iter_mut().enumerate() {
-            if i > 0 {
-                *s = n;
-                n += 6;
-            }
-            for c in p.step_contacts(i) {
-                let force = n;
-                n += 3;
-                let cop = c.cop_free.then(|| {
-                    n += 2;
-                    n - 2
-                });
-                let torque = torque_free.then(|| {
-                    n += 1;
-                    n - 1
-                });
-                vars.push(ContactVars {
-                    force,
-                    cop,
-                    torque,
-                    cop_rows: None,
-                    torque_rows: None,
-                    friction_rows: 0,
-                    reach_rows: None,
-                });
-            }
-        }
-        // Rows: equalities, then bounds, then friction cones, then reach cones.
-        let eq = 6 * steps;
-        let mut m = eq;
-        for v in &mut vars {
-            if v.cop.is_some() {
-                v.cop_rows = Some(m);
-                m += 4;
-            }
-            if v.torque.is_some() {
-                v.torque_rows = Some(m);
-                m += 2;
-            }
-        }
-        let nonneg = m - eq;
-        for v in &mut vars {
-            v.friction_rows = m;
-            m += 3;
-        }
-        for (k, v) in vars.iter_mut().enumerate() {
-            if p.contacts[k].reach.is_some() && reach_set.get(k).copied().unwrap_or(false) {
-                v.reach_rows = Some(m);
-                m += 4;
-            }
-        }
-        let mut cones = Vec::new();
-        if eq > 0 {
-            cones.push(SupportedConeT::ZeroConeT(eq));
-        }
-        if nonneg > 0 {
-            cones.push(SupportedConeT::NonnegativeConeT(nonneg));
-        }
-        cones.extend(vars.iter().map(|_| SupportedConeT::SecondOrderConeT(3)));
-        cones.extend(
-            vars.iter()
-                .filter(|v| v.reach_rows.is_some())
-                .map(|_| SupportedConeT::SecondOrderConeT(4)),
-        );
-        let effectors = p.plan.len();
-        let mut active = vec![None; (steps + 1) * effectors];
-        for i in 0..=steps {
-            for k in p.offsets[i]..p.offsets[i + 1] {
-                active[i * effectors + p.contacts[k].effector] = Some(k);
-            }
-        }
+        let (n, state, mut vars) = variables(p);
+        let (m, cones) = rows(p, reach_set, &mut vars);
         Self {
             n,
             m,
             state,
             vars,
-            active,
-            effectors,
+            active: active_contacts(p),
+            effectors: p.plan.len(),
             cones,
         }
     }
@@ -160,4 +86,100 @@ impl Layout {
     pub fn contact_of(&self, i: usize, e: usize) -> Option<usize> {
         self.active.get(i * self.effectors + e).copied().flatten()
     }
+}
+
+/// The variables in step order: the number of variables, the index of `x_i` per step
+/// ([`NONE`] at step 0) and the variables of each contact (their rows still unset).
+fn variables(p: &Problem) -> (usize, Vec<usize>, Vec<ContactVars>) {
+    let torque_free = p.torque_free();
+    let mut n = 0;
+    let mut state = vec![NONE; p.steps + 1];
+    let mut vars = Vec::with_capacity(p.contacts.len());
+    for (i, s) in state.iter_mut().enumerate() {
+        if i > 0 {
+            *s = n;
+            n += 6;
+        }
+        for c in p.step_contacts(i) {
+            let force = n;
+            n += 3;
+            let cop = c.cop_free.then(|| {
+                n += 2;
+                n - 2
+            });
+            let torque = torque_free.then(|| {
+                n += 1;
+                n - 1
+            });
+            vars.push(ContactVars {
+                force,
+                cop,
+                torque,
+                cop_rows: None,
+                torque_rows: None,
+                friction_rows: 0,
+                reach_rows: None,
+            });
+        }
+    }
+    (n, state, vars)
+}
+
+/// The rows: the dynamics equalities, then the CoP and torque bounds, then the friction
+/// cones, then the reach cones of the reach set. Sets each contact's rows; returns the number
+/// of rows and the cones in row order.
+fn rows(
+    p: &Problem,
+    reach_set: &[bool],
+    vars: &mut [ContactVars],
+) -> (usize, Vec<SupportedConeT<f64>>) {
+    let eq = 6 * p.steps;
+    let mut m = eq;
+    for v in vars.iter_mut() {
+        if v.cop.is_some() {
+            v.cop_rows = Some(m);
+            m += 4;
+        }
+        if v.torque.is_some() {
+            v.torque_rows = Some(m);
+            m += 2;
+        }
+    }
+    let nonneg = m - eq;
+    for v in vars.iter_mut() {
+        v.friction_rows = m;
+        m += 3;
+    }
+    for (k, v) in vars.iter_mut().enumerate() {
+        if p.contacts[k].reach.is_some() && reach_set.get(k).copied().unwrap_or(false) {
+            v.reach_rows = Some(m);
+            m += 4;
+        }
+    }
+    let mut cones = Vec::new();
+    if eq > 0 {
+        cones.push(SupportedConeT::ZeroConeT(eq));
+    }
+    if nonneg > 0 {
+        cones.push(SupportedConeT::NonnegativeConeT(nonneg));
+    }
+    cones.extend(vars.iter().map(|_| SupportedConeT::SecondOrderConeT(3)));
+    cones.extend(
+        vars.iter()
+            .filter(|v| v.reach_rows.is_some())
+            .map(|_| SupportedConeT::SecondOrderConeT(4)),
+    );
+    (m, cones)
+}
+
+/// Per step and effector (`i * n_effectors + e`), the contact index, if in contact.
+fn active_contacts(p: &Problem) -> Vec<Option<usize>> {
+    let effectors = p.plan.len();
+    let mut active = vec![None; (p.steps + 1) * effectors];
+    for i in 0..=p.steps {
+        for k in p.offsets[i]..p.offsets[i + 1] {
+            active[i * effectors + p.contacts[k].effector] = Some(k);
+        }
+    }
+    active
 }

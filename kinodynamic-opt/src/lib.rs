@@ -94,9 +94,7 @@ pub use consensus::{
 pub use description::{DEFAULT_DT, MotionDescription, ViaPoint};
 pub use dynamics::{DynamicsOptimizer, DynamicsSolution, Subproblem, optimize_dynamics};
 pub use error::KinoError;
-pub use gait::{
-    DEFAULT_VIA_WEIGHT, SOLO12_HIP_OFFSET, SOLO12_MASS, SOLO12_MAX_LEG_LENGTH, solo12_reach_limits,
-};
+pub use gait::{DEFAULT_VIA_WEIGHT, SOLO12_HIP_OFFSET, SOLO12_MAX_LEG_LENGTH, solo12_reach_limits};
 pub use settings::SolverSettings;
 pub use status::{ConicStatus, ConsensusStatus, DynamicsStatus, Timings};
 pub use weights::CostWeights;

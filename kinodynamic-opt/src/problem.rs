@@ -7,6 +7,8 @@ use centroidal_dynamics::{
 };
 use nalgebra::{Matrix3, Vector2, Vector3};
 
+use centroidal_dynamics::validate::{check_finite, check_positive, check_range};
+
 use crate::{CostWeights, KinoError, MotionDescription, SolverSettings};
 
 /// Magnitude of gravity (m/s²): forces are scaled by `m·G` inside the conic problem.
@@ -92,147 +94,20 @@ pub(crate) struct Problem {
     pub start_contacts: Vec<ActiveContact>,
 }
 
-fn finite(v: f64, what: impl FnOnce() -> String) -> Result<(), KinoError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(KinoError::NonFinite { what: what() })
-    }
-}
-
-fn finite3(v: &Vector3<f64>, what: impl FnOnce() -> String) -> Result<(), KinoError> {
-    if v.iter().all(|a| a.is_finite()) {
-        Ok(())
-    } else {
-        Err(KinoError::NonFinite { what: what() })
-    }
-}
-
 impl Problem {
     /// Validates `d` (see [`KinoError`] for every check) and tabulates the contacts.
     pub fn new(d: &MotionDescription) -> Result<Self, KinoError> {
-        finite(d.mass, || "mass".to_owned())?;
+        check_positive("mass", d.mass)?;
         let model = CentroidalModel::new(d.mass)?;
-        finite(d.dt, || "time step".to_owned())?;
-        if d.dt <= 0.0 {
-            return Err(KinoError::NonPositiveTimeStep { dt: d.dt });
-        }
-        finite(d.start_time, || "start time".to_owned())?;
-        finite(d.horizon, || "horizon".to_owned())?;
-        let grid = TimeGrid::new(d.start_time, d.dt)?;
-        let ratio = d.horizon / d.dt;
-        let steps = ratio.round();
-        if !(steps >= 1.0 && (ratio - steps).abs() <= GRID_TOLERANCE && steps < 1e9) {
-            return Err(KinoError::HorizonNotWholeSteps {
-                horizon: d.horizon,
-                dt: d.dt,
-            });
-        }
-        let steps = steps as usize;
-        if !d.initial_state.is_finite() {
-            return Err(KinoError::NonFinite {
-                what: "initial state".to_owned(),
-            });
-        }
-        finite3(&d.com_goal, || "CoM goal".to_owned())?;
-        d.weights.validate()?;
-        d.settings.validate()?;
-        if let Some(mu) = d.friction {
-            finite(mu, || "friction override".to_owned())?;
-            if mu <= 0.0 {
-                return Err(KinoError::InvalidValue {
-                    what: "friction",
-                    value: mu,
-                    requirement: "> 0",
-                });
-            }
-        }
-        finite(d.yaw_torque_limit, || "yaw torque limit".to_owned())?;
-        if d.yaw_torque_limit < 0.0 {
-            return Err(KinoError::InvalidValue {
-                what: "yaw_torque_limit",
-                value: d.yaw_torque_limit,
-                requirement: ">= 0",
-            });
-        }
-        if d.contact_plan.is_empty() {
-            return Err(KinoError::NoEffector);
-        }
+        let (grid, steps) = grid_of(d)?;
+        check_boundary_and_limits(d)?;
         let plan = effective_plan(&d.contact_plan, d.friction, d.cop_box)?;
         let origin = d.initial_state.com;
-        let end = grid.time(steps);
-        let mut via = Vec::with_capacity(d.via_points.len());
-        for (index, v) in d.via_points.iter().enumerate() {
-            finite(v.time, || format!("via point {index}, time"))?;
-            finite3(&v.com, || format!("via point {index}, CoM"))?;
-            for (axis, &w) in ["x", "y", "z"].iter().zip(v.weight.iter()) {
-                crate::weights::check_weight(&format!("via point {index}, weight.{axis}"), w)?;
-            }
-            let tol = GRID_TOLERANCE * d.dt;
-            if v.time < d.start_time - tol || v.time > end + tol {
-                return Err(KinoError::ViaPointOutsideHorizon {
-                    index,
-                    time: v.time,
-                    start: d.start_time,
-                    end,
-                });
-            }
-            let step = ((v.time - d.start_time) / d.dt)
-                .round()
-                .clamp(0.0, steps as f64) as usize;
-            via.push(GridViaPoint {
-                step,
-                com: v.com - origin,
-                weight: v.weight,
-            });
-        }
-        let mut reach_of: Vec<Option<(f64, Vector3<f64>)>> = vec![None; plan.len()];
-        for r in &d.reach {
-            let e = plan
-                .effector_index(r.effector())
-                .map_err(|_| KinoError::BadReachLimit {
-                    name: r.effector().to_owned(),
-                    problem: "the contact plan has no such effector",
-                })?;
-            if reach_of[e].replace((r.max_length(), r.offset())).is_some() {
-                return Err(KinoError::BadReachLimit {
-                    name: r.effector().to_owned(),
-                    problem: "listed twice",
-                });
-            }
-        }
-
-        let active_at = |i: usize| {
-            let t = grid.time(i);
-            reach_of
-                .iter()
-                .enumerate()
-                .filter_map(|(e, reach)| {
-                    plan.active_phase(e, t).map(|phase| {
-                        let cop = phase.cop_box();
-                        ActiveContact {
-                            effector: e,
-                            position: phase.position() - origin,
-                            rotation: phase.rotation(),
-                            friction: phase.friction(),
-                            cop,
-                            cop_free: cop.min() != cop.max(),
-                            reach: *reach,
-                        }
-                    })
-                })
-                .collect::<Vec<_>>()
-        };
+        let via = via_points_on_grid(d, &grid, steps, origin)?;
+        let reach_of = reach_by_effector(&plan, &d.reach)?;
+        let active_at = |i| active_contacts(&plan, &reach_of, grid.time(i), origin);
         let start_contacts = active_at(0);
-        let mut contacts = Vec::new();
-        let mut offsets = Vec::with_capacity(steps + 2);
-        offsets.push(0);
-        for i in 1..=steps {
-            offsets.push(contacts.len());
-            contacts.extend(active_at(i));
-        }
-        offsets.push(contacts.len());
-
+        let (contacts, offsets) = contacts_by_step(steps, active_at);
         let initial = CentroidalState {
             com: Vector3::zeros(),
             ..d.initial_state
@@ -360,4 +235,156 @@ fn effective_plan(
         })
         .collect::<Result<Vec<_>, _>>()?;
     Ok(ContactPlan::new(effectors)?)
+}
+
+/// The grid of `d` and its number of steps `N = horizon / dt` (a whole number within
+/// [`GRID_TOLERANCE`] of a step).
+fn grid_of(d: &MotionDescription) -> Result<(TimeGrid, usize), KinoError> {
+    check_positive("time step", d.dt)?;
+    check_finite("start time", &[d.start_time])?;
+    check_finite("horizon", &[d.horizon])?;
+    let grid = TimeGrid::new(d.start_time, d.dt)?;
+    let ratio = d.horizon / d.dt;
+    let steps = ratio.round();
+    if !(steps >= 1.0 && (ratio - steps).abs() <= GRID_TOLERANCE && steps < 1e9) {
+        return Err(KinoError::HorizonNotWholeSteps {
+            horizon: d.horizon,
+            dt: d.dt,
+        });
+    }
+    Ok((grid, steps as usize))
+}
+
+/// The initial state, the goal, the weights, the settings, the friction override, the
+/// yaw-torque limit and a non-empty contact plan.
+fn check_boundary_and_limits(d: &MotionDescription) -> Result<(), KinoError> {
+    let s = &d.initial_state;
+    for (what, v) in [
+        ("initial state, CoM", &s.com),
+        ("initial state, linear momentum", &s.linear_momentum),
+        ("initial state, angular momentum", &s.angular_momentum),
+        ("CoM goal", &d.com_goal),
+    ] {
+        check_finite(what, v.as_slice())?;
+    }
+    d.weights.validate()?;
+    d.settings.validate()?;
+    if let Some(mu) = d.friction {
+        check_positive("friction override", mu)?;
+    }
+    check_range("yaw torque limit", d.yaw_torque_limit, 0.0, f64::INFINITY)?;
+    if d.contact_plan.is_empty() {
+        return Err(KinoError::NoEffector);
+    }
+    Ok(())
+}
+
+/// The via points of `d` at their nearest grid steps, relative to `origin`; each must lie
+/// within the horizon (to [`GRID_TOLERANCE`] of a step).
+fn via_points_on_grid(
+    d: &MotionDescription,
+    grid: &TimeGrid,
+    steps: usize,
+    origin: Vector3<f64>,
+) -> Result<Vec<GridViaPoint>, KinoError> {
+    let end = grid.time(steps);
+    let tol = GRID_TOLERANCE * d.dt;
+    let mut via = Vec::with_capacity(d.via_points.len());
+    for (index, v) in d.via_points.iter().enumerate() {
+        check_finite(&format!("via point {index}, time"), &[v.time])?;
+        check_finite(&format!("via point {index}, CoM"), v.com.as_slice())?;
+        for (axis, &w) in ["x", "y", "z"].iter().zip(v.weight.iter()) {
+            crate::weights::check_weight(&format!("via point {index}, weight.{axis}"), w)?;
+        }
+        if v.time < d.start_time - tol || v.time > end + tol {
+            return Err(KinoError::OutOfRange {
+                what: format!("via point {index}, time"),
+                value: v.time,
+                valid: format!("the horizon [{}, {end}] s", d.start_time),
+            });
+        }
+        let step = ((v.time - d.start_time) / d.dt)
+            .round()
+            .clamp(0.0, steps as f64) as usize;
+        via.push(GridViaPoint {
+            step,
+            com: v.com - origin,
+            weight: v.weight,
+        });
+    }
+    Ok(via)
+}
+
+/// Per effector of `plan`, its reach limit `(L_e, o_e)`, if any (at most one per effector).
+fn reach_by_effector(
+    plan: &ContactPlan,
+    reach: &[ReachLimit],
+) -> Result<Vec<Option<Reach>>, KinoError> {
+    let mut reach_of: Vec<Option<Reach>> = vec![None; plan.len()];
+    for r in reach {
+        let name = || r.effector().to_owned();
+        let e = plan
+            .effector_index(r.effector())
+            .map_err(|_| KinoError::UnknownName {
+                kind: REACH_EFFECTOR.to_owned(),
+                name: name(),
+            })?;
+        if reach_of[e].replace((r.max_length(), r.offset())).is_some() {
+            return Err(KinoError::DuplicateName {
+                kind: REACH_EFFECTOR.to_owned(),
+                name: name(),
+            });
+        }
+    }
+    Ok(reach_of)
+}
+
+/// A reach limit `(L_e, o_e)`: maximum length (m) and hip offset (world, m).
+type Reach = (f64, Vector3<f64>);
+
+/// What a reach limit's effector name is called in errors.
+const REACH_EFFECTOR: &str = "reach-limit effector";
+
+/// The contacts active at `t`, in plan order, in problem coordinates.
+fn active_contacts(
+    plan: &ContactPlan,
+    reach_of: &[Option<Reach>],
+    t: f64,
+    origin: Vector3<f64>,
+) -> Vec<ActiveContact> {
+    reach_of
+        .iter()
+        .enumerate()
+        .filter_map(|(e, reach)| {
+            plan.active_phase(e, t).map(|phase| {
+                let cop = phase.cop_box();
+                ActiveContact {
+                    effector: e,
+                    position: phase.position() - origin,
+                    rotation: phase.rotation(),
+                    friction: phase.friction(),
+                    cop,
+                    cop_free: cop.min() != cop.max(),
+                    reach: *reach,
+                }
+            })
+        })
+        .collect()
+}
+
+/// The active contacts of steps `1..=steps` in one list, and the offsets of each step's
+/// range in it (step 0's range is empty).
+fn contacts_by_step(
+    steps: usize,
+    active_at: impl Fn(usize) -> Vec<ActiveContact>,
+) -> (Vec<ActiveContact>, Vec<usize>) {
+    let mut contacts = Vec::new();
+    let mut offsets = Vec::with_capacity(steps + 2);
+    offsets.push(0);
+    for i in 1..=steps {
+        offsets.push(contacts.len());
+        contacts.extend(active_at(i));
+    }
+    offsets.push(contacts.len());
+    (contacts, offsets)
 }

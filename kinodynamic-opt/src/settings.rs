@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use centroidal_dynamics::validate::{check_finite, check_positive, check_range};
+
 use crate::KinoError;
 
 /// Settings of the dynamics optimizer and of the kino-dynamic consensus.
@@ -92,25 +94,16 @@ impl SolverSettings {
     /// Checks every field.
     ///
     /// # Errors
-    /// [`KinoError::InvalidSetting`] naming the first bad field.
+    /// [`KinoError::OutOfRange`] or [`KinoError::NonFinite`] naming the first bad field.
     pub fn validate(&self) -> Result<(), KinoError> {
-        let bad = |name, value, requirement| {
-            Err(KinoError::InvalidSetting {
-                name,
-                value,
-                requirement,
-            })
-        };
         for (name, value) in [
             ("max_sca_iterations", self.max_sca_iterations),
             ("max_consensus_iterations", self.max_consensus_iterations),
             ("max_conic_iterations", self.max_conic_iterations as usize),
         ] {
-            if value == 0 {
-                return bad(name, 0.0, ">= 1");
-            }
+            check_range(name, value as f64, 1.0, f64::INFINITY)?;
         }
-        let positive = [
+        for (name, value) in [
             ("dynamics_tolerance", self.dynamics_tolerance),
             (
                 "conic_feasibility_tolerance",
@@ -131,11 +124,8 @@ impl SolverSettings {
                 "consensus_angular_momentum_tolerance",
                 self.consensus_angular_momentum_tolerance,
             ),
-        ];
-        for (name, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return bad(name, value, "finite and > 0");
-            }
+        ] {
+            check_positive(name, value)?;
         }
         for (name, value) in [
             ("trust_region_weight", self.trust_region_weight),
@@ -145,16 +135,16 @@ impl SolverSettings {
                 self.frozen_trust_region_weight,
             ),
         ] {
-            if !(value.is_finite() && value >= 0.0) {
-                return bad(name, value, "finite and >= 0");
-            }
+            check_range(name, value, 0.0, f64::INFINITY)?;
         }
-        if !(self.trust_region_growth.is_finite() && self.trust_region_growth > 1.0) {
-            return bad(
-                "trust_region_growth",
-                self.trust_region_growth,
-                "finite and > 1",
-            );
+        let growth = self.trust_region_growth;
+        check_finite("trust_region_growth", &[growth])?;
+        if growth <= 1.0 {
+            return Err(KinoError::OutOfRange {
+                what: "trust_region_growth".to_owned(),
+                value: growth,
+                valid: "> 1".to_owned(),
+            });
         }
         Ok(())
     }

@@ -17,7 +17,7 @@ use crate::iterate::{dynamics_residual, initial_guess, to_trajectory};
 use crate::layout::Layout;
 use crate::problem::{G, Problem};
 use crate::sparse::{Pattern, refill};
-use crate::{MotionDescription, SOLO12_MASS, solo12_reach_limits};
+use crate::{MotionDescription, solo12_reach_limits};
 
 thread_local! {
     static COUNTING: Cell<bool> = const { Cell::new(false) };
@@ -69,7 +69,7 @@ fn problem() -> Problem {
         .unwrap();
     let mut d = MotionDescription::from_gait(
         &gait,
-        SOLO12_MASS,
+        solo12_model::Solo12::new().unwrap().model.total_mass(),
         solo12_reach_limits(0.4).unwrap(),
         Vector3::zeros(),
     );

@@ -3,6 +3,8 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use centroidal_dynamics::validate::check_range;
+
 use crate::KinoError;
 
 /// The weights of the cost `Σ_t φ_t` of eq. (2a), in SI units.
@@ -105,7 +107,8 @@ impl CostWeights {
     /// Checks that every weight is finite and non-negative.
     ///
     /// # Errors
-    /// [`KinoError::NonFinite`] or [`KinoError::NegativeWeight`] naming the first bad weight.
+    /// [`KinoError::NonFinite`] or [`KinoError::OutOfRange`] (a negative weight) naming the
+    /// first bad weight.
     pub fn validate(&self) -> Result<(), KinoError> {
         let vectors = [
             ("com_final", &self.com_final),
@@ -138,16 +141,13 @@ impl CostWeights {
 
 /// A weight must be finite and `>= 0`.
 pub(crate) fn check_weight(name: &str, value: f64) -> Result<(), KinoError> {
-    if !value.is_finite() {
-        return Err(KinoError::NonFinite {
-            what: format!("cost weight `{name}`"),
-        });
+    if value.is_finite() && value >= 0.0 {
+        return Ok(());
     }
-    if value < 0.0 {
-        return Err(KinoError::NegativeWeight {
-            name: name.to_owned(),
-            value,
-        });
-    }
-    Ok(())
+    Ok(check_range(
+        &format!("cost weight `{name}`"),
+        value,
+        0.0,
+        f64::INFINITY,
+    )?)
 }

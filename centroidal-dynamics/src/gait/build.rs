@@ -5,37 +5,28 @@ use nalgebra::Vector3;
 
 use super::plan::{ComViaPoint, GaitKind, GaitPlan, GaitPlanParts, GroundPose};
 use super::{Footholds, MAX_DURATION_STEPS};
+use crate::validate::{check_positive, check_range};
 use crate::{
     CentroidalError, ContactPhase, ContactPlan, EffectorContacts, GRID_TOLERANCE, MotionPattern,
     MotionPatterns, PatternFrame, TimeGrid, check,
 };
 
-fn invalid(what: &str, value: f64, requirement: impl Into<String>) -> CentroidalError {
-    CentroidalError::InvalidGaitSetting {
+fn invalid(what: &str, value: f64, valid: impl Into<String>) -> CentroidalError {
+    CentroidalError::OutOfRange {
         what: what.to_owned(),
         value,
-        requirement: requirement.into(),
+        valid: valid.into(),
     }
 }
 
 /// `value` finite and within `[lo, hi]`.
 pub(crate) fn in_range(what: &str, value: f64, lo: f64, hi: f64) -> Result<(), CentroidalError> {
-    check::finite(value, || what.to_owned())?;
-    if (lo..=hi).contains(&value) {
-        Ok(())
-    } else {
-        Err(invalid(what, value, format!("in [{lo}, {hi}]")))
-    }
+    Ok(check_range(what, value, lo, hi)?)
 }
 
 /// `value` finite and positive.
 pub(crate) fn positive(what: &str, value: f64) -> Result<(), CentroidalError> {
-    check::finite(value, || what.to_owned())?;
-    if value > 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(what, value, "positive"))
-    }
+    Ok(check_positive(what, value)?)
 }
 
 /// The number of grid steps of a duration: a positive whole multiple of `dt` (within

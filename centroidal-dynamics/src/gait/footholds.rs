@@ -53,10 +53,10 @@ impl TryFrom<FootholdsData> for Footholds {
             match seen.get_mut(k) {
                 Some(s) if !*s => *s = true,
                 _ => {
-                    return Err(CentroidalError::InvalidGaitSetting {
+                    return Err(CentroidalError::OutOfRange {
                         what: "footholds, swing order entry".to_owned(),
                         value: k as f64,
-                        requirement: format!("a permutation of 0..{}", footholds.len()),
+                        valid: format!("each of 0..{} once", footholds.len()),
                     });
                 }
             }
@@ -74,8 +74,8 @@ impl Footholds {
     /// [`Footholds::with_swing_order`]).
     ///
     /// # Errors
-    /// [`CentroidalError::Empty`], [`CentroidalError::LengthMismatch`],
-    /// [`CentroidalError::NonFinite`], [`CentroidalError::DuplicateEffector`].
+    /// [`CentroidalError::Empty`], [`CentroidalError::DimensionMismatch`],
+    /// [`CentroidalError::NonFinite`], [`CentroidalError::DuplicateName`].
     pub fn new(names: Vec<String>, positions: Vec<Vector3<f64>>) -> Result<Self, CentroidalError> {
         if names.is_empty() {
             return Err(CentroidalError::Empty {
@@ -88,7 +88,7 @@ impl Footholds {
         for (k, (n, p)) in names.iter().zip(&positions).enumerate() {
             check::finite3(p, || format!("foothold {n}"))?;
             if names[..k].contains(n) {
-                return Err(CentroidalError::DuplicateEffector { name: n.clone() });
+                return Err(CentroidalError::duplicate_effector(n.clone()));
             }
         }
         let swing_order = (0..names.len()).collect();
@@ -119,21 +119,17 @@ impl Footholds {
     /// These footholds swinging in the order of `names` (each effector exactly once).
     ///
     /// # Errors
-    /// [`CentroidalError::LengthMismatch`], [`CentroidalError::UnknownEffector`],
-    /// [`CentroidalError::DuplicateEffector`].
+    /// [`CentroidalError::DimensionMismatch`], [`CentroidalError::UnknownName`],
+    /// [`CentroidalError::DuplicateName`].
     pub fn with_swing_order(mut self, names: &[&str]) -> Result<Self, CentroidalError> {
         check::length(self.len(), names.len(), || "swing order".to_owned())?;
         let mut order = Vec::with_capacity(names.len());
         for (k, name) in names.iter().enumerate() {
             let e = self
                 .index(name)
-                .ok_or_else(|| CentroidalError::UnknownEffector {
-                    name: (*name).to_owned(),
-                })?;
+                .ok_or_else(|| CentroidalError::unknown_effector(*name))?;
             if names[..k].contains(name) {
-                return Err(CentroidalError::DuplicateEffector {
-                    name: (*name).to_owned(),
-                });
+                return Err(CentroidalError::duplicate_effector(*name));
             }
             order.push(e);
         }

@@ -78,8 +78,8 @@ impl Jump {
     /// A generator with `settings` for a robot standing on `footholds`.
     ///
     /// # Errors
-    /// [`CentroidalError::NonFinite`], [`CentroidalError::NonPositiveTimeStep`], or
-    /// [`CentroidalError::InvalidGaitSetting`] for a setting outside its documented range
+    /// [`CentroidalError::NonFinite`], or [`CentroidalError::OutOfRange`] for a time step that
+    /// is not positive or a setting outside its documented range
     /// (durations not positive whole multiples of `dt`, a jump longer than
     /// [`MAX_JUMP_DISTANCE`], …).
     pub fn new(settings: JumpSettings, footholds: Footholds) -> Result<Self, CentroidalError> {

@@ -132,10 +132,10 @@ impl TryFrom<GaitPlanData> for GaitPlan {
         check::finite(d.swing_height, || "gait plan, swing height".to_owned())?;
         check::interval(d.grid.t0(), d.duration, || "gait plan, duration".to_owned())?;
         if d.grid.index_at(d.duration).is_none() {
-            return Err(CentroidalError::InvalidGaitSetting {
+            return Err(CentroidalError::OutOfRange {
                 what: "gait plan, duration".to_owned(),
                 value: d.duration,
-                requirement: "on the plan's grid".to_owned(),
+                valid: "a time of the plan's grid".to_owned(),
             });
         }
         if d.patterns.is_empty() {
@@ -147,10 +147,10 @@ impl TryFrom<GaitPlanData> for GaitPlan {
             check::finite3(&v.position, || format!("gait plan, CoM via point {k}"))?;
             check::finite(v.time, || format!("gait plan, CoM via point {k}, time"))?;
             if v.time < d.grid.t0() - TIME_TOLERANCE || v.time > d.duration + TIME_TOLERANCE {
-                return Err(CentroidalError::InvalidGaitSetting {
+                return Err(CentroidalError::OutOfRange {
                     what: format!("gait plan, CoM via point {k}, time"),
                     value: v.time,
-                    requirement: "within the plan's duration".to_owned(),
+                    valid: format!("[{}, {}]", d.grid.t0(), d.duration),
                 });
             }
         }

@@ -79,8 +79,8 @@ impl StaticWalk {
     /// A generator with `settings` for a robot standing on `footholds`.
     ///
     /// # Errors
-    /// [`CentroidalError::NonFinite`], [`CentroidalError::NonPositiveTimeStep`], or
-    /// [`CentroidalError::InvalidGaitSetting`] for a setting outside its documented range
+    /// [`CentroidalError::NonFinite`], or [`CentroidalError::OutOfRange`] for a time step that
+    /// is not positive or a setting outside its documented range
     /// (durations not positive whole multiples of `dt`, a step longer than
     /// [`MAX_STEP_LENGTH`], …).
     pub fn new(settings: WalkSettings, footholds: Footholds) -> Result<Self, CentroidalError> {

@@ -83,7 +83,7 @@ fn non_positive_friction() {
     for mu in [0.0, -0.3] {
         let r = ContactPhase::flat(0.0, 1.0, Vector3::zeros(), mu);
         assert!(
-            matches!(r, Err(CentroidalError::NonPositiveFriction { friction, .. }) if friction == mu),
+            matches!(r, Err(CentroidalError::OutOfRange { value, .. }) if value == mu),
             "{r:?}"
         );
     }
@@ -111,7 +111,7 @@ fn cop_box_min_above_max() {
 fn non_positive_time_step_and_mass() {
     assert!(matches!(
         TimeGrid::new(0.0, 0.0),
-        Err(CentroidalError::NonPositiveTimeStep { .. })
+        Err(CentroidalError::OutOfRange { .. })
     ));
     assert!(matches!(
         CentroidalTrajectory::new(
@@ -121,20 +121,20 @@ fn non_positive_time_step_and_mass() {
             vec![Wrench::zero()],
             None
         ),
-        Err(CentroidalError::NonPositiveTimeStep { .. })
+        Err(CentroidalError::OutOfRange { .. })
     ));
     assert!(matches!(
         CentroidalModel::new(0.0),
-        Err(CentroidalError::NonPositiveMass { .. })
+        Err(CentroidalError::OutOfRange { .. })
     ));
     assert!(matches!(
         CentroidalModel::new(-2.5),
-        Err(CentroidalError::NonPositiveMass { .. })
+        Err(CentroidalError::OutOfRange { .. })
     ));
     let s = CentroidalState::at_rest(Vector3::zeros());
     assert!(matches!(
         common::model().step(&s, 0.0, []),
-        Err(CentroidalError::NonPositiveTimeStep { .. })
+        Err(CentroidalError::OutOfRange { .. })
     ));
 }
 
@@ -142,7 +142,7 @@ fn non_positive_time_step_and_mass() {
 fn non_positive_reach_length() {
     assert!(matches!(
         ReachLimit::new("FL_FOOT", 0.0, Vector3::zeros()),
-        Err(CentroidalError::NonPositiveLength { .. })
+        Err(CentroidalError::OutOfRange { .. })
     ));
 }
 
@@ -151,49 +151,49 @@ fn inconsistent_lengths() {
     let s = CentroidalState::at_rest(Vector3::zeros());
     assert!(matches!(
         CentroidalTrajectory::new(0.0, 0.01, vec![s; 3], vec![Wrench::zero(); 2], None),
-        Err(CentroidalError::LengthMismatch {
+        Err(CentroidalError::DimensionMismatch {
             expected: 3,
-            found: 2,
+            actual: 2,
             ..
         })
     ));
     let forces = ContactForces::new(common::names(), common::static_rows(2)).unwrap();
     assert!(matches!(
         CentroidalTrajectory::new(0.0, 0.01, vec![s; 3], vec![Wrench::zero(); 3], Some(forces)),
-        Err(CentroidalError::LengthMismatch {
+        Err(CentroidalError::DimensionMismatch {
             expected: 3,
-            found: 2,
+            actual: 2,
             ..
         })
     ));
     assert!(matches!(
         ContactForces::new(common::names(), vec![vec![None; 3]]),
-        Err(CentroidalError::LengthMismatch {
+        Err(CentroidalError::DimensionMismatch {
             expected: 4,
-            found: 3,
+            actual: 3,
             ..
         })
     ));
     assert!(matches!(
         WholeBodyTrajectory::new(0.0, 0.01, 2, 1, vec![vec![0.0, 0.0]], vec![vec![0.0, 0.0]]),
-        Err(CentroidalError::LengthMismatch {
+        Err(CentroidalError::DimensionMismatch {
             expected: 1,
-            found: 2,
+            actual: 2,
             ..
         })
     ));
     assert!(matches!(
         WholeBodyTrajectory::new(0.0, 0.01, 1, 1, vec![vec![0.0]; 2], vec![vec![0.0]]),
-        Err(CentroidalError::LengthMismatch {
+        Err(CentroidalError::DimensionMismatch {
             expected: 2,
-            found: 1,
+            actual: 1,
             ..
         })
     ));
     let mut flags = [false; 3];
     assert!(matches!(
         common::stance_plan(1.0).contact_flags_into(0.0, &mut flags),
-        Err(CentroidalError::LengthMismatch { .. })
+        Err(CentroidalError::DimensionMismatch { .. })
     ));
 }
 
@@ -223,17 +223,17 @@ fn flat_rows_of_the_wrong_length_or_not_finite() {
     // Three values are not whole rows of two; two rows of q need two rows of v.
     assert!(matches!(
         WholeBodyTrajectory::from_flat(0.0, 0.01, 2, 1, vec![0.0; 3], vec![0.0]),
-        Err(CentroidalError::LengthMismatch {
+        Err(CentroidalError::DimensionMismatch {
             expected: 2,
-            found: 3,
+            actual: 3,
             ..
         })
     ));
     assert!(matches!(
         WholeBodyTrajectory::from_flat(0.0, 0.01, 2, 1, vec![0.0; 4], vec![0.0]),
-        Err(CentroidalError::LengthMismatch {
+        Err(CentroidalError::DimensionMismatch {
             expected: 2,
-            found: 1,
+            actual: 1,
             ..
         })
     ));
@@ -243,7 +243,7 @@ fn flat_rows_of_the_wrong_length_or_not_finite() {
     ));
     assert!(matches!(
         WholeBodyTrajectory::from_flat(0.0, 0.0, 1, 1, vec![0.0], vec![0.0]),
-        Err(CentroidalError::NonPositiveTimeStep { .. })
+        Err(CentroidalError::OutOfRange { .. })
     ));
 }
 
@@ -289,16 +289,16 @@ fn duplicate_and_unknown_effectors() {
     let a = EffectorContacts::new("FL_FOOT", vec![]).unwrap();
     assert!(matches!(
         ContactPlan::new(vec![a.clone(), a]),
-        Err(CentroidalError::DuplicateEffector { name }) if name == "FL_FOOT"
+        Err(CentroidalError::DuplicateName { kind, name }) if kind == "effector" && name == "FL_FOOT"
     ));
     assert!(matches!(
         ContactForces::new(vec!["A".into(), "A".into()], vec![]),
-        Err(CentroidalError::DuplicateEffector { .. })
+        Err(CentroidalError::DuplicateName { .. })
     ));
     let plan = common::stance_plan(1.0);
     assert!(matches!(
         plan.effector_index("LF_FOOT"),
-        Err(CentroidalError::UnknownEffector { name }) if name == "LF_FOOT"
+        Err(CentroidalError::UnknownName { kind, name }) if kind == "effector" && name == "LF_FOOT"
     ));
     // A force column or a reach limit on an effector the plan does not have.
     let forces = ContactForces::new(vec!["TAIL".into()], vec![vec![None]]).unwrap();
@@ -312,13 +312,13 @@ fn duplicate_and_unknown_effectors() {
     .unwrap();
     assert!(matches!(
         common::model().residual(&traj, &plan, &[]),
-        Err(CentroidalError::UnknownEffector { .. })
+        Err(CentroidalError::UnknownName { .. })
     ));
     let traj = common::static_trajectory(2);
     let reach = [ReachLimit::new("TAIL", 0.3, Vector3::zeros()).unwrap()];
     assert!(matches!(
         common::model().residual(&traj, &plan, &reach),
-        Err(CentroidalError::UnknownEffector { .. })
+        Err(CentroidalError::UnknownName { .. })
     ));
 }
 

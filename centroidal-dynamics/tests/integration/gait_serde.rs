@@ -53,10 +53,7 @@ fn tampered_files_are_rejected() {
     let mut value: serde_json::Value = serde_json::to_value(walk_plan()).unwrap();
     value["duration"] = serde_json::json!(4.305);
     let e = GaitPlan::from_json(&value.to_string()).unwrap_err();
-    assert!(
-        matches!(e, CentroidalError::InvalidGaitSetting { .. }),
-        "{e}"
-    );
+    assert!(matches!(e, CentroidalError::OutOfRange { .. }), "{e}");
     let mut value: serde_json::Value = serde_json::to_value(walk_plan()).unwrap();
     value["com_via"][0]["time"] = serde_json::json!(100.0);
     assert!(GaitPlan::from_json(&value.to_string()).is_err());

@@ -21,7 +21,7 @@ fn jump_err(s: JumpSettings) -> CentroidalError {
 }
 
 fn is_setting(e: &CentroidalError, name: &str) -> bool {
-    matches!(e, CentroidalError::InvalidGaitSetting { what, .. } if what == name)
+    matches!(e, CentroidalError::OutOfRange { what, .. } if what == name)
 }
 
 #[test]
@@ -105,7 +105,7 @@ fn walk_settings_outside_their_ranges_are_rejected() {
     }
     assert!(matches!(
         walk_err(WalkSettings { dt: 0.0, ..d }),
-        CentroidalError::NonPositiveTimeStep { .. }
+        CentroidalError::OutOfRange { .. }
     ));
     assert!(matches!(
         walk_err(WalkSettings {
@@ -211,11 +211,11 @@ fn bad_sequences_and_footholds_are_rejected() {
     ));
     assert!(matches!(
         Footholds::new(names(&["A", "B"]), vec![Vector3::zeros()]),
-        Err(CentroidalError::LengthMismatch { .. })
+        Err(CentroidalError::DimensionMismatch { .. })
     ));
     assert!(matches!(
         Footholds::new(names(&["A", "A"]), vec![Vector3::zeros(); 2]),
-        Err(CentroidalError::DuplicateEffector { .. })
+        Err(CentroidalError::DuplicateName { .. })
     ));
     assert!(matches!(
         Footholds::new(names(&["A"]), vec![Vector3::new(f64::NAN, 0.0, 0.0)]),
@@ -225,16 +225,16 @@ fn bad_sequences_and_footholds_are_rejected() {
     assert!(matches!(
         s.clone()
             .with_swing_order(&["FL_FOOT", "FL_FOOT", "HL_FOOT", "HR_FOOT"]),
-        Err(CentroidalError::DuplicateEffector { .. })
+        Err(CentroidalError::DuplicateName { .. })
     ));
     assert!(matches!(
         s.clone()
             .with_swing_order(&["FL_FOOT", "XX", "HL_FOOT", "HR_FOOT"]),
-        Err(CentroidalError::UnknownEffector { .. })
+        Err(CentroidalError::UnknownName { .. })
     ));
     assert!(matches!(
         s.with_swing_order(&["FL_FOOT"]),
-        Err(CentroidalError::LengthMismatch { .. })
+        Err(CentroidalError::DimensionMismatch { .. })
     ));
 }
 

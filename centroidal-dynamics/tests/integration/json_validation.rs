@@ -46,7 +46,7 @@ fn overlapping_phases_rejected_on_load() {
 fn bad_friction_and_times_rejected_on_load() {
     let r = ContactPlan::from_json(&plan_json(&[phase_json(0.0, 0.5, 0.0, ID)]));
     assert!(
-        matches!(&r, Err(CentroidalError::NonPositiveFriction { what, .. }) if what.contains("FL_FOOT")),
+        matches!(&r, Err(CentroidalError::OutOfRange { what, .. }) if what.contains("FL_FOOT")),
         "{r:?}"
     );
     let r = ContactPlan::from_json(&plan_json(&[phase_json(0.5, 0.1, 0.5, ID)]));
@@ -113,12 +113,12 @@ fn trajectories_validated_on_load() {
     assert_ne!(bad, good);
     assert!(matches!(
         CentroidalTrajectory::from_json(&bad),
-        Err(CentroidalError::NonPositiveTimeStep { .. })
+        Err(CentroidalError::OutOfRange { .. })
     ));
     let wb = r#"{"t0":0.0,"dt":0.01,"nq":2,"nv":1,"q":[[0.0]],"v":[[0.0]]}"#;
     assert!(matches!(
         WholeBodyTrajectory::from_json(wb),
-        Err(CentroidalError::LengthMismatch { .. })
+        Err(CentroidalError::DimensionMismatch { .. })
     ));
     let patterns = r#"{"patterns":[{"start":0.0,"end":1.0,"frame":{"position":[0,0,0],"rotation":[0,0,0,1]},"is_last":false},{"start":0.5,"end":2.0,"frame":{"position":[0,0,0],"rotation":[0,0,0,1]},"is_last":true}]}"#;
     assert!(matches!(

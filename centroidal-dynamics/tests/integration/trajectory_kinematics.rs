@@ -66,5 +66,5 @@ fn tracked_motion_is_on_the_reference_grid() {
     assert_eq!(out.whole_body.q(0).unwrap()[6], 1.0);
     // A wrong-sized initial state is the solver's typed error, not a panic.
     let r = Frozen.track(&reference, &common::stance_plan(1.0), &[0.0; 3], &[0.0; 18]);
-    assert!(matches!(r, Err(CentroidalError::LengthMismatch { .. })));
+    assert!(matches!(r, Err(CentroidalError::DimensionMismatch { .. })));
 }

@@ -1,5 +1,5 @@
 //! Shared test support: Solo12 with diff-ik set up for the consensus, gait descriptions, and
-//! the acceptance checks of a plan.
+//! the checks every converged plan must pass.
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use centroidal_dynamics::gait::{
@@ -10,12 +10,16 @@ use centroidal_dynamics::{
 };
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
-    ConsensusStatus, KinodynamicPlan, MotionDescription, SOLO12_MASS, SolverSettings,
-    solo12_reach_limits,
+    ConsensusStatus, KinodynamicPlan, MotionDescription, SolverSettings, solo12_reach_limits,
 };
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+
+/// Solo12's total mass (kg), from its model.
+pub fn solo12_mass() -> f64 {
+    solo12_model::Solo12::new().unwrap().model.total_mass()
+}
 
 /// Largest dynamics residual and constraint violation a plan may have (SI).
 pub const TOLERANCE: f64 = 1e-6;
@@ -45,7 +49,7 @@ pub fn setup(gait: &GaitPlan) -> Setup {
     let offset = com - gait.com_start();
     let description = MotionDescription::from_gait(
         gait,
-        SOLO12_MASS,
+        ik.model().total_mass(),
         solo12_reach_limits(gait.start_pose().yaw).unwrap(),
         offset,
     );
@@ -105,7 +109,7 @@ pub fn at_rest(plan: ContactPlan, horizon: f64, h: f64) -> MotionDescription {
     let mut d = MotionDescription::new(
         plan,
         MotionPatterns::new(Vec::new()).unwrap(),
-        SOLO12_MASS,
+        solo12_mass(),
         horizon,
         CentroidalState::at_rest(com),
         com,
@@ -114,7 +118,8 @@ pub fn at_rest(plan: ContactPlan, horizon: f64, h: f64) -> MotionDescription {
     d
 }
 
-/// Asserts acceptance item 2 on a kino-dynamic plan and prints its numbers.
+/// Asserts that a kino-dynamic plan converged with its dynamics residual, constraint violations
+/// and consensus residual within their tolerances, and prints its numbers.
 pub fn check_plan(label: &str, plan: &KinodynamicPlan, settings: &SolverSettings) {
     let r = &plan.dynamics_check;
     let c = &plan.consensus_residual;

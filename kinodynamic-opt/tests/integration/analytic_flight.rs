@@ -9,7 +9,7 @@ use crate::common;
 
 use centroidal_dynamics::gait::Footholds;
 use centroidal_dynamics::{ContactPhase, ContactPlan, EffectorContacts, GRAVITY};
-use kinodynamic_opt::{DynamicsStatus, SOLO12_MASS, optimize_dynamics};
+use kinodynamic_opt::{DynamicsStatus, optimize_dynamics};
 use nalgebra::Vector3;
 
 #[test]
@@ -38,7 +38,7 @@ fn flight_is_ballistic() {
     let s = optimize_dynamics(&d).unwrap();
     assert_eq!(s.status, DynamicsStatus::Converged);
     let st = s.trajectory.states();
-    let (m, dt) = (SOLO12_MASS, d.dt);
+    let (m, dt) = (d.mass, d.dt);
     // Samples 50..=69 are in flight (t in [0.5, 0.7)); sample a = 49 is the last in contact.
     let a = 49;
     let (xa, la, ka) = (st[a].com, st[a].linear_momentum, st[a].angular_momentum);

@@ -6,7 +6,7 @@
 use crate::common;
 
 use centroidal_dynamics::GRAVITY;
-use kinodynamic_opt::{DynamicsStatus, SOLO12_MASS, optimize_dynamics};
+use kinodynamic_opt::{DynamicsStatus, optimize_dynamics};
 
 #[test]
 fn standing_forces_carry_the_weight_and_momentum_stays_zero() {
@@ -17,7 +17,7 @@ fn standing_forces_carry_the_weight_and_momentum_stays_zero() {
     assert_eq!(t.len(), 201);
     let (mut force, mut moment, mut momentum, mut com) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
     for (state, wrench) in t.states().iter().zip(t.wrenches()) {
-        force = force.max((wrench.force + GRAVITY * SOLO12_MASS).amax());
+        force = force.max((wrench.force + GRAVITY * d.mass).amax());
         moment = moment.max(wrench.moment.amax());
         momentum = momentum
             .max(state.linear_momentum.amax())
@@ -30,7 +30,7 @@ fn standing_forces_carry_the_weight_and_momentum_stays_zero() {
     for row in forces.samples() {
         for f in row {
             let f = f.expect("every foot is in contact");
-            share = share.max((f.force.z - SOLO12_MASS * 9.81 / 4.0).abs());
+            share = share.max((f.force.z - d.mass * 9.81 / 4.0).abs());
         }
     }
     println!(

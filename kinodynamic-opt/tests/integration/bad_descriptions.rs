@@ -96,7 +96,10 @@ fn non_finite_values() {
     assert!(matches!(rejected(&d), KinoError::NonFinite { .. }));
     let mut d = standing();
     d.initial_state.linear_momentum.y = f64::INFINITY;
-    assert!(matches!(rejected(&d), KinoError::NonFinite { ref what } if what == "initial state"));
+    assert!(matches!(
+        rejected(&d),
+        KinoError::NonFinite { ref what, index: 1 } if what == "initial state, linear momentum"
+    ));
     let mut d = standing();
     d.com_goal.x = f64::NAN;
     assert!(matches!(rejected(&d), KinoError::NonFinite { .. }));
@@ -114,10 +117,7 @@ fn non_finite_values() {
     d.settings.dynamics_tolerance = f64::NAN;
     assert!(matches!(
         rejected(&d),
-        KinoError::InvalidSetting {
-            name: "dynamics_tolerance",
-            ..
-        }
+        KinoError::NonFinite { ref what, .. } if what == "dynamics_tolerance"
     ));
 }
 
@@ -127,7 +127,7 @@ fn time_step_and_horizon() {
         let mut d = standing();
         d.dt = dt;
         assert!(
-            matches!(rejected(&d), KinoError::NonPositiveTimeStep { .. }),
+            matches!(rejected(&d), KinoError::OutOfRange { ref what, value, .. } if what == "time step" && value == dt),
             "{dt}"
         );
     }
@@ -156,7 +156,8 @@ fn negative_weights_and_other_values() {
     d.weights.angular_momentum.y = -1.0;
     assert!(matches!(
         rejected(&d),
-        KinoError::NegativeWeight { ref name, value } if name == "angular_momentum.y" && value == -1.0
+        KinoError::OutOfRange { ref what, value, ref valid }
+            if what == "cost weight `angular_momentum.y`" && value == -1.0 && valid == ">= 0"
     ));
     let mut d = standing();
     d.via_points.push(ViaPoint {
@@ -164,7 +165,10 @@ fn negative_weights_and_other_values() {
         com: Vector3::new(0.0, 0.0, 0.2),
         weight: Vector3::new(1.0, -2.0, 1.0),
     });
-    assert!(matches!(rejected(&d), KinoError::NegativeWeight { .. }));
+    assert!(matches!(
+        rejected(&d),
+        KinoError::OutOfRange { ref what, .. } if what == "cost weight `via point 0, weight.y`"
+    ));
     let mut d = standing();
     d.via_points.push(ViaPoint {
         time: 3.0,
@@ -173,45 +177,36 @@ fn negative_weights_and_other_values() {
     });
     assert!(matches!(
         rejected(&d),
-        KinoError::ViaPointOutsideHorizon { index: 0, .. }
+        KinoError::OutOfRange { ref what, value: 3.0, .. } if what == "via point 0, time"
     ));
     let mut d = standing();
     d.mass = -2.5;
     assert!(matches!(
         rejected(&d),
-        KinoError::Centroidal(CentroidalError::NonPositiveMass { .. })
+        KinoError::OutOfRange { ref what, .. } if what == "mass"
     ));
     let mut d = standing();
     d.friction = Some(0.0);
     assert!(matches!(
         rejected(&d),
-        KinoError::InvalidValue {
-            what: "friction",
-            ..
-        }
+        KinoError::OutOfRange { ref what, .. } if what == "friction override"
     ));
     let mut d = standing();
     d.yaw_torque_limit = -1.0;
     assert!(matches!(
         rejected(&d),
-        KinoError::InvalidValue {
-            what: "yaw_torque_limit",
-            ..
-        }
+        KinoError::OutOfRange { ref what, .. } if what == "yaw torque limit"
     ));
     let mut d = standing();
     d.reach
         .push(ReachLimit::new("TAIL", 0.3, Vector3::zeros()).unwrap());
-    assert!(matches!(rejected(&d), KinoError::BadReachLimit { ref name, .. } if name == "TAIL"));
+    assert!(matches!(rejected(&d), KinoError::UnknownName { ref name, .. } if name == "TAIL"));
     let mut d = standing();
     let again = d.reach[0].clone();
     d.reach.push(again);
     assert!(matches!(
         rejected(&d),
-        KinoError::BadReachLimit {
-            problem: "listed twice",
-            ..
-        }
+        KinoError::DuplicateName { ref name, .. } if name == "FL_FOOT"
     ));
     let mut d = standing();
     d.contact_plan = ContactPlan::new(Vec::new()).unwrap();
@@ -220,10 +215,8 @@ fn negative_weights_and_other_values() {
     d.settings.trust_region_growth = 1.0;
     assert!(matches!(
         rejected(&d),
-        KinoError::InvalidSetting {
-            name: "trust_region_growth",
-            ..
-        }
+        KinoError::OutOfRange { ref what, ref valid, .. }
+            if what == "trust_region_growth" && valid == "> 1"
     ));
 }
 
@@ -318,13 +311,17 @@ fn kinematics_inputs_are_checked() {
     let short = &s.q0[..10];
     assert!(matches!(
         opt.optimize(&mut s.ik, short, &s.v0),
-        Err(KinoError::Kinematics { .. })
+        Err(KinoError::DimensionMismatch {
+            expected: 19,
+            actual: 10,
+            ..
+        })
     ));
     let mut q = s.q0.clone();
     q[0] = f64::NAN;
     assert!(matches!(
         opt.optimize(&mut s.ik, &q, &s.v0),
-        Err(KinoError::NonFinite { .. })
+        Err(KinoError::NonFinite { index: 0, .. })
     ));
     // A configuration whose CoM is 2 cm off the description's initial CoM.
     let mut q = s.q0.clone();
@@ -333,4 +330,58 @@ fn kinematics_inputs_are_checked() {
         opt.optimize(&mut s.ik, &q, &s.v0),
         Err(KinoError::InitialStateMismatch { .. })
     ));
+}
+
+/// `text` with its first line that starts with `key = ` replaced by `key = "text"`, and that
+/// line's number (from 1).
+fn with_text_value(text: &str, key: &str) -> (String, usize) {
+    let prefix = format!("{key} = ");
+    let line = text
+        .lines()
+        .position(|l| l.trim_start().starts_with(&prefix))
+        .unwrap();
+    let bad: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == line {
+                format!("{key} = \"text\"")
+            } else {
+                l.to_owned()
+            }
+        })
+        .collect();
+    (bad.join("\n"), line + 1)
+}
+
+#[test]
+fn a_toml_parse_error_names_the_toml_line() {
+    let text = standing().to_toml().unwrap();
+    // A top-level field and a field inside the contact plan, each of the wrong type.
+    for key in ["mass", "friction"] {
+        let (bad, line) = with_text_value(&text, key);
+        let e = MotionDescription::from_toml(&bad).unwrap_err();
+        let KinoError::Parse { format, message } = &e else {
+            panic!("{key}: {e:?}")
+        };
+        assert_eq!(*format, "TOML");
+        assert!(
+            message.contains(&format!("line {line}")),
+            "{key} on line {line}: {message}"
+        );
+    }
+}
+
+#[test]
+fn a_description_file_without_a_mass_is_rejected_until_the_mass_is_set() {
+    let d = standing();
+    let text = d.to_toml().unwrap();
+    let without: Vec<&str> = text.lines().filter(|l| !l.starts_with("mass = ")).collect();
+    let mut read = MotionDescription::from_toml(&without.join("\n")).unwrap();
+    assert!(matches!(
+        rejected(&read),
+        KinoError::OutOfRange { ref what, value, .. } if what == "mass" && value == 0.0
+    ));
+    read.mass = common::solo12_mass();
+    assert_eq!(read, d);
 }

@@ -1,4 +1,4 @@
-//! Acceptance on the gait generators' motions: static walks and jumps in directions drawn with
+//! Invariant on the gait generators' motions: static walks and jumps in directions drawn with
 //! a fixed seed, in sequences of 3, 10 and 50. Every plan converges; its exact dynamics residual
 //! (cross products evaluated exactly) and its friction, CoP, reach and unilaterality violations
 //! are at most 1e-6 (SI); its consensus residual with the whole-body plan is within the

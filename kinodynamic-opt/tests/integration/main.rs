@@ -9,5 +9,6 @@ mod common;
 mod analytic_flight;
 mod analytic_standing;
 mod bad_descriptions;
+mod example_description;
 mod gait_consensus;
 mod serde_round_trip;

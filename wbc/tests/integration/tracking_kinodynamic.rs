@@ -20,7 +20,7 @@ use centroidal_dynamics::gait::{
 };
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
-    KinodynamicOptimizer, KinodynamicPlan, MotionDescription, SOLO12_MASS, solo12_reach_limits,
+    KinodynamicOptimizer, KinodynamicPlan, MotionDescription, solo12_reach_limits,
 };
 use legged_sim::{RustSettings, RustSim, Simulator};
 use rand::{RngExt, SeedableRng};
@@ -40,7 +40,7 @@ fn optimize(gait: &GaitPlan) -> KinodynamicPlan {
     let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS).unwrap();
     let offset = ik.centroidal_state(&q0, &v0).unwrap().com - gait.com_start();
     let reach = solo12_reach_limits(gait.start_pose().yaw).unwrap();
-    let description = MotionDescription::from_gait(gait, SOLO12_MASS, reach, offset);
+    let description = MotionDescription::from_gait(gait, ik.model().total_mass(), reach, offset);
     let started = std::time::Instant::now();
     let plan = KinodynamicOptimizer::new(&description)
         .unwrap()
