@@ -5,12 +5,16 @@
 //! `numpy.load(dir + "/inputs.npy")` reads them. In memory the same row-major layout is a
 //! column-major `input_dim × n` matrix, which is what the batched faer kernels consume.
 
+use centroidal_dynamics::validate::check_dimension;
+#[cfg(feature = "npy")]
 use std::io::BufWriter;
+#[cfg(feature = "npy")]
 use std::path::Path;
 
+#[cfg(feature = "npy")]
 use npyz::WriterBuilder;
 
-use crate::error::{NetError, check_finite_f64, check_len};
+use crate::error::{NetError, check_finite_f64};
 
 /// File name of the inputs inside a dataset directory.
 pub const INPUTS_FILE: &str = "inputs.npy";
@@ -31,7 +35,7 @@ impl Dataset {
     pub fn new(input_dim: usize, output_dim: usize) -> Result<Self, NetError> {
         if input_dim == 0 || output_dim == 0 {
             return Err(NetError::InvalidSetting {
-                name: "dataset widths",
+                what: "dataset widths".into(),
                 reason: "input and output widths must be positive".into(),
             });
         }
@@ -53,23 +57,23 @@ impl Dataset {
     ) -> Result<Self, NetError> {
         let mut d = Dataset::new(input_dim, output_dim)?;
         if !inputs.len().is_multiple_of(input_dim) {
-            return Err(NetError::SizeMismatch {
-                what: "inputs (not a multiple of input_dim)",
-                got: inputs.len(),
+            return Err(NetError::DimensionMismatch {
+                what: format!("inputs (a multiple of input_dim {input_dim})"),
                 expected: inputs.len() / input_dim * input_dim,
+                actual: inputs.len(),
             });
         }
         let n = inputs.len() / input_dim;
-        check_len("targets", targets.len(), n * output_dim)?;
+        check_dimension("targets", n * output_dim, targets.len())?;
         if let Some(index) = inputs.iter().position(|v| !v.is_finite()) {
             return Err(NetError::NonFinite {
-                what: "inputs",
+                what: "inputs".into(),
                 index,
             });
         }
         if let Some(index) = targets.iter().position(|v| !v.is_finite()) {
             return Err(NetError::NonFinite {
-                what: "targets",
+                what: "targets".into(),
                 index,
             });
         }
@@ -80,8 +84,8 @@ impl Dataset {
 
     /// Appends one sample (converted to `f32`).
     pub fn push(&mut self, input: &[f64], target: &[f64]) -> Result<(), NetError> {
-        check_len("input", input.len(), self.input_dim)?;
-        check_len("target", target.len(), self.output_dim)?;
+        check_dimension("input", self.input_dim, input.len())?;
+        check_dimension("target", self.output_dim, target.len())?;
         check_finite_f64("input", input)?;
         check_finite_f64("target", target)?;
         self.inputs.extend(input.iter().map(|&v| v as f32));
@@ -131,6 +135,7 @@ impl Dataset {
             .get(i * self.output_dim..(i + 1) * self.output_dim)
     }
 
+    #[cfg(feature = "npy")]
     /// Writes `inputs.npy` and `targets.npy` into `dir` (created if missing).
     pub fn save_npy(&self, dir: impl AsRef<Path>) -> Result<(), NetError> {
         let dir = dir.as_ref();
@@ -152,16 +157,18 @@ impl Dataset {
         )
     }
 
+    #[cfg(feature = "npy")]
     /// Reads a directory written by [`Dataset::save_npy`] (or by numpy with the same layout).
     pub fn load_npy(dir: impl AsRef<Path>) -> Result<Self, NetError> {
         let dir = dir.as_ref();
         let (n_in, d_in, inputs) = read_npy(&dir.join(INPUTS_FILE))?;
         let (n_out, d_out, targets) = read_npy(&dir.join(TARGETS_FILE))?;
-        check_len("targets.npy rows", n_out, n_in)?;
+        check_dimension("targets.npy rows", n_in, n_out)?;
         Dataset::from_rows(d_in, d_out, inputs, targets)
     }
 }
 
+#[cfg(feature = "npy")]
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> NetError + '_ {
     move |source| NetError::Io {
         path: path.display().to_string(),
@@ -169,9 +176,10 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> NetError + '_ {
     }
 }
 
+#[cfg(feature = "npy")]
 /// Writes a row-major `n × d` `float32` array as `.npy`.
 pub fn write_npy(path: &Path, data: &[f32], n: usize, d: usize) -> Result<(), NetError> {
-    check_len("array", data.len(), n * d)?;
+    check_dimension("array", n * d, data.len())?;
     let file = std::fs::File::create(path).map_err(io_err(path))?;
     let mut w = npyz::WriteOptions::<f32>::new()
         .default_dtype()
@@ -183,12 +191,14 @@ pub fn write_npy(path: &Path, data: &[f32], n: usize, d: usize) -> Result<(), Ne
     w.finish().map_err(io_err(path))
 }
 
+#[cfg(feature = "npy")]
 /// Reads a 2-D `float32` C-order `.npy` array: `(rows, cols, data)`.
 pub fn read_npy(path: &Path) -> Result<(usize, usize, Vec<f32>), NetError> {
     let bytes = std::fs::read(path).map_err(io_err(path))?;
     parse_npy(&bytes, &path.display().to_string())
 }
 
+#[cfg(feature = "npy")]
 /// Parses the bytes of a 2-D `float32` C-order `.npy` array: `(rows, cols, data)`.
 pub fn parse_npy(bytes: &[u8], name: &str) -> Result<(usize, usize, Vec<f32>), NetError> {
     let classify = |e: std::io::Error| {
@@ -225,7 +235,7 @@ pub fn parse_npy(bytes: &[u8], name: &str) -> Result<(usize, usize, Vec<f32>), N
         });
     }
     let data: Vec<f32> = npy.into_vec().map_err(classify)?;
-    check_len("npy data", data.len(), shape[0] * shape[1])?;
+    check_dimension("npy data", shape[0] * shape[1], data.len())?;
     Ok((shape[0], shape[1], data))
 }
 
@@ -245,7 +255,7 @@ impl Dataset {
         let mut d = Dataset::new(input_dim, output_dim)?;
         if latent == 0 {
             return Err(NetError::InvalidSetting {
-                name: "latent",
+                what: "latent".into(),
                 reason: "must be positive".into(),
             });
         }

@@ -14,9 +14,7 @@
 //! vector accumulators of outputs, and for each input `x_i` in order one broadcast and eight
 //! FMAs with the pass's column of weights. There is no horizontal reduction, which in the row
 //! form cost more than the products for a 32-input layer, and every output is the in-order
-//! sum of its products in one lane, then the bias. The planner's per-step network
-//! (features and MLP, `planner_step_features_and_mlp`) measured 2.19 µs before this form and
-//! 1.92–1.97 µs with it, in one sitting.
+//! sum of its products in one lane, then the bias.
 //!
 //! * Row-major (`W` as stored, PyTorch's `(out, in)`): [`DenseF32`], [`DenseF64`]. A layer in
 //!   the column form gathers each column from the rows, for the packed kernel's bits.

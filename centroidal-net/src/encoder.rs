@@ -21,10 +21,11 @@
 //! The encoder also finds, once, the runs of equal contact samples in its table, which the
 //! planner's evaluation of the first layer uses (module `windowed`).
 
+use centroidal_dynamics::validate::check_dimension;
 use centroidal_dynamics::{ContactPlan, MotionPatterns};
 use nalgebra::{Isometry3, Vector3};
 
-use crate::error::{NetError, check_len};
+use crate::error::NetError;
 use crate::features::{
     CONTACT_ENTRIES, FeatureLayout, HISTORY_STEPS, LAST_PATTERN_FLAG, WINDOW_AHEAD, WINDOW_BACK,
     WINDOW_SAMPLES, encode_state,
@@ -57,16 +58,16 @@ impl FeatureEncoder {
         dt: f64,
         n_steps: usize,
     ) -> Result<Self, NetError> {
-        check_len("contact plan effectors", plan.len(), layout.n_effectors)?;
+        check_dimension("contact plan effectors", layout.n_effectors, plan.len())?;
         if patterns.is_empty() {
             return Err(NetError::InvalidSetting {
-                name: "motion patterns",
+                what: "motion patterns".into(),
                 reason: "at least one motion pattern is required".into(),
             });
         }
         if !(t0.is_finite() && dt.is_finite() && dt > 0.0) {
             return Err(NetError::InvalidSetting {
-                name: "time grid",
+                what: "time grid".into(),
                 reason: format!("t0 {t0}, dt {dt}"),
             });
         }
@@ -122,12 +123,12 @@ impl FeatureEncoder {
         out: &mut [f64],
     ) -> Result<(), NetError> {
         let l = &self.layout;
-        check_len("features", out.len(), l.width())?;
+        check_dimension("features", l.width(), out.len())?;
         let Some(&(frame, last)) = self.frames.get(i) else {
-            return Err(NetError::SizeMismatch {
-                what: "step index (beyond the encoder's grid)",
-                got: i,
-                expected: self.n_steps,
+            return Err(NetError::OutOfRange {
+                what: "step index of the encoder's grid".into(),
+                value: i as f64,
+                valid: format!("[0, {}]", self.n_steps),
             });
         };
         let sd = l.step_dim();
@@ -165,10 +166,10 @@ impl FeatureEncoder {
     ) -> Result<(), NetError> {
         let start = first * self.row_len();
         let Some(src) = self.contacts.get(start..start + dst.len()) else {
-            return Err(NetError::SizeMismatch {
-                what: "contact-table rows",
-                got: start + dst.len(),
-                expected: self.contacts.len(),
+            return Err(NetError::OutOfRange {
+                what: "end of the contact-table rows".into(),
+                value: (start + dst.len()) as f64,
+                valid: format!("<= {} (the table's entries)", self.contacts.len()),
             });
         };
         // Rᵀ and the origin once; then 9 multiply-adds per contact entry.

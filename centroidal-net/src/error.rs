@@ -1,5 +1,6 @@
 //! The crate's one error type.
 
+use centroidal_dynamics::InputError;
 use thiserror::Error;
 
 /// Everything that can go wrong on bad input: sizes, non-finite values, settings, and files.
@@ -9,29 +10,39 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum NetError {
-    /// A slice or matrix argument has the wrong length.
-    #[error("size mismatch for {what}: got {got}, expected {expected}")]
-    SizeMismatch {
+    /// A slice, matrix or list argument has the wrong size.
+    #[error("{what} has size {actual}, expected {expected}")]
+    DimensionMismatch {
         /// Which argument.
-        what: &'static str,
-        /// The length that was passed.
-        got: usize,
-        /// The length that is required.
+        what: String,
+        /// The size it must have.
         expected: usize,
+        /// The size it has.
+        actual: usize,
     },
     /// An input contains a NaN or an infinity.
-    #[error("non-finite value in {what} at index {index}")]
+    #[error("{what} is not finite at index {index}")]
     NonFinite {
         /// Which argument.
-        what: &'static str,
-        /// Flat index of the first non-finite entry.
+        what: String,
+        /// Flat index of the first non-finite entry (0 for a scalar).
         index: usize,
     },
-    /// A setting is out of its valid range.
-    #[error("invalid setting `{name}`: {reason}")]
+    /// A value (or an index) lies outside its valid range.
+    #[error("{what} = {value} is outside its valid range ({valid})")]
+    OutOfRange {
+        /// Which value.
+        what: String,
+        /// The value given.
+        value: f64,
+        /// The valid range, in words (`"> 0"`, `"[0, 300]"`).
+        valid: String,
+    },
+    /// A setting that is not a number is invalid (an empty list, an inconsistent layout).
+    #[error("invalid setting `{what}`: {reason}")]
     InvalidSetting {
         /// The setting's name.
-        name: &'static str,
+        what: String,
         /// Why it is invalid.
         reason: String,
     },
@@ -134,25 +145,49 @@ pub enum NetError {
         #[source]
         source: Box<dyn std::error::Error + Send + Sync + 'static>,
     },
+    /// The plan a rollout recorded does not form a valid trajectory (for instance a
+    /// prediction of the network is not finite), so [`crate::LearnedPlanner::finish`] cannot
+    /// return it.
+    #[error("the recorded {what} is not a valid trajectory: {source}")]
+    InvalidPlan {
+        /// Which plan: `"centroidal plan"` or `"whole-body plan"`.
+        what: String,
+        /// Why the trajectory type rejected it.
+        #[source]
+        source: centroidal_dynamics::CentroidalError,
+    },
 }
 
-pub(crate) fn check_len(what: &'static str, got: usize, expected: usize) -> Result<(), NetError> {
-    if got == expected {
-        Ok(())
-    } else {
-        Err(NetError::SizeMismatch {
-            what,
-            got,
-            expected,
-        })
+impl From<InputError> for NetError {
+    fn from(e: InputError) -> Self {
+        match e {
+            InputError::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            } => NetError::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            },
+            InputError::NonFinite { what, index } => NetError::NonFinite { what, index },
+            InputError::OutOfRange { what, value, valid } => {
+                NetError::OutOfRange { what, value, valid }
+            }
+            other => NetError::InvalidSetting {
+                what: "input".into(),
+                reason: other.to_string(),
+            },
+        }
     }
 }
 
-pub(crate) fn check_finite_f64(what: &'static str, x: &[f64]) -> Result<(), NetError> {
-    // A branch-free pass (NaN and ±∞ have all exponent bits set), which the compiler
-    // vectorizes on the base instruction set: the planner checks a few dozen values at a time,
-    // too few for a runtime dispatch to pay. The search for the index only runs when
-    // something is wrong.
+/// [`centroidal_dynamics::validate::check_finite`] for the hot paths: the same check and the
+/// same error, in a branch-free pass that the compiler vectorizes (NaN and ±∞ have all
+/// exponent bits set; the shared check's fast path is a chain of dependent additions, one
+/// per value). [`crate::CentroidalNet::predict`] checks its 1977 inputs and a planner step a
+/// hundred values with it. The search for the index only runs when something is wrong.
+pub(crate) fn check_finite_f64(what: &str, x: &[f64]) -> Result<(), NetError> {
     const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
     let bad = x
         .iter()
@@ -162,6 +197,9 @@ pub(crate) fn check_finite_f64(what: &'static str, x: &[f64]) -> Result<(), NetE
     }
     match x.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
-        Some(index) => Err(NetError::NonFinite { what, index }),
+        Some(index) => Err(NetError::NonFinite {
+            what: what.to_owned(),
+            index,
+        }),
     }
 }

@@ -35,12 +35,13 @@
 //! Roll-pitch-yaw follows Pinocchio's `matrixToRpy`: `R = Rz(yaw) Ry(pitch) Rx(roll)`,
 //! `pitch ∈ [−π/2, π/2]`.
 
+use centroidal_dynamics::validate::check_dimension;
 use std::ops::Range;
 
 use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{NetError, check_len};
+use crate::error::{NetError, check_finite_f64};
 
 /// Version of the layout above. Weights store it; loading weights of another version fails.
 pub const FEATURE_LAYOUT_VERSION: u32 = 1;
@@ -86,7 +87,7 @@ impl FeatureLayout {
     pub fn new(nq: usize, nv: usize, n_effectors: usize) -> Result<Self, NetError> {
         if nq < 7 || nv < 6 || nq - 7 != nv - 6 || n_effectors == 0 {
             return Err(NetError::InvalidSetting {
-                name: "feature layout",
+                what: "feature layout".into(),
                 reason: format!(
                     "need a free-flyer robot (nq ≥ 7, nv = nq − 1) and an effector; got nq {nq}, nv {nv}, {n_effectors} effectors"
                 ),
@@ -159,18 +160,20 @@ pub fn rpy_to_matrix(rpy: &Vector3<f64>) -> Matrix3<f64> {
 /// The base orientation of `q` (`q[3..7] = qx qy qz qw`), normalised.
 pub fn base_rotation(q: &[f64]) -> Result<UnitQuaternion<f64>, NetError> {
     if q.len() < 7 {
-        return Err(NetError::SizeMismatch {
-            what: "q",
-            got: q.len(),
+        return Err(NetError::DimensionMismatch {
+            what: "q (at least the free flyer's 7 entries)".into(),
             expected: 7,
+            actual: q.len(),
         });
     }
     let quat = Quaternion::new(q[6], q[3], q[4], q[5]);
     let n = quat.norm();
-    if !(n.is_finite() && n > 1e-9) {
-        return Err(NetError::NonFinite {
-            what: "q (base quaternion)",
-            index: 3,
+    check_finite_f64("q (base quaternion q[3..7])", &q[3..7])?;
+    if n <= 1e-9 {
+        return Err(NetError::OutOfRange {
+            what: "norm of the base quaternion q[3..7]".into(),
+            value: n,
+            valid: "> 1e-9".into(),
         });
     }
     Ok(UnitQuaternion::from_quaternion(quat))
@@ -185,9 +188,9 @@ pub fn encode_state(
     v: &[f64],
     out: &mut [f64],
 ) -> Result<(), NetError> {
-    check_len("q", q.len(), layout.nq)?;
-    check_len("v", v.len(), layout.nv)?;
-    check_len("state features", out.len(), layout.step_dim())?;
+    check_dimension("q", layout.nq, q.len())?;
+    check_dimension("v", layout.nv, v.len())?;
+    check_dimension("state features", layout.step_dim(), out.len())?;
     let rot = base_rotation(q)?;
     let p = frame.inverse_transform_point(&Vector3::new(q[0], q[1], q[2]).into());
     let r_local = frame.rotation.inverse() * rot;
@@ -208,7 +211,7 @@ pub fn encode_contact(
     time_until_contact: f64,
     out: &mut [f64],
 ) -> Result<(), NetError> {
-    check_len("contact features", out.len(), CONTACT_ENTRIES)?;
+    check_dimension("contact features", CONTACT_ENTRIES, out.len())?;
     let p = frame.inverse_transform_point(&(*location_world).into());
     out[0..3].copy_from_slice(p.coords.as_slice());
     out[3] = time_until_contact;

@@ -8,10 +8,11 @@
 //! network of the same shape. The results are the same bits as the row-major kernel
 //! [`crate::Scalar::dense`] gives.
 
+use centroidal_dynamics::validate::check_dimension;
 use faer::traits::pulp::Arch;
 
 use crate::dense::{LINE_BYTES, pack, packed_len};
-use crate::error::{NetError, check_len};
+use crate::error::NetError;
 use crate::mlp::Mlp;
 use crate::scalar::Scalar;
 
@@ -144,7 +145,7 @@ impl<T: Scalar> Mlp<T> {
     /// Errors if `x`, `y` or the workspace do not match the network's sizes. Non-finite inputs
     /// are not checked here (the caller, [`crate::CentroidalNet`], checks them once).
     pub fn forward_one(&self, ws: &mut Workspace<T>, x: &[T], y: &mut [T]) -> Result<(), NetError> {
-        check_len("input", x.len(), self.input_dim())?;
+        check_dimension("input", self.input_dim(), x.len())?;
         self.forward_layers(ws, FirstLayer::Input(x), y)
     }
 
@@ -158,7 +159,7 @@ impl<T: Scalar> Mlp<T> {
         y: &mut [T],
     ) -> Result<(), NetError> {
         let fan_out = self.offsets().first().map_or(0, |o| o.fan_out);
-        check_len("first-layer pre-activation", z1.len(), fan_out)?;
+        check_dimension("first-layer pre-activation", fan_out, z1.len())?;
         self.forward_layers(ws, FirstLayer::PreActivation(z1), y)
     }
 
@@ -170,7 +171,7 @@ impl<T: Scalar> Mlp<T> {
         first: FirstLayer<'_, T>,
         y: &mut [T],
     ) -> Result<(), NetError> {
-        check_len("output", y.len(), self.output_dim())?;
+        check_dimension("output", self.output_dim(), y.len())?;
         if ws.input_dim != self.input_dim() || ws.max_width < self.config().max_width() {
             return Err(NetError::Incompatible {
                 reason: "workspace was built for another network".into(),
@@ -178,7 +179,7 @@ impl<T: Scalar> Mlp<T> {
         }
         ws.ensure_packed(self)?;
         let n = self.offsets().len();
-        check_len("packed layers", ws.layer_start.len(), n)?;
+        check_dimension("packed layers", n, ws.layer_start.len())?;
         let Workspace {
             arch,
             lanes,
@@ -246,7 +247,7 @@ pub(crate) struct PackedLayer<T: Scalar> {
 impl<T: Scalar> PackedLayer<T> {
     /// Packs the row-major `out × fan_in` matrix `w` for this CPU's SIMD width.
     pub(crate) fn new(w: &[T], out: usize, fan_in: usize) -> Result<Self, NetError> {
-        check_len("layer weights", w.len(), out * fan_in)?;
+        check_dimension("layer weights", out * fan_in, w.len())?;
         let arch = Arch::new();
         let lanes = T::lanes(arch);
         let len = packed_len::<T>(out, fan_in, lanes);
@@ -270,9 +271,9 @@ impl<T: Scalar> PackedLayer<T> {
 
     /// `y = W x + b`, the bits [`Scalar::dense`] gives on the row-major `W`.
     pub(crate) fn apply(&self, b: &[T], x: &[T], y: &mut [T]) -> Result<(), NetError> {
-        check_len("layer input", x.len(), self.fan_in)?;
-        check_len("layer bias", b.len(), self.out)?;
-        check_len("layer output", y.len(), self.out)?;
+        check_dimension("layer input", self.fan_in, x.len())?;
+        check_dimension("layer bias", self.out, b.len())?;
+        check_dimension("layer output", self.out, y.len())?;
         let len = packed_len::<T>(self.out, self.fan_in, self.lanes);
         let w = &self.packed[self.start..self.start + len];
         if T::dense_packed(self.arch, self.lanes, w, b, x, y) {

@@ -15,29 +15,27 @@
 //! PyTorch's `Adam(weight_decay)` does, i.e. an L2 term added to the gradient, not AdamW),
 //! batch 256, 64 epochs, the L1 loss taken separately over the CoM, linear momentum, angular
 //! momentum and wrench groups (sum of the group means, on standardised outputs), Gaussian
-//! noise on the position/velocity inputs, a validation split, an indicatif progress bar and
-//! per-epoch losses; seeded (ChaCha8) and bit-for-bit deterministic on a given machine (the
-//! shuffles and the noise are drawn ahead on a second thread, in the stream's order, so the
-//! products never wait for them).
+//! noise on the position/velocity inputs, a validation split, a progress bar (feature
+//! `progress`) and per-epoch losses; seeded (ChaCha8) and bit-for-bit deterministic on a given
+//! machine (the shuffles and the noise are drawn ahead on a second thread, in the stream's
+//! order, so the products never wait for them).
 //!
 //! ## Why hand-written on faer, and why `f32`
 //!
-//! At this size (≈ 80 k parameters) the ML frameworks' per-call overhead dominates: a training
-//! step at batch 256 measured 1.07 ms hand-written on faer against 1.18 ms with burn and 3.9 ms
-//! with candle, without their dependency trees. Batched products are faer GEMMs
+//! At this size (≈ 80 k parameters) the ML frameworks' per-call overhead dominates a training
+//! step, and their dependency trees outweigh the network. Batched products are faer GEMMs
 //! (`faer::linalg::matmul::matmul(…, Par::Seq)`, single-threaded for determinism) on free
 //! transposed views of weights stored in PyTorch's `(out, in)` row-major layout. Single-sample
 //! inference is a hand-written SIMD kernel instead (eight weight rows per pass over the input,
 //! or for the 128-wide layers eight vectors of outputs per pass, runtime-dispatched AVX2/FMA
-//! through `pulp`, faer's own SIMD layer), measured faster than
-//! faer's GEMV at batch 1 (see the README's table). It is bound by how fast the weights
-//! arrive from L2, so the [`Workspace`] keeps them packed for it (8-row panels or column
-//! panels, cache-line aligned), repacking when the parameters change; the row-major form of the same kernel,
-//! with the same results bit for bit, is [`Scalar::dense`]. The network runs in `f32`: it
-//! halves the memory the first layer streams per inference (253 KB instead of 506 KB) and
-//! doubles the SIMD width; the f64 path measured about twice as slow. Everything is generic
-//! over [`Scalar`] (`f32`, `f64`), which is how the finite-difference gradient checks run in
-//! `f64`.
+//! through `pulp`, faer's own SIMD layer), faster than faer's GEMV at batch 1 (the README's
+//! table has both). It is bound by how fast the weights arrive from L2, so the [`Workspace`]
+//! keeps them packed for it (8-row panels or column panels, cache-line aligned), repacking
+//! when the parameters change; the row-major form of the same kernel, with the same results
+//! bit for bit, is [`Scalar::dense`]. The network runs in `f32`: it halves the memory the
+//! first layer streams per inference (253 KB instead of 506 KB) and doubles the SIMD width.
+//! Everything is generic over [`Scalar`] (`f32`, `f64`), which is how the finite-difference
+//! gradient checks run in `f64`.
 //!
 //! # Feature layout
 //!
@@ -52,29 +50,74 @@
 //!
 //! # Files
 //!
-//! * Weights: safetensors, tensor names `layers.{i}.weight` (`(out, in)`), `layers.{i}.bias`,
-//!   `input_mean`, `input_std`, `output_mean`, `output_std`, plus metadata (architecture JSON,
-//!   activations, feature-layout version, dtype); see [`CentroidalNet::save`] and the table in
-//!   the `weights` module source. PyTorch and numpy read them with the `safetensors` package.
-//! * Datasets: a directory with `inputs.npy` and `targets.npy` (`float32`, C order), see
-//!   [`Dataset::save_npy`].
+//! * Weights: safetensors, written by [`CentroidalNet::save`] and read by
+//!   [`CentroidalNet::load`], in the format below. PyTorch and numpy read them with the
+//!   `safetensors` package.
+//! * Datasets (feature `npy`): a directory with `inputs.npy` and `targets.npy` (`float32`,
+//!   C order), see [`Dataset::save_npy`].
+//!
+//! ## Weights file format (format version 1)
+//!
+//! Tensors (all little-endian, row-major, as safetensors prescribes):
+//!
+//! | name | dtype | shape | meaning |
+//! |---|---|---|---|
+//! | `layers.{i}.weight` | `F32` (or `F64` for an `f64` network) | `(out_i, in_i)` | `W_i`, PyTorch's `nn.Linear.weight` layout |
+//! | `layers.{i}.bias` | same | `(out_i,)` | `b_i` |
+//! | `input_mean`, `input_std` | `F64` | `(input_dim,)` | input standardisation μ, σ |
+//! | `output_mean`, `output_std` | `F64` | `(output_dim,)` | output standardisation μ, σ |
+//!
+//! `i` counts the dense layers from 0. Metadata (string → string):
+//!
+//! | key | value |
+//! |---|---|
+//! | `format` | `"centroidal-net"` |
+//! | `format_version` | `"1"` |
+//! | `feature_layout_version` | [`crate::FEATURE_LAYOUT_VERSION`] in decimal |
+//! | `architecture` | JSON of [`MlpConfig`], e.g. `{"input_dim":1977,"layers":[{"width":32,"activation":"softsign"},…]}` |
+//! | `activations` | comma-separated activation names, e.g. `"softsign,softsign,relu,linear"` (must agree with `architecture`) |
+//! | `dtype` | `"F32"` or `"F64"`, the dtype of the layer tensors |
+//!
+//! In PyTorch: `from safetensors.torch import load_file; sd = load_file(path)`, then
+//! `nn.Linear(in_i, out_i)` with `weight = sd[f"layers.{i}.weight"]`; in numpy:
+//! `safetensors.numpy.load_file(path)`. The network evaluates
+//! `y = output_std * f((x - input_mean) / input_std) + output_mean`.
+
 //!
 //! Bad files give a typed [`NetError`]: `Truncated`, `Corrupt`, `MissingMetadata`,
-//! `FeatureVersionMismatch`, `MissingTensor`, `ShapeMismatch`, `DtypeMismatch`, `NonFinite`.
+//! `InvalidMetadata`, `FeatureVersionMismatch`, `MissingTensor`, `ShapeMismatch`,
+//! `DtypeMismatch`, `NonFinite`. Bad arguments give the workspace's shared variants
+//! (`DimensionMismatch`, `NonFinite`, `OutOfRange`, `InvalidSetting`), each naming the
+//! argument and the place.
+//!
+//! # Cargo features
+//!
+//! * `npy` (default): `.npy` dataset files ([`Dataset::save_npy`], [`Dataset::load_npy`],
+//!   [`read_npy`], [`write_npy`], [`parse_npy`]).
+//! * `progress` (default): the training progress bar ([`TrainConfig::show_progress`]).
+//!
+//! Inference and planning need neither: `default-features = false` builds without npyz and
+//! indicatif.
 //!
 //! # The learned planner
 //!
 //! [`LearnedPlanner`] rolls out at 100 Hz: keep the last 10 states in a ring buffer, encode the
 //! features in the current pattern's frame (incrementally: within a pattern a step encodes
 //! only the newest state and the newest contact sample, the rest is kept from the previous
-//! step), standardise them into the network input (the contact window, 1616 of the 1977 inputs
-//! and mostly repeated samples, enters the first layer over runs, by prefix sums of its folded
-//! weights), predict, move the prediction to world
-//! axes, and call a [`centroidal_dynamics::KinematicsStep`] (differential IK) towards it; it
-//! records the centroidal plan ([`centroidal_dynamics::CentroidalTrajectory`]) and the
-//! whole-body plan ([`centroidal_dynamics::WholeBodyTrajectory`]). A step allocates nothing.
-//! [`LearnedPlanner::new`] arranges the network for planning (its window columns as prefix
-//! sums, its weights packed); [`LearnedPlanner::retarget`] points the same planner at another
+//! step), evaluate the network, move the prediction to world axes, and call a
+//! [`centroidal_dynamics::KinematicsStep`] (differential IK) towards it; it records the
+//! centroidal plan ([`centroidal_dynamics::CentroidalTrajectory`]) and the whole-body plan
+//! ([`centroidal_dynamics::WholeBodyTrajectory`]). A step allocates nothing.
+//!
+//! The planner evaluates [`CentroidalNet::predict`] of the network it is given, restructured
+//! for its sliding window: the history and the flag are standardised as `predict` does, the
+//! contact window (1616 of the 1977 inputs, mostly repeated samples) enters the first layer
+//! over runs of equal samples by prefix sums of the folded weights, and the layers after the
+//! first are the network's own. Its predictions equal `predict` on the features
+//! [`FeatureEncoder::encode`] writes, to the rounding of the network's type (the crate's test
+//! `tests/integration/windowed.rs` checks this on random networks, layouts, contact plans and
+//! histories). [`LearnedPlanner::new`] arranges the network for planning once (the prefix
+//! sums, the packed weights); [`LearnedPlanner::retarget`] points the same planner at another
 //! motion without redoing that, and its clones share the arrangement.
 //!
 //! ```
@@ -108,7 +151,12 @@ mod train;
 mod weights;
 mod windowed;
 
-pub use dataset::{Dataset, INPUTS_FILE, TARGETS_FILE, parse_npy, read_npy, write_npy};
+/// The `nalgebra` this crate's API uses (for instance [`FeatureEncoder::pattern`]'s frames).
+pub use nalgebra;
+
+pub use dataset::{Dataset, INPUTS_FILE, TARGETS_FILE};
+#[cfg(feature = "npy")]
+pub use dataset::{parse_npy, read_npy, write_npy};
 pub use encoder::FeatureEncoder;
 pub use error::NetError;
 pub use features::{FEATURE_LAYOUT_VERSION, FeatureLayout};

@@ -14,6 +14,7 @@
 //!   with batches stored column-major (features × samples), i.e. the row-major `(n, d)` layout
 //!   of a numpy array.
 
+use centroidal_dynamics::validate::check_dimension;
 use faer::linalg::matmul::matmul;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -24,7 +25,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 pub use crate::activation::Activation;
-use crate::error::{NetError, check_len};
+use crate::error::NetError;
 use crate::scalar::Scalar;
 
 /// One dense layer: its width (number of outputs) and activation.
@@ -65,19 +66,19 @@ impl MlpConfig {
     pub fn validate(&self) -> Result<(), NetError> {
         if self.input_dim == 0 {
             return Err(NetError::InvalidSetting {
-                name: "input_dim",
+                what: "input_dim".into(),
                 reason: "must be positive".into(),
             });
         }
         if self.layers.is_empty() {
             return Err(NetError::InvalidSetting {
-                name: "layers",
+                what: "layers".into(),
                 reason: "at least one layer is required".into(),
             });
         }
         if self.layers.iter().any(|l| l.width == 0) {
             return Err(NetError::InvalidSetting {
-                name: "layers",
+                what: "layers".into(),
                 reason: "layer widths must be positive".into(),
             });
         }
@@ -195,10 +196,10 @@ impl<T: Scalar> Mlp<T> {
     /// A network from a flat parameter vector in this type's layout (see [`Mlp`]).
     pub fn from_params(config: &MlpConfig, params: Vec<T>) -> Result<Self, NetError> {
         config.validate()?;
-        check_len("params", params.len(), config.num_params())?;
+        check_dimension("params", config.num_params(), params.len())?;
         if let Some(index) = params.iter().position(|p| !p.is_finite_()) {
             return Err(NetError::NonFinite {
-                what: "params",
+                what: "params".into(),
                 index,
             });
         }
@@ -289,7 +290,7 @@ impl<T: Scalar> Mlp<T> {
         n: usize,
         out: &mut [T],
     ) -> Result<(), NetError> {
-        check_len("batch output", out.len(), n * self.output_dim())?;
+        check_dimension("batch output", n * self.output_dim(), out.len())?;
         self.forward_train(ws, x, n)?;
         if let Some(last) = ws.a.last() {
             out.copy_from_slice(&last[..n * self.output_dim()]);
@@ -305,7 +306,7 @@ impl<T: Scalar> Mlp<T> {
         x: &[T],
         n: usize,
     ) -> Result<(), NetError> {
-        check_len("batch input", x.len(), n * self.config.input_dim)?;
+        check_dimension("batch input", n * self.config.input_dim, x.len())?;
         ws.check(self, n)?;
         for (li, o) in self.offsets.iter().enumerate() {
             let (prev, rest) = ws.a.split_at_mut(li);
@@ -355,9 +356,9 @@ impl<T: Scalar> Mlp<T> {
         dy: &[T],
         grad: &mut [T],
     ) -> Result<(), NetError> {
-        check_len("batch input", x.len(), n * self.config.input_dim)?;
-        check_len("output gradient", dy.len(), n * self.output_dim())?;
-        check_len("gradient", grad.len(), self.params.len())?;
+        check_dimension("batch input", n * self.config.input_dim, x.len())?;
+        check_dimension("output gradient", n * self.output_dim(), dy.len())?;
+        check_dimension("gradient", self.params.len(), grad.len())?;
         ws.check(self, n)?;
         let nl = self.offsets.len();
         ws.da[nl - 1][..dy.len()].copy_from_slice(dy);
@@ -463,10 +464,10 @@ impl<T: Scalar> BatchWorkspace<T> {
 
     fn check(&self, mlp: &Mlp<T>, n: usize) -> Result<(), NetError> {
         if n > self.max_batch {
-            return Err(NetError::SizeMismatch {
-                what: "batch size (workspace capacity)",
-                got: n,
-                expected: self.max_batch,
+            return Err(NetError::OutOfRange {
+                what: "batch size".into(),
+                value: n as f64,
+                valid: format!("<= {} (the workspace's capacity)", self.max_batch),
             });
         }
         if self.widths.len() != mlp.offsets.len()

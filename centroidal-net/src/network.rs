@@ -1,9 +1,10 @@
 //! The centroidal network: an [`Mlp`] wrapped in the input and output standardisations it was
 //! trained with, and tagged with the feature-layout version of its inputs.
 
+use centroidal_dynamics::validate::check_dimension;
 use faer::traits::pulp::Arch;
 
-use crate::error::{NetError, check_finite_f64, check_len};
+use crate::error::{NetError, check_finite_f64};
 use crate::features::FEATURE_LAYOUT_VERSION;
 use crate::inference::Workspace;
 use crate::mlp::Mlp;
@@ -33,11 +34,11 @@ impl<T: Scalar> CentroidalNet<T> {
     ) -> Result<Self, NetError> {
         input_norm.validate("input standardisation")?;
         output_norm.validate("output standardisation")?;
-        check_len("input standardisation", input_norm.dim(), mlp.input_dim())?;
-        check_len(
+        check_dimension("input standardisation", mlp.input_dim(), input_norm.dim())?;
+        check_dimension(
             "output standardisation",
-            output_norm.dim(),
             mlp.output_dim(),
+            output_norm.dim(),
         )?;
         Ok(CentroidalNet::from_parts_unchecked_version(
             mlp,
@@ -98,7 +99,7 @@ impl<T: Scalar> CentroidalNet<T> {
         input: &[f64],
         output: &mut [f64],
     ) -> Result<(), NetError> {
-        check_len("input", input.len(), self.input_dim())?;
+        check_dimension("input", self.input_dim(), input.len())?;
         check_finite_f64("input", input)?;
         self.standardize_input(ws.mlp.arch(), 0, input, &mut ws.x)?;
         self.predict_standardized(ws, output)
@@ -113,16 +114,16 @@ impl<T: Scalar> CentroidalNet<T> {
         src: &[f64],
         dst: &mut [T],
     ) -> Result<(), NetError> {
-        check_len("standardised input", dst.len(), src.len())?;
+        check_dimension("standardised input", src.len(), dst.len())?;
         let end = start + src.len();
         let (Some(mean), Some(inv)) = (
             self.input_norm.mean.get(start..end),
             self.input_inv_std.get(start..end),
         ) else {
-            return Err(NetError::SizeMismatch {
-                what: "input columns",
-                got: end,
-                expected: self.input_dim(),
+            return Err(NetError::OutOfRange {
+                what: "end of the input columns to standardise".into(),
+                value: end as f64,
+                valid: format!("<= {} (the network's inputs)", self.input_dim()),
             });
         };
         simd.dispatch(|| {
@@ -140,17 +141,17 @@ impl<T: Scalar> CentroidalNet<T> {
         ws: &mut NetWorkspace<T>,
         output: &mut [f64],
     ) -> Result<(), NetError> {
-        check_len("output", output.len(), self.output_dim())?;
-        check_len("workspace input", ws.x.len(), self.input_dim())?;
-        check_len("workspace output", ws.y.len(), self.output_dim())?;
+        check_dimension("output", self.output_dim(), output.len())?;
+        check_dimension("workspace input", self.input_dim(), ws.x.len())?;
+        check_dimension("workspace output", self.output_dim(), ws.y.len())?;
         self.mlp.forward_one(&mut ws.mlp, &ws.x, &mut ws.y)?;
         self.destandardize_output(&ws.y, output)
     }
 
     /// Maps standardised outputs `ŷ` back to physical units, `y = f64(ŷ) · σ_out + μ_out`.
     pub(crate) fn destandardize_output(&self, y: &[T], output: &mut [f64]) -> Result<(), NetError> {
-        check_len("standardised output", y.len(), self.output_dim())?;
-        check_len("output", output.len(), self.output_dim())?;
+        check_dimension("standardised output", self.output_dim(), y.len())?;
+        check_dimension("output", self.output_dim(), output.len())?;
         let o = &self.output_norm;
         for (((out, &y), &m), &s) in output.iter_mut().zip(y).zip(&o.mean).zip(&o.std) {
             *out = y.to_f64() * s + m;
@@ -166,7 +167,7 @@ impl<T: Scalar> CentroidalNet<T> {
     /// Batched prediction through faer: `input` is `n × input_dim` row-major, the result
     /// `n × output_dim` row-major.
     pub fn predict_batch(&self, input: &[f64], n: usize) -> Result<Vec<f64>, NetError> {
-        check_len("batch input", input.len(), n * self.input_dim())?;
+        check_dimension("batch input", n * self.input_dim(), input.len())?;
         check_finite_f64("batch input", input)?;
         let d = self.input_dim();
         let mut x = vec![T::zero_(); input.len()];

@@ -39,10 +39,10 @@ impl Standardization {
         let mut mean = vec![0.0; d];
         for &r in rows {
             if r >= n {
-                return Err(NetError::SizeMismatch {
-                    what: "row index",
-                    got: r,
-                    expected: n,
+                return Err(NetError::OutOfRange {
+                    what: "standardisation row index".into(),
+                    value: r as f64,
+                    valid: format!("< {n} (the data's rows)"),
                 });
             }
             for (m, &x) in mean.iter_mut().zip(&data[r * d..(r + 1) * d]) {
@@ -76,16 +76,26 @@ impl Standardization {
     /// Checks lengths, finiteness and σ > 0.
     pub fn validate(&self, what: &'static str) -> Result<(), NetError> {
         if self.mean.len() != self.std.len() {
-            return Err(NetError::SizeMismatch {
-                what,
-                got: self.std.len(),
+            return Err(NetError::DimensionMismatch {
+                what: format!("{what} σ (beside its μ)"),
                 expected: self.mean.len(),
+                actual: self.std.len(),
             });
         }
-        for (i, (&m, &s)) in self.mean.iter().zip(&self.std).enumerate() {
-            if !m.is_finite() || !s.is_finite() || s <= 0.0 {
-                return Err(NetError::NonFinite { what, index: i });
+        for (name, values) in [("μ", &self.mean), ("σ", &self.std)] {
+            if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+                return Err(NetError::NonFinite {
+                    what: format!("{what} {name}"),
+                    index,
+                });
             }
+        }
+        if let Some(i) = self.std.iter().position(|&s| s <= 0.0) {
+            return Err(NetError::OutOfRange {
+                what: format!("{what} σ[{i}]"),
+                value: self.std[i],
+                valid: "> 0".into(),
+            });
         }
         Ok(())
     }

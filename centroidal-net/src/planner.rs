@@ -21,6 +21,7 @@
 //! encoder finds the runs once, in its world-frame contact table. The prediction equals
 //! `predict` on the encoded features to the rounding of the network's type.
 
+use centroidal_dynamics::validate::{check_dimension, check_finite};
 use std::sync::Arc;
 
 use centroidal_dynamics::{
@@ -30,7 +31,7 @@ use centroidal_dynamics::{
 use nalgebra::{Isometry3, Vector3};
 
 use crate::encoder::FeatureEncoder;
-use crate::error::{NetError, check_finite_f64, check_len};
+use crate::error::{NetError, check_finite_f64};
 use crate::features::{
     CONTACT_ENTRIES, CentroidalSample, HISTORY_STEPS, LAST_PATTERN_FLAG, OUTPUT_DIM,
     WINDOW_SAMPLES, encode_state,
@@ -223,14 +224,14 @@ impl<T: Scalar> LearnedPlanner<T> {
         initial: &CentroidalState,
     ) -> Result<(), NetError> {
         let l = *self.encoder.layout();
-        check_len("q0", q0.len(), l.nq)?;
-        check_len("v0", v0.len(), l.nv)?;
-        check_finite_f64("q0", q0)?;
-        check_finite_f64("v0", v0)?;
+        check_dimension("q0", l.nq, q0.len())?;
+        check_dimension("v0", l.nv, v0.len())?;
+        check_finite("q0", q0)?;
+        check_finite("v0", v0)?;
         crate::features::base_rotation(q0)?;
         if !initial.is_finite() {
             return Err(NetError::NonFinite {
-                what: "initial centroidal state",
+                what: "initial centroidal state".into(),
                 index: 0,
             });
         }
@@ -259,8 +260,9 @@ impl<T: Scalar> LearnedPlanner<T> {
     /// cost.
     ///
     /// The features are those of [`FeatureEncoder::encode`] (bit for bit), updated
-    /// incrementally within a motion pattern; the contact window enters the first layer over
-    /// runs of equal samples (see the module docs).
+    /// incrementally within a motion pattern, and the prediction is
+    /// [`CentroidalNet::predict`] on them to the rounding of the network's type (the crate
+    /// docs' section "The learned planner" says how it is evaluated).
     pub fn predict(&mut self) -> Result<&[f64; OUTPUT_DIM], NetError> {
         let last = self.refresh_features()?;
         let sd = self.encoder.layout().step_dim();
@@ -288,10 +290,10 @@ impl<T: Scalar> LearnedPlanner<T> {
         let (nq, nv, sd) = (l.nq, l.nv, l.step_dim());
         let i = self.step;
         let Some(&pattern) = self.encoder.pattern(i) else {
-            return Err(NetError::SizeMismatch {
-                what: "step index (beyond the encoder's grid)",
-                got: i,
-                expected: self.encoder.n_steps(),
+            return Err(NetError::OutOfRange {
+                what: "planning step".into(),
+                value: i as f64,
+                valid: format!("[0, {}] (the encoder's grid)", self.encoder.n_steps()),
             });
         };
         let (frame, last) = pattern;
@@ -379,15 +381,15 @@ impl<T: Scalar> LearnedPlanner<T> {
     /// Errors unless a step can be taken: after a reset, within the horizon.
     fn check_can_step(&self) -> Result<(), NetError> {
         if self.step >= self.encoder.n_steps() {
-            return Err(NetError::SizeMismatch {
-                what: "steps (the planner's horizon is exhausted)",
-                got: self.step + 1,
-                expected: self.encoder.n_steps(),
+            return Err(NetError::OutOfRange {
+                what: "planning step (the horizon is exhausted)".into(),
+                value: self.step as f64,
+                valid: format!("< {} (the encoder's steps)", self.encoder.n_steps()),
             });
         }
         if self.states.is_empty() {
             return Err(NetError::InvalidSetting {
-                name: "planner",
+                what: "planner".into(),
                 reason: "call reset before step".into(),
             });
         }
@@ -477,8 +479,8 @@ impl<T: Scalar> LearnedPlanner<T> {
         kin: &mut K,
     ) -> Result<LearnedPlan, NetError> {
         let l = *self.encoder.layout();
-        check_len("kinematics nq", kin.nq(), l.nq)?;
-        check_len("kinematics nv", kin.nv(), l.nv)?;
+        check_dimension("kinematics nq", l.nq, kin.nq())?;
+        check_dimension("kinematics nv", l.nv, kin.nv())?;
         self.reset(q0, v0, initial)?;
         for _ in 0..self.encoder.n_steps() {
             self.step(kin)?;
@@ -490,8 +492,11 @@ impl<T: Scalar> LearnedPlanner<T> {
     pub fn finish(&self) -> Result<LearnedPlan, NetError> {
         let n = self.step;
         let l = self.encoder.layout();
-        let conv = |e: centroidal_dynamics::CentroidalError| NetError::Corrupt {
-            reason: format!("recorded trajectory rejected: {e}"),
+        let invalid = |what: &'static str| {
+            move |source| NetError::InvalidPlan {
+                what: what.into(),
+                source,
+            }
         };
         let centroidal = CentroidalTrajectory::new(
             self.encoder.time(0),
@@ -500,7 +505,7 @@ impl<T: Scalar> LearnedPlanner<T> {
             self.wrenches.clone(),
             None,
         )
-        .map_err(conv)?;
+        .map_err(invalid("centroidal plan"))?;
         let whole_body = WholeBodyTrajectory::from_flat(
             self.encoder.time(0),
             self.encoder.dt(),
@@ -509,7 +514,7 @@ impl<T: Scalar> LearnedPlanner<T> {
             self.qs[..(n + 1) * l.nq].to_vec(),
             self.vs[..(n + 1) * l.nv].to_vec(),
         )
-        .map_err(conv)?;
+        .map_err(invalid("whole-body plan"))?;
         Ok(LearnedPlan {
             centroidal,
             whole_body,

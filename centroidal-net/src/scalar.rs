@@ -1,10 +1,11 @@
 //! The floating-point types the MLP runs in (`f32` for training and inference, `f64` for the
 //! finite-difference gradient checks).
 
+use centroidal_dynamics::validate::check_dimension;
 use faer::traits::RealField;
 use faer::traits::pulp::Arch;
 
-use crate::error::{NetError, check_len};
+use crate::error::NetError;
 
 pub(crate) mod sealed {
     use faer::traits::pulp::Arch;
@@ -148,8 +149,8 @@ macro_rules! impl_scalar {
                 x: &[Self],
                 y: &mut [Self],
             ) -> Result<(), NetError> {
-                check_len("dense weights", w.len(), y.len() * x.len())?;
-                check_len("dense bias", b.len(), y.len())?;
+                check_dimension("dense weights", y.len() * x.len(), w.len())?;
+                check_dimension("dense bias", y.len(), b.len())?;
                 arch.dispatch(crate::dense::$kernel { w, b, x, y });
                 Ok(())
             }

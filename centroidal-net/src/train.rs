@@ -15,8 +15,8 @@
 
 use std::ops::Range;
 
+use centroidal_dynamics::validate::{check_positive, check_range};
 use faer::traits::pulp::Arch;
-use indicatif::{ProgressBar, ProgressStyle};
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -36,11 +36,10 @@ use crate::scalar::Scalar;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct InputNoise {
     /// Standard deviation in the inputs' physical units (rad, m, rad/s, m/s), before
-    /// standardisation. Default 0.03. The paper does not give its value; this one was chosen
-    /// by the experiments' tracking of learned plans on two held-out seeds (1 and 2), among
-    /// 0.01, 0.03, 0.1 (and 0.2, 0.4 on seed 1). At 0.01, 2 and 5 of 8 learned jump sequences
-    /// fell; at 0.03 and 0.1 none did, and 0.03 tracked the walks best (see the repository
-    /// README's Results).
+    /// standardisation. Default 0.03. The paper does not give its value; 0.03 is the one of
+    /// 0.01, 0.03 and 0.1 with which the experiments' learned plans track best on two held-out
+    /// seeds: at 0.01 some learned jump sequences fall (2 and 5 of 8), at 0.1 the walks track
+    /// less closely (see the repository README's Results).
     pub std: f64,
     /// Input columns that receive noise. Default: the position/velocity history block of the
     /// Solo12 feature layout, [`FeatureLayout::history_columns`].
@@ -78,7 +77,8 @@ pub struct TrainConfig {
     /// errors, on standardised outputs. Default: CoM 0..3, linear momentum 3..6, angular
     /// momentum 6..9, wrench 9..15.
     pub loss_groups: Vec<Range<usize>>,
-    /// Show an indicatif progress bar on stderr (hidden anyway when stderr is not a terminal).
+    /// Show a progress bar on stderr (hidden anyway when stderr is not a terminal). It needs
+    /// the crate's `progress` feature (on by default); without it this setting has no effect.
     /// Default true.
     pub show_progress: bool,
 }
@@ -107,30 +107,19 @@ impl Default for TrainConfig {
 
 impl TrainConfig {
     fn validate(&self, input_dim: usize, output_dim: usize) -> Result<(), NetError> {
-        let bad = |name, reason: &str| {
+        check_positive("learning_rate", self.learning_rate)?;
+        check_range("weight_decay", self.weight_decay, 0.0, f64::INFINITY)?;
+        check_below_one("beta1", self.beta1)?;
+        check_below_one("beta2", self.beta2)?;
+        check_positive("epsilon", self.epsilon)?;
+        check_positive("batch_size", self.batch_size as f64)?;
+        check_below_one("validation_fraction", self.validation_fraction)?;
+        let bad = |what: &str, reason: &str| {
             Err(NetError::InvalidSetting {
-                name,
+                what: what.into(),
                 reason: reason.into(),
             })
         };
-        if !(self.learning_rate.is_finite() && self.learning_rate > 0.0) {
-            return bad("learning_rate", "must be positive and finite");
-        }
-        if !(self.weight_decay.is_finite() && self.weight_decay >= 0.0) {
-            return bad("weight_decay", "must be non-negative and finite");
-        }
-        if !(0.0..1.0).contains(&self.beta1) || !(0.0..1.0).contains(&self.beta2) {
-            return bad("beta1/beta2", "must be in [0, 1)");
-        }
-        if !(self.epsilon.is_finite() && self.epsilon > 0.0) {
-            return bad("epsilon", "must be positive");
-        }
-        if self.batch_size == 0 {
-            return bad("batch_size", "must be positive");
-        }
-        if !(0.0..1.0).contains(&self.validation_fraction) {
-            return bad("validation_fraction", "must be in [0, 1)");
-        }
         if self.loss_groups.is_empty()
             || self
                 .loss_groups
@@ -143,9 +132,7 @@ impl TrainConfig {
             );
         }
         if let Some(n) = &self.noise {
-            if !(n.std.is_finite() && n.std >= 0.0) {
-                return bad("noise.std", "must be non-negative and finite");
-            }
+            check_range("noise.std", n.std, 0.0, f64::INFINITY)?;
             if n.columns
                 .iter()
                 .any(|c| c.start > c.end || c.end > input_dim)
@@ -154,6 +141,20 @@ impl TrainConfig {
             }
         }
         Ok(())
+    }
+}
+
+/// Checks that `value` lies in `[0, 1)`.
+fn check_below_one(what: &str, value: f64) -> Result<(), NetError> {
+    check_range(what, value, 0.0, 1.0)?;
+    if value < 1.0 {
+        Ok(())
+    } else {
+        Err(NetError::OutOfRange {
+            what: what.into(),
+            value,
+            valid: "[0, 1)".into(),
+        })
     }
 }
 
@@ -180,12 +181,69 @@ pub struct TrainOutcome<T: Scalar = f32> {
     pub history: Vec<EpochLoss>,
 }
 
-/// Trains a network of architecture `arch` on `data` (see the module docs).
+/// Trains a network of architecture `arch` on `data`: Adam on the grouped L1 loss, with
+/// Gaussian input noise, the standardisations fitted on the training split, and a validation
+/// split.
+///
+/// Determinism: every random draw (initialisation, split, shuffles, noise) comes from one
+/// ChaCha8 stream seeded with [`TrainConfig::seed`], consumed in a fixed order; all products
+/// run single-threaded; reductions have a fixed order. Two runs with the same seed, data and
+/// settings give bit-identical weights on the same machine (faer picks its SIMD kernels by
+/// CPU, so another CPU may round differently).
+///
+/// The steps: check the settings, split the samples (validation first, from the seeded
+/// stream), fit the standardisations on the training split, initialise the network, then run
+/// the epochs, with the shuffles and the noise drawn ahead on a second thread.
 pub fn train<T: Scalar>(
     data: &Dataset,
     arch: &MlpConfig,
     config: &TrainConfig,
 ) -> Result<TrainOutcome<T>, NetError> {
+    check_shapes(data, arch, config)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    let (validation, training) = split(data.len(), config.validation_fraction, &mut rng)?;
+    let (d, k) = (data.input_dim(), data.output_dim());
+    let input_norm = Standardization::fit(data.inputs(), d, &training)?;
+    let output_norm = Standardization::fit(data.targets(), k, &training)?;
+    let mlp = Mlp::<T>::new(arch, rng.random::<u64>())?;
+    let batches = Batches::new(data, &input_norm, &output_norm, config);
+    let mut trainer = Trainer::new(mlp, &batches, config, training.len());
+    let initial_validation = trainer.validation_loss(&batches, &validation)?;
+    let progress = Progress::new(config);
+    let per_sample = batches.noise_per_sample();
+    let producer = Producer::new(rng, training, trainer.bs, per_sample, config.epochs);
+    let history = std::thread::scope(|scope| -> Result<Vec<EpochLoss>, NetError> {
+        let mut draws = Draws::start(scope, producer);
+        let mut history = Vec::with_capacity(config.epochs);
+        for epoch in 1..=config.epochs {
+            let train = trainer.epoch(&batches, &mut draws)?;
+            let validation = trainer.validation_loss(&batches, &validation)?;
+            progress.epoch_done(train, validation);
+            history.push(EpochLoss {
+                epoch,
+                train,
+                validation,
+            });
+        }
+        Ok(history)
+    })?;
+    progress.finish();
+    let mlp = trainer.mlp;
+    if let Some(index) = mlp.params().iter().position(|p| !p.is_finite_()) {
+        return Err(NetError::NonFinite {
+            what: "trained parameters".into(),
+            index,
+        });
+    }
+    Ok(TrainOutcome {
+        net: CentroidalNet::new(mlp, input_norm, output_norm)?,
+        initial_validation,
+        history,
+    })
+}
+
+/// Checks the architecture and the settings against the dataset's widths.
+fn check_shapes(data: &Dataset, arch: &MlpConfig, config: &TrainConfig) -> Result<(), NetError> {
     arch.validate()?;
     let (d, k) = (data.input_dim(), data.output_dim());
     if arch.input_dim != d || arch.output_dim() != k {
@@ -199,173 +257,263 @@ pub fn train<T: Scalar>(
             ),
         });
     }
-    config.validate(d, k)?;
-    let n = data.len();
-    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    config.validate(d, k)
+}
+
+/// Shuffles the sample indices `0..n` and splits them: `(validation, training)`, the first
+/// `round(fraction · n)` for validation. Errors if no training sample is left.
+fn split(
+    n: usize,
+    fraction: f64,
+    rng: &mut ChaCha8Rng,
+) -> Result<(Vec<usize>, Vec<usize>), NetError> {
     let mut order: Vec<usize> = (0..n).collect();
-    order.shuffle(&mut rng);
-    let n_val = (config.validation_fraction * n as f64).round() as usize;
-    let (val, train_rows) = order.split_at(n_val.min(n));
-    let train_rows = train_rows.to_vec();
-    if train_rows.is_empty() {
+    order.shuffle(rng);
+    let n_val = ((fraction * n as f64).round() as usize).min(n);
+    let training = order.split_off(n_val);
+    if training.is_empty() {
         return Err(NetError::DatasetTooSmall {
             reason: format!("{n} samples leave no training samples"),
         });
     }
-    let input_norm = Standardization::fit(data.inputs(), d, &train_rows)?;
-    let output_norm = Standardization::fit(data.targets(), k, &train_rows)?;
-    let init_seed = rng.random::<u64>();
-    let mut mlp = Mlp::<T>::new(arch, init_seed)?;
+    Ok((order, training))
+}
 
-    let in_mean: Vec<T> = input_norm.mean.iter().map(|&v| T::from_f64(v)).collect();
-    let in_inv: Vec<T> = input_norm
-        .std
-        .iter()
-        .map(|&v| T::from_f64(1.0 / v))
-        .collect();
-    let out_mean: Vec<T> = output_norm.mean.iter().map(|&v| T::from_f64(v)).collect();
-    let out_inv: Vec<T> = output_norm
-        .std
-        .iter()
-        .map(|&v| T::from_f64(1.0 / v))
-        .collect();
-    // Noise in standardised units: column c gets N(0, (std/σ_c)²). Columns in ascending
-    // order, as runs of consecutive columns: (first column, scale of each).
-    let mut noisy: Vec<(usize, Vec<T>)> = Vec::new();
-    if let Some(nz) = config.noise.as_ref().filter(|nz| nz.std > 0.0) {
-        let mut cols: Vec<usize> = nz.columns.iter().flat_map(|r| r.clone()).collect();
-        cols.sort_unstable();
-        cols.dedup();
-        for c in cols {
-            let scale = T::from_f64(nz.std / input_norm.std[c]);
-            match noisy.last_mut() {
-                Some((start, scales)) if *start + scales.len() == c => scales.push(scale),
-                _ => noisy.push((c, vec![scale])),
-            }
+/// The dataset seen through the standardisations: gathers standardised batches and adds the
+/// training noise.
+struct Batches<'a, T: Scalar> {
+    data: &'a Dataset,
+    in_mean: Vec<T>,
+    in_inv: Vec<T>,
+    out_mean: Vec<T>,
+    out_inv: Vec<T>,
+    /// The noisy input columns in ascending order, as runs of consecutive columns: (first
+    /// column, the noise scale of each in standardised units).
+    noisy: Vec<(usize, Vec<T>)>,
+}
+
+impl<'a, T: Scalar> Batches<'a, T> {
+    fn new(
+        data: &'a Dataset,
+        input_norm: &Standardization,
+        output_norm: &Standardization,
+        config: &TrainConfig,
+    ) -> Self {
+        let cast = |v: &[f64], f: fn(f64) -> f64| v.iter().map(|&x| T::from_f64(f(x))).collect();
+        Batches {
+            data,
+            in_mean: cast(&input_norm.mean, |x| x),
+            in_inv: cast(&input_norm.std, |x| 1.0 / x),
+            out_mean: cast(&output_norm.mean, |x| x),
+            out_inv: cast(&output_norm.std, |x| 1.0 / x),
+            noisy: noise_runs(config.noise.as_ref(), input_norm),
         }
     }
 
-    let per_sample: usize = noisy.iter().map(|(_, s)| s.len()).sum();
+    /// Noise values per sample.
+    fn noise_per_sample(&self) -> usize {
+        self.noisy.iter().map(|(_, s)| s.len()).sum()
+    }
 
-    let bs = config.batch_size.min(train_rows.len());
-    let mut ws = BatchWorkspace::new(&mlp, bs);
-    let mut xb = vec![T::zero_(); d * bs];
-    let mut tb = vec![T::zero_(); k * bs];
-    let mut dy = vec![T::zero_(); k * bs];
-    let np = mlp.params().len();
-    let mut grad = vec![T::zero_(); np];
-    let mut adam = Adam::new(config, np);
-    let simd = Arch::new();
-    let gather = |rows: &[usize], xb: &mut [T], tb: &mut [T]| {
-        let nb = rows.len();
-        gather_rows(data.inputs(), d, rows, &in_mean, &in_inv, &mut xb[..nb * d]);
+    /// Standardised rows `rows` of the inputs and targets into `xb` and `tb`.
+    fn gather(&self, rows: &[usize], xb: &mut [T], tb: &mut [T]) {
+        let (d, k, nb) = (self.data.input_dim(), self.data.output_dim(), rows.len());
+        let (inputs, targets) = (self.data.inputs(), self.data.targets());
         gather_rows(
-            data.targets(),
+            inputs,
+            d,
+            rows,
+            &self.in_mean,
+            &self.in_inv,
+            &mut xb[..nb * d],
+        );
+        gather_rows(
+            targets,
             k,
             rows,
-            &out_mean,
-            &out_inv,
+            &self.out_mean,
+            &self.out_inv,
             &mut tb[..nb * k],
         );
-    };
+    }
 
-    let validate = |mlp: &Mlp<T>,
-                    ws: &mut BatchWorkspace<T>,
-                    xb: &mut [T],
-                    tb: &mut [T],
-                    dy: &mut [T]|
-     -> Result<Option<f64>, NetError> {
-        if val.is_empty() {
+    /// Adds `noise` (standard normal draws, [`Batches::noise_per_sample`] per row), scaled, to
+    /// the noisy columns of the batch `xb`.
+    fn add_noise(&self, xb: &mut [T], noise: &[f64]) {
+        let per_sample = self.noise_per_sample();
+        if per_sample == 0 {
+            return;
+        }
+        let d = self.data.input_dim();
+        for (col, e) in xb.chunks_exact_mut(d).zip(noise.chunks_exact(per_sample)) {
+            let mut e = e.iter();
+            for (start, scales) in &self.noisy {
+                for ((x, &s), &e) in col[*start..].iter_mut().zip(scales).zip(&mut e) {
+                    *x += T::from_f64(e) * s;
+                }
+            }
+        }
+    }
+}
+
+/// Noise in standardised units: column `c` gets `N(0, (std/σ_c)²)`; the columns in ascending
+/// order, as runs of consecutive columns (first column, scale of each).
+fn noise_runs<T: Scalar>(
+    noise: Option<&InputNoise>,
+    input_norm: &Standardization,
+) -> Vec<(usize, Vec<T>)> {
+    let mut noisy: Vec<(usize, Vec<T>)> = Vec::new();
+    let Some(nz) = noise.filter(|nz| nz.std > 0.0) else {
+        return noisy;
+    };
+    let mut cols: Vec<usize> = nz.columns.iter().flat_map(|r| r.clone()).collect();
+    cols.sort_unstable();
+    cols.dedup();
+    for c in cols {
+        let scale = T::from_f64(nz.std / input_norm.std[c]);
+        match noisy.last_mut() {
+            Some((start, scales)) if *start + scales.len() == c => scales.push(scale),
+            _ => noisy.push((c, vec![scale])),
+        }
+    }
+    noisy
+}
+
+/// The network being trained, its optimizer, and the batch buffers.
+struct Trainer<'c, T: Scalar> {
+    mlp: Mlp<T>,
+    ws: BatchWorkspace<T>,
+    /// Batch size.
+    bs: usize,
+    xb: Vec<T>,
+    tb: Vec<T>,
+    dy: Vec<T>,
+    grad: Vec<T>,
+    adam: Adam<T>,
+    simd: Arch,
+    loss_groups: &'c [Range<usize>],
+}
+
+impl<'c, T: Scalar> Trainer<'c, T> {
+    fn new(mlp: Mlp<T>, batches: &Batches<'_, T>, config: &'c TrainConfig, n_train: usize) -> Self {
+        let bs = config.batch_size.min(n_train);
+        let (d, k) = (batches.data.input_dim(), batches.data.output_dim());
+        let np = mlp.params().len();
+        Trainer {
+            ws: BatchWorkspace::new(&mlp, bs),
+            bs,
+            xb: vec![T::zero_(); d * bs],
+            tb: vec![T::zero_(); k * bs],
+            dy: vec![T::zero_(); k * bs],
+            grad: vec![T::zero_(); np],
+            adam: Adam::new(config, np),
+            simd: Arch::new(),
+            loss_groups: &config.loss_groups,
+            mlp,
+        }
+    }
+
+    /// The grouped L1 loss of the batch in `xb`, `tb` (`nb` rows, forward pass only), its
+    /// gradient with respect to the outputs in `dy`.
+    fn batch_loss(&mut self, nb: usize, d: usize, k: usize) -> Result<f64, NetError> {
+        self.mlp
+            .forward_train(&mut self.ws, &self.xb[..nb * d], nb)?;
+        let y = self.mlp.last_outputs(&self.ws, nb);
+        let (t, dy) = (&self.tb[..nb * k], &mut self.dy[..nb * k]);
+        Ok(l1_group_loss(y, t, k, self.loss_groups, dy).to_f64())
+    }
+
+    /// The mean loss over the `rows` of the validation split, or `None` if it is empty.
+    fn validation_loss(
+        &mut self,
+        batches: &Batches<'_, T>,
+        rows: &[usize],
+    ) -> Result<Option<f64>, NetError> {
+        if rows.is_empty() {
             return Ok(None);
         }
+        let (d, k) = (batches.data.input_dim(), batches.data.output_dim());
         let mut sum = 0.0;
-        for rows in val.chunks(bs) {
-            let nb = rows.len();
-            gather(rows, xb, tb);
-            mlp.forward_train(ws, &xb[..nb * d], nb)?;
-            let y = mlp.last_outputs(ws, nb);
-            let l = l1_group_loss(y, &tb[..nb * k], k, &config.loss_groups, &mut dy[..nb * k]);
-            sum += l.to_f64() * nb as f64;
+        for rows in rows.chunks(self.bs) {
+            batches.gather(rows, &mut self.xb, &mut self.tb);
+            sum += self.batch_loss(rows.len(), d, k)? * rows.len() as f64;
         }
-        Ok(Some(sum / val.len() as f64))
-    };
-
-    let initial_validation = validate(&mlp, &mut ws, &mut xb, &mut tb, &mut dy)?;
-    let bar = if config.show_progress {
-        ProgressBar::new(config.epochs as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    if let Ok(style) = ProgressStyle::with_template(
-        "{prefix} [{elapsed_precise}] {bar:30} {pos}/{len} epochs {msg}",
-    ) {
-        bar.set_style(style);
+        Ok(Some(sum / rows.len() as f64))
     }
-    bar.set_prefix("training");
 
-    let producer = Producer::new(rng, train_rows, bs, per_sample, config.epochs);
-    let history = std::thread::scope(|scope| -> Result<Vec<EpochLoss>, NetError> {
-        let mut draws = Draws::start(scope, producer);
-        let mut history = Vec::with_capacity(config.epochs);
-        for epoch in 1..=config.epochs {
-            let Draw::Order(order) = draws.next()? else {
+    /// One pass over the training split in the order `draws` hands over, an Adam update per
+    /// batch; returns the mean training loss.
+    fn epoch(&mut self, batches: &Batches<'_, T>, draws: &mut Draws) -> Result<f64, NetError> {
+        let Draw::Order(order) = draws.next()? else {
+            return Err(out_of_order());
+        };
+        let (d, k) = (batches.data.input_dim(), batches.data.output_dim());
+        let mut sum = 0.0;
+        for rows in order.chunks(self.bs) {
+            let nb = rows.len();
+            let Draw::Noise(noise) = draws.next()? else {
                 return Err(out_of_order());
             };
-            let mut sum = 0.0;
-            for rows in order.chunks(bs) {
-                let nb = rows.len();
-                let Draw::Noise(noise) = draws.next()? else {
-                    return Err(out_of_order());
-                };
-                gather(rows, &mut xb, &mut tb);
-                if per_sample > 0 {
-                    for (col, e) in xb[..nb * d]
-                        .chunks_exact_mut(d)
-                        .zip(noise.chunks_exact(per_sample))
-                    {
-                        let mut e = e.iter();
-                        for (start, scales) in &noisy {
-                            for ((x, &s), &e) in col[*start..].iter_mut().zip(scales).zip(&mut e) {
-                                *x += T::from_f64(e) * s;
-                            }
-                        }
-                    }
-                }
-                draws.recycle(noise);
-                mlp.forward_train(&mut ws, &xb[..nb * d], nb)?;
-                let y = mlp.last_outputs(&ws, nb);
-                let l = l1_group_loss(y, &tb[..nb * k], k, &config.loss_groups, &mut dy[..nb * k]);
-                sum += l.to_f64() * nb as f64;
-                mlp.backward(&mut ws, &xb[..nb * d], nb, &dy[..nb * k], &mut grad)?;
-                adam.update(simd, mlp.params_mut(), &grad);
-            }
-            let train_loss = sum / order.len() as f64;
-            let validation = validate(&mlp, &mut ws, &mut xb, &mut tb, &mut dy)?;
-            bar.set_message(format!(
-                "train {train_loss:.4} val {}",
+            batches.gather(rows, &mut self.xb, &mut self.tb);
+            batches.add_noise(&mut self.xb[..nb * d], &noise);
+            draws.recycle(noise);
+            sum += self.batch_loss(nb, d, k)? * nb as f64;
+            let (x, dy) = (&self.xb[..nb * d], &self.dy[..nb * k]);
+            self.mlp.backward(&mut self.ws, x, nb, dy, &mut self.grad)?;
+            self.adam
+                .update(self.simd, self.mlp.params_mut(), &self.grad);
+        }
+        Ok(sum / order.len() as f64)
+    }
+}
+
+/// The progress bar over the epochs (feature `progress`; hidden unless
+/// [`TrainConfig::show_progress`]).
+struct Progress {
+    #[cfg(feature = "progress")]
+    bar: indicatif::ProgressBar,
+}
+
+impl Progress {
+    #[cfg(feature = "progress")]
+    fn new(config: &TrainConfig) -> Self {
+        use indicatif::{ProgressBar, ProgressStyle};
+        let bar = if config.show_progress {
+            ProgressBar::new(config.epochs as u64)
+        } else {
+            ProgressBar::hidden()
+        };
+        if let Ok(style) = ProgressStyle::with_template(
+            "{prefix} [{elapsed_precise}] {bar:30} {pos}/{len} epochs {msg}",
+        ) {
+            bar.set_style(style);
+        }
+        bar.set_prefix("training");
+        Progress { bar }
+    }
+
+    #[cfg(not(feature = "progress"))]
+    fn new(_config: &TrainConfig) -> Self {
+        Progress {}
+    }
+
+    /// Shows an epoch's losses.
+    #[cfg_attr(not(feature = "progress"), allow(unused_variables))]
+    fn epoch_done(&self, train: f64, validation: Option<f64>) {
+        #[cfg(feature = "progress")]
+        {
+            self.bar.set_message(format!(
+                "train {train:.4} val {}",
                 validation.map_or("-".into(), |v| format!("{v:.4}"))
             ));
-            bar.inc(1);
-            history.push(EpochLoss {
-                epoch,
-                train: train_loss,
-                validation,
-            });
+            self.bar.inc(1);
         }
-        Ok(history)
-    })?;
-    bar.finish_and_clear();
-    if let Some(index) = mlp.params().iter().position(|p| !p.is_finite_()) {
-        return Err(NetError::NonFinite {
-            what: "trained parameters",
-            index,
-        });
     }
-    Ok(TrainOutcome {
-        net: CentroidalNet::new(mlp, input_norm, output_norm)?,
-        initial_validation,
-        history,
-    })
+
+    fn finish(&self) {
+        #[cfg(feature = "progress")]
+        self.bar.finish_and_clear();
+    }
 }
 
 fn out_of_order() -> NetError {

@@ -1,31 +1,5 @@
-//! Weights files: safetensors with this crate's metadata.
-//!
-//! # Format (format version 1)
-//!
-//! Tensors (all little-endian, row-major, as safetensors prescribes):
-//!
-//! | name | dtype | shape | meaning |
-//! |---|---|---|---|
-//! | `layers.{i}.weight` | `F32` (or `F64` for an `f64` network) | `(out_i, in_i)` | `W_i`, PyTorch's `nn.Linear.weight` layout |
-//! | `layers.{i}.bias` | same | `(out_i,)` | `b_i` |
-//! | `input_mean`, `input_std` | `F64` | `(input_dim,)` | input standardisation μ, σ |
-//! | `output_mean`, `output_std` | `F64` | `(output_dim,)` | output standardisation μ, σ |
-//!
-//! `i` counts the dense layers from 0. Metadata (string → string):
-//!
-//! | key | value |
-//! |---|---|
-//! | `format` | `"centroidal-net"` |
-//! | `format_version` | `"1"` |
-//! | `feature_layout_version` | [`crate::FEATURE_LAYOUT_VERSION`] in decimal |
-//! | `architecture` | JSON of [`MlpConfig`], e.g. `{"input_dim":1977,"layers":[{"width":32,"activation":"softsign"},…]}` |
-//! | `activations` | comma-separated activation names, e.g. `"softsign,softsign,relu,linear"` (must agree with `architecture`) |
-//! | `dtype` | `"F32"` or `"F64"`, the dtype of the layer tensors |
-//!
-//! In PyTorch: `from safetensors.torch import load_file; sd = load_file(path)`, then
-//! `nn.Linear(in_i, out_i)` with `weight = sd[f"layers.{i}.weight"]`; in numpy:
-//! `safetensors.numpy.load_file(path)`. The network evaluates
-//! `y = output_std * f((x - input_mean) / input_std) + output_mean`.
+//! Weights files: safetensors with this crate's metadata, in the format the crate docs
+//! describe (section "Weights file format").
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -75,7 +49,8 @@ fn to_bytes<T: Scalar>(x: &[T]) -> Vec<u8> {
 }
 
 impl<T: Scalar> CentroidalNet<T> {
-    /// Serialises the network to safetensors bytes (see the module docs for the layout).
+    /// Serialises the network to safetensors bytes, in the format of the crate docs (section
+    /// "Weights file format").
     pub fn to_safetensors_bytes(&self) -> Result<Vec<u8>, NetError> {
         let mlp = self.mlp();
         let mut owned: Vec<(String, Dtype, Vec<usize>, Vec<u8>)> = Vec::new();
@@ -141,7 +116,7 @@ impl<T: Scalar> CentroidalNet<T> {
     }
 
     /// Reads a weights file written by [`CentroidalNet::save`] (or by any tool following the
-    /// module docs). The feature-layout version must equal [`FEATURE_LAYOUT_VERSION`].
+    /// format of the crate docs, section "Weights file format"). The feature-layout version must equal [`FEATURE_LAYOUT_VERSION`].
     pub fn load(path: impl AsRef<Path>) -> Result<Self, NetError> {
         let bytes = std::fs::read(path.as_ref()).map_err(|source| NetError::Io {
             path: path.as_ref().display().to_string(),
@@ -169,62 +144,7 @@ impl<T: Scalar> CentroidalNet<T> {
         let (_, header) = SafeTensors::read_metadata(bytes).map_err(map_st)?;
         let st = SafeTensors::deserialize(bytes).map_err(map_st)?;
         let meta = header.metadata().clone().unwrap_or_default();
-        let get = |key: &'static str| -> Result<&String, NetError> {
-            meta.get(key).ok_or(NetError::MissingMetadata { key })
-        };
-        let format = get("format")?;
-        if format != WEIGHTS_FORMAT_NAME {
-            return Err(NetError::InvalidMetadata {
-                key: "format",
-                reason: format!("expected `{WEIGHTS_FORMAT_NAME}`, found `{format}`"),
-            });
-        }
-        let fv: u32 = get("format_version")?
-            .parse()
-            .map_err(|e: std::num::ParseIntError| NetError::InvalidMetadata {
-                key: "format_version",
-                reason: e.to_string(),
-            })?;
-        if fv != WEIGHTS_FORMAT_VERSION {
-            return Err(NetError::InvalidMetadata {
-                key: "format_version",
-                reason: format!("unsupported version {fv}"),
-            });
-        }
-        let version: u32 =
-            get("feature_layout_version")?
-                .parse()
-                .map_err(|e: std::num::ParseIntError| NetError::InvalidMetadata {
-                    key: "feature_layout_version",
-                    reason: e.to_string(),
-                })?;
-        let config: MlpConfig =
-            serde_json::from_str(get("architecture")?).map_err(|e| NetError::InvalidMetadata {
-                key: "architecture",
-                reason: e.to_string(),
-            })?;
-        config.validate().map_err(|e| NetError::InvalidMetadata {
-            key: "architecture",
-            reason: e.to_string(),
-        })?;
-        let acts = get("activations")?;
-        let parsed: Option<Vec<Activation>> = acts.split(',').map(Activation::from_name).collect();
-        let arch_acts: Vec<Activation> = config.layers.iter().map(|l| l.activation).collect();
-        if parsed.as_deref() != Some(&arch_acts[..]) {
-            return Err(NetError::InvalidMetadata {
-                key: "activations",
-                reason: format!("`{acts}` does not match the architecture"),
-            });
-        }
-        let dtype = get("dtype")?;
-        if dtype != T::DTYPE_NAME {
-            return Err(NetError::DtypeMismatch {
-                name: "metadata `dtype`".into(),
-                found: dtype.clone(),
-                expected: T::DTYPE_NAME.into(),
-            });
-        }
-
+        let Metadata { config, version } = Metadata::parse::<T>(&meta)?;
         let mut params = Vec::with_capacity(config.num_params());
         let mut fan_in = config.input_dim;
         for (i, l) in config.layers.iter().enumerate() {
@@ -262,6 +182,72 @@ impl<T: Scalar> CentroidalNet<T> {
     }
 }
 
+/// What the metadata of a weights file says: the architecture and the feature-layout version.
+struct Metadata {
+    config: MlpConfig,
+    version: u32,
+}
+
+impl Metadata {
+    /// Reads and checks the metadata entries of the format (see the module docs) for a
+    /// network in `T`.
+    fn parse<T: Scalar>(meta: &HashMap<String, String>) -> Result<Self, NetError> {
+        let get = |key: &'static str| -> Result<&String, NetError> {
+            meta.get(key).ok_or(NetError::MissingMetadata { key })
+        };
+        let number = |key: &'static str| -> Result<u32, NetError> {
+            get(key)?
+                .parse()
+                .map_err(|e: std::num::ParseIntError| NetError::InvalidMetadata {
+                    key,
+                    reason: e.to_string(),
+                })
+        };
+        let format = get("format")?;
+        if format != WEIGHTS_FORMAT_NAME {
+            return Err(NetError::InvalidMetadata {
+                key: "format",
+                reason: format!("expected `{WEIGHTS_FORMAT_NAME}`, found `{format}`"),
+            });
+        }
+        let fv = number("format_version")?;
+        if fv != WEIGHTS_FORMAT_VERSION {
+            return Err(NetError::InvalidMetadata {
+                key: "format_version",
+                reason: format!("unsupported version {fv}"),
+            });
+        }
+        let version = number("feature_layout_version")?;
+        let invalid_architecture = |reason: String| NetError::InvalidMetadata {
+            key: "architecture",
+            reason,
+        };
+        let config: MlpConfig = serde_json::from_str(get("architecture")?)
+            .map_err(|e| invalid_architecture(e.to_string()))?;
+        config
+            .validate()
+            .map_err(|e| invalid_architecture(e.to_string()))?;
+        let acts = get("activations")?;
+        let parsed: Option<Vec<Activation>> = acts.split(',').map(Activation::from_name).collect();
+        let arch_acts: Vec<Activation> = config.layers.iter().map(|l| l.activation).collect();
+        if parsed.as_deref() != Some(&arch_acts[..]) {
+            return Err(NetError::InvalidMetadata {
+                key: "activations",
+                reason: format!("`{acts}` does not match the architecture"),
+            });
+        }
+        let dtype = get("dtype")?;
+        if dtype != T::DTYPE_NAME {
+            return Err(NetError::DtypeMismatch {
+                name: "metadata `dtype`".into(),
+                found: dtype.clone(),
+                expected: T::DTYPE_NAME.into(),
+            });
+        }
+        Ok(Metadata { config, version })
+    }
+}
+
 fn read_tensor<U: Scalar>(
     st: &SafeTensors<'_>,
     name: &str,
@@ -290,7 +276,7 @@ fn read_tensor<U: Scalar>(
     out.extend(t.data().chunks_exact(U::BYTES).map(U::read_le));
     if let Some(i) = out[start..].iter().position(|v| !v.is_finite_()) {
         return Err(NetError::NonFinite {
-            what: "weights tensor",
+            what: format!("tensor `{name}`"),
             index: i,
         });
     }

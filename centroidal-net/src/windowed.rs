@@ -42,12 +42,13 @@
 //! planner's predictions against `predict` on random networks, layouts, contact plans and
 //! histories.
 
+use centroidal_dynamics::validate::check_dimension;
 use std::mem::size_of;
 use std::sync::Arc;
 
 use faer::traits::pulp::{Simd, WithSimd};
 
-use crate::error::{NetError, check_len};
+use crate::error::NetError;
 use crate::features::{CONTACT_ENTRIES, FeatureLayout, OUTPUT_DIM, WINDOW_SAMPLES};
 use crate::inference::{PackedLayer, Workspace};
 use crate::network::CentroidalNet;
@@ -242,7 +243,7 @@ impl<T: Scalar> WindowedFirstLayer<T> {
     /// Rearranges `net`'s first layer (the network's input follows `layout`).
     fn new(net: &CentroidalNet<T>, layout: &FeatureLayout) -> Result<Self, NetError> {
         let mlp = net.mlp();
-        check_len("network inputs", mlp.input_dim(), layout.width())?;
+        check_dimension("network inputs", layout.width(), mlp.input_dim())?;
         let (Some(first), Some(w)) = (mlp.offsets().first().copied(), mlp.weight(0)) else {
             return Err(NetError::Incompatible {
                 reason: "the network has no layer".into(),
@@ -359,7 +360,7 @@ impl<T: Scalar> WindowedPredict<T> {
         let simd = self.first.dense.arch();
         let [older, newer] = input.history;
         let (split, end) = (older.len(), older.len() + newer.len());
-        check_len("dense input", self.x.len(), end + 1)?;
+        check_dimension("dense input", end + 1, self.x.len())?;
         let net = &self.net;
         net.standardize_input(simd, 0, older, &mut self.x[..split])?;
         net.standardize_input(simd, split, newer, &mut self.x[split..end])?;
@@ -372,12 +373,12 @@ impl<T: Scalar> WindowedPredict<T> {
     fn window_preactivation(&mut self, input: &WindowedInput<'_>) -> Result<(), NetError> {
         let first = &*self.first;
         let row_len = first.n_effectors * CONTACT_ENTRIES;
-        check_len(
+        check_dimension(
             "contact window",
-            input.window.len(),
             WINDOW_SAMPLES * row_len,
+            input.window.len(),
         )?;
-        check_len("effectors with runs", input.runs.len(), first.n_effectors)?;
+        check_dimension("effectors with runs", first.n_effectors, input.runs.len())?;
         self.terms.clear();
         for (e, runs) in input.runs.iter().enumerate() {
             boundary_terms(input, e, runs, CHANNELS * first.fan_out, &mut self.terms);

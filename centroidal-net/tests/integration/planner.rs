@@ -114,23 +114,31 @@ fn planner_rejects_bad_input_with_typed_errors() {
         planner.step(&mut kin),
         Err(NetError::InvalidSetting { .. })
     ));
+    // Nothing recorded yet: not a trajectory.
+    assert!(matches!(
+        planner.finish(),
+        Err(NetError::InvalidPlan { what, .. }) if what == "centroidal plan"
+    ));
     assert!(matches!(
         planner.plan(&q0[..18], &v0, &s0, &mut kin),
-        Err(NetError::SizeMismatch { .. })
+        Err(NetError::DimensionMismatch { what, expected: 19, actual: 18 }) if what == "q0"
     ));
     let mut bad = q0.clone();
     bad[8] = f64::NAN;
     assert!(matches!(
         planner.plan(&bad, &v0, &s0, &mut kin),
-        Err(NetError::NonFinite { .. })
+        Err(NetError::NonFinite { what, index: 8 }) if what == "q0"
     ));
     let mut zero_quat = q0.clone();
     zero_quat[3..7].fill(0.0);
-    assert!(planner.plan(&zero_quat, &v0, &s0, &mut kin).is_err());
+    assert!(matches!(
+        planner.plan(&zero_quat, &v0, &s0, &mut kin),
+        Err(NetError::OutOfRange { value: 0.0, .. })
+    ));
     assert!(planner.plan(&q0, &v0, &s0, &mut kin).is_ok());
     assert!(matches!(
         planner.step(&mut kin),
-        Err(NetError::SizeMismatch { .. })
+        Err(NetError::OutOfRange { value: 10.0, .. })
     ));
     // A network of the wrong width.
     let small = {

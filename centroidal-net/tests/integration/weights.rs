@@ -263,7 +263,7 @@ fn datasets_round_trip_through_npy_and_bad_files_give_typed_errors() {
     std::fs::copy(dir2.join("targets.npy"), dir.join("targets.npy")).unwrap();
     assert!(matches!(
         Dataset::load_npy(&dir),
-        Err(NetError::SizeMismatch { .. })
+        Err(NetError::DimensionMismatch { actual: 5, .. })
     ));
     std::fs::remove_dir_all(&dir).ok();
 }
