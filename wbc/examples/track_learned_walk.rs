@@ -22,7 +22,7 @@ use std::path::PathBuf;
 use centroidal_dynamics::gait::{
     Footholds, GaitPlan, GroundPose, SOLO12_FOOT_RADIUS, StaticWalk, WalkSettings,
 };
-use centroidal_dynamics::{CentroidalModel, CentroidalTrajectory, WholeBodyTrajectory};
+use centroidal_dynamics::{CentroidalTrajectory, WholeBodyTrajectory};
 use centroidal_net::{
     CentroidalNet, Dataset, FeatureEncoder, FeatureLayout, LearnedPlanner, MlpConfig, TrainConfig,
     append_samples, features::OUTPUT_DIM, train,
@@ -84,41 +84,17 @@ fn plan_and_track(
     gait: &GaitPlan,
 ) -> Result<TrackingOutcome, Box<dyn Error>> {
     let mut planner = LearnedPlanner::new(net.clone(), encoder(gait)?)?;
-    let mut ik = DiffIk::solo12(learned_planner_ik(gait))?;
+    let settings = IkSettings::learned_planner(SOLO12_FOOT_RADIUS, gait.swing_height());
+    let mut ik = DiffIk::solo12(settings)?;
     let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS)?;
     let initial = ik.centroidal_state(&q0, &v0)?;
     let mut stepper = PlanStepper::new(ik, gait.contacts().clone(), &q0, 0.0)?;
     let plan = planner.plan(&q0, &v0, &initial, &mut stepper)?;
-    let reference = realized_reference(&mut stepper.into_ik(), &plan.whole_body)?;
+    let reference = stepper.into_ik().realized_centroidal(&plan.whole_body)?;
     let mut controller = WholeBodyController::solo12(WbcSettings::default())?;
     let mut sim = RustSim::solo12(RustSettings::default())?;
     let mut tracker = PlanTracker::new(&controller, &reference, &plan.whole_body, gait.contacts())?;
     Ok(tracker.run(&mut sim, &mut controller, |_| {})?)
-}
-
-/// The learned planner's IK: the optimizer's kinematic settings with a CoM gain of 5 /s (the
-/// network's CoM predictions jump by millimetres between steps; the IK steers by the predicted
-/// momenta and corrects the CoM over about 0.2 s) and ballistic flight phases.
-fn learned_planner_ik(gait: &GaitPlan) -> IkSettings {
-    IkSettings {
-        k_com: 5.0,
-        ballistic_flight: true,
-        ..IkSettings::momentum_first(SOLO12_FOOT_RADIUS, gait.swing_height())
-    }
-}
-
-/// The centroidal trajectory `whole_body` realizes: CoM and momenta of each sample, with the
-/// wrenches of the centroidal dynamics that move them.
-fn realized_reference(
-    ik: &mut DiffIk,
-    whole_body: &WholeBodyTrajectory,
-) -> Result<CentroidalTrajectory, Box<dyn Error>> {
-    let mut states = Vec::with_capacity(whole_body.len());
-    for (q, v) in whole_body.positions().zip(whole_body.velocities()) {
-        states.push(ik.centroidal_state(q, v)?);
-    }
-    let mass = ik.model().total_mass();
-    Ok(CentroidalModel::new(mass)?.through_states(&whole_body.grid(), states)?)
 }
 
 /// The feature encoder of `gait` on its planning grid.
