@@ -67,6 +67,8 @@ pub fn check_dimension(what: &str, expected: usize, actual: usize) -> Result<(),
 /// Checks that every value is finite; the error names the first entry that is not.
 pub fn check_finite(what: &str, values: &[f64]) -> Result<(), InputError> {
     // A branch-free sum over the slice is the fast path; the position is searched only on failure.
+    // `v - v` is 0 for a finite `v` and NaN for NaN or an infinity.
+    #[allow(clippy::eq_op)]
     let all_finite = values.iter().fold(0.0_f64, |acc, v| acc + (v - v)) == 0.0;
     if all_finite {
         return Ok(());

@@ -171,8 +171,8 @@ fn walk_pairs(
             joint.project(&f),
             joint.force_to_parent(&f)
         ));
-        for l in 0..2 {
-            m.set(item.idx_v[l], cols[l], entry.lane(l));
+        for (l, &col) in cols.iter().enumerate() {
+            m.set(item.idx_v[l], col, entry.lane(l));
         }
         match item.parent {
             Some(p) if plan.items[p].width == 2 => (k, f) = (p, up),

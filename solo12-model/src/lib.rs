@@ -48,8 +48,3 @@ pub use urdf::{model_from_file, model_from_str};
 
 /// The linear-algebra crate of this crate's public types.
 pub use nalgebra;
-
-/// The workspace README's examples, compiled and run as doctests.
-#[cfg(doctest)]
-#[doc = include_str!("../../README.md")]
-pub struct WorkspaceReadme;

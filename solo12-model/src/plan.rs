@@ -145,11 +145,11 @@ impl Plan {
             axis_items: Vec::new(),
             item_of: vec![(usize::MAX, 0); joints.len()],
         };
-        for i in 0..joints.len() {
+        for (i, partner) in partner.iter().enumerate() {
             if plan.item_of[i].0 != usize::MAX {
                 continue;
             }
-            let lanes = match partner[i] {
+            let lanes = match *partner {
                 Some(j) => [i, j],
                 None => [i, i],
             };

@@ -1,7 +1,8 @@
-//! `sin` and `cos` of one angle together, for the joint transforms of every pass.
+//! `sin` and `cos` of several angles together, for the joint transforms of every pass.
 //!
 //! Joint angles are small (a few radians), so the general-purpose `f64::sin_cos`, which handles
-//! any magnitude, spends most of its time on argument reduction it does not need. This version
+//! any magnitude, spends most of its time on argument reduction it does not need (the crate README's speed
+//! table gives the instruction counts of both). This version
 //! reduces the angle by multiples of π/2 with a two-part Cody–Waite constant and evaluates the
 //! classic fdlibm kernels (minimax polynomials on [−π/4, π/4]); it is accurate to about one ulp for
 //! `|x| ≤ 2²⁰` and falls back to the standard library beyond that (and for non-finite input).

@@ -143,7 +143,17 @@ struct Limits {
     velocity: Vec<f64>,
 }
 
-fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, ModelError> {
+/// The links of a URDF as a tree: each link's index by name, the joints below each link (sorted
+/// by name), and the root link.
+struct LinkGraph<'a> {
+    link_index: HashMap<&'a str, usize>,
+    children: Vec<Vec<usize>>,
+    root: usize,
+}
+
+/// Checks the URDF's structure (unique names, existing links, one parent per link, one root)
+/// and builds its tree.
+fn link_graph(robot: &urdf_rs::Robot) -> Result<LinkGraph<'_>, ModelError> {
     if robot.links.is_empty() {
         return Err(ModelError::NoLinks);
     }
@@ -209,16 +219,16 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, ModelError> {
     for list in &mut children {
         list.sort_by(|&a, &b| robot.joints[a].name.cmp(&robot.joints[b].name));
     }
+    Ok(LinkGraph {
+        link_index,
+        children,
+        root,
+    })
+}
 
-    let mut joints: Vec<Joint> = Vec::new();
-    let mut frames: Vec<Frame> = Vec::new();
-    let mut limits = Limits {
-        lower: Vec::new(),
-        upper: Vec::new(),
-        effort: Vec::new(),
-        velocity: Vec::new(),
-    };
-    let root_attachment = match base {
+/// The joint that carries the root link: a free-flyer for a floating base, none for a fixed one.
+fn root_attachment(base: BaseKind, joints: &mut Vec<Joint>, limits: &mut Limits) -> Attachment {
+    match base {
         BaseKind::Floating => {
             joints.push(Joint {
                 name: "root_joint".to_owned(),
@@ -242,19 +252,30 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, ModelError> {
             joint: None,
             placement: Placement::identity(),
         },
-    };
+    }
+}
 
+/// Walks the tree from the root: numbers the moving joints, merges the links fixed to them and
+/// records every link's frame.
+fn walk_tree(
+    robot: &urdf_rs::Robot,
+    graph: &LinkGraph<'_>,
+    root_at: Attachment,
+    joints: &mut Vec<Joint>,
+    limits: &mut Limits,
+) -> Result<Vec<Frame>, ModelError> {
+    let mut frames: Vec<Frame> = Vec::new();
     // Depth-first traversal with an explicit stack. A joint is numbered when its child link is
     // visited, so every parent precedes its children and each subtree is contiguous. Every link
     // is reached once because the structure has a single root and one parent per link; links on
     // a cycle are never reached.
     let mut visited = vec![false; robot.links.len()];
-    let mut stack: Vec<(usize, Attachment, Option<usize>)> = vec![(root, root_attachment, None)];
+    let mut stack: Vec<(usize, Attachment, Option<usize>)> = vec![(graph.root, root_at, None)];
     while let Some((link, parent_at, via)) = stack.pop() {
         visited[link] = true;
         let at = match via {
             None => parent_at,
-            Some(cj) => attach_child(&robot.joints[cj], parent_at, &mut joints, &mut limits)?,
+            Some(cj) => attach_child(&robot.joints[cj], parent_at, joints, limits)?,
         };
         let inertia = link_inertia(&robot.links[link])?;
         if let Some(j) = at.joint {
@@ -267,8 +288,8 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, ModelError> {
             placement: at.placement,
         });
         // Pushed in reverse so that they are visited in sorted order.
-        for &cj in children[link].iter().rev() {
-            let child = link_index[robot.joints[cj].child.link.as_str()];
+        for &cj in graph.children[link].iter().rev() {
+            let child = graph.link_index[robot.joints[cj].child.link.as_str()];
             stack.push((child, at, Some(cj)));
         }
     }
@@ -277,6 +298,20 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, ModelError> {
             link: robot.links[unreached].name.clone(),
         });
     }
+    Ok(frames)
+}
+
+fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, ModelError> {
+    let graph = link_graph(robot)?;
+    let mut joints: Vec<Joint> = Vec::new();
+    let mut limits = Limits {
+        lower: Vec::new(),
+        upper: Vec::new(),
+        effort: Vec::new(),
+        velocity: Vec::new(),
+    };
+    let root_at = root_attachment(base, &mut joints, &mut limits);
+    let frames = walk_tree(robot, &graph, root_at, &mut joints, &mut limits)?;
     let model = Model {
         name: robot.name.clone(),
         base,
