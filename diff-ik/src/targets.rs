@@ -71,7 +71,7 @@ pub struct StepReport {
     /// Base orientation error `‖log(R_ref(t_i) R(q_i)ᵀ)‖` at the start of the step (rad).
     pub orientation_error: f64,
     /// The centroidal state the step started from, `c(q_i)` and `A_g(q_i) v_i` (world axes,
-    /// about the CoM): what [`DiffIk::centroidal_state`] gives at the step's input, computed
+    /// about the CoM): what [`DiffIk::centroidal_state`](crate::DiffIk::centroidal_state) gives at the step's input, computed
     /// anyway to linearize.
     pub start: CentroidalState,
 }
