@@ -15,3 +15,8 @@ pub mod track;
 pub mod viewer;
 
 pub use error::ExperimentError;
+
+/// The workspace README's Rust examples, run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+pub struct ReadmeDoctests;
