@@ -99,8 +99,9 @@
 //!     sim.step();
 //! }
 //! let weight: f64 = sim.contacts().iter().map(|c| c.force.z).sum();
-//! assert!((weight - 2.50000279 * 9.81).abs() < 0.5);
-//! # Ok::<(), legged_sim::SimError>(())
+//! let mass = solo12_model::Solo12::new()?.model.total_mass();
+//! assert!((weight - mass * 9.81).abs() < 0.5);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 mod error;

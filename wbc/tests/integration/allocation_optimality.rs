@@ -357,7 +357,7 @@ fn standing_weight_is_shared_equally() {
         Vector3::new(-0.1946, 0.1689, -0.1934),
         Vector3::new(-0.1946, -0.1689, -0.1934),
     ];
-    let mg = 2.50000279 * 9.81;
+    let mg = solo12_model::Solo12::new().unwrap().model.total_mass() * 9.81;
     let w = Vector6::new(0.0, 0.0, mg, 0.0, 0.0, 0.0);
     assert_eq!(
         alloc.solve(&w, &r, &[true; 4]).unwrap(),
