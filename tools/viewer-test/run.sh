@@ -3,7 +3,7 @@
 # package from the lockfile, then the browser test over the viewer of a quick report and over
 # the viewer of a robot drawn with URDF primitives only.
 #
-#   tools/viewer-test/run.sh [screenshot.png]
+#   tools/viewer-test/run.sh [screenshot.png]   (default target/viewer-test/report.png)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -19,9 +19,8 @@ cargo run --profile "$profile" --example reproduce -- --quick --no-progress --ou
 cargo run --profile "$profile" --example view_urdf -- \
     --urdf examples/tests/fixtures/primitives.urdf --effectors left_foot,right_foot \
     --out "$out/primitives"
-screenshot=()
-if [ $# -gt 0 ]; then
-    screenshot=(--screenshot "$1")
-fi
-node "$here/test.mjs" "$out/report" "${screenshot[@]}"
-node "$here/test.mjs" "$out/primitives"
+# The screenshots outlive the temporary reports: the given path, or target/viewer-test/.
+shots="$root/target/viewer-test"
+mkdir -p "$shots"
+node "$here/test.mjs" "$out/report" --screenshot "${1:-$shots/report.png}"
+node "$here/test.mjs" "$out/primitives" --screenshot "$shots/primitives.png"

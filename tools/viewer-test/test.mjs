@@ -38,6 +38,8 @@ function parseArgs(argv) {
     else options.folder = a;
   }
   if (!options.folder) throw new Error('usage: node test.mjs <folder> [--screenshot file.png]');
+  // The screenshot is always saved: beside the page unless a path is given.
+  options.screenshot ??= path.join(options.folder, 'viewer-screenshot.png');
   return options;
 }
 
