@@ -15,6 +15,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, ValueEnum};
 use experiments::pipeline::{Backend, Options, run};
+use experiments::summary::{FamilySummary, HEADLINE_REFERENCE, Planner};
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 enum BackendArg {
@@ -79,15 +80,7 @@ fn main() -> ExitCode {
                 );
             }
             for f in &summary.families {
-                println!(
-                    "{:>20}: falls {} / {}, mean CoM error original {:.2} mm, network {:.2} mm (ratio {:.2})",
-                    f.family.name(),
-                    f.original_falls,
-                    f.network_falls,
-                    f.original_com_mean_mm,
-                    f.network_com_mean_mm,
-                    f.com_error_ratio
-                );
+                print_family(f);
             }
             let folder = args.out.canonicalize().unwrap_or(args.out);
             println!("report: {}", folder.join("report.md").display());
@@ -97,6 +90,35 @@ fn main() -> ExitCode {
         Err(e) => {
             eprintln!("reproduce: {e}");
             ExitCode::FAILURE
+        }
+    }
+}
+
+/// One family's headline: falls, failed optimizations and the ratios of the learned plans'
+/// tracking errors to the optimizer's, for every planner against the headline reference.
+fn print_family(f: &FamilySummary) {
+    let name = f.family.name();
+    if f.failed_optimizations > 0 {
+        println!(
+            "{name:>20}: {} of {} optimizations did not converge: reported as failed, left out of the ratios",
+            f.failed_optimizations, f.tasks
+        );
+    }
+    for planner in Planner::ALL {
+        if let Some(r) = f.row(planner, HEADLINE_REFERENCE) {
+            println!(
+                "{name:>20}: {:<24} falls {}/{}, CoM {:.2} mm (ratio {:.2}), orientation mean {:.2}° / max {:.2}° (ratios {:.2} / {:.2}), degraded ticks {}",
+                r.planner.label(),
+                r.falls,
+                r.motions,
+                r.com_mean_mm,
+                r.ratios.com_mean,
+                r.orientation_mean_deg,
+                r.orientation_max_deg,
+                r.ratios.orientation_mean,
+                r.ratios.orientation_max,
+                r.degraded.total
+            );
         }
     }
 }

@@ -13,7 +13,7 @@ use diff_ik::{DiffIk, IkSettings, PlanStepper, RecordingStepper};
 
 use crate::error::ExperimentError;
 use crate::motions::Motion;
-use crate::summary::{Family, TrainingSummary};
+use crate::summary::{Family, Planner, TrainingSummary};
 
 /// Solo12's feature layout (nq 19, nv 18, four feet).
 pub fn layout() -> FeatureLayout {
@@ -100,6 +100,7 @@ pub fn train_family(
     let summary = TrainingSummary {
         family,
         motions,
+        failed_optimizations: 0,
         train_samples: dataset.len().saturating_sub(validation),
         validation_samples: validation,
         epochs: config.epochs,
@@ -110,15 +111,28 @@ pub fn train_family(
     Ok((outcome.net, summary))
 }
 
-/// The learned planner's differential IK for `motion`:
-/// [`IkSettings::learned_planner`] with the feet at their ball centres and the gait's swing
-/// apex, as the optimizer's kinematic half ([`crate::original::ik_settings`]).
+/// The differential IK settings of a learned planner's kinematics step on `motion`, with the
+/// feet at their ball centres and the gait's swing apex:
+/// - [`Planner::Network`]: [`IkSettings::learned_planner`] (CoM gain 5 /s, ballistic flight);
+/// - [`Planner::NetworkPaper`] (and the optimizer's own planners): the optimizer's kinematic
+///   half, [`crate::original::ik_settings`] (CoM gain 20 /s, the network on every step).
+pub fn ik_settings(planner: Planner, motion: &Motion) -> IkSettings {
+    match planner {
+        Planner::Network => {
+            IkSettings::learned_planner(SOLO12_FOOT_RADIUS, motion.gait.swing_height())
+        }
+        Planner::NetworkPaper | Planner::Optimizer | Planner::OptimizerLocalOptimum => {
+            crate::original::ik_settings(motion)
+        }
+    }
+}
+
+/// Solo12's differential IK for `planner`'s kinematics step on `motion` ([`ik_settings`]).
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if the settings are rejected.
-pub fn ik_for_network(motion: &Motion) -> Result<DiffIk, ExperimentError> {
-    let settings = IkSettings::learned_planner(SOLO12_FOOT_RADIUS, motion.gait.swing_height());
-    DiffIk::solo12(settings)
+pub fn ik_for_network(planner: Planner, motion: &Motion) -> Result<DiffIk, ExperimentError> {
+    DiffIk::solo12(ik_settings(planner, motion))
         .map_err(|e| ExperimentError::stage("kinematics", motion.name.clone(), e))
 }
 

@@ -1,7 +1,9 @@
 //! The experiments of Viereck & Righetti, "Learning a Centroidal Motion Planner for Legged
 //! Locomotion" (ICRA 2021), §IV, end to end on the simulated Solo12.
 
+pub mod aggregate;
 pub mod error;
+pub mod evaluation;
 pub mod figures;
 pub mod learned;
 pub mod motions;

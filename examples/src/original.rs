@@ -7,7 +7,7 @@ use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
 use centroidal_dynamics::{CentroidalTrajectory, WholeBodyTrajectory};
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
-    ConsensusStatus, KinodynamicOptimizer, MotionDescription, solo12_reach_limits,
+    ConsensusStatus, KinodynamicOptimizer, MotionDescription, SolverSettings, solo12_reach_limits,
 };
 use nalgebra::Vector3;
 
@@ -22,9 +22,11 @@ pub struct OptimizedMotion {
     pub centroidal: CentroidalTrajectory,
     /// Whole-body plan in consensus with it.
     pub whole_body: WholeBodyTrajectory,
+    /// The centroidal motion the whole-body plan realizes ([`DiffIk::realized_centroidal`]).
+    pub realized: CentroidalTrajectory,
     /// Status and residuals.
     pub summary: OptimizerSummary,
-    /// Wall time of the whole kino-dynamic optimization (s).
+    /// Wall time of the whole kino-dynamic optimization and of the realized reference (s).
     pub seconds: f64,
 }
 
@@ -55,43 +57,56 @@ fn standing_start(ik: &mut DiffIk, motion: &Motion) -> Result<Start, ExperimentE
     Ok((q0, v0, start.com - motion.gait.com_start()))
 }
 
-/// Optimizes `motion` (timed end to end, the description's construction included).
+/// Optimizes `motion` with the default solver settings ([`optimize_with`]).
+///
+/// # Errors
+/// As [`optimize_with`].
+pub fn optimize(motion: &Motion) -> Result<OptimizedMotion, ExperimentError> {
+    optimize_with(motion, &SolverSettings::default())
+}
+
+/// Optimizes `motion` with `settings`, and computes the centroidal motion its whole-body plan
+/// realizes; timed end to end, the description's construction included. A plan that did not
+/// converge is returned with its status ([`OptimizerSummary::converged`] false): the caller
+/// decides what to do with it.
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if the description is rejected or the optimization fails
-/// outright; a plan that is not in consensus is returned with its status.
-pub fn optimize(motion: &Motion) -> Result<OptimizedMotion, ExperimentError> {
+/// outright.
+pub fn optimize_with(
+    motion: &Motion,
+    settings: &SolverSettings,
+) -> Result<OptimizedMotion, ExperimentError> {
     let err = |e| ExperimentError::stage("optimizing", motion.name.clone(), e);
     let mut ik = ik_for(motion)?;
     let (q0, v0, offset) = standing_start(&mut ik, motion)?;
     let started = Instant::now();
     let reach = solo12_reach_limits(motion.gait.start_pose().yaw).map_err(err)?;
-    let description =
+    let mut description =
         MotionDescription::from_gait(&motion.gait, ik.model().total_mass(), reach, offset);
+    description.settings = settings.clone();
     let mut optimizer = KinodynamicOptimizer::new(&description).map_err(err)?;
     let plan = optimizer.optimize(&mut ik, &q0, &v0).map_err(err)?;
+    let realized = ik
+        .realized_centroidal(&plan.whole_body)
+        .map_err(|e| ExperimentError::stage("optimizing", motion.name.clone(), e))?;
     let seconds = started.elapsed().as_secs_f64();
     let summary = OptimizerSummary {
         status: format!("{:?}", plan.status),
+        converged: plan.status == ConsensusStatus::Converged,
         dynamics_residual: plan.dynamics_residual,
         constraint_violation: plan.dynamics_check.max_violation(),
         consensus_residual: plan
             .consensus_residual
             .relative(optimizer.dynamics().settings()),
         iterations: plan.iterations.len(),
+        objective: plan.objective,
+        subproblems: plan.subproblems(),
     };
-    if !matches!(
-        plan.status,
-        ConsensusStatus::Converged | ConsensusStatus::MaxIterations
-    ) {
-        return Err(ExperimentError::InvalidOption {
-            name: "plan",
-            reason: format!("{}: the optimizer failed: {:?}", motion.name, plan.status),
-        });
-    }
     Ok(OptimizedMotion {
         centroidal: plan.centroidal,
         whole_body: plan.whole_body,
+        realized,
         summary,
         seconds,
     })

@@ -4,25 +4,25 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use centroidal_dynamics::CentroidalTrajectory;
 use centroidal_net::{CentroidalNet, Dataset, LearnedPlanner};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use wbc::{WbcSettings, WholeBodyController};
 
+use crate::aggregate::{family_summary, timing_table};
 use crate::error::ExperimentError;
+use crate::evaluation::{self, TestPlans, TestResult};
 use crate::figures::{ErrorSeries, joint_figure, prediction_figure, tracking_figure};
 use crate::learned::{self, TimedLearnedPlan};
 use crate::motions::{Generators, Motion, MotionCounts};
 use crate::original::{self, OptimizedMotion};
 use crate::report;
 use crate::summary::{
-    Family, FamilySummary, PredictionError, Summary, TaskSummary, TaskTiming, Timing, TimingRow,
-    TrainingSummary,
+    Family, HEADLINE_REFERENCE, Planner, Summary, TaskSummary, Timing, TrainingSummary,
 };
-use crate::track::{TrackedRun, track_plan};
+use crate::track::TrackedRun;
 use crate::viewer::experiment::{TestMotion, motion_view};
 use crate::viewer::{self, RobotView};
+use kinodynamic_opt::SolverSettings;
 
 /// Simulator used for tracking.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -75,15 +75,6 @@ pub struct Options {
 /// measured the same way.
 pub const TIMING_RUNS: usize = 3;
 
-/// One test motion's two plans and their tracking.
-struct TestResult {
-    motion: Motion,
-    optimized: OptimizedMotion,
-    learned: TimedLearnedPlan,
-    original_run: TrackedRun,
-    network_run: TrackedRun,
-}
-
 /// Runs everything and writes `report.md`, `summary.json`, the plots, the datasets and the
 /// weights into `options.out`.
 ///
@@ -108,7 +99,7 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
     let planned = plan_tests(options, tests, &networks.nets, timing_runs)?;
     let results = track_tests(options, planned)?;
 
-    let tasks: Vec<TaskSummary> = results.iter().map(task_summary).collect();
+    let tasks: Vec<TaskSummary> = results.iter().map(evaluation::task_summary).collect();
     let families = Family::ALL
         .iter()
         .map(|&f| family_summary(f, &tasks))
@@ -158,8 +149,8 @@ fn train_networks(
     let mut datasets = Vec::new();
     for family in Family::ALL {
         let motions = generators.training(family, counts, options.seed)?;
-        let dataset = record_dataset(options, family, &motions)?;
-        datasets.push((family, motions.len(), dataset));
+        let (dataset, failed) = record_dataset(options, family, &motions)?;
+        datasets.push((family, motions.len(), failed, dataset));
     }
     let datasets_s = datasets_started.elapsed().as_secs_f64();
     // The families train side by side, each on one thread (its products are single-threaded
@@ -169,7 +160,7 @@ fn train_networks(
     let progress = bar(options.progress, datasets.len(), "training the networks");
     let trained = datasets
         .par_iter()
-        .map(|(family, motions, dataset)| {
+        .map(|(family, motions, failed, dataset)| {
             let trained = learned::train_family(
                 *family,
                 dataset,
@@ -180,7 +171,13 @@ fn train_networks(
                 false,
             );
             progress.inc(1);
-            trained.map(|(net, summary)| (*family, net, summary))
+            trained.map(|(net, summary)| {
+                let summary = TrainingSummary {
+                    failed_optimizations: *failed,
+                    ..summary
+                };
+                (*family, net, summary)
+            })
         })
         .collect::<Result<Vec<_>, ExperimentError>>()?;
     progress.finish_and_clear();
@@ -203,43 +200,48 @@ fn train_networks(
     })
 }
 
-/// The dataset of one family: its training motions optimized, recorded, saved as npy.
+/// The dataset of one family: its training motions optimized, recorded (those whose
+/// optimization converged), saved as npy; and the number left out.
 fn record_dataset(
     options: &Options,
     family: Family,
     motions: &[Motion],
-) -> Result<Dataset, ExperimentError> {
+) -> Result<(Dataset, usize), ExperimentError> {
     let optimized = optimize_all(
         motions,
         options.progress,
         &format!("optimizing {} training motions", family.name()),
     )?;
     let mut dataset = learned::empty_dataset()?;
+    let mut failed = 0;
     for (motion, plan) in motions.iter().zip(&optimized) {
-        learned::record(&mut dataset, motion, &plan.whole_body, &plan.centroidal)?;
+        if plan.summary.converged {
+            learned::record(&mut dataset, motion, &plan.whole_body, &plan.centroidal)?;
+        } else {
+            failed += 1;
+        }
     }
     let folder = options.out.join("datasets").join(family.name());
     create_dir(&folder)?;
     dataset
         .save_npy(&folder)
         .map_err(|e| ExperimentError::stage("saving", family.name(), e))?;
-    Ok(dataset)
+    Ok((dataset, failed))
 }
 
-/// Each test motion planned by the optimizer and by the network, `timing_runs` times each,
-/// alternating, one at a time so that the timings do not disturb each other; the fastest run
-/// of each planner is kept (the plans of every run are the same).
+/// Each test motion planned by every planner ([`evaluation::plan_test`]), one at a time so
+/// that the timings do not disturb each other.
 fn plan_tests(
     options: &Options,
     tests: Vec<Motion>,
     nets: &[(Family, CentroidalNet<f32>)],
     timing_runs: usize,
-) -> Result<Vec<(Motion, OptimizedMotion, TimedLearnedPlan)>, ExperimentError> {
+) -> Result<Vec<TestPlans>, ExperimentError> {
     let progress = bar(options.progress, tests.len(), "planning test motions");
     let mut planned = Vec::new();
     let mut planners: Vec<(Family, LearnedPlanner<f32>)> = Vec::new();
+    let solver = SolverSettings::default();
     for motion in tests {
-        let mut optimized = original::optimize(&motion)?;
         // One planner per family, arranged for planning once, as loading the network is.
         let k = match planners.iter().position(|(f, _)| *f == motion.family) {
             Some(k) => k,
@@ -249,55 +251,35 @@ fn plan_tests(
                 planners.len() - 1
             }
         };
-        let planner = &mut planners[k].1;
-        let (q0, v0) = original::initial_robot_state(&optimized)?;
-        let (q0, v0) = (q0.to_vec(), v0.to_vec());
-        let initial = optimized.centroidal.states()[0];
-        let ik = learned::ik_for_network(&motion)?;
-        let mut learned = learned::plan_with_network(planner, ik, &motion, &q0, &v0, &initial)?;
-        for _ in 1..timing_runs {
-            let again = original::optimize(&motion)?;
-            optimized.seconds = optimized.seconds.min(again.seconds);
-            let ik = learned::ik_for_network(&motion)?;
-            let again = learned::plan_with_network(planner, ik, &motion, &q0, &v0, &initial)?;
-            learned.seconds = learned.seconds.min(again.seconds);
+        let plans = evaluation::plan_test(motion, &mut planners[k].1, &solver, timing_runs)?;
+        if !plans.optimized.summary.converged {
+            progress.suspend(|| {
+                eprintln!(
+                    "{}: the optimizer did not converge ({}); the motion is reported as failed \
+                     and left out of the ratios",
+                    plans.motion.name, plans.optimized.summary.status
+                );
+            });
         }
-        planned.push((motion, optimized, learned));
+        planned.push(plans);
         progress.inc(1);
     }
     progress.finish_and_clear();
     Ok(planned)
 }
 
-/// Both plans of each test motion tracked in simulation, the motions in parallel.
+/// Every plan of each test motion tracked in simulation, the motions in parallel.
 fn track_tests(
     options: &Options,
-    planned: Vec<(Motion, OptimizedMotion, TimedLearnedPlan)>,
+    planned: Vec<TestPlans>,
 ) -> Result<Vec<TestResult>, ExperimentError> {
     let progress = bar(options.progress, planned.len(), "tracking in simulation");
     let results = planned
         .into_par_iter()
-        .map(|(motion, optimized, learned)| {
-            let original_run = track(
-                options.backend,
-                &motion,
-                &optimized.centroidal,
-                &optimized.whole_body,
-            )?;
-            let network_run = track(
-                options.backend,
-                &motion,
-                &learned.reference,
-                &learned.plan.whole_body,
-            )?;
+        .map(|plans| {
+            let result = evaluation::track_test(plans, options.backend);
             progress.inc(1);
-            Ok(TestResult {
-                motion,
-                optimized,
-                learned,
-                original_run,
-                network_run,
-            })
+            result
         })
         .collect::<Result<Vec<_>, ExperimentError>>();
     progress.finish_and_clear();
@@ -335,133 +317,14 @@ fn net_for(
         })
 }
 
-fn track(
-    backend: Backend,
-    motion: &Motion,
-    centroidal: &CentroidalTrajectory,
-    whole_body: &centroidal_dynamics::WholeBodyTrajectory,
-) -> Result<TrackedRun, ExperimentError> {
-    let mut wbc = WholeBodyController::solo12(WbcSettings::default())
-        .map_err(|e| ExperimentError::stage("tracking", motion.name.clone(), e))?;
-    let mut sim = crate::sim::make(backend, &motion.name)?;
-    track_plan(
-        sim.as_mut(),
-        &mut wbc,
-        &motion.name,
-        centroidal,
-        whole_body,
-        motion.gait.contacts(),
-    )
-}
-
-fn task_summary(r: &TestResult) -> TaskSummary {
-    let optimizer_s = r.optimized.seconds;
-    let network_s = r.learned.seconds;
-    TaskSummary {
-        name: r.motion.name.clone(),
-        family: r.motion.family,
-        cycles: r.motion.cycles(),
-        direction_rad: r.motion.directions.first().copied().unwrap_or(0.0),
-        duration_s: r.motion.gait.duration(),
-        optimizer: r.optimized.summary.clone(),
-        original: r.original_run.summary,
-        network: r.network_run.summary,
-        prediction: prediction_error(&r.optimized.centroidal, &r.learned.plan.centroidal),
-        timing: TaskTiming {
-            optimizer_s,
-            network_s,
-            speedup: optimizer_s / network_s,
-        },
-    }
-}
-
-/// RMS over the common samples `1..` (sample 0 is shared) of the differences.
-fn prediction_error(
-    optimizer: &CentroidalTrajectory,
-    network: &CentroidalTrajectory,
-) -> PredictionError {
-    let n = optimizer.len().min(network.len());
-    let mut sums = [0.0; 5];
-    for i in 1..n {
-        let (a, b) = (&optimizer.states()[i], &network.states()[i]);
-        let (wa, wb) = (&optimizer.wrenches()[i], &network.wrenches()[i]);
-        sums[0] += (a.com - b.com).norm_squared();
-        sums[1] += (a.linear_momentum - b.linear_momentum).norm_squared();
-        sums[2] += (a.angular_momentum - b.angular_momentum).norm_squared();
-        sums[3] += (wa.force - wb.force).norm_squared();
-        sums[4] += (wa.moment - wb.moment).norm_squared();
-    }
-    let rms = |s: f64| (s / (n.saturating_sub(1).max(1)) as f64).sqrt();
-    PredictionError {
-        com_mm: rms(sums[0]) * 1e3,
-        linear_momentum: rms(sums[1]),
-        angular_momentum: rms(sums[2]),
-        force: rms(sums[3]),
-        moment: rms(sums[4]),
-    }
-}
-
-fn family_summary(family: Family, tasks: &[TaskSummary]) -> FamilySummary {
-    let of: Vec<&TaskSummary> = tasks.iter().filter(|t| t.family == family).collect();
-    let n = of.len().max(1) as f64;
-    let mean = |f: fn(&TaskSummary) -> f64| of.iter().map(|t| f(t)).sum::<f64>() / n;
-    let original_com = mean(|t| t.original.com_mean_mm);
-    let network_com = mean(|t| t.network.com_mean_mm);
-    FamilySummary {
-        family,
-        tasks: of.len(),
-        original_falls: of.iter().filter(|t| t.original.fell).count(),
-        network_falls: of.iter().filter(|t| t.network.fell).count(),
-        original_com_mean_mm: original_com,
-        network_com_mean_mm: network_com,
-        com_error_ratio: network_com / original_com,
-        original_orientation_mean_deg: mean(|t| t.original.orientation_mean_deg),
-        network_orientation_mean_deg: mean(|t| t.network.orientation_mean_deg),
-        prediction: PredictionError {
-            com_mm: mean(|t| t.prediction.com_mm),
-            linear_momentum: mean(|t| t.prediction.linear_momentum),
-            angular_momentum: mean(|t| t.prediction.angular_momentum),
-            force: mean(|t| t.prediction.force),
-            moment: mean(|t| t.prediction.moment),
-        },
-    }
-}
-
-/// Which tasks a row of Table I averages over.
-type TaskFilter = Box<dyn Fn(&TaskSummary) -> bool>;
-
-/// Table I rows: the test walks, the marathon, the test jumps.
-fn timing_table(tasks: &[TaskSummary]) -> Vec<TimingRow> {
-    let groups: [(String, TaskFilter); 3] = [
-        (
-            String::from("walk"),
-            Box::new(|t| t.family == Family::Walk && t.name != "marathon"),
-        ),
-        (String::from("marathon"), Box::new(|t| t.name == "marathon")),
-        (String::from("jump"), Box::new(|t| t.family == Family::Jump)),
-    ];
-    groups
-        .iter()
-        .filter_map(|(name, select)| {
-            let of: Vec<&TaskSummary> = tasks.iter().filter(|t| select(t)).collect();
-            let first = of.first()?;
-            let n = of.len() as f64;
-            let optimizer_s = of.iter().map(|t| t.timing.optimizer_s).sum::<f64>() / n;
-            let network_s = of.iter().map(|t| t.timing.network_s).sum::<f64>() / n;
-            let unit = if first.family == Family::Walk {
-                "cycles"
-            } else {
-                "jumps"
-            };
-            Some(TimingRow {
-                task: format!("{name}, {} {unit}", first.cycles),
-                duration_s: first.duration_s,
-                optimizer_s,
-                network_s,
-                speedup: optimizer_s / network_s,
-            })
-        })
-        .collect()
+/// The headline pair of a test result: the optimizer's and the learned planner's plans and
+/// their runs against [`HEADLINE_REFERENCE`] (`None` for a failed optimization).
+fn headline(r: &TestResult) -> Option<(&TimedLearnedPlan, &TrackedRun, &TrackedRun)> {
+    Some((
+        r.plans.learned.as_ref()?,
+        r.run(Planner::Optimizer, HEADLINE_REFERENCE)?,
+        r.run(Planner::Network, HEADLINE_REFERENCE)?,
+    ))
 }
 
 fn write_figures(
@@ -470,15 +333,16 @@ fn write_figures(
 ) -> Result<Vec<(String, String)>, ExperimentError> {
     let mut plots = Vec::new();
     for family in Family::ALL {
-        let of: Vec<&TestResult> = results
+        let of: Vec<_> = results
             .iter()
-            .filter(|r| r.motion.family == family && r.motion.name != "marathon")
+            .filter(|r| r.plans.motion.family == family && r.plans.motion.name != "marathon")
+            .filter_map(headline)
             .collect();
         if of.is_empty() {
             continue;
         }
-        let original: Vec<&ErrorSeries> = of.iter().map(|r| &r.original_run.series).collect();
-        let network: Vec<&ErrorSeries> = of.iter().map(|r| &r.network_run.series).collect();
+        let original: Vec<&ErrorSeries> = of.iter().map(|h| &h.1.series).collect();
+        let network: Vec<&ErrorSeries> = of.iter().map(|h| &h.2.series).collect();
         let stem = format!("fig3_{}", family.name());
         tracking_figure(family, &original, &network).write(&out.join(&stem))?;
         plots.push((
@@ -486,38 +350,53 @@ fn write_figures(
             format!("{stem}.png"),
         ));
     }
-    if let Some(jump) = results.iter().find(|r| r.motion.family == Family::Jump) {
-        let window = 2.0;
-        prediction_figure(
-            &jump.optimized.centroidal,
-            &jump.learned.plan.centroidal,
-            window,
-            &jump.motion.name,
-        )
-        .write(&out.join("fig4_prediction"))?;
-        plots.push((
-            "Fig. 4: network prediction against the optimizer, first 2 s of a jump (in flight, the \
-             ballistic continuation the IK follows)"
-                .into(),
-            "fig4_prediction.png".into(),
-        ));
-        joint_figure(
-            &jump.optimized.whole_body,
-            &jump.learned.plan.whole_body,
-            jump.motion.gait.dt(),
-            window,
-            &jump.motion.name,
-        )
-        .write(&out.join("fig5_joints"))?;
-        plots.push((
-            "Fig. 5: joint trajectories after inverse kinematics, first 2 s of a jump".into(),
-            "fig5_joints.png".into(),
-        ));
+    let jump = results
+        .iter()
+        .filter(|r| r.plans.motion.family == Family::Jump)
+        .find_map(|r| Some((r, r.plans.learned.as_ref()?)));
+    if let Some((jump, learned)) = jump {
+        write_jump_figures(out, &jump.plans, learned, &mut plots)?;
     }
     Ok(plots)
 }
 
-/// Writes `viewer.html`: every test motion's plans and runs in 3D.
+/// Fig. 4 and Fig. 5 on the first 2 s of a test jump.
+fn write_jump_figures(
+    out: &Path,
+    jump: &TestPlans,
+    learned: &TimedLearnedPlan,
+    plots: &mut Vec<(String, String)>,
+) -> Result<(), ExperimentError> {
+    let window = 2.0;
+    prediction_figure(
+        &jump.optimized.centroidal,
+        &learned.plan.centroidal,
+        window,
+        &jump.motion.name,
+    )
+    .write(&out.join("fig4_prediction"))?;
+    plots.push((
+        "Fig. 4: network prediction against the optimizer, first 2 s of a jump (in flight, the \
+         ballistic continuation the IK follows)"
+            .into(),
+        "fig4_prediction.png".into(),
+    ));
+    joint_figure(
+        &jump.optimized.whole_body,
+        &learned.plan.whole_body,
+        jump.motion.gait.dt(),
+        window,
+        &jump.motion.name,
+    )
+    .write(&out.join("fig5_joints"))?;
+    plots.push((
+        "Fig. 5: joint trajectories after inverse kinematics, first 2 s of a jump".into(),
+        "fig5_joints.png".into(),
+    ));
+    Ok(())
+}
+
+/// Writes `viewer.html`: every tracked test motion's headline plans and runs in 3D.
 fn write_viewer(
     out: &Path,
     results: &[TestResult],
@@ -526,15 +405,16 @@ fn write_viewer(
     let motions: Vec<_> = results
         .iter()
         .zip(tasks)
-        .map(|(r, task)| {
-            motion_view(&TestMotion {
-                motion: &r.motion,
-                optimized: &r.optimized,
-                learned: &r.learned,
-                original_run: &r.original_run,
-                network_run: &r.network_run,
+        .filter_map(|(r, task)| {
+            let (learned, original_run, network_run) = headline(r)?;
+            Some(motion_view(&TestMotion {
+                motion: &r.plans.motion,
+                optimized: &r.plans.optimized,
+                learned,
+                original_run,
+                network_run,
                 task,
-            })
+            }))
         })
         .collect();
     viewer::write(out, &RobotView::solo12()?, &motions).map(|_| ())

@@ -6,6 +6,23 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use pending::DegradedTicks;
+
+mod pending {
+    use serde::{Deserialize, Serialize};
+    /// Degraded ticks by kind.
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+    pub struct DegradedTicks {
+        /// All kinds.
+        pub total: usize,
+    }
+    impl std::ops::AddAssign for DegradedTicks {
+        fn add_assign(&mut self, o: Self) {
+            self.total += o.total;
+        }
+    }
+}
+
 /// The two motion families of the paper.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -29,8 +46,91 @@ impl Family {
     }
 }
 
-/// Tracking errors of one plan in closed loop (the paper's Fig. 3 quantities).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// Which planner made a plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Planner {
+    /// The kino-dynamic optimizer with its default schedule (the paper's "original").
+    Optimizer,
+    /// The kino-dynamic optimizer iterated to a local optimum of its non-convex problem.
+    OptimizerLocalOptimum,
+    /// The learned planner: the network and differential IK with a CoM gain of 5 /s, following
+    /// the centroidal dynamics in flight (`diff_ik::IkSettings::learned_planner`).
+    Network,
+    /// The paper's learned planner: the network on every step, flight included, with the
+    /// optimizer's IK settings (`diff_ik::IkSettings::momentum_first`).
+    NetworkPaper,
+}
+
+impl Planner {
+    /// Every planner, in the order of the report's tables.
+    pub const ALL: [Planner; 4] = [
+        Planner::Optimizer,
+        Planner::Network,
+        Planner::NetworkPaper,
+        Planner::OptimizerLocalOptimum,
+    ];
+
+    /// Short label, as in the report's tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            Planner::Optimizer => "optimizer",
+            Planner::OptimizerLocalOptimum => "optimizer, local optimum",
+            Planner::Network => "network",
+            Planner::NetworkPaper => "network, paper variant",
+        }
+    }
+
+    /// The planner whose tracking errors are the denominator of this planner's ratios: the
+    /// default optimizer.
+    pub fn baseline(self) -> Planner {
+        Planner::Optimizer
+    }
+}
+
+/// The centroidal reference the whole-body controller tracks beside the whole-body plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reference {
+    /// The centroidal motion the whole-body plan realizes (`diff_ik::DiffIk::realized_centroidal`:
+    /// CoM and momenta of each planned configuration, wrenches from the momenta's differences):
+    /// the centroidal and joint parts of the reference agree by construction.
+    Realized,
+    /// The planner's own centroidal output with its wrench: the optimizer's centroidal plan, or
+    /// the network's predictions (as the paper feeds the controller).
+    PlannerOutput,
+}
+
+impl Reference {
+    /// Both references, the one of the headline first.
+    pub const ALL: [Reference; 2] = [Reference::Realized, Reference::PlannerOutput];
+
+    /// Short label, as in the report's tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            Reference::Realized => "realized by the whole-body plan",
+            Reference::PlannerOutput => "planner's centroidal output",
+        }
+    }
+}
+
+/// The reference of the headline comparison (see [`Reference::Realized`]): the controller
+/// tracks the whole-body plan and a centroidal motion consistent with it, for both planners.
+pub const HEADLINE_REFERENCE: Reference = Reference::Realized;
+
+/// Why and when a tracked run ended early.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FallSummary {
+    /// Plan time of the step after which the fall was detected (s).
+    pub time_s: f64,
+    /// The cause, in words (base too low, tilted, a body other than a foot on the ground, the
+    /// simulation diverged).
+    pub cause: String,
+}
+
+/// Tracking errors of one plan in closed loop (the paper's Fig. 3 quantities), over the ticks
+/// run (a fall ends the run).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrackingSummary {
     /// Mean CoM position error over the motion (mm).
     pub com_mean_mm: f64,
@@ -40,10 +140,30 @@ pub struct TrackingSummary {
     pub orientation_mean_deg: f64,
     /// Maximum base orientation error (degrees).
     pub orientation_max_deg: f64,
-    /// Whether the robot fell (see the fall detector in `wbc`).
-    pub fell: bool,
-    /// Controller ticks whose force allocation needed slack or whose torques were clamped.
-    pub degraded_ticks: usize,
+    /// The fall that ended the run, if any.
+    pub fall: Option<FallSummary>,
+    /// Control ticks run (the plan's duration at 1 kHz unless it fell).
+    pub ticks: usize,
+    /// Degraded control ticks and simulator steps, by kind.
+    pub degraded: DegradedTicks,
+}
+
+impl TrackingSummary {
+    /// Whether the robot fell.
+    pub fn fell(&self) -> bool {
+        self.fall.is_some()
+    }
+}
+
+/// One tracked run of a test motion: which plan, against which reference, and its errors.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// The planner of the tracked plan.
+    pub planner: Planner,
+    /// The centroidal reference tracked.
+    pub reference: Reference,
+    /// The errors.
+    pub tracking: TrackingSummary,
 }
 
 /// How far the network's plan is from the optimizer's on the same motion: RMS over the steps,
@@ -67,6 +187,10 @@ pub struct PredictionError {
 pub struct OptimizerSummary {
     /// Final status of the kino-dynamic optimization.
     pub status: String,
+    /// Whether the consensus converged. A motion whose optimization did not converge is
+    /// reported as failed: neither planner's plan of it is tracked, and it is left out of
+    /// every ratio.
+    pub converged: bool,
     /// Exact dynamics residual of the centroidal plan (SI).
     pub dynamics_residual: f64,
     /// Largest constraint violation (friction, CoP, reach, unilaterality).
@@ -75,17 +199,80 @@ pub struct OptimizerSummary {
     pub consensus_residual: f64,
     /// Kino-dynamic iterations.
     pub iterations: usize,
+    /// Objective of the non-convex centroidal problem at the plan (exact dynamics, without
+    /// the trust-region term).
+    pub objective: f64,
+    /// Conic subproblems solved.
+    pub subproblems: usize,
+}
+
+/// The optimizer's default schedule against the optimizer iterated to a local optimum, on one
+/// motion.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OptimalitySummary {
+    /// The local-optimum run's solution.
+    pub local_optimum: OptimizerSummary,
+    /// `(J_default − J_local) / |J_local|`: how much the default schedule leaves on the table.
+    pub relative_gap: f64,
+    /// Timing of the two runs.
+    pub timing: OptimalityTiming,
+}
+
+/// Wall-clock times of the optimality study on one motion (s), one run each.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OptimalityTiming {
+    /// The default schedule (the fastest of the timing runs).
+    pub default_s: f64,
+    /// Iterated to a local optimum.
+    pub local_optimum_s: f64,
 }
 
 /// Wall-clock times of one task (s).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TaskTiming {
-    /// The kino-dynamic optimization.
+    /// The kino-dynamic optimization, fastest run.
     pub optimizer_s: f64,
-    /// The learned plan: network and inverse kinematics over the whole motion.
+    /// The learned plan (network and inverse kinematics over the whole motion), fastest run.
     pub network_s: f64,
     /// `optimizer_s / network_s`.
     pub speedup: f64,
+    /// The optimizer's time of every run, in order.
+    pub optimizer_runs_s: Vec<f64>,
+    /// The network's time of every run, in order (each right after the optimizer's).
+    pub network_runs_s: Vec<f64>,
+    /// The paper variant of the learned planner, one run.
+    pub network_paper_s: f64,
+}
+
+impl TaskTiming {
+    /// The median of the optimizer's runs.
+    pub fn optimizer_median_s(&self) -> f64 {
+        median(&self.optimizer_runs_s)
+    }
+
+    /// The median of the network's runs.
+    pub fn network_median_s(&self) -> f64 {
+        median(&self.network_runs_s)
+    }
+
+    /// The speedup of each run: the optimizer's time over the network's of the same run.
+    pub fn run_speedups(&self) -> impl Iterator<Item = f64> + '_ {
+        self.optimizer_runs_s
+            .iter()
+            .zip(&self.network_runs_s)
+            .map(|(o, n)| o / n)
+    }
+}
+
+/// The median of `values` (the mean of the middle two for an even count; NaN when empty).
+pub fn median(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    match sorted.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => sorted[n / 2],
+        n => 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
+    }
 }
 
 /// One held-out test motion.
@@ -101,16 +288,29 @@ pub struct TaskSummary {
     pub direction_rad: f64,
     /// Motion duration (s).
     pub duration_s: f64,
-    /// The optimizer's solution.
+    /// The optimizer's solution (default schedule).
     pub optimizer: OptimizerSummary,
-    /// Tracking of the optimizer's plan.
-    pub original: TrackingSummary,
-    /// Tracking of the network's plan.
-    pub network: TrackingSummary,
-    /// The network's plan against the optimizer's.
-    pub prediction: PredictionError,
+    /// Every tracked run: each planner's plan against each reference (none if the
+    /// optimization failed).
+    pub runs: Vec<RunSummary>,
+    /// The learned plan against the optimizer's.
+    pub prediction: Option<PredictionError>,
+    /// The paper variant's learned plan against the optimizer's.
+    pub prediction_paper: Option<PredictionError>,
+    /// The default optimizer against the optimizer iterated to a local optimum.
+    pub optimality: Option<OptimalitySummary>,
     /// Wall-clock times.
     pub timing: TaskTiming,
+}
+
+impl TaskSummary {
+    /// The tracking of `planner`'s plan against `reference`, if it was tracked.
+    pub fn run(&self, planner: Planner, reference: Reference) -> Option<&TrackingSummary> {
+        self.runs
+            .iter()
+            .find(|r| r.planner == planner && r.reference == reference)
+            .map(|r| &r.tracking)
+    }
 }
 
 /// Training of one family's network.
@@ -120,6 +320,8 @@ pub struct TrainingSummary {
     pub family: Family,
     /// Training motions optimized.
     pub motions: usize,
+    /// Training motions whose optimization did not converge, left out of the dataset.
+    pub failed_optimizations: usize,
     /// Samples (10 ms steps) in the training split.
     pub train_samples: usize,
     /// Samples in the validation split.
@@ -141,22 +343,87 @@ pub struct FamilySummary {
     pub family: Family,
     /// Test motions.
     pub tasks: usize,
-    /// Falls when tracking the optimizer's plans.
-    pub original_falls: usize,
-    /// Falls when tracking the network's plans.
-    pub network_falls: usize,
-    /// Mean over the tasks of the mean CoM tracking error, optimizer plans (mm).
-    pub original_com_mean_mm: f64,
-    /// Mean over the tasks of the mean CoM tracking error, network plans (mm).
-    pub network_com_mean_mm: f64,
-    /// `network_com_mean_mm / original_com_mean_mm`.
-    pub com_error_ratio: f64,
-    /// Mean over the tasks of the mean orientation error, optimizer plans (degrees).
-    pub original_orientation_mean_deg: f64,
-    /// Mean over the tasks of the mean orientation error, network plans (degrees).
-    pub network_orientation_mean_deg: f64,
-    /// Mean over the tasks of the network's prediction error.
+    /// Test motions whose optimization did not converge: reported, not tracked, left out of
+    /// every row.
+    pub failed_optimizations: usize,
+    /// One row per planner and reference.
+    pub rows: Vec<FamilyRow>,
+    /// Mean over the tracked tasks of the learned plan's difference from the optimizer's.
     pub prediction: PredictionError,
+    /// The same for the paper variant.
+    pub prediction_paper: PredictionError,
+    /// The optimality study over the family's tasks.
+    pub optimality: Option<FamilyOptimality>,
+}
+
+impl FamilySummary {
+    /// The row of `planner` against `reference`.
+    pub fn row(&self, planner: Planner, reference: Reference) -> Option<&FamilyRow> {
+        self.rows
+            .iter()
+            .find(|r| r.planner == planner && r.reference == reference)
+    }
+}
+
+/// One planner's plans of a family tracked against one reference: means over the motions.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FamilyRow {
+    /// The planner.
+    pub planner: Planner,
+    /// The reference.
+    pub reference: Reference,
+    /// Motions tracked.
+    pub motions: usize,
+    /// Motions in which the robot fell.
+    pub falls: usize,
+    /// Mean over the motions of the mean CoM error (mm).
+    pub com_mean_mm: f64,
+    /// Mean over the motions of the max CoM error (mm).
+    pub com_max_mm: f64,
+    /// Mean over the motions of the mean orientation error (degrees).
+    pub orientation_mean_deg: f64,
+    /// Mean over the motions of the max orientation error (degrees).
+    pub orientation_max_deg: f64,
+    /// Degraded ticks, summed over the motions, by kind.
+    pub degraded: DegradedTicks,
+    /// Ratios to the default optimizer's row with the same reference (1 for that row).
+    pub ratios: Ratios,
+}
+
+/// A row's errors over the default optimizer's, same family and reference.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Ratios {
+    /// Mean CoM error.
+    pub com_mean: f64,
+    /// Max CoM error.
+    pub com_max: f64,
+    /// Mean orientation error.
+    pub orientation_mean: f64,
+    /// Max orientation error.
+    pub orientation_max: f64,
+}
+
+/// The optimality study over a family: means over its tasks.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FamilyOptimality {
+    /// Tasks in the study.
+    pub tasks: usize,
+    /// Mean objective, default schedule.
+    pub default_objective: f64,
+    /// Mean objective, local optimum.
+    pub local_objective: f64,
+    /// Mean relative gap `(J_default − J_local) / |J_local|`.
+    pub relative_gap_mean: f64,
+    /// Largest relative gap.
+    pub relative_gap_max: f64,
+    /// Mean conic subproblems, default schedule.
+    pub default_subproblems: f64,
+    /// Mean conic subproblems, local optimum.
+    pub local_subproblems: f64,
+    /// Mean time, default schedule (s).
+    pub default_s: f64,
+    /// Mean time, local optimum (s).
+    pub local_optimum_s: f64,
 }
 
 /// One row of the Table I analogue (s).
@@ -166,12 +433,21 @@ pub struct TimingRow {
     pub task: String,
     /// Motion duration (s).
     pub duration_s: f64,
-    /// Mean optimizer time over the task's motions.
+    /// Mean over the task's motions of the optimizer's fastest run.
     pub optimizer_s: f64,
-    /// Mean network time over the task's motions.
+    /// Mean over the task's motions of the network's fastest run.
     pub network_s: f64,
     /// `optimizer_s / network_s`.
     pub speedup: f64,
+    /// Mean over the task's motions of the optimizer's median run.
+    pub optimizer_median_s: f64,
+    /// Mean over the task's motions of the network's median run.
+    pub network_median_s: f64,
+    /// `optimizer_median_s / network_median_s`.
+    pub median_speedup: f64,
+    /// Smallest and largest speedup of a single run (optimizer's time over the network's of
+    /// the same run) among the task's motions and runs.
+    pub speedup_range: (f64, f64),
 }
 
 /// Wall-clock times of the whole run.
@@ -179,7 +455,7 @@ pub struct TimingRow {
 pub struct Timing {
     /// The Table I analogue.
     pub table: Vec<TimingRow>,
-    /// Runs of each planner per test motion; each motion's time is its fastest run.
+    /// Runs of each planner per test motion.
     pub runs: usize,
     /// Optimizing the training motions (s, all threads).
     pub datasets_s: f64,

@@ -6,7 +6,7 @@ use legged_sim::{FootContact, Simulator};
 use wbc::{PlanTracker, WholeBodyController};
 
 use crate::error::ExperimentError;
-use crate::summary::TrackingSummary;
+use crate::summary::{DegradedTicks, FallSummary, TrackingSummary};
 
 /// Time between two recorded points of the error series (s): the planning grid.
 pub const SERIES_PERIOD: f64 = 0.01;
@@ -90,8 +90,14 @@ pub fn track_plan(
             com_max_mm: s.max_com_error * 1e3,
             orientation_mean_deg: s.mean_orientation_error.to_degrees(),
             orientation_max_deg: s.max_orientation_error.to_degrees(),
-            fell: outcome.fell(),
-            degraded_ticks: outcome.degraded_ticks,
+            fall: outcome.first_fall.map(|(time_s, fall)| FallSummary {
+                time_s,
+                cause: format!("{fall:?}"),
+            }),
+            ticks: outcome.ticks,
+            degraded: DegradedTicks {
+                total: outcome.degraded_ticks,
+            },
         },
         series,
         trace,

@@ -7,7 +7,7 @@ use super::{ContactView, MotionView, TrackKind, TrackView};
 use crate::learned::TimedLearnedPlan;
 use crate::motions::Motion;
 use crate::original::OptimizedMotion;
-use crate::summary::{TaskSummary, TrackingSummary};
+use crate::summary::TaskSummary;
 use crate::track::TrackedRun;
 
 /// Colour of the optimizer's plan and run.
@@ -58,7 +58,9 @@ pub fn motion_view(test: &TestMotion<'_>) -> MotionView {
         metrics: vec![
             (
                 "CoM against the optimizer (RMS)".into(),
-                format!("{:.2} mm", test.task.prediction.com_mm),
+                test.task
+                    .prediction
+                    .map_or_else(|| "–".into(), |p| format!("{:.2} mm", p.com_mm)),
             ),
             (
                 "planning time".into(),
@@ -71,12 +73,12 @@ pub fn motion_view(test: &TestMotion<'_>) -> MotionView {
         label: "optimizer plan, simulated".into(),
         color: OPTIMIZER_COLOR.into(),
         visible: true,
-        ..run_track(test.original_run, &test.task.original)
+        ..run_track(test.original_run)
     };
     let network_run = TrackView {
         label: "network plan, simulated".into(),
         color: NETWORK_COLOR.into(),
-        ..run_track(test.network_run, &test.task.network)
+        ..run_track(test.network_run)
     };
     MotionView {
         name: test.motion.name.clone(),
@@ -131,7 +133,12 @@ fn foot_forces(centroidal: &CentroidalTrajectory, effectors: &[String]) -> Optio
 }
 
 /// A simulated run's configurations, foot forces, errors and metrics.
-fn run_track(run: &TrackedRun, summary: &TrackingSummary) -> TrackView {
+fn run_track(run: &TrackedRun) -> TrackView {
+    let summary = &run.summary;
+    let fell = summary.fall.as_ref().map_or_else(
+        || "no".to_owned(),
+        |f| format!("at {:.2} s: {}", f.time_s, f.cause),
+    );
     TrackView {
         kind: TrackKind::Simulated,
         q: run.trace.q.clone(),
@@ -149,11 +156,8 @@ fn run_track(run: &TrackedRun, summary: &TrackingSummary) -> TrackView {
                     summary.orientation_mean_deg, summary.orientation_max_deg
                 ),
             ),
-            (
-                "fell".into(),
-                if summary.fell { "yes" } else { "no" }.into(),
-            ),
-            ("degraded ticks".into(), summary.degraded_ticks.to_string()),
+            ("fell".into(), fell),
+            ("degraded ticks".into(), summary.degraded.total.to_string()),
         ],
         ..TrackView::default()
     }
