@@ -25,7 +25,7 @@ enum BackendArg {
 
 /// Reproduce Viereck & Righetti (ICRA 2021) §IV on a simulated Solo12.
 #[derive(Debug, Parser)]
-#[command(version, about)]
+#[command(version, about, allow_negative_numbers = true)]
 struct Args {
     /// Reduced motion counts and 16 epochs: a look at the whole pipeline in a minute or two.
     #[arg(long)]
@@ -53,6 +53,10 @@ struct Args {
     /// No progress bars.
     #[arg(long)]
     no_progress: bool,
+    /// Replace --out even if it is a non-empty folder that is not a complete report (an
+    /// earlier report is always replaced, and only once the new one is complete).
+    #[arg(long)]
+    replace: bool,
 }
 
 fn main() -> ExitCode {
@@ -70,6 +74,7 @@ fn main() -> ExitCode {
         counts: None,
         timing_runs: args.timing_runs,
         progress: !args.no_progress,
+        replace: args.replace,
     };
     match run(&options) {
         Ok(summary) => {

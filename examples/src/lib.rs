@@ -11,6 +11,7 @@ pub mod original;
 pub mod pipeline;
 pub mod plot;
 pub mod report;
+pub mod report_folder;
 pub mod sim;
 pub mod summary;
 pub mod track;

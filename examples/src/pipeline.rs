@@ -16,6 +16,7 @@ use crate::learned::{self, TimedLearnedPlan};
 use crate::motions::{Generators, Motion, MotionCounts};
 use crate::original::{self, OptimizedMotion};
 use crate::report;
+use crate::report_folder::ReportFolder;
 use crate::summary::{
     Family, HEADLINE_REFERENCE, Planner, Summary, TaskSummary, Timing, TrainingSummary,
 };
@@ -67,6 +68,59 @@ pub struct Options {
     pub timing_runs: Option<usize>,
     /// Progress bars on stderr.
     pub progress: bool,
+    /// Replace `out` even if it is a non-empty folder that holds no complete report (an
+    /// earlier report, or an empty folder, is always replaced).
+    pub replace: bool,
+}
+
+impl Options {
+    /// Checks every option before any work: the counts, epochs, noise and timing runs, and
+    /// that the tracking backend can be built.
+    ///
+    /// # Errors
+    /// [`ExperimentError::InvalidOption`] naming the first bad option.
+    pub fn validate(&self) -> Result<(), ExperimentError> {
+        let invalid = |name, reason: String| Err(ExperimentError::InvalidOption { name, reason });
+        if self.epochs == Some(0) {
+            return invalid("epochs", "must be at least 1".into());
+        }
+        if let Some(std) = self.noise_std
+            && !(std.is_finite() && std >= 0.0)
+        {
+            return invalid("noise-std", format!("{std} is not a finite value >= 0"));
+        }
+        if self.timing_runs == Some(0) {
+            return invalid("timing-runs", "must be at least 1".into());
+        }
+        if let Some(c) = &self.counts
+            && (c.training == 0 || c.training_cycles == 0 || c.test_cycles == 0)
+        {
+            return invalid(
+                "counts",
+                "training motions, training cycles and test cycles must be at least 1".into(),
+            );
+        }
+        crate::sim::make(self.backend, "validation").map(|_| ())
+    }
+
+    /// The options as the manifest records them.
+    fn as_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "seed": self.seed,
+            "quick": self.quick,
+            "backend": self.backend.name(),
+            "epochs": self.epochs,
+            "noise_std": self.noise_std,
+            "counts": self.counts.map(|c| serde_json::json!({
+                "training": c.training,
+                "training_cycles": c.training_cycles,
+                "test": c.test,
+                "test_cycles": c.test_cycles,
+                "marathon_cycles": c.marathon_cycles,
+            })),
+            "timing_runs": self.timing_runs,
+        })
+    }
 }
 
 /// Default [`Options::timing_runs`]. On a shared machine a single run of a plan of a few
@@ -75,22 +129,32 @@ pub struct Options {
 /// measured the same way.
 pub const TIMING_RUNS: usize = 3;
 
-/// Runs everything and writes `report.md`, `summary.json`, the plots, the datasets and the
-/// weights into `options.out`.
+/// Runs everything and writes `report.md`, `summary.json`, the plots, the viewer, the
+/// datasets and the weights into `options.out`, atomically ([`ReportFolder`]): the options are
+/// checked first, the files are written into a staging folder, and the folder takes the place
+/// of `options.out` with its `manifest.json` only when everything is written.
 ///
 /// # Errors
-/// The first stage that fails, with the motion it was working on.
+/// The first option or stage that fails, with the motion it was working on; `options.out` is
+/// then as it was.
 pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
+    options.validate()?;
+    let folder = ReportFolder::stage(&options.out, options.replace)?;
+    let summary = run_into(options, folder.path())?;
+    folder.commit(options.as_json())?;
+    Ok(summary)
+}
+
+/// [`run`] into the folder `out`.
+fn run_into(options: &Options, out: &Path) -> Result<Summary, ExperimentError> {
     let started = Instant::now();
-    let out = &options.out;
-    create_dir(out)?;
     let counts = options.counts.unwrap_or(if options.quick {
         MotionCounts::quick()
     } else {
         MotionCounts::paper()
     });
     let generators = Generators::solo12(Default::default(), Default::default())?;
-    let networks = train_networks(options, &generators, &counts)?;
+    let networks = train_networks(options, out, &generators, &counts)?;
     let tests = generators.test(&counts, options.seed)?;
     let timing_runs = options
         .timing_runs
@@ -142,6 +206,7 @@ struct TrainedNetworks {
 /// npy), trains one network per family on it and saves the weights.
 fn train_networks(
     options: &Options,
+    out: &Path,
     generators: &Generators,
     counts: &MotionCounts,
 ) -> Result<TrainedNetworks, ExperimentError> {
@@ -149,7 +214,7 @@ fn train_networks(
     let mut datasets = Vec::new();
     for family in Family::ALL {
         let motions = generators.training(family, counts, options.seed)?;
-        let (dataset, failed) = record_dataset(options, family, &motions)?;
+        let (dataset, failed) = record_dataset(options, out, family, &motions)?;
         datasets.push((family, motions.len(), failed, dataset));
     }
     let datasets_s = datasets_started.elapsed().as_secs_f64();
@@ -183,7 +248,7 @@ fn train_networks(
     progress.finish_and_clear();
     let mut nets = Vec::new();
     let mut training = Vec::new();
-    let folder = options.out.join("weights");
+    let folder = out.join("weights");
     create_dir(&folder)?;
     for (family, net, summary) in trained {
         let path = folder.join(format!("{}.safetensors", family.name()));
@@ -204,6 +269,7 @@ fn train_networks(
 /// optimization converged), saved as npy; and the number left out.
 fn record_dataset(
     options: &Options,
+    out: &Path,
     family: Family,
     motions: &[Motion],
 ) -> Result<(Dataset, usize), ExperimentError> {
@@ -221,7 +287,7 @@ fn record_dataset(
             failed += 1;
         }
     }
-    let folder = options.out.join("datasets").join(family.name());
+    let folder = out.join("datasets").join(family.name());
     create_dir(&folder)?;
     dataset
         .save_npy(&folder)

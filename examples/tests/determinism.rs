@@ -22,6 +22,7 @@ fn options(out: std::path::PathBuf) -> Options {
         }),
         timing_runs: Some(2),
         progress: false,
+        replace: false,
     }
 }
 
@@ -42,6 +43,7 @@ fn same_seed_same_summary() {
         "viewer.html",
         "viewer/data.js",
         "viewer/three.min.js",
+        "manifest.json",
     ] {
         assert!(root.join("a").join(file).is_file(), "{file} missing");
     }
