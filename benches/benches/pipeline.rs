@@ -1,23 +1,48 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
-//! The hot paths of the experiments, on one core:
-//! - `plan_walk_10_cycles`: the 14.1 s static walk planned by the network plus differential IK
-//!   against the kino-dynamic optimizer (dynamics and kinematics until consensus), same motion;
-//! - `learned_planner_step`: one 10 ms step of the learned planner (features, MLP, IK step);
-//! - `wbc_tick`: one whole-body controller tick (PD, force QP, impedance) mid-walk;
-//! - `simulator_step`: one 1 ms step of the simulated Solo12.
+//! The hot paths of the experiments, on one core. Every model, IK solver, network, planner,
+//! motion and start state is built before the timing; each timed closure contains only the
+//! work named below.
+//!
+//! - `plan_walk_10_cycles`: the 14.1 s static walk planned by each planner, from the same
+//!   prepared inputs as the experiments' Table I (a Solo12 IK solver cloned untimed for each
+//!   run, the robot's start state, the motion), and timed over the same work as there: the
+//!   planning of one motion, its per-motion setup included.
+//!   - `network_plus_ik` ([`learned::plan_with_network`]): the walk's feature encoder (its
+//!     contact table and motion-pattern runs) given to the prepared planner (the network
+//!     arranged once for planning, like loading its weights), the IK's foot plan, the rollout
+//!     of the network plus a differential-IK step per 10 ms, and the centroidal reference the
+//!     whole-body plan realizes.
+//!   - `kinodynamic_optimizer` ([`optimize_prepared`], the timed part of
+//!     [`original::optimize`]): the walk's reach limits and motion description, the SOCP's
+//!     setup (layout, sparsity, symbolic factorization) and the consensus loop of dynamics
+//!     subproblems and IK passes.
+//! - `learned_planner_step`: one 10 ms step of the learned planner (features, MLP, IK step),
+//!   the steps of the walk in turn; the reset to the walk's start after its last step, and a
+//!   fresh clone of the prepared stepper, are untimed.
+//! - `wbc_tick`: one whole-body controller tick (PD, force QP, impedance) mid-walk, from a
+//!   prepared state and reference.
+//! - `simulator_step`: one 1 ms step of the simulated Solo12 from a mid-walk state and
+//!   torques, which are set untimed before each step.
 //!
 //! The network is trained in the setup on a few optimized walks (its timing does not depend on
-//! how well it is trained, only on its size, which is the paper's).
+//! how well it is trained, only on its size, which is the paper's). The setup checks that
+//! each planner's timed work gives the plan the experiments make of the same walk.
 
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-use criterion::{Criterion, criterion_group, criterion_main};
-use diff_ik::PlanStepper;
+use centroidal_dynamics::CentroidalState;
+use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
+use centroidal_net::LearnedPlanner;
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use diff_ik::{DiffIk, PlanStepper};
 use experiments::learned;
 use experiments::motions::{Generators, Motion};
 use experiments::original::{self, OptimizedMotion};
 use experiments::summary::Family;
+use kinodynamic_opt::{
+    KinodynamicOptimizer, KinodynamicPlan, MotionDescription, solo12_reach_limits,
+};
 use legged_sim::{RustSettings, RustSim, Simulator};
 use wbc::{PlanSampler, WbcSettings, WholeBodyController};
 
@@ -51,24 +76,107 @@ fn setup() -> Setup {
     }
 }
 
+/// The optimizer's prepared input for a motion, as [`original::optimize`] prepares it before
+/// its timer starts: Solo12's consensus IK and the robot standing at rest at the motion's start.
+struct OptimizerInput {
+    ik: DiffIk,
+    q0: Vec<f64>,
+    v0: Vec<f64>,
+}
+
+fn optimizer_input(motion: &Motion) -> OptimizerInput {
+    let mut ik = original::ik_for(motion).unwrap();
+    let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS).unwrap();
+    OptimizerInput { ik, q0, v0 }
+}
+
+/// The kino-dynamic optimization of `motion` from `(q0, v0)` with `ik`: the work that
+/// [`original::optimize`] times (the motion description, the SOCP's setup, the consensus
+/// loop).
+fn optimize_prepared(motion: &Motion, ik: &mut DiffIk, q0: &[f64], v0: &[f64]) -> KinodynamicPlan {
+    let offset = ik.centroidal_state(q0, v0).unwrap().com - motion.gait.com_start();
+    let reach = solo12_reach_limits(motion.gait.start_pose().yaw).unwrap();
+    let description =
+        MotionDescription::from_gait(&motion.gait, ik.model().total_mass(), reach, offset);
+    let mut optimizer = KinodynamicOptimizer::new(&description).unwrap();
+    optimizer.optimize(ik, q0, v0).unwrap()
+}
+
+/// The inputs both plans of the walk start from.
+struct PlanInputs<'a> {
+    walk: &'a Motion,
+    q0: &'a [f64],
+    v0: &'a [f64],
+    initial: CentroidalState,
+}
+
 fn plans(c: &mut Criterion, s: &Setup) {
-    let ik = learned::ik_for_network(&s.walk).unwrap();
     let (q0, v0) = original::initial_robot_state(&s.optimized).unwrap();
-    let initial = s.optimized.centroidal.states()[0];
+    let inputs = PlanInputs {
+        walk: &s.walk,
+        q0,
+        v0,
+        initial: s.optimized.centroidal.states()[0],
+    };
+    let network_ik = learned::ik_for_network(&s.walk).unwrap();
+    let mut planner = learned::planner(&s.net, &s.walk).unwrap();
+    let optimizer = optimizer_input(&s.walk);
+    check_plans_match_experiments(s, &inputs, &mut planner, &network_ik, &optimizer);
     let mut group = c.benchmark_group("plan_walk_10_cycles");
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(20));
-    let mut planner = learned::planner(&s.net, &s.walk).unwrap();
     group.bench_function("network_plus_ik", |b| {
-        b.iter(|| {
-            learned::plan_with_network(&mut planner, ik.clone(), &s.walk, q0, v0, &initial).unwrap()
-        })
+        b.iter_batched(
+            || network_ik.clone(),
+            |ik| {
+                let (q0, v0) = (black_box(inputs.q0), black_box(inputs.v0));
+                learned::plan_with_network(&mut planner, ik, inputs.walk, q0, v0, &inputs.initial)
+                    .unwrap()
+            },
+            BatchSize::PerIteration,
+        )
     });
     group.bench_function("kinodynamic_optimizer", |b| {
-        b.iter(|| original::optimize(black_box(&s.walk)).unwrap())
+        b.iter_batched_ref(
+            || optimizer.ik.clone(),
+            |ik| {
+                let (q0, v0) = (black_box(&optimizer.q0), black_box(&optimizer.v0));
+                optimize_prepared(black_box(inputs.walk), ik, q0, v0)
+            },
+            BatchSize::PerIteration,
+        )
     });
     group.finish();
+}
+
+/// Panics unless each planner's timed work plans the walk as the experiments do: the
+/// optimizer's exactly as [`original::optimize`], and the network's from the reused planner
+/// (after a first plan) and a cloned IK exactly as from a fresh planner and IK.
+fn check_plans_match_experiments(
+    s: &Setup,
+    inputs: &PlanInputs<'_>,
+    planner: &mut LearnedPlanner<f32>,
+    network_ik: &DiffIk,
+    optimizer: &OptimizerInput,
+) {
+    let (walk, q0, v0) = (inputs.walk, &optimizer.q0, &optimizer.v0);
+    let plan = optimize_prepared(walk, &mut optimizer.ik.clone(), q0, v0);
+    assert_eq!(plan.centroidal, s.optimized.centroidal, "optimizer's plan");
+    assert_eq!(plan.whole_body, s.optimized.whole_body, "optimizer's plan");
+    let (q0, v0, initial) = (inputs.q0, inputs.v0, &inputs.initial);
+    let mut fresh_planner = learned::planner(&s.net, walk).unwrap();
+    let ik = learned::ik_for_network(walk).unwrap();
+    let fresh = learned::plan_with_network(&mut fresh_planner, ik, walk, q0, v0, initial).unwrap();
+    for run in 0..2 {
+        let ik = network_ik.clone();
+        let reused = learned::plan_with_network(planner, ik, walk, q0, v0, initial).unwrap();
+        assert_eq!(reused.plan, fresh.plan, "network's plan, run {run}");
+        assert_eq!(
+            reused.reference, fresh.reference,
+            "network's reference, run {run}"
+        );
+    }
 }
 
 fn planner_step(c: &mut Criterion, s: &Setup) {
@@ -77,17 +185,53 @@ fn planner_step(c: &mut Criterion, s: &Setup) {
     let initial = s.optimized.centroidal.states()[0];
     let encoder = learned::encoder(&s.walk).unwrap();
     let n = encoder.n_steps();
-    let mut planner = centroidal_net::LearnedPlanner::new(s.net.clone(), encoder).unwrap();
-    let mut stepper = PlanStepper::new(ik, s.walk.gait.contacts().clone(), q0, 0.0).unwrap();
+    let mut planner = LearnedPlanner::new(s.net.clone(), encoder).unwrap();
+    let prepared = PlanStepper::new(ik, s.walk.gait.contacts().clone(), q0, 0.0).unwrap();
+    let mut stepper = prepared.clone();
     planner.reset(q0, v0, &initial).unwrap();
     c.bench_function("learned_planner_step", |b| {
-        b.iter(|| {
-            if planner.steps_taken() == n {
-                planner.reset(q0, v0, &initial).unwrap();
+        b.iter_custom(|iters| {
+            let mut timed = Duration::ZERO;
+            let mut left = iters;
+            while left > 0 {
+                if planner.steps_taken() == n {
+                    planner.reset(q0, v0, &initial).unwrap();
+                    stepper = prepared.clone();
+                }
+                let steps = left.min((n - planner.steps_taken()) as u64);
+                let start = Instant::now();
+                for _ in 0..steps {
+                    black_box(planner.step(&mut stepper).unwrap());
+                }
+                timed += start.elapsed();
+                left -= steps;
             }
-            black_box(planner.step(&mut stepper).unwrap())
+            timed
         })
     });
+}
+
+/// The time of `iters` runs of `routine` on `state`, each after an untimed `reset`.
+fn time_after_reset<S, O>(
+    iters: u64,
+    state: &mut S,
+    mut reset: impl FnMut(&mut S),
+    mut routine: impl FnMut(&mut S) -> O,
+) -> Duration {
+    let mut timed = Duration::ZERO;
+    for _ in 0..iters {
+        reset(state);
+        let start = Instant::now();
+        black_box(routine(state));
+        timed += start.elapsed();
+    }
+    timed
+}
+
+/// Sets `sim` to the state `(q, v)` with joint torques `tau`.
+fn set_state_and_torques(sim: &mut impl Simulator, q: &[f64], v: &[f64], tau: &[f64]) {
+    sim.set_state(q, v).unwrap();
+    sim.set_joint_torques(tau).unwrap();
 }
 
 fn wbc_and_sim(c: &mut Criterion, s: &Setup) {
@@ -123,23 +267,17 @@ fn wbc_and_sim(c: &mut Criterion, s: &Setup) {
         })
     });
     let tau = wbc.tick(&q, &v, &reference).unwrap().torques.clone();
+    let reset = |sim: &mut _| set_state_and_torques(sim, &q, &v, &tau);
     let mut group = c.benchmark_group("simulator_step");
     group.bench_function("rust", |b| {
-        b.iter(|| {
-            sim.set_state(&q, &v).unwrap();
-            sim.set_joint_torques(&tau).unwrap();
-            black_box(sim.step())
-        })
+        b.iter_custom(|iters| time_after_reset(iters, &mut sim, reset, |sim| sim.step()))
     });
     #[cfg(feature = "mujoco")]
     {
         let mut mj = legged_sim::MujocoSim::solo12(legged_sim::MujocoSettings::default()).unwrap();
+        let reset = |sim: &mut _| set_state_and_torques(sim, &q, &v, &tau);
         group.bench_function("mujoco", |b| {
-            b.iter(|| {
-                mj.set_state(&q, &v).unwrap();
-                mj.set_joint_torques(&tau).unwrap();
-                black_box(mj.step())
-            })
+            b.iter_custom(|iters| time_after_reset(iters, &mut mj, reset, |sim| sim.step()))
         });
     }
     group.finish();
