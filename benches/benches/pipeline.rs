@@ -12,10 +12,10 @@
 //!     arranged once for planning, like loading its weights), the IK's foot plan, the rollout
 //!     of the network plus a differential-IK step per 10 ms, and the centroidal reference the
 //!     whole-body plan realizes.
-//!   - `kinodynamic_optimizer` ([`optimize_prepared`], the timed part of
+//!   - `kinodynamic_optimizer` ([`original::optimize_from`], the timed part of
 //!     [`original::optimize`]): the walk's reach limits and motion description, the SOCP's
-//!     setup (layout, sparsity, symbolic factorization) and the consensus loop of dynamics
-//!     subproblems and IK passes.
+//!     setup (layout, sparsity, symbolic factorization), the consensus loop of dynamics
+//!     subproblems and IK passes, and the centroidal reference the whole-body plan realizes.
 //! - `learned_planner_step`: one 10 ms step of the learned planner (features, MLP, IK step),
 //!   the steps of the walk in turn; the reset to the walk's start after its last step, and a
 //!   fresh clone of the prepared stepper, are untimed.
@@ -32,17 +32,14 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use centroidal_dynamics::CentroidalState;
-use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
 use centroidal_net::LearnedPlanner;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use diff_ik::{DiffIk, PlanStepper};
 use experiments::learned;
 use experiments::motions::{Generators, Motion};
-use experiments::original::{self, OptimizedMotion};
-use experiments::summary::Family;
-use kinodynamic_opt::{
-    KinodynamicOptimizer, KinodynamicPlan, MotionDescription, solo12_reach_limits,
-};
+use experiments::original::{self, OptimizedMotion, OptimizerStart};
+use experiments::summary::{Family, Planner};
+use kinodynamic_opt::SolverSettings;
 use legged_sim::{RustSettings, RustSim, Simulator};
 use wbc::{PlanSampler, WbcSettings, WholeBodyController};
 
@@ -76,32 +73,6 @@ fn setup() -> Setup {
     }
 }
 
-/// The optimizer's prepared input for a motion, as [`original::optimize`] prepares it before
-/// its timer starts: Solo12's consensus IK and the robot standing at rest at the motion's start.
-struct OptimizerInput {
-    ik: DiffIk,
-    q0: Vec<f64>,
-    v0: Vec<f64>,
-}
-
-fn optimizer_input(motion: &Motion) -> OptimizerInput {
-    let mut ik = original::ik_for(motion).unwrap();
-    let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS).unwrap();
-    OptimizerInput { ik, q0, v0 }
-}
-
-/// The kino-dynamic optimization of `motion` from `(q0, v0)` with `ik`: the work that
-/// [`original::optimize`] times (the motion description, the SOCP's setup, the consensus
-/// loop).
-fn optimize_prepared(motion: &Motion, ik: &mut DiffIk, q0: &[f64], v0: &[f64]) -> KinodynamicPlan {
-    let offset = ik.centroidal_state(q0, v0).unwrap().com - motion.gait.com_start();
-    let reach = solo12_reach_limits(motion.gait.start_pose().yaw).unwrap();
-    let description =
-        MotionDescription::from_gait(&motion.gait, ik.model().total_mass(), reach, offset);
-    let mut optimizer = KinodynamicOptimizer::new(&description).unwrap();
-    optimizer.optimize(ik, q0, v0).unwrap()
-}
-
 /// The inputs both plans of the walk start from.
 struct PlanInputs<'a> {
     walk: &'a Motion,
@@ -118,9 +89,10 @@ fn plans(c: &mut Criterion, s: &Setup) {
         v0,
         initial: s.optimized.centroidal.states()[0],
     };
-    let network_ik = learned::ik_for_network(&s.walk).unwrap();
+    let network_ik = learned::ik_for_network(Planner::Network, &s.walk).unwrap();
     let mut planner = learned::planner(&s.net, &s.walk).unwrap();
-    let optimizer = optimizer_input(&s.walk);
+    let optimizer = original::optimizer_start(&s.walk).unwrap();
+    let solver = SolverSettings::default();
     check_plans_match_experiments(s, &inputs, &mut planner, &network_ik, &optimizer);
     let mut group = c.benchmark_group("plan_walk_10_cycles");
     group
@@ -139,11 +111,8 @@ fn plans(c: &mut Criterion, s: &Setup) {
     });
     group.bench_function("kinodynamic_optimizer", |b| {
         b.iter_batched_ref(
-            || optimizer.ik.clone(),
-            |ik| {
-                let (q0, v0) = (black_box(&optimizer.q0), black_box(&optimizer.v0));
-                optimize_prepared(black_box(inputs.walk), ik, q0, v0)
-            },
+            || optimizer.clone(),
+            |start| original::optimize_from(black_box(inputs.walk), &solver, start).unwrap(),
             BatchSize::PerIteration,
         )
     });
@@ -158,15 +127,16 @@ fn check_plans_match_experiments(
     inputs: &PlanInputs<'_>,
     planner: &mut LearnedPlanner<f32>,
     network_ik: &DiffIk,
-    optimizer: &OptimizerInput,
+    optimizer: &OptimizerStart,
 ) {
-    let (walk, q0, v0) = (inputs.walk, &optimizer.q0, &optimizer.v0);
-    let plan = optimize_prepared(walk, &mut optimizer.ik.clone(), q0, v0);
+    let walk = inputs.walk;
+    let plan =
+        original::optimize_from(walk, &SolverSettings::default(), &mut optimizer.clone()).unwrap();
     assert_eq!(plan.centroidal, s.optimized.centroidal, "optimizer's plan");
     assert_eq!(plan.whole_body, s.optimized.whole_body, "optimizer's plan");
     let (q0, v0, initial) = (inputs.q0, inputs.v0, &inputs.initial);
     let mut fresh_planner = learned::planner(&s.net, walk).unwrap();
-    let ik = learned::ik_for_network(walk).unwrap();
+    let ik = learned::ik_for_network(Planner::Network, walk).unwrap();
     let fresh = learned::plan_with_network(&mut fresh_planner, ik, walk, q0, v0, initial).unwrap();
     for run in 0..2 {
         let ik = network_ik.clone();
@@ -180,7 +150,7 @@ fn check_plans_match_experiments(
 }
 
 fn planner_step(c: &mut Criterion, s: &Setup) {
-    let ik = learned::ik_for_network(&s.walk).unwrap();
+    let ik = learned::ik_for_network(Planner::Network, &s.walk).unwrap();
     let (q0, v0) = original::initial_robot_state(&s.optimized).unwrap();
     let initial = s.optimized.centroidal.states()[0];
     let encoder = learned::encoder(&s.walk).unwrap();

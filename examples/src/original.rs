@@ -45,16 +45,36 @@ pub fn ik_for(motion: &Motion) -> Result<DiffIk, ExperimentError> {
         .map_err(|e| ExperimentError::stage("kinematics", motion.name.clone(), e))
 }
 
-/// A robot state `(q, v)` and the CoM offset of the robot from the gait's nominal CoM.
-type Start = (Vec<f64>, Vec<f64>, Vector3<f64>);
+/// What the optimizer starts a motion from: Solo12's IK in the consensus settings, the robot
+/// at rest in its default posture with the feet on the ground at the motion's start, and its
+/// CoM's offset from the gait's nominal CoM.
+#[derive(Clone, Debug)]
+pub struct OptimizerStart {
+    /// The consensus IK ([`ik_for`]).
+    pub ik: DiffIk,
+    /// Configuration.
+    pub q0: Vec<f64>,
+    /// Velocity (zero).
+    pub v0: Vec<f64>,
+    /// CoM of `(q0, v0)` minus the gait's nominal start CoM (m, world).
+    pub offset: Vector3<f64>,
+}
 
-/// The robot at rest in its default posture with the feet on the ground, at the motion's
-/// start, and the CoM offset from the gait's nominal CoM.
-fn standing_start(ik: &mut DiffIk, motion: &Motion) -> Result<Start, ExperimentError> {
+/// The optimizer's start for `motion` (see [`OptimizerStart`]).
+///
+/// # Errors
+/// [`ExperimentError::Stage`] if the IK cannot be built or put on the ground.
+pub fn optimizer_start(motion: &Motion) -> Result<OptimizerStart, ExperimentError> {
     let err = |e| ExperimentError::stage("kinematics", motion.name.clone(), e);
+    let mut ik = ik_for(motion)?;
     let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS).map_err(err)?;
     let start = ik.centroidal_state(&q0, &v0).map_err(err)?;
-    Ok((q0, v0, start.com - motion.gait.com_start()))
+    Ok(OptimizerStart {
+        offset: start.com - motion.gait.com_start(),
+        ik,
+        q0,
+        v0,
+    })
 }
 
 /// Optimizes `motion` with the default solver settings ([`optimize_with`]).
@@ -77,16 +97,28 @@ pub fn optimize_with(
     motion: &Motion,
     settings: &SolverSettings,
 ) -> Result<OptimizedMotion, ExperimentError> {
+    optimize_from(motion, settings, &mut optimizer_start(motion)?)
+}
+
+/// [`optimize_with`] from a prepared start (its IK is used and left in the plan's final
+/// state): what the timing covers, from the motion description to the realized reference.
+///
+/// # Errors
+/// As [`optimize_with`].
+pub fn optimize_from(
+    motion: &Motion,
+    settings: &SolverSettings,
+    start: &mut OptimizerStart,
+) -> Result<OptimizedMotion, ExperimentError> {
     let err = |e| ExperimentError::stage("optimizing", motion.name.clone(), e);
-    let mut ik = ik_for(motion)?;
-    let (q0, v0, offset) = standing_start(&mut ik, motion)?;
     let started = Instant::now();
+    let ik = &mut start.ik;
     let reach = solo12_reach_limits(motion.gait.start_pose().yaw).map_err(err)?;
     let mut description =
-        MotionDescription::from_gait(&motion.gait, ik.model().total_mass(), reach, offset);
+        MotionDescription::from_gait(&motion.gait, ik.model().total_mass(), reach, start.offset);
     description.settings = settings.clone();
     let mut optimizer = KinodynamicOptimizer::new(&description).map_err(err)?;
-    let plan = optimizer.optimize(&mut ik, &q0, &v0).map_err(err)?;
+    let plan = optimizer.optimize(ik, &start.q0, &start.v0).map_err(err)?;
     let realized = ik
         .realized_centroidal(&plan.whole_body)
         .map_err(|e| ExperimentError::stage("optimizing", motion.name.clone(), e))?;
