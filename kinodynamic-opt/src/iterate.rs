@@ -182,18 +182,9 @@ pub(crate) fn to_trajectory(
             }
         };
         if i == 0 {
-            // Step 0 repeats step 1's forces where the same phase holds (see `crate::layout`).
-            let t1 = p.grid.time(1);
-            for contact in &p.start_contacts {
+            // Sample 0's forces: the static equilibrium of the initial state (`crate::start`).
+            for (contact, &force) in p.start_contacts.iter().zip(&p.start_forces) {
                 let e = contact.effector;
-                let same_phase = p
-                    .plan
-                    .effector(e)
-                    .is_some_and(|c| c.active_phase_index(t) == c.active_phase_index(t1));
-                let force = match l.contact_of(1, e) {
-                    Some(c) if same_phase => force_of(c),
-                    _ => ContactForce::from_force(Vector3::zeros()),
-                };
                 row[e] = Some(force);
                 if let Some(phase) = p.plan.active_phase(e, t) {
                     applied.push(AppliedForce::at(phase, force));

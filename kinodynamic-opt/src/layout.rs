@@ -13,8 +13,8 @@
 //!
 //! Sample 0 is the given initial state, a constant. Its contact forces (row 0 of
 //! [`centroidal_dynamics::ContactForces`], which drives no transition) are not decision
-//! variables either: the output repeats the forces of step 1 for the contacts that hold from
-//! `t_0` through `t_1`, and gives zero force to a contact that ends at `t_1`.
+//! variables either: the output carries the static equilibrium of the initial state there
+//! (see [`crate::start`]).
 //!
 //! Rows (`A y + s = b`, `s ∈ K`): the `6N` dynamics equalities (zero cone), the CoP and torque
 //! bounds (non-negative cone), one friction cone `SOC(3)` per contact, and one reach cone

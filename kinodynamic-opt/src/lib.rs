@@ -82,6 +82,7 @@ mod layout;
 mod problem;
 mod settings;
 mod sparse;
+mod start;
 mod status;
 #[cfg(test)]
 mod unit_tests;

@@ -2,8 +2,8 @@
 //! contact plan (with the description's overrides), and every active contact of every step.
 
 use centroidal_dynamics::{
-    CentroidalModel, CentroidalState, ContactPhase, ContactPlan, CopBox, EffectorContacts, GRAVITY,
-    GRID_TOLERANCE, ReachLimit, TimeGrid,
+    CentroidalModel, CentroidalState, ContactForce, ContactPhase, ContactPlan, CopBox,
+    EffectorContacts, GRAVITY, GRID_TOLERANCE, ReachLimit, TimeGrid,
 };
 use nalgebra::{Matrix3, Vector2, Vector3};
 
@@ -87,11 +87,14 @@ pub(crate) struct Problem {
     pub reach: Vec<ReachLimit>,
     /// Active contacts of every step `1..=N`, in plan order: `contacts[offsets[i]..offsets[i+1]]`
     /// (step 0's range is empty: its forces are not decision variables, see
-    /// [`crate::layout`]).
+    /// [`crate::start`]).
     pub contacts: Vec<ActiveContact>,
     pub offsets: Vec<usize>,
     /// The contacts active at step 0.
     pub start_contacts: Vec<ActiveContact>,
+    /// The contact forces of sample 0, one per contact of `start_contacts` (SI, world axes):
+    /// the static equilibrium of the initial state (see [`crate::start`]).
+    pub start_forces: Vec<ContactForce>,
 }
 
 impl Problem {
@@ -112,7 +115,7 @@ impl Problem {
             com: Vector3::zeros(),
             ..d.initial_state
         };
-        let problem = Self {
+        let mut problem = Self {
             model,
             mass: d.mass,
             grid,
@@ -129,8 +132,10 @@ impl Problem {
             contacts,
             offsets,
             start_contacts,
+            start_forces: Vec::new(),
         };
         problem.check_reach()?;
+        problem.start_forces = crate::start::equilibrium_forces(&problem)?;
         Ok(problem)
     }
 

@@ -6,7 +6,8 @@ use centroidal_dynamics::gait::{
     Footholds, GroundPose, Jump, JumpSettings, SOLO12_FOOT_RADIUS, StaticWalk, WalkSettings,
 };
 use centroidal_dynamics::{
-    CentroidalState, ContactPhase, ContactPlan, EffectorContacts, GaitPlan, MotionPatterns,
+    CentroidalState, CentroidalTrajectory, ContactPhase, ContactPlan, EffectorContacts, GaitPlan,
+    MotionPatterns,
 };
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
@@ -154,4 +155,25 @@ pub fn check_plan(label: &str, plan: &KinodynamicPlan, settings: &SolverSettings
     assert!(r.max_violation() <= TOLERANCE, "{label}: {r:?}");
     assert!(c.relative(settings) <= 1.0, "{label}: {c:?}");
     assert_eq!(plan.whole_body.len(), plan.centroidal.len(), "{label}");
+}
+
+/// Asserts that the first force sample of `plan` holds a robot at rest: its contact forces add
+/// up to no horizontal force (below 1e-6 N) and to the weight `m g` vertically (to 1e-6
+/// relative), with no moment about the CoM (below 1e-6 N·m). Returns the net force.
+pub fn check_first_forces(label: &str, plan: &CentroidalTrajectory, mass: f64) -> Vector3<f64> {
+    let forces = plan.forces().expect("the optimizer's plans carry forces");
+    let net: Vector3<f64> = forces.samples()[0].iter().flatten().map(|f| f.force).sum();
+    let weight = mass * 9.81;
+    let wrench = plan.wrenches()[0];
+    println!(
+        "{label}: sample 0 net force {:.2e} N horizontal, {:.2e} relative vertical, moment {:.2e} N·m",
+        net.xy().norm(),
+        (net.z - weight).abs() / weight,
+        wrench.moment.norm()
+    );
+    assert!(net.xy().norm() < 1e-6, "{label}: {net:?}");
+    assert!((net.z - weight).abs() <= 1e-6 * weight, "{label}: {net:?}");
+    assert!((wrench.force - net).norm() <= 1e-9, "{label}: {wrench:?}");
+    assert!(wrench.moment.norm() < 1e-6, "{label}: {wrench:?}");
+    net
 }

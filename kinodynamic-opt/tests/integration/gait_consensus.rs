@@ -3,7 +3,8 @@
 //! (cross products evaluated exactly) and its friction, CoP, reach and unilaterality violations
 //! are at most 1e-6 (SI); its consensus residual with the whole-body plan is within the
 //! documented tolerances; and the returned whole-body plan is the kinematics of the returned
-//! centroidal plan.
+//! centroidal plan. The first force sample of every plan (each starts from rest) adds up to the
+//! weight with no horizontal force and no moment about the CoM.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use crate::common;
@@ -16,6 +17,8 @@ fn run(label: &str, gait: &GaitPlan) {
     let mut opt = KinodynamicOptimizer::new(&s.description).unwrap();
     let plan = opt.optimize(&mut s.ik, &s.q0, &s.v0).unwrap();
     common::check_plan(label, &plan, &s.description.settings);
+    // From rest, the first force sample holds the robot still (no push at t = 0).
+    common::check_first_forces(label, &plan.centroidal, s.description.mass);
     // The two reported residuals agree: ours and the centroidal-dynamics checker's.
     let checker = plan.dynamics_check.max_dynamics();
     assert!((plan.dynamics_residual - checker).abs() <= 1e-12, "{label}");

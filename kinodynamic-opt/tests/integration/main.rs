@@ -11,4 +11,5 @@ mod analytic_standing;
 mod bad_descriptions;
 mod example_description;
 mod gait_consensus;
+mod initial_forces;
 mod serde_round_trip;
