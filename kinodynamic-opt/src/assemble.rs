@@ -90,6 +90,15 @@ impl Expr {
     pub fn terms(&self) -> &[(usize, f64)] {
         &self.vars[..self.len]
     }
+
+    /// Its value at the point `y`.
+    pub fn value(&self, y: &[f64]) -> f64 {
+        self.terms()
+            .iter()
+            .map(|&(j, c)| c * y.get(j).copied().unwrap_or(0.0))
+            .sum::<f64>()
+            + self.constant
+    }
 }
 
 /// Component `a` of the CoM `x_i` (problem coordinates; a constant at step 0).

@@ -27,6 +27,10 @@
 //! `warm_trust_region_weight`, growing) to follow the kinematics. The returned whole-body plan is
 //! the kinematics of the returned centroidal plan, so the reported consensus residual is the one
 //! between the two outputs.
+//!
+//! With [`SolverSettings::local_optimum`] set, trust-region steps follow the converged pair
+//! (see [`crate::local_optimum`]); each accepted step is again a pair in consensus, with a
+//! lower objective.
 
 use std::time::Instant;
 
@@ -37,6 +41,7 @@ use centroidal_dynamics::{
 };
 use serde::{Deserialize, Serialize};
 
+use crate::local_optimum::{Judge, LocalOptimumReport, LocalOptimumSettings, refine};
 use crate::{
     ConsensusStatus, DynamicsOptimizer, DynamicsStatus, KinoError, MotionDescription,
     SolverSettings, Subproblem, Timings,
@@ -109,10 +114,11 @@ fn record(w: &mut Worst, value: f64, step: usize) {
 pub struct ConsensusIteration {
     /// The dynamics subproblem.
     pub subproblem: Subproblem,
-    /// The consensus residual between its plan and the kinematics of it (`None` if the
-    /// subproblem was not solved).
+    /// The consensus residual between its plan and the kinematics of it (`None` if no
+    /// kinematics pass followed: the subproblem was not solved, or it is a trust-region step,
+    /// or a restoration whose iterate the exact dynamics or the objective already rejected).
     pub consensus: Option<ConsensusResidual>,
-    /// How the kinematics pass ended (`None` if the subproblem was not solved).
+    /// How the kinematics pass ended (`None` if none followed, as for `consensus`).
     pub kinematics: Option<KinematicsStatus>,
     /// Wall time of the kinematics pass (s).
     pub kinematics_time: f64,
@@ -143,6 +149,18 @@ pub struct KinodynamicPlan {
     pub dynamics_residual: f64,
     /// Residuals and constraint violations of `centroidal` from the centroidal-dynamics checker.
     pub dynamics_check: DynamicsResidual,
+    /// The objective of the kino-dynamic problem at the returned pair: the cost of eq. (2a)
+    /// (every term of [`CostWeights`](crate::CostWeights), as in
+    /// [`DynamicsSolution::objective`](crate::DynamicsSolution::objective)) of `centroidal`,
+    /// with the consensus terms towards the centroidal state of `whole_body` (`com(q_t)`,
+    /// `A_g(q_t) v_t`), the proximal term excluded. Two plans of one description compare by it.
+    pub objective: f64,
+    /// Conic solves in all: every subproblem of `iterations`, and one more each time a reach
+    /// set grew.
+    pub conic_solves: usize,
+    /// What the trust-region steps to a local optimum did (`None` with the option off, or if
+    /// the loop did not converge).
+    pub local_optimum: Option<LocalOptimumReport>,
     /// The consensus residual between `centroidal` and `whole_body`.
     pub consensus_residual: ConsensusResidual,
     /// Every iteration of the loop.
@@ -198,6 +216,30 @@ struct Pair {
     motion: TrackedMotion,
     consensus: ConsensusResidual,
     merit: f64,
+    /// The objective, consensus terms towards `motion` included.
+    objective: f64,
+}
+
+impl Pair {
+    /// The pair of the dynamics' current iterate and its kinematics `motion`.
+    fn of_current(
+        dynamics: &mut DynamicsOptimizer,
+        (centroidal, check, residual): (CentroidalTrajectory, DynamicsResidual, f64),
+        motion: TrackedMotion,
+        merit: f64,
+    ) -> Self {
+        let objective = dynamics.objective(Some(&motion.achieved));
+        let consensus = ConsensusResidual::between(centroidal.states(), &motion.achieved);
+        Self {
+            centroidal,
+            check,
+            residual,
+            motion,
+            consensus,
+            merit,
+            objective,
+        }
+    }
 }
 
 /// Where every kinematics pass starts: the contact plan and the initial configuration.
@@ -230,6 +272,7 @@ struct Run {
     free_steps: i32,
     /// Whether the next subproblem's CoM follows the kinematics.
     follow: bool,
+    local_optimum: Option<LocalOptimumReport>,
     timings: Timings,
 }
 
@@ -242,6 +285,7 @@ impl Run {
             status: ConsensusStatus::MaxIterations,
             free_steps: 0,
             follow: false,
+            local_optimum: None,
             timings,
         }
     }
@@ -346,6 +390,9 @@ impl KinodynamicOptimizer {
                 break;
             }
         }
+        if let (ConsensusStatus::Converged, Some(options)) = (run.status, settings.local_optimum) {
+            self.refine(&mut run, kinematics, &from, &options)?;
+        }
         run.timings += self.dynamics.take_timings();
         run.timings.total = start.elapsed().as_secs_f64() + setup_before;
         self.plan_of(run, plan)
@@ -366,19 +413,12 @@ impl KinodynamicOptimizer {
             subproblem: j,
         });
         if run.best.is_none() {
-            let (centroidal, check, residual) = self.dynamics.current()?;
+            let current = self.dynamics.current()?;
             let t = Instant::now();
-            let motion = from.track(kinematics, &centroidal)?;
+            let motion = from.track(kinematics, &current.0)?;
             run.timings.kinematics += t.elapsed().as_secs_f64();
-            let consensus = ConsensusResidual::between(centroidal.states(), &motion.achieved);
-            run.best = Some(Pair {
-                residual,
-                merit: f64::INFINITY,
-                centroidal,
-                check,
-                motion,
-                consensus,
-            });
+            let pair = Pair::of_current(&mut self.dynamics, current, motion, f64::INFINITY);
+            run.best = Some(pair);
         }
         run.iterations.push(ConsensusIteration {
             subproblem: sub,
@@ -418,14 +458,8 @@ impl KinodynamicOptimizer {
         let merit = merit(&sub, &consensus, residual, settings);
         let achieved = motion.achieved.clone();
         if run.best.as_ref().is_none_or(|b| merit < b.merit) {
-            run.best = Some(Pair {
-                centroidal,
-                check,
-                residual,
-                motion,
-                consensus,
-                merit,
-            });
+            let current = (centroidal, check, residual);
+            run.best = Some(Pair::of_current(&mut self.dynamics, current, motion, merit));
         }
         if merit <= 1.0 {
             run.status = ConsensusStatus::Converged;
@@ -446,6 +480,13 @@ impl KinodynamicOptimizer {
             valid: ">= 1".to_owned(),
         })?;
         Ok(KinodynamicPlan {
+            objective: best.objective,
+            conic_solves: run
+                .iterations
+                .iter()
+                .map(|i| i.subproblem.conic_solves())
+                .sum(),
+            local_optimum: run.local_optimum,
             centroidal: best.centroidal,
             whole_body: best.motion.whole_body,
             contact_plan,
@@ -458,6 +499,34 @@ impl KinodynamicOptimizer {
             iterations: run.iterations,
             timings: run.timings,
         })
+    }
+
+    /// The trust-region steps from the converged pair, the best pair so far (see
+    /// [`crate::local_optimum`]).
+    fn refine<K: TrajectoryKinematics>(
+        &mut self,
+        run: &mut Run,
+        kinematics: &mut K,
+        from: &Start<'_>,
+        options: &LocalOptimumSettings,
+    ) -> Result<(), KinoError> {
+        let Some(best) = &run.best else {
+            return Ok(());
+        };
+        let objective = best.objective;
+        run.tracking = Some(best.motion.achieved.clone());
+        let settings = *self.dynamics.settings();
+        let mut judge = ConsensusJudge {
+            run,
+            kinematics,
+            from,
+            settings,
+            candidate: None,
+            kinematics_pass: None,
+        };
+        let report = refine(&mut self.dynamics, options, objective, &mut judge)?;
+        run.local_optimum = Some(report);
+        Ok(())
     }
 
     /// Checks `q0`, `v0` and that their centroidal state is the description's initial state,
@@ -490,6 +559,64 @@ impl KinodynamicOptimizer {
             });
         }
         Ok(())
+    }
+}
+
+/// The trust-region steps of the consensus: a candidate is acceptable if it is in consensus
+/// with its kinematics, and its objective holds the consensus terms towards that kinematics.
+struct ConsensusJudge<'a, 'b, K> {
+    run: &'a mut Run,
+    kinematics: &'a mut K,
+    from: &'a Start<'b>,
+    settings: SolverSettings,
+    /// The last assessed candidate in consensus.
+    candidate: Option<Pair>,
+    /// The last kinematics pass (consensus residual, status, time), for the record of its
+    /// subproblem.
+    kinematics_pass: Option<(ConsensusResidual, KinematicsStatus, f64)>,
+}
+
+impl<K: TrajectoryKinematics> Judge for ConsensusJudge<'_, '_, K> {
+    fn targets(&self) -> Option<&[CentroidalState]> {
+        self.run.tracking.as_deref()
+    }
+
+    fn record(&mut self, sub: Subproblem) {
+        let pass = self.kinematics_pass.take();
+        self.run.iterations.push(ConsensusIteration {
+            subproblem: sub,
+            consensus: pass.map(|p| p.0),
+            kinematics: pass.map(|p| p.1),
+            kinematics_time: pass.map_or(0.0, |p| p.2),
+        });
+    }
+
+    fn assess(&mut self, dynamics: &mut DynamicsOptimizer) -> Result<Option<f64>, KinoError> {
+        let current = dynamics.current()?;
+        let t = Instant::now();
+        let motion = self.from.track(self.kinematics, &current.0)?;
+        let time = t.elapsed().as_secs_f64();
+        self.run.timings.kinematics += time;
+        let consensus = ConsensusResidual::between(current.0.states(), &motion.achieved);
+        self.kinematics_pass = Some((consensus, motion.status, time));
+        let merit = consensus
+            .relative(&self.settings)
+            .max(current.2 / self.settings.dynamics_tolerance);
+        if merit > 1.0 {
+            self.candidate = None;
+            return Ok(None);
+        }
+        let pair = Pair::of_current(dynamics, current, motion, merit);
+        let objective = pair.objective;
+        self.candidate = Some(pair);
+        Ok(Some(objective))
+    }
+
+    fn accept(&mut self) {
+        if let Some(pair) = self.candidate.take() {
+            self.run.tracking = Some(pair.motion.achieved.clone());
+            self.run.best = Some(pair);
+        }
     }
 }
 

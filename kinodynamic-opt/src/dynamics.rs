@@ -38,6 +38,13 @@
 //! set (by more than [`REACH_TOLERANCE`]), the set grows with every contact near its limit and
 //! the subproblem is set up and solved again. An accepted iterate therefore meets every reach
 //! limit, exactly as if all cones were present.
+//!
+//! # To a local optimum
+//! The schedule stops at the first exactly feasible iterate. With
+//! [`SolverSettings::local_optimum`](crate::SolverSettings::local_optimum) set, trust-region
+//! steps follow it until the objective stops decreasing ([`crate::local_optimum`] states the
+//! scheme); each step is one more subproblem of this kind with the CoM free under a trust
+//! region, then one with the CoM held that restores the exact dynamics.
 
 use std::time::Instant;
 
@@ -49,7 +56,8 @@ use centroidal_dynamics::{
 use serde::{Deserialize, Serialize};
 
 use crate::conic::Conic;
-use crate::iterate::{dynamics_residual, initial_guess, to_trajectory};
+use crate::iterate::{dynamics_residual, initial_guess, objective, to_trajectory};
+use crate::local_optimum::{Judge, LocalOptimumReport, refine};
 use crate::problem::Problem;
 use crate::{ConicStatus, DynamicsStatus, KinoError, MotionDescription, Timings};
 
@@ -62,9 +70,30 @@ pub const REACH_WINDOW: usize = 5;
 /// Excess over a reach limit (m) beyond which a solution is rejected and the reach set grows.
 pub const REACH_TOLERANCE: f64 = 1e-9;
 
+/// What a subproblem is for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum SubproblemRole {
+    /// A subproblem of the schedule of a pass or of the consensus loop.
+    #[default]
+    Schedule,
+    /// A trust-region step towards a local optimum: the CoM free within the trust region
+    /// (see [`crate::local_optimum`]).
+    TrustRegionStep,
+    /// The restoration after a trust-region step: the CoM held, the dynamics exact again.
+    Restoration {
+        /// Whether its iterate was accepted (exact dynamics, a lower objective and, in the
+        /// consensus, agreement with its kinematics).
+        accepted: bool,
+    },
+}
+
 /// One convex subproblem of a pass.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Subproblem {
+    /// What it is for.
+    #[serde(default)]
+    pub role: SubproblemRole,
     /// The conic solver's status.
     pub status: ConicStatus,
     /// Its interior-point iterations (of the last solve, if the reach set grew).
@@ -84,15 +113,38 @@ pub struct Subproblem {
     pub solve_time: f64,
 }
 
+impl Subproblem {
+    /// Conic solves it took: one, and one more each time the reach set grew.
+    #[must_use]
+    pub fn conic_solves(&self) -> usize {
+        1 + self.reach_rebuilds
+    }
+}
+
 /// The result of a dynamics pass.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DynamicsSolution {
     /// The centroidal plan: states `(x, l, k)` per sample, the contact forces (force, CoP, yaw
     /// torque per effector in contact) and the contact wrench sum about the CoM per sample
     /// (gravity excluded; the reference wrench of a whole-body controller). World axes, SI.
+    /// Sample 0's forces, which no update uses, hold the initial state: at rest, the weight
+    /// with no moment about the CoM (see the crate docs, "Sample 0").
     pub trajectory: CentroidalTrajectory,
     /// How the pass ended.
     pub status: DynamicsStatus,
+    /// The objective of the non-convex problem (2) at `trajectory`: the cost of eq. (2a),
+    /// every term of [`CostWeights`](crate::CostWeights) — final CoM and momenta, running
+    /// momenta and their rates, contact forces towards equal shares, force rates, CoPs, yaw
+    /// torques, via points and, on a consensus pass ([`DynamicsOptimizer::solve_tracking`]),
+    /// the consensus terms towards the given states — evaluated at the plan, which meets the
+    /// exact dynamics (cross products exact) within `dynamics_tolerance`. The proximal
+    /// (trust-region) term is excluded. The sum of SI squares weighted in SI.
+    pub objective: f64,
+    /// Conic solves in all: every subproblem, and one more each time a reach set grew.
+    pub conic_solves: usize,
+    /// What the trust-region steps to a local optimum did (`None` with the option off, or if
+    /// the schedule did not converge).
+    pub local_optimum: Option<LocalOptimumReport>,
     /// The residuals and constraint violations of `trajectory`, from
     /// [`CentroidalModel::residual`] (cross products exact).
     pub residual: DynamicsResidual,
@@ -114,6 +166,8 @@ pub struct DynamicsOptimizer {
     lin: Vec<f64>,
     /// Whether `lin` is a solved iterate (not the initial guess).
     solved: bool,
+    /// A copy of `lin` that a rejected trust-region step goes back to.
+    saved: Vec<f64>,
     timings: Timings,
 }
 
@@ -146,6 +200,7 @@ impl DynamicsOptimizer {
             problem,
             conic,
             reach_set,
+            saved: lin.clone(),
             lin,
             solved: false,
             timings: Timings {
@@ -289,6 +344,7 @@ impl DynamicsOptimizer {
             self.timings.solve += dt;
             solve_time += dt;
             let mut sub = Subproblem {
+                role: SubproblemRole::Schedule,
                 status: solved.status,
                 conic_iterations: solved.iterations,
                 trust_region_weight: rho,
@@ -366,6 +422,25 @@ impl DynamicsOptimizer {
         Ok((trajectory, residual, exact))
     }
 
+    /// Saves the current iterate (for [`Self::restore_iterate`]).
+    pub(crate) fn save_iterate(&mut self) {
+        self.saved.copy_from_slice(&self.lin);
+    }
+
+    /// Goes back to the iterate of the last [`Self::save_iterate`].
+    pub(crate) fn restore_iterate(&mut self) {
+        self.lin.copy_from_slice(&self.saved);
+    }
+
+    /// The objective of eq. (2a) at the current iterate, with the consensus terms towards
+    /// `tracking` if given (see [`DynamicsSolution::objective`]).
+    pub(crate) fn objective(&mut self, tracking: Option<&[CentroidalState]>) -> f64 {
+        let t = Instant::now();
+        let j = objective(&self.problem, &self.conic.layout, &self.lin, tracking);
+        self.timings.residual += t.elapsed().as_secs_f64();
+        j
+    }
+
     /// The proximal weight of the next subproblem of a dynamics pass: `ρ₀` from the initial
     /// guess, then the frozen weight (the CoM held, the cross products exact).
     pub(crate) fn next_rho(&self) -> f64 {
@@ -405,17 +480,53 @@ impl DynamicsOptimizer {
                 break;
             }
         }
+        let mut local_optimum = None;
+        if let (DynamicsStatus::Converged, Some(options)) = (status, settings.local_optimum) {
+            let from = self.objective(tracking);
+            let mut judge = PassJudge {
+                tracking,
+                subproblems: &mut subproblems,
+            };
+            local_optimum = Some(refine(self, &options, from, &mut judge)?);
+        }
         let (trajectory, residual, _) = self.current()?;
+        let objective = self.objective(tracking);
         let mut timings = self.take_timings();
         timings.total = start.elapsed().as_secs_f64() + timings.setup;
         Ok(DynamicsSolution {
             trajectory,
             status,
+            objective,
+            conic_solves: subproblems.iter().map(Subproblem::conic_solves).sum(),
+            local_optimum,
             residual,
             subproblems,
             timings,
         })
     }
+}
+
+/// The trust-region steps of a dynamics pass: the objective with the pass's consensus
+/// targets (if any), every exactly feasible candidate acceptable.
+struct PassJudge<'a> {
+    tracking: Option<&'a [CentroidalState]>,
+    subproblems: &'a mut Vec<Subproblem>,
+}
+
+impl Judge for PassJudge<'_> {
+    fn targets(&self) -> Option<&[CentroidalState]> {
+        self.tracking
+    }
+
+    fn record(&mut self, sub: Subproblem) {
+        self.subproblems.push(sub);
+    }
+
+    fn assess(&mut self, dynamics: &mut DynamicsOptimizer) -> Result<Option<f64>, KinoError> {
+        Ok(Some(dynamics.objective(self.tracking)))
+    }
+
+    fn accept(&mut self) {}
 }
 
 /// Distance of contact `k`'s hip point from its contact in the point `y`, minus its limit

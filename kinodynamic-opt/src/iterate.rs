@@ -8,7 +8,7 @@ use centroidal_dynamics::{
 use nalgebra::{Vector2, Vector3};
 
 use crate::KinoError;
-use crate::assemble::{lever_arm, v3};
+use crate::assemble::{CostInputs, for_each_term, lever_arm, v3};
 use crate::layout::{Layout, NONE};
 use crate::problem::{G, Problem};
 
@@ -107,6 +107,28 @@ pub(crate) fn initial_guess(p: &Problem, l: &Layout) -> Vec<f64> {
         }
     }
     y
+}
+
+/// The objective of eq. (2a) at `y` (SI): every cost term of [`for_each_term`], with the
+/// consensus terms towards `tracking` if given, the proximal term excluded (its weight zero).
+/// It is the objective of the non-convex problem where `y` meets the exact dynamics.
+pub(crate) fn objective(
+    p: &Problem,
+    l: &Layout,
+    y: &[f64],
+    tracking: Option<&[CentroidalState]>,
+) -> f64 {
+    let inputs = CostInputs {
+        rho: 0.0,
+        center: y,
+        tracking,
+    };
+    let mut sum = 0.0;
+    for_each_term(p, l, &inputs, |t| {
+        let r = t.expr.value(y) - t.target;
+        sum += t.weight * r * r;
+    });
+    sum
 }
 
 /// The largest exact dynamics residual of `y` (SI max-norm, mixed units: m for the CoM,

@@ -35,6 +35,19 @@
 //! tolerances. Forces are scaled by `m g` and momenta by `m` inside the conic problem;
 //! everything in and out is SI on world axes.
 //!
+//! To go on from there to a local optimum of the non-convex problem, set
+//! [`SolverSettings::local_optimum`]: trust-region steps, each restored to the exact dynamics,
+//! while the objective decreases ([`local_optimum`]). Every result reports its objective (the
+//! cost (2a) at the plan, proximal term excluded) and its number of conic solves.
+//!
+//! # Sample 0
+//! Sample 0 is the given initial state; no update of the dynamics uses its contact forces.
+//! The plan carries there the forces that hold the initial momentum constant, the feed-forward
+//! a controller needs at `t_0`: at rest, the weight with no horizontal force and no moment
+//! about the CoM, closest to equal shares, within the friction cones and with the CoP at its
+//! box centre (the static equilibrium of the start contacts, a small conic program solved
+//! once at set-up).
+//!
 //! # Use
 //! - [`MotionDescription`]: the input (contact plan and motion patterns, mass, grid, boundary
 //!   conditions, via points, limits, [`CostWeights`], [`SolverSettings`]); TOML or JSON;
@@ -79,6 +92,7 @@ mod error;
 mod gait;
 mod iterate;
 mod layout;
+pub mod local_optimum;
 mod problem;
 mod settings;
 mod sparse;
@@ -93,9 +107,12 @@ pub use consensus::{
     optimize_kinodynamic,
 };
 pub use description::{DEFAULT_DT, MotionDescription, ViaPoint};
-pub use dynamics::{DynamicsOptimizer, DynamicsSolution, Subproblem, optimize_dynamics};
+pub use dynamics::{
+    DynamicsOptimizer, DynamicsSolution, Subproblem, SubproblemRole, optimize_dynamics,
+};
 pub use error::KinoError;
 pub use gait::{DEFAULT_VIA_WEIGHT, SOLO12_HIP_OFFSET, SOLO12_MAX_LEG_LENGTH, solo12_reach_limits};
+pub use local_optimum::{LocalOptimumReport, LocalOptimumSettings, LocalOptimumStop};
 pub use settings::SolverSettings;
 pub use status::{ConicStatus, ConsensusStatus, DynamicsStatus, Timings};
 pub use weights::CostWeights;

@@ -6,13 +6,18 @@ use serde::{Deserialize, Serialize};
 use centroidal_dynamics::validate::{check_finite, check_positive, check_range};
 
 use crate::KinoError;
+use crate::local_optimum::LocalOptimumSettings;
 
 /// Settings of the dynamics optimizer and of the kino-dynamic consensus.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SolverSettings {
-    /// Largest number of convex subproblems of a dynamics pass. Default 6; a pass usually
-    /// stops after 2 (one from the initial guess, one with the CoM held).
+    /// Largest number of convex subproblems of a dynamics pass ([`crate::optimize_dynamics`],
+    /// [`DynamicsOptimizer::solve`](crate::DynamicsOptimizer::solve) and `solve_tracking`;
+    /// the kino-dynamic loop is capped by `max_consensus_iterations`). Default 6; a pass usually
+    /// stops after 2 (one from the initial guess, one with the CoM held). With 1 only the
+    /// coarse subproblem runs, which never ends a pass: the status is `MaxIterations`, the
+    /// way to obtain a result that is not converged on purpose.
     pub max_sca_iterations: usize,
     /// Tolerance on the exact dynamics residual (SI, max-norm over the steps and components of
     /// the CoM (m), linear momentum (kg·m/s) and angular momentum (kg·m²/s) updates, the cross
@@ -52,7 +57,9 @@ pub struct SolverSettings {
     /// iterations fewer).
     pub coarse_gap_tolerance: f64,
     /// Largest number of subproblems (each followed by a kinematics pass) of the kino-dynamic
-    /// loop. Default 8.
+    /// loop, before the trust-region steps of `local_optimum`. Default 8; the loop usually
+    /// stops after 2. With 1 only the coarse subproblem runs, which is never in consensus: the
+    /// plan's status is `MaxIterations`.
     pub max_consensus_iterations: usize,
     /// Consensus tolerance on the CoM, `max_t ‖x_dyn,t − com(q_kin,t)‖` (m). Default 1e-3.
     pub consensus_com_tolerance: f64,
@@ -66,6 +73,12 @@ pub struct SolverSettings {
     /// Default 1e-2. In flight the dynamics' angular momentum is constant, so the kinematics'
     /// must be too: its angular-momentum task must dominate its base-orientation task.
     pub consensus_angular_momentum_tolerance: f64,
+    /// Trust-region steps from the schedule's iterate until the objective stops decreasing
+    /// (see [`crate::local_optimum`]); `None` (the default, and what a description without the
+    /// field gets) keeps the schedule alone. In TOML, an empty `[settings.local_optimum]`
+    /// table turns them on with their defaults. Trade-off: each step costs two subproblems
+    /// (and, in the consensus, a kinematics pass) for a lower objective.
+    pub local_optimum: Option<LocalOptimumSettings>,
 }
 
 impl Default for SolverSettings {
@@ -86,6 +99,7 @@ impl Default for SolverSettings {
             consensus_com_tolerance: 1e-3,
             consensus_linear_momentum_tolerance: 5e-2,
             consensus_angular_momentum_tolerance: 1e-2,
+            local_optimum: None,
         }
     }
 }
@@ -136,6 +150,9 @@ impl SolverSettings {
             ),
         ] {
             check_range(name, value, 0.0, f64::INFINITY)?;
+        }
+        if let Some(local) = &self.local_optimum {
+            local.validate()?;
         }
         let growth = self.trust_region_growth;
         check_finite("trust_region_growth", &[growth])?;

@@ -12,4 +12,5 @@ mod bad_descriptions;
 mod example_description;
 mod gait_consensus;
 mod initial_forces;
+mod local_optimum;
 mod serde_round_trip;
