@@ -8,7 +8,7 @@ use centroidal_dynamics::{
 use nalgebra::{Vector2, Vector3};
 
 use crate::KinoError;
-use crate::assemble::{lever_arm, v3};
+use crate::assemble::{CostInputs, for_each_term, lever_arm, v3};
 use crate::layout::{Layout, NONE};
 use crate::problem::{G, Problem};
 
@@ -109,6 +109,28 @@ pub(crate) fn initial_guess(p: &Problem, l: &Layout) -> Vec<f64> {
     y
 }
 
+/// The objective of eq. (2a) at `y` (SI): every cost term of [`for_each_term`], with the
+/// consensus terms towards `tracking` if given, the proximal term excluded (its weight zero).
+/// It is the objective of the non-convex problem where `y` meets the exact dynamics.
+pub(crate) fn objective(
+    p: &Problem,
+    l: &Layout,
+    y: &[f64],
+    tracking: Option<&[CentroidalState]>,
+) -> f64 {
+    let inputs = CostInputs {
+        rho: 0.0,
+        center: y,
+        tracking,
+    };
+    let mut sum = 0.0;
+    for_each_term(p, l, &inputs, |t| {
+        let r = t.expr.value(y) - t.target;
+        sum += t.weight * r * r;
+    });
+    sum
+}
+
 /// The largest exact dynamics residual of `y` (SI max-norm, mixed units: m for the CoM,
 /// kg·m/s and kg·m²/s for the momenta), the cross products evaluated exactly.
 pub(crate) fn dynamics_residual(p: &Problem, l: &Layout, y: &[f64]) -> f64 {
@@ -182,18 +204,9 @@ pub(crate) fn to_trajectory(
             }
         };
         if i == 0 {
-            // Step 0 repeats step 1's forces where the same phase holds (see `crate::layout`).
-            let t1 = p.grid.time(1);
-            for contact in &p.start_contacts {
+            // Sample 0's forces: the static equilibrium of the initial state (`crate::start`).
+            for (contact, &force) in p.start_contacts.iter().zip(&p.start_forces) {
                 let e = contact.effector;
-                let same_phase = p
-                    .plan
-                    .effector(e)
-                    .is_some_and(|c| c.active_phase_index(t) == c.active_phase_index(t1));
-                let force = match l.contact_of(1, e) {
-                    Some(c) if same_phase => force_of(c),
-                    _ => ContactForce::from_force(Vector3::zeros()),
-                };
                 row[e] = Some(force);
                 if let Some(phase) = p.plan.active_phase(e, t) {
                     applied.push(AppliedForce::at(phase, force));

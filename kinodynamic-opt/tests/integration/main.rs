@@ -11,4 +11,6 @@ mod analytic_standing;
 mod bad_descriptions;
 mod example_description;
 mod gait_consensus;
+mod initial_forces;
+mod local_optimum;
 mod serde_round_trip;
