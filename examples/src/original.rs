@@ -133,7 +133,7 @@ pub fn optimize_from(
             .relative(optimizer.dynamics().settings()),
         iterations: plan.iterations.len(),
         objective: plan.objective,
-        subproblems: plan.subproblems(),
+        subproblems: plan.conic_solves,
     };
     Ok(OptimizedMotion {
         centroidal: plan.centroidal,

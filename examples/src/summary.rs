@@ -202,7 +202,7 @@ pub struct OptimizerSummary {
     /// Objective of the non-convex centroidal problem at the plan (exact dynamics, without
     /// the trust-region term).
     pub objective: f64,
-    /// Conic subproblems solved.
+    /// Conic solves (every subproblem, and one more each time a reach set grew).
     pub subproblems: usize,
 }
 

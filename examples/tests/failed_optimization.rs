@@ -41,7 +41,7 @@ fn a_non_converged_optimization_is_reported_as_failed_and_excluded_from_the_rati
     assert!(!converged.runs.is_empty());
 
     let capped = SolverSettings {
-        max_sca_iterations: 1,
+        max_consensus_iterations: 1,
         ..SolverSettings::default()
     };
     let mut failed_motion = motion.clone();
