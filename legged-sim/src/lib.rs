@@ -104,6 +104,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod body_contact;
 mod error;
 pub mod mjcf;
 #[cfg(feature = "mujoco")]
@@ -112,6 +113,7 @@ pub mod rust_backend;
 pub mod simulator;
 mod tree_factor;
 
+pub use body_contact::{BodyCollider, BodyContact, BodyGeometry, BodyShape, body_colliders};
 pub use error::SimError;
 pub use mjcf::{Cone, Integrator, MujocoSettings};
 #[cfg(feature = "mujoco")]

@@ -12,8 +12,17 @@
 //! - a `<freejoint>` on the root body (the floating base); `hinge` / `slide` joints with the model's
 //!   axes for the others, unlimited, without damping, armature or friction loss;
 //! - one sphere `<geom>` of the foot radius per foot frame, in the body of the frame's joint at
-//!   the frame placement, the only geoms of the robot (so there is no self-collision);
-//! - the ground plane `z = 0`;
+//!   the frame placement;
+//! - one detection `<geom>` per primitive of [`crate::body_contact::body_colliders`] (the
+//!   spheres at the non-foot link origins, the root link's inertia box), of the default class
+//!   `body_contact`: `margin` −[`DETECTION_GAP`] and `gap` [`DETECTION_GAP`]. MuJoCo 3.17 lists
+//!   a contact in `mjData.contact` when the geoms' distance is below `margin + gap` (here 0: the
+//!   geom touches the ground) and makes it a constraint only below `margin`; so these contacts
+//!   are listed as inactive (`exclude` 1, no constraint row: no force) down to a penetration of
+//!   the gap. Named `<link>_body`. Their mass is none (`inertiafromgeom` false);
+//! - the ground plane `z = 0`. The robot's geoms have `contype` 2 and `conaffinity` 1, the
+//!   ground 1 and 1: each robot geom collides with the ground and with no other robot geom (no
+//!   self-collision, as in [`crate::RustSim`]);
 //! - one `<motor>` per actuated joint (gear 1, `ctrlrange` = ± the model's effort limit);
 //! - `<option>`: the sub-step, gravity, integrator, friction cone, `impratio`, solver tolerance, and
 //!   the contact parameters of [`MujocoSettings`] on the foot geoms (`condim` 3: normal force and
@@ -30,7 +39,13 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use solo12_model::{FrameId, JointKind, Model, Placement};
 
+use crate::body_contact::{BodyCollider, BodyGeometry, BodyShape, body_colliders};
 use crate::error::SimError;
+
+/// The `gap` (m) of the detection geoms, and minus their `margin`: their contacts with the
+/// ground are listed from a zero distance on and become active (a constraint with a force) only
+/// beyond this penetration, which no simulated fall reaches.
+pub const DETECTION_GAP: f64 = 10.0;
 
 /// MuJoCo's friction cone.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -106,6 +121,9 @@ pub struct MujocoSettings {
     /// a non-finite state or makes MuJoCo report a bad qpos/qvel/qacc is undone and reported as
     /// [`crate::StepStatus::Diverged`]. Default 1e3, as in [`crate::RustSettings`].
     pub max_speed: f64,
+    /// The bodies other than the feet checked for ground contact (the detection geoms, no
+    /// force). Default [`BodyGeometry::default`], as in [`crate::RustSettings`].
+    pub body_geometry: BodyGeometry,
 }
 
 impl Default for MujocoSettings {
@@ -122,6 +140,7 @@ impl Default for MujocoSettings {
             solver_iterations: 100,
             solver_tolerance: 1e-10,
             max_speed: 1e3,
+            body_geometry: BodyGeometry::default(),
         }
     }
 }
@@ -173,7 +192,7 @@ impl MujocoSettings {
             0.0,
             f64::INFINITY,
         )?;
-        Ok(())
+        self.body_geometry.validate()
     }
 }
 
@@ -193,6 +212,14 @@ pub fn foot_geom_name(model: &Model, foot: FrameId) -> String {
     match model.frames().get(foot.0) {
         Some(f) => format!("{}_sphere", f.name),
         None => format!("foot{}_sphere", foot.0),
+    }
+}
+
+/// Name of the MJCF detection geom of link `link` (an index in the model's frames).
+pub fn body_geom_name(model: &Model, link: usize) -> String {
+    match model.frames().get(link) {
+        Some(f) => format!("{}_body", f.name),
+        None => format!("link{link}_body"),
     }
 }
 
@@ -220,12 +247,22 @@ pub fn mjcf(
         });
     }
     let (children, foot_of_joint) = joint_tree(model, feet)?;
+    let colliders = body_colliders(model, feet, foot_radius, &settings.body_geometry)?;
+    let tree = BodyTree {
+        model,
+        children: &children,
+        feet: &foot_of_joint,
+        colliders: &colliders,
+        radius: foot_radius,
+    };
 
     let mut s = String::with_capacity(16 * 1024);
     write_header(&mut s, model, settings);
     s.push_str("  <worldbody>\n");
-    s.push_str("    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\"/>\n");
-    write_body(&mut s, model, 0, &children, &foot_of_joint, foot_radius, 2);
+    s.push_str(
+        "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" contype=\"1\" conaffinity=\"1\"/>\n",
+    );
+    tree.write_body(&mut s, 0, 2);
     s.push_str("  </worldbody>\n  <actuator>\n");
     write_motors(&mut s, model);
     s.push_str("  </actuator>\n</mujoco>\n");
@@ -304,7 +341,7 @@ fn write_header(s: &mut String, model: &Model, settings: &MujocoSettings) {
     let [i0, i1, i2, i3, i4] = settings.solimp;
     let _ = writeln!(
         s,
-        "  <default>\n    <geom condim=\"3\" friction=\"{} 0 0\" solref=\"{} {}\" solimp=\"{} {} {} {} {}\"/>\n  </default>",
+        "  <default>\n    <geom condim=\"3\" contype=\"2\" conaffinity=\"1\" friction=\"{} 0 0\" solref=\"{} {}\" solimp=\"{} {} {} {} {}\"/>\n    <default class=\"body_contact\">\n      <geom margin=\"-{}\" gap=\"{}\"/>\n    </default>\n  </default>",
         num(settings.friction),
         num(tc),
         num(dr),
@@ -312,7 +349,9 @@ fn write_header(s: &mut String, model: &Model, settings: &MujocoSettings) {
         num(i1),
         num(i2),
         num(i3),
-        num(i4)
+        num(i4),
+        num(DETECTION_GAP),
+        num(DETECTION_GAP)
     );
 }
 
@@ -339,40 +378,71 @@ fn write_motors(s: &mut String, model: &Model) {
     }
 }
 
-fn write_body(
-    s: &mut String,
-    model: &Model,
-    j: usize,
-    children: &[Vec<usize>],
-    feet: &[Vec<FrameId>],
+/// What the bodies of the MJCF are written from: the model, its joint tree, the foot frames
+/// and detection primitives per joint, the foot radius.
+struct BodyTree<'a> {
+    model: &'a Model,
+    children: &'a [Vec<usize>],
+    feet: &'a [Vec<FrameId>],
+    colliders: &'a [BodyCollider],
     radius: f64,
-    depth: usize,
-) {
-    let pad = "  ".repeat(depth);
-    let joint = &model.joints()[j];
-    let name = xml(&body_name(model, j));
-    if j == 0 {
-        let _ = writeln!(s, "{pad}<body name=\"{name}\">");
-        let _ = writeln!(s, "{pad}  <freejoint name=\"{}\"/>", xml(&joint.name));
-    } else {
-        let (p, q) = pos_quat(&joint.placement);
-        let _ = writeln!(s, "{pad}<body name=\"{name}\" pos=\"{p}\" quat=\"{q}\">");
-        let (kind, axis) = match joint.kind {
-            JointKind::Revolute { axis } => ("hinge", axis),
-            JointKind::Prismatic { axis } => ("slide", axis),
-            // Excluded by `check_floating`.
-            JointKind::FreeFlyer => ("free", Vector3::z_axis()),
-        };
-        let _ = writeln!(
-            s,
-            "{pad}  <joint name=\"{}\" type=\"{kind}\" axis=\"{} {} {}\" limited=\"false\"/>",
-            xml(&joint.name),
-            num(axis.x),
-            num(axis.y),
-            num(axis.z)
-        );
+}
+
+impl BodyTree<'_> {
+    /// The `<body>` of joint `j` and, nested, its subtree.
+    fn write_body(&self, s: &mut String, j: usize, depth: usize) {
+        let pad = "  ".repeat(depth);
+        let model = self.model;
+        let joint = &model.joints()[j];
+        let name = xml(&body_name(model, j));
+        if j == 0 {
+            let _ = writeln!(s, "{pad}<body name=\"{name}\">");
+            let _ = writeln!(s, "{pad}  <freejoint name=\"{}\"/>", xml(&joint.name));
+        } else {
+            let (p, q) = pos_quat(&joint.placement);
+            let _ = writeln!(s, "{pad}<body name=\"{name}\" pos=\"{p}\" quat=\"{q}\">");
+            let (kind, axis) = match joint.kind {
+                JointKind::Revolute { axis } => ("hinge", axis),
+                JointKind::Prismatic { axis } => ("slide", axis),
+                // Excluded by `check_floating`.
+                JointKind::FreeFlyer => ("free", Vector3::z_axis()),
+            };
+            let _ = writeln!(
+                s,
+                "{pad}  <joint name=\"{}\" type=\"{kind}\" axis=\"{} {} {}\" limited=\"false\"/>",
+                xml(&joint.name),
+                num(axis.x),
+                num(axis.y),
+                num(axis.z)
+            );
+        }
+        write_inertial(s, &pad, &joint.inertia);
+        for &f in &self.feet[j] {
+            if let Ok(frame) = model.frame(f) {
+                let t = frame.placement.translation;
+                let _ = writeln!(
+                    s,
+                    "{pad}  <geom name=\"{}\" type=\"sphere\" size=\"{}\" pos=\"{} {} {}\"/>",
+                    xml(&foot_geom_name(model, f)),
+                    num(self.radius),
+                    num(t.x),
+                    num(t.y),
+                    num(t.z)
+                );
+            }
+        }
+        for c in self.colliders.iter().filter(|c| c.joint == j) {
+            write_detection_geom(s, &pad, model, c);
+        }
+        for &c in &self.children[j] {
+            self.write_body(s, c, depth + 1);
+        }
+        let _ = writeln!(s, "{pad}</body>");
     }
-    let inertia = &joint.inertia;
+}
+
+/// The `<inertial>` of a body: mass, centre of mass and the inertia about it on the body axes.
+fn write_inertial(s: &mut String, pad: &str, inertia: &solo12_model::Inertia) {
     let c = inertia.lever;
     let i = inertia.rotational;
     let _ = writeln!(
@@ -389,24 +459,22 @@ fn write_body(
         num(i[(0, 2)]),
         num(i[(1, 2)])
     );
-    for &f in &feet[j] {
-        if let Ok(frame) = model.frame(f) {
-            let t = frame.placement.translation;
-            let _ = writeln!(
-                s,
-                "{pad}  <geom name=\"{}\" type=\"sphere\" size=\"{}\" pos=\"{} {} {}\"/>",
-                xml(&foot_geom_name(model, f)),
-                num(radius),
-                num(t.x),
-                num(t.y),
-                num(t.z)
-            );
+}
+
+/// The detection `<geom>` of a non-foot primitive (class `body_contact`).
+fn write_detection_geom(s: &mut String, pad: &str, model: &Model, c: &BodyCollider) {
+    let (p, q) = pos_quat(&c.placement);
+    let (kind, size) = match c.shape {
+        BodyShape::Sphere { radius } => ("sphere", num(radius)),
+        BodyShape::Box { half_extents: h } => {
+            ("box", format!("{} {} {}", num(h.x), num(h.y), num(h.z)))
         }
-    }
-    for &c in &children[j] {
-        write_body(s, model, c, children, feet, radius, depth + 1);
-    }
-    let _ = writeln!(s, "{pad}</body>");
+    };
+    let _ = writeln!(
+        s,
+        "{pad}  <geom name=\"{}\" class=\"body_contact\" type=\"{kind}\" size=\"{size}\" pos=\"{p}\" quat=\"{q}\"/>",
+        xml(&body_geom_name(model, c.link)),
+    );
 }
 
 fn pos_quat(p: &Placement) -> (String, String) {

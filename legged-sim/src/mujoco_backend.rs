@@ -29,6 +29,12 @@
 //! foot, and averaged over the sub-steps of the step (the forces that acted during the step, as
 //! in the Rust backend).
 //!
+//! A body other than a foot on the ground ([`Simulator::body_contact`]) is a contact in MuJoCo's
+//! list between the ground and a detection geom of [`crate::mjcf`] (inactive: no force), found
+//! in a sub-step of the last step. MuJoCo finds a step's contacts at the state the step starts
+//! from, so it reports a body's touchdown one step after [`crate::RustSim`], which checks the
+//! state the step ends at.
+//!
 //! # Numerical status
 //!
 //! A step that makes MuJoCo report a bad `qpos`/`qvel`/`qacc` (MuJoCo then resets its data), or
@@ -41,8 +47,9 @@ use mujoco_rs::prelude::{MjData, MjModel, MjtObjBase, MjtWarning};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use solo12_model::{FrameId, Model, Solo12};
 
+use crate::body_contact::{BodyContact, body_colliders};
 use crate::error::SimError;
-use crate::mjcf::{MujocoSettings, body_name, foot_geom_name, mjcf};
+use crate::mjcf::{MujocoSettings, body_geom_name, body_name, foot_geom_name, mjcf};
 use crate::simulator::{
     BaseWrench, FootContact, Simulator, StepStatus, TorqueClamp, check_state, check_torques,
 };
@@ -105,6 +112,12 @@ pub struct MujocoSim {
     foot_geoms: Vec<usize>,
     /// Per MuJoCo geom, the foot it is (`usize::MAX`: none).
     geom_foot: Vec<usize>,
+    /// Per MuJoCo geom, the link of the detection geom it is (`usize::MAX`: none).
+    geom_link: Vec<usize>,
+    /// MuJoCo geom id of the ground plane.
+    ground_geom: usize,
+    /// The first non-foot body on the ground during the last step.
+    body_contact: Option<BodyContact>,
     limits: Vec<f64>,
     q: Vec<f64>,
     v: Vec<f64>,
@@ -181,6 +194,17 @@ impl MujocoSim {
             geom_foot[id] = i;
             foot_geoms.push(id);
         }
+        let mut geom_link = vec![usize::MAX; ffi.ngeom as usize];
+        for c in body_colliders(&model, feet, foot_radius, &settings.body_geometry)? {
+            let name = body_geom_name(&model, c.link);
+            let id = mj
+                .name_to_id(MjtObjBase::mjOBJ_GEOM, &name)
+                .ok_or_else(|| mj_err(format!("no geom `{name}` in the compiled model")))?;
+            geom_link[id] = c.link;
+        }
+        let ground_geom = mj
+            .name_to_id(MjtObjBase::mjOBJ_GEOM, "ground")
+            .ok_or_else(|| mj_err("no ground geom in the compiled model"))?;
         let base = body_name(&model, 0);
         if mj.name_to_id(MjtObjBase::mjOBJ_BODY, &base) != Some(1) {
             return Err(mj_err("the base is not MuJoCo body 1"));
@@ -196,6 +220,9 @@ impl MujocoSim {
             data,
             foot_geoms,
             geom_foot,
+            geom_link,
+            ground_geom,
+            body_contact: None,
             limits,
             q: q.clone(),
             v: vec![0.0; nv],
@@ -352,6 +379,37 @@ impl MujocoSim {
         }
     }
 
+    /// Merges into `found` the detection geoms of MuJoCo's current contact list that touch the
+    /// ground: the lowest link index, with its deepest distance.
+    fn find_body_contact(&self, found: &mut Option<BodyContact>) {
+        let ncon = self.data.ncon().max(0) as usize;
+        let ground = i32::try_from(self.ground_geom).unwrap_or(-1);
+        for c in &self.data.contact()[..ncon] {
+            let other = if c.geom[0] == ground {
+                c.geom[1]
+            } else if c.geom[1] == ground {
+                c.geom[0]
+            } else {
+                continue;
+            };
+            if c.dist > 0.0 {
+                continue;
+            }
+            let Some(&link) = usize::try_from(other)
+                .ok()
+                .and_then(|g| self.geom_link.get(g))
+                .filter(|&&l| l != usize::MAX)
+            else {
+                continue;
+            };
+            match found {
+                Some(b) if b.link < link => {}
+                Some(b) if b.link == link => b.gap = b.gap.min(c.dist),
+                _ => *found = Some(BodyContact { link, gap: c.dist }),
+            }
+        }
+    }
+
     fn restore(&mut self) {
         let (qpos_prev, qvel_prev) = (&self.qpos_prev, &self.qvel_prev);
         self.data.qpos_mut().copy_from_slice(qpos_prev);
@@ -416,6 +474,7 @@ impl Simulator for MujocoSim {
         self.qvel_prev = qvel;
         self.data.ctrl_mut().copy_from_slice(&self.joint_tau);
         self.time = 0.0;
+        self.body_contact = None;
         for (c, s) in self.contacts.iter_mut().zip(self.force_sum.iter_mut()) {
             c.force = Vector3::zeros();
             c.in_contact = false;
@@ -453,6 +512,7 @@ impl Simulator for MujocoSim {
         let h = self.settings.period / n as f64;
         let cap = self.settings.solver_iterations as i32;
         let mut status = StepStatus::Ok;
+        let mut body_contact = None;
         for _ in 0..n {
             {
                 let apply = self.wrench_left > 0.5 * h;
@@ -477,6 +537,7 @@ impl Simulator for MujocoSim {
                 status = StepStatus::ContactIterationLimit;
             }
             self.accumulate_contact_forces();
+            self.find_body_contact(&mut body_contact);
         }
         if status == StepStatus::Diverged {
             self.wrench_left = wrench_left;
@@ -484,6 +545,7 @@ impl Simulator for MujocoSim {
             return status;
         }
         self.data.qfrc_applied_mut().fill(0.0);
+        self.body_contact = body_contact;
         let (qpos, qvel) = (self.data.qpos(), self.data.qvel());
         mujoco_to_pinocchio(qpos, qvel, &mut self.q, &mut self.v);
         for (c, s) in self.contacts.iter_mut().zip(&self.force_sum) {
@@ -505,5 +567,13 @@ impl Simulator for MujocoSim {
 
     fn contacts(&self) -> &[FootContact] {
         &self.contacts
+    }
+
+    fn body_contact(&self) -> Option<BodyContact> {
+        self.body_contact
+    }
+
+    fn link_name(&self, link: usize) -> Option<&str> {
+        self.model.frames().get(link).map(|f| f.name.as_str())
     }
 }

@@ -11,6 +11,9 @@ use solo12_model::{
 
 use centroidal_dynamics::validate::{check_positive, check_range};
 
+use crate::body_contact::{
+    BodyCollider, BodyContact, BodyGeometry, body_colliders, first_touching,
+};
 use crate::error::SimError;
 use crate::simulator::{
     BaseWrench, FootContact, Simulator, StepStatus, TorqueClamp, check_state, check_torques,
@@ -45,6 +48,9 @@ pub struct RustSettings {
     /// Divergence bound on every velocity coordinate (m/s or rad/s). A step that exceeds it, or
     /// yields a non-finite state, is undone and reported as [`StepStatus::Diverged`]. Default 1e3.
     pub max_speed: f64,
+    /// The bodies other than the feet checked for ground contact (detection only, no force):
+    /// [`Simulator::body_contact`]. Default [`BodyGeometry::default`].
+    pub body_geometry: BodyGeometry,
 }
 
 impl Default for RustSettings {
@@ -58,6 +64,7 @@ impl Default for RustSettings {
             max_iterations: 200,
             tolerance: 1e-9,
             max_speed: 1e3,
+            body_geometry: BodyGeometry::default(),
         }
     }
 }
@@ -81,7 +88,7 @@ impl RustSettings {
             f64::INFINITY,
         )?;
         check_positive("tolerance", self.tolerance)?;
-        Ok(())
+        self.body_geometry.validate()
     }
 }
 
@@ -106,6 +113,9 @@ pub struct RustSim {
     wrench_left: f64,
     time: f64,
     contacts: Vec<FootContact>,
+    /// The non-foot primitives checked against the ground, and the first that touches it.
+    colliders: Vec<BodyCollider>,
+    body_contact: Option<BodyContact>,
     iterations: usize,
     ws: Workspace,
 }
@@ -382,6 +392,7 @@ impl RustSim {
         let nv = model.nv();
         let limits = model.effort_limit().as_slice()[6..].to_vec();
         let ws = Workspace::new(&model, feet)?;
+        let colliders = body_colliders(&model, feet, foot_radius, &settings.body_geometry)?;
         let mut q = solo12_model::neutral(&model);
         q[2] = 1.0;
         let data = Data::new(&model);
@@ -400,6 +411,8 @@ impl RustSim {
             wrench_left: 0.0,
             time: 0.0,
             contacts: vec![FootContact::default(); feet.len()],
+            colliders,
+            body_contact: None,
             iterations: 0,
             ws,
             model,
@@ -438,6 +451,12 @@ impl RustSim {
         self.radius
     }
 
+    /// The non-foot primitives checked for ground contact ([`Simulator::body_contact`]), in the
+    /// order of the model's links.
+    pub fn body_colliders(&self) -> &[BodyCollider] {
+        &self.colliders
+    }
+
     /// Contact-solver sweeps used in the last sub-step of the last step (0 without contact).
     pub fn last_iterations(&self) -> usize {
         self.iterations
@@ -448,7 +467,8 @@ impl RustSim {
         &self.joint_tau
     }
 
-    /// Forward kinematics at the current state: foot centres and gaps, and the contact-point
+    /// Forward kinematics at the current state: foot centres and gaps, the first non-foot body
+    /// on the ground, and the contact-point
     /// Jacobians of the feet within the contact margin (kept for the next sub-step, which starts
     /// from this state). Near the ground (a foot was within twice the margin) the next sub-step
     /// will need `M` and `C v + g` at this state too, and one pass computes them with the
@@ -469,6 +489,7 @@ impl RustSim {
             c.center = p;
             c.gap = p.z - r;
         }
+        self.body_contact = first_touching(&self.colliders, &kin);
         let jac = self.data.joint_jacobians().as_slice();
         let ws = &mut self.ws;
         for (i, c) in self.contacts.iter().enumerate() {
@@ -757,6 +778,14 @@ impl Simulator for RustSim {
 
     fn contacts(&self) -> &[FootContact] {
         &self.contacts
+    }
+
+    fn body_contact(&self) -> Option<BodyContact> {
+        self.body_contact
+    }
+
+    fn link_name(&self, link: usize) -> Option<&str> {
+        self.model.frames().get(link).map(|f| f.name.as_str())
     }
 }
 

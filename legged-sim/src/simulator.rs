@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use centroidal_dynamics::validate::{check_dimension, check_finite, check_positive, check_range};
 
+use crate::body_contact::BodyContact;
 use crate::error::SimError;
 
 /// A simulator of a floating-base robot with foot–ground contact, stepped at the control period.
@@ -44,6 +45,13 @@ pub trait Simulator {
     fn v(&self) -> &[f64];
     /// Per foot (in the order given at construction), its contact state after the last step.
     fn contacts(&self) -> &[FootContact];
+    /// The body other than a foot with the lowest link index that touches the ground after the
+    /// last step, if any (see [`crate::body_contact`] for the checked geometry). Detection only:
+    /// these bodies receive no contact force. Allocates nothing.
+    fn body_contact(&self) -> Option<BodyContact>;
+    /// The name of the link `link` (its index in the model's frames: the URDF link name), as
+    /// reported by [`Simulator::body_contact`]; `None` for an index out of range.
+    fn link_name(&self, link: usize) -> Option<&str>;
 }
 
 /// A wrench applied on the robot's base for a while: a world-frame force through the base frame's

@@ -124,3 +124,26 @@ pub fn push_sideways(sim: &mut dyn Simulator, solo: &Solo12, mu: f64, ratio: f64
     }
     (moved, violation)
 }
+
+/// Solo12 kneeling: legs folded (HFE ±0.6 rad, KFE ∓2.2 rad) so that the knees are lower than
+/// the feet, the base level and high enough that the lowest foot ball just touches the ground.
+/// The knees (the `*_LOWER_LEG` frames) are then 1 cm into the ground and the base near 0.14 m,
+/// above the 0.10 m of a base-height fall rule.
+pub fn kneeling(solo: &Solo12) -> Vec<f64> {
+    use legged_sim::solo12_model::{forward_kinematics, solo12::FOOT_RADIUS};
+    let mut q = solo.standing.as_slice().to_vec();
+    for leg in 0..4 {
+        let side = if leg < 2 { 1.0 } else { -1.0 };
+        q[7 + 3 * leg + 1] = side * 0.6;
+        q[7 + 3 * leg + 2] = -side * 2.2;
+    }
+    let mut data = Data::new(&solo.model);
+    let kin = forward_kinematics(&solo.model, &mut data, &q).unwrap();
+    let lowest = solo
+        .feet
+        .iter()
+        .map(|&f| kin.frame_placement(f).unwrap().translation.z)
+        .fold(f64::INFINITY, f64::min);
+    q[2] -= lowest - FOOT_RADIUS;
+    q
+}

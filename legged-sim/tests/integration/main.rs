@@ -7,9 +7,11 @@
 mod common;
 
 mod bad_input;
+mod body_contact;
 mod contact_forces;
 mod free_flight;
 mod mujoco_bad_input;
+mod mujoco_body_contact;
 mod mujoco_contact_forces;
 mod mujoco_free_flight;
 mod mujoco_model;
