@@ -91,7 +91,7 @@ pub fn track_plan(
             orientation_mean_deg: s.mean_orientation_error.to_degrees(),
             orientation_max_deg: s.max_orientation_error.to_degrees(),
             fell: outcome.fell(),
-            degraded_ticks: outcome.degraded_ticks,
+            degraded_ticks: outcome.degraded.total,
         },
         series,
         trace,

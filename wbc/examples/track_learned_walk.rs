@@ -60,13 +60,17 @@ fn main() -> Result<(), Box<dyn Error>> {
     let e = &outcome.errors;
     println!("weights {}", weights.display());
     println!(
-        "walk of {} cycles, {:.2} s tracked at 1 kHz ({} ticks, {} degraded, fell: {})",
+        "walk of {} cycles, {:.2} s tracked at 1 kHz ({} of {} ticks, degraded {:?})",
         WALK.len(),
         outcome.ticks as f64 * 1e-3,
         outcome.ticks,
-        outcome.degraded_ticks,
-        outcome.fell()
+        outcome.planned_ticks,
+        outcome.degraded,
     );
+    match &outcome.first_fall {
+        Some(fall) => println!("{fall}"),
+        None => println!("no fall"),
+    }
     println!(
         "CoM error mean {:.3} mm, max {:.3} mm; base orientation error mean {:.3}°, max {:.3}°",
         e.mean_com_error * 1e3,

@@ -41,8 +41,8 @@
 //!
 //! # Features
 //! - `clarabel`: `ClarabelAllocation`, eq. (4) on Clarabel (adds Clarabel to the build).
-//! - `sim`: `tracking_loop` (`PlanTracker`, `TickRecord`, `TrackingOutcome`) and
-//!   `WbcError::Simulator` (adds `legged-sim` to the build).
+//! - `sim`: `tracking_loop` (`PlanTracker`, `TickRecord`, `TrackingOutcome`, `DegradedTicks`,
+//!   `FallReport`) and `WbcError::Simulator` (adds `legged-sim` to the build).
 //! - `mujoco`: `sim`, and the tracking tests on legged-sim's MuJoCo backend.
 //!
 //! ```
@@ -87,7 +87,7 @@ pub use sampler::PlanSampler;
 pub use settings::{AllocationSettings, CentroidalGains, ImpedanceGains, WbcSettings};
 pub use so3::{orientation_error, quaternion_log};
 #[cfg(feature = "sim")]
-pub use tracking_loop::{PlanTracker, TickRecord, TrackingOutcome};
+pub use tracking_loop::{DegradedTicks, FallReport, PlanTracker, TickRecord, TrackingOutcome};
 
 /// The linear-algebra crate of this crate's public types.
 pub use nalgebra;

@@ -1,5 +1,10 @@
 //! Tracking metrics of the paper's Fig. 3 and a fall detector.
 //!
+//! A fall is what a user would call one: the base low or tipped over (the pose rules of
+//! [`FallDetector::check`]), a body other than a foot on the ground (a knee, a hip, the base:
+//! [`FallDetector::check_with_body_contact`], fed by the simulator's contact detection), or a
+//! simulation that diverged ([`Fall::Diverged`], reported by the tracking loop).
+//!
 //! The paper reports, per motion, "the distance error for the center of mass (COM) and the
 //! base orientation", their mean and their maximum over time. Here, per control tick:
 //! - CoM error `‖x_ref − x‖` (m), world frame;
@@ -132,20 +137,45 @@ pub enum Fall {
     },
     /// The state is not finite.
     NonFinite,
+    /// A body other than a foot touches the ground (a knee, a hip, the base).
+    BodyContact {
+        /// The body's link: its index in the model's frames (the URDF link), named by the
+        /// simulator (`legged_sim::Simulator::link_name`).
+        link: usize,
+    },
+    /// The simulation diverged: the simulator undid the step (`legged_sim::StepStatus::Diverged`).
+    Diverged,
 }
 
-/// A fall detector on the base pose, for flat ground at `z = 0`.
+impl std::fmt::Display for Fall {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Fall::BaseTooLow { height } => write!(f, "base too low ({height:.3} m)"),
+            Fall::Tilted { tilt } => write!(f, "base tilted {tilt:.2} rad"),
+            Fall::NonFinite => write!(f, "non-finite state"),
+            Fall::BodyContact { link } => write!(f, "link {link} touches the ground"),
+            Fall::Diverged => write!(f, "simulation diverged"),
+        }
+    }
+}
+
+/// A fall detector for flat ground at `z = 0`: the base pose, and the ground contact of bodies
+/// other than the feet.
 ///
 /// Defaults for Solo12: fallen when the base frame's origin is below 0.10 m (standing height
-/// 0.22 m; the body touches the ground near 0.05 m, jumps crouch to ~0.15 m) or its z axis is
+/// 0.22 m; the body touches the ground near 0.05 m, jumps crouch to ~0.15 m), its z axis is
 /// tilted more than 1.0 rad (57°) from the vertical (static walks and jumps stay within a few
-/// degrees).
+/// degrees), or a body other than a foot touches the ground — a collapse onto the knees keeps
+/// the base above 0.10 m and level, and only this rule sees it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FallDetector {
     /// Base height threshold (m). Default 0.10.
     pub min_base_height: f64,
     /// Tilt threshold (rad). Default 1.0.
     pub max_tilt: f64,
+    /// Whether a body other than a foot on the ground is a fall
+    /// ([`FallDetector::check_with_body_contact`]). Default true.
+    pub body_contact: bool,
 }
 
 impl Default for FallDetector {
@@ -153,12 +183,30 @@ impl Default for FallDetector {
         Self {
             min_base_height: 0.10,
             max_tilt: 1.0,
+            body_contact: true,
         }
     }
 }
 
 impl FallDetector {
-    /// Whether the configuration `q` (`[x, y, z, qx, qy, qz, qw, …]`) is fallen, and why.
+    /// Whether the configuration `q` is fallen by the pose rules ([`FallDetector::check`]) or,
+    /// with [`FallDetector::body_contact`] on, because the body of link `body_on_ground` (a
+    /// simulator's `body_contact`) touches the ground; the pose rules are checked first.
+    #[must_use]
+    pub fn check_with_body_contact(
+        &self,
+        q: &[f64],
+        body_on_ground: Option<usize>,
+    ) -> Option<Fall> {
+        self.check(q).or_else(|| {
+            body_on_ground
+                .filter(|_| self.body_contact)
+                .map(|link| Fall::BodyContact { link })
+        })
+    }
+
+    /// Whether the configuration `q` (`[x, y, z, qx, qy, qz, qw, …]`) is fallen by the pose
+    /// rules (base height, tilt), and why.
     /// A `q` shorter than 7 or with a zero quaternion counts as [`Fall::NonFinite`].
     #[must_use]
     pub fn check(&self, q: &[f64]) -> Option<Fall> {

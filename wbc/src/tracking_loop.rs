@@ -1,7 +1,14 @@
 //! The closed tracking loop of the paper's §IV (feature `sim`): at every control period the
 //! [`PlanSampler`] gives the reference, the [`WholeBodyController`] the torques, and a
 //! [`Simulator`] applies them for one step; the loop accumulates the Fig. 3 errors
-//! ([`TrackingMetrics`]), watches for a fall ([`FallDetector`]) and counts degraded ticks.
+//! ([`TrackingMetrics`]) and counts degraded ticks by kind ([`DegradedTicks`]) until the plan
+//! ends or the robot falls.
+//!
+//! A fall ends the motion's tracking: after each step the tick's verdict is
+//! [`Fall::Diverged`] if the simulator undid the step ([`StepStatus::Diverged`]), else that of
+//! the [`FallDetector`] on the base pose and on the simulator's body contact
+//! ([`Simulator::body_contact`]: a knee, a hip or the base on the ground). The first fall stops
+//! the run; the outcome says when, why (with the body's link name) and how many ticks ran.
 //!
 //! The loop lives here, not in `legged-sim`, because it is the controller's use of a
 //! simulator: the optional dependency on `legged-sim` (which depends on `solo12-model` and
@@ -9,12 +16,15 @@
 //! simulator.
 //!
 //! [`PlanTracker::new`] allocates the reference and keeps the plan's first whole-body sample as
-//! the start state; [`PlanTracker::run`] then allocates nothing (the allocations of the
-//! caller's observer aside).
+//! the start state; [`PlanTracker::run`] then allocates nothing in its loop (the allocations of
+//! the caller's observer aside): the fall's description, which names the body, is built after
+//! it.
 
 use centroidal_dynamics::{
     CentroidalTrajectory, ContactPlan, TrackingReference, WholeBodyTrajectory,
 };
+use std::fmt;
+
 use legged_sim::{FootContact, Simulator, StepStatus};
 use serde::{Deserialize, Serialize};
 
@@ -35,7 +45,8 @@ pub struct TickRecord<'a> {
     pub command: &'a Command,
     /// The simulator's outcome of the step.
     pub step: StepStatus,
-    /// The fall detector's verdict after the step.
+    /// The verdict after the step: a diverged step, or the fall detector's (the run stops at
+    /// the first fall).
     pub fall: Option<Fall>,
     /// The simulator's configuration after the step.
     pub q: &'a [f64],
@@ -43,24 +54,98 @@ pub struct TickRecord<'a> {
     pub contacts: &'a [FootContact],
 }
 
+/// Degraded ticks of a run, by kind.
+///
+/// A tick's command counts once, under the first kind that applies in this order: allocation
+/// failed, another controller status than [`ControlStatus::Ok`] (the safe path of a non-finite
+/// measurement or reference), allocation relaxed (slack), torque clamped. A tick's step counts
+/// once more if the contact solver hit its iteration cap. [`DegradedTicks::total`] is their sum:
+/// the number of degraded commands plus degraded steps. A diverged step is not a degraded tick
+/// but a failure: [`Fall::Diverged`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DegradedTicks {
+    /// Commands whose allocation failed in both stages ([`AllocationStatus::Failed`]).
+    pub allocation_failed: usize,
+    /// Other commands whose status was not [`ControlStatus::Ok`] (the safe joint damping).
+    pub controller_not_ok: usize,
+    /// Other commands whose allocation needed slack ([`AllocationStatus::Relaxed`]).
+    pub allocation_relaxed: usize,
+    /// Other commands with a torque clamped to its limit.
+    pub torque_clamped: usize,
+    /// Steps whose contact solver reached its iteration cap
+    /// ([`StepStatus::ContactIterationLimit`]).
+    pub contact_iteration_limit: usize,
+    /// The sum of the counts above.
+    pub total: usize,
+}
+
+impl DegradedTicks {
+    /// Counts a tick: its command under its first degraded kind, its step if the contact
+    /// solver hit its cap.
+    pub fn record(&mut self, command: &Command, step: StepStatus) {
+        let kind = if matches!(command.allocation, AllocationStatus::Failed(_))
+            || command.status == ControlStatus::AllocationFailed
+        {
+            Some(&mut self.allocation_failed)
+        } else if command.status != ControlStatus::Ok {
+            Some(&mut self.controller_not_ok)
+        } else if command.allocation == AllocationStatus::Relaxed {
+            Some(&mut self.allocation_relaxed)
+        } else if command.clamp.any() {
+            Some(&mut self.torque_clamped)
+        } else {
+            None
+        };
+        if let Some(count) = kind {
+            *count += 1;
+            self.total += 1;
+        }
+        if step == StepStatus::ContactIterationLimit {
+            self.contact_iteration_limit += 1;
+            self.total += 1;
+        }
+    }
+}
+
+/// The first fall of a run: when, why, and which body for a body contact.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FallReport {
+    /// Plan time of the tick after whose step the fall was detected (s).
+    pub time: f64,
+    /// The cause.
+    pub cause: Fall,
+    /// For [`Fall::BodyContact`], the link name of the body on the ground (the URDF link).
+    pub body: Option<String>,
+}
+
+impl fmt::Display for FallReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "fell at plan time {:.3} s: ", self.time)?;
+        match (&self.cause, &self.body) {
+            (Fall::BodyContact { .. }, Some(name)) => write!(f, "{name} touches the ground"),
+            (cause, _) => write!(f, "{cause}"),
+        }
+    }
+}
+
 /// The outcome of tracking a plan.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrackingOutcome {
-    /// Mean and maximum CoM and base-orientation errors over the ticks with a valid
+    /// Mean and maximum CoM and base-orientation errors over the ticks run with a valid
     /// measurement (m, rad).
     pub errors: TrackingSummary,
-    /// Number of control ticks run.
+    /// Number of control ticks run: the plan's, or fewer when a fall stopped the run.
     pub ticks: usize,
-    /// Degraded ticks plus degraded steps: a tick counts once if its command was not
-    /// [`ControlStatus::Ok`], its allocation needed slack or failed, or a torque was clamped,
-    /// and once more if the simulator's step was not [`StepStatus::Ok`].
-    pub degraded_ticks: usize,
-    /// The first fall, if any, and the plan time after whose step it was detected (s).
-    pub first_fall: Option<(f64, Fall)>,
+    /// Number of control ticks of the plan ([`PlanTracker::ticks`]).
+    pub planned_ticks: usize,
+    /// Degraded ticks by kind, and their total.
+    pub degraded: DegradedTicks,
+    /// The fall that stopped the run, if any.
+    pub first_fall: Option<FallReport>,
 }
 
 impl TrackingOutcome {
-    /// Whether the robot fell at some point of the run.
+    /// Whether the robot fell (and the run stopped there).
     #[must_use]
     pub fn fell(&self) -> bool {
         self.first_fall.is_some()
@@ -127,10 +212,11 @@ impl PlanTracker {
         ((self.sampler.end_time() - self.sampler.start_time()) / period).round() as usize
     }
 
-    /// Tracks the plan for its whole duration: sets `sim` to the start state, then per tick
-    /// samples the reference at the simulator's time, runs `controller`, applies its torques,
-    /// steps `sim` and calls `observe`. The run goes on after a fall (the errors then say how
-    /// badly), which the outcome reports. Allocates nothing.
+    /// Tracks the plan until it ends or the robot falls: sets `sim` to the start state, then
+    /// per tick samples the reference at the simulator's time, runs `controller`, applies its
+    /// torques, steps `sim`, checks for a fall (see the [module docs](self)) and calls
+    /// `observe`. The first fall stops the run (after its tick is observed); the outcome reports
+    /// it. Allocates nothing in the loop.
     ///
     /// # Errors
     /// [`WbcError::Simulator`] if the simulator rejects the start state or a command,
@@ -144,25 +230,23 @@ impl PlanTracker {
     ) -> Result<TrackingOutcome, WbcError> {
         sim.set_state(&self.q0, &self.v0)?;
         let (t0, period) = (sim.time(), sim.period());
-        let ticks = self.ticks(period);
+        let planned_ticks = self.ticks(period);
         let mut metrics = TrackingMetrics::new();
-        let mut degraded_ticks = 0;
+        let mut degraded = DegradedTicks::default();
+        let mut ticks = 0;
         let mut first_fall = None;
-        for index in 0..ticks {
+        while ticks < planned_ticks && first_fall.is_none() {
             let time = self.sampler.start_time() + (sim.time() - t0);
             self.sampler.sample(time, &mut self.reference)?;
             let command = controller.tick(sim.q(), sim.v(), &self.reference)?;
             metrics.push_command(time, command);
             sim.set_joint_torques(&command.torques)?;
             let step = sim.step();
-            let fall = self.detector.check(sim.q());
-            degraded_ticks +=
-                usize::from(is_degraded(command)) + usize::from(step != StepStatus::Ok);
-            if let (None, Some(f)) = (first_fall, fall) {
-                first_fall = Some((time, f));
-            }
+            degraded.record(command, step);
+            let fall = self.fall_after(sim, step);
+            first_fall = fall.map(|f| (time, f));
             observe(&TickRecord {
-                index,
+                index: ticks,
                 time,
                 command,
                 step,
@@ -170,14 +254,35 @@ impl PlanTracker {
                 q: sim.q(),
                 contacts: sim.contacts(),
             });
+            ticks += 1;
         }
         Ok(TrackingOutcome {
             errors: metrics.summary(),
             ticks,
-            degraded_ticks,
-            first_fall,
+            planned_ticks,
+            degraded,
+            first_fall: first_fall.map(|(time, cause)| fall_report(sim, time, cause)),
         })
     }
+
+    /// The verdict after a step: [`Fall::Diverged`] for a diverged step, else the detector's on
+    /// the base pose and the simulator's body contact.
+    fn fall_after(&self, sim: &dyn Simulator, step: StepStatus) -> Option<Fall> {
+        if step == StepStatus::Diverged {
+            return Some(Fall::Diverged);
+        }
+        let body = sim.body_contact().map(|c| c.link);
+        self.detector.check_with_body_contact(sim.q(), body)
+    }
+}
+
+/// The report of a fall at plan time `time`, naming the body of a body contact.
+fn fall_report(sim: &dyn Simulator, time: f64, cause: Fall) -> FallReport {
+    let body = match cause {
+        Fall::BodyContact { link } => sim.link_name(link).map(str::to_owned),
+        _ => None,
+    };
+    FallReport { time, cause, body }
 }
 
 /// Whether a command is degraded: not [`ControlStatus::Ok`], an allocation that needed slack or

@@ -59,7 +59,9 @@ impl Run {
 }
 
 /// Runs the loop for `duration` seconds: at each tick the reference at the simulator's time,
-/// the controller on the measured state, the torques into the simulator, one step.
+/// the controller on the measured state, the torques into the simulator, one step, and the
+/// fall check of the tracking loop (a diverged step, the base pose, a non-foot body on the
+/// ground). The run goes on after a fall; the first is recorded.
 pub fn run(
     sim: &mut dyn Simulator,
     wbc: &mut WholeBodyController,
@@ -111,7 +113,8 @@ pub fn run(
                 .max((command.forces.iter().map(|f| f.z).sum::<f64>() - mg).abs());
         }
         sim.set_joint_torques(&command.torques).unwrap();
-        match sim.step() {
+        let step = sim.step();
+        match step {
             StepStatus::Ok => {}
             StepStatus::Diverged => {
                 out.sim_not_ok += 1;
@@ -119,8 +122,13 @@ pub fn run(
             }
             _ => out.sim_not_ok += 1,
         }
+        let fall = if step == StepStatus::Diverged {
+            Some(Fall::Diverged)
+        } else {
+            detector.check_with_body_contact(sim.q(), sim.body_contact().map(|c| c.link))
+        };
         if out.fall.is_none()
-            && let Some(f) = detector.check(sim.q())
+            && let Some(f) = fall
         {
             out.fall = Some((sim.time(), f));
         }
@@ -168,4 +176,26 @@ pub fn print_run(name: &str, backend: &str, r: &Run) {
 
 pub fn vec3(x: f64, y: f64, z: f64) -> Vector3<f64> {
     Vector3::new(x, y, z)
+}
+
+/// Solo12 kneeling: legs folded (HFE ±0.6 rad, KFE ∓2.2 rad) so that the knees are lower than
+/// the feet, the base level and high enough that the lowest foot ball just touches the ground.
+/// The knees are then 1 cm into the ground and the base near 0.14 m, above the 0.10 m of the
+/// base-height rule.
+pub fn kneeling(solo: &Solo12) -> Vec<f64> {
+    let mut q = solo.standing.as_slice().to_vec();
+    for leg in 0..4 {
+        let side = if leg < 2 { 1.0 } else { -1.0 };
+        q[7 + 3 * leg + 1] = side * 0.6;
+        q[7 + 3 * leg + 2] = -side * 2.2;
+    }
+    let mut data = solo12_model::Data::new(&solo.model);
+    let kin = forward_kinematics(&solo.model, &mut data, &q).unwrap();
+    let lowest = solo
+        .feet
+        .iter()
+        .map(|&f| kin.frame_placement(f).unwrap().translation.z)
+        .fold(f64::INFINITY, f64::min);
+    q[2] -= lowest - FOOT_RADIUS;
+    q
 }

@@ -14,4 +14,5 @@ mod sampler;
 mod so3;
 mod standing;
 mod tracking_diff_ik;
+mod tracking_falls;
 mod tracking_kinodynamic;

@@ -68,7 +68,9 @@ fn stand(
         let forces = command.forces.clone();
         sim.set_joint_torques(&command.torques).unwrap();
         sim.step();
-        out.fell |= detector.check(sim.q()).is_some();
+        out.fell |= detector
+            .check_with_body_contact(sim.q(), sim.body_contact().map(|c| c.link))
+            .is_some();
         if k + 1000 >= steps {
             // The forces the simulator applied during this step, against the allocated ones.
             let mut total = 0.0;
