@@ -3,9 +3,11 @@
 //!
 //! One interface, [`Simulator`]: set the state, set joint torques (clamped to the model's effort
 //! limits, clamping reported), apply a wrench on the base for a while, [`Simulator::step`] by the
-//! control period (1 ms), read `q`, `v` and per-foot contact flags and forces (world frame). Bad
-//! input is a [`SimError`] and changes nothing; numerical outcomes are a [`StepStatus`] (a step
-//! that diverges is undone: no NaN ever enters the state).
+//! control period (1 ms), read `q`, `v`, per-foot contact flags and forces (world frame), and
+//! the first body other than a foot that touches the ground ([`Simulator::body_contact`],
+//! detection only: see [`body_contact`]). Bad input is a [`SimError`] and changes nothing;
+//! numerical outcomes are a [`StepStatus`] (a step that diverges is undone: no NaN ever enters
+//! the state).
 //!
 //! # The default backend, [`RustSim`]
 //!
@@ -66,7 +68,8 @@
 //!
 //! **Model.** MJCF generated from the parsed [`solo12_model::Model`] by [`mjcf::mjcf`] (no
 //! meshes): one body per joint with the merged inertia, hinge joints, a free joint on the base,
-//! foot spheres at the foot frames, a ground plane, one motor per joint with `ctrlrange` = ± the
+//! foot spheres at the foot frames, detection geoms for the non-foot bodies (their ground
+//! contacts inactive: no force), a ground plane, one motor per joint with `ctrlrange` = ± the
 //! effort limit. Its mass matrix equals `solo12_model::crba` to 1e-15 (`tests/integration/mujoco_model.rs`).
 //!
 //! **Conventions.** The interface speaks the workspace's convention; MuJoCo's free joint stores
