@@ -142,8 +142,48 @@ fn family_table(md: &mut String, summary: &Summary) {
         }
     }
     let _ = writeln!(md);
+    degraded_table(md, summary);
     failures(md, summary);
     prediction_table(md, summary);
+}
+
+/// The degraded ticks of each row by kind: how hard each plan is to track.
+fn degraded_table(md: &mut String, summary: &Summary) {
+    let _ = writeln!(
+        md,
+        "### Degraded ticks by kind
+"
+    );
+    let _ = writeln!(
+        md,
+        "Summed over the family's motions. Each control tick counts once, under the first kind \
+         that applies in the order of the columns; a simulator step whose contact solver \
+         reached its iteration cap counts once more.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| family | planner | reference | allocation failed | controller not ok | allocation relaxed | torque clamped | contact-solver cap | total |"
+    );
+    let _ = writeln!(md, "|---|---|---|---:|---:|---:|---:|---:|---:|");
+    for f in &summary.families {
+        for r in &f.rows {
+            let d = &r.degraded;
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                f.family.name(),
+                r.planner.label(),
+                r.reference.label(),
+                d.allocation_failed,
+                d.controller_not_ok,
+                d.allocation_relaxed,
+                d.torque_clamped,
+                d.contact_iteration_limit,
+                d.total
+            );
+        }
+    }
+    let _ = writeln!(md);
 }
 
 /// Every failed optimization and every fall, with its time and cause.

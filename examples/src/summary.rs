@@ -6,22 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-pub use pending::DegradedTicks;
-
-mod pending {
-    use serde::{Deserialize, Serialize};
-    /// Degraded ticks by kind.
-    #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-    pub struct DegradedTicks {
-        /// All kinds.
-        pub total: usize,
-    }
-    impl std::ops::AddAssign for DegradedTicks {
-        fn add_assign(&mut self, o: Self) {
-            self.total += o.total;
-        }
-    }
-}
+pub use wbc::DegradedTicks;
 
 /// The two motion families of the paper.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]

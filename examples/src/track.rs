@@ -6,7 +6,7 @@ use legged_sim::{FootContact, Simulator};
 use wbc::{PlanTracker, WholeBodyController};
 
 use crate::error::ExperimentError;
-use crate::summary::{DegradedTicks, FallSummary, TrackingSummary};
+use crate::summary::{FallSummary, TrackingSummary};
 
 /// Time between two recorded points of the error series (s): the planning grid.
 pub const SERIES_PERIOD: f64 = 0.01;
@@ -90,14 +90,12 @@ pub fn track_plan(
             com_max_mm: s.max_com_error * 1e3,
             orientation_mean_deg: s.mean_orientation_error.to_degrees(),
             orientation_max_deg: s.max_orientation_error.to_degrees(),
-            fall: outcome.first_fall.map(|(time_s, fall)| FallSummary {
-                time_s,
-                cause: format!("{fall:?}"),
+            fall: outcome.first_fall.as_ref().map(|fall| FallSummary {
+                time_s: fall.time,
+                cause: fall.cause_description(),
             }),
             ticks: outcome.ticks,
-            degraded: DegradedTicks {
-                total: outcome.degraded_ticks,
-            },
+            degraded: outcome.degraded,
         },
         series,
         trace,
