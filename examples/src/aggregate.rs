@@ -5,8 +5,8 @@
 use centroidal_dynamics::CentroidalTrajectory;
 
 use crate::summary::{
-    DegradedTicks, Family, FamilyOptimality, FamilyRow, FamilySummary, Planner, PredictionError,
-    Ratios, Reference, TaskSummary, TimingRow,
+    DegradedTicks, Family, FamilyOptimality, FamilyRow, FamilySummary, OptimalityTiming, Planner,
+    PredictionError, Ratios, Reference, TaskSummary, TimingRow,
 };
 
 /// RMS over the common samples `1..` (sample 0 is shared) of the differences between two
@@ -152,8 +152,10 @@ fn optimality(tasks: &[&TaskSummary]) -> Option<FamilyOptimality> {
             .fold(f64::NEG_INFINITY, f64::max),
         default_subproblems: mean(&|t, _| t.optimizer.subproblems as f64),
         local_subproblems: mean(&|_, o| o.local_optimum.subproblems as f64),
-        default_s: mean(&|_, o| o.timing.default_s),
-        local_optimum_s: mean(&|_, o| o.timing.local_optimum_s),
+        timing: OptimalityTiming {
+            default_s: mean(&|_, o| o.timing.default_s),
+            local_optimum_s: mean(&|_, o| o.timing.local_optimum_s),
+        },
     })
 }
 

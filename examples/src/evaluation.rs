@@ -52,7 +52,8 @@ pub struct TestPlans {
 
 impl TestPlans {
     /// The plan of `planner` with the centroidal reference `reference`: `(centroidal,
-    /// whole_body)`, or `None` if that planner has no plan of the motion.
+    /// whole_body)`, or `None` if that planner has no plan of the motion (none has one when
+    /// the optimization did not converge).
     pub fn plan(
         &self,
         planner: Planner,
@@ -61,7 +62,11 @@ impl TestPlans {
         let optimizer = |o| optimizer_plan(o, reference);
         let network = |l| network_plan(l, reference);
         match planner {
-            Planner::Optimizer => Some(optimizer(&self.optimized)),
+            Planner::Optimizer => self
+                .optimized
+                .summary
+                .converged
+                .then(|| optimizer(&self.optimized)),
             Planner::OptimizerLocalOptimum => self.local_optimum.as_ref().map(optimizer),
             Planner::Network => self.learned.as_ref().map(network),
             Planner::NetworkPaper => self.paper.as_ref().map(network),

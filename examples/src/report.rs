@@ -290,8 +290,8 @@ fn optimality_table(md: &mut String, summary: &Summary) {
                 o.relative_gap_max,
                 o.default_subproblems,
                 o.local_subproblems,
-                o.default_s,
-                o.local_optimum_s
+                o.timing.default_s,
+                o.timing.local_optimum_s
             );
         }
     }

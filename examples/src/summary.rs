@@ -203,7 +203,8 @@ pub struct OptimalitySummary {
     pub timing: OptimalityTiming,
 }
 
-/// Wall-clock times of the optimality study on one motion (s), one run each.
+/// Wall-clock times of the optimality study (s): on one motion, one run each; over a family,
+/// their means.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct OptimalityTiming {
     /// The default schedule (the fastest of the timing runs).
@@ -405,10 +406,8 @@ pub struct FamilyOptimality {
     pub default_subproblems: f64,
     /// Mean conic subproblems, local optimum.
     pub local_subproblems: f64,
-    /// Mean time, default schedule (s).
-    pub default_s: f64,
-    /// Mean time, local optimum (s).
-    pub local_optimum_s: f64,
+    /// Mean times of the two runs.
+    pub timing: OptimalityTiming,
 }
 
 /// One row of the Table I analogue (s).
