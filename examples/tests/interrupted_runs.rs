@@ -78,7 +78,7 @@ fn runs_interrupted_at_random_moments_leave_a_complete_report() {
     let (mut replaced, mut kept) = (0, 0);
     for round in 0..6 {
         let mut child = spawn(&out);
-        let at = duration.mul_f64(rng.random_range(0.05..1.1));
+        let at = duration.mul_f64(rng.random_range(0.05..1.5));
         std::thread::sleep(at);
         interrupt(&mut child, round % 2 == 0);
         let status = child.wait().unwrap();
