@@ -138,7 +138,8 @@ pub struct DynamicsSolution {
     /// torques, via points and, on a consensus pass ([`DynamicsOptimizer::solve_tracking`]),
     /// the consensus terms towards the given states — evaluated at the plan, which meets the
     /// exact dynamics (cross products exact) within `dynamics_tolerance`. The proximal
-    /// (trust-region) term is excluded. The sum of SI squares weighted in SI.
+    /// (trust-region) term is excluded. Dimensionless: each weight carries the inverse units
+    /// of its squared quantity.
     pub objective: f64,
     /// Conic solves in all: every subproblem, and one more each time a reach set grew.
     pub conic_solves: usize,

@@ -78,6 +78,7 @@ pub struct SolverSettings {
     /// field gets) keeps the schedule alone. In TOML, an empty `[settings.local_optimum]`
     /// table turns them on with their defaults. Trade-off: each step costs two subproblems
     /// (and, in the consensus, a kinematics pass) for a lower objective.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub local_optimum: Option<LocalOptimumSettings>,
 }
 
