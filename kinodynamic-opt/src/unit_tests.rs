@@ -1,6 +1,6 @@
 //! Unit tests of the internals: the linearized dynamics rows against the exact cross products,
-//! the exact residual against the centroidal-dynamics checker, and the absence of allocation in
-//! the refill of a subproblem.
+//! the exact residual against the centroidal-dynamics checker, the objective against the conic
+//! cost, and the absence of allocation in the refill of a subproblem and in the objective.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use centroidal_dynamics::gait::{Footholds, GroundPose, Jump, JumpSettings};
@@ -9,9 +9,9 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use test_support::{CountingAllocator, count_allocations};
 
-use crate::assemble::{emit_a, fill_b, lever_arm, v3};
+use crate::assemble::{CostInputs, emit_a, emit_p, fill_b, fill_q, lever_arm, v3};
 use crate::conic::Conic;
-use crate::iterate::{dynamics_residual, initial_guess, to_trajectory};
+use crate::iterate::{dynamics_residual, initial_guess, objective, to_trajectory};
 use crate::layout::Layout;
 use crate::problem::{G, Problem};
 use crate::sparse::{Pattern, refill};
@@ -146,4 +146,50 @@ fn refilling_a_subproblem_and_its_residual_allocate_nothing() {
     });
     assert!(residual.is_finite());
     assert_eq!(n, 0, "allocations while refilling");
+}
+
+#[test]
+fn the_objective_is_the_conic_cost_without_the_proximal_term_and_allocates_nothing() {
+    let p = problem();
+    let l = Layout::new(&p, &vec![true; p.contacts.len()]);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let guess = initial_guess(&p, &l);
+    let y = random_point(&l, &mut rng, &guess, 0.05);
+    let other = random_point(&l, &mut rng, &guess, 0.02);
+    let achieved = to_trajectory(&p, &l, &other).unwrap().states().to_vec();
+    for tracking in [None, Some(&achieved[..])] {
+        // ½ yᵀPy + qᵀy of the subproblem with ρ = 0, from the assembled upper triangle.
+        let inputs = CostInputs {
+            rho: 0.0,
+            center: &guess,
+            tracking,
+        };
+        let mut pattern = Pattern::default();
+        emit_p(&p, &l, &inputs, &mut pattern);
+        let pm = pattern.finish(l.n, l.n);
+        let mut values = vec![0.0; pm.slots.len()];
+        refill(&mut values, &pm.slots, |f| emit_p(&p, &l, &inputs, f));
+        let mut q = vec![0.0; l.n];
+        fill_q(&p, &l, &inputs, &mut q);
+        let quadratic = |y: &[f64]| {
+            let mut v: f64 = q.iter().zip(y).map(|(a, b)| a * b).sum();
+            for c in 0..l.n {
+                for k in pm.matrix.colptr[c]..pm.matrix.colptr[c + 1] {
+                    let r = pm.matrix.rowval[k];
+                    let half = if r == c { 0.5 } else { 1.0 };
+                    v += half * values[k] * y[r] * y[c];
+                }
+            }
+            v
+        };
+        // The objective differs from it by its constant, the objective at y = 0.
+        let zero = vec![0.0; l.n];
+        let expected = quadratic(&y) + objective(&p, &l, &zero, tracking);
+        let j = objective(&p, &l, &y, tracking);
+        assert!((j - expected).abs() <= 1e-9 * j.abs(), "{j} {expected}");
+        let n = allocations(|| {
+            std::hint::black_box(objective(&p, &l, &y, tracking));
+        });
+        assert_eq!(n, 0, "allocations in the objective");
+    }
 }
