@@ -174,10 +174,13 @@ fn the_objective_is_the_conic_cost_without_the_proximal_term_and_allocates_nothi
         let quadratic = |y: &[f64]| {
             let mut v: f64 = q.iter().zip(y).map(|(a, b)| a * b).sum();
             for c in 0..l.n {
-                for k in pm.matrix.colptr[c]..pm.matrix.colptr[c + 1] {
-                    let r = pm.matrix.rowval[k];
+                let entries = pm.matrix.colptr[c]..pm.matrix.colptr[c + 1];
+                for (&r, &value) in pm.matrix.rowval[entries.clone()]
+                    .iter()
+                    .zip(&values[entries])
+                {
                     let half = if r == c { 0.5 } else { 1.0 };
-                    v += half * values[k] * y[r] * y[c];
+                    v += half * value * y[r] * y[c];
                 }
             }
             v
