@@ -7,14 +7,11 @@
 
 use centroidal_dynamics::validate::check_dimension;
 #[cfg(feature = "npy")]
-use std::io::BufWriter;
-#[cfg(feature = "npy")]
 use std::path::Path;
 
-#[cfg(feature = "npy")]
-use npyz::WriterBuilder;
-
 use crate::error::{NetError, check_finite_f64};
+#[cfg(feature = "npy")]
+use crate::npy::{read_npy, write_npy};
 
 /// File name of the inputs inside a dataset directory.
 pub const INPUTS_FILE: &str = "inputs.npy";
@@ -82,12 +79,20 @@ impl Dataset {
         Ok(d)
     }
 
-    /// Appends one sample (converted to `f32`).
+    /// Appends one sample (converted to `f32`, rounding to nearest).
+    ///
+    /// Errors, leaving the dataset unchanged: wrong widths (`DimensionMismatch`), a NaN or an
+    /// infinity (`NonFinite`), and a finite value too large for `f32` (`OutOfRange`, naming the
+    /// argument and the index: `|x|` above `f32::MAX` ≈ 3.4e38 would be stored as an infinity,
+    /// which [`Dataset::save_npy`] would write and [`Dataset::load_npy`] reject). Values below
+    /// `f32`'s smallest subnormal are stored as 0.
     pub fn push(&mut self, input: &[f64], target: &[f64]) -> Result<(), NetError> {
         check_dimension("input", self.input_dim, input.len())?;
         check_dimension("target", self.output_dim, target.len())?;
         check_finite_f64("input", input)?;
         check_finite_f64("target", target)?;
+        check_fits_f32("input", input)?;
+        check_fits_f32("target", target)?;
         self.inputs.extend(input.iter().map(|&v| v as f32));
         self.targets.extend(target.iter().map(|&v| v as f32));
         Ok(())
@@ -168,75 +173,21 @@ impl Dataset {
     }
 }
 
-#[cfg(feature = "npy")]
-fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> NetError + '_ {
-    move |source| NetError::Io {
-        path: path.display().to_string(),
-        source,
+/// Errors with `OutOfRange` (naming `what` and the index) at the first value of `x` that
+/// rounds to an infinity in `f32`.
+fn check_fits_f32(what: &str, x: &[f64]) -> Result<(), NetError> {
+    match x
+        .iter()
+        .enumerate()
+        .find(|(_, v)| (**v as f32).is_infinite())
+    {
+        None => Ok(()),
+        Some((index, &value)) => Err(NetError::OutOfRange {
+            what: format!("{what}[{index}] (stored as f32)"),
+            value,
+            valid: format!("|x| <= {:e} (f32::MAX)", f32::MAX),
+        }),
     }
-}
-
-#[cfg(feature = "npy")]
-/// Writes a row-major `n × d` `float32` array as `.npy`.
-pub fn write_npy(path: &Path, data: &[f32], n: usize, d: usize) -> Result<(), NetError> {
-    check_dimension("array", n * d, data.len())?;
-    let file = std::fs::File::create(path).map_err(io_err(path))?;
-    let mut w = npyz::WriteOptions::<f32>::new()
-        .default_dtype()
-        .shape(&[n as u64, d as u64])
-        .writer(BufWriter::new(file))
-        .begin_nd()
-        .map_err(io_err(path))?;
-    w.extend(data.iter().copied()).map_err(io_err(path))?;
-    w.finish().map_err(io_err(path))
-}
-
-#[cfg(feature = "npy")]
-/// Reads a 2-D `float32` C-order `.npy` array: `(rows, cols, data)`.
-pub fn read_npy(path: &Path) -> Result<(usize, usize, Vec<f32>), NetError> {
-    let bytes = std::fs::read(path).map_err(io_err(path))?;
-    parse_npy(&bytes, &path.display().to_string())
-}
-
-#[cfg(feature = "npy")]
-/// Parses the bytes of a 2-D `float32` C-order `.npy` array: `(rows, cols, data)`.
-pub fn parse_npy(bytes: &[u8], name: &str) -> Result<(usize, usize, Vec<f32>), NetError> {
-    let classify = |e: std::io::Error| {
-        if e.kind() == std::io::ErrorKind::UnexpectedEof {
-            NetError::Truncated {
-                reason: format!("{name}: {e}"),
-            }
-        } else {
-            NetError::Corrupt {
-                reason: format!("{name}: {e}"),
-            }
-        }
-    };
-    let npy = npyz::NpyFile::new(bytes).map_err(classify)?;
-    let expected = <f32 as npyz::AutoSerialize>::default_dtype();
-    if npy.dtype() != expected {
-        return Err(NetError::DtypeMismatch {
-            name: name.into(),
-            found: npy.dtype().descr(),
-            expected: expected.descr(),
-        });
-    }
-    if npy.order() != npyz::Order::C {
-        return Err(NetError::Corrupt {
-            reason: format!("{name}: Fortran-order arrays are not supported"),
-        });
-    }
-    let shape: Vec<usize> = npy.shape().iter().map(|&s| s as usize).collect();
-    if shape.len() != 2 {
-        return Err(NetError::ShapeMismatch {
-            name: name.into(),
-            found: shape,
-            expected: vec![0, 0],
-        });
-    }
-    let data: Vec<f32> = npy.into_vec().map_err(classify)?;
-    check_dimension("npy data", shape[0] * shape[1], data.len())?;
-    Ok((shape[0], shape[1], data))
 }
 
 impl Dataset {

@@ -129,6 +129,18 @@ pub enum NetError {
         /// What does not match.
         reason: String,
     },
+    /// Training diverged: a loss of an epoch is not finite (the updates overflowed, typically
+    /// from a learning rate too large for the data), so the network is not returned. The
+    /// check runs after every epoch and stops the training at the first such loss.
+    #[error("training diverged: the {what} of epoch {epoch} is {value}")]
+    Diverged {
+        /// Which loss: `"training loss"` or `"validation loss"`.
+        what: String,
+        /// The epoch, from 1 (0 for the validation loss of the initial network).
+        epoch: usize,
+        /// The loss (a NaN or an infinity).
+        value: f64,
+    },
     /// A failure inside the crate that no input should cause (e.g. the thread drawing the
     /// training noise stopped).
     #[error("internal failure: {reason}")]

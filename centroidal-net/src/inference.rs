@@ -13,7 +13,7 @@ use faer::traits::pulp::Arch;
 
 use crate::dense::{LINE_BYTES, pack, packed_len};
 use crate::error::NetError;
-use crate::mlp::Mlp;
+use crate::mlp::{Mlp, check_finite_output};
 use crate::scalar::Scalar;
 
 /// Reusable buffers for single-sample inference ([`Mlp::forward_one`]).
@@ -142,8 +142,10 @@ impl<T: Scalar> Mlp<T> {
 
     /// Single-sample inference, allocation-free: `y = f(x)`.
     ///
-    /// Errors if `x`, `y` or the workspace do not match the network's sizes. Non-finite inputs
-    /// are not checked here (the caller, [`crate::CentroidalNet`], checks them once).
+    /// Errors if `x`, `y` or the workspace do not match the network's sizes, and if an output
+    /// is not finite ([`NetError::NonFinite`] with `what` = `"network output"`; on an error
+    /// `y` holds no prediction). Non-finite inputs are not checked here (the caller,
+    /// [`crate::CentroidalNet`], checks them once).
     pub fn forward_one(&self, ws: &mut Workspace<T>, x: &[T], y: &mut [T]) -> Result<(), NetError> {
         check_dimension("input", self.input_dim(), x.len())?;
         self.forward_layers(ws, FirstLayer::Input(x), y)
@@ -217,7 +219,7 @@ impl<T: Scalar> Mlp<T> {
                 std::mem::swap(a, b);
             }
         }
-        Ok(())
+        check_finite_output(y)
     }
 }
 

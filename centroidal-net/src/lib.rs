@@ -144,6 +144,8 @@ mod inference;
 mod mlp;
 mod network;
 mod normalization;
+#[cfg(feature = "npy")]
+mod npy;
 mod planner;
 mod recording;
 mod scalar;
@@ -155,19 +157,20 @@ mod windowed;
 pub use nalgebra;
 
 pub use dataset::{Dataset, INPUTS_FILE, TARGETS_FILE};
-#[cfg(feature = "npy")]
-pub use dataset::{parse_npy, read_npy, write_npy};
 pub use encoder::FeatureEncoder;
 pub use error::NetError;
 pub use features::{FEATURE_LAYOUT_VERSION, FeatureLayout};
 pub use inference::Workspace;
 pub use mlp::{
-    Activation, BatchWorkspace, Groups, LayerOffsets, LayerSpec, Mlp, MlpConfig, l1_group_loss,
+    Activation, BatchWorkspace, Groups, LayerOffsets, LayerSpec, MAX_PARAMS, Mlp, MlpConfig,
+    l1_group_loss,
 };
 pub use network::{CentroidalNet, NetWorkspace};
 pub use normalization::{MIN_STD, Standardization};
+#[cfg(feature = "npy")]
+pub use npy::{MAX_NPY_HEADER_BYTES, parse_npy, read_npy, write_npy};
 pub use planner::{LearnedPlan, LearnedPlanner, RolloutStatus};
 pub use recording::append_samples;
 pub use scalar::Scalar;
 pub use train::{EpochLoss, InputNoise, TrainConfig, TrainOutcome, train};
-pub use weights::{WEIGHTS_FORMAT_NAME, WEIGHTS_FORMAT_VERSION};
+pub use weights::{MAX_WEIGHTS_FILE_BYTES, WEIGHTS_FORMAT_NAME, WEIGHTS_FORMAT_VERSION};

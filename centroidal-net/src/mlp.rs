@@ -28,6 +28,12 @@ pub use crate::activation::Activation;
 use crate::error::NetError;
 use crate::scalar::Scalar;
 
+/// The most parameters (weights and biases) an [`MlpConfig`] may have: 2²⁶ = 67 108 864,
+/// 256 MiB in `f32`, 512 MiB in `f64` (the paper's network for Solo12 has 85 967). Checked by
+/// [`MlpConfig::validate`], hence by every constructor, by [`crate::train`] and by the weights
+/// reader before it allocates anything.
+pub const MAX_PARAMS: usize = 1 << 26;
+
 /// One dense layer: its width (number of outputs) and activation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct LayerSpec {
@@ -62,7 +68,8 @@ impl MlpConfig {
         }
     }
 
-    /// Checks that there is at least one layer and no zero width.
+    /// Checks that there is at least one layer, no zero width, and at most [`MAX_PARAMS`]
+    /// parameters.
     pub fn validate(&self) -> Result<(), NetError> {
         if self.input_dim == 0 {
             return Err(NetError::InvalidSetting {
@@ -82,6 +89,14 @@ impl MlpConfig {
                 reason: "layer widths must be positive".into(),
             });
         }
+        let n = self.num_params();
+        if n > MAX_PARAMS {
+            return Err(NetError::OutOfRange {
+                what: "number of parameters of the architecture".into(),
+                value: n as f64,
+                valid: format!("<= {MAX_PARAMS} (MAX_PARAMS)"),
+            });
+        }
         Ok(())
     }
 
@@ -90,12 +105,13 @@ impl MlpConfig {
         self.layers.last().map_or(0, |l| l.width)
     }
 
-    /// Total number of parameters (weights and biases).
+    /// Total number of parameters (weights and biases), saturating at `usize::MAX` for an
+    /// architecture too large to count.
     pub fn num_params(&self) -> usize {
-        let mut n = 0;
+        let mut n = 0usize;
         let mut fan_in = self.input_dim;
         for l in &self.layers {
-            n += l.width * fan_in + l.width;
+            n = n.saturating_add(l.width.saturating_mul(fan_in).saturating_add(l.width));
             fan_in = l.width;
         }
         n
@@ -149,6 +165,31 @@ impl<T: Scalar> PartialEq for Mlp<T> {
 fn fresh_version() -> u64 {
     static NEXT: AtomicU64 = AtomicU64::new(0);
     NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+/// `n · width`, the length of a batch of `n` rows; `OutOfRange` if it overflows.
+fn batch_len(n: usize, width: usize) -> Result<usize, NetError> {
+    n.checked_mul(width).ok_or_else(|| NetError::OutOfRange {
+        what: "batch size".into(),
+        value: n as f64,
+        valid: format!("<= usize::MAX / {width}"),
+    })
+}
+
+/// The `what` of the [`NetError::NonFinite`] an output that is not finite gives.
+pub(crate) const NETWORK_OUTPUT: &str = "network output";
+
+/// [`NetError::NonFinite`] naming [`NETWORK_OUTPUT`] at the first output of `y` that is not
+/// finite. Finite weights and inputs can overflow `T` (weights of ±1e30 in `f32`), so the
+/// inference paths check what they return; a pass over the outputs, without allocation.
+pub(crate) fn check_finite_output<T: Scalar>(y: &[T]) -> Result<(), NetError> {
+    match y.iter().position(|v| !v.is_finite_()) {
+        None => Ok(()),
+        Some(index) => Err(NetError::NonFinite {
+            what: NETWORK_OUTPUT.into(),
+            index,
+        }),
+    }
 }
 
 fn layer_offsets(config: &MlpConfig) -> Vec<LayerOffsets> {
@@ -274,8 +315,11 @@ impl<T: Scalar> Mlp<T> {
     }
 
     /// Batched inference through faer: `x` holds `n` samples row-major (`n × input_dim`, a
-    /// numpy array's layout), the result `n × output_dim` row-major.
+    /// numpy array's layout), the result `n × output_dim` row-major. Errors on wrong sizes
+    /// (checked before anything is allocated) and on non-finite outputs (as
+    /// [`Mlp::forward_one`]).
     pub fn forward_batch(&self, x: &[T], n: usize) -> Result<Vec<T>, NetError> {
+        check_dimension("batch input", batch_len(n, self.input_dim())?, x.len())?;
         let mut ws = BatchWorkspace::new(self, n.max(1));
         let mut out = vec![T::zero_(); n * self.output_dim()];
         self.forward_batch_into(&mut ws, x, n, &mut out)?;
@@ -290,12 +334,12 @@ impl<T: Scalar> Mlp<T> {
         n: usize,
         out: &mut [T],
     ) -> Result<(), NetError> {
-        check_dimension("batch output", n * self.output_dim(), out.len())?;
+        check_dimension("batch output", batch_len(n, self.output_dim())?, out.len())?;
         self.forward_train(ws, x, n)?;
         if let Some(last) = ws.a.last() {
-            out.copy_from_slice(&last[..n * self.output_dim()]);
+            out.copy_from_slice(&last[..out.len()]);
         }
-        Ok(())
+        check_finite_output(out)
     }
 
     /// Forward pass over a batch, keeping every layer's pre-activations and activations in
@@ -306,7 +350,7 @@ impl<T: Scalar> Mlp<T> {
         x: &[T],
         n: usize,
     ) -> Result<(), NetError> {
-        check_dimension("batch input", n * self.config.input_dim, x.len())?;
+        check_dimension("batch input", batch_len(n, self.config.input_dim)?, x.len())?;
         ws.check(self, n)?;
         for (li, o) in self.offsets.iter().enumerate() {
             let (prev, rest) = ws.a.split_at_mut(li);

@@ -7,7 +7,7 @@ use faer::traits::pulp::Arch;
 use crate::error::{NetError, check_finite_f64};
 use crate::features::FEATURE_LAYOUT_VERSION;
 use crate::inference::Workspace;
-use crate::mlp::Mlp;
+use crate::mlp::{Mlp, NETWORK_OUTPUT};
 use crate::normalization::Standardization;
 use crate::scalar::Scalar;
 
@@ -87,8 +87,10 @@ impl<T: Scalar> CentroidalNet<T> {
         }
     }
 
-    /// Single-sample prediction in physical units; allocation-free. Errors on wrong sizes and
-    /// on non-finite inputs.
+    /// Single-sample prediction in physical units; allocation-free. Errors on wrong sizes, on
+    /// non-finite inputs, and on non-finite outputs ([`NetError::NonFinite`] with `what` =
+    /// `"network output"`: finite weights and inputs can still overflow the network's type,
+    /// e.g. weights of ±1e30 in `f32`). On an error `output` holds no prediction.
     ///
     /// The input is standardised in `f64` as `x̂ = T((x − μ) · σ⁻¹)` (with `σ⁻¹` computed once,
     /// when the network is built), the MLP runs in `T`, and the output is mapped back as
@@ -148,7 +150,11 @@ impl<T: Scalar> CentroidalNet<T> {
         self.destandardize_output(&ws.y, output)
     }
 
-    /// Maps standardised outputs `ŷ` back to physical units, `y = f64(ŷ) · σ_out + μ_out`.
+    /// Maps standardised outputs `ŷ` back to physical units, `y = f64(ŷ) · σ_out + μ_out`,
+    /// and checks them: a NaN or an infinity (finite weights whose products overflow `T`, an
+    /// input far outside the training data) is [`NetError::NonFinite`] naming
+    /// [`NETWORK_OUTPUT`], never an `Ok`. The check is one pass over the outputs, without
+    /// allocation.
     pub(crate) fn destandardize_output(&self, y: &[T], output: &mut [f64]) -> Result<(), NetError> {
         check_dimension("standardised output", self.output_dim(), y.len())?;
         check_dimension("output", self.output_dim(), output.len())?;
@@ -156,7 +162,7 @@ impl<T: Scalar> CentroidalNet<T> {
         for (((out, &y), &m), &s) in output.iter_mut().zip(y).zip(&o.mean).zip(&o.std) {
             *out = y.to_f64() * s + m;
         }
-        Ok(())
+        check_finite_f64(NETWORK_OUTPUT, output)
     }
 
     /// `1/σ_in` of every input column.
@@ -166,8 +172,18 @@ impl<T: Scalar> CentroidalNet<T> {
 
     /// Batched prediction through faer: `input` is `n × input_dim` row-major, the result
     /// `n × output_dim` row-major.
+    ///
+    /// Errors on wrong sizes, on non-finite inputs and on non-finite outputs (as
+    /// [`CentroidalNet::predict`]; the index is the flat index in the result).
     pub fn predict_batch(&self, input: &[f64], n: usize) -> Result<Vec<f64>, NetError> {
-        check_dimension("batch input", n * self.input_dim(), input.len())?;
+        let Some(len) = n.checked_mul(self.input_dim()) else {
+            return Err(NetError::OutOfRange {
+                what: "batch size n".into(),
+                value: n as f64,
+                valid: format!("<= usize::MAX / {} (the input width)", self.input_dim()),
+            });
+        };
+        check_dimension("batch input", len, input.len())?;
         check_finite_f64("batch input", input)?;
         let d = self.input_dim();
         let mut x = vec![T::zero_(); input.len()];
@@ -183,6 +199,7 @@ impl<T: Scalar> CentroidalNet<T> {
                 out.push(y.to_f64() * s + m);
             }
         }
+        check_finite_f64(NETWORK_OUTPUT, &out)?;
         Ok(out)
     }
 

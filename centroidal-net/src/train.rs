@@ -64,7 +64,8 @@ pub struct TrainConfig {
     pub epsilon: f64,
     /// Mini-batch size. Default 256. The last batch of an epoch may be smaller.
     pub batch_size: usize,
-    /// Number of passes over the training split. Default 64.
+    /// Number of passes over the training split, at least 1 (0 would return the untrained
+    /// network). Default 64.
     pub epochs: usize,
     /// Fraction of samples held out for validation, in `[0, 1)`. Default 0.1.
     pub validation_fraction: f64,
@@ -113,6 +114,13 @@ impl TrainConfig {
         check_below_one("beta2", self.beta2)?;
         check_positive("epsilon", self.epsilon)?;
         check_positive("batch_size", self.batch_size as f64)?;
+        if self.epochs == 0 {
+            return Err(NetError::OutOfRange {
+                what: "epochs".into(),
+                value: 0.0,
+                valid: ">= 1".into(),
+            });
+        }
         check_below_one("validation_fraction", self.validation_fraction)?;
         let bad = |what: &str, reason: &str| {
             Err(NetError::InvalidSetting {
@@ -158,6 +166,18 @@ fn check_below_one(what: &str, value: f64) -> Result<(), NetError> {
     }
 }
 
+/// Errors with [`NetError::Diverged`] if `loss` (the `what` of `epoch`) is not finite.
+fn check_not_diverged(what: &str, epoch: usize, loss: Option<f64>) -> Result<(), NetError> {
+    match loss {
+        Some(value) if !value.is_finite() => Err(NetError::Diverged {
+            what: what.into(),
+            epoch,
+            value,
+        }),
+        _ => Ok(()),
+    }
+}
+
 /// Losses of one epoch.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpochLoss {
@@ -185,6 +205,11 @@ pub struct TrainOutcome<T: Scalar = f32> {
 /// Gaussian input noise, the standardisations fitted on the training split, and a validation
 /// split.
 ///
+/// Errors: bad settings or shapes (`OutOfRange`, `InvalidSetting`, `Incompatible`, among them
+/// `epochs: 0`), too few samples (`DatasetTooSmall`), and [`NetError::Diverged`] as soon as
+/// a training or validation loss is not finite: a diverged run returns no network, so every
+/// `Ok` holds finite parameters and a finite loss history.
+///
 /// Determinism: every random draw (initialisation, split, shuffles, noise) comes from one
 /// ChaCha8 stream seeded with [`TrainConfig::seed`], consumed in a fixed order; all products
 /// run single-threaded; reductions have a fixed order. Two runs with the same seed, data and
@@ -209,6 +234,7 @@ pub fn train<T: Scalar>(
     let batches = Batches::new(data, &input_norm, &output_norm, config);
     let mut trainer = Trainer::new(mlp, &batches, config, training.len());
     let initial_validation = trainer.validation_loss(&batches, &validation)?;
+    check_not_diverged("validation loss", 0, initial_validation)?;
     let progress = Progress::new(config);
     let per_sample = batches.noise_per_sample();
     let producer = Producer::new(rng, training, trainer.bs, per_sample, config.epochs);
@@ -217,7 +243,9 @@ pub fn train<T: Scalar>(
         let mut history = Vec::with_capacity(config.epochs);
         for epoch in 1..=config.epochs {
             let train = trainer.epoch(&batches, &mut draws)?;
+            check_not_diverged("training loss", epoch, Some(train))?;
             let validation = trainer.validation_loss(&batches, &validation)?;
+            check_not_diverged("validation loss", epoch, validation)?;
             progress.epoch_done(train, validation);
             history.push(EpochLoss {
                 epoch,
@@ -226,8 +254,9 @@ pub fn train<T: Scalar>(
             });
         }
         Ok(history)
-    })?;
+    });
     progress.finish();
+    let history = history?;
     let mlp = trainer.mlp;
     if let Some(index) = mlp.params().iter().position(|p| !p.is_finite_()) {
         return Err(NetError::NonFinite {

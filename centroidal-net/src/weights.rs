@@ -1,10 +1,12 @@
 //! Weights files: safetensors with this crate's metadata, in the format the crate docs
 //! describe (section "Weights file format").
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
+use std::io::Read;
 use std::path::Path;
 
-use safetensors::tensor::{Dtype, SafeTensorError, SafeTensors, TensorView};
+use safetensors::tensor::{Dtype, SafeTensorError, SafeTensors, TensorInfo};
+use serde::ser::{Serialize, SerializeMap, Serializer};
 
 use crate::error::NetError;
 use crate::features::FEATURE_LAYOUT_VERSION;
@@ -18,6 +20,12 @@ pub const WEIGHTS_FORMAT_VERSION: u32 = 1;
 
 /// The value of the `format` metadata key.
 pub const WEIGHTS_FORMAT_NAME: &str = "centroidal-net";
+
+/// The largest weights file [`CentroidalNet::load`] reads, in bytes: 2 GiB. A file over it is
+/// rejected from its length, before it is read. Every network within [`crate::MAX_PARAMS`]
+/// fits: its parameters take at most 512 MiB, its standardisations at most 1 GiB, the
+/// safetensors header at most 100 MB (the safetensors crate's own limit).
+pub const MAX_WEIGHTS_FILE_BYTES: u64 = 1 << 31;
 
 fn map_st(e: SafeTensorError) -> NetError {
     match e {
@@ -48,9 +56,69 @@ fn to_bytes<T: Scalar>(x: &[T]) -> Vec<u8> {
     out
 }
 
+/// The safetensors header: the metadata (in key order), then each tensor's entry (in data
+/// order).
+struct Header<'a> {
+    metadata: &'a BTreeMap<String, String>,
+    tensors: &'a [(String, TensorInfo)],
+}
+
+impl Serialize for Header<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.tensors.len() + 1))?;
+        map.serialize_entry("__metadata__", self.metadata)?;
+        for (name, info) in self.tensors {
+            map.serialize_entry(name, info)?;
+        }
+        map.end()
+    }
+}
+
+/// The safetensors file of `tensors` (name, dtype, shape, little-endian data) and `metadata`,
+/// laid out as `safetensors::serialize` lays it out (the tensors by descending dtype
+/// alignment, then by name; the header padded with spaces to a multiple of 8 bytes) but with
+/// the metadata in key order: `serialize` takes it as a `HashMap`, whose order changes from
+/// one map to the next, so the same network would give different bytes.
+fn serialize_sorted(
+    mut tensors: Vec<(String, Dtype, Vec<usize>, Vec<u8>)>,
+    metadata: &BTreeMap<String, String>,
+) -> Result<Vec<u8>, NetError> {
+    tensors.sort_by(|(a, da, ..), (b, db, ..)| db.cmp(da).then_with(|| a.cmp(b)));
+    let mut at = 0;
+    let infos: Vec<(String, TensorInfo)> = tensors
+        .iter()
+        .map(|(name, dtype, shape, data)| {
+            let info = TensorInfo {
+                dtype: *dtype,
+                shape: shape.clone(),
+                data_offsets: (at, at + data.len()),
+            };
+            at += data.len();
+            (name.clone(), info)
+        })
+        .collect();
+    let header = Header {
+        metadata,
+        tensors: &infos,
+    };
+    let mut json = serde_json::to_vec(&header).map_err(|e| NetError::Internal {
+        reason: format!("serialising the safetensors header: {e}"),
+    })?;
+    json.resize(json.len().next_multiple_of(8), b' ');
+    let mut out = Vec::with_capacity(8 + json.len() + at);
+    out.extend_from_slice(&(json.len() as u64).to_le_bytes());
+    out.extend_from_slice(&json);
+    for (.., data) in &tensors {
+        out.extend_from_slice(data);
+    }
+    Ok(out)
+}
+
 impl<T: Scalar> CentroidalNet<T> {
     /// Serialises the network to safetensors bytes, in the format of the crate docs (section
-    /// "Weights file format").
+    /// "Weights file format"). The bytes are a function of the network alone: equal networks
+    /// give identical files (the metadata keys in sorted order, the tensors in the
+    /// safetensors crate's order).
     pub fn to_safetensors_bytes(&self) -> Result<Vec<u8>, NetError> {
         let mlp = self.mlp();
         let mut owned: Vec<(String, Dtype, Vec<usize>, Vec<u8>)> = Vec::new();
@@ -78,32 +146,26 @@ impl<T: Scalar> CentroidalNet<T> {
         ] {
             owned.push((name.to_string(), Dtype::F64, vec![v.len()], to_bytes(v)));
         }
-        let mut views = Vec::with_capacity(owned.len());
-        for (name, dtype, shape, data) in &owned {
-            views.push((
-                name.clone(),
-                TensorView::new(*dtype, shape.clone(), data).map_err(map_st)?,
-            ));
-        }
         let cfg = mlp.config();
         let arch = serde_json::to_string(cfg).map_err(|e| NetError::Corrupt {
             reason: e.to_string(),
         })?;
         let acts: Vec<&str> = cfg.layers.iter().map(|l| l.activation.name()).collect();
-        let mut meta = HashMap::new();
-        meta.insert("format".to_string(), WEIGHTS_FORMAT_NAME.to_string());
-        meta.insert(
-            "format_version".to_string(),
-            WEIGHTS_FORMAT_VERSION.to_string(),
-        );
-        meta.insert(
-            "feature_layout_version".to_string(),
-            self.feature_layout_version().to_string(),
-        );
-        meta.insert("architecture".to_string(), arch);
-        meta.insert("activations".to_string(), acts.join(","));
-        meta.insert("dtype".to_string(), T::DTYPE_NAME.to_string());
-        safetensors::tensor::serialize(views, Some(meta)).map_err(map_st)
+        let meta = BTreeMap::from([
+            ("format".to_string(), WEIGHTS_FORMAT_NAME.to_string()),
+            (
+                "format_version".to_string(),
+                WEIGHTS_FORMAT_VERSION.to_string(),
+            ),
+            (
+                "feature_layout_version".to_string(),
+                self.feature_layout_version().to_string(),
+            ),
+            ("architecture".to_string(), arch),
+            ("activations".to_string(), acts.join(",")),
+            ("dtype".to_string(), T::DTYPE_NAME.to_string()),
+        ]);
+        serialize_sorted(owned, &meta)
     }
 
     /// Writes [`CentroidalNet::to_safetensors_bytes`] to `path`.
@@ -117,11 +179,32 @@ impl<T: Scalar> CentroidalNet<T> {
 
     /// Reads a weights file written by [`CentroidalNet::save`] (or by any tool following the
     /// format of the crate docs, section "Weights file format"). The feature-layout version must equal [`FEATURE_LAYOUT_VERSION`].
+    ///
+    /// A file longer than [`MAX_WEIGHTS_FILE_BYTES`] is rejected (`OutOfRange`) before it is
+    /// read.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, NetError> {
-        let bytes = std::fs::read(path.as_ref()).map_err(|source| NetError::Io {
-            path: path.as_ref().display().to_string(),
+        let path = path.as_ref();
+        let io = |source| NetError::Io {
+            path: path.display().to_string(),
             source,
-        })?;
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        let len = file.metadata().map_err(io)?.len();
+        if len > MAX_WEIGHTS_FILE_BYTES {
+            return Err(NetError::OutOfRange {
+                what: format!("size in bytes of the weights file {}", path.display()),
+                value: len as f64,
+                valid: format!("<= {MAX_WEIGHTS_FILE_BYTES} (MAX_WEIGHTS_FILE_BYTES)"),
+            });
+        }
+        let mut bytes = Vec::new();
+        bytes
+            .try_reserve_exact(usize::try_from(len).unwrap_or(0))
+            .map_err(|_| io(std::io::ErrorKind::OutOfMemory.into()))?;
+        // The length read stays within the limit even if the file grows meanwhile.
+        file.take(MAX_WEIGHTS_FILE_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(io)?;
         Self::from_safetensors_bytes(&bytes)
     }
 
@@ -145,31 +228,32 @@ impl<T: Scalar> CentroidalNet<T> {
         let st = SafeTensors::deserialize(bytes).map_err(map_st)?;
         let meta = header.metadata().clone().unwrap_or_default();
         let Metadata { config, version } = Metadata::parse::<T>(&meta)?;
+        let expected = expected_tensors::<T>(&config);
+        check_tensors(&st, &expected, bytes.len())?;
+        // Checked above: every tensor has its shape, so these hold exactly what they reserve.
+        let (layers, norms) = expected.split_at(2 * config.layers.len());
         let mut params = Vec::with_capacity(config.num_params());
-        let mut fan_in = config.input_dim;
-        for (i, l) in config.layers.iter().enumerate() {
-            read_tensor::<T>(
-                &st,
-                &format!("layers.{i}.weight"),
-                &[l.width, fan_in],
-                &mut params,
-            )?;
-            read_tensor::<T>(&st, &format!("layers.{i}.bias"), &[l.width], &mut params)?;
-            fan_in = l.width;
+        for t in layers {
+            read_tensor::<T>(&st, &t.name, &mut params)?;
         }
         let mlp = Mlp::from_params(&config, params)?;
-        let vec64 = |name: &str, len: usize| -> Result<Vec<f64>, NetError> {
-            let mut v = Vec::with_capacity(len);
-            read_tensor::<f64>(&st, name, &[len], &mut v)?;
-            Ok(v)
-        };
+        let mut vectors = Vec::with_capacity(norms.len());
+        for t in norms {
+            let mut v = Vec::with_capacity(t.len());
+            read_tensor::<f64>(&st, &t.name, &mut v)?;
+            vectors.push(v);
+        }
+        let [input_mean, input_std, output_mean, output_std]: [Vec<f64>; 4] =
+            vectors.try_into().map_err(|_| NetError::Internal {
+                reason: "the weights format has four standardisation tensors".into(),
+            })?;
         let input_norm = Standardization {
-            mean: vec64("input_mean", config.input_dim)?,
-            std: vec64("input_std", config.input_dim)?,
+            mean: input_mean,
+            std: input_std,
         };
         let output_norm = Standardization {
-            mean: vec64("output_mean", config.output_dim())?,
-            std: vec64("output_std", config.output_dim())?,
+            mean: output_mean,
+            std: output_std,
         };
         input_norm.validate("input standardisation")?;
         output_norm.validate("output standardisation")?;
@@ -248,30 +332,115 @@ impl Metadata {
     }
 }
 
+/// A tensor a weights file must hold.
+struct ExpectedTensor {
+    name: String,
+    shape: Vec<usize>,
+    dtype: Dtype,
+    /// Bytes per element.
+    bytes: usize,
+}
+
+impl ExpectedTensor {
+    /// Number of elements.
+    fn len(&self) -> usize {
+        self.shape.iter().product()
+    }
+}
+
+/// The tensors of a weights file of architecture `config` (validated, so within
+/// [`crate::MAX_PARAMS`]) for a network in `T`: each layer's weight and bias, then the input
+/// and output standardisations.
+fn expected_tensors<T: Scalar>(config: &MlpConfig) -> Vec<ExpectedTensor> {
+    let mut out = Vec::with_capacity(2 * config.layers.len() + 4);
+    let tensor = |name: String, shape: Vec<usize>, dtype, bytes| ExpectedTensor {
+        name,
+        shape,
+        dtype,
+        bytes,
+    };
+    let mut fan_in = config.input_dim;
+    for (i, l) in config.layers.iter().enumerate() {
+        let (dtype, bytes) = (dtype_of::<T>(), T::BYTES);
+        out.push(tensor(
+            format!("layers.{i}.weight"),
+            vec![l.width, fan_in],
+            dtype,
+            bytes,
+        ));
+        out.push(tensor(
+            format!("layers.{i}.bias"),
+            vec![l.width],
+            dtype,
+            bytes,
+        ));
+        fan_in = l.width;
+    }
+    for (name, len) in [
+        ("input_mean", config.input_dim),
+        ("input_std", config.input_dim),
+        ("output_mean", config.output_dim()),
+        ("output_std", config.output_dim()),
+    ] {
+        out.push(tensor(name.into(), vec![len], Dtype::F64, 8));
+    }
+    out
+}
+
+/// Checks the tensors the architecture declares against the file before anything is read:
+/// their total size against the file's length (`InvalidMetadata` for `architecture`), then
+/// each tensor's presence, shape and dtype (`MissingTensor`, `ShapeMismatch`,
+/// `DtypeMismatch`).
+fn check_tensors(
+    st: &SafeTensors<'_>,
+    expected: &[ExpectedTensor],
+    file_len: usize,
+) -> Result<(), NetError> {
+    let declared = expected
+        .iter()
+        .map(|t| t.len().saturating_mul(t.bytes))
+        .fold(0usize, usize::saturating_add);
+    if declared > file_len {
+        return Err(NetError::InvalidMetadata {
+            key: "architecture",
+            reason: format!(
+                "its tensors take {declared} bytes, more than the file's {file_len} bytes"
+            ),
+        });
+    }
+    for t in expected {
+        let found = st.tensor(&t.name).map_err(|e| match e {
+            SafeTensorError::TensorNotFound(_) => NetError::MissingTensor {
+                name: t.name.clone(),
+            },
+            other => map_st(other),
+        })?;
+        if found.shape() != t.shape {
+            return Err(NetError::ShapeMismatch {
+                name: t.name.clone(),
+                found: found.shape().to_vec(),
+                expected: t.shape.clone(),
+            });
+        }
+        if found.dtype() != t.dtype {
+            return Err(NetError::DtypeMismatch {
+                name: t.name.clone(),
+                found: found.dtype().to_string(),
+                expected: t.dtype.to_string(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Appends the values of tensor `name` (checked by [`check_tensors`]) to `out`; errors if one
+/// is not finite.
 fn read_tensor<U: Scalar>(
     st: &SafeTensors<'_>,
     name: &str,
-    shape: &[usize],
     out: &mut Vec<U>,
 ) -> Result<(), NetError> {
-    let t = st.tensor(name).map_err(|e| match e {
-        SafeTensorError::TensorNotFound(_) => NetError::MissingTensor { name: name.into() },
-        other => map_st(other),
-    })?;
-    if t.shape() != shape {
-        return Err(NetError::ShapeMismatch {
-            name: name.into(),
-            found: t.shape().to_vec(),
-            expected: shape.to_vec(),
-        });
-    }
-    if t.dtype() != dtype_of::<U>() {
-        return Err(NetError::DtypeMismatch {
-            name: name.into(),
-            found: t.dtype().to_string(),
-            expected: U::DTYPE_NAME.into(),
-        });
-    }
+    let t = st.tensor(name).map_err(map_st)?;
     let start = out.len();
     out.extend(t.data().chunks_exact(U::BYTES).map(U::read_le));
     if let Some(i) = out[start..].iter().position(|v| !v.is_finite_()) {

@@ -8,6 +8,7 @@ mod common;
 
 mod features;
 mod gradients;
+mod hostile;
 mod inference;
 mod planner;
 mod training;
