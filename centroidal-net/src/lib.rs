@@ -54,7 +54,7 @@
 //!   [`CentroidalNet::load`], in the format below. PyTorch and numpy read them with the
 //!   `safetensors` package.
 //! * Datasets (feature `npy`): a directory with `inputs.npy` and `targets.npy` (`float32`,
-//!   C order), see [`Dataset::save_npy`].
+//!   C order), see [`Dataset::save_npy`]; read with the checks of the section "Limits".
 //!
 //! ## Weights file format (format version 1)
 //!
@@ -84,11 +84,38 @@
 //! `y = output_std * f((x - input_mean) / input_std) + output_mean`.
 
 //!
+//! The metadata keys are written in sorted order and the tensors in the safetensors crate's
+//! order (by descending dtype alignment, then by name), so equal networks give identical
+//! files: two trainings with one seed on one machine write the same bytes.
+//!
 //! Bad files give a typed [`NetError`]: `Truncated`, `Corrupt`, `MissingMetadata`,
 //! `InvalidMetadata`, `FeatureVersionMismatch`, `MissingTensor`, `ShapeMismatch`,
-//! `DtypeMismatch`, `NonFinite`. Bad arguments give the workspace's shared variants
-//! (`DimensionMismatch`, `NonFinite`, `OutOfRange`, `InvalidSetting`), each naming the
-//! argument and the place.
+//! `DtypeMismatch`, `NonFinite`, `OutOfRange` (a file over the size limit). Bad arguments give
+//! the workspace's shared variants (`DimensionMismatch`, `NonFinite`, `OutOfRange`,
+//! `InvalidSetting`), each naming the argument and the place.
+//!
+//! # Limits
+//!
+//! Everything read from a file is checked against the file's length before it is allocated;
+//! every value the crate returns as `Ok` is finite. The limits, and what happens beyond them:
+//!
+//! | what | limit | beyond it |
+//! |---|---|---|
+//! | parameters of an architecture ([`MlpConfig::validate`]: [`Mlp::new`], [`train`], the weights reader) | [`MAX_PARAMS`] = 2²⁶ = 67 108 864 (256 MiB in `f32`; the paper's network has 85 967) | `OutOfRange` (`InvalidMetadata` for `architecture` in a file) |
+//! | weights file read by [`CentroidalNet::load`] | [`MAX_WEIGHTS_FILE_BYTES`] = 2 GiB, checked from the file's length before reading | `OutOfRange` |
+//! | safetensors header | 100 MB (the safetensors crate's limit) | `Corrupt` |
+//! | tensors the `architecture` metadata declares | their total size at most the file's length; then each tensor's shape and dtype exactly the architecture's, all before any parameter is read | `InvalidMetadata` (`architecture`), `MissingTensor`, `ShapeMismatch`, `DtypeMismatch` |
+//! | values in a weights file | finite; standardisation σ > 0 | `NonFinite`, `OutOfRange` |
+//! | `.npy` header ([`parse_npy`]) | [`MAX_NPY_HEADER_BYTES`] = 10 000 bytes (numpy's default); a Python literal the parser reads within its stack limit | `Corrupt` |
+//! | `.npy` array | `descr` `'<f4'`, C order, 2-D; rows × cols × 4 bytes (checked products) exactly the data in the file | `DtypeMismatch`, `Corrupt`, `ShapeMismatch`, `Truncated` (less data than the shape announces), `Corrupt` (more) |
+//! | dataset values ([`Dataset::push`], [`Dataset::from_rows`], [`Dataset::load_npy`]) | finite, and in absolute value at most `f32::MAX` ≈ 3.4e38 when converted from `f64` (values below `f32`'s smallest subnormal are stored as 0) | `NonFinite`, `OutOfRange` naming the argument and the index |
+//! | network outputs ([`CentroidalNet::predict`], [`CentroidalNet::predict_batch`], [`Mlp::forward_one`], [`Mlp::forward_batch`], the planner's step) | finite: finite weights can still overflow the network's type (weights of ±1e30 in `f32`) | `NonFinite` with `what` = `"network output"` |
+//! | training ([`TrainConfig`]) | `epochs ≥ 1`, `batch_size ≥ 1`, `learning_rate > 0`, β₁, β₂ and `validation_fraction` in `[0, 1)`, at least one training sample; every epoch's training and validation loss finite | `OutOfRange`, `DatasetTooSmall`; [`NetError::Diverged`] at the first non-finite loss, without a network |
+//! | batch lengths `n × width` | no overflow of `usize` | `OutOfRange` |
+//!
+//! Sizes given as arguments (a dataset's widths, a batch size, a number of synthetic samples)
+//! are allocated as asked, as `Vec::with_capacity` allocates; inputs given as slices are
+//! checked against those sizes first.
 //!
 //! # Cargo features
 //!

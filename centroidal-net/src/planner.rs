@@ -262,7 +262,8 @@ impl<T: Scalar> LearnedPlanner<T> {
     /// The features are those of [`FeatureEncoder::encode`] (bit for bit), updated
     /// incrementally within a motion pattern, and the prediction is
     /// [`CentroidalNet::predict`] on them to the rounding of the network's type (the crate
-    /// docs' section "The learned planner" says how it is evaluated).
+    /// docs' section "The learned planner" says how it is evaluated). A prediction that is not
+    /// finite is [`NetError::NonFinite`] with `what` = `"network output"`, as for `predict`.
     pub fn predict(&mut self) -> Result<&[f64; OUTPUT_DIM], NetError> {
         let last = self.refresh_features()?;
         let sd = self.encoder.layout().step_dim();
@@ -347,6 +348,10 @@ impl<T: Scalar> LearnedPlanner<T> {
     /// then records the prescribed state with a zero contact wrench, which is what the
     /// centroidal dynamics give with nothing in contact, and the features stay current for
     /// the next step.
+    ///
+    /// A prediction that is not finite stops the step before the kinematics step is called
+    /// ([`NetError::NonFinite`] with `what` = `"network output"`); the planner stays at the
+    /// step.
     pub fn step<K: KinematicsStep>(&mut self, kin: &mut K) -> Result<KinematicsStatus, NetError> {
         let i = self.step;
         self.check_can_step()?;

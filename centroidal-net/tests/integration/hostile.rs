@@ -162,6 +162,7 @@ fn finite_weights_whose_products_overflow_give_an_error_naming_the_output() {
     let err = planner.step(&mut DummyKinematics { dt: 0.01 }).unwrap_err();
     println!("planner step: {err}");
     assert!(is_network_output(&err), "{err:?}");
+    assert_eq!(planner.steps_taken(), 0);
 }
 
 fn small_training() -> (Dataset, MlpConfig, TrainConfig) {
