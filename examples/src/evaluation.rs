@@ -233,7 +233,7 @@ pub fn task_summary(r: &TestResult) -> TaskSummary {
         optimality: p.local_optimum.as_ref().map(|local| OptimalitySummary {
             local_optimum: local.summary.clone(),
             relative_gap: (p.optimized.summary.objective - local.summary.objective)
-                / local.summary.objective.abs(),
+                / p.optimized.summary.objective.abs(),
             timing: OptimalityTiming {
                 default_s: optimizer_s,
                 local_optimum_s: local.seconds,

@@ -270,7 +270,7 @@ fn optimality_table(md: &mut String, summary: &Summary) {
          the CoM free, one with it frozen); the local-optimum variant continues with \
          trust-region steps until the objective's relative decrease falls below its \
          tolerance. Means over the test motions; the gap is `(J_default − J_local) / \
-         |J_local|`. Its plans' tracking is in the tracking table (*optimizer, local optimum*).\n"
+         |J_default|`. Its plans' tracking is in the tracking table (*optimizer, local optimum*).\n"
     );
     let _ = writeln!(
         md,

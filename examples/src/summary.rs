@@ -197,7 +197,8 @@ pub struct OptimizerSummary {
 pub struct OptimalitySummary {
     /// The local-optimum run's solution.
     pub local_optimum: OptimizerSummary,
-    /// `(J_default − J_local) / |J_local|`: how much the default schedule leaves on the table.
+    /// `(J_default − J_local) / |J_default|`: the share of the default schedule's objective
+    /// that iterating to a local optimum removes.
     pub relative_gap: f64,
     /// Timing of the two runs.
     pub timing: OptimalityTiming,
@@ -398,7 +399,7 @@ pub struct FamilyOptimality {
     pub default_objective: f64,
     /// Mean objective, local optimum.
     pub local_objective: f64,
-    /// Mean relative gap `(J_default − J_local) / |J_local|`.
+    /// Mean relative gap `(J_default − J_local) / |J_default|`.
     pub relative_gap_mean: f64,
     /// Largest relative gap.
     pub relative_gap_max: f64,
