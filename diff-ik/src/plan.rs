@@ -212,9 +212,9 @@ type FootReference = (Vector3<f64>, bool);
 const SAME_INSTANT: f64 = 1e-9;
 
 /// The yaw-only orientation (zero roll and pitch) of the base of configuration `q`.
-fn yaw_of(q: &[f64]) -> UnitQuaternion<f64> {
-    let yaw = quaternion_to_rpy([q[3], q[4], q[5], q[6]]).z;
-    UnitQuaternion::from_euler_angles(0.0, 0.0, yaw)
+fn yaw_of(q: &[f64]) -> Result<UnitQuaternion<f64>, solo12_model::ModelError> {
+    let yaw = quaternion_to_rpy([q[3], q[4], q[5], q[6]])?.z;
+    Ok(UnitQuaternion::from_euler_angles(0.0, 0.0, yaw))
 }
 
 /// The learned planner's stepper: a [`DiffIk`] with the foot references of a contact plan and a
@@ -260,7 +260,7 @@ impl PlanStepper {
         )?;
         let targets = vec![FootTarget::stance(Vector3::zeros()); initial.len()];
         Ok(Self {
-            orientation: yaw_of(q0),
+            orientation: yaw_of(q0)?,
             ik,
             feet,
             targets,

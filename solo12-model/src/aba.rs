@@ -20,7 +20,7 @@ use crate::data::Data;
 use crate::error::ModelError;
 use crate::frame::FrameOps;
 use crate::inertia::{ArticulatedInertia, CentroidalInertia};
-use crate::input::{check_configuration, check_vector};
+use crate::input::{check_configuration, check_result, check_vector};
 use crate::joint::OneDof;
 use crate::kinematics::local_frame_pass;
 use crate::lane::Lane;
@@ -60,6 +60,7 @@ pub fn aba<'a>(
         }
         Ok::<(), ModelError>(())
     })?;
+    check_result("aba: ddq", data.ddq.as_slice())?;
     Ok(&data.ddq)
 }
 

@@ -11,8 +11,8 @@ use crate::crba::mass_matrix_pass;
 use crate::data::Data;
 use crate::error::ModelError;
 use crate::frames::Kinematics;
-use crate::input::{check_configuration, check_vector};
-use crate::kinematics::placement_pass;
+use crate::input::{check_configuration, check_result, check_vector};
+use crate::kinematics::{check_kinematics, placement_pass};
 use crate::model::Model;
 use crate::rnea::{gravity_acceleration, rnea_pass};
 
@@ -38,6 +38,9 @@ pub fn compute_all_terms<'a>(
         None,
         gravity_acceleration(model),
     );
+    check_kinematics("compute_all_terms", data)?;
+    check_result("compute_all_terms: mass matrix", data.m.as_slice())?;
+    check_result("compute_all_terms: nonlinear effects", data.tau.as_slice())?;
     Ok(Kinematics::new(model, data))
 }
 

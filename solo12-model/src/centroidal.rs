@@ -18,7 +18,7 @@ use crate::data::Data;
 use crate::error::ModelError;
 use crate::frame::FrameOps;
 use crate::inertia::{Columns, OriginInertia};
-use crate::input::{check_configuration, check_vector};
+use crate::input::{check_configuration, check_result, check_vector};
 use crate::joint::OneDof;
 use crate::kinematics::placement_pass;
 use crate::lane::Lane;
@@ -82,6 +82,9 @@ pub fn ccrba<'a>(
         h += data.ag.column(k) * *vk;
     }
     data.hg = h;
+    check_result("ccrba: centre of mass", data.com.as_slice())?;
+    check_result("ccrba: centroidal momentum matrix", data.ag.as_slice())?;
+    check_result("ccrba: centroidal momentum", data.hg.as_slice())?;
     Ok(&data.ag)
 }
 
@@ -236,6 +239,8 @@ pub fn centroidal_drift(
     rnea_pass(model, data, Some(q), Some(v), None, Motion::zero());
     data.com = com_from_local_frames(data);
     data.dag_v = total_force_at_com(data);
+    check_result("centroidal_drift: centre of mass", data.com.as_slice())?;
+    check_result("centroidal_drift", data.dag_v.as_slice())?;
     Ok(data.dag_v)
 }
 
@@ -254,5 +259,11 @@ pub fn centroidal_momentum_rate(
     check_vector("a", a, model.nv)?;
     rnea_pass(model, data, Some(q), Some(v), Some(a), Motion::zero());
     data.com = com_from_local_frames(data);
-    Ok(total_force_at_com(data))
+    let rate = total_force_at_com(data);
+    check_result(
+        "centroidal_momentum_rate: centre of mass",
+        data.com.as_slice(),
+    )?;
+    check_result("centroidal_momentum_rate", rate.as_slice())?;
+    Ok(rate)
 }

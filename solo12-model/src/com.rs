@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 
 use crate::data::Data;
 use crate::error::ModelError;
-use crate::input::check_configuration;
+use crate::input::{check_configuration, check_result};
 use crate::kinematics::placement_pass;
 use crate::model::Model;
 
@@ -52,6 +52,7 @@ pub fn center_of_mass(
     data.check(model)?;
     placement_pass(model, data, q, false);
     subtree_pass(model, data);
+    check_result("center_of_mass", data.com.as_slice())?;
     Ok(data.com)
 }
 
@@ -83,5 +84,10 @@ pub fn jacobian_center_of_mass<'a>(
             data.jcom.set_column(k, &lin);
         }
     }
+    check_result(
+        "jacobian_center_of_mass: centre of mass",
+        data.com.as_slice(),
+    )?;
+    check_result("jacobian_center_of_mass", data.jcom.as_slice())?;
     Ok(&data.jcom)
 }

@@ -10,10 +10,10 @@
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 use rand::{Rng, RngExt};
 
-use centroidal_dynamics::validate::check_dimension;
+use centroidal_dynamics::validate::{check_dimension, check_finite};
 
 use crate::error::ModelError;
-use crate::input::{check_configuration, check_vector};
+use crate::input::{check_configuration, check_result, check_vector};
 use crate::model::{JointKind, Model};
 use crate::spatial::quaternion_rotation;
 use crate::spatial::skew;
@@ -81,7 +81,7 @@ pub fn integrate(model: &Model, q: &[f64], v: &[f64], out: &mut [f64]) -> Result
             _ => out[iq] = q[iq] + v[iv],
         }
     }
-    Ok(())
+    check_result("integrate", out)
 }
 
 /// `q1 ⊖ q0`: the tangent vector `v` with `integrate(q0, v) = q1`, written into `out`.
@@ -112,7 +112,7 @@ pub fn difference(
             _ => out[iv] = q1[iq] - q0[iq],
         }
     }
-    Ok(())
+    check_result("difference", out)
 }
 
 /// The neutral configuration: base at the origin with identity orientation, every joint at zero.
@@ -156,10 +156,14 @@ pub fn random_configuration<R: Rng + ?Sized>(model: &Model, rng: &mut R) -> Vec<
                 let hi = model.upper_position_limit[iq];
                 let lo = if lo.is_finite() { lo } else { -default };
                 let hi = if hi.is_finite() { hi } else { default };
-                q[iq] = if hi > lo {
+                q[iq] = if hi <= lo {
+                    lo
+                } else if (hi - lo).is_finite() {
                     rng.random_range(lo..=hi)
                 } else {
-                    lo
+                    // A range wider than `f64` can hold: the convex combination stays finite.
+                    let u: f64 = rng.random();
+                    lo * (1.0 - u) + hi * u
                 };
             }
         }
@@ -180,15 +184,25 @@ pub fn normalize(model: &Model, q: &mut [f64]) -> Result<(), ModelError> {
     Ok(())
 }
 
-/// Roll, pitch, yaw of a unit quaternion `(x, y, z, w)` with `R = Rz(yaw) Ry(pitch) Rx(roll)`
-/// (Pinocchio's `matrixToRpy`); pitch is in `[−π/2, π/2]`.
-pub fn quaternion_to_rpy(quaternion: [f64; 4]) -> Vector3<f64> {
-    let (r, p, y) = unit_quaternion(&quaternion).euler_angles();
-    Vector3::new(r, p, y)
+/// Roll, pitch, yaw of the rotation of a quaternion `(x, y, z, w)` (normalised first) with
+/// `R = Rz(yaw) Ry(pitch) Rx(roll)` (Pinocchio's `matrixToRpy`); pitch is in `[−π/2, π/2]`.
+/// A non-finite entry is [`ModelError::NonFinite`]; a zero quaternion, which has no rotation,
+/// is [`ModelError::DegenerateQuaternion`].
+pub fn quaternion_to_rpy(quaternion: [f64; 4]) -> Result<Vector3<f64>, ModelError> {
+    check_finite("quaternion", &quaternion)?;
+    // Scaled by its largest entry first, so that the norm cannot overflow.
+    let scale = quaternion.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    if scale == 0.0 {
+        return Err(ModelError::DegenerateQuaternion { norm: 0.0 });
+    }
+    let (r, p, y) = unit_quaternion(&quaternion.map(|x| x / scale)).euler_angles();
+    Ok(Vector3::new(r, p, y))
 }
 
-/// The unit quaternion `(x, y, z, w)` of roll, pitch, yaw with `R = Rz(yaw) Ry(pitch) Rx(roll)`.
-pub fn rpy_to_quaternion(rpy: &Vector3<f64>) -> [f64; 4] {
+/// The unit quaternion `(x, y, z, w)` of roll, pitch, yaw with `R = Rz(yaw) Ry(pitch) Rx(roll)`
+/// (finite for every finite input; a non-finite angle is [`ModelError::NonFinite`]).
+pub fn rpy_to_quaternion(rpy: &Vector3<f64>) -> Result<[f64; 4], ModelError> {
+    check_finite("rpy", rpy.as_slice())?;
     let q = UnitQuaternion::from_euler_angles(rpy.x, rpy.y, rpy.z);
-    [q.i, q.j, q.k, q.w]
+    Ok([q.i, q.j, q.k, q.w])
 }

@@ -18,7 +18,7 @@ use crate::data::Data;
 use crate::error::ModelError;
 use crate::frame::FrameOps;
 use crate::inertia::{Columns, OriginInertia};
-use crate::input::check_configuration;
+use crate::input::{check_configuration, check_result};
 use crate::joint::OneDof;
 use crate::kinematics::local_frame_pass;
 use crate::lane::{F2, Lane};
@@ -36,6 +36,7 @@ pub fn crba<'a>(
     data.check(model)?;
     local_frame_pass(model, data, q, false);
     mass_matrix_pass(data);
+    check_result("crba: mass matrix", data.m.as_slice())?;
     Ok(&data.m)
 }
 

@@ -6,8 +6,10 @@ use centroidal_dynamics::InputError;
 
 /// Everything that can be wrong with a model description or with an algorithm's input.
 ///
-/// Numerical outcomes are not errors: the algorithms of this crate are direct (non-iterative)
-/// and always produce a result for valid input.
+/// The algorithms of this crate are direct (non-iterative): for valid input they produce a
+/// result, and every result they return is finite. Finite input whose result overflows `f64`
+/// (a velocity of 1e160, a prismatic joint at 1e308) is reported as
+/// [`ModelError::NonFiniteResult`], never returned as NaN or infinity.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ModelError {
@@ -137,6 +139,50 @@ pub enum ModelError {
         /// Upper limit.
         upper: f64,
     },
+    /// A quantity accumulated over the links overflows `f64` although every number of the
+    /// description is finite: the robot's total mass, the inertia of a body that merges the
+    /// links fixed to it, or a link's placement through the fixed joints above it.
+    #[error("the {quantity} overflows at link `{link}`")]
+    Overflow {
+        /// The link at which the accumulated quantity stops being finite.
+        link: String,
+        /// "total mass", "body inertia" or "placement".
+        quantity: &'static str,
+    },
+    /// A `revolute` or `prismatic` joint has no `<limit>` element, which the URDF specification
+    /// requires for these types (a `continuous` joint needs none: it is unbounded).
+    #[error("joint `{joint}` of type `{kind}` has no <limit> element (the URDF requires one)")]
+    MissingLimit {
+        /// The joint.
+        joint: String,
+        /// Its type.
+        kind: &'static str,
+    },
+    /// A joint mimics another joint (`<mimic>`): this crate models every joint as independent
+    /// and does not support the coupling, so it refuses the description rather than drop it.
+    #[error(
+        "joint `{joint}` mimics joint `{mimicked}`: mimic joints are not supported (remove the <mimic> element to model the joint as independent)"
+    )]
+    UnsupportedMimic {
+        /// The mimicking joint.
+        joint: String,
+        /// The joint it mimics.
+        mimicked: String,
+    },
+    /// A `<mimic>` element names a joint that the URDF does not have.
+    #[error("joint `{joint}` mimics missing joint `{mimicked}`")]
+    MissingMimickedJoint {
+        /// The mimicking joint.
+        joint: String,
+        /// The missing joint.
+        mimicked: String,
+    },
+    /// The text holds more than one `<robot>` element.
+    #[error("the URDF text holds {count} <robot> elements, expected one")]
+    MultipleRobots {
+        /// How many it holds.
+        count: usize,
+    },
     /// A floating-base robot whose total mass is not positive.
     #[error("the robot's total mass is {mass}, which is not positive")]
     NonPositiveTotalMass {
@@ -171,7 +217,17 @@ pub enum ModelError {
         /// The valid range, in words.
         valid: String,
     },
-    /// A configuration's base quaternion has (nearly) zero norm.
+    /// A result (or an intermediate value) of an algorithm overflows `f64` for finite input: the
+    /// input is too large for the computation (see [`ModelError`]).
+    #[error("{what} overflows: entry {index} is not finite although the input is finite")]
+    NonFiniteResult {
+        /// The result, with the function that computes it.
+        what: String,
+        /// The first non-finite entry.
+        index: usize,
+    },
+    /// A configuration's base quaternion has a (nearly) zero norm, or a norm that overflows
+    /// `f64`, so it cannot be normalised.
     #[error("the base quaternion of the configuration has norm {norm}")]
     DegenerateQuaternion {
         /// Its norm.

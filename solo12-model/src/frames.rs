@@ -14,6 +14,7 @@ use nalgebra::{Matrix6xX, Vector3};
 
 use crate::data::Data;
 use crate::error::ModelError;
+use crate::input::{check_placements, check_result};
 use crate::model::{FrameId, Model};
 use crate::spatial::Placement;
 
@@ -46,17 +47,20 @@ impl<'a> Kinematics<'a> {
         self.data.omi.get(joint)
     }
 
-    /// World placement `oMf` of a frame.
+    /// World placement `oMf` of a frame ([`ModelError::NonFiniteResult`] if it overflows `f64`).
     pub fn frame_placement(&self, frame: FrameId) -> Result<Placement, ModelError> {
         let f = self.model.frame(frame)?;
-        Ok(match f.joint {
+        let placement = match f.joint {
             Some(i) => self.data.omi[i].compose(&f.placement),
             None => f.placement,
-        })
+        };
+        check_placements("frame placement", std::slice::from_ref(&placement))?;
+        Ok(placement)
     }
 
     /// Writes the 6×nv Jacobian of a frame, expressed in `reference`, into `out` (rows: linear
-    /// then angular). Columns of joints that do not move the frame are zero.
+    /// then angular). Columns of joints that do not move the frame are zero. A Jacobian that
+    /// overflows `f64` is [`ModelError::NonFiniteResult`].
     pub fn frame_jacobian(
         &self,
         frame: FrameId,
@@ -73,15 +77,15 @@ impl<'a> Kinematics<'a> {
         let p = omi.rotation * f.placement.translation + omi.translation;
         let (columns, _) = self.data.j.as_slice().as_chunks::<6>();
         let (out, _) = out.as_mut_slice().as_chunks_mut::<6>();
-        let support = &self.model.support_columns[joint];
+        let support = self.model.support_columns(joint);
         match reference {
             ReferenceFrame::World => {
-                for &k in support {
+                for k in support {
                     out[k] = columns[k];
                 }
             }
             ReferenceFrame::LocalWorldAligned => {
-                for &k in support {
+                for k in support {
                     let c = &columns[k];
                     // v + ω × p.
                     out[k] = [
@@ -96,7 +100,7 @@ impl<'a> Kinematics<'a> {
             }
             ReferenceFrame::Local => {
                 let rt = (omi.rotation * f.placement.rotation).transpose();
-                for &k in support {
+                for k in support {
                     let c = &columns[k];
                     let v = Vector3::new(c[0], c[1], c[2]);
                     let w = Vector3::new(c[3], c[4], c[5]);
@@ -106,6 +110,6 @@ impl<'a> Kinematics<'a> {
                 }
             }
         }
-        Ok(())
+        check_result("frame Jacobian", out.as_flattened())
     }
 }

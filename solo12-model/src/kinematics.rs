@@ -10,7 +10,7 @@
 use crate::data::Data;
 use crate::error::ModelError;
 use crate::frames::Kinematics;
-use crate::input::check_configuration;
+use crate::input::{check_configuration, check_placements, check_result};
 use crate::joint::OneDof;
 use crate::lane::Lane;
 use crate::model::Model;
@@ -173,5 +173,20 @@ pub fn forward_kinematics<'a>(
     check_configuration(model, q)?;
     data.check(model)?;
     placement_pass(model, data, q, true);
+    check_kinematics("forward_kinematics", data)?;
     Ok(Kinematics::new(model, data))
+}
+
+/// Checks the joint placements and the joint Jacobian of a placement pass (`algorithm` names
+/// the caller in the error).
+pub(crate) fn check_kinematics(algorithm: &str, data: &Data) -> Result<(), ModelError> {
+    check_placements("joint placement", &data.omi)
+        .and_then(|()| check_result("joint Jacobian", data.j.as_slice()))
+        .map_err(|e| match e {
+            ModelError::NonFiniteResult { what, index } => ModelError::NonFiniteResult {
+                what: format!("{algorithm}: {what}"),
+                index,
+            },
+            other => other,
+        })
 }

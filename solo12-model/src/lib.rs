@@ -16,6 +16,7 @@ mod input;
 mod joint;
 pub mod kinematics;
 mod lane;
+pub mod limits;
 mod model;
 mod plan;
 pub mod rnea;
@@ -26,6 +27,7 @@ mod symmetric;
 mod trig;
 pub mod urdf;
 mod vector;
+mod xml_scan;
 
 pub use aba::aba;
 pub use all_terms::compute_all_terms;

@@ -3,7 +3,10 @@
 
 use nalgebra::{DVector, Unit, Vector3};
 
+use centroidal_dynamics::validate::check_finite;
+
 use crate::error::ModelError;
+use crate::limits::{MAX_JOINTS, MAX_LINKS, MAX_NV, check_count};
 use crate::spatial::{Inertia, Placement, axis_rotation, quaternion_rotation};
 
 /// How the tree is attached to the world.
@@ -118,8 +121,6 @@ pub struct Model {
     pub(crate) effort_limit: DVector<f64>,
     pub(crate) velocity_limit: DVector<f64>,
     pub(crate) total_mass: f64,
-    /// Per joint, the velocity columns of its supporting joints (itself included), root first.
-    pub(crate) support_columns: Vec<Vec<usize>>,
 }
 
 impl Model {
@@ -158,9 +159,11 @@ impl Model {
         self.gravity
     }
 
-    /// Sets gravity.
-    pub fn set_gravity(&mut self, gravity: Vector3<f64>) {
+    /// Sets gravity (world frame, m/s²); a non-finite component is refused.
+    pub fn set_gravity(&mut self, gravity: Vector3<f64>) -> Result<(), ModelError> {
+        check_finite("gravity", gravity.as_slice())?;
         self.gravity = gravity;
+        Ok(())
     }
 
     /// Total mass (kg).
@@ -259,6 +262,17 @@ impl Model {
             .collect()
     }
 
+    /// The velocity coordinates of the joints that move `joint` (itself included), from
+    /// `joint` up to the root: O(depth) through the parent indices, with no stored support sets.
+    pub(crate) fn support_columns(&self, joint: usize) -> impl Iterator<Item = usize> + '_ {
+        std::iter::successors(self.joints.get(joint), |j| {
+            j.parent.and_then(|p| self.joints.get(p))
+        })
+        .flat_map(|j| j.idx_v..j.idx_v + j.kind.nv())
+    }
+
+    /// Numbers the coordinates, enforces the size limits of [`crate::limits`] and computes the
+    /// total mass.
     pub(crate) fn finish(mut self) -> Result<Model, ModelError> {
         let mut nq = 0;
         let mut nv = 0;
@@ -270,33 +284,13 @@ impl Model {
         }
         self.nq = nq;
         self.nv = nv;
-        // The joints whose motion moves each joint (itself included), root first.
-        let supports: Vec<Vec<usize>> = (0..self.joints.len())
-            .map(|i| {
-                let mut chain = vec![i];
-                let mut cur = self.joints[i].parent;
-                while let Some(p) = cur {
-                    chain.push(p);
-                    cur = self.joints[p].parent;
-                }
-                chain.reverse();
-                chain
-            })
-            .collect();
-        self.support_columns = supports
-            .iter()
-            .map(|chain| {
-                chain
-                    .iter()
-                    .flat_map(|&s| {
-                        let j = &self.joints[s];
-                        j.idx_v..j.idx_v + j.kind.nv()
-                    })
-                    .collect()
-            })
-            .collect();
+        check_count("number of moving joints", self.joints.len(), MAX_JOINTS)?;
+        check_count("velocity dimension nv", nv, MAX_NV)?;
+        check_count("number of frames", self.frames.len(), MAX_LINKS)?;
         self.total_mass = self.joints.iter().map(|j| j.inertia.mass).sum();
-        if self.base == BaseKind::Floating && (self.total_mass.is_nan() || self.total_mass <= 0.0) {
+        if self.base == BaseKind::Floating
+            && !(self.total_mass.is_finite() && self.total_mass > 0.0)
+        {
             return Err(ModelError::NonPositiveTotalMass {
                 mass: self.total_mass,
             });

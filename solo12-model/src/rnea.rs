@@ -16,7 +16,7 @@ use crate::data::Data;
 use crate::error::ModelError;
 use crate::frame::FrameOps;
 use crate::inertia::CentroidalInertia;
-use crate::input::{check_configuration, check_vector};
+use crate::input::{check_configuration, check_result, check_vector};
 use crate::joint::OneDof;
 use crate::kinematics::local_frame_pass;
 use crate::lane::Lane;
@@ -199,6 +199,7 @@ pub fn rnea<'a>(
         Some(a),
         gravity_acceleration(model),
     );
+    check_result("rnea: tau", data.tau.as_slice())?;
     Ok(&data.tau)
 }
 
@@ -220,6 +221,7 @@ pub fn nonlinear_effects<'a>(
         None,
         gravity_acceleration(model),
     );
+    check_result("nonlinear_effects: tau", data.tau.as_slice())?;
     Ok(&data.tau)
 }
 
@@ -239,5 +241,6 @@ pub fn generalized_gravity<'a>(
         None,
         gravity_acceleration(model),
     );
+    check_result("generalized_gravity: tau", data.tau.as_slice())?;
     Ok(&data.tau)
 }

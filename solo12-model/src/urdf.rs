@@ -1,40 +1,64 @@
 //! Building a [`Model`] from URDF.
 //!
-//! Parsing is done by `urdf-rs`; this module checks the description (tree structure, finite
-//! numbers, physical inertias, non-zero axes) and builds the kinematic tree:
+//! A streaming scan of the text comes first: it enforces the limits of [`crate::limits`] (text
+//! size, XML nesting depth, numbers of links and joints) before anything recursive runs, and
+//! rejects a text with several `<robot>` elements. Parsing is then done by `urdf-rs`; this module
+//! checks the description (tree structure, finite numbers, physical inertias, a finite total
+//! mass, non-zero axes, the `<limit>` that revolute and prismatic joints require) and builds the
+//! kinematic tree:
 //! - every `revolute`, `continuous` and `prismatic` joint becomes a moving joint (a continuous
 //!   joint is a revolute joint with one coordinate and no limits; Pinocchio instead uses two
 //!   coordinates `(cos, sin)` for it);
 //! - every `fixed` joint is merged: the child link's inertia is added to its parent body, and the
 //!   child link keeps its own frame;
-//! - with [`BaseKind::Floating`] a free-flyer joint named `root_joint` carries the root link.
+//! - with [`BaseKind::Floating`] a free-flyer joint named `root_joint` carries the root link;
+//! - a joint with a `<mimic>` element is refused ([`ModelError::UnsupportedMimic`], or
+//!   [`ModelError::MissingMimickedJoint`] when the mimicked joint does not exist): every joint
+//!   of a [`Model`] is independent, and a coupling is never dropped silently.
 //!
 //! Joints are numbered depth first from the root, the children of a link taken in the
 //! alphabetical order of their joint names. This is the order Pinocchio's URDF parser produces,
 //! so configuration vectors are interchangeable with Pinocchio's.
 
 use std::collections::HashMap;
+use std::io::Read;
 use std::path::Path;
 
 use nalgebra::{DVector, Matrix3, SymmetricEigen, Unit, Vector3};
 
 use crate::error::ModelError;
+use crate::limits::{MAX_URDF_BYTES, check_count};
 use crate::model::{BaseKind, Frame, Joint, JointKind, Model};
 use crate::spatial::{Inertia, Placement};
+use crate::xml_scan::{Scan, scan};
 
 /// Loads a model from URDF text.
 pub fn model_from_str(urdf: &str, base: BaseKind) -> Result<Model, ModelError> {
+    let scan = scan(urdf)?;
     let robot = parse(urdf)?;
-    build(&robot, base)
+    build(&robot, &scan, base)
 }
 
-/// Loads a model from a URDF file.
+/// Loads a model from a URDF file (at most [`MAX_URDF_BYTES`] of it are read).
 pub fn model_from_file(path: impl AsRef<Path>, base: BaseKind) -> Result<Model, ModelError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
+    let io = |source| ModelError::Io {
         path: path.to_owned(),
         source,
-    })?;
+    };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(MAX_URDF_BYTES as u64 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    check_count(
+        "URDF file size in bytes (counted up to the limit + 1)",
+        bytes.len(),
+        MAX_URDF_BYTES,
+    )?;
+    let text = String::from_utf8(bytes)
+        .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
     model_from_str(&text, base)
 }
 
@@ -99,6 +123,14 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
         origin.translation,
         origin.rotation * tensor * origin.rotation.transpose(),
     ))
+}
+
+fn placement_is_finite(p: &Placement) -> bool {
+    all_finite(p.rotation.as_slice()) && all_finite(p.translation.as_slice())
+}
+
+fn inertia_is_finite(i: &Inertia) -> bool {
+    i.mass.is_finite() && all_finite(i.lever.as_slice()) && all_finite(i.rotational.as_slice())
 }
 
 fn joint_origin(joint: &urdf_rs::Joint) -> Result<Placement, ModelError> {
@@ -255,6 +287,36 @@ fn root_attachment(base: BaseKind, joints: &mut Vec<Joint>, limits: &mut Limits)
     }
 }
 
+/// Adds a link's body to the moving joint it is attached to (if any) and to the robot's total
+/// mass; every accumulated quantity must stay finite.
+fn merge_link(
+    link: &urdf_rs::Link,
+    at: &Attachment,
+    joints: &mut [Joint],
+    total_mass: &mut f64,
+) -> Result<(), ModelError> {
+    let inertia = link_inertia(link)?;
+    let overflow = |quantity| ModelError::Overflow {
+        link: link.name.clone(),
+        quantity,
+    };
+    if !placement_is_finite(&at.placement) {
+        return Err(overflow("placement"));
+    }
+    *total_mass += inertia.mass;
+    if !total_mass.is_finite() {
+        return Err(overflow("total mass"));
+    }
+    if let Some(j) = at.joint {
+        let body = inertia.transformed(&at.placement);
+        joints[j].inertia = joints[j].inertia.combined(&body);
+        if !inertia_is_finite(&joints[j].inertia) {
+            return Err(overflow("body inertia"));
+        }
+    }
+    Ok(())
+}
+
 /// Walks the tree from the root: numbers the moving joints, merges the links fixed to them and
 /// records every link's frame.
 fn walk_tree(
@@ -270,6 +332,7 @@ fn walk_tree(
     // is reached once because the structure has a single root and one parent per link; links on
     // a cycle are never reached.
     let mut visited = vec![false; robot.links.len()];
+    let mut total_mass = 0.0;
     let mut stack: Vec<(usize, Attachment, Option<usize>)> = vec![(graph.root, root_at, None)];
     while let Some((link, parent_at, via)) = stack.pop() {
         visited[link] = true;
@@ -277,11 +340,7 @@ fn walk_tree(
             None => parent_at,
             Some(cj) => attach_child(&robot.joints[cj], parent_at, joints, limits)?,
         };
-        let inertia = link_inertia(&robot.links[link])?;
-        if let Some(j) = at.joint {
-            let body = inertia.transformed(&at.placement);
-            joints[j].inertia = joints[j].inertia.combined(&body);
-        }
+        merge_link(&robot.links[link], &at, joints, &mut total_mass)?;
         frames.push(Frame {
             name: robot.links[link].name.clone(),
             joint: at.joint,
@@ -301,8 +360,40 @@ fn walk_tree(
     Ok(frames)
 }
 
-fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, ModelError> {
+/// Checks what the tree walk does not: every revolute and prismatic joint has a `<limit>`
+/// element (the URDF requires it; the parser would fill a missing one with `[0, 0]`), and no
+/// joint mimics another (the coupling is not modelled).
+fn check_joint_elements(robot: &urdf_rs::Robot, scan: &Scan) -> Result<(), ModelError> {
+    for joint in &robot.joints {
+        let kind = match joint.joint_type {
+            urdf_rs::JointType::Revolute => Some("revolute"),
+            urdf_rs::JointType::Prismatic => Some("prismatic"),
+            _ => None,
+        };
+        if let Some(kind) = kind
+            && !scan.joints_with_limit.contains(&joint.name)
+        {
+            return Err(ModelError::MissingLimit {
+                joint: joint.name.clone(),
+                kind,
+            });
+        }
+        if let Some(mimic) = &joint.mimic {
+            let mimicked = mimic.joint.clone();
+            let joint = joint.name.clone();
+            return Err(if robot.joints.iter().any(|j| j.name == mimicked) {
+                ModelError::UnsupportedMimic { joint, mimicked }
+            } else {
+                ModelError::MissingMimickedJoint { joint, mimicked }
+            });
+        }
+    }
+    Ok(())
+}
+
+fn build(robot: &urdf_rs::Robot, scan: &Scan, base: BaseKind) -> Result<Model, ModelError> {
     let graph = link_graph(robot)?;
+    check_joint_elements(robot, scan)?;
     let mut joints: Vec<Joint> = Vec::new();
     let mut limits = Limits {
         lower: Vec::new(),
@@ -325,7 +416,6 @@ fn build(robot: &urdf_rs::Robot, base: BaseKind) -> Result<Model, ModelError> {
         effort_limit: DVector::from_vec(limits.effort),
         velocity_limit: DVector::from_vec(limits.velocity),
         total_mass: 0.0,
-        support_columns: Vec::new(),
     };
     model.finish()
 }

@@ -75,7 +75,8 @@ pub fn random_state(seed: u64, q_standing: &[f64]) -> (Vec<f64>, Vec<f64>) {
         rng.random_range(-0.3..0.3),
     );
     let quat =
-        legged_sim::solo12_model::rpy_to_quaternion(&legged_sim::nalgebra::Vector3::new(a, b, c));
+        legged_sim::solo12_model::rpy_to_quaternion(&legged_sim::nalgebra::Vector3::new(a, b, c))
+            .unwrap();
     q[3..7].copy_from_slice(&quat);
     for x in &mut q[7..] {
         *x += rng.random_range(-0.5..0.5);

@@ -117,9 +117,9 @@ fn base_wrench_matches_the_rust_backend() {
     let mut rust = RustSim::solo12(RustSettings::default()).unwrap();
     let mut q = mj.q().to_vec();
     q[2] = 3.0;
-    q[3..7].copy_from_slice(&legged_sim::solo12_model::rpy_to_quaternion(&Vector3::new(
-        0.2, -0.1, 0.4,
-    )));
+    q[3..7].copy_from_slice(
+        &legged_sim::solo12_model::rpy_to_quaternion(&Vector3::new(0.2, -0.1, 0.4)).unwrap(),
+    );
     for sim in [&mut mj as &mut dyn Simulator, &mut rust] {
         sim.set_state(&q, &[0.0; 18]).unwrap();
         sim.apply_base_wrench(&BaseWrench {

@@ -54,7 +54,7 @@ fn standing_pose_from_srdf_mapped_by_name() {
 #[test]
 fn roll_pitch_yaw_round_trip() {
     let rpy = nalgebra::Vector3::new(0.3, -0.4, 2.0);
-    let back = quaternion_to_rpy(rpy_to_quaternion(&rpy));
+    let back = quaternion_to_rpy(rpy_to_quaternion(&rpy).unwrap()).unwrap();
     assert!((back - rpy).norm() < 1e-12);
 }
 
