@@ -14,7 +14,7 @@ use nalgebra::{Matrix6xX, Vector3};
 
 use crate::data::Data;
 use crate::error::ModelError;
-use crate::input::{check_placements, check_result};
+use crate::input::{check_placements, position_in_range};
 use crate::model::{FrameId, Model};
 use crate::spatial::Placement;
 
@@ -47,7 +47,8 @@ impl<'a> Kinematics<'a> {
         self.data.omi.get(joint)
     }
 
-    /// World placement `oMf` of a frame ([`ModelError::NonFiniteResult`] if it overflows `f64`).
+    /// World placement `oMf` of a frame ([`ModelError::NonFiniteResult`] if its position is
+    /// beyond 2¹⁰¹⁹ m, the range the crate computes in).
     pub fn frame_placement(&self, frame: FrameId) -> Result<Placement, ModelError> {
         let f = self.model.frame(frame)?;
         let placement = match f.joint {
@@ -59,8 +60,9 @@ impl<'a> Kinematics<'a> {
     }
 
     /// Writes the 6×nv Jacobian of a frame, expressed in `reference`, into `out` (rows: linear
-    /// then angular). Columns of joints that do not move the frame are zero. A Jacobian that
-    /// overflows `f64` is [`ModelError::NonFiniteResult`].
+    /// then angular). Columns of joints that do not move the frame are zero. A frame whose world
+    /// position is beyond the range the crate computes in (2¹⁰¹⁹ m, where its Jacobian could
+    /// overflow `f64`) is [`ModelError::NonFiniteResult`].
     pub fn frame_jacobian(
         &self,
         frame: FrameId,
@@ -77,39 +79,59 @@ impl<'a> Kinematics<'a> {
         let p = omi.rotation * f.placement.translation + omi.translation;
         let (columns, _) = self.data.j.as_slice().as_chunks::<6>();
         let (out, _) = out.as_mut_slice().as_chunks_mut::<6>();
-        let support = self.model.support_columns(joint);
+        if !position_in_range(&p) {
+            return Err(ModelError::NonFiniteResult {
+                what: "frame Jacobian: frame position".to_owned(),
+                index: frame.0,
+            });
+        }
+        // Within the position limit every entry below is bounded by a few times the largest
+        // position ([`crate::limits::MAX_POSITION`]), so none overflows.
+        let model = self.model;
         match reference {
-            ReferenceFrame::World => {
-                for k in support {
-                    out[k] = columns[k];
-                }
-            }
-            ReferenceFrame::LocalWorldAligned => {
-                for k in support {
-                    let c = &columns[k];
-                    // v + ω × p.
-                    out[k] = [
-                        c[0] + c[4] * p.z - c[5] * p.y,
-                        c[1] + c[5] * p.x - c[3] * p.z,
-                        c[2] + c[3] * p.y - c[4] * p.x,
-                        c[3],
-                        c[4],
-                        c[5],
-                    ];
-                }
-            }
+            // The joint Jacobian's columns themselves.
+            ReferenceFrame::World => write_support(model, joint, columns, out, |c| *c),
+            // v + ω × p.
+            ReferenceFrame::LocalWorldAligned => write_support(model, joint, columns, out, |c| {
+                [
+                    c[0] + c[4] * p.z - c[5] * p.y,
+                    c[1] + c[5] * p.x - c[3] * p.z,
+                    c[2] + c[3] * p.y - c[4] * p.x,
+                    c[3],
+                    c[4],
+                    c[5],
+                ]
+            }),
             ReferenceFrame::Local => {
                 let rt = (omi.rotation * f.placement.rotation).transpose();
-                for k in support {
-                    let c = &columns[k];
+                write_support(model, joint, columns, out, |c| {
                     let v = Vector3::new(c[0], c[1], c[2]);
                     let w = Vector3::new(c[3], c[4], c[5]);
                     let lin = rt * (v + w.cross(&p));
                     let ang = rt * w;
-                    out[k] = [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z];
-                }
+                    [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z]
+                })
             }
         }
-        check_result("frame Jacobian", out.as_flattened())
+        Ok(())
+    }
+}
+
+/// Writes `column(J_k)` into `out[k]` for every velocity coordinate `k` of the joints that move
+/// `joint` (itself included), following [`Model::column_parent`] from the joint's last
+/// coordinate to the root: O(depth), from storage linear in nv.
+#[inline(always)]
+fn write_support(
+    model: &Model,
+    joint: usize,
+    columns: &[[f64; 6]],
+    out: &mut [[f64; 6]],
+    column: impl Fn(&[f64; 6]) -> [f64; 6],
+) {
+    let j = &model.joints[joint];
+    let mut current = (j.idx_v + j.kind.nv()).checked_sub(1);
+    while let Some(k) = current {
+        out[k] = column(&columns[k]);
+        current = model.column_parent[k];
     }
 }

@@ -30,10 +30,46 @@ pub(crate) fn check_configuration(model: &Model, q: &[f64]) -> Result<(), ModelE
     Ok(())
 }
 
-/// Whether every value is finite: a branch-free reduction that the compiler vectorises.
+/// The exponent bits of an `f64`: all ones for an infinity or a NaN.
+const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+
+/// The biased exponent of [`crate::limits::MAX_POSITION`] (2¹⁰¹⁹): positions at or above it are refused.
+const POSITION_EXPONENT: u64 = 1023 + 1019;
+
+/// A word whose top bit is set iff the biased exponent of `v` is at least `biased` (1 ≤ biased
+/// ≤ 2047): `(bits & EXPONENT) + (2048 − biased)·2⁵²` carries into bit 63 exactly then. Integer
+/// operations only, so an OR over many values vectorises.
+#[inline(always)]
+fn exponent_at_least(v: f64, biased: u64) -> u64 {
+    (v.to_bits() & EXPONENT) + ((2048 - biased) << 52)
+}
+
+/// A word whose top bit is set iff `v` is not finite (its exponent is all ones).
+#[inline(always)]
+fn non_finite_bit(v: f64) -> u64 {
+    exponent_at_least(v, 2047)
+}
+
+/// Whether every value is finite: a branch-free OR reduction in four lanes, which the compiler
+/// maps to vector instructions.
 #[inline]
-fn all_finite(x: &[f64]) -> bool {
-    x.iter().fold(true, |ok, v| ok & v.is_finite())
+pub(crate) fn all_finite(x: &[f64]) -> bool {
+    let (chunks, rest) = x.as_chunks::<4>();
+    let mut lanes = [0_u64; 4];
+    for chunk in chunks {
+        for (lane, &v) in lanes.iter_mut().zip(chunk) {
+            *lane |= non_finite_bit(v);
+        }
+    }
+    let tail = rest.iter().fold(0, |acc, &v| acc | non_finite_bit(v));
+    (lanes[0] | lanes[1] | lanes[2] | lanes[3] | tail) >> 63 == 0
+}
+
+/// Whether every coordinate of a position is below [`crate::limits::MAX_POSITION`] in magnitude (so finite).
+#[inline(always)]
+pub(crate) fn position_in_range(t: &nalgebra::Vector3<f64>) -> bool {
+    let e = POSITION_EXPONENT;
+    (exponent_at_least(t.x, e) | exponent_at_least(t.y, e) | exponent_at_least(t.z, e)) >> 63 == 0
 }
 
 /// Checks a result computed from finite input: every entry finite, or
@@ -49,15 +85,48 @@ pub(crate) fn check_result(what: &str, x: &[f64]) -> Result<(), ModelError> {
     })
 }
 
-/// As [`check_result`] for placements: the index is that of the first non-finite placement.
+/// Checks the placements computed by a kinematic pass: every translation within
+/// [`crate::limits::MAX_POSITION`] (the rotations need no check: products of rotation matrices built from
+/// finite angles and normalised quaternions are bounded), or
+/// [`ModelError::NonFiniteResult`] with the index of the first placement out of range.
 pub(crate) fn check_placements(what: &str, placements: &[Placement]) -> Result<(), ModelError> {
-    let finite =
-        |p: &Placement| all_finite(p.rotation.as_slice()) & all_finite(p.translation.as_slice());
-    if placements.iter().fold(true, |ok, p| ok & finite(p)) {
+    let in_range = |p: &Placement| position_in_range(&p.translation);
+    if placements.iter().fold(true, |ok, p| ok & in_range(p)) {
         return Ok(());
     }
     Err(ModelError::NonFiniteResult {
         what: what.to_owned(),
-        index: placements.iter().position(|p| !finite(p)).unwrap_or(0),
+        index: placements.iter().position(|p| !in_range(p)).unwrap_or(0),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::limits::MAX_POSITION;
+
+    #[test]
+    fn the_position_limit_is_two_to_the_1019() {
+        assert_eq!(MAX_POSITION, 2.0_f64.powi(1019));
+        let below = nalgebra::Vector3::new(0.0, -MAX_POSITION * (1.0 - f64::EPSILON), 1.0);
+        assert!(position_in_range(&below));
+        for bad in [MAX_POSITION, -MAX_POSITION, f64::INFINITY, f64::NAN] {
+            assert!(!position_in_range(&nalgebra::Vector3::new(1.0, bad, 0.0)));
+        }
+    }
+
+    #[test]
+    fn all_finite_finds_any_non_finite_entry() {
+        for n in 0..11 {
+            let mut x = vec![1e308; n];
+            assert!(all_finite(&x));
+            for i in 0..n {
+                for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+                    x[i] = bad;
+                    assert!(!all_finite(&x));
+                    x[i] = -f64::MAX;
+                }
+            }
+        }
+    }
 }

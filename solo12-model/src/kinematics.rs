@@ -10,7 +10,7 @@
 use crate::data::Data;
 use crate::error::ModelError;
 use crate::frames::Kinematics;
-use crate::input::{check_configuration, check_placements, check_result};
+use crate::input::{all_finite, check_configuration, check_placements};
 use crate::joint::OneDof;
 use crate::lane::Lane;
 use crate::model::Model;
@@ -177,11 +177,12 @@ pub fn forward_kinematics<'a>(
     Ok(Kinematics::new(model, data))
 }
 
-/// Checks the joint placements and the joint Jacobian of a placement pass (`algorithm` names
-/// the caller in the error).
+/// Checks the joint placements of a placement pass, which bounds its joint Jacobian too
+/// (`algorithm` names the caller in the error).
 pub(crate) fn check_kinematics(algorithm: &str, data: &Data) -> Result<(), ModelError> {
+    // Positions within the limit bound every entry of the joint Jacobian.
     check_placements("joint placement", &data.omi)
-        .and_then(|()| check_result("joint Jacobian", data.j.as_slice()))
+        .inspect(|()| debug_assert!(all_finite(data.j.as_slice())))
         .map_err(|e| match e {
             ModelError::NonFiniteResult { what, index } => ModelError::NonFiniteResult {
                 what: format!("{algorithm}: {what}"),

@@ -121,6 +121,11 @@ pub struct Model {
     pub(crate) effort_limit: DVector<f64>,
     pub(crate) velocity_limit: DVector<f64>,
     pub(crate) total_mass: f64,
+    /// Per velocity coordinate `k`, the previous coordinate on the path from the root to the
+    /// joint of `k` (Pinocchio's `parents_fromRow`): `k − 1` within a joint, the last coordinate
+    /// of the parent joint at a joint's first, `None` at a root. Following it from a joint's last
+    /// coordinate visits the joint's support in O(depth), from linear storage.
+    pub(crate) column_parent: Vec<Option<usize>>,
 }
 
 impl Model {
@@ -262,15 +267,6 @@ impl Model {
             .collect()
     }
 
-    /// The velocity coordinates of the joints that move `joint` (itself included), from
-    /// `joint` up to the root: O(depth) through the parent indices, with no stored support sets.
-    pub(crate) fn support_columns(&self, joint: usize) -> impl Iterator<Item = usize> + '_ {
-        std::iter::successors(self.joints.get(joint), |j| {
-            j.parent.and_then(|p| self.joints.get(p))
-        })
-        .flat_map(|j| j.idx_v..j.idx_v + j.kind.nv())
-    }
-
     /// Numbers the coordinates, enforces the size limits of [`crate::limits`] and computes the
     /// total mass.
     pub(crate) fn finish(mut self) -> Result<Model, ModelError> {
@@ -284,6 +280,23 @@ impl Model {
         }
         self.nq = nq;
         self.nv = nv;
+        self.column_parent = self
+            .joints
+            .iter()
+            .flat_map(|j| {
+                let parent_last = j.parent.map(|p| {
+                    let parent = &self.joints[p];
+                    parent.idx_v + parent.kind.nv() - 1
+                });
+                (0..j.kind.nv()).map(move |t| {
+                    if t == 0 {
+                        parent_last
+                    } else {
+                        Some(j.idx_v + t - 1)
+                    }
+                })
+            })
+            .collect();
         check_count("number of moving joints", self.joints.len(), MAX_JOINTS)?;
         check_count("velocity dimension nv", nv, MAX_NV)?;
         check_count("number of frames", self.frames.len(), MAX_LINKS)?;

@@ -101,12 +101,16 @@ fn partners(joints: &[Joint]) -> Vec<Option<usize>> {
                         || joints[i].parent.map(|p| p + b) == joints[j].parent.map(|p| p + a))
             })
     };
+    // The children of each joint, in index order: one pass over the parent indices.
+    let mut children_of: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (c, joint) in joints.iter().enumerate() {
+        if let Some(p) = joint.parent {
+            children_of[p].push(c);
+        }
+    }
     let mut partner = vec![None; n];
     let mut taken = vec![false; n];
-    for p in 0..n {
-        let children: Vec<usize> = (p + 1..n)
-            .filter(|&c| joints[c].parent == Some(p))
-            .collect();
+    for children in &children_of {
         for (k, &a) in children.iter().enumerate() {
             if taken[a] {
                 continue;

@@ -385,6 +385,10 @@ impl Inertia {
         }
         let lever = (self.lever * self.mass + other.lever * other.mass) / mass;
         let shift = |i: &Inertia| {
+            // A massless body adds its rotational inertia only, wherever its lever is.
+            if i.mass == 0.0 {
+                return i.rotational;
+            }
             let d = i.lever - lever;
             i.rotational + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * i.mass
         };

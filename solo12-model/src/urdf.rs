@@ -416,6 +416,7 @@ fn build(robot: &urdf_rs::Robot, scan: &Scan, base: BaseKind) -> Result<Model, M
         effort_limit: DVector::from_vec(limits.effort),
         velocity_limit: DVector::from_vec(limits.velocity),
         total_mass: 0.0,
+        column_parent: Vec::new(),
     };
     model.finish()
 }

@@ -4,6 +4,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod consistency;
+mod hostile_urdf;
+mod overflow;
 mod pinocchio_fixture;
 mod pinocchio_generic;
 mod solo12_facts;
