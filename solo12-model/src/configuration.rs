@@ -6,6 +6,9 @@
 //! a tangent vector `ν = [v; ω]` is a twist in the base frame. As in Pinocchio:
 //! `integrate(q, ν) = M · exp6(ν)` and `difference(q0, q1) = log6(M0⁻¹ M1)`, so that
 //! `difference(q, integrate(q, ν)) = ν` for `‖ω‖ < π`. One-degree-of-freedom joints add.
+//!
+//! `integrate` and `difference` return finite coordinates or
+//! [`ModelError::NonFiniteResult`] (a tangent vector of 1e160 overflows the exponential map).
 
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 use rand::{Rng, RngExt};

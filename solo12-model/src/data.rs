@@ -71,7 +71,8 @@ pub struct Data {
 }
 
 impl Data {
-    /// Allocates a workspace for `model`, and plans the order of its passes.
+    /// Allocates a workspace for `model`, and plans the order of its passes. Its largest buffer
+    /// is the nv × nv mass matrix, at most [`crate::limits::MAX_NV`]² entries (128 MiB).
     pub fn new(model: &Model) -> Self {
         Self::planned(model, Plan::new(model))
     }

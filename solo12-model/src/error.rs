@@ -217,9 +217,10 @@ pub enum ModelError {
         /// The valid range, in words.
         valid: String,
     },
-    /// A result (or an intermediate value) of an algorithm overflows `f64` for finite input: the
-    /// input is too large for the computation (see [`ModelError`]).
-    #[error("{what} overflows: entry {index} is not finite although the input is finite")]
+    /// A result (or an intermediate value) of an algorithm overflows `f64` for finite input, or a
+    /// world position leaves the range the kinematic passes compute in
+    /// ([`crate::limits::MAX_POSITION`]): the input is too large for the computation.
+    #[error("{what} overflows at entry {index}: the input is finite but too large to compute with")]
     NonFiniteResult {
         /// The result, with the function that computes it.
         what: String,

@@ -106,7 +106,8 @@ pub struct Frame {
 }
 
 /// An immutable rigid-body model. Build it with [`crate::urdf`] or [`crate::solo12`]; compute with
-/// a [`crate::Data`] made from it.
+/// a [`crate::Data`] made from it. Every model is within the sizes of [`crate::limits`], which the
+/// loader enforces.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
     pub(crate) name: String,
