@@ -150,6 +150,10 @@ fn optimality(tasks: &[&TaskSummary]) -> Option<FamilyOptimality> {
             .iter()
             .map(|(_, o)| o.relative_gap)
             .fold(f64::NEG_INFINITY, f64::max),
+        reached_step_cap: studied
+            .iter()
+            .filter(|(_, o)| o.local_optimum.local_optimum_stop.as_deref() == Some("MaxIterations"))
+            .count(),
         default_subproblems: mean(&|t, _| t.optimizer.subproblems as f64),
         local_subproblems: mean(&|_, o| o.local_optimum.subproblems as f64),
         timing: OptimalityTiming {

@@ -134,6 +134,7 @@ pub fn optimize_from(
         iterations: plan.iterations.len(),
         objective: plan.objective,
         subproblems: plan.conic_solves,
+        local_optimum_stop: plan.local_optimum.as_ref().map(|r| format!("{:?}", r.stop)),
     };
     Ok(OptimizedMotion {
         centroidal: plan.centroidal,

@@ -268,26 +268,27 @@ fn optimality_table(md: &mut String, summary: &Summary) {
         md,
         "The default schedule stops at the first exactly feasible iterate (one subproblem with \
          the CoM free, one with it frozen); the local-optimum variant continues with \
-         trust-region steps until the objective's relative decrease falls below its \
-         tolerance. Means over the test motions; the gap is `(J_default − J_local) / \
+         trust-region steps until no step decreases the objective by more than a relative 1e-4, \
+         or 20 steps (the step cap: the objective may still decrease there). Means over the test motions; the gap is `(J_default − J_local) / \
          |J_default|`. Its plans' tracking is in the tracking table (*optimizer, local optimum*).\n"
     );
     let _ = writeln!(
         md,
-        "| family | motions | objective default | objective local optimum | gap mean / max | subproblems default / local | time default / local (s) |"
+        "| family | motions | objective default | objective local optimum | gap mean / max | stopped at the step cap | subproblems default / local | time default / local (s) |"
     );
-    let _ = writeln!(md, "|---|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(md, "|---|---:|---:|---:|---:|---:|---:|---:|");
     for f in &summary.families {
         if let Some(o) = &f.optimality {
             let _ = writeln!(
                 md,
-                "| {} | {} | {:.4} | {:.4} | {:.2e} / {:.2e} | {:.1} / {:.1} | {:.3} / {:.3} |",
+                "| {} | {} | {:.4} | {:.4} | {:.1} % / {:.1} % | {} | {:.1} / {:.1} | {:.3} / {:.3} |",
                 f.family.name(),
                 o.tasks,
                 o.default_objective,
                 o.local_objective,
-                o.relative_gap_mean,
-                o.relative_gap_max,
+                100.0 * o.relative_gap_mean,
+                100.0 * o.relative_gap_max,
+                o.reached_step_cap,
                 o.default_subproblems,
                 o.local_subproblems,
                 o.timing.default_s,

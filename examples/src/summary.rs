@@ -189,6 +189,10 @@ pub struct OptimizerSummary {
     pub objective: f64,
     /// Conic solves (every subproblem, and one more each time a reach set grew).
     pub subproblems: usize,
+    /// How the trust-region steps to a local optimum ended (`Stationary`, `Rejected`: no step
+    /// decreases the objective; `MaxIterations`: the step cap, the objective still
+    /// decreasing), when they ran.
+    pub local_optimum_stop: Option<String>,
 }
 
 /// The optimizer's default schedule against the optimizer iterated to a local optimum, on one
@@ -403,6 +407,9 @@ pub struct FamilyOptimality {
     pub relative_gap_mean: f64,
     /// Largest relative gap.
     pub relative_gap_max: f64,
+    /// Tasks whose steps stopped at the step cap with the objective still decreasing (not at
+    /// a local optimum).
+    pub reached_step_cap: usize,
     /// Mean conic subproblems, default schedule.
     pub default_subproblems: f64,
     /// Mean conic subproblems, local optimum.
