@@ -10,72 +10,16 @@
 //! cargo run --release --features mujoco --example reproduce -- --backend mujoco
 //! ```
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, ValueEnum};
-use experiments::pipeline::{Backend, Options, run};
+use clap::Parser;
+use experiments::cli::Args;
+use experiments::pipeline::run;
 use experiments::summary::{FamilySummary, HEADLINE_REFERENCE, Planner};
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum BackendArg {
-    Rust,
-    Mujoco,
-}
-
-/// Reproduce Viereck & Righetti (ICRA 2021) §IV on a simulated Solo12.
-#[derive(Debug, Parser)]
-#[command(version, about, allow_negative_numbers = true)]
-struct Args {
-    /// Reduced motion counts and 16 epochs: a look at the whole pipeline in a minute or two.
-    #[arg(long)]
-    quick: bool,
-    /// Seed of every random choice.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Report folder.
-    #[arg(long, default_value = "report")]
-    out: PathBuf,
-    /// Tracking simulator (mujoco needs a build with `--features mujoco`).
-    #[arg(long, value_enum, default_value = "rust")]
-    backend: BackendArg,
-    /// Training epochs (default 64, or 16 with --quick).
-    #[arg(long)]
-    epochs: Option<usize>,
-    /// Standard deviation of the training noise on the position and velocity history
-    /// (default centroidal-net's).
-    #[arg(long)]
-    noise_std: Option<f64>,
-    /// Times each test motion is planned by each planner for the timing table, the fastest
-    /// reported (default 3, or 1 with --quick).
-    #[arg(long)]
-    timing_runs: Option<usize>,
-    /// No progress bars.
-    #[arg(long)]
-    no_progress: bool,
-    /// Replace --out even if it is a non-empty folder that is not a complete report (an
-    /// earlier report is always replaced, and only once the new one is complete).
-    #[arg(long)]
-    replace: bool,
-}
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let options = Options {
-        seed: args.seed,
-        quick: args.quick,
-        out: args.out.clone(),
-        backend: match args.backend {
-            BackendArg::Rust => Backend::Rust,
-            BackendArg::Mujoco => Backend::Mujoco,
-        },
-        epochs: args.epochs,
-        noise_std: args.noise_std,
-        counts: None,
-        timing_runs: args.timing_runs,
-        progress: !args.no_progress,
-        replace: args.replace,
-    };
+    let options = args.options();
     match run(&options) {
         Ok(summary) => {
             for row in &summary.timing.table {

@@ -2,6 +2,7 @@
 //! Locomotion" (ICRA 2021), §IV, end to end on the simulated Solo12.
 
 pub mod aggregate;
+pub mod cli;
 pub mod error;
 pub mod evaluation;
 pub mod figures;

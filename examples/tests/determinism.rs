@@ -1,9 +1,11 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! The whole pipeline on a tiny setting, twice with the same seed: identical summaries apart
-//! from the timing fields, and every output file written.
+//! from the timing fields, byte-identical files apart from those that hold timings, and every
+//! output file written.
 
 use experiments::motions::MotionCounts;
 use experiments::pipeline::{Backend, Options, run};
+use experiments::report_folder::verify;
 
 fn options(out: std::path::PathBuf) -> Options {
     Options {
@@ -51,5 +53,19 @@ fn same_seed_same_summary() {
         serde_json::from_str(&std::fs::read_to_string(root.join("a/summary.json")).unwrap())
             .unwrap();
     assert_eq!(written, serde_json::to_value(&a).unwrap());
+    // Byte for byte, every file but those holding wall-clock times (and the manifest, which
+    // names its run).
+    let timed = ["summary.json", "report.md", "viewer/data.js", "manifest.json"];
+    let (ma, mb) = (verify(&root.join("a")).unwrap(), verify(&root.join("b")).unwrap());
+    let files = |m: &experiments::report_folder::Manifest| -> Vec<_> {
+        m.files
+            .iter()
+            .filter(|f| !timed.contains(&f.path.as_str()))
+            .map(|f| (f.path.clone(), f.sha256.clone()))
+            .collect()
+    };
+    assert_eq!(files(&ma), files(&mb));
+    assert!(files(&ma).iter().any(|(p, _)| p == "weights/walk.safetensors"));
+    assert!(files(&ma).iter().any(|(p, _)| p == "datasets/jump/inputs.npy"));
     std::fs::remove_dir_all(&root).unwrap();
 }

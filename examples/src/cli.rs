@@ -1,0 +1,77 @@
+//! The command line of `reproduce` (the main command), parsed into [`Options`].
+
+use std::path::PathBuf;
+
+use clap::{Parser, ValueEnum};
+
+use crate::pipeline::{Backend, Options};
+
+/// The tracking simulator, as the command line names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BackendArg {
+    /// The pure-Rust simulator.
+    Rust,
+    /// MuJoCo (a build with `--features mujoco`).
+    Mujoco,
+}
+
+/// Reproduce Viereck & Righetti (ICRA 2021) §IV on a simulated Solo12.
+///
+/// Negative numbers are read as values (`--noise-std -1` is the value −1, which the options'
+/// validation then rejects), not as flags.
+#[derive(Debug, Parser)]
+#[command(name = "reproduce", version, about, allow_negative_numbers = true)]
+pub struct Args {
+    /// Reduced motion counts and 16 epochs: a look at the whole pipeline in a minute or two.
+    #[arg(long)]
+    pub quick: bool,
+    /// Seed of every random choice.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Report folder.
+    #[arg(long, default_value = "report")]
+    pub out: PathBuf,
+    /// Tracking simulator (mujoco needs a build with `--features mujoco`).
+    #[arg(long, value_enum, default_value = "rust")]
+    pub backend: BackendArg,
+    /// Training epochs (default 64, or 16 with --quick).
+    #[arg(long)]
+    pub epochs: Option<usize>,
+    /// Standard deviation of the training noise on the position and velocity history
+    /// (default centroidal-net's).
+    #[arg(long)]
+    pub noise_std: Option<f64>,
+    /// Times each test motion is planned by each planner for the timing table (default 3, or
+    /// 1 with --quick).
+    #[arg(long)]
+    pub timing_runs: Option<usize>,
+    /// No progress bars.
+    #[arg(long)]
+    pub no_progress: bool,
+    /// Replace --out even if it is a non-empty folder that is not a complete report (an
+    /// earlier report is always replaced, and only once the new one is complete).
+    #[arg(long)]
+    pub replace: bool,
+}
+
+impl Args {
+    /// The run's options (not yet validated: [`Options::validate`], which
+    /// [`crate::pipeline::run`] calls first).
+    pub fn options(&self) -> Options {
+        Options {
+            seed: self.seed,
+            quick: self.quick,
+            out: self.out.clone(),
+            backend: match self.backend {
+                BackendArg::Rust => Backend::Rust,
+                BackendArg::Mujoco => Backend::Mujoco,
+            },
+            epochs: self.epochs,
+            noise_std: self.noise_std,
+            counts: None,
+            timing_runs: self.timing_runs,
+            progress: !self.no_progress,
+            replace: self.replace,
+        }
+    }
+}

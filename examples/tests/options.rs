@@ -1,0 +1,75 @@
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+//! The main command's options: read as given (negative numbers are values), and every bad one
+//! refused before any work, with nothing written.
+
+use std::time::Instant;
+
+use clap::Parser;
+use experiments::ExperimentError;
+use experiments::cli::Args;
+use experiments::pipeline::run;
+
+fn parse(args: &[&str]) -> Args {
+    Args::try_parse_from(std::iter::once("reproduce").chain(args.iter().copied())).unwrap()
+}
+
+/// Runs with `args` into a fresh folder and returns the error, after checking that it came
+/// at once and that nothing was written.
+fn refused(args: &[&str]) -> ExperimentError {
+    let root = std::env::temp_dir().join(format!(
+        "experiments-options-{}-{}",
+        std::process::id(),
+        args.join("_").replace(['/', '-'], "")
+    ));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+    let out = root.join("report");
+    let mut all: Vec<&str> = args.to_vec();
+    let out_text = out.to_string_lossy().into_owned();
+    all.extend(["--out", &out_text, "--no-progress"]);
+    let started = Instant::now();
+    let err = run(&parse(&all).options()).unwrap_err();
+    assert!(started.elapsed().as_secs_f64() < 1.0, "{err}: {:?}", started.elapsed());
+    let left: Vec<_> = std::fs::read_dir(&root).unwrap().collect();
+    assert!(left.is_empty(), "{err}: wrote {left:?}");
+    std::fs::remove_dir_all(&root).unwrap();
+    err
+}
+
+fn assert_invalid(err: &ExperimentError, option: &str) {
+    assert!(
+        matches!(err, ExperimentError::InvalidOption { name, .. } if *name == option),
+        "{err}"
+    );
+}
+
+#[test]
+fn negative_numbers_are_values_and_refused_at_once() {
+    assert_eq!(parse(&["--noise-std", "-1"]).noise_std, Some(-1.0));
+    let err = refused(&["--noise-std", "-1"]);
+    assert_invalid(&err, "noise-std");
+    println!("{err}");
+}
+
+#[test]
+fn non_finite_noise_and_zero_counts_are_refused_at_once() {
+    assert_invalid(&refused(&["--noise-std", "NaN"]), "noise-std");
+    assert_invalid(&refused(&["--noise-std", "inf"]), "noise-std");
+    assert_invalid(&refused(&["--epochs", "0"]), "epochs");
+    assert_invalid(&refused(&["--timing-runs", "0"]), "timing-runs");
+}
+
+#[cfg(not(feature = "mujoco"))]
+#[test]
+fn an_unavailable_backend_is_refused_before_any_work() {
+    assert_invalid(&refused(&["--backend", "mujoco"]), "backend");
+}
+
+#[test]
+fn an_unwritable_folder_is_refused_before_any_work() {
+    let started = Instant::now();
+    let err = run(&parse(&["--out", "/proc/experiments-report", "--no-progress"]).options())
+        .unwrap_err();
+    assert!(matches!(err, ExperimentError::Io { .. }), "{err}");
+    assert!(started.elapsed().as_secs_f64() < 1.0);
+}
