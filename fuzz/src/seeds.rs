@@ -60,6 +60,10 @@ pub fn write_seed_corpus(corpus: &Path) -> Result<(), String> {
         "solo.srdf",
         solo12_model::solo12::SRDF.as_bytes(),
     )?;
+    // The licence of Solo12's URDF and SRDF, beside the target folders (not a seed).
+    let licence = corpus.join("LICENSE-solo12");
+    fs::write(&licence, solo12_model::solo12::LICENSE)
+        .map_err(|e| format!("{}: {e}", licence.display()))?;
     write_motions(corpus)?;
     write_weights(corpus)?;
     write_npy(corpus)?;
