@@ -65,7 +65,9 @@ impl Failure {
         Self {
             kind: FailureKind::NonFinite,
             place: format!("{call}: {output}"),
-            message: format!("{call} returned Ok with a non-finite {output}[{index}]"),
+            message: format!(
+                "{call} accepted its input and returned a non-finite {output}[{index}]"
+            ),
         }
     }
 
@@ -83,13 +85,17 @@ impl Failure {
 
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} at {}: {}",
-            self.kind.label(),
-            self.place,
-            self.message
-        )
+        if self.place == self.message {
+            write!(f, "{}: {}", self.kind.label(), self.message)
+        } else {
+            write!(
+                f,
+                "{} at {}: {}",
+                self.kind.label(),
+                self.place,
+                self.message
+            )
+        }
     }
 }
 
@@ -168,6 +174,7 @@ fn is_workspace_file(file: &str) -> bool {
 /// A path without the workspace root; the standard library's from `core/` or `std/` on, a
 /// dependency's from its `name-version/` folder on.
 fn short_path(file: &str) -> String {
+    let file = file.trim_start_matches("./");
     if let Some(rest) = file.strip_prefix(workspace_root()) {
         return rest.trim_start_matches('/').to_owned();
     }

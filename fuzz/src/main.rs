@@ -39,7 +39,7 @@ struct RunOptions {
     #[arg(long, default_value_t = 2.0)]
     time_limit: f64,
     /// A child that starts no new input for this long (s) is killed as hung.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 10.0)]
     hang_limit: f64,
     /// The corpus folder (default: this crate's `corpus/`).
     #[arg(long)]
@@ -58,8 +58,8 @@ enum Cmd {
         target: String,
         /// The files.
         files: Vec<PathBuf>,
-        /// Per-input time limit (s).
-        #[arg(long, default_value_t = 10.0)]
+        /// Per-input time limit (s), as in a fuzz run.
+        #[arg(long, default_value_t = 2.0)]
         time_limit: f64,
     },
     /// Writes the seed corpus through the crates' APIs.

@@ -66,11 +66,13 @@ pub fn mutate_bytes(input: &mut Vec<u8>, pool: &[Vec<u8>], rng: &mut ChaCha8Rng)
 /// Applies one to three token-aware mutations to `text`, and sometimes a byte-level one.
 pub fn mutate_text(text: &mut Vec<u8>, pool: &[Vec<u8>], nesting: Nesting, rng: &mut ChaCha8Rng) {
     for _ in 0..rng.random_range(1..=3) {
-        match rng.random_range(0..6) {
-            0 | 1 => replace_number(text, rng),
-            2 => nest_deeply(text, nesting, rng),
-            3 => repeat_lines(text, rng),
-            4 => delete_lines(text, rng),
+        // Deep nesting and long repetitions make inputs slow to parse: one mutation in ten.
+        match rng.random_range(0..20) {
+            0..=6 => replace_number(text, rng),
+            7 => nest_deeply(text, nesting, rng),
+            8 => repeat_lines(text, rng, 1000),
+            9..=11 => repeat_lines(text, rng, 10),
+            12..=15 => delete_lines(text, rng),
             _ => swap_quoted(text, rng),
         }
     }
@@ -234,11 +236,14 @@ fn line_range(text: &[u8], max_lines: usize, rng: &mut ChaCha8Rng) -> (usize, us
     (starts[first], end)
 }
 
-fn repeat_lines(text: &mut Vec<u8>, rng: &mut ChaCha8Rng) {
+/// Repeats a block of up to 40 lines, up to `max_times` times.
+fn repeat_lines(text: &mut Vec<u8>, rng: &mut ChaCha8Rng, max_times: usize) {
     let (a, b) = line_range(text, 40, rng);
     let block = text[a..b].to_vec();
     let room = MAX_INPUT_BYTES.saturating_sub(text.len()) / block.len().max(1);
-    let times = [1, 2, 10, 100, 1000][rng.random_range(0..5)].min(room);
+    let times = [1, 2, 10, 100, 1000][rng.random_range(0..5)]
+        .min(max_times)
+        .min(room);
     let repeated: Vec<u8> = block
         .iter()
         .copied()

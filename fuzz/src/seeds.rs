@@ -81,6 +81,8 @@ fn write_motions(corpus: &Path) -> Result<(), String> {
     walk.mass = solo.model.total_mass();
     let mut short = walk.clone();
     short.horizon = 0.1;
+    // The walk's via points lie past the short horizon.
+    short.via_points.clear();
     for (name, d) in [("walk", &walk), ("stance-10-steps", &short)] {
         write(
             corpus,

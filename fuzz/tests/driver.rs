@@ -36,9 +36,9 @@ fn every_kind_of_failure_is_reported_with_its_saved_input() {
     );
     for expected in [
         "panic at fuzz/src/targets/selftest.rs",
-        "non-finite output at selftest: output",
+        "non-finite output at selftest: output: selftest accepted its input",
         "slow at one input",
-        "crash at killed by signal 6",
+        "crash: killed by signal 6",
         "has overflowed its stack",
         "hang",
     ] {

@@ -6,8 +6,10 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
 
 use fuzz_targets::corpus::{default_dir, files_in, regression_dir, seed_dir};
 use fuzz_targets::target_names;
@@ -31,35 +33,58 @@ fn key(target: &str, path: &Path) -> String {
     format!("{target}/{name}")
 }
 
+/// A replay process that runs longer than this is killed (an input that hangs).
+const REPLAY_LIMIT: Duration = Duration::from_secs(120);
+
+/// Runs the fuzz binary's `replay` of `files` through `target`, killing it at
+/// [`REPLAY_LIMIT`]; its exit status (none if killed) and its stdout.
+fn run_replay(target: &str, files: &[PathBuf]) -> Result<(Option<ExitStatus>, String), String> {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fuzz-targets"))
+        .arg("replay")
+        .arg(target)
+        .args(files)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .map_err(|e| e.to_string())?;
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().map_err(|e| e.to_string())? {
+            break Some(status);
+        }
+        if start.elapsed() > REPLAY_LIMIT {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let mut stdout = String::new();
+    if let Some(mut out) = child.stdout.take() {
+        let _ = out.read_to_string(&mut stdout);
+    }
+    Ok((status, stdout))
+}
+
 /// Replays `files` through `target`; the failures as the binary reports them.
 fn replay(target: &str, files: &[PathBuf]) -> Result<(), String> {
     if files.is_empty() {
         return Ok(());
     }
-    let out = Command::new(env!("CARGO_BIN_EXE_fuzz-targets"))
-        .arg("replay")
-        .arg(target)
-        .args(files)
-        .output()
-        .map_err(|e| e.to_string())?;
-    if out.status.success() {
+    let (status, stdout) = run_replay(target, files)?;
+    if status.is_some_and(|s| s.success()) {
         return Ok(());
     }
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    let how = status.map_or_else(|| "killed: it hung".to_owned(), |s| s.to_string());
     let last = stdout
         .lines()
         .rev()
         .find(|l| l.starts_with("replaying"))
         .unwrap_or("");
+    let failed: Vec<&str> = stdout.lines().filter(|l| l.starts_with("FAIL")).collect();
     Err(format!(
-        "{target} ({}): {}\nlast input started: {last}\n{}",
-        out.status,
-        stdout
-            .lines()
-            .filter(|l| l.starts_with("FAIL"))
-            .collect::<Vec<_>>()
-            .join("\n"),
-        String::from_utf8_lossy(&out.stderr)
+        "{target} ({how}):\n{}\nlast input started: {last}",
+        failed.join("\n")
     ))
 }
 
