@@ -71,14 +71,17 @@ impl Failure {
         }
     }
 
-    /// What identifies the failure across inputs (the kind and the place, without the
-    /// message's numbers), used to keep one input per distinct failure.
+    /// What identifies the failure across inputs (the kind and the place, each run of digits
+    /// masked), used to keep one input per distinct failure.
     pub fn signature(&self) -> String {
-        let place: String = self
-            .place
-            .chars()
-            .map(|c| if c.is_ascii_digit() { '#' } else { c })
-            .collect();
+        let mut place = String::with_capacity(self.place.len());
+        for c in self.place.chars() {
+            if !c.is_ascii_digit() {
+                place.push(c);
+            } else if !place.ends_with('#') {
+                place.push('#');
+            }
+        }
         format!("{} at {place}", self.kind.label())
     }
 }
@@ -191,11 +194,21 @@ fn short_path(file: &str) -> String {
 /// than this one (the call that led into the standard library or a dependency).
 fn workspace_caller() -> Option<String> {
     let trace = std::backtrace::Backtrace::force_capture().to_string();
+    // Backtraces print paths relative to the working folder when they are under it.
+    let cwd = std::env::current_dir().ok()?;
     trace
         .lines()
         .filter_map(|l| l.trim().strip_prefix("at "))
+        .map(|file| {
+            let file = file.trim_start_matches("./");
+            if file.starts_with('/') {
+                file.to_owned()
+            } else {
+                cwd.join(file).display().to_string()
+            }
+        })
         .find(|file| is_workspace_file(file) && !short_path(file).starts_with("fuzz/"))
-        .map(short_path)
+        .map(|file| short_path(&file))
 }
 
 fn payload_message(payload: &dyn Any) -> String {

@@ -34,7 +34,7 @@ fn key(target: &str, path: &Path) -> String {
 }
 
 /// A replay process that runs longer than this is killed (an input that hangs).
-const REPLAY_LIMIT: Duration = Duration::from_secs(120);
+const REPLAY_LIMIT: Duration = Duration::from_secs(30);
 
 /// Runs the fuzz binary's `replay` of `files` through `target`, killing it at
 /// [`REPLAY_LIMIT`]; its exit status (none if killed) and its stdout.
@@ -66,26 +66,34 @@ fn run_replay(target: &str, files: &[PathBuf]) -> Result<(Option<ExitStatus>, St
     Ok((status, stdout))
 }
 
-/// Replays `files` through `target`; the failures as the binary reports them.
+/// Replays `files` through `target`, each in its own process; the failures as the binary
+/// reports them.
 fn replay(target: &str, files: &[PathBuf]) -> Result<(), String> {
-    if files.is_empty() {
-        return Ok(());
+    let failures: Vec<String> = files
+        .iter()
+        .filter_map(|f| replay_one(target, f).err())
+        .collect();
+    if failures.is_empty() {
+        Ok(())
+    } else {
+        Err(failures.join("\n"))
     }
-    let (status, stdout) = run_replay(target, files)?;
+}
+
+fn replay_one(target: &str, file: &Path) -> Result<(), String> {
+    let (status, stdout) = run_replay(target, &[file.to_owned()])?;
     if status.is_some_and(|s| s.success()) {
         return Ok(());
     }
-    let how = status.map_or_else(|| "killed: it hung".to_owned(), |s| s.to_string());
-    let last = stdout
-        .lines()
-        .rev()
-        .find(|l| l.starts_with("replaying"))
-        .unwrap_or("");
-    let failed: Vec<&str> = stdout.lines().filter(|l| l.starts_with("FAIL")).collect();
-    Err(format!(
-        "{target} ({how}):\n{}\nlast input started: {last}",
-        failed.join("\n")
-    ))
+    let failed = stdout.lines().find(|l| l.starts_with("FAIL"));
+    Err(match (failed, status) {
+        (Some(line), _) => line.to_owned(),
+        (None, Some(s)) => format!("CRASH {target} {}: {s}", file.display()),
+        (None, None) => format!(
+            "HANG {target} {}: killed after {REPLAY_LIMIT:?}",
+            file.display()
+        ),
+    })
 }
 
 fn replay_all(

@@ -49,6 +49,8 @@ impl Target for Dynamics {
     fn run(&mut self, input: &[u8]) -> Result<(), Failure> {
         let (q, rest) = split(&self.solo, input, 3);
         let (v, a, tau) = (&rest[0], &rest[1], &rest[2]);
+        // A fresh workspace: what one input finds does not depend on the inputs before it.
+        self.data = Data::new(&self.solo.model);
         let (m, d) = (&self.solo.model, &mut self.data);
         if let Ok(x) = solo12_model::rnea(m, d, &q, v, a) {
             check_finite("rnea", "tau", x.as_slice())?;
@@ -95,20 +97,17 @@ impl Dynamics {
     }
 }
 
+/// The outputs `compute_all_terms` fills: placements, joint Jacobians, `M`, `b`.
 fn check_all_terms(d: &Data) -> Result<(), Failure> {
     let call = "compute_all_terms";
     check_finite(call, "mass matrix", d.mass_matrix().as_slice())?;
     check_finite(call, "nonlinear effects", d.tau().as_slice())?;
-    check_finite(call, "centroidal map", d.centroidal_map().as_slice())?;
-    check_finite(
-        call,
-        "centroidal momentum",
-        d.centroidal_momentum().as_slice(),
-    )?;
-    check_finite(call, "centroidal drift", d.centroidal_drift().as_slice())?;
-    check_finite(call, "com", d.com().as_slice())?;
-    check_finite(call, "com jacobian", d.com_jacobian().as_slice())?;
-    check_finite(call, "joint jacobians", d.joint_jacobians().as_slice())
+    check_finite(call, "joint jacobians", d.joint_jacobians().as_slice())?;
+    for p in d.joint_placements() {
+        check_finite(call, "joint rotation", p.rotation.as_slice())?;
+        check_finite(call, "joint translation", p.translation.as_slice())?;
+    }
+    Ok(())
 }
 
 /// `integrate`, `difference`, `normalize` and the roll-pitch-yaw conversions at random
@@ -192,6 +191,7 @@ impl Target for Kinematics {
 
     fn run(&mut self, input: &[u8]) -> Result<(), Failure> {
         let q = decode(input, self.solo.model.nq());
+        self.data = Data::new(&self.solo.model);
         let Ok(kin) = solo12_model::forward_kinematics(&self.solo.model, &mut self.data, &q) else {
             return Ok(());
         };
