@@ -55,8 +55,16 @@ fn same_seed_same_summary() {
     assert_eq!(written, serde_json::to_value(&a).unwrap());
     // Byte for byte, every file but those holding wall-clock times (and the manifest, which
     // names its run).
-    let timed = ["summary.json", "report.md", "viewer/data.js", "manifest.json"];
-    let (ma, mb) = (verify(&root.join("a")).unwrap(), verify(&root.join("b")).unwrap());
+    let timed = [
+        "summary.json",
+        "report.md",
+        "viewer/data.js",
+        "manifest.json",
+    ];
+    let (ma, mb) = (
+        verify(&root.join("a")).unwrap(),
+        verify(&root.join("b")).unwrap(),
+    );
     let files = |m: &experiments::report_folder::Manifest| -> Vec<_> {
         m.files
             .iter()
@@ -65,7 +73,15 @@ fn same_seed_same_summary() {
             .collect()
     };
     assert_eq!(files(&ma), files(&mb));
-    assert!(files(&ma).iter().any(|(p, _)| p == "weights/walk.safetensors"));
-    assert!(files(&ma).iter().any(|(p, _)| p == "datasets/jump/inputs.npy"));
+    assert!(
+        files(&ma)
+            .iter()
+            .any(|(p, _)| p == "weights/walk.safetensors")
+    );
+    assert!(
+        files(&ma)
+            .iter()
+            .any(|(p, _)| p == "datasets/jump/inputs.npy")
+    );
     std::fs::remove_dir_all(&root).unwrap();
 }

@@ -29,7 +29,11 @@ fn refused(args: &[&str]) -> ExperimentError {
     all.extend(["--out", &out_text, "--no-progress"]);
     let started = Instant::now();
     let err = run(&parse(&all).options()).unwrap_err();
-    assert!(started.elapsed().as_secs_f64() < 1.0, "{err}: {:?}", started.elapsed());
+    assert!(
+        started.elapsed().as_secs_f64() < 1.0,
+        "{err}: {:?}",
+        started.elapsed()
+    );
     let left: Vec<_> = std::fs::read_dir(&root).unwrap().collect();
     assert!(left.is_empty(), "{err}: wrote {left:?}");
     std::fs::remove_dir_all(&root).unwrap();
@@ -68,8 +72,8 @@ fn an_unavailable_backend_is_refused_before_any_work() {
 #[test]
 fn an_unwritable_folder_is_refused_before_any_work() {
     let started = Instant::now();
-    let err = run(&parse(&["--out", "/proc/experiments-report", "--no-progress"]).options())
-        .unwrap_err();
+    let err =
+        run(&parse(&["--out", "/proc/experiments-report", "--no-progress"]).options()).unwrap_err();
     assert!(matches!(err, ExperimentError::Io { .. }), "{err}");
     assert!(started.elapsed().as_secs_f64() < 1.0);
 }

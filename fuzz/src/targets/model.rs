@@ -147,17 +147,12 @@ impl Target for Configuration {
             check_finite("normalize", "q", &q)?;
         }
         let quaternion = [q0[3], q0[4], q0[5], q0[6]];
-        if quaternion.iter().all(|c| c.is_finite()) {
-            let rpy = solo12_model::quaternion_to_rpy(quaternion);
+        if let Ok(rpy) = solo12_model::quaternion_to_rpy(quaternion) {
             check_finite("quaternion_to_rpy", "rpy", rpy.as_slice())?;
         }
         let rpy = nalgebra::Vector3::new(v[3], v[4], v[5]);
-        if rpy.iter().all(|c| c.is_finite()) {
-            check_finite(
-                "rpy_to_quaternion",
-                "quaternion",
-                &solo12_model::rpy_to_quaternion(&rpy),
-            )?;
+        if let Ok(quaternion) = solo12_model::rpy_to_quaternion(&rpy) {
+            check_finite("rpy_to_quaternion", "quaternion", &quaternion)?;
         }
         Ok(())
     }
