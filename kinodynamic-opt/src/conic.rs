@@ -6,6 +6,7 @@ use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver};
 
 use crate::assemble::{CostInputs, emit_a, emit_p, fill_b, fill_q};
 use crate::layout::Layout;
+use crate::limits::{Count, MAX_MATRIX_ENTRIES, check_size};
 use crate::problem::Problem;
 use crate::sparse::{Pattern, refill};
 use crate::{ConicStatus, KinoError};
@@ -38,6 +39,10 @@ impl Conic {
             center: lin,
             tracking: None,
         };
+        let mut count = Count::default();
+        emit_a(p, &layout, lin, &mut count);
+        emit_p(p, &layout, &inputs, &mut count);
+        check_size("number of matrix entries", count.0, MAX_MATRIX_ENTRIES)?;
         let mut pa = Pattern::default();
         emit_a(p, &layout, lin, &mut pa);
         let a = pa.finish(layout.m, layout.n);

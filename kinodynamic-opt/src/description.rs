@@ -183,23 +183,76 @@ impl MotionDescription {
     /// Writes the description as TOML.
     ///
     /// # Errors
-    /// [`KinoError::Parse`] if serialization fails (non-finite values have no TOML form).
+    /// [`KinoError::NonFinite`] naming the first non-finite value (its field path, such as
+    /// `contact_plan.effectors[0].phases[1].position`, and its index in that array, 0 for a
+    /// scalar): a description that holds one could not be read back (TOML writes `nan`, which
+    /// validation rejects). [`KinoError::Parse`] if serialization fails otherwise.
     pub fn to_toml(&self) -> Result<String, KinoError> {
-        toml::to_string(self).map_err(|e| KinoError::Parse {
-            format: "TOML",
-            message: e.to_string(),
-        })
+        self.check_writable()?;
+        toml::to_string(self).map_err(|e| parse_error("TOML", e))
     }
 
     /// Writes the description as compact JSON.
     ///
     /// # Errors
-    /// [`KinoError::Parse`] if serialization fails.
+    /// [`KinoError::NonFinite`] naming the first non-finite value, as [`Self::to_toml`] (JSON
+    /// has no form for it: it would be written as `null`, which the reader rejects).
+    /// [`KinoError::Parse`] if serialization fails otherwise.
     pub fn to_json(&self) -> Result<String, KinoError> {
-        serde_json::to_string(self).map_err(|e| KinoError::Parse {
-            format: "JSON",
-            message: e.to_string(),
-        })
+        self.check_writable()?;
+        serde_json::to_string(self).map_err(|e| parse_error("JSON", e))
+    }
+
+    /// `Err(NonFinite)` naming the first non-finite number of the serialized description.
+    fn check_writable(&self) -> Result<(), KinoError> {
+        let table = toml::Table::try_from(self).map_err(|e| parse_error("TOML", e))?;
+        let mut path = String::new();
+        for (key, value) in &table {
+            path.clear();
+            path.push_str(key);
+            if let Some(index) = first_non_finite(value, &mut path) {
+                return Err(KinoError::NonFinite { what: path, index });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The index of the first non-finite number in `value` (0 for a scalar, its index for an array
+/// of numbers), with `path` extended to the field or array that holds it.
+fn first_non_finite(value: &toml::Value, path: &mut String) -> Option<usize> {
+    match value {
+        toml::Value::Float(x) if !x.is_finite() => Some(0),
+        toml::Value::Array(items) => {
+            let len = path.len();
+            for (i, item) in items.iter().enumerate() {
+                if let toml::Value::Float(x) = item {
+                    if !x.is_finite() {
+                        return Some(i);
+                    }
+                    continue;
+                }
+                path.push_str(&format!("[{i}]"));
+                if let Some(index) = first_non_finite(item, path) {
+                    return Some(index);
+                }
+                path.truncate(len);
+            }
+            None
+        }
+        toml::Value::Table(table) => {
+            let len = path.len();
+            for (key, item) in table {
+                path.push('.');
+                path.push_str(key);
+                if let Some(index) = first_non_finite(item, path) {
+                    return Some(index);
+                }
+                path.truncate(len);
+            }
+            None
+        }
+        _ => None,
     }
 }
 

@@ -56,6 +56,17 @@ pub enum KinoError {
         /// The time step (s).
         dt: f64,
     },
+    /// The problem is larger than a limit of [`crate::limits`] (steps, effector-steps or
+    /// matrix entries), found before the memory it bounds is allocated.
+    #[error("the problem's {what} is {size}, above the limit {limit}")]
+    ProblemTooLarge {
+        /// Which size (`"number of steps (horizon / dt)"`, …).
+        what: String,
+        /// Its value (for the number of steps, rounded down to `usize::MAX`).
+        size: usize,
+        /// The limit (the constant of [`crate::limits`]).
+        limit: usize,
+    },
     /// A reach limit names an effector the contact plan does not have.
     #[error("unknown {kind} {name}")]
     UnknownName {

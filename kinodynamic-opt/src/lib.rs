@@ -92,6 +92,7 @@ mod error;
 mod gait;
 mod iterate;
 mod layout;
+pub mod limits;
 pub mod local_optimum;
 mod problem;
 mod settings;
@@ -112,6 +113,7 @@ pub use dynamics::{
 };
 pub use error::KinoError;
 pub use gait::{DEFAULT_VIA_WEIGHT, SOLO12_HIP_OFFSET, SOLO12_MAX_LEG_LENGTH, solo12_reach_limits};
+pub use limits::{MAX_EFFECTOR_STEPS, MAX_MATRIX_ENTRIES, MAX_STEPS};
 pub use local_optimum::{LocalOptimumReport, LocalOptimumSettings, LocalOptimumStop};
 pub use settings::SolverSettings;
 pub use status::{ConicStatus, ConsensusStatus, DynamicsStatus, Timings};

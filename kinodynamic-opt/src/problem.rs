@@ -9,6 +9,7 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 
 use centroidal_dynamics::validate::{check_finite, check_positive, check_range};
 
+use crate::limits::{MAX_EFFECTOR_STEPS, MAX_STEPS, check_size};
 use crate::{CostWeights, KinoError, MotionDescription, SolverSettings};
 
 /// Magnitude of gravity (m/s²): forces are scaled by `m·G` inside the conic problem.
@@ -107,6 +108,11 @@ impl Problem {
         let plan = effective_plan(&d.contact_plan, d.friction, d.cop_box)?;
         let origin = d.initial_state.com;
         let via = via_points_on_grid(d, &grid, steps, origin)?;
+        check_size(
+            "number of effector-steps (effectors × samples)",
+            plan.len().saturating_mul(steps + 1),
+            MAX_EFFECTOR_STEPS,
+        )?;
         let reach_of = reach_by_effector(&plan, &d.reach)?;
         let active_at = |i| active_contacts(&plan, &reach_of, grid.time(i), origin);
         let start_contacts = active_at(0);
@@ -242,8 +248,11 @@ fn effective_plan(
     Ok(ContactPlan::new(effectors)?)
 }
 
+/// What the number of steps is called in errors.
+const STEPS: &str = "number of steps (horizon / dt)";
+
 /// The grid of `d` and its number of steps `N = horizon / dt` (a whole number within
-/// [`GRID_TOLERANCE`] of a step).
+/// [`GRID_TOLERANCE`] of a step, at most [`MAX_STEPS`]).
 fn grid_of(d: &MotionDescription) -> Result<(TimeGrid, usize), KinoError> {
     check_positive("time step", d.dt)?;
     check_finite("start time", &[d.start_time])?;
@@ -251,7 +260,15 @@ fn grid_of(d: &MotionDescription) -> Result<(TimeGrid, usize), KinoError> {
     let grid = TimeGrid::new(d.start_time, d.dt)?;
     let ratio = d.horizon / d.dt;
     let steps = ratio.round();
-    if !(steps >= 1.0 && (ratio - steps).abs() <= GRID_TOLERANCE && steps < 1e9) {
+    if steps > MAX_STEPS as f64 {
+        // Saturating: a ratio beyond `usize::MAX` reports `usize::MAX`.
+        return Err(KinoError::ProblemTooLarge {
+            what: STEPS.to_owned(),
+            size: steps as usize,
+            limit: MAX_STEPS,
+        });
+    }
+    if !(steps >= 1.0 && (ratio - steps).abs() <= GRID_TOLERANCE) {
         return Err(KinoError::HorizonNotWholeSteps {
             horizon: d.horizon,
             dt: d.dt,

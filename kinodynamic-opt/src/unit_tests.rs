@@ -196,3 +196,51 @@ fn the_objective_is_the_conic_cost_without_the_proximal_term_and_allocates_nothi
         assert_eq!(n, 0, "allocations in the objective");
     }
 }
+
+/// The entries a subproblem emits, counted as [`crate::limits`] counts them.
+fn entries(p: &Problem) -> usize {
+    let all = vec![true; p.contacts.len()];
+    let l = Layout::new(p, &all);
+    let lin = initial_guess(p, &l);
+    let tracking = vec![p.initial; p.steps + 1];
+    let inputs = CostInputs {
+        rho: 1.0,
+        center: &lin,
+        tracking: Some(&tracking),
+    };
+    let mut count = crate::limits::Count::default();
+    emit_a(p, &l, &lin, &mut count);
+    emit_p(p, &l, &inputs, &mut count);
+    count.0
+}
+
+/// A four-foot static walk of [`MAX_STEPS`](crate::MAX_STEPS) steps, every reach cone and the
+/// consensus terms included, fits within the entry limit (the entries grow linearly with the
+/// steps: measured on a 10-cycle walk, extrapolated).
+#[test]
+fn a_walk_of_the_step_limit_fits_the_entry_limit() {
+    let gait = centroidal_dynamics::gait::StaticWalk::new(Default::default(), Footholds::solo12())
+        .unwrap()
+        .plan(&GroundPose::origin(), &[0.0; 10])
+        .unwrap();
+    let d = MotionDescription::from_gait(
+        &gait,
+        2.5,
+        solo12_reach_limits(0.0).unwrap(),
+        Vector3::zeros(),
+    );
+    let p = Problem::new(&d).unwrap();
+    let per_sample = entries(&p) as f64 / (p.steps + 1) as f64;
+    let at_limit = per_sample * (crate::MAX_STEPS + 1) as f64;
+    println!("{per_sample:.1} entries per sample, {at_limit:.3e} at the step limit");
+    assert!(at_limit <= crate::MAX_MATRIX_ENTRIES as f64);
+    // And the count is what the pattern records.
+    let all = vec![true; p.contacts.len()];
+    let l = Layout::new(&p, &all);
+    let lin = initial_guess(&p, &l);
+    let mut pattern = crate::limits::Count::default();
+    emit_a(&p, &l, &lin, &mut pattern);
+    let mut recorded = Pattern::default();
+    emit_a(&p, &l, &lin, &mut recorded);
+    assert_eq!(recorded.finish(l.m, l.n).slots.len(), pattern.0);
+}

@@ -52,7 +52,7 @@
 //! fixed order of operations — the same inputs give bit-identical states.
 //!
 //! **Parameters** ([`RustSettings`], each documented with its default and trade-off): period 1 ms,
-//! sub-steps 1, μ 0.8, β 0.2, contact margin 0.01 m, 200 solver sweeps, tolerance 1e-9 of the
+//! sub-steps 1 (at most [`MAX_SUBSTEPS`], 1000, in either backend), μ 0.8, β 0.2, contact margin 0.01 m, 200 solver sweeps, tolerance 1e-9 of the
 //! weight impulse, divergence bound 1e3 on every velocity coordinate. Joint position limits are
 //! not simulated (the real robot's ranges are far from the poses used).
 //!
@@ -122,7 +122,7 @@ pub use mjcf::{Cone, Integrator, MujocoSettings};
 #[cfg(feature = "mujoco")]
 pub use mujoco_backend::MujocoSim;
 pub use rust_backend::{RustSettings, RustSim};
-pub use simulator::{BaseWrench, FootContact, Simulator, StepStatus, TorqueClamp};
+pub use simulator::{BaseWrench, FootContact, MAX_SUBSTEPS, Simulator, StepStatus, TorqueClamp};
 
 /// The MuJoCo bindings of the MuJoCo backend ([`MujocoSim::mj_data`] is one of their types).
 #[cfg(feature = "mujoco")]

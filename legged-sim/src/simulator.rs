@@ -129,8 +129,14 @@ pub(crate) fn check_torques(tau: &[f64], n: usize) -> Result<(), SimError> {
     Ok(check_finite("tau", tau)?)
 }
 
-/// Checks the settings every backend has: the control period, the sub-step count, the friction
-/// coefficient and the divergence speed bound.
+/// Largest number of sub-steps per control period of either backend. Each sub-step is a full
+/// dynamics and contact solve, so a step's cost grows linearly with the count; at 1000 a 1 ms
+/// period is integrated at 1 µs, far below what the first-order integration error needs (see
+/// `tests/integration/free_flight.rs`), and a larger count only makes a step slower.
+pub const MAX_SUBSTEPS: usize = 1000;
+
+/// Checks the settings every backend has: the control period, the sub-step count (in
+/// `[1, MAX_SUBSTEPS]`), the friction coefficient and the divergence speed bound.
 pub(crate) fn validate_common(
     period: f64,
     substeps: usize,
@@ -138,7 +144,7 @@ pub(crate) fn validate_common(
     max_speed: f64,
 ) -> Result<(), SimError> {
     check_positive("period", period)?;
-    check_range("substeps", substeps as f64, 1.0, f64::INFINITY)?;
+    check_range("substeps", substeps as f64, 1.0, MAX_SUBSTEPS as f64)?;
     check_range("friction", friction, 0.0, f64::INFINITY)?;
     check_positive("max_speed", max_speed)?;
     Ok(())

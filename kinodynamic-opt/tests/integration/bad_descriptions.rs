@@ -150,6 +150,67 @@ fn time_step_and_horizon() {
     assert_eq!(DynamicsOptimizer::new(&d).unwrap().steps(), 3);
 }
 
+/// A horizon of hours or a time step of nanoseconds is reported before the problem is laid out
+/// (a description of 1e9 steps would otherwise allocate gigabytes), naming the limit.
+#[test]
+fn problems_above_the_size_limits_are_rejected_before_allocating() {
+    use kinodynamic_opt::{MAX_EFFECTOR_STEPS, MAX_MATRIX_ENTRIES, MAX_STEPS};
+    let too_many_steps = |d: &MotionDescription, steps: usize| {
+        matches!(
+            rejected(d),
+            KinoError::ProblemTooLarge { ref what, size, limit }
+                if what == "number of steps (horizon / dt)" && size == steps && limit == MAX_STEPS
+        )
+    };
+    let mut d = standing();
+    d.horizon = 1e4;
+    assert!(too_many_steps(&d, 1_000_000));
+    let mut d = standing();
+    d.dt = 1e-8;
+    assert!(too_many_steps(&d, 100_000_000));
+    let mut d = standing();
+    d.horizon = 1e300;
+    assert!(too_many_steps(&d, usize::MAX));
+    // One step more than the limit.
+    let mut d = standing();
+    d.dt = 1e-4;
+    d.horizon = (MAX_STEPS + 1) as f64 * 1e-4;
+    assert!(too_many_steps(&d, MAX_STEPS + 1));
+    // Many effectors over a long horizon: 4 feet and 200 more over 10 s at 1 kHz, within the
+    // step limit, above the effector-step limit.
+    let feet = common::four_feet(1e3);
+    let mut effectors = feet.effectors().to_vec();
+    for k in 0..200 {
+        let phase = ContactPhase::flat(0.0, 0.01, Vector3::new(k as f64, 5.0, 0.0), 0.8).unwrap();
+        effectors.push(EffectorContacts::new(format!("E{k}"), vec![phase]).unwrap());
+    }
+    let mut d = common::at_rest(ContactPlan::new(effectors).unwrap(), 10.0, 0.2094);
+    d.dt = 1e-3;
+    assert!(matches!(
+        rejected(&d),
+        KinoError::ProblemTooLarge { ref what, size, limit }
+            if what.starts_with("number of effector-steps") && size == 204 * 10_001
+                && limit == MAX_EFFECTOR_STEPS
+    ));
+    // Seven effectors, all in contact for 400 s, each with a free CoP and a yaw torque: within
+    // the step and effector-step limits, but about 20 million matrix entries.
+    let mut effectors = common::four_feet(1e3).effectors().to_vec();
+    for k in 0..3 {
+        let p = Vector3::new(0.1 * k as f64, 0.0, 0.0);
+        let phase = ContactPhase::flat(0.0, 1e3, p, 0.8).unwrap();
+        effectors.push(EffectorContacts::new(format!("E{k}"), vec![phase]).unwrap());
+    }
+    let mut d = common::at_rest(ContactPlan::new(effectors).unwrap(), 400.0, 0.2094);
+    d.cop_box = Some(CopBox::centered(nalgebra::Vector2::new(0.01, 0.01)).unwrap());
+    d.yaw_torque_limit = 0.1;
+    assert!(matches!(
+        rejected(&d),
+        KinoError::ProblemTooLarge { ref what, size, limit }
+            if what == "number of matrix entries" && size > MAX_MATRIX_ENTRIES
+                && limit == MAX_MATRIX_ENTRIES
+    ));
+}
+
 #[test]
 fn negative_weights_and_other_values() {
     let mut d = standing();

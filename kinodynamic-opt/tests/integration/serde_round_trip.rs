@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use kinodynamic_opt::{KinodynamicOptimizer, KinodynamicPlan, MotionDescription};
+use kinodynamic_opt::{KinoError, KinodynamicOptimizer, KinodynamicPlan, MotionDescription};
 
 #[test]
 fn descriptions_round_trip_through_toml_and_json() {
@@ -53,4 +53,44 @@ fn plans_round_trip_through_json() {
     let text = plan.to_json().unwrap();
     assert_eq!(KinodynamicPlan::from_json(&text).unwrap(), plan);
     assert_eq!(plan.reference_wrenches().len(), plan.centroidal.len());
+}
+
+/// A non-finite value has no form in either format (JSON would write `null`, TOML `nan`, and
+/// the reader rejects both): writing is an error that names the field and the index.
+#[test]
+fn a_non_finite_value_is_an_error_in_both_writers() {
+    let d = common::setup(&common::walk(&[0.0])).description;
+    let cases: [(&str, usize, fn(&mut MotionDescription)); 6] = [
+        ("mass", 0, |d| d.mass = f64::NAN),
+        ("com_goal", 1, |d| d.com_goal.y = f64::INFINITY),
+        ("initial_state.linear_momentum", 2, |d| {
+            d.initial_state.linear_momentum.z = f64::NEG_INFINITY;
+        }),
+        ("via_points[1].com", 2, |d| d.via_points[1].com.z = f64::NAN),
+        ("weights.force", 0, |d| d.weights.force = f64::NAN),
+        ("settings.dynamics_tolerance", 0, |d| {
+            d.settings.dynamics_tolerance = f64::INFINITY;
+        }),
+    ];
+    for (field, at, spoil) in cases {
+        let mut bad = d.clone();
+        spoil(&mut bad);
+        for written in [bad.to_json(), bad.to_toml()] {
+            assert!(
+                matches!(
+                    written,
+                    Err(KinoError::NonFinite { ref what, index }) if what == field && index == at
+                ),
+                "{field}: {written:?}"
+            );
+        }
+    }
+    let mut friction = d.clone();
+    friction.friction = Some(f64::NAN);
+    assert!(matches!(
+        friction.to_json(),
+        Err(KinoError::NonFinite { ref what, index: 0 }) if what == "friction"
+    ));
+    // The finite description is written by both.
+    assert!(d.to_json().is_ok() && d.to_toml().is_ok());
 }

@@ -5,7 +5,10 @@
 use crate::common;
 
 use legged_sim::nalgebra::Vector3;
-use legged_sim::{BaseWrench, RustSettings, RustSim, SimError, Simulator, StepStatus};
+use legged_sim::{
+    BaseWrench, MAX_SUBSTEPS, MujocoSettings, RustSettings, RustSim, SimError, Simulator,
+    StepStatus,
+};
 
 fn snapshot(sim: &RustSim) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     (
@@ -130,6 +133,48 @@ fn invalid_settings_are_errors() {
             "{s:?}"
         );
     }
+}
+
+/// The sub-step count has an upper bound in both backends: a step's cost grows linearly with
+/// it, so an unbounded count would let one setting make every step arbitrarily slow.
+#[test]
+fn substeps_beyond_the_limit_are_out_of_range() {
+    let too_many = |e: Result<(), SimError>| {
+        matches!(
+            e,
+            Err(SimError::OutOfRange { ref what, value, ref valid })
+                if what == "substeps" && value == (MAX_SUBSTEPS + 1) as f64 && valid == "[1, 1000]"
+        )
+    };
+    let rust = RustSettings {
+        substeps: MAX_SUBSTEPS + 1,
+        ..Default::default()
+    };
+    assert!(too_many(rust.validate()));
+    assert!(matches!(
+        RustSim::solo12(rust),
+        Err(SimError::OutOfRange { ref what, .. }) if what == "substeps"
+    ));
+    let mujoco = MujocoSettings {
+        substeps: MAX_SUBSTEPS + 1,
+        ..Default::default()
+    };
+    assert!(too_many(mujoco.validate()));
+    // The limit itself is valid, and a step at it runs.
+    let (mut sim, _) = common::solo(RustSettings {
+        substeps: MAX_SUBSTEPS,
+        ..Default::default()
+    });
+    assert_ne!(sim.step(), StepStatus::Diverged);
+    assert!(sim.q().iter().all(|x| x.is_finite()));
+    assert!(
+        MujocoSettings {
+            substeps: MAX_SUBSTEPS,
+            ..Default::default()
+        }
+        .validate()
+        .is_ok()
+    );
 }
 
 #[test]
