@@ -98,6 +98,51 @@ pub enum KinoError {
         /// Which check failed, with the distances.
         reason: String,
     },
+    /// A CoM target (the goal or a via point) is beyond the reach limit of an effector in
+    /// contact at its step, on the axes its weight pulls: no CoM that meets the limits (2f)
+    /// reaches it, so the plan could only miss it.
+    #[error(
+        "the {target} at {time} s is {excess:.4} m beyond the reach of {effector}, in contact then"
+    )]
+    TargetOutOfReach {
+        /// `"CoM goal"` or `"via point <index>"` (its index in the description).
+        target: String,
+        /// The effector whose reach limit it exceeds.
+        effector: String,
+        /// The time of the target's step (s).
+        time: f64,
+        /// `‖p_e − (x_target + o_e)‖ − L_e` (m), over the weighted axes.
+        excess: f64,
+    },
+    /// The friction cones of a stance cannot hold the robot's weight (ground tilted beyond
+    /// its friction angle), and the stance lasts long enough that the CoM, pushed off rest at
+    /// no less than `acceleration`, must leave the reach of its contacts.
+    #[error(
+        "the contacts {effectors} cannot hold the weight over [{start}, {end}] s: the CoM accelerates at least {acceleration:.3} m/s² and leaves their reach"
+    )]
+    UnsupportedStance {
+        /// The effectors of the stance, comma-separated.
+        effectors: String,
+        /// Time of its first step (s).
+        start: f64,
+        /// Time of its last step (s).
+        end: f64,
+        /// The least CoM acceleration the contact forces allow (m/s²).
+        acceleration: f64,
+    },
+    /// The initial upward momentum carries the CoM beyond the reach of a contact even when
+    /// gravity alone brakes it (contacts push; they cannot pull the CoM down).
+    #[error(
+        "the initial momentum carries the CoM {excess:.4} m above the reach of {effector} at {time} s, even braked by gravity alone"
+    )]
+    InitialMotionOutOfReach {
+        /// The effector whose reach limit the CoM must exceed.
+        effector: String,
+        /// The time of the first step where it must (s).
+        time: f64,
+        /// The least height above that limit (m).
+        excess: f64,
+    },
     /// The initial configuration's centroidal state differs from the description's initial
     /// state by more than the consensus tolerances (the consensus could never hold at the
     /// first sample).

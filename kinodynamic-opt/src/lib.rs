@@ -99,6 +99,7 @@ mod settings;
 mod sparse;
 mod start;
 mod status;
+mod support;
 #[cfg(test)]
 mod unit_tests;
 mod weights;

@@ -141,6 +141,9 @@ impl Problem {
             start_forces: Vec::new(),
         };
         problem.check_reach()?;
+        problem.check_targets()?;
+        problem.check_support()?;
+        problem.check_initial_motion()?;
         problem.start_forces = crate::start::equilibrium_forces(&problem)?;
         Ok(problem)
     }
@@ -214,6 +217,58 @@ impl Problem {
         Ok(())
     }
 }
+
+impl Problem {
+    /// The contacts active at step `i`, sample 0's being those of the start.
+    fn contacts_at(&self, i: usize) -> &[ActiveContact] {
+        if i == 0 {
+            &self.start_contacts
+        } else {
+            self.step_contacts(i)
+        }
+    }
+
+    /// The CoM targets (the goal and every via point) each within the reach limits of the
+    /// contacts active at its step, on the axes its weight pulls (a zero weight leaves its
+    /// axis free): a target that no CoM meeting the limits can reach would only be missed.
+    fn check_targets(&self) -> Result<(), KinoError> {
+        let goal = (self.steps, self.goal, self.weights.com_final);
+        let vias = self.via.iter().map(|v| (v.step, v.com, v.weight));
+        for (index, (step, com, weight)) in std::iter::once(goal).chain(vias).enumerate() {
+            for c in self.contacts_at(step) {
+                let Some((length, offset)) = c.reach else {
+                    continue;
+                };
+                let gap = (c.position - (com + offset))
+                    .zip_map(&weight, |d, w| if w > 0.0 { d } else { 0.0 });
+                let excess = gap.norm() - length;
+                if excess > TARGET_TOLERANCE {
+                    return Err(KinoError::TargetOutOfReach {
+                        target: if index == 0 {
+                            "CoM goal".to_owned()
+                        } else {
+                            format!("via point {}", index - 1)
+                        },
+                        effector: self.effector_name(c.effector),
+                        time: self.grid.time(step),
+                        excess,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The name of effector `e`.
+    fn effector_name(&self, e: usize) -> String {
+        self.plan
+            .effector(e)
+            .map_or_else(String::new, |c| c.name().to_owned())
+    }
+}
+
+/// Excess over a reach limit (m) from which a CoM target is out of reach.
+const TARGET_TOLERANCE: f64 = 1e-9;
 
 /// The plan with every phase's friction and CoP box replaced by the overrides (if given).
 fn effective_plan(

@@ -177,3 +177,43 @@ pub fn check_first_forces(label: &str, plan: &CentroidalTrajectory, mass: f64) -
     assert!(wrench.moment.norm() < 1e-6, "{label}: {wrench:?}");
     net
 }
+
+/// The description with every contact phase that starts at or after `from` (s) on a surface
+/// tilted by `tilt` (rad) about the world x axis: a walk that goes on up a ramp.
+pub fn onto_ramp(d: &MotionDescription, from: f64, tilt: f64) -> MotionDescription {
+    let q = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), tilt);
+    let plan = ContactPlan::new(
+        d.contact_plan
+            .effectors()
+            .iter()
+            .map(|e| {
+                let phases = e
+                    .phases()
+                    .iter()
+                    .map(|p| {
+                        let o = if p.start() >= from {
+                            q
+                        } else {
+                            p.orientation()
+                        };
+                        ContactPhase::new(
+                            p.start(),
+                            p.end(),
+                            p.position(),
+                            o,
+                            p.friction(),
+                            p.cop_box(),
+                        )
+                        .unwrap()
+                    })
+                    .collect();
+                EffectorContacts::new(e.name(), phases).unwrap()
+            })
+            .collect(),
+    )
+    .unwrap();
+    MotionDescription {
+        contact_plan: plan,
+        ..d.clone()
+    }
+}

@@ -11,6 +11,7 @@ mod analytic_standing;
 mod bad_descriptions;
 mod example_description;
 mod gait_consensus;
+mod infeasible_walks;
 mod initial_forces;
 mod local_optimum;
 mod serde_round_trip;
