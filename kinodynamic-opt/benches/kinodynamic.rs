@@ -1,5 +1,6 @@
 //! Wall time of the full kino-dynamic optimization (dynamics and kinematics until consensus,
-//! setup included) of the paper's three motions, and how it grows with the horizon.
+//! setup included) of the paper's three motions, how it grows with the horizon, and how long an
+//! infeasible 14.1 s walk takes to be reported beside the feasible walk's solve.
 //!
 //! `cargo bench -p kinodynamic-opt --bench kinodynamic`; the motions are built outside the
 //! timed closure. Directions are drawn with a fixed seed.
@@ -12,11 +13,14 @@ use centroidal_dynamics::GaitPlan;
 use centroidal_dynamics::gait::{
     Footholds, GroundPose, Jump, JumpSettings, SOLO12_FOOT_RADIUS, StaticWalk, WalkSettings,
 };
+use centroidal_dynamics::{ContactPhase, ContactPlan, EffectorContacts};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
-    ConsensusStatus, KinodynamicOptimizer, MotionDescription, solo12_reach_limits,
+    ConsensusStatus, KinoError, KinodynamicOptimizer, MotionDescription, optimize_dynamics,
+    solo12_reach_limits,
 };
+use nalgebra::{UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -105,5 +109,86 @@ fn horizon_scaling(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, paper_motions, horizon_scaling);
+/// `d` with every contact phase from `from` (s) on a surface tilted by `tilt` (rad) about x.
+fn onto_ramp(d: &MotionDescription, from: f64, tilt: f64) -> MotionDescription {
+    let q = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), tilt);
+    let effectors = d
+        .contact_plan
+        .effectors()
+        .iter()
+        .map(|e| {
+            let phases = e
+                .phases()
+                .iter()
+                .map(|p| {
+                    let o = if p.start() >= from {
+                        q
+                    } else {
+                        p.orientation()
+                    };
+                    ContactPhase::new(
+                        p.start(),
+                        p.end(),
+                        p.position(),
+                        o,
+                        p.friction(),
+                        p.cop_box(),
+                    )
+                    .unwrap()
+                })
+                .collect();
+            EffectorContacts::new(e.name(), phases).unwrap()
+        })
+        .collect();
+    MotionDescription {
+        contact_plan: ContactPlan::new(effectors).unwrap(),
+        ..d.clone()
+    }
+}
+
+/// The report of an infeasible description: the error of the optimizer's set-up.
+fn report(d: &MotionDescription) -> KinoError {
+    KinodynamicOptimizer::new(d).err().unwrap()
+}
+
+/// The 14.1 s walk solved, and three infeasible versions of it reported: the CoM goal 15 cm
+/// above the legs' reach and the second half on a 35° ramp with friction 0.5 (pre-checks), and
+/// an initial sideways slide of 3 m/s that friction cannot stop within reach (the dynamics
+/// alone, the conic solver's infeasibility certificate), beside the feasible dynamics solve.
+fn infeasible_walk(c: &mut Criterion) {
+    let mut group = c.benchmark_group("infeasible_walk_10_cycles");
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    let mut m = walk(10);
+    let mut goal = m.description.clone();
+    goal.com_goal.z += 0.15;
+    let ramp = onto_ramp(&m.description, 7.0, 35f64.to_radians());
+    let mut slide = m.description.clone();
+    slide.initial_state.linear_momentum.y = 3.0 * slide.mass;
+    assert!(matches!(report(&goal), KinoError::TargetOutOfReach { .. }));
+    assert!(matches!(report(&ramp), KinoError::UnsupportedStance { .. }));
+    let slid = optimize_dynamics(&slide).unwrap();
+    println!("slide: {:?}", slid.status);
+    assert!(!matches!(
+        slid.status,
+        kinodynamic_opt::DynamicsStatus::Converged
+    ));
+    group.measurement_time(Duration::from_secs(10));
+    group.bench_function("feasible_solve", |b| b.iter(|| black_box(optimize(&mut m))));
+    group.bench_function("goal_out_of_reach_report", |b| {
+        b.iter(|| black_box(report(&goal)));
+    });
+    group.bench_function("ramp_too_steep_report", |b| {
+        b.iter(|| black_box(report(&ramp)));
+    });
+    group.bench_function("feasible_dynamics_solve", |b| {
+        b.iter(|| black_box(optimize_dynamics(&m.description).unwrap().status));
+    });
+    group.bench_function("slide_dynamics_report", |b| {
+        b.iter(|| black_box(optimize_dynamics(&slide).unwrap().status));
+    });
+    group.finish();
+}
+
+criterion_group!(benches, paper_motions, horizon_scaling, infeasible_walk);
 criterion_main!(benches);

@@ -61,6 +61,22 @@
 //! Bad input is a [`KinoError`], found before any solve; numerical outcomes (an infeasible
 //! subproblem, no consensus) are a status on the result, which carries the best iterate.
 //!
+//! # Limits and infeasible descriptions
+//! - Size ([`limits`]): at most [`MAX_STEPS`] steps, [`MAX_EFFECTOR_STEPS`] effector-samples
+//!   and [`MAX_MATRIX_ENTRIES`] matrix entries, each checked before the memory it bounds is
+//!   allocated ([`KinoError::ProblemTooLarge`]).
+//! - Writing: [`MotionDescription::to_json`] and [`MotionDescription::to_toml`] refuse a
+//!   non-finite value ([`KinoError::NonFinite`] with its field path).
+//! - Feasibility pre-checks at set-up, each naming the constraint that cannot hold:
+//!   [`KinoError::FootholdOutOfReach`] (a start contact beyond the initial CoM's reach, two
+//!   simultaneous contacts farther apart than their leg lengths),
+//!   [`KinoError::TargetOutOfReach`] (the goal or a via point beyond a contact's reach),
+//!   [`KinoError::UnsupportedStance`] (friction cones that cannot hold the weight long
+//!   enough to stay within reach), [`KinoError::InitialMotionOutOfReach`] (an upward initial
+//!   momentum no contact can stop within reach). They are necessary conditions: what they do
+//!   not cover is left to the conic solver's infeasibility certificate, a
+//!   [`DynamicsStatus::SubproblemFailed`] status.
+//!
 //! ```
 //! use centroidal_dynamics::{CentroidalState, ContactPhase, ContactPlan, EffectorContacts, MotionPatterns};
 //! use kinodynamic_opt::{DynamicsStatus, MotionDescription, optimize_dynamics};

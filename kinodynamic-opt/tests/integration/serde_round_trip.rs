@@ -55,12 +55,15 @@ fn plans_round_trip_through_json() {
     assert_eq!(plan.reference_wrenches().len(), plan.centroidal.len());
 }
 
+/// Puts a non-finite value into a description.
+type Spoil = fn(&mut MotionDescription);
+
 /// A non-finite value has no form in either format (JSON would write `null`, TOML `nan`, and
 /// the reader rejects both): writing is an error that names the field and the index.
 #[test]
 fn a_non_finite_value_is_an_error_in_both_writers() {
     let d = common::setup(&common::walk(&[0.0])).description;
-    let cases: [(&str, usize, fn(&mut MotionDescription)); 6] = [
+    let cases: [(&str, usize, Spoil); 6] = [
         ("mass", 0, |d| d.mass = f64::NAN),
         ("com_goal", 1, |d| d.com_goal.y = f64::INFINITY),
         ("initial_state.linear_momentum", 2, |d| {
