@@ -88,7 +88,7 @@ pub struct MujocoSettings {
     /// MuJoCo steps per control period (MJCF `timestep` = `period / substeps`). Default 1, as in
     /// [`crate::RustSim`]; more shrink the first-order integration error proportionally.
     /// In `[1, MAX_SUBSTEPS]` ([`crate::simulator::MAX_SUBSTEPS`] = 1000); outside it,
-    /// validation returns [`SimError::OutOfRange`](crate::SimError::OutOfRange).
+    /// validation returns [`SimError::OutOfRange`].
     pub substeps: usize,
     /// Coulomb friction coefficient μ of the feet (the ground's is the same; MuJoCo takes the
     /// larger of the two). Default 0.8, as in [`crate::RustSettings`].

@@ -29,7 +29,7 @@ pub struct RustSettings {
     /// sub-steps shrink the first-order integration error proportionally (free-flight drift of
     /// energy and momenta, see `tests/integration/free_flight.rs`) at proportional cost.
     /// In `[1, MAX_SUBSTEPS]` ([`crate::simulator::MAX_SUBSTEPS`] = 1000); outside it,
-    /// validation returns [`SimError::OutOfRange`](crate::SimError::OutOfRange).
+    /// validation returns [`SimError::OutOfRange`].
     pub substeps: usize,
     /// Coulomb friction coefficient μ (isotropic cone ‖F_t‖ ≤ μ F_n). Default 0.8, in the 0.5–1
     /// range used for Solo12 in simulation; the planners assume a smaller μ (0.2–0.6).
