@@ -9,6 +9,7 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 
 use centroidal_dynamics::validate::{check_finite, check_positive, check_range};
 
+use crate::limits::{MAX_EFFECTOR_STEPS, MAX_STEPS, check_size};
 use crate::{CostWeights, KinoError, MotionDescription, SolverSettings};
 
 /// Magnitude of gravity (m/s²): forces are scaled by `m·G` inside the conic problem.
@@ -107,6 +108,11 @@ impl Problem {
         let plan = effective_plan(&d.contact_plan, d.friction, d.cop_box)?;
         let origin = d.initial_state.com;
         let via = via_points_on_grid(d, &grid, steps, origin)?;
+        check_size(
+            "number of effector-steps (effectors × samples)",
+            plan.len().saturating_mul(steps + 1),
+            MAX_EFFECTOR_STEPS,
+        )?;
         let reach_of = reach_by_effector(&plan, &d.reach)?;
         let active_at = |i| active_contacts(&plan, &reach_of, grid.time(i), origin);
         let start_contacts = active_at(0);
@@ -135,6 +141,9 @@ impl Problem {
             start_forces: Vec::new(),
         };
         problem.check_reach()?;
+        problem.check_targets()?;
+        problem.check_support()?;
+        problem.check_initial_motion()?;
         problem.start_forces = crate::start::equilibrium_forces(&problem)?;
         Ok(problem)
     }
@@ -209,6 +218,58 @@ impl Problem {
     }
 }
 
+impl Problem {
+    /// The contacts active at step `i`, sample 0's being those of the start.
+    fn contacts_at(&self, i: usize) -> &[ActiveContact] {
+        if i == 0 {
+            &self.start_contacts
+        } else {
+            self.step_contacts(i)
+        }
+    }
+
+    /// The CoM targets (the goal and every via point) each within the reach limits of the
+    /// contacts active at its step, on the axes its weight pulls (a zero weight leaves its
+    /// axis free): a target that no CoM meeting the limits can reach would only be missed.
+    fn check_targets(&self) -> Result<(), KinoError> {
+        let goal = (self.steps, self.goal, self.weights.com_final);
+        let vias = self.via.iter().map(|v| (v.step, v.com, v.weight));
+        for (index, (step, com, weight)) in std::iter::once(goal).chain(vias).enumerate() {
+            for c in self.contacts_at(step) {
+                let Some((length, offset)) = c.reach else {
+                    continue;
+                };
+                let gap = (c.position - (com + offset))
+                    .zip_map(&weight, |d, w| if w > 0.0 { d } else { 0.0 });
+                let excess = gap.norm() - length;
+                if excess > TARGET_TOLERANCE {
+                    return Err(KinoError::TargetOutOfReach {
+                        target: if index == 0 {
+                            "CoM goal".to_owned()
+                        } else {
+                            format!("via point {}", index - 1)
+                        },
+                        effector: self.effector_name(c.effector),
+                        time: self.grid.time(step),
+                        excess,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The name of effector `e`.
+    fn effector_name(&self, e: usize) -> String {
+        self.plan
+            .effector(e)
+            .map_or_else(String::new, |c| c.name().to_owned())
+    }
+}
+
+/// Excess over a reach limit (m) from which a CoM target is out of reach.
+const TARGET_TOLERANCE: f64 = 1e-9;
+
 /// The plan with every phase's friction and CoP box replaced by the overrides (if given).
 fn effective_plan(
     plan: &ContactPlan,
@@ -242,8 +303,11 @@ fn effective_plan(
     Ok(ContactPlan::new(effectors)?)
 }
 
+/// What the number of steps is called in errors.
+const STEPS: &str = "number of steps (horizon / dt)";
+
 /// The grid of `d` and its number of steps `N = horizon / dt` (a whole number within
-/// [`GRID_TOLERANCE`] of a step).
+/// [`GRID_TOLERANCE`] of a step, at most [`MAX_STEPS`]).
 fn grid_of(d: &MotionDescription) -> Result<(TimeGrid, usize), KinoError> {
     check_positive("time step", d.dt)?;
     check_finite("start time", &[d.start_time])?;
@@ -251,7 +315,15 @@ fn grid_of(d: &MotionDescription) -> Result<(TimeGrid, usize), KinoError> {
     let grid = TimeGrid::new(d.start_time, d.dt)?;
     let ratio = d.horizon / d.dt;
     let steps = ratio.round();
-    if !(steps >= 1.0 && (ratio - steps).abs() <= GRID_TOLERANCE && steps < 1e9) {
+    if steps > MAX_STEPS as f64 {
+        // Saturating: a ratio beyond `usize::MAX` reports `usize::MAX`.
+        return Err(KinoError::ProblemTooLarge {
+            what: STEPS.to_owned(),
+            size: steps as usize,
+            limit: MAX_STEPS,
+        });
+    }
+    if !(steps >= 1.0 && (ratio - steps).abs() <= GRID_TOLERANCE) {
         return Err(KinoError::HorizonNotWholeSteps {
             horizon: d.horizon,
             dt: d.dt,
