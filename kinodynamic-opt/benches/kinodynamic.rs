@@ -6,6 +6,10 @@
 //! timed closure. Directions are drawn with a fixed seed.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+// The tests' helpers (the ramp of the infeasible walk).
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -13,14 +17,12 @@ use centroidal_dynamics::GaitPlan;
 use centroidal_dynamics::gait::{
     Footholds, GroundPose, Jump, JumpSettings, SOLO12_FOOT_RADIUS, StaticWalk, WalkSettings,
 };
-use centroidal_dynamics::{ContactPhase, ContactPlan, EffectorContacts};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
     ConsensusStatus, KinoError, KinodynamicOptimizer, MotionDescription, optimize_dynamics,
     solo12_reach_limits,
 };
-use nalgebra::{UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -109,44 +111,6 @@ fn horizon_scaling(c: &mut Criterion) {
     group.finish();
 }
 
-/// `d` with every contact phase from `from` (s) on a surface tilted by `tilt` (rad) about x.
-fn onto_ramp(d: &MotionDescription, from: f64, tilt: f64) -> MotionDescription {
-    let q = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), tilt);
-    let effectors = d
-        .contact_plan
-        .effectors()
-        .iter()
-        .map(|e| {
-            let phases = e
-                .phases()
-                .iter()
-                .map(|p| {
-                    let o = if p.start() >= from {
-                        q
-                    } else {
-                        p.orientation()
-                    };
-                    ContactPhase::new(
-                        p.start(),
-                        p.end(),
-                        p.position(),
-                        o,
-                        p.friction(),
-                        p.cop_box(),
-                    )
-                    .unwrap()
-                })
-                .collect();
-            EffectorContacts::new(e.name(), phases).unwrap()
-        })
-        .collect();
-    MotionDescription {
-        contact_plan: ContactPlan::new(effectors).unwrap(),
-        ..d.clone()
-    }
-}
-
-/// The report of an infeasible description: the error of the optimizer's set-up.
 fn report(d: &MotionDescription) -> KinoError {
     KinodynamicOptimizer::new(d).err().unwrap()
 }
@@ -162,7 +126,7 @@ fn infeasible_walk(c: &mut Criterion) {
     let mut m = walk(10);
     let mut goal = m.description.clone();
     goal.com_goal.z += 0.15;
-    let ramp = onto_ramp(&m.description, 7.0, 35f64.to_radians());
+    let ramp = common::onto_ramp(&m.description, 7.0, 35f64.to_radians());
     let mut slide = m.description.clone();
     slide.initial_state.linear_momentum.y = 3.0 * slide.mass;
     assert!(matches!(report(&goal), KinoError::TargetOutOfReach { .. }));
