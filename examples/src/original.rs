@@ -116,7 +116,7 @@ pub fn optimize_from(
     let reach = solo12_reach_limits(motion.gait.start_pose().yaw).map_err(err)?;
     let mut description =
         MotionDescription::from_gait(&motion.gait, ik.model().total_mass(), reach, start.offset);
-    description.settings = settings.clone();
+    description.settings = *settings;
     let mut optimizer = KinodynamicOptimizer::new(&description).map_err(err)?;
     let plan = optimizer.optimize(ik, &start.q0, &start.v0).map_err(err)?;
     let realized = ik
