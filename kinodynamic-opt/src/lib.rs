@@ -64,7 +64,8 @@
 //! # Limits and infeasible descriptions
 //! - Size ([`limits`]): at most [`MAX_STEPS`] steps, [`MAX_EFFECTOR_STEPS`] effector-samples
 //!   and [`MAX_MATRIX_ENTRIES`] matrix entries, each checked before the memory it bounds is
-//!   allocated ([`KinoError::ProblemTooLarge`]).
+//!   allocated ([`KinoError::ProblemTooLarge`]); every iteration count of the settings at most
+//!   [`MAX_ITERATIONS`] ([`KinoError::OutOfRange`]).
 //! - Writing: [`MotionDescription::to_json`] and [`MotionDescription::to_toml`] refuse a
 //!   non-finite value ([`KinoError::NonFinite`] with its field path).
 //! - Feasibility pre-checks at set-up, each naming the constraint that cannot hold:
@@ -130,7 +131,7 @@ pub use dynamics::{
 };
 pub use error::KinoError;
 pub use gait::{DEFAULT_VIA_WEIGHT, SOLO12_HIP_OFFSET, SOLO12_MAX_LEG_LENGTH, solo12_reach_limits};
-pub use limits::{MAX_EFFECTOR_STEPS, MAX_MATRIX_ENTRIES, MAX_STEPS};
+pub use limits::{MAX_EFFECTOR_STEPS, MAX_ITERATIONS, MAX_MATRIX_ENTRIES, MAX_STEPS};
 pub use local_optimum::{LocalOptimumReport, LocalOptimumSettings, LocalOptimumStop};
 pub use settings::SolverSettings;
 pub use status::{ConicStatus, ConsensusStatus, DynamicsStatus, Timings};

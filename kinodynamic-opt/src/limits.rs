@@ -24,6 +24,13 @@ pub const MAX_EFFECTOR_STEPS: usize = 400_000;
 /// [`MAX_STEPS`] steps (about 40 per effector-sample) fits.
 pub const MAX_MATRIX_ENTRIES: usize = 10_000_000;
 
+/// Largest iteration count of any solver setting (`max_sca_iterations`,
+/// `max_consensus_iterations`, `max_conic_iterations`, `local_optimum.max_iterations` and
+/// `max_rejections`). The optimizer keeps one report per iteration, reserved up front, so an
+/// unbounded count is an unbounded allocation; 10 000 is three orders of magnitude above the
+/// defaults (6, 8, 100, 20, 3).
+pub const MAX_ITERATIONS: usize = 10_000;
+
 /// Counts the entries an assembly routine emits, without storing them.
 #[derive(Debug, Default)]
 pub(crate) struct Count(pub usize);

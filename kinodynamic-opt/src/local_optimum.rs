@@ -98,7 +98,7 @@ impl LocalOptimumSettings {
             ("local_optimum.max_iterations", self.max_iterations),
             ("local_optimum.max_rejections", self.max_rejections),
         ] {
-            check_range(name, value as f64, 1.0, f64::INFINITY)?;
+            check_range(name, value as f64, 1.0, crate::MAX_ITERATIONS as f64)?;
         }
         check_positive(
             "local_optimum.initial_trust_region_weight",

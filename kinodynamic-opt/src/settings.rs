@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use centroidal_dynamics::validate::{check_finite, check_positive, check_range};
 
 use crate::KinoError;
+use crate::limits::MAX_ITERATIONS;
 use crate::local_optimum::LocalOptimumSettings;
 
 /// Settings of the dynamics optimizer and of the kino-dynamic consensus.
@@ -106,7 +107,9 @@ impl Default for SolverSettings {
 }
 
 impl SolverSettings {
-    /// Checks every field.
+    /// Checks every field: the iteration counts in `[1, MAX_ITERATIONS]`
+    /// ([`MAX_ITERATIONS`](crate::MAX_ITERATIONS)), the tolerances positive, the weights
+    /// non-negative, the growth above 1.
     ///
     /// # Errors
     /// [`KinoError::OutOfRange`] or [`KinoError::NonFinite`] naming the first bad field.
@@ -116,7 +119,7 @@ impl SolverSettings {
             ("max_consensus_iterations", self.max_consensus_iterations),
             ("max_conic_iterations", self.max_conic_iterations as usize),
         ] {
-            check_range(name, value as f64, 1.0, f64::INFINITY)?;
+            check_range(name, value as f64, 1.0, MAX_ITERATIONS as f64)?;
         }
         for (name, value) in [
             ("dynamics_tolerance", self.dynamics_tolerance),

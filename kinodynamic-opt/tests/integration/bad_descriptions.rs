@@ -211,6 +211,62 @@ fn problems_above_the_size_limits_are_rejected_before_allocating() {
     ));
 }
 
+/// An iteration count of `2^63` (a fuzzed description) is an
+/// `OutOfRange` at set-up, not a reservation of `2^63` reports in the first solve.
+#[test]
+fn iteration_counts_above_the_limit_are_rejected_at_set_up() {
+    use kinodynamic_opt::{LocalOptimumSettings, MAX_ITERATIONS};
+    let json = standing().to_json().unwrap();
+    let sca = "\"max_sca_iterations\":6";
+    assert!(json.contains(sca), "{json}");
+    let json = json.replace(sca, "\"max_sca_iterations\":9223372036854775808");
+    let d = MotionDescription::from_json(&json).unwrap();
+    assert_eq!(d.settings.max_sca_iterations, 1 << 63);
+    assert!(matches!(
+        rejected(&d),
+        KinoError::OutOfRange { ref what, value, ref valid }
+            if what == "max_sca_iterations" && value == 2f64.powi(63) && valid.contains("10000")
+    ));
+    let counts: [(&str, fn(&mut MotionDescription, usize)); 5] = [
+        ("max_sca_iterations", |d, n| {
+            d.settings.max_sca_iterations = n
+        }),
+        ("max_consensus_iterations", |d, n| {
+            d.settings.max_consensus_iterations = n;
+        }),
+        ("max_conic_iterations", |d, n| {
+            d.settings.max_conic_iterations = u32::try_from(n).unwrap();
+        }),
+        ("local_optimum.max_iterations", |d, n| {
+            let local = d
+                .settings
+                .local_optimum
+                .get_or_insert_with(LocalOptimumSettings::default);
+            local.max_iterations = n;
+        }),
+        ("local_optimum.max_rejections", |d, n| {
+            let local = d
+                .settings
+                .local_optimum
+                .get_or_insert_with(LocalOptimumSettings::default);
+            local.max_rejections = n;
+        }),
+    ];
+    for (name, set) in counts {
+        let mut d = standing();
+        set(&mut d, MAX_ITERATIONS);
+        assert!(
+            DynamicsOptimizer::new(&d).is_ok(),
+            "{name} = MAX_ITERATIONS"
+        );
+        set(&mut d, MAX_ITERATIONS + 1);
+        assert!(
+            matches!(rejected(&d), KinoError::OutOfRange { ref what, .. } if what == name),
+            "{name} = MAX_ITERATIONS + 1"
+        );
+    }
+}
+
 #[test]
 fn negative_weights_and_other_values() {
     let mut d = standing();
