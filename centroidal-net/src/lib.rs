@@ -195,7 +195,7 @@ pub use mlp::{
 pub use network::{CentroidalNet, NetWorkspace};
 pub use normalization::{MIN_STD, Standardization};
 #[cfg(feature = "npy")]
-pub use npy::{MAX_NPY_HEADER_BYTES, parse_npy, read_npy, write_npy};
+pub use npy::{MAX_NPY_HEADER_BYTES, MAX_NPY_HEADER_NESTING, parse_npy, read_npy, write_npy};
 pub use planner::{LearnedPlan, LearnedPlanner, RolloutStatus};
 pub use recording::append_samples;
 pub use scalar::Scalar;

@@ -6,7 +6,8 @@
 //! with the keys `descr`, `fortran_order` and `shape`) and the data. Files are written through
 //! npyz. They are read here, every size checked before anything is allocated: the header is
 //! at most [`MAX_NPY_HEADER_BYTES`] long and parsed as Python's `ast.literal_eval` does (by
-//! `py_literal`, the parser npyz uses), `descr` must be `'<f4'`, `fortran_order` `False`,
+//! `py_literal`, the parser npyz uses) once its brackets are known to nest at most
+//! [`MAX_NPY_HEADER_NESTING`] deep, `descr` must be `'<f4'`, `fortran_order` `False`,
 //! `shape` two integers whose product (with checked arithmetic) times 4 bytes equals the
 //! data's length in the file exactly. A shape that overflows, announces more data than the
 //! file holds or less than it holds is an error, never a silent reinterpretation.
@@ -23,6 +24,15 @@ use crate::error::NetError;
 /// Largest `.npy` header accepted, in bytes: numpy's own default (`max_header_size` of
 /// `numpy.load`). The header numpy writes for a 2-D array is 128 bytes.
 pub const MAX_NPY_HEADER_BYTES: usize = 10_000;
+
+/// Deepest nesting of brackets (`(`, `[`, `{`, counted wherever they are, inside a string or
+/// not) accepted in a `.npy` header. The header numpy writes for a plain array nests 2 deep
+/// (the dict and the shape's tuple), for a structured dtype of plain fields 3 (the list of
+/// `(name, type)` tuples; rejected by its `descr`). The literal parser backtracks at every
+/// open bracket: its time grows about 2 times per `[` and 3 times per `{` of depth, so 20
+/// unclosed `[` take seconds and 100 take years. At 3, a header of [`MAX_NPY_HEADER_BYTES`]
+/// parses or fails within about 0.1 s in an optimised build.
+pub const MAX_NPY_HEADER_NESTING: usize = 3;
 
 /// The only `descr` accepted: little-endian `float32`.
 const F32_DESCR: &str = "<f4";
@@ -66,7 +76,8 @@ pub fn read_npy(path: &Path) -> Result<(usize, usize, Vec<f32>), NetError> {
 ///
 /// Errors: `Truncated` (the file ends inside the preamble, the header or the data its shape
 /// announces), `Corrupt` (no magic, an unknown version, a header longer than
-/// [`MAX_NPY_HEADER_BYTES`] or not a dict literal, Fortran order, a shape whose size
+/// [`MAX_NPY_HEADER_BYTES`], nested deeper than [`MAX_NPY_HEADER_NESTING`] or not a dict
+/// literal, Fortran order, a shape whose size
 /// overflows, bytes after the data), `DtypeMismatch` (not `'<f4'`), `ShapeMismatch` (not 2-D).
 pub fn parse_npy(bytes: &[u8], name: &str) -> Result<(usize, usize, Vec<f32>), NetError> {
     let (header, data_start) = header_text(bytes, name)?;
@@ -131,8 +142,32 @@ fn header_text<'a>(bytes: &'a [u8], name: &str) -> Result<(&'a str, usize), NetE
     Ok((text, start + length))
 }
 
+/// `Err(Corrupt)` if the brackets of `text` nest deeper than [`MAX_NPY_HEADER_NESTING`].
+/// Brackets inside strings count too: a header numpy writes for a float array has none, and
+/// a scan that does not follow Python's string syntax cannot be misled by it.
+fn check_nesting(text: &str, name: &str) -> Result<(), NetError> {
+    let mut depth = 0usize;
+    for b in text.bytes() {
+        match b {
+            b'(' | b'[' | b'{' => {
+                depth += 1;
+                if depth > MAX_NPY_HEADER_NESTING {
+                    return Err(corrupt(
+                        name,
+                        format!("header nests brackets more than {MAX_NPY_HEADER_NESTING} deep"),
+                    ));
+                }
+            }
+            b')' | b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 /// Checks `descr`, `fortran_order` and the number of axes; returns the shape.
 fn check_header(text: &str, name: &str) -> Result<[usize; 2], NetError> {
+    check_nesting(text, name)?;
     let header: Value = text.trim_end().parse().map_err(|e| {
         corrupt(
             name,

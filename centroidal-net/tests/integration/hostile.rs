@@ -7,8 +7,8 @@ use std::collections::HashMap;
 
 use centroidal_net::{
     CentroidalNet, Dataset, FeatureEncoder, FeatureLayout, LearnedPlanner, MAX_NPY_HEADER_BYTES,
-    MAX_PARAMS, MAX_WEIGHTS_FILE_BYTES, Mlp, MlpConfig, NetError, Standardization, TrainConfig,
-    parse_npy, train,
+    MAX_NPY_HEADER_NESTING, MAX_PARAMS, MAX_WEIGHTS_FILE_BYTES, Mlp, MlpConfig, NetError,
+    Standardization, TrainConfig, parse_npy, train,
 };
 use nalgebra::Isometry3;
 use safetensors::tensor::{SafeTensors, TensorView};
@@ -335,7 +335,7 @@ fn npy_headers_are_checked_against_the_file_before_reading() {
         matches!(e, NetError::Corrupt { ref reason } if reason.contains(&MAX_NPY_HEADER_BYTES.to_string())),
         "{e:?}"
     );
-    // Deeply nested brackets within the limit: a parse error, not a stack overflow.
+    // Deeply nested brackets: an error, not a stack overflow.
     let nested = format!("{}{}", "(".repeat(4000), ")".repeat(4000));
     let e = case(&nested, &[]);
     assert!(matches!(e, NetError::Corrupt { .. }), "{e:?}");
@@ -395,4 +395,42 @@ fn equal_networks_give_identical_weights_files() {
         a.net.to_safetensors_bytes().unwrap(),
         b.net.to_safetensors_bytes().unwrap()
     );
+}
+
+/// Brackets nested deeper than `MAX_NPY_HEADER_NESTING` are a `Corrupt` error found by a scan
+/// of the header, before the literal parser (which backtracks at every open bracket) sees it:
+/// 100 unclosed `[` after `'descr':` (a fuzzed file) fail at once.
+#[test]
+fn npy_headers_nested_deeper_than_the_limit_fail_before_parsing() {
+    let values: Vec<u8> = [1.0f32, 2.0].iter().flat_map(|v| v.to_le_bytes()).collect();
+    let too_deep = |e: &NetError| {
+        matches!(e, NetError::Corrupt { reason }
+            if reason.contains(&format!("more than {MAX_NPY_HEADER_NESTING} deep")))
+    };
+    let start = std::time::Instant::now();
+    let fuzzed = format!("{{'descr':{}", "[".repeat(100));
+    let e = parse_npy(&npy(1, &fuzzed, &values), "nested").unwrap_err();
+    assert!(too_deep(&e), "{e:?}");
+    for open in ["(", "[", "{"] {
+        let deep = format!(
+            "{{'descr': '<f4', 'shape': {}",
+            open.repeat(MAX_NPY_HEADER_NESTING)
+        );
+        let e = parse_npy(&npy(1, &deep, &values), "deep").unwrap_err();
+        assert!(too_deep(&e), "{open}: {e:?}");
+    }
+    // Brackets inside a string count too.
+    let quoted = "{'descr': '<f4', 'fortran_order': False, 'shape': (1, 2), 'x': '[[[['}";
+    assert!(too_deep(
+        &parse_npy(&npy(1, quoted, &values), "quoted").unwrap_err()
+    ));
+    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+    // At the limit the header is parsed: a structured dtype of plain fields is a dtype
+    // mismatch, and a plain header with a nested 1-tuple value still reads.
+    let structured = "{'descr': [('a', '<f4')], 'fortran_order': False, 'shape': (1, 2), }";
+    let e = parse_npy(&npy(1, structured, &values), "structured").unwrap_err();
+    assert!(matches!(e, NetError::DtypeMismatch { .. }), "{e:?}");
+    let at_limit = "{'descr': '<f4', 'fortran_order': False, 'shape': (1, 2), 'x': ((1,),)}";
+    let (r, c, d) = parse_npy(&npy(1, at_limit, &values), "at limit").unwrap();
+    assert_eq!((r, c, d), (1, 2, vec![1.0, 2.0]));
 }
