@@ -35,11 +35,13 @@ struct RunOptions {
     /// Targets run at once, each in its own child process.
     #[arg(long, default_value_t = 2)]
     jobs: usize,
-    /// Per-input time limit (s): a slower input is a failure.
-    #[arg(long, default_value_t = 2.0)]
+    /// Per-input time limit (s): a slower input is a failure. Generous against the load of a
+    /// shared machine (the largest inputs, 1 MiB URDFs, take about 1 s on an idle core),
+    /// tight against a blow-up in an input's size.
+    #[arg(long, default_value_t = 10.0)]
     time_limit: f64,
     /// A child that starts no new input for this long (s) is killed as hung.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 30.0)]
     hang_limit: f64,
     /// The corpus folder (default: this crate's `corpus/`).
     #[arg(long)]
@@ -59,7 +61,7 @@ enum Cmd {
         /// The files.
         files: Vec<PathBuf>,
         /// Per-input time limit (s), as in a fuzz run.
-        #[arg(long, default_value_t = 2.0)]
+        #[arg(long, default_value_t = 10.0)]
         time_limit: f64,
     },
     /// Writes the seed corpus through the crates' APIs.
