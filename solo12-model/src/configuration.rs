@@ -10,7 +10,7 @@
 //! `integrate` and `difference` return finite coordinates or
 //! [`ModelError::NonFiniteResult`] (a tangent vector of 1e160 overflows the exponential map).
 
-use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use rand::{Rng, RngExt};
 
 use centroidal_dynamics::validate::{check_dimension, check_finite};
@@ -102,8 +102,10 @@ pub fn difference(
         match joint.kind {
             JointKind::FreeFlyer => {
                 let r0 = quaternion_rotation(&q0[iq + 3..iq + 7]);
-                let r1 = quaternion_rotation(&q1[iq + 3..iq + 7]);
-                let rel = Rotation3::from_matrix_unchecked(r0.transpose() * r1);
+                // log3 of R0ᵀ R1 through the unit quaternions: the rotation matrix's trace can
+                // exceed 3 by a rounding error near the identity, where acos has no value.
+                let rel = unit_quaternion(&q0[iq + 3..iq + 7]).inverse()
+                    * unit_quaternion(&q1[iq + 3..iq + 7]);
                 let w = rel.scaled_axis();
                 let dp = r0.transpose()
                     * (Vector3::new(q1[iq], q1[iq + 1], q1[iq + 2])
