@@ -72,9 +72,19 @@ pub struct DiffIk {
     q_next: Vec<f64>,
 }
 
+/// The Euclidean norm `‖x‖ = s ‖x / s‖` with `s = max_i |x_i|`: finite for every finite `x`
+/// (the squares of `x_i` overflow above about 1e154, those of `x_i / s` never).
+pub(crate) fn scaled_norm(x: &Vector3<f64>) -> f64 {
+    let s = x.amax();
+    if s == 0.0 || !s.is_finite() {
+        return s;
+    }
+    s * (x / s).norm()
+}
+
 /// Scales `x` down to norm `max` if longer; returns whether it did.
 fn clamp_norm(x: &mut Vector3<f64>, max: f64) -> bool {
-    let n = x.norm();
+    let n = scaled_norm(x);
     if n > max {
         *x *= max / n;
         true
@@ -345,10 +355,14 @@ impl DiffIk {
     /// Advances `q`, `v` by one step `dt` towards `targets` (at `t_{i+1}`). Allocates nothing.
     ///
     /// On error, `q` and `v` are untouched. On success they are finite: `q` is the integrated
-    /// configuration, `v` the (possibly damped and bounded) velocity of the step.
+    /// configuration, `v` the (possibly damped and bounded) velocity of the step, and the
+    /// report's errors are finite distances.
     ///
     /// # Errors
-    /// [`IkError::DimensionMismatch`], [`IkError::NonFinite`], [`IkError::DegenerateQuaternion`].
+    /// [`IkError::DimensionMismatch`], [`IkError::NonFinite`], [`IkError::DegenerateQuaternion`];
+    /// [`IkError::OutOfRange`] for a target CoM or foot position, or the displacement of a
+    /// target linear momentum (`dt l / m`) or foot velocity (`dt v`) over the step, beyond
+    /// [`solo12_model::limits::MAX_POSITION`], the world range the model computes in.
     pub fn step(
         &mut self,
         targets: &StepTargets<'_>,
@@ -432,7 +446,7 @@ impl DiffIk {
         let mut max_foot_error = 0.0_f64;
         for (k, foot) in targets.feet.iter().enumerate() {
             let e = foot.position - foot.velocity * dt - self.foot_pos[k];
-            max_foot_error = max_foot_error.max(e.norm());
+            max_foot_error = max_foot_error.max(scaled_norm(&e));
             let mut des = foot.velocity + e * s.k_foot;
             clamped |= clamp_norm(&mut des, s.max_foot_speed);
             let w = if foot.in_contact {
@@ -445,7 +459,7 @@ impl DiffIk {
         TaskVelocities {
             momentum: [l_des.x, l_des.y, l_des.z, k_des.x, k_des.y, k_des.z],
             base_rate: self.rotation.transpose() * w_des,
-            com_error: e_com.norm(),
+            com_error: scaled_norm(&e_com),
             orientation_error: e_rot.norm(),
             max_foot_error,
             clamped,
@@ -517,8 +531,8 @@ impl DiffIk {
         if x.iter().any(|a| !a.is_finite()) {
             return false;
         }
-        let lin = Vector3::new(x[0], x[1], x[2]).norm();
-        let ang = Vector3::new(x[3], x[4], x[5]).norm();
+        let lin = scaled_norm(&Vector3::new(x[0], x[1], x[2]));
+        let ang = scaled_norm(&Vector3::new(x[3], x[4], x[5]));
         lin <= s.max_base_speed
             && ang <= s.max_base_rate
             && x[6..].iter().all(|a| a.abs() <= s.max_joint_rate)
@@ -532,8 +546,8 @@ impl DiffIk {
             return;
         }
         let x = &self.sol;
-        let lin = Vector3::new(x[0], x[1], x[2]).norm();
-        let ang = Vector3::new(x[3], x[4], x[5]).norm();
+        let lin = scaled_norm(&Vector3::new(x[0], x[1], x[2]));
+        let ang = scaled_norm(&Vector3::new(x[3], x[4], x[5]));
         let joint = x[6..].iter().fold(0.0_f64, |m, a| m.max(a.abs()));
         let mut f = 1.0_f64;
         for (value, bound) in [

@@ -194,3 +194,107 @@ fn resting_on_the_ground_puts_the_lowest_foot_at_the_clearance() {
         Err(IkError::NonFinite { .. })
     ));
 }
+
+/// A foot target 4e265 m away from a base at `z = 1.2e-149` (a fuzzed input): the squares of
+/// the error overflow, its norm does not. The report's errors are the finite distances, and
+/// targets whose terms leave the world range of the model (`MAX_POSITION`) are an
+/// `OutOfRange` that leaves `q` and `v` untouched.
+#[test]
+fn far_finite_targets_give_finite_errors_or_a_range_error() {
+    use solo12_model::limits::MAX_POSITION;
+    let mut ik = DiffIk::solo12(diff_ik::IkSettings::default()).unwrap();
+    let mut q0 = ik.default_posture().to_vec();
+    q0[2] = 1.228_807_549_429_473_3e-149;
+    let v0 = vec![0.0; ik.nv()];
+    let mut feet = [Vector3::zeros(); 4];
+    ik.foot_positions(&q0, &mut feet).unwrap();
+    let mut targets: Vec<FootTarget> = feet.iter().map(|p| FootTarget::stance(*p)).collect();
+    targets[2].position.x = -4.010_558_424_212_425e265;
+    let centroidal = CentroidalTarget {
+        time: 0.01,
+        com: Vector3::new(0.0, 0.0, 0.2),
+        linear_momentum: Vector3::zeros(),
+        angular_momentum: Vector3::zeros(),
+    };
+    let step = |ik: &mut DiffIk, centroidal: CentroidalTarget, feet: &[FootTarget]| {
+        let (mut q, mut v) = (q0.clone(), v0.clone());
+        let targets = StepTargets {
+            centroidal,
+            base_orientation: UnitQuaternion::identity(),
+            base_angular_velocity: Vector3::zeros(),
+            feet,
+        };
+        (ik.step(&targets, &mut q, &mut v), q, v)
+    };
+    let (report, q, v) = step(&mut ik, centroidal, &targets);
+    let report = report.unwrap();
+    assert_eq!(report.status, KinematicsStatus::Damped);
+    let expected = 4.010_558_424_212_425e265;
+    assert!(
+        (report.max_foot_error / expected - 1.0).abs() < 1e-12,
+        "{report:?}"
+    );
+    assert!(report.com_error.is_finite() && report.orientation_error.is_finite());
+    bounded(&ik, &q, &v);
+
+    // Beyond the range: a foot position, the CoM, the linear momentum, and (with a step long
+    // enough that `dt · f64::MAX` exceeds the range) a foot velocity.
+    let mut far_foot = targets.clone();
+    far_foot[2].position.x = -2.0 * MAX_POSITION;
+    let mut far_com = centroidal;
+    far_com.com.y = f64::MAX;
+    let mut huge_l = centroidal;
+    huge_l.linear_momentum.x = -f64::MAX;
+    let cases = [
+        (
+            centroidal,
+            far_foot,
+            "foot target position of foot 2, axis 0",
+        ),
+        (far_com, targets.clone(), "target CoM[1]"),
+    ];
+    for (c, f, name) in cases {
+        let (err, q, v) = step(&mut ik, c, &f);
+        let err = err.unwrap_err();
+        println!("{err}");
+        assert!(
+            matches!(err, IkError::OutOfRange { ref what, .. } if what == name),
+            "{err:?}"
+        );
+        assert_eq!((q, v), (q0.clone(), v0.clone()));
+    }
+    let mut long_steps = DiffIk::solo12(diff_ik::IkSettings {
+        dt: 0.1,
+        k_com: 10.0,
+        k_foot: 10.0,
+        k_orientation: 10.0,
+        k_posture: 10.0,
+        ..diff_ik::IkSettings::default()
+    })
+    .unwrap();
+    let mut fast_foot = targets.clone();
+    fast_foot[2] = FootTarget::stance(feet[2]);
+    fast_foot[1].velocity.z = f64::MAX;
+    let cases = [
+        (
+            centroidal,
+            fast_foot,
+            "foot target velocity of foot 1, axis 2",
+        ),
+        (huge_l, targets.clone(), "target linear momentum[0]"),
+    ];
+    for (c, f, name) in cases {
+        // At dt = 0.01 both are within the range: finite errors.
+        let (report, q, v) = step(&mut ik, c, &f);
+        let report = report.unwrap();
+        assert!(report.max_foot_error.is_finite() && report.com_error.is_finite());
+        bounded(&ik, &q, &v);
+        let (err, q, v) = step(&mut long_steps, c, &f);
+        let err = err.unwrap_err();
+        assert!(
+            matches!(err, IkError::OutOfRange { ref what, .. } if what == name),
+            "{err:?}"
+        );
+        assert_eq!((q, v), (q0.clone(), v0.clone()));
+    }
+}
