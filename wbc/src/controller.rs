@@ -24,6 +24,10 @@
 //!
 //! Non-finite measurements or references do not reach the computation: the command is then the
 //! safe joint damping `τ = −d q̇` (zero where `q̇` is not finite), with a status saying why.
+//! Finite values so large that a step overflows `f64` (a reference CoM of 1e308 m times the
+//! gain, a foot 1e300 m from its reference) give the same safe command with
+//! [`ControlStatus::NonFiniteResult`]: the desired wrench is checked before the allocation,
+//! and every number of the command after step 5, so no tick returns NaN or infinity.
 
 use centroidal_dynamics::validate::check_dimension;
 use centroidal_dynamics::{CentroidalState, TorqueClamp, TrackingReference, Wrench};
@@ -55,13 +59,18 @@ pub enum ControlStatus {
     NonFiniteMeasurement,
     /// The reference contains NaN or infinity: the command is the safe joint damping.
     NonFiniteReference,
+    /// The measurement and the reference are finite, but the desired wrench of eq. (3) or a
+    /// number of the command overflows `f64` (values too large to compute with): the command
+    /// is the safe joint damping.
+    NonFiniteResult,
 }
 
 /// The output of a tick: joint torques and everything the controller computed on the way.
 ///
-/// On the safe path (a non-finite measurement or reference) the torques are the safe joint
-/// damping, forces and wrenches are zero, and the measured fields (`com`, errors, `feet`) keep
-/// the values of the last valid tick.
+/// On the safe path (a non-finite measurement or reference, or a result that overflows) the
+/// torques are the safe joint damping, forces and wrenches are zero, and the measured fields
+/// (`com`, errors, `feet`) keep the values of the last valid tick. Every number of a command
+/// is finite.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Command {
     /// Joint torques (N·m), actuated joints in `v` order (`v[6..]`), within the effort limits.
@@ -106,6 +115,54 @@ impl Command {
             feet: vec![Vector3::zeros(); nf],
         }
     }
+
+    /// Whether every number of the command is finite.
+    fn is_finite(&self) -> bool {
+        let v3 = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
+        self.torques.iter().all(|x| x.is_finite())
+            && self.desired_wrench.is_finite()
+            && self.slack.is_finite()
+            && self.forces.iter().all(v3)
+            && v3(&self.com)
+            && v3(&self.com_error)
+            && v3(&self.orientation_error)
+            && self.feet.iter().all(v3)
+    }
+}
+
+/// The measured fields of the last command whose every number is finite (the last valid tick),
+/// restored into the command when a tick's result overflows.
+#[derive(Clone, Debug)]
+struct LastValid {
+    com: Vector3<f64>,
+    com_error: Vector3<f64>,
+    orientation_error: Vector3<f64>,
+    feet: Vec<Vector3<f64>>,
+}
+
+impl LastValid {
+    fn of(c: &Command) -> Self {
+        Self {
+            com: c.com,
+            com_error: c.com_error,
+            orientation_error: c.orientation_error,
+            feet: c.feet.clone(),
+        }
+    }
+
+    fn save(&mut self, c: &Command) {
+        self.com = c.com;
+        self.com_error = c.com_error;
+        self.orientation_error = c.orientation_error;
+        self.feet.copy_from_slice(&c.feet);
+    }
+
+    fn restore(&self, c: &mut Command) {
+        c.com = self.com;
+        c.com_error = self.com_error;
+        c.orientation_error = self.orientation_error;
+        c.feet.copy_from_slice(&self.feet);
+    }
 }
 
 /// The whole-body controller: an immutable description (model, feet, settings, limits) and
@@ -134,6 +191,7 @@ pub struct WholeBodyController {
     velocities: Vec<Vector3<f64>>,
     gravity: Vec<f64>,
     command: Command,
+    last_valid: LastValid,
 }
 
 impl WholeBodyController {
@@ -192,6 +250,7 @@ impl WholeBodyController {
             limits,
             mass,
             data,
+            last_valid: LastValid::of(&command),
             command,
         })
     }
@@ -293,8 +352,11 @@ impl WholeBodyController {
     ///
     /// # Errors
     /// [`WbcError::DimensionMismatch`] if `q`, `v` or `reference.feet` have the wrong size
-    /// (the command is then unchanged). Non-finite values are not errors: they give a status
-    /// and the safe command.
+    /// (the command is then unchanged); [`WbcError::Model`] if a kinematic pass overflows
+    /// (a base position beyond the model's range). Non-finite values, and finite ones whose
+    /// wrench or torques overflow, are not errors: they give a status
+    /// ([`ControlStatus::NonFiniteMeasurement`], [`ControlStatus::NonFiniteReference`],
+    /// [`ControlStatus::NonFiniteResult`]) and the safe command.
     pub fn tick(
         &mut self,
         q: &[f64],
@@ -342,7 +404,15 @@ impl WholeBodyController {
         c.slack = Wrench::zero();
     }
 
-    /// Steps 1–5 of the [module docs](self) at a finite `(q, v)` and reference.
+    /// The safe command for a finite measurement and reference whose result overflows, with
+    /// the measured fields of the last valid tick.
+    fn overflowed(&mut self, v: &[f64]) {
+        self.safe_command(v, ControlStatus::NonFiniteResult);
+        self.last_valid.restore(&mut self.command);
+    }
+
+    /// Steps 1–5 of the [module docs](self) at a finite `(q, v)` and reference; the safe
+    /// command if the desired wrench or any number of the command is not finite.
     fn compute(
         &mut self,
         q: &[f64],
@@ -356,6 +426,10 @@ impl WholeBodyController {
             &measured,
             &base_orientation(q),
         );
+        if !pd.wrench.is_finite() {
+            self.overflowed(v);
+            return Ok(());
+        }
         let (f, m) = (&pd.wrench.force, &pd.wrench.moment);
         let wrench = Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
         let allocation = self
@@ -364,6 +438,11 @@ impl WholeBodyController {
         self.leg_torques(reference);
         self.command.clamp = TorqueClamp::apply(&mut self.command.torques, &self.limits);
         self.record(allocation, &measured, &pd);
+        if self.command.is_finite() {
+            self.last_valid.save(&self.command);
+        } else {
+            self.overflowed(v);
+        }
         Ok(())
     }
 

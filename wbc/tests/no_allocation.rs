@@ -1,8 +1,9 @@
 //! After construction, a control tick allocates nothing, whatever the allocation does (exact,
-//! relaxed, no contact, failed) and on the safe path (non-finite measurement); nor does
-//! sampling the reference or recording the metrics within their reserved capacity, nor a whole
-//! run of the tracking loop (`PlanTracker::run`: sampler, controller, simulator). A counting
-//! global allocator counts the allocations made on the test's thread.
+//! relaxed, no contact, failed) and on the safe path (non-finite measurement or reference, a
+//! result that overflows); nor does sampling the reference or recording the metrics within
+//! their reserved capacity, nor a whole run of the tracking loop (`PlanTracker::run`: sampler,
+//! controller, simulator). A counting global allocator counts the allocations made on the
+//! test's thread.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
@@ -45,6 +46,8 @@ fn tick_sampler_and_metrics_do_not_allocate() {
                 2 => reference.feet.iter_mut().for_each(|f| f.in_contact = false),
                 // A non-finite reference wrench reaches the safe path.
                 3 => reference.wrench.moment.x = f64::NAN,
+                // A finite CoM target whose feedback overflows: the safe path too.
+                4 => reference.com.x = -f64::MAX,
                 _ => {}
             }
             let command = wbc.tick(&q0, &v, &reference).unwrap();
@@ -66,10 +69,15 @@ fn tick_sampler_and_metrics_do_not_allocate() {
     ] {
         assert!(seen.contains(&needed), "{needed:?} not exercised");
     }
-    assert!(
-        seen.iter()
-            .any(|s| s.0 == ControlStatus::NonFiniteReference)
-    );
+    for needed in [
+        ControlStatus::NonFiniteReference,
+        ControlStatus::NonFiniteResult,
+    ] {
+        assert!(
+            seen.iter().any(|s| s.0 == needed),
+            "{needed:?} not exercised"
+        );
+    }
     assert!(metrics.summary().ticks > 0);
 
     // The tracking loop, built outside the counted region.

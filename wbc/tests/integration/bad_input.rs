@@ -1,6 +1,6 @@
 //! Bad input never panics and never yields a non-finite or out-of-limit torque: wrong sizes are
-//! errors (and change nothing), non-finite measurements or references give a status and the
-//! safe joint damping, impossible references saturate at the torque limits with the clamping
+//! errors (and change nothing), non-finite measurements or references, and finite ones whose
+//! results overflow, give a status and the safe joint damping, impossible references saturate at the torque limits with the clamping
 //! reported, bad settings and models are rejected at construction.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -117,6 +117,105 @@ fn non_finite_references_give_the_safe_damping() {
         let c = wbc.tick(&q, &[0.0; 18], r).unwrap();
         assert_eq!(c.status, ControlStatus::NonFiniteReference);
         assert!(c.torques.iter().all(|t| *t == 0.0));
+    }
+}
+
+/// Whether every number of a command is finite.
+fn command_is_finite(c: &legged_wbc::Command) -> bool {
+    let v3 = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
+    c.torques.iter().all(|x| x.is_finite())
+        && c.desired_wrench.is_finite()
+        && c.slack.is_finite()
+        && c.forces.iter().all(v3)
+        && v3(&c.com)
+        && v3(&c.com_error)
+        && v3(&c.orientation_error)
+        && c.feet.iter().all(v3)
+}
+
+/// Finite references whose desired wrench overflows `f64` (as fuzzed inputs found: a CoM
+/// target of −f64::MAX m, a reference moment of −f64::MAX) give `NonFiniteResult`, the safe
+/// joint damping and the measured fields of the last valid tick; every number of the command
+/// is finite, for these and for other extreme finite inputs.
+#[test]
+fn finite_references_whose_results_overflow_give_the_safe_damping() {
+    let solo = Solo12::new().unwrap();
+    let q = common::standing_on_ground(&solo);
+    let mut wbc = common::controller();
+    let good = wbc.hold_reference(&q).unwrap();
+    let v: Vec<f64> = (0..18).map(|k| 0.05 - 0.01 * k as f64).collect();
+    let d = wbc.settings().safe_damping;
+    let mut cases = Vec::new();
+    let mut r = good.clone();
+    r.com.x = -f64::MAX;
+    cases.push(r);
+    let mut r = good.clone();
+    r.wrench.moment.y = -f64::MAX;
+    r.angular_momentum.y = -f64::MAX;
+    cases.push(r);
+    let mut r = good.clone();
+    r.linear_momentum.z = f64::MAX;
+    cases.push(r);
+    for r in &cases {
+        let valid = wbc.tick(&q, &v, &good).unwrap().clone();
+        assert_eq!(valid.status, ControlStatus::Ok);
+        let c = wbc.tick(&q, &v, r).unwrap();
+        assert!(command_is_finite(c), "{c:?}");
+        assert_eq!(c.status, ControlStatus::NonFiniteResult, "{r:?}");
+        assert_eq!(c.allocation, AllocationStatus::Skipped);
+        for (j, t) in c.torques.iter().enumerate() {
+            assert_eq!(*t, -d * v[6 + j]);
+        }
+        assert_eq!(c.desired_wrench, Wrench::zero());
+        assert_eq!(c.slack, Wrench::zero());
+        assert!(c.forces.iter().all(|f| *f == Vector3::zeros()));
+        assert_eq!(
+            (c.com, c.com_error, c.orientation_error, &c.feet),
+            (
+                valid.com,
+                valid.com_error,
+                valid.orientation_error,
+                &valid.feet
+            )
+        );
+        assert!(within_limits(&wbc));
+    }
+    // A reference force of f64::MAX (no allocation meets it), feet 1e308 m from their
+    // references: whatever the status, the command is finite.
+    let mut extreme = Vec::new();
+    let mut r = good.clone();
+    r.wrench.force.x = f64::MAX;
+    extreme.push(r);
+    let mut r = good.clone();
+    r.feet[1].position = Vector3::new(f64::MAX, -f64::MAX, f64::MAX);
+    r.feet[1].velocity.x = -f64::MAX;
+    extreme.push(r);
+    let mut r = good.clone();
+    r.feet[3].velocity = Vector3::new(f64::MAX, -f64::MAX, f64::MAX);
+    r.feet[3].in_contact = false;
+    extreme.push(r);
+    let mut statuses = Vec::new();
+    for r in &extreme {
+        let c = wbc.tick(&q, &v, r).unwrap();
+        println!("{:?}, clamped: {}", c.status, c.clamp.any());
+        assert!(command_is_finite(c), "{c:?}");
+        statuses.push(c.status);
+        assert!(within_limits(&wbc));
+    }
+    // The swing foot's impedance `D (v_ref − ṗ)` is infinite on two axes of opposite signs:
+    // NaN torques, caught after the allocation.
+    assert_eq!(statuses[2], ControlStatus::NonFiniteResult);
+    // Extreme but finite measurements: an error of the model's passes or a finite command.
+    let mut fast = v.clone();
+    fast[0] = f64::MAX;
+    fast[9] = -f64::MAX;
+    let mut far = q.clone();
+    far[0] = 1e300;
+    for (q, v) in [(&q, &fast), (&far, &v)] {
+        match wbc.tick(q, v, &good) {
+            Ok(c) => assert!(command_is_finite(c), "{c:?}"),
+            Err(e) => assert!(matches!(e, WbcError::Model(_)), "{e:?}"),
+        }
     }
 }
 
