@@ -227,7 +227,8 @@ fn iteration_counts_above_the_limit_are_rejected_at_set_up() {
         KinoError::OutOfRange { ref what, value, ref valid }
             if what == "max_sca_iterations" && value == 2f64.powi(63) && valid.contains("10000")
     ));
-    let counts: [(&str, fn(&mut MotionDescription, usize)); 5] = [
+    type SetCount = fn(&mut MotionDescription, usize);
+    let counts: [(&str, SetCount); 5] = [
         ("max_sca_iterations", |d, n| {
             d.settings.max_sca_iterations = n
         }),
