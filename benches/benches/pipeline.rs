@@ -36,28 +36,32 @@ use centroidal_net::LearnedPlanner;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use diff_ik::{DiffIk, PlanStepper};
 use experiments::learned;
-use experiments::motions::{Generators, Motion};
+use experiments::motions::Motion;
 use experiments::original::{self, OptimizedMotion, OptimizerStart};
+use experiments::pipeline::Backend;
+use experiments::robot_setup::RobotSetup;
 use experiments::summary::{Family, Planner};
 use kinodynamic_opt::SolverSettings;
-use legged_sim::{RustSettings, RustSim, Simulator};
-use wbc::{PlanSampler, WbcSettings, WholeBodyController};
+use legged_sim::Simulator;
+use wbc::PlanSampler;
 
 struct Setup {
+    robot: RobotSetup,
     walk: Motion,
     optimized: OptimizedMotion,
     net: centroidal_net::CentroidalNet<f32>,
 }
 
 fn setup() -> Setup {
-    let generators = Generators::solo12(Default::default(), Default::default()).unwrap();
+    let robot = RobotSetup::load("solo12").unwrap();
+    let generators = robot.generators();
     let training = generators
         .random_set("train", Family::Walk, 3, 3, 11)
         .unwrap();
-    let mut dataset = learned::empty_dataset().unwrap();
+    let mut dataset = learned::empty_dataset(&robot).unwrap();
     for m in &training {
-        let plan = original::optimize(m).unwrap();
-        learned::record(&mut dataset, m, &plan.whole_body, &plan.centroidal).unwrap();
+        let plan = original::optimize(&robot, m).unwrap();
+        learned::record(&robot, &mut dataset, m, &plan.whole_body, &plan.centroidal).unwrap();
     }
     let (net, _) =
         learned::train_family(Family::Walk, &dataset, 3, 0, Some(4), None, false).unwrap();
@@ -65,8 +69,9 @@ fn setup() -> Setup {
         .random_set("walk", Family::Walk, 1, 10, 12)
         .unwrap()
         .remove(0);
-    let optimized = original::optimize(&walk).unwrap();
+    let optimized = original::optimize(&robot, &walk).unwrap();
     Setup {
+        robot,
         walk,
         optimized,
         net,
@@ -89,9 +94,9 @@ fn plans(c: &mut Criterion, s: &Setup) {
         v0,
         initial: s.optimized.centroidal.states()[0],
     };
-    let network_ik = learned::ik_for_network(Planner::Network, &s.walk).unwrap();
-    let mut planner = learned::planner(&s.net, &s.walk).unwrap();
-    let optimizer = original::optimizer_start(&s.walk).unwrap();
+    let network_ik = learned::ik_for_network(&s.robot, Planner::Network, &s.walk).unwrap();
+    let mut planner = learned::planner(&s.robot, &s.net, &s.walk).unwrap();
+    let optimizer = original::optimizer_start(&s.robot, &s.walk).unwrap();
     let solver = SolverSettings::default();
     check_plans_match_experiments(s, &inputs, &mut planner, &network_ik, &optimizer);
     let mut group = c.benchmark_group("plan_walk_10_cycles");
@@ -103,8 +108,16 @@ fn plans(c: &mut Criterion, s: &Setup) {
             || network_ik.clone(),
             |ik| {
                 let (q0, v0) = (black_box(inputs.q0), black_box(inputs.v0));
-                learned::plan_with_network(&mut planner, ik, inputs.walk, q0, v0, &inputs.initial)
-                    .unwrap()
+                learned::plan_with_network(
+                    &s.robot,
+                    &mut planner,
+                    ik,
+                    inputs.walk,
+                    q0,
+                    v0,
+                    &inputs.initial,
+                )
+                .unwrap()
             },
             BatchSize::PerIteration,
         )
@@ -112,7 +125,9 @@ fn plans(c: &mut Criterion, s: &Setup) {
     group.bench_function("kinodynamic_optimizer", |b| {
         b.iter_batched_ref(
             || optimizer.clone(),
-            |start| original::optimize_from(black_box(inputs.walk), &solver, start).unwrap(),
+            |start| {
+                original::optimize_from(&s.robot, black_box(inputs.walk), &solver, start).unwrap()
+            },
             BatchSize::PerIteration,
         )
     });
@@ -130,17 +145,25 @@ fn check_plans_match_experiments(
     optimizer: &OptimizerStart,
 ) {
     let walk = inputs.walk;
-    let plan =
-        original::optimize_from(walk, &SolverSettings::default(), &mut optimizer.clone()).unwrap();
+    let robot = &s.robot;
+    let plan = original::optimize_from(
+        robot,
+        walk,
+        &SolverSettings::default(),
+        &mut optimizer.clone(),
+    )
+    .unwrap();
     assert_eq!(plan.centroidal, s.optimized.centroidal, "optimizer's plan");
     assert_eq!(plan.whole_body, s.optimized.whole_body, "optimizer's plan");
     let (q0, v0, initial) = (inputs.q0, inputs.v0, &inputs.initial);
-    let mut fresh_planner = learned::planner(&s.net, walk).unwrap();
-    let ik = learned::ik_for_network(Planner::Network, walk).unwrap();
-    let fresh = learned::plan_with_network(&mut fresh_planner, ik, walk, q0, v0, initial).unwrap();
+    let mut fresh_planner = learned::planner(robot, &s.net, walk).unwrap();
+    let ik = learned::ik_for_network(robot, Planner::Network, walk).unwrap();
+    let fresh =
+        learned::plan_with_network(robot, &mut fresh_planner, ik, walk, q0, v0, initial).unwrap();
     for run in 0..2 {
         let ik = network_ik.clone();
-        let reused = learned::plan_with_network(planner, ik, walk, q0, v0, initial).unwrap();
+        let reused =
+            learned::plan_with_network(robot, planner, ik, walk, q0, v0, initial).unwrap();
         assert_eq!(reused.plan, fresh.plan, "network's plan, run {run}");
         assert_eq!(
             reused.reference, fresh.reference,
@@ -150,10 +173,10 @@ fn check_plans_match_experiments(
 }
 
 fn planner_step(c: &mut Criterion, s: &Setup) {
-    let ik = learned::ik_for_network(Planner::Network, &s.walk).unwrap();
+    let ik = learned::ik_for_network(&s.robot, Planner::Network, &s.walk).unwrap();
     let (q0, v0) = original::initial_robot_state(&s.optimized).unwrap();
     let initial = s.optimized.centroidal.states()[0];
-    let encoder = learned::encoder(&s.walk).unwrap();
+    let encoder = learned::encoder(&s.robot, &s.walk).unwrap();
     let n = encoder.n_steps();
     let mut planner = LearnedPlanner::new(s.net.clone(), encoder).unwrap();
     let prepared = PlanStepper::new(ik, s.walk.gait.contacts().clone(), q0, 0.0).unwrap();
@@ -199,19 +222,19 @@ fn time_after_reset<S, O>(
 }
 
 /// Sets `sim` to the state `(q, v)` with joint torques `tau`.
-fn set_state_and_torques(sim: &mut impl Simulator, q: &[f64], v: &[f64], tau: &[f64]) {
+fn set_state_and_torques(sim: &mut dyn Simulator, q: &[f64], v: &[f64], tau: &[f64]) {
     sim.set_state(q, v).unwrap();
     sim.set_joint_torques(tau).unwrap();
 }
 
 fn wbc_and_sim(c: &mut Criterion, s: &Setup) {
-    let mut wbc = WholeBodyController::solo12(WbcSettings::default()).unwrap();
+    let mut wbc = s.robot.controller("walk").unwrap();
     let p = &s.optimized;
     let sampler =
         PlanSampler::for_controller(&wbc, &p.centroidal, &p.whole_body, s.walk.gait.contacts())
             .unwrap();
     let (q0, v0) = original::initial_robot_state(p).unwrap();
-    let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
+    let mut sim = s.robot.simulator(Backend::Rust, "walk").unwrap();
     sim.set_state(q0, v0).unwrap();
     let mut reference = sampler.empty_reference();
     // Walk into the motion so the tick sees a swing foot.
@@ -237,15 +260,16 @@ fn wbc_and_sim(c: &mut Criterion, s: &Setup) {
         })
     });
     let tau = wbc.tick(&q, &v, &reference).unwrap().torques.clone();
-    let reset = |sim: &mut _| set_state_and_torques(sim, &q, &v, &tau);
+    let reset = |sim: &mut Box<dyn Simulator>| set_state_and_torques(sim.as_mut(), &q, &v, &tau);
     let mut group = c.benchmark_group("simulator_step");
     group.bench_function("rust", |b| {
         b.iter_custom(|iters| time_after_reset(iters, &mut sim, reset, |sim| sim.step()))
     });
     #[cfg(feature = "mujoco")]
     {
-        let mut mj = legged_sim::MujocoSim::solo12(legged_sim::MujocoSettings::default()).unwrap();
-        let reset = |sim: &mut _| set_state_and_torques(sim, &q, &v, &tau);
+        let mut mj = s.robot.simulator(Backend::Mujoco, "walk").unwrap();
+        let reset =
+            |sim: &mut Box<dyn Simulator>| set_state_and_torques(sim.as_mut(), &q, &v, &tau);
         group.bench_function("mujoco", |b| {
             b.iter_custom(|iters| time_after_reset(iters, &mut mj, reset, |sim| sim.step()))
         });

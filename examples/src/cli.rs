@@ -15,13 +15,16 @@ pub enum BackendArg {
     Mujoco,
 }
 
-/// Reproduce Viereck & Righetti (ICRA 2021) §IV on a simulated Solo12.
+/// Reproduce Viereck & Righetti (ICRA 2021) §IV on a simulated quadruped (Solo12 by default).
 ///
 /// Negative numbers are read as values (`--noise-std -1` is the value −1, which the options'
 /// validation then rejects), not as flags.
 #[derive(Debug, Parser)]
 #[command(name = "reproduce", version, about, allow_negative_numbers = true)]
 pub struct Args {
+    /// The robot: `solo12`, `go2`, `anymal_c`, or the path of a robot file (`.toml`).
+    #[arg(long, default_value = "solo12")]
+    pub robot: String,
     /// Reduced motion counts and 16 epochs: a look at the whole pipeline in a minute or two.
     #[arg(long)]
     pub quick: bool,
@@ -59,6 +62,7 @@ impl Args {
     /// [`crate::pipeline::run`] calls first).
     pub fn options(&self) -> Options {
         Options {
+            robot: self.robot.clone(),
             seed: self.seed,
             quick: self.quick,
             out: self.out.clone(),

@@ -8,7 +8,6 @@
 use centroidal_dynamics::{CentroidalTrajectory, WholeBodyTrajectory};
 use centroidal_net::LearnedPlanner;
 use kinodynamic_opt::SolverSettings;
-use wbc::{WbcSettings, WholeBodyController};
 
 use crate::aggregate::prediction_error;
 use crate::error::ExperimentError;
@@ -16,6 +15,7 @@ use crate::learned::{self, TimedLearnedPlan};
 use crate::motions::Motion;
 use crate::original::{self, OptimizedMotion};
 use crate::pipeline::Backend;
+use crate::robot_setup::RobotSetup;
 use crate::summary::{
     OptimalitySummary, OptimalityTiming, Planner, Reference, RunSummary, TaskSummary, TaskTiming,
 };
@@ -106,12 +106,13 @@ fn network_plan(
 /// # Errors
 /// The first planner that fails outright.
 pub fn plan_test(
+    setup: &RobotSetup,
     motion: Motion,
     planner: &mut LearnedPlanner<f32>,
     solver: &SolverSettings,
     timing_runs: usize,
 ) -> Result<TestPlans, ExperimentError> {
-    let mut optimized = original::optimize_with(&motion, solver)?;
+    let mut optimized = original::optimize_with(setup, &motion, solver)?;
     let mut optimizer_runs_s = vec![optimized.seconds];
     let mut network_runs_s = Vec::new();
     let (mut learned, mut paper, mut local_optimum) = (None, None, None);
@@ -120,13 +121,13 @@ pub fn plan_test(
         let (q0, v0) = (q0.to_vec(), v0.to_vec());
         let initial = optimized.centroidal.states()[0];
         let mut plan_network = |variant: Planner| {
-            let ik = learned::ik_for_network(variant, &motion)?;
-            learned::plan_with_network(planner, ik, &motion, &q0, &v0, &initial)
+            let ik = learned::ik_for_network(setup, variant, &motion)?;
+            learned::plan_with_network(setup, planner, ik, &motion, &q0, &v0, &initial)
         };
         let mut ours = plan_network(Planner::Network)?;
         network_runs_s.push(ours.seconds);
         for _ in 1..timing_runs {
-            let again = original::optimize_with(&motion, solver)?;
+            let again = original::optimize_with(setup, &motion, solver)?;
             optimizer_runs_s.push(again.seconds);
             optimized.seconds = optimized.seconds.min(again.seconds);
             let again = plan_network(Planner::Network)?;
@@ -135,7 +136,7 @@ pub fn plan_test(
         }
         paper = Some(plan_network(Planner::NetworkPaper)?);
         learned = Some(ours);
-        let local = original::optimize_with(&motion, &local_optimum_settings())?;
+        let local = original::optimize_with(setup, &motion, &local_optimum_settings())?;
         local_optimum = local.summary.converged.then_some(local);
     }
     Ok(TestPlans {
@@ -172,12 +173,16 @@ impl TestResult {
 ///
 /// # Errors
 /// The first run the controller or the simulator rejects.
-pub fn track_test(plans: TestPlans, backend: Backend) -> Result<TestResult, ExperimentError> {
+pub fn track_test(
+    setup: &RobotSetup,
+    plans: TestPlans,
+    backend: Backend,
+) -> Result<TestResult, ExperimentError> {
     let mut runs = Vec::new();
     for planner in Planner::ALL {
         for reference in Reference::ALL {
             if let Some((centroidal, whole_body)) = plans.plan(planner, reference) {
-                let run = track(backend, &plans.motion, centroidal, whole_body)?;
+                let run = track(setup, backend, &plans.motion, centroidal, whole_body)?;
                 runs.push((planner, reference, run));
             }
         }
@@ -187,17 +192,18 @@ pub fn track_test(plans: TestPlans, backend: Backend) -> Result<TestResult, Expe
 
 /// Tracks one plan of `motion` on a fresh controller and simulator.
 fn track(
+    setup: &RobotSetup,
     backend: Backend,
     motion: &Motion,
     centroidal: &CentroidalTrajectory,
     whole_body: &WholeBodyTrajectory,
 ) -> Result<TrackedRun, ExperimentError> {
-    let mut wbc = WholeBodyController::solo12(WbcSettings::default())
-        .map_err(|e| ExperimentError::stage("tracking", motion.name.clone(), e))?;
-    let mut sim = crate::sim::make(backend, &motion.name)?;
+    let mut wbc = setup.controller(&motion.name)?;
+    let mut sim = setup.simulator(backend, &motion.name)?;
     track_plan(
         sim.as_mut(),
         &mut wbc,
+        setup.fall_detector(),
         &motion.name,
         centroidal,
         whole_body,

@@ -3,31 +3,26 @@
 
 use std::time::Instant;
 
-use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
 use centroidal_dynamics::{CentroidalState, CentroidalTrajectory, WholeBodyTrajectory};
 use centroidal_net::{
-    CentroidalNet, Dataset, FeatureEncoder, FeatureLayout, LearnedPlan, LearnedPlanner, MlpConfig,
+    CentroidalNet, Dataset, FeatureEncoder, LearnedPlan, LearnedPlanner, MlpConfig,
     TrainConfig, append_samples, train,
 };
-use diff_ik::{DiffIk, IkSettings, PlanStepper, RecordingStepper};
+use diff_ik::{DiffIk, PlanStepper, RecordingStepper};
 
 use crate::error::ExperimentError;
 use crate::motions::Motion;
+use crate::robot_setup::RobotSetup;
 use crate::summary::{Family, Planner, TrainingSummary};
 
-/// Solo12's feature layout (nq 19, nv 18, four feet).
-pub fn layout() -> FeatureLayout {
-    FeatureLayout::solo12()
-}
-
-/// The feature encoder of `motion` on its planning grid.
+/// The feature encoder of `motion` on its planning grid, for the robot's feature layout.
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if the motion's plan does not fit the layout.
-pub fn encoder(motion: &Motion) -> Result<FeatureEncoder, ExperimentError> {
+pub fn encoder(setup: &RobotSetup, motion: &Motion) -> Result<FeatureEncoder, ExperimentError> {
     let gait = &motion.gait;
     FeatureEncoder::new(
-        layout(),
+        setup.feature_layout(),
         gait.contacts(),
         gait.patterns(),
         0.0,
@@ -37,12 +32,15 @@ pub fn encoder(motion: &Motion) -> Result<FeatureEncoder, ExperimentError> {
     .map_err(|e| ExperimentError::stage("encoding", motion.name.clone(), e))
 }
 
-/// An empty dataset of Solo12's feature and target widths.
+/// An empty dataset of the robot's feature and target widths.
 ///
 /// # Errors
-/// Never for the built-in layout; kept typed for other layouts.
-pub fn empty_dataset() -> Result<Dataset, ExperimentError> {
-    Dataset::new(layout().width(), centroidal_net::features::OUTPUT_DIM)
+/// [`ExperimentError::Stage`] if the layout is rejected.
+pub fn empty_dataset(setup: &RobotSetup) -> Result<Dataset, ExperimentError> {
+    Dataset::new(
+        setup.feature_layout().width(),
+        centroidal_net::features::OUTPUT_DIM,
+    )
         .map_err(|e| ExperimentError::stage("recording", "dataset", e))
 }
 
@@ -51,12 +49,13 @@ pub fn empty_dataset() -> Result<Dataset, ExperimentError> {
 /// # Errors
 /// [`ExperimentError::Stage`] if the plans do not fit the motion's grid.
 pub fn record(
+    setup: &RobotSetup,
     dataset: &mut Dataset,
     motion: &Motion,
     whole_body: &WholeBodyTrajectory,
     centroidal: &CentroidalTrajectory,
 ) -> Result<(), ExperimentError> {
-    let encoder = encoder(motion)?;
+    let encoder = encoder(setup, motion)?;
     append_samples(dataset, &encoder, whole_body, centroidal)
         .map_err(|e| ExperimentError::stage("recording", motion.name.clone(), e))
 }
@@ -111,29 +110,17 @@ pub fn train_family(
     Ok((outcome.net, summary))
 }
 
-/// The differential IK settings of a learned planner's kinematics step on `motion`, with the
-/// feet at their ball centres and the gait's swing apex:
-/// - [`Planner::Network`]: [`IkSettings::learned_planner`] (CoM gain 5 /s, ballistic flight);
-/// - [`Planner::NetworkPaper`] (and the optimizer's own planners): the optimizer's kinematic
-///   half, [`crate::original::ik_settings`] (CoM gain 20 /s, the network on every step).
-pub fn ik_settings(planner: Planner, motion: &Motion) -> IkSettings {
-    match planner {
-        Planner::Network => {
-            IkSettings::learned_planner(SOLO12_FOOT_RADIUS, motion.gait.swing_height())
-        }
-        Planner::NetworkPaper | Planner::Optimizer | Planner::OptimizerLocalOptimum => {
-            crate::original::ik_settings(motion)
-        }
-    }
-}
-
-/// Solo12's differential IK for `planner`'s kinematics step on `motion` ([`ik_settings`]).
+/// The robot's differential IK for `planner`'s kinematics step on `motion`
+/// ([`RobotSetup::planner_ik_settings`]).
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if the settings are rejected.
-pub fn ik_for_network(planner: Planner, motion: &Motion) -> Result<DiffIk, ExperimentError> {
-    DiffIk::solo12(ik_settings(planner, motion))
-        .map_err(|e| ExperimentError::stage("kinematics", motion.name.clone(), e))
+pub fn ik_for_network(
+    setup: &RobotSetup,
+    planner: Planner,
+    motion: &Motion,
+) -> Result<DiffIk, ExperimentError> {
+    setup.ik(setup.planner_ik_settings(planner, motion), &motion.name)
 }
 
 /// A learned plan, the controller's reference made from it, and the wall time it took.
@@ -156,12 +143,13 @@ pub struct TimedLearnedPlan {
 /// motion of the network's robot (the planner starts on its grid).
 ///
 /// # Errors
-/// [`ExperimentError::Stage`] if the network does not fit Solo12's layout.
+/// [`ExperimentError::Stage`] if the network does not fit the robot's layout.
 pub fn planner(
+    setup: &RobotSetup,
     net: &CentroidalNet<f32>,
     motion: &Motion,
 ) -> Result<LearnedPlanner<f32>, ExperimentError> {
-    LearnedPlanner::new(net.clone(), encoder(motion)?)
+    LearnedPlanner::new(net.clone(), encoder(setup, motion)?)
         .map_err(|e| ExperimentError::stage("planning", motion.name.clone(), e))
 }
 
@@ -173,6 +161,7 @@ pub fn planner(
 /// # Errors
 /// [`ExperimentError::Stage`] for a plan the encoder, the network or the IK rejects.
 pub fn plan_with_network(
+    setup: &RobotSetup,
     planner: &mut LearnedPlanner<f32>,
     ik: DiffIk,
     motion: &Motion,
@@ -183,7 +172,7 @@ pub fn plan_with_network(
     let err =
         |e: centroidal_net::NetError| ExperimentError::stage("planning", motion.name.clone(), e);
     let start = Instant::now();
-    planner.retarget(encoder(motion)?).map_err(err)?;
+    planner.retarget(encoder(setup, motion)?).map_err(err)?;
     let stepper = PlanStepper::new(ik, motion.gait.contacts().clone(), q0, 0.0)
         .map_err(|e| ExperimentError::stage("planning", motion.name.clone(), e))?;
     let mut stepper = RecordingStepper::new(stepper, planner.encoder().n_steps() + 1);

@@ -1,5 +1,6 @@
 //! The experiments of Viereck & Righetti, "Learning a Centroidal Motion Planner for Legged
-//! Locomotion" (ICRA 2021), §IV, end to end on the simulated Solo12.
+//! Locomotion" (ICRA 2021), §IV, end to end on a simulated quadruped: Solo12, Unitree Go2,
+//! ANYmal C, or any robot from its URDF, SRDF and robot file.
 
 pub mod aggregate;
 pub mod cli;
@@ -13,7 +14,8 @@ pub mod pipeline;
 pub mod plot;
 pub mod report;
 pub mod report_folder;
-pub mod sim;
+pub mod robot_check;
+pub mod robot_setup;
 pub mod summary;
 pub mod track;
 pub mod viewer;

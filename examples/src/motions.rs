@@ -6,11 +6,10 @@
 
 use std::f64::consts::PI;
 
-use centroidal_dynamics::gait::{
-    Footholds, GaitPlan, GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings,
-};
+use centroidal_dynamics::gait::{GaitPlan, GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use solo12_model::Robot;
 
 use crate::error::ExperimentError;
 use crate::summary::Family;
@@ -75,7 +74,7 @@ impl MotionCounts {
     }
 }
 
-/// The gait generators of both families, on Solo12's nominal footholds and default settings.
+/// The gait generators of both families, on a robot's nominal footholds.
 #[derive(Clone, Debug)]
 pub struct Generators {
     walk: StaticWalk,
@@ -83,15 +82,31 @@ pub struct Generators {
 }
 
 impl Generators {
-    /// The default static walk and jump of Solo12.
+    /// The static walk and jump of `robot`: its robot file's `[walk]` and `[jump]` on its
+    /// nominal footholds ([`Robot::footholds`]).
     ///
     /// # Errors
-    /// [`ExperimentError::Stage`] if the settings are rejected.
-    pub fn solo12(walk: WalkSettings, jump: JumpSettings) -> Result<Self, ExperimentError> {
+    /// [`ExperimentError::Stage`] if the footholds or the settings are rejected.
+    pub fn for_robot(robot: &Robot) -> Result<Self, ExperimentError> {
+        Self::new(robot, robot.file.walk, robot.file.jump)
+    }
+
+    /// The static walk and jump of `robot` on its nominal footholds with `walk` and `jump`.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Stage`] if the footholds or the settings are rejected.
+    pub fn new(
+        robot: &Robot,
+        walk: WalkSettings,
+        jump: JumpSettings,
+    ) -> Result<Self, ExperimentError> {
         let gen_err = |e| ExperimentError::stage("generating", "gait settings", e);
+        let footholds = robot
+            .footholds()
+            .map_err(|e| ExperimentError::stage("generating", "footholds", e))?;
         Ok(Self {
-            walk: StaticWalk::new(walk, Footholds::solo12()).map_err(gen_err)?,
-            jump: Jump::new(jump, Footholds::solo12()).map_err(gen_err)?,
+            walk: StaticWalk::new(walk, footholds.clone()).map_err(gen_err)?,
+            jump: Jump::new(jump, footholds).map_err(gen_err)?,
         })
     }
 

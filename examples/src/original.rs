@@ -1,18 +1,16 @@
 //! The paper's "original" planner: the kino-dynamic optimizer (centroidal SOCP in consensus
-//! with differential IK) on a motion, from Solo12 standing at the motion's start.
+//! with differential IK) on a motion, from the robot standing at the motion's start.
 
 use std::time::Instant;
 
-use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
 use centroidal_dynamics::{CentroidalTrajectory, WholeBodyTrajectory};
-use diff_ik::{DiffIk, IkSettings};
-use kinodynamic_opt::{
-    ConsensusStatus, KinodynamicOptimizer, MotionDescription, SolverSettings, solo12_reach_limits,
-};
+use diff_ik::DiffIk;
+use kinodynamic_opt::{ConsensusStatus, KinodynamicOptimizer, MotionDescription, SolverSettings};
 use nalgebra::Vector3;
 
 use crate::error::ExperimentError;
 use crate::motions::Motion;
+use crate::robot_setup::RobotSetup;
 use crate::summary::OptimizerSummary;
 
 /// An optimized motion.
@@ -30,27 +28,12 @@ pub struct OptimizedMotion {
     pub seconds: f64,
 }
 
-/// The settings of [`ik_for`]: [`IkSettings::momentum_first`] with the feet at their ball
-/// centres (the gait's contact positions are ground points) and the gait's swing apex.
-pub fn ik_settings(motion: &Motion) -> IkSettings {
-    IkSettings::momentum_first(SOLO12_FOOT_RADIUS, motion.gait.swing_height())
-}
-
-/// Solo12's differential IK for `motion`, with the consensus settings [`ik_settings`].
-///
-/// # Errors
-/// [`ExperimentError::Stage`] if the settings are rejected.
-pub fn ik_for(motion: &Motion) -> Result<DiffIk, ExperimentError> {
-    DiffIk::solo12(ik_settings(motion))
-        .map_err(|e| ExperimentError::stage("kinematics", motion.name.clone(), e))
-}
-
-/// What the optimizer starts a motion from: Solo12's IK in the consensus settings, the robot
+/// What the optimizer starts a motion from: the robot's IK in the consensus settings, the robot
 /// at rest in its default posture with the feet on the ground at the motion's start, and its
 /// CoM's offset from the gait's nominal CoM.
 #[derive(Clone, Debug)]
 pub struct OptimizerStart {
-    /// The consensus IK ([`ik_for`]).
+    /// The consensus IK ([`RobotSetup::consensus_ik_settings`]).
     pub ik: DiffIk,
     /// Configuration.
     pub q0: Vec<f64>,
@@ -64,10 +47,15 @@ pub struct OptimizerStart {
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if the IK cannot be built or put on the ground.
-pub fn optimizer_start(motion: &Motion) -> Result<OptimizerStart, ExperimentError> {
+pub fn optimizer_start(
+    setup: &RobotSetup,
+    motion: &Motion,
+) -> Result<OptimizerStart, ExperimentError> {
     let err = |e| ExperimentError::stage("kinematics", motion.name.clone(), e);
-    let mut ik = ik_for(motion)?;
-    let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS).map_err(err)?;
+    let mut ik = setup.ik(setup.consensus_ik_settings(motion), &motion.name)?;
+    let (q0, v0) = ik
+        .at_rest_on_ground(setup.robot().foot_radius())
+        .map_err(err)?;
     let start = ik.centroidal_state(&q0, &v0).map_err(err)?;
     Ok(OptimizerStart {
         offset: start.com - motion.gait.com_start(),
@@ -81,8 +69,8 @@ pub fn optimizer_start(motion: &Motion) -> Result<OptimizerStart, ExperimentErro
 ///
 /// # Errors
 /// As [`optimize_with`].
-pub fn optimize(motion: &Motion) -> Result<OptimizedMotion, ExperimentError> {
-    optimize_with(motion, &SolverSettings::default())
+pub fn optimize(setup: &RobotSetup, motion: &Motion) -> Result<OptimizedMotion, ExperimentError> {
+    optimize_with(setup, motion, &SolverSettings::default())
 }
 
 /// Optimizes `motion` with `settings`, and computes the centroidal motion its whole-body plan
@@ -94,10 +82,11 @@ pub fn optimize(motion: &Motion) -> Result<OptimizedMotion, ExperimentError> {
 /// [`ExperimentError::Stage`] if the description is rejected or the optimization fails
 /// outright.
 pub fn optimize_with(
+    setup: &RobotSetup,
     motion: &Motion,
     settings: &SolverSettings,
 ) -> Result<OptimizedMotion, ExperimentError> {
-    optimize_from(motion, settings, &mut optimizer_start(motion)?)
+    optimize_from(setup, motion, settings, &mut optimizer_start(setup, motion)?)
 }
 
 /// [`optimize_with`] from a prepared start (its IK is used and left in the plan's final
@@ -106,6 +95,7 @@ pub fn optimize_with(
 /// # Errors
 /// As [`optimize_with`].
 pub fn optimize_from(
+    setup: &RobotSetup,
     motion: &Motion,
     settings: &SolverSettings,
     start: &mut OptimizerStart,
@@ -113,7 +103,7 @@ pub fn optimize_from(
     let err = |e| ExperimentError::stage("optimizing", motion.name.clone(), e);
     let started = Instant::now();
     let ik = &mut start.ik;
-    let reach = solo12_reach_limits(motion.gait.start_pose().yaw).map_err(err)?;
+    let reach = setup.reach_limits(motion.gait.start_pose().yaw, motion)?;
     let mut description =
         MotionDescription::from_gait(&motion.gait, ik.model().total_mass(), reach, start.offset);
     description.settings = *settings;

@@ -13,16 +13,17 @@ use crate::error::ExperimentError;
 use crate::evaluation::{self, TestPlans, TestResult};
 use crate::figures::{ErrorSeries, joint_figure, prediction_figure, tracking_figure};
 use crate::learned::{self, TimedLearnedPlan};
-use crate::motions::{Generators, Motion, MotionCounts};
+use crate::motions::{Motion, MotionCounts};
 use crate::original::{self, OptimizedMotion};
 use crate::report;
 use crate::report_folder::ReportFolder;
+use crate::robot_setup::RobotSetup;
 use crate::summary::{
     Family, HEADLINE_REFERENCE, Planner, Summary, TaskSummary, Timing, TrainingSummary,
 };
 use crate::track::TrackedRun;
 use crate::viewer::experiment::{TestMotion, motion_view};
-use crate::viewer::{self, RobotView};
+use crate::viewer;
 use kinodynamic_opt::SolverSettings;
 
 /// Simulator used for tracking.
@@ -47,6 +48,9 @@ impl Backend {
 /// What to run.
 #[derive(Clone, Debug)]
 pub struct Options {
+    /// The robot: a built-in name (`solo12`, `go2`, `anymal_c`) or the path of a robot file
+    /// (`.toml`), see [`RobotSetup::load`].
+    pub robot: String,
     /// Seed of every random choice (motion directions, network initialisation, noise).
     pub seed: u64,
     /// Reduced motion counts and epochs for a quick look.
@@ -74,12 +78,14 @@ pub struct Options {
 }
 
 impl Options {
-    /// Checks every option before any work: the counts, epochs, noise and timing runs, and
-    /// that the tracking backend can be built.
+    /// Checks every option before any work: the counts, epochs, noise and timing runs, that
+    /// the robot loads and that the tracking backend can be built for it. Returns the robot,
+    /// set up.
     ///
     /// # Errors
-    /// [`ExperimentError::InvalidOption`] naming the first bad option.
-    pub fn validate(&self) -> Result<(), ExperimentError> {
+    /// [`ExperimentError::InvalidOption`] naming the first bad option;
+    /// [`ExperimentError::Stage`] for a robot that does not load.
+    pub fn validate(&self) -> Result<RobotSetup, ExperimentError> {
         let invalid = |name, reason: String| Err(ExperimentError::InvalidOption { name, reason });
         if self.epochs == Some(0) {
             return invalid("epochs", "must be at least 1".into());
@@ -100,12 +106,15 @@ impl Options {
                 "training motions, training cycles and test cycles must be at least 1".into(),
             );
         }
-        crate::sim::make(self.backend, "validation").map(|_| ())
+        let setup = RobotSetup::load(&self.robot)?;
+        setup.simulator(self.backend, "validation")?;
+        Ok(setup)
     }
 
     /// The options as the manifest records them.
     fn as_json(&self) -> serde_json::Value {
         serde_json::json!({
+            "robot": self.robot,
             "seed": self.seed,
             "quick": self.quick,
             "backend": self.backend.name(),
@@ -138,30 +147,34 @@ pub const TIMING_RUNS: usize = 3;
 /// The first option or stage that fails, with the motion it was working on; `options.out` is
 /// then as it was.
 pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
-    options.validate()?;
+    let setup = options.validate()?;
     let folder = ReportFolder::stage(&options.out, options.replace)?;
-    let summary = run_into(options, folder.path())?;
+    let summary = run_into(&setup, options, folder.path())?;
     folder.commit(options.as_json())?;
     Ok(summary)
 }
 
 /// [`run`] into the folder `out`.
-fn run_into(options: &Options, out: &Path) -> Result<Summary, ExperimentError> {
+fn run_into(
+    setup: &RobotSetup,
+    options: &Options,
+    out: &Path,
+) -> Result<Summary, ExperimentError> {
     let started = Instant::now();
     let counts = options.counts.unwrap_or(if options.quick {
         MotionCounts::quick()
     } else {
         MotionCounts::paper()
     });
-    let generators = Generators::solo12(Default::default(), Default::default())?;
-    let networks = train_networks(options, out, &generators, &counts)?;
+    let generators = setup.generators();
+    let networks = train_networks(setup, options, out, &counts)?;
     let tests = generators.test(&counts, options.seed)?;
     let timing_runs = options
         .timing_runs
         .unwrap_or(if options.quick { 1 } else { TIMING_RUNS })
         .max(1);
-    let planned = plan_tests(options, tests, &networks.nets, timing_runs)?;
-    let results = track_tests(options, planned)?;
+    let planned = plan_tests(setup, options, tests, &networks.nets, timing_runs)?;
+    let results = track_tests(setup, options, planned)?;
 
     let tasks: Vec<TaskSummary> = results.iter().map(evaluation::task_summary).collect();
     let families = Family::ALL
@@ -170,8 +183,9 @@ fn run_into(options: &Options, out: &Path) -> Result<Summary, ExperimentError> {
         .collect();
     let table = timing_table(&tasks);
     let plots = write_figures(out, &results)?;
-    write_viewer(out, &results, &tasks)?;
+    write_viewer(setup, out, &results, &tasks)?;
     let summary = Summary {
+        robot: setup.name().to_owned(),
         seed: options.seed,
         quick: options.quick,
         backend: options.backend.name().into(),
@@ -205,16 +219,16 @@ struct TrainedNetworks {
 /// Records each family's dataset from the optimizer's plans of its training motions (saved as
 /// npy), trains one network per family on it and saves the weights.
 fn train_networks(
+    setup: &RobotSetup,
     options: &Options,
     out: &Path,
-    generators: &Generators,
     counts: &MotionCounts,
 ) -> Result<TrainedNetworks, ExperimentError> {
     let datasets_started = Instant::now();
     let mut datasets = Vec::new();
     for family in Family::ALL {
-        let motions = generators.training(family, counts, options.seed)?;
-        let (dataset, failed) = record_dataset(options, out, family, &motions)?;
+        let motions = setup.generators().training(family, counts, options.seed)?;
+        let (dataset, failed) = record_dataset(setup, options, out, family, &motions)?;
         datasets.push((family, motions.len(), failed, dataset));
     }
     let datasets_s = datasets_started.elapsed().as_secs_f64();
@@ -268,21 +282,23 @@ fn train_networks(
 /// The dataset of one family: its training motions optimized, recorded (those whose
 /// optimization converged), saved as npy; and the number left out.
 fn record_dataset(
+    setup: &RobotSetup,
     options: &Options,
     out: &Path,
     family: Family,
     motions: &[Motion],
 ) -> Result<(Dataset, usize), ExperimentError> {
     let optimized = optimize_all(
+        setup,
         motions,
         options.progress,
         &format!("optimizing {} training motions", family.name()),
     )?;
-    let mut dataset = learned::empty_dataset()?;
+    let mut dataset = learned::empty_dataset(setup)?;
     let mut failed = 0;
     for (motion, plan) in motions.iter().zip(&optimized) {
         if plan.summary.converged {
-            learned::record(&mut dataset, motion, &plan.whole_body, &plan.centroidal)?;
+            learned::record(setup, &mut dataset, motion, &plan.whole_body, &plan.centroidal)?;
         } else {
             failed += 1;
         }
@@ -298,6 +314,7 @@ fn record_dataset(
 /// Each test motion planned by every planner ([`evaluation::plan_test`]), one at a time so
 /// that the timings do not disturb each other.
 fn plan_tests(
+    setup: &RobotSetup,
     options: &Options,
     tests: Vec<Motion>,
     nets: &[(Family, CentroidalNet<f32>)],
@@ -312,12 +329,12 @@ fn plan_tests(
         let k = match planners.iter().position(|(f, _)| *f == motion.family) {
             Some(k) => k,
             None => {
-                let planner = learned::planner(net_for(nets, motion.family)?, &motion)?;
+                let planner = learned::planner(setup, net_for(nets, motion.family)?, &motion)?;
                 planners.push((motion.family, planner));
                 planners.len() - 1
             }
         };
-        let plans = evaluation::plan_test(motion, &mut planners[k].1, &solver, timing_runs)?;
+        let plans = evaluation::plan_test(setup, motion, &mut planners[k].1, &solver, timing_runs)?;
         if !plans.optimized.summary.converged {
             progress.suspend(|| {
                 eprintln!(
@@ -336,6 +353,7 @@ fn plan_tests(
 
 /// Every plan of each test motion tracked in simulation, the motions in parallel.
 fn track_tests(
+    setup: &RobotSetup,
     options: &Options,
     planned: Vec<TestPlans>,
 ) -> Result<Vec<TestResult>, ExperimentError> {
@@ -343,7 +361,7 @@ fn track_tests(
     let results = planned
         .into_par_iter()
         .map(|plans| {
-            let result = evaluation::track_test(plans, options.backend);
+            let result = evaluation::track_test(setup, plans, options.backend);
             progress.inc(1);
             result
         })
@@ -353,6 +371,7 @@ fn track_tests(
 }
 
 fn optimize_all(
+    setup: &RobotSetup,
     motions: &[Motion],
     progress: bool,
     message: &str,
@@ -361,7 +380,7 @@ fn optimize_all(
     let plans = motions
         .par_iter()
         .map(|m| {
-            let plan = original::optimize(m);
+            let plan = original::optimize(setup, m);
             bar.inc(1);
             plan
         })
@@ -464,6 +483,7 @@ fn write_jump_figures(
 
 /// Writes `viewer.html`: every tracked test motion's headline plans and runs in 3D.
 fn write_viewer(
+    setup: &RobotSetup,
     out: &Path,
     results: &[TestResult],
     tasks: &[TaskSummary],
@@ -483,7 +503,7 @@ fn write_viewer(
             }))
         })
         .collect();
-    viewer::write(out, &RobotView::solo12()?, &motions).map(|_| ())
+    viewer::write(out, &setup.viewer()?, &motions).map(|_| ())
 }
 
 fn bar(show: bool, len: usize, message: &str) -> ProgressBar {

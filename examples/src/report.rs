@@ -16,7 +16,8 @@ pub fn render(summary: &Summary, plots: &[(String, String)]) -> String {
     let mut md = String::new();
     let _ = writeln!(
         md,
-        "# Learned centroidal motion planner on Solo12: results\n"
+        "# Learned centroidal motion planner on {}: results\n",
+        summary.robot
     );
     let _ = writeln!(
         md,

@@ -460,6 +460,8 @@ pub struct Timing {
 /// The whole run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
+    /// The robot's name.
+    pub robot: String,
     /// The seed every random choice derives from.
     pub seed: u64,
     /// Whether the reduced quick settings were used.

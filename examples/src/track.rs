@@ -1,9 +1,9 @@
 //! Tracking a plan in closed loop: the whole-body controller at the simulator's period (1 ms)
-//! on a simulated Solo12 ([`wbc::PlanTracker`]), with the paper's Fig. 3 metrics.
+//! on a simulated robot ([`wbc::PlanTracker`]), with the paper's Fig. 3 metrics.
 
 use centroidal_dynamics::{CentroidalTrajectory, ContactPlan, WholeBodyTrajectory};
 use legged_sim::{FootContact, Simulator};
-use wbc::{PlanTracker, WholeBodyController};
+use wbc::{FallDetector, PlanTracker, WholeBodyController};
 
 use crate::error::ExperimentError;
 use crate::summary::{FallSummary, TrackingSummary};
@@ -43,7 +43,7 @@ impl RunTrace {
 }
 
 /// Tracks the plan `(centroidal, whole_body, contacts)` from its first whole-body sample, for
-/// its whole duration, with `wbc` driving `sim`. The run goes on after a fall (the errors then
+/// its whole duration, with `wbc` driving `sim` and `detector` telling a fall. The run goes on after a fall (the errors then
 /// say how badly), but a fall is reported.
 ///
 /// # Errors
@@ -52,13 +52,16 @@ impl RunTrace {
 pub fn track_plan(
     sim: &mut dyn Simulator,
     wbc: &mut WholeBodyController,
+    detector: FallDetector,
     name: &str,
     centroidal: &CentroidalTrajectory,
     whole_body: &WholeBodyTrajectory,
     contacts: &ContactPlan,
 ) -> Result<TrackedRun, ExperimentError> {
     let err = |e: wbc::WbcError| ExperimentError::stage("tracking", name, e);
-    let mut tracker = PlanTracker::new(wbc, centroidal, whole_body, contacts).map_err(err)?;
+    let mut tracker = PlanTracker::new(wbc, centroidal, whole_body, contacts)
+        .map_err(err)?
+        .with_fall_detector(detector);
     let decimation = ((SERIES_PERIOD / sim.period()).round() as usize).max(1);
     let ticks = tracker.ticks(sim.period());
     let mut series = Vec::with_capacity(ticks / decimation + 1);

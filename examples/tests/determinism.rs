@@ -9,6 +9,7 @@ use experiments::report_folder::verify;
 
 fn options(out: std::path::PathBuf) -> Options {
     Options {
+        robot: "solo12".into(),
         seed: 3,
         quick: true,
         out,

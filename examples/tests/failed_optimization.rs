@@ -6,25 +6,27 @@
 use experiments::aggregate::{family_summary, timing_table};
 use experiments::evaluation::{plan_test, task_summary, track_test};
 use experiments::learned;
-use experiments::motions::Generators;
 use experiments::original;
 use experiments::pipeline::Backend;
 use experiments::report;
+use experiments::robot_setup::RobotSetup;
 use experiments::summary::{Family, Summary, Timing};
 use kinodynamic_opt::SolverSettings;
 
 #[test]
 fn a_non_converged_optimization_is_reported_as_failed_and_excluded_from_the_ratios() {
-    let generators = Generators::solo12(Default::default(), Default::default()).unwrap();
-    let motion = generators
+    let setup = RobotSetup::load("solo12").unwrap();
+    let motion = setup
+        .generators()
         .motion("walk-short".into(), Family::Walk, vec![0.3])
         .unwrap();
 
     // A network trained for two epochs on the motion's own optimized plan: enough to plan it.
-    let optimized = original::optimize(&motion).unwrap();
+    let optimized = original::optimize(&setup, &motion).unwrap();
     assert!(optimized.summary.converged, "{}", optimized.summary.status);
-    let mut dataset = learned::empty_dataset().unwrap();
+    let mut dataset = learned::empty_dataset(&setup).unwrap();
     learned::record(
+        &setup,
         &mut dataset,
         &motion,
         &optimized.whole_body,
@@ -33,10 +35,10 @@ fn a_non_converged_optimization_is_reported_as_failed_and_excluded_from_the_rati
     .unwrap();
     let (net, _) =
         learned::train_family(Family::Walk, &dataset, 1, 0, Some(2), None, false).unwrap();
-    let mut planner = learned::planner(&net, &motion).unwrap();
+    let mut planner = learned::planner(&setup, &net, &motion).unwrap();
 
-    let converged = plan_test(motion.clone(), &mut planner, &SolverSettings::default(), 1).unwrap();
-    let converged = task_summary(&track_test(converged, Backend::Rust).unwrap());
+    let converged = plan_test(&setup, motion.clone(), &mut planner, &SolverSettings::default(), 1).unwrap();
+    let converged = task_summary(&track_test(&setup, converged, Backend::Rust).unwrap());
     assert!(converged.optimizer.converged);
     assert!(!converged.runs.is_empty());
 
@@ -46,10 +48,10 @@ fn a_non_converged_optimization_is_reported_as_failed_and_excluded_from_the_rati
     };
     let mut failed_motion = motion.clone();
     failed_motion.name = "walk-capped".into();
-    let failed = plan_test(failed_motion, &mut planner, &capped, 1).unwrap();
+    let failed = plan_test(&setup, failed_motion, &mut planner, &capped, 1).unwrap();
     assert!(!failed.optimized.summary.converged);
     assert!(failed.learned.is_none() && failed.paper.is_none());
-    let failed = task_summary(&track_test(failed, Backend::Rust).unwrap());
+    let failed = task_summary(&track_test(&setup, failed, Backend::Rust).unwrap());
     assert!(!failed.optimizer.converged, "{}", failed.optimizer.status);
     assert_ne!(failed.optimizer.status, "Converged");
     assert!(failed.runs.is_empty());

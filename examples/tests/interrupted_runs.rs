@@ -19,6 +19,7 @@ const CHILD_OUT: &str = "EXPERIMENTS_CHILD_OUT";
 
 fn options(out: PathBuf) -> Options {
     Options {
+        robot: "solo12".into(),
         seed: 5,
         quick: true,
         out,

@@ -117,16 +117,15 @@ fn solo12_is_drawn_from_its_meshes_with_their_licence() {
 }
 
 #[test]
-fn a_missing_mesh_is_an_io_error_naming_it() {
+fn a_missing_visual_mesh_is_listed_and_its_link_drawn_with_its_collision_geometry() {
     let urdf = r#"<robot name="m"><link name="a"><inertial><mass value="1"/>
         <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
         <visual><geometry><mesh filename="package://nowhere/meshes/gone.stl"/></geometry></visual>
+        <collision><geometry><box size="0.1 0.2 0.3"/></geometry></collision>
         </link></robot>"#;
-    let err = RobotView::from_urdf(urdf, BaseKind::Floating, Path::new(".")).unwrap_err();
-    match err {
-        ExperimentError::Io { path, .. } => assert!(path.ends_with("gone.stl"), "{path}"),
-        other => panic!("{other}"),
-    }
+    let robot = RobotView::from_urdf(urdf, BaseKind::Floating, Path::new(".")).unwrap();
+    assert_eq!(robot.missing_meshes, ["package://nowhere/meshes/gone.stl"]);
+    assert_eq!(robot.link_shapes("a"), ["box"]);
 }
 
 #[test]

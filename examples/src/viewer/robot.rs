@@ -25,6 +25,9 @@ pub struct RobotView {
     pub(super) page: RobotPage,
     /// Licence texts found beside the meshes: (file name, text).
     pub(super) licences: Vec<(String, String)>,
+    /// The URDF's mesh files the page cannot draw (missing under the folder, or not STL); a
+    /// link whose visuals name one is drawn with its collision geometry instead.
+    pub missing_meshes: Vec<String>,
 }
 
 /// The page's robot description.
@@ -103,7 +106,9 @@ impl RobotView {
     ///
     /// # Errors
     /// [`ExperimentError::Stage`] for a URDF the model or the parser rejects;
-    /// [`ExperimentError::Io`] for a mesh that cannot be found or read.
+    /// [`ExperimentError::Io`] for a mesh that exists but cannot be read. A mesh that is missing
+    /// (or not STL) is listed in [`RobotView::missing_meshes`] and its link drawn with its
+    /// collision geometry.
     pub fn from_urdf(urdf: &str, base: BaseKind, folder: &Path) -> Result<Self, ExperimentError> {
         let model = solo12_model::model_from_str(urdf, base)
             .map_err(|e| ExperimentError::stage("viewer", "robot model", e))?;
@@ -113,11 +118,7 @@ impl RobotView {
         let mut links = Vec::with_capacity(model.frames().len());
         for frame in model.frames() {
             let visuals = match robot.links.iter().find(|l| l.name == frame.name) {
-                Some(link) => link
-                    .visual
-                    .iter()
-                    .map(|v| visual(v, &robot.materials, folder, &mut meshes))
-                    .collect::<Result<Vec<_>, _>>()?,
+                Some(link) => link_visuals(link, &robot.materials, folder, &mut meshes)?,
                 None => Vec::new(),
             };
             let (position, quaternion) = pose(&frame.placement);
@@ -143,7 +144,28 @@ impl RobotView {
             model,
             page,
             licences,
+            missing_meshes: meshes.missing,
         })
+    }
+}
+
+impl RobotView {
+    /// The kinds of shape the page draws for link `name` (`mesh`, `box`, `cylinder`,
+    /// `capsule`, `sphere`), in its URDF order; empty for an unknown link.
+    pub fn link_shapes(&self, name: &str) -> Vec<&'static str> {
+        let Some(link) = self.page.links.iter().find(|l| l.name == name) else {
+            return Vec::new();
+        };
+        link.visuals
+            .iter()
+            .map(|v| match v.shape {
+                Shape::Mesh { .. } => "mesh",
+                Shape::Box { .. } => "box",
+                Shape::Cylinder { .. } => "cylinder",
+                Shape::Capsule { .. } => "capsule",
+                Shape::Sphere { .. } => "sphere",
+            })
+            .collect()
     }
 }
 
@@ -178,13 +200,79 @@ fn quaternion(r: &Matrix3<f64>) -> [f64; 4] {
     [q.i, q.j, q.k, q.w]
 }
 
-fn visual(
-    v: &urdf_rs::Visual,
+/// What the page draws of `link`: its visuals; or, when one of them is a mesh the page cannot
+/// draw (a file missing under `folder`, or not STL), its collision geometry, with its own
+/// undrawable meshes left out. Robot descriptions often ship their collision meshes (or
+/// primitives) without their visual meshes. Every undrawable mesh is listed in
+/// `meshes.missing`.
+fn link_visuals(
+    link: &urdf_rs::Link,
     materials: &[urdf_rs::Material],
     folder: &Path,
     meshes: &mut MeshFiles,
+) -> Result<Vec<VisualPage>, ExperimentError> {
+    let visuals_drawable = link.visual.iter().all(|v| drawable(&v.geometry, folder));
+    let geometries = link.visual.iter().map(|v| &v.geometry);
+    for g in geometries.chain(link.collision.iter().map(|c| &c.geometry)) {
+        if let urdf_rs::Geometry::Mesh { filename, .. } = g
+            && !drawable(g, folder)
+            && !meshes.missing.contains(filename)
+        {
+            meshes.missing.push(filename.clone());
+        }
+    }
+    if visuals_drawable {
+        return link
+            .visual
+            .iter()
+            .map(|v| {
+                let color = visual_color(v, materials);
+                visual(&v.geometry, &v.origin, color, folder, meshes)
+            })
+            .collect();
+    }
+    link.collision
+        .iter()
+        .filter(|c| drawable(&c.geometry, folder))
+        .map(|c| visual(&c.geometry, &c.origin, DEFAULT_COLOR, folder, meshes))
+        .collect()
+}
+
+/// Whether the page can draw `geometry`: a primitive, or an STL mesh found under `folder`.
+fn drawable(geometry: &urdf_rs::Geometry, folder: &Path) -> bool {
+    match geometry {
+        urdf_rs::Geometry::Mesh { filename, .. } => {
+            let path = resolve(filename, folder);
+            let stl = path
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
+            stl && path.is_file()
+        }
+        _ => true,
+    }
+}
+
+/// A visual's colour: its own, or its named material's, or grey.
+fn visual_color(v: &urdf_rs::Visual, materials: &[urdf_rs::Material]) -> [f64; 4] {
+    v.material
+        .as_ref()
+        .and_then(|m| {
+            m.color.as_ref().map(|c| c.rgba.0).or_else(|| {
+                let named = materials.iter().find(|n| n.name == m.name)?;
+                named.color.as_ref().map(|c| c.rgba.0)
+            })
+        })
+        .unwrap_or(DEFAULT_COLOR)
+}
+
+fn visual(
+    geometry: &urdf_rs::Geometry,
+    origin: &urdf_rs::Pose,
+    color: [f64; 4],
+    folder: &Path,
+    meshes: &mut MeshFiles,
 ) -> Result<VisualPage, ExperimentError> {
-    let shape = match &v.geometry {
+    let shape = match geometry {
         urdf_rs::Geometry::Mesh { filename, scale } => Shape::Mesh {
             mesh: meshes.index(filename, folder)?,
             scale: scale.as_ref().map_or([1.0; 3], |s| s.0),
@@ -200,22 +288,12 @@ fn visual(
         },
         urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
     };
-    let [roll, pitch, yaw] = v.origin.rpy.0;
+    let [roll, pitch, yaw] = origin.rpy.0;
     // URDF's rpy: R = Rz(yaw) Ry(pitch) Rx(roll), as nalgebra's Euler angles.
     let rotation = UnitQuaternion::from_euler_angles(roll, pitch, yaw);
-    let color = v
-        .material
-        .as_ref()
-        .and_then(|m| {
-            m.color.as_ref().map(|c| c.rgba.0).or_else(|| {
-                let named = materials.iter().find(|n| n.name == m.name)?;
-                named.color.as_ref().map(|c| c.rgba.0)
-            })
-        })
-        .unwrap_or(DEFAULT_COLOR);
     Ok(VisualPage {
         shape,
-        position: v.origin.xyz.0,
+        position: origin.xyz.0,
         quaternion: [rotation.i, rotation.j, rotation.k, rotation.w],
         color,
     })
@@ -226,6 +304,8 @@ fn visual(
 struct MeshFiles {
     paths: Vec<PathBuf>,
     pages: Vec<MeshPage>,
+    /// Mesh file names the page cannot draw.
+    missing: Vec<String>,
 }
 
 impl MeshFiles {

@@ -1,0 +1,266 @@
+//! One robot set up for the experiments: its model, feet and standing pose (from its URDF,
+//! SRDF and robot file, [`solo12_model::Robot`]), the gait generators on its footholds, and the
+//! settings every stage derives from the robot file.
+//!
+//! Every stage of a run builds its solver from the same [`RobotSetup`], so the optimizer, the
+//! learned planner, the controller and the simulator all see one robot: the same model, the
+//! same foot frames in the same order, the same foot radius.
+
+use std::path::Path;
+
+use centroidal_dynamics::ReachLimit;
+use centroidal_net::FeatureLayout;
+use diff_ik::{DiffIk, IkSettings};
+use legged_sim::{BodyGeometry, RustSettings, RustSim, Simulator};
+use nalgebra::{Rotation3, Vector3};
+use solo12_model::{BaseKind, Robot};
+use wbc::{FallDetector, WbcSettings, WholeBodyController};
+
+use crate::error::ExperimentError;
+use crate::motions::{Generators, Motion};
+use crate::pipeline::Backend;
+use crate::summary::Planner;
+use crate::viewer::RobotView;
+
+/// The base height, as a fraction of the standing pose's, below which the robot has fallen:
+/// a body on the ground is far lower, and a jump's crouch stays far above it.
+pub const FALL_HEIGHT_FRACTION: f64 = 0.45;
+
+/// The robot of a run and the settings of each stage made from its robot file.
+#[derive(Clone, Debug)]
+pub struct RobotSetup {
+    robot: Robot,
+    generators: Generators,
+    controller: WbcSettings,
+}
+
+impl RobotSetup {
+    /// Sets up `robot`: its gait generators (the robot file's `[walk]` and `[jump]` on its
+    /// nominal footholds) and its controller settings (the robot file's `[controller]`, the
+    /// contact point at the foot radius).
+    ///
+    /// # Errors
+    /// [`ExperimentError::Stage`] if the robot file's gait or controller settings are rejected.
+    pub fn new(robot: Robot) -> Result<Self, ExperimentError> {
+        let generators = Generators::for_robot(&robot)?;
+        let controller = controller_settings(&robot);
+        Ok(Self {
+            robot,
+            generators,
+            controller,
+        })
+    }
+
+    /// A built-in robot ([`Robot::builtin`]: `solo12`, `go2`, `anymal_c`) or, for a name that
+    /// ends in `.toml`, the robot file at that path ([`Robot::from_file`]).
+    ///
+    /// # Errors
+    /// [`ExperimentError::Stage`] for a robot that does not load, as [`RobotSetup::new`].
+    pub fn load(name_or_file: &str) -> Result<Self, ExperimentError> {
+        let robot = if name_or_file.ends_with(".toml") {
+            Robot::from_file(Path::new(name_or_file))
+        } else {
+            Robot::builtin(name_or_file)
+        }
+        .map_err(|e| ExperimentError::stage("loading", name_or_file, e))?;
+        Self::new(robot)
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The robot's name.
+    pub fn name(&self) -> &str {
+        &self.robot.name
+    }
+
+    /// The gait generators of both families.
+    pub fn generators(&self) -> &Generators {
+        &self.generators
+    }
+
+    /// The network's feature layout: the robot's `nq`, `nv` and number of feet.
+    pub fn feature_layout(&self) -> FeatureLayout {
+        let model = &self.robot.model;
+        FeatureLayout::new(model.nq(), model.nv(), self.robot.feet.len())
+    }
+
+    /// `settings` with the robot file's IK bounds (`[ik]`).
+    fn with_robot_bounds(&self, settings: IkSettings) -> IkSettings {
+        IkSettings {
+            max_joint_rate: self.robot.file.ik.max_joint_rate,
+            ..settings
+        }
+    }
+
+    /// The settings of the optimizer's kinematic half on `motion`:
+    /// [`IkSettings::momentum_first`] with the feet at their ball centres (the gait's contact
+    /// positions are ground points) and the gait's swing apex.
+    pub fn consensus_ik_settings(&self, motion: &Motion) -> IkSettings {
+        self.with_robot_bounds(IkSettings::momentum_first(
+            self.robot.foot_radius(),
+            motion.gait.swing_height(),
+        ))
+    }
+
+    /// The settings of `planner`'s kinematics step on `motion`, with the feet at their ball
+    /// centres and the gait's swing apex:
+    /// - [`Planner::Network`]: [`IkSettings::learned_planner`] (CoM gain 5 /s, ballistic
+    ///   flight);
+    /// - [`Planner::NetworkPaper`] (and the optimizer's own planners): the optimizer's
+    ///   kinematic half, [`RobotSetup::consensus_ik_settings`] (CoM gain 20 /s, the network on
+    ///   every step).
+    pub fn planner_ik_settings(&self, planner: Planner, motion: &Motion) -> IkSettings {
+        match planner {
+            Planner::Network => self.with_robot_bounds(IkSettings::learned_planner(
+                self.robot.foot_radius(),
+                motion.gait.swing_height(),
+            )),
+            Planner::NetworkPaper | Planner::Optimizer | Planner::OptimizerLocalOptimum => {
+                self.consensus_ik_settings(motion)
+            }
+        }
+    }
+
+    /// The robot's differential IK with `settings`, its standing pose as the default posture.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Stage`] if the settings are rejected.
+    pub fn ik(&self, settings: IkSettings, motion: &str) -> Result<DiffIk, ExperimentError> {
+        let robot = &self.robot;
+        DiffIk::new(
+            robot.model.clone(),
+            &robot.feet,
+            robot.standing.as_slice(),
+            settings,
+        )
+        .map_err(|e| ExperimentError::stage("kinematics", motion, e))
+    }
+
+    /// The reach limits of the feet of the robot with heading `yaw` (rad): a ball of radius
+    /// [`Robot::max_leg_length`] around each hip point ([`Robot::hip_offsets`], relative to
+    /// the CoM in the robot frame) rotated onto world axes.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Stage`] for a non-finite heading.
+    pub fn reach_limits(&self, yaw: f64, motion: &Motion) -> Result<Vec<ReachLimit>, ExperimentError> {
+        let r = Rotation3::from_axis_angle(&Vector3::z_axis(), yaw);
+        let length = self.robot.max_leg_length();
+        self.robot
+            .foot_names
+            .iter()
+            .zip(self.robot.hip_offsets())
+            .map(|(name, hip)| {
+                ReachLimit::new(name.as_str(), length, r * hip)
+                    .map_err(|e| ExperimentError::stage("optimizing", motion.name.clone(), e))
+            })
+            .collect()
+    }
+
+    /// The fall detector of the robot: [`FallDetector::default`] with the base height
+    /// threshold at [`FALL_HEIGHT_FRACTION`] of the standing pose's base height.
+    pub fn fall_detector(&self) -> FallDetector {
+        FallDetector {
+            min_base_height: FALL_HEIGHT_FRACTION * self.robot.standing[2],
+            ..FallDetector::default()
+        }
+    }
+
+    /// A whole-body controller of the robot with its robot file's settings.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Stage`] if the controller rejects the model or the settings.
+    pub fn controller(&self, motion: &str) -> Result<WholeBodyController, ExperimentError> {
+        WholeBodyController::new(self.robot.model.clone(), &self.robot.feet, self.controller)
+            .map_err(|e| ExperimentError::stage("tracking", motion, e))
+    }
+
+    /// A simulated robot on `backend` (1 ms period), standing at rest: the robot file's
+    /// ground friction and body-contact radius, the foot balls of its foot radius.
+    ///
+    /// # Errors
+    /// [`ExperimentError::InvalidOption`] for MuJoCo in a build without the `mujoco` feature;
+    /// [`ExperimentError::Stage`] if the simulator cannot be built.
+    pub fn simulator(
+        &self,
+        backend: Backend,
+        motion: &str,
+    ) -> Result<Box<dyn Simulator>, ExperimentError> {
+        let err = |e| ExperimentError::stage("simulating", motion, e);
+        let robot = &self.robot;
+        let v = vec![0.0; robot.model.nv()];
+        let mut sim: Box<dyn Simulator> = match backend {
+            Backend::Rust => {
+                let settings = RustSettings {
+                    friction: robot.file.contact.friction,
+                    body_geometry: body_geometry(robot),
+                    ..RustSettings::default()
+                };
+                Box::new(
+                    RustSim::new(robot.model.clone(), &robot.feet, robot.foot_radius(), settings)
+                        .map_err(err)?,
+                )
+            }
+            #[cfg(feature = "mujoco")]
+            Backend::Mujoco => {
+                let settings = legged_sim::MujocoSettings {
+                    friction: robot.file.contact.friction,
+                    body_geometry: body_geometry(robot),
+                    ..legged_sim::MujocoSettings::default()
+                };
+                Box::new(
+                    legged_sim::MujocoSim::new(
+                        robot.model.clone(),
+                        &robot.feet,
+                        robot.foot_radius(),
+                        settings,
+                    )
+                    .map_err(err)?,
+                )
+            }
+            #[cfg(not(feature = "mujoco"))]
+            Backend::Mujoco => {
+                return Err(ExperimentError::InvalidOption {
+                    name: "backend",
+                    reason: "this build has no MuJoCo backend: build with `--features mujoco` \
+                             (see tools/mujoco/)"
+                        .into(),
+                });
+            }
+        };
+        sim.set_state(robot.standing.as_slice(), &v).map_err(err)?;
+        Ok(sim)
+    }
+}
+
+/// The body-contact check of the robot file's `[body]`.
+fn body_geometry(robot: &Robot) -> BodyGeometry {
+    BodyGeometry {
+        link_radius: robot.file.body.link_radius,
+        ..BodyGeometry::default()
+    }
+}
+
+/// The controller settings of the robot file's `[controller]`, the ground force acting at the
+/// foot radius below each foot frame.
+fn controller_settings(robot: &Robot) -> WbcSettings {
+    let gains = &robot.file.controller;
+    WbcSettings::from_gains(gains, robot.foot_radius())
+}
+
+impl RobotSetup {
+    /// The robot as the viewer draws it: its URDF with the meshes found beside it (a link
+    /// whose visual meshes are not there is drawn with its collision geometry).
+    ///
+    /// # Errors
+    /// As [`RobotView::from_urdf`].
+    pub fn viewer(&self) -> Result<RobotView, ExperimentError> {
+        RobotView::from_urdf(
+            self.robot.urdf(),
+            BaseKind::Floating,
+            self.robot.folder(),
+        )
+    }
+}
