@@ -258,6 +258,15 @@ pub enum ModelError {
         /// The check's message.
         message: String,
     },
+    /// A robot file that does not parse (a missing field, an unknown field, a wrong type), a
+    /// file it names that cannot be read, or feet that its URDF cannot carry.
+    #[error("robot file, {field}: {reason}")]
+    RobotFile {
+        /// The field (its path in the file, `feet.frames`) or the file concerned.
+        field: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// The SRDF could not be read or lacks what was asked for.
     #[error("SRDF: {message}")]
     Srdf {

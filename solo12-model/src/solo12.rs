@@ -2,15 +2,15 @@
 //!
 //! The URDF and SRDF are vendored from `example-robot-data` 5.0.0 (BSD-3-Clause; the licence is
 //! kept beside them in `robots/solo12/` and in [`LICENSE`]). The URDF's joint limits are
-//! placeholders (±10 rad, 1000 N·m); [`Solo12::new`] replaces them with the real robot's:
-//! [`JOINT_RANGES`] and [`TORQUE_LIMIT`].
+//! placeholders (±10 rad, 1000 N·m); Solo12's robot file `robots/solo12/solo12.toml` replaces
+//! them with the real robot's. The constants of this module are that file's values (a test
+//! checks that they agree); [`Solo12`] is a thin preset over [`Robot::solo12`].
 
 use nalgebra::DVector;
 
 use crate::error::ModelError;
-use crate::model::{BaseKind, FrameId, Model};
-use crate::srdf::group_state_configuration;
-use crate::urdf::model_from_str;
+use crate::model::{FrameId, Model};
+use crate::robot::Robot;
 
 /// The vendored Solo12 URDF.
 pub const URDF: &str = include_str!("../robots/solo12/solo12.urdf");
@@ -18,6 +18,9 @@ pub const URDF: &str = include_str!("../robots/solo12/solo12.urdf");
 pub const SRDF: &str = include_str!("../robots/solo12/solo.srdf");
 /// Licence of the vendored URDF and SRDF.
 pub const LICENSE: &str = include_str!("../robots/solo12/solo12-LICENSE");
+
+/// The vendored Solo12 robot file.
+pub const ROBOT_FILE: &str = include_str!("../robots/solo12/solo12.toml");
 
 /// Foot frames, in the workspace's effector order.
 pub const FOOT_FRAMES: [&str; 4] = ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"];
@@ -52,30 +55,35 @@ pub struct Solo12 {
 }
 
 impl Solo12 {
-    /// Builds the floating-base model from the vendored files.
+    /// Builds the floating-base model from the vendored files: [`Robot::solo12`] with its feet
+    /// as an array.
     pub fn new() -> Result<Self, ModelError> {
-        let mut model = model_from_str(URDF, BaseKind::Floating)?;
-        for name in JOINT_NAMES {
-            let range = if name.ends_with("HAA") {
-                JOINT_RANGES[0]
-            } else if name.ends_with("HFE") {
-                JOINT_RANGES[1]
-            } else {
-                JOINT_RANGES[2]
-            };
-            model.set_joint_limits(name, -range, range, TORQUE_LIMIT)?;
-        }
-        let feet = [
-            model.frame_id(FOOT_FRAMES[0])?,
-            model.frame_id(FOOT_FRAMES[1])?,
-            model.frame_id(FOOT_FRAMES[2])?,
-            model.frame_id(FOOT_FRAMES[3])?,
-        ];
-        let standing = DVector::from_vec(group_state_configuration(&model, SRDF, STANDING_STATE)?);
+        Self::try_from(Robot::solo12()?)
+    }
+}
+
+impl TryFrom<Robot> for Solo12 {
+    type Error = ModelError;
+
+    /// The model, feet and standing pose of a four-footed robot.
+    ///
+    /// # Errors
+    /// [`ModelError::DimensionMismatch`] if the robot has other than four feet.
+    fn try_from(robot: Robot) -> Result<Self, ModelError> {
+        let feet: [FrameId; 4] =
+            robot
+                .feet
+                .as_slice()
+                .try_into()
+                .map_err(|_| ModelError::DimensionMismatch {
+                    what: "feet".to_owned(),
+                    expected: 4,
+                    actual: robot.feet.len(),
+                })?;
         Ok(Self {
-            model,
+            model: robot.model,
             feet,
-            standing,
+            standing: robot.standing,
         })
     }
 }

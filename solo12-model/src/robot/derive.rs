@@ -1,0 +1,255 @@
+//! The feet and the quantities derived from the model at the standing pose.
+
+use nalgebra::{DVector, Matrix3, Vector3};
+
+use super::checks::FEET;
+use super::file::{FeetSection, RobotFile};
+use super::semantics::{SrdfSemantics, moving_descendant};
+use crate::centroidal::ccrba;
+use crate::com::center_of_mass;
+use crate::data::Data;
+use crate::error::ModelError;
+use crate::kinematics::forward_kinematics;
+use crate::model::{FrameId, JointKind, Model};
+
+/// The foot frames: `[feet] frames` in the file's order, else the SRDF's end-effector links
+/// ordered front-left, front-right, hind-left, hind-right by the signs of their standing
+/// positions in the base frame. Each must be a leaf of the URDF's kinematic tree.
+pub(crate) fn feet(
+    model: &Model,
+    urdf: &str,
+    standing: &DVector<f64>,
+    section: &FeetSection,
+    srdf: &SrdfSemantics,
+) -> Result<Vec<FrameId>, ModelError> {
+    let (names, field) = match &section.frames {
+        Some(frames) => (frames.clone(), "feet.frames"),
+        None => (srdf.end_effector_links.clone(), "SRDF end_effector"),
+    };
+    centroidal_dynamics::validate::check_dimension(field, FEET, names.len())?;
+    let tree = urdf_rs::read_from_string(urdf).map_err(|e| ModelError::Xml {
+        message: e.to_string(),
+    })?;
+    let mut feet = Vec::with_capacity(FEET);
+    for name in &names {
+        let id = model.frame_id(name).map_err(|_| ModelError::UnknownName {
+            kind: format!("frame ({field})"),
+            name: name.clone(),
+        })?;
+        if let Some(joint) = moving_descendant(&tree, name) {
+            return Err(ModelError::RobotFile {
+                field: field.to_owned(),
+                reason: format!(
+                    "foot frame `{name}` is not a leaf of the kinematic tree: moving joint `{joint}` hangs below it"
+                ),
+            });
+        }
+        if feet.contains(&id) {
+            return Err(ModelError::RobotFile {
+                field: field.to_owned(),
+                reason: format!("foot frame `{name}` is named twice"),
+            });
+        }
+        feet.push(id);
+    }
+    if section.frames.is_none() {
+        feet = order_by_quadrant(model, standing, &feet)?;
+    }
+    Ok(feet)
+}
+
+/// The feet sorted front-left, front-right, hind-left, hind-right: by the signs of (x, y) of
+/// their standing positions in the base frame, one foot per quadrant.
+fn order_by_quadrant(
+    model: &Model,
+    standing: &DVector<f64>,
+    feet: &[FrameId],
+) -> Result<Vec<FrameId>, ModelError> {
+    let mut data = Data::new(model);
+    let kin = forward_kinematics(model, &mut data, standing.as_slice())?;
+    let base = kin
+        .joint_placement(0)
+        .copied()
+        .unwrap_or_else(crate::spatial::Placement::identity);
+    let mut slots: [Option<FrameId>; FEET] = [None; FEET];
+    for &foot in feet {
+        let p = base
+            .inverse()
+            .act_point(&kin.frame_placement(foot)?.translation);
+        let slot = match (p.x > 0.0, p.y > 0.0) {
+            (true, true) => 0,
+            (true, false) => 1,
+            (false, true) => 2,
+            (false, false) => 3,
+        };
+        if slots[slot].replace(foot).is_some() {
+            return Err(ModelError::RobotFile {
+                field: "SRDF end_effector".to_owned(),
+                reason: format!(
+                    "two feet stand in the same quadrant of the base frame (slot {slot} of FL, FR, HL, HR): give [feet] frames"
+                ),
+            });
+        }
+    }
+    Ok(slots.iter().flatten().copied().collect())
+}
+
+/// Quantities derived once from the model at the standing pose.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Derived {
+    pub(crate) com_height: f64,
+    pub(crate) footholds: Vec<Vector3<f64>>,
+    pub(crate) hip_offsets: Vec<Vector3<f64>>,
+    pub(crate) max_leg_length: f64,
+    pub(crate) inertia: Vector3<f64>,
+}
+
+/// The standing pose seen from the robot ground frame.
+struct Stance {
+    /// World → robot ground frame rotation (the base's heading).
+    heading: Matrix3<f64>,
+    /// The CoM (world).
+    com: Vector3<f64>,
+    /// The ground height (world z of the lowest foot ball's bottom).
+    ground: f64,
+}
+
+impl Stance {
+    /// A world point relative to the CoM, in the robot frame.
+    fn relative_to_com(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.heading * (p - self.com)
+    }
+}
+
+impl Derived {
+    pub(crate) fn new(
+        model: &Model,
+        standing: &DVector<f64>,
+        feet: &[FrameId],
+        file: &RobotFile,
+    ) -> Result<Self, ModelError> {
+        let q = standing.as_slice();
+        let radius = file.feet.radius;
+        let mut data = Data::new(model);
+        let com = center_of_mass(model, &mut data, q)?;
+        let kin = forward_kinematics(model, &mut data, q)?;
+        let base = kin.joint_placement(0).map(|p| p.rotation);
+        let base = base.unwrap_or_else(Matrix3::identity);
+        let feet_world: Vec<Vector3<f64>> = feet
+            .iter()
+            .map(|&f| kin.frame_placement(f).map(|p| p.translation))
+            .collect::<Result<_, _>>()?;
+        let lowest = feet_world.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+        let stance = Stance {
+            heading: heading(&base),
+            com,
+            ground: lowest - radius,
+        };
+        let footholds: Vec<Vector3<f64>> = feet_world
+            .iter()
+            .map(|p| {
+                let mut g = stance.relative_to_com(p);
+                g.z = p.z - radius - stance.ground;
+                g
+            })
+            .collect();
+        let (hip_offsets, max_leg_length) =
+            reach(model, &kin, feet, &stance, file.reach.leg_extension)?;
+        let hip_offsets = match file.reach.hip_offset {
+            Some([x, y]) => signed_offsets(&footholds, x, y),
+            None => hip_offsets,
+        };
+        let inertia = composite_inertia(model, &mut data, q, &base)?;
+        Ok(Self {
+            com_height: com.z - stance.ground,
+            footholds,
+            hip_offsets,
+            max_leg_length: file.reach.max_leg_length.unwrap_or(max_leg_length),
+            inertia,
+        })
+    }
+}
+
+/// The rotation from the world to the robot ground frame: about z by minus the base's heading.
+fn heading(base: &Matrix3<f64>) -> Matrix3<f64> {
+    let yaw = base[(1, 0)].atan2(base[(0, 0)]);
+    *nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), -yaw).matrix()
+}
+
+/// `(±x, ±y, 0)` with the signs of each foothold's x and y.
+fn signed_offsets(footholds: &[Vector3<f64>], x: f64, y: f64) -> Vec<Vector3<f64>> {
+    footholds
+        .iter()
+        .map(|f| Vector3::new(x.copysign(f.x), y.copysign(f.y), 0.0))
+        .collect()
+}
+
+/// The derived reach: per leg the hip flexion joint's origin relative to the CoM (robot
+/// frame), and `extension` times the shortest stretched hip-to-foot length.
+fn reach(
+    model: &Model,
+    kin: &crate::frames::Kinematics<'_>,
+    feet: &[FrameId],
+    stance: &Stance,
+    extension: f64,
+) -> Result<(Vec<Vector3<f64>>, f64), ModelError> {
+    let mut hips = Vec::with_capacity(feet.len());
+    let mut shortest = f64::INFINITY;
+    for &foot in feet {
+        let chain = leg_chain(model, foot)?;
+        let hip = chain[1];
+        let origin = kin
+            .joint_placement(hip)
+            .map(|p| p.translation)
+            .unwrap_or_else(Vector3::zeros);
+        hips.push(stance.relative_to_com(&origin));
+        let segments: f64 = chain[2..]
+            .iter()
+            .map(|&j| model.joints[j].placement.translation.norm())
+            .sum();
+        let frame = model.frame(foot)?;
+        shortest = shortest.min(segments + frame.placement.translation.norm());
+    }
+    Ok((hips, extension * shortest))
+}
+
+/// The moving joints from the base (excluded) to the foot's joint, base first; at least two.
+fn leg_chain(model: &Model, foot: FrameId) -> Result<Vec<usize>, ModelError> {
+    let frame = model.frame(foot)?;
+    let mut chain = Vec::new();
+    let mut joint = frame.joint;
+    while let Some(j) = joint {
+        if model.joints[j].kind == JointKind::FreeFlyer {
+            break;
+        }
+        chain.push(j);
+        joint = model.joints[j].parent;
+    }
+    chain.reverse();
+    if chain.len() < 2 {
+        return Err(ModelError::RobotFile {
+            field: "reach".to_owned(),
+            reason: format!(
+                "the leg of foot `{}` has {} moving joint(s): the derived reach needs a hip flexion joint (the second from the base); give [reach] hip_offset and max_leg_length",
+                frame.name,
+                chain.len()
+            ),
+        });
+    }
+    Ok(chain)
+}
+
+/// The diagonal of the composite rotational inertia about the CoM in base axes: the angular
+/// block of `A_g` maps the base angular velocity (base axes) to `k` (world axes), so it is
+/// `I_world R` and `Rᵀ (I_world R)` is the inertia in base axes.
+fn composite_inertia(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    base: &Matrix3<f64>,
+) -> Result<Vector3<f64>, ModelError> {
+    let v = vec![0.0; model.nv()];
+    let ag = ccrba(model, data, q, &v)?;
+    let block: Matrix3<f64> = ag.fixed_view::<3, 3>(3, 3).into_owned();
+    Ok((base.transpose() * block).diagonal())
+}
