@@ -9,7 +9,8 @@
 //! | `controller.com_damping` | `2 ω` (critically damped) |
 //! | `controller.base_stiffness` | `I ω²`, per base axis |
 //! | `controller.base_damping` | `1.5 ω` (damping ratio 0.75) |
-//! | `controller.swing_stiffness`, `swing_damping`, `stance_damping`, `safe_damping` | `120 m`, `2.4 m`, `0.4 m`, `0.02 m` |
+//! | `controller.swing_stiffness`, `swing_damping`, `stance_damping` | `120 m`, `2.4 m`, `0.4 m` |
+//! | `controller.safe_damping` | `0.19 m L²` (`L` the shortest stretched hip-to-foot length) |
 //! | `ik.max_joint_rate` | the smallest URDF velocity limit of the actuated joints |
 //! | `body.link_radius` | the foot radius |
 
@@ -21,9 +22,13 @@ use crate::model::Model;
 pub const DEFAULT_COM_FREQUENCY: f64 = 20.0;
 
 /// Per kilogram of robot: swing stiffness (N/m), swing damping (N·s/m), stance damping
-/// (N·s/m), safe joint damping (N·m·s/rad). The legs' effective masses grow with the robot's,
-/// so these keep the impedance's frequencies and damping ratios across sizes.
-const PER_KG: [f64; 4] = [120.0, 2.4, 0.4, 0.02];
+/// (N·s/m). The feet's effective masses grow with the robot's, so these keep the impedance's
+/// frequencies and damping ratios across sizes.
+const PER_KG: [f64; 3] = [120.0, 2.4, 0.4];
+
+/// Safe joint damping per kg·m² of `m L²` (N·m·s/rad per kg·m²): a leg's inertia about its hip
+/// grows as its mass times its length squared.
+const SAFE_DAMPING_PER_INERTIA: f64 = 0.19;
 
 /// The gains of `[controller]` as plain numbers, every default filled in (units as in
 /// [`ControllerSection`]).
@@ -80,7 +85,8 @@ impl Derived {
 fn controller(c: &ControllerSection, mass: f64, derived: &Derived) -> ControllerSection {
     let w = c.com_frequency.unwrap_or(DEFAULT_COM_FREQUENCY);
     let i = derived.inertia;
-    let [swing_k, swing_d, stance_d, safe_d] = PER_KG.map(|per_kg| per_kg * mass);
+    let [swing_k, swing_d, stance_d] = PER_KG.map(|per_kg| per_kg * mass);
+    let safe_d = SAFE_DAMPING_PER_INERTIA * mass * derived.stretched_leg.powi(2);
     ControllerSection {
         com_frequency: Some(w),
         com_damping: c.com_damping.or(Some(2.0 * w)),

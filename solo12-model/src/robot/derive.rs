@@ -101,6 +101,8 @@ pub(crate) struct Derived {
     pub(crate) footholds: Vec<Vector3<f64>>,
     pub(crate) hip_offsets: Vec<Vector3<f64>>,
     pub(crate) max_leg_length: f64,
+    /// The shortest stretched hip-to-foot length (m).
+    pub(crate) stretched_leg: f64,
     pub(crate) inertia: Vector3<f64>,
 }
 
@@ -153,20 +155,48 @@ impl Derived {
                 g
             })
             .collect();
-        let (hip_offsets, max_leg_length) =
-            reach(model, &kin, feet, &stance, file.reach.leg_extension)?;
+        let (hip_offsets, stretched_leg) = reach(model, &kin, feet, &stance)?;
         let hip_offsets = match file.reach.hip_offset {
             Some([x, y]) => signed_offsets(&footholds, x, y),
             None => hip_offsets,
         };
         let inertia = composite_inertia(model, &mut data, q, &base)?;
-        Ok(Self {
+        let derived = Self {
             com_height: com.z - stance.ground,
             footholds,
             hip_offsets,
-            max_leg_length: file.reach.max_leg_length.unwrap_or(max_leg_length),
+            max_leg_length: file
+                .reach
+                .max_leg_length
+                .unwrap_or(file.reach.leg_extension * stretched_leg + radius),
+            stretched_leg,
             inertia,
-        })
+        };
+        derived.check_standing_reach(model, feet)?;
+        Ok(derived)
+    }
+
+    /// Each standing foothold lies within its reach ball (centre `hip_offsets[k]` relative to
+    /// the CoM, radius `max_leg_length`): the planners start from the standing pose.
+    ///
+    /// # Errors
+    /// [`ModelError::OutOfRange`] for `reach.max_leg_length`, naming the foot.
+    fn check_standing_reach(&self, model: &Model, feet: &[FrameId]) -> Result<(), ModelError> {
+        let com = Vector3::new(0.0, 0.0, self.com_height);
+        for ((foothold, hip), &foot) in self.footholds.iter().zip(&self.hip_offsets).zip(feet) {
+            let distance = (foothold - (com + hip)).norm();
+            if distance >= self.max_leg_length {
+                let name = &model.frames[foot.0].name;
+                return Err(ModelError::OutOfRange {
+                    what: "reach.max_leg_length".to_owned(),
+                    value: self.max_leg_length,
+                    valid: format!(
+                        "> {distance:.4}, the distance of the standing foothold of `{name}` from its reach-ball centre (raise reach.leg_extension or give reach.max_leg_length)"
+                    ),
+                });
+            }
+        }
+        Ok(())
     }
 }
 
@@ -185,13 +215,12 @@ fn signed_offsets(footholds: &[Vector3<f64>], x: f64, y: f64) -> Vec<Vector3<f64
 }
 
 /// The derived reach: per leg the hip flexion joint's origin relative to the CoM (robot
-/// frame), and `extension` times the shortest stretched hip-to-foot length.
+/// frame), and the shortest stretched hip-to-foot length.
 fn reach(
     model: &Model,
     kin: &crate::frames::Kinematics<'_>,
     feet: &[FrameId],
     stance: &Stance,
-    extension: f64,
 ) -> Result<(Vec<Vector3<f64>>, f64), ModelError> {
     let mut hips = Vec::with_capacity(feet.len());
     let mut shortest = f64::INFINITY;
@@ -203,14 +232,41 @@ fn reach(
             .map(|p| p.translation)
             .unwrap_or_else(Vector3::zeros);
         hips.push(stance.relative_to_com(&origin));
-        let segments: f64 = chain[2..]
-            .iter()
-            .map(|&j| model.joints[j].placement.translation.norm())
-            .sum();
-        let frame = model.frame(foot)?;
-        shortest = shortest.min(segments + frame.placement.translation.norm());
+        shortest = shortest.min(stretched_length(model, &chain, foot)?);
     }
-    Ok((hips, extension * shortest))
+    Ok((hips, shortest))
+}
+
+/// The largest distance from the hip flexion joint's origin to the foot frame over the knee
+/// angle (the third moving joint from the base; joints below it held at zero).
+///
+/// With `t` the knee's origin in the hip frame, `R₀` the knee frame's rotation there, `b` the
+/// foot in the knee frame and `u` the knee axis: `|p(θ)|² = |t|² + |b|² + 2 t'ᵀ R_u(θ) b` with
+/// `t' = R₀ᵀ t`, largest when the parts of `t'` and `b` normal to `u` align:
+/// `|t|² + |b|² + 2 (t'·u)(b·u) + 2 |t'⊥| |b⊥|`. A leg without a knee has the constant
+/// hip-to-foot distance; a prismatic knee, `|t| + |b|`.
+fn stretched_length(model: &Model, chain: &[usize], foot: FrameId) -> Result<f64, ModelError> {
+    let frame = model.frame(foot)?;
+    let below = |from: usize| {
+        chain[from..].iter().rev().fold(frame.placement, |p, &j| {
+            model.joints[j].placement.compose(&p)
+        })
+    };
+    let Some(&knee) = chain.get(2) else {
+        return Ok(frame.placement.translation.norm());
+    };
+    let t = model.joints[knee].placement.translation;
+    let b = below(3).translation;
+    let JointKind::Revolute { axis } = model.joints[knee].kind else {
+        return Ok(t.norm() + b.norm());
+    };
+    let t_knee = model.joints[knee].placement.rotation.transpose() * t;
+    let (t_axial, b_axial) = (t_knee.dot(&axis), b.dot(&axis));
+    let t_normal = (t_knee - axis.into_inner() * t_axial).norm();
+    let b_normal = (b - axis.into_inner() * b_axial).norm();
+    let squared =
+        t.norm_squared() + b.norm_squared() + 2.0 * (t_axial * b_axial + t_normal * b_normal);
+    Ok(squared.max(0.0).sqrt())
 }
 
 /// The moving joints from the base (excluded) to the foot's joint, base first; at least two.

@@ -127,9 +127,10 @@ pub const DEFAULT_LEG_EXTENSION: f64 = 0.8;
 ///
 /// Derived where not given (see [`crate::Robot::hip_offsets`]): the centre of a leg's ball is
 /// the origin of its hip flexion joint (the second moving joint from the base on the path to the
-/// foot) at the standing pose, relative to the CoM, in the robot frame; the radius is
-/// [`ReachSection::leg_extension`] times the fully stretched hip-to-foot length (the sum of the
-/// distances between the successive joint origins from the hip flexion joint to the foot frame).
+/// foot) at the standing pose, relative to the CoM, in the robot frame; the radius bounds the
+/// ground point under the foot ball: [`ReachSection::leg_extension`] times the stretched leg (the
+/// largest hip-to-foot-frame distance over the knee angle, the shortest of the four legs) plus
+/// the foot radius. Every standing foothold must lie within its ball.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ReachSection {
@@ -139,7 +140,8 @@ pub struct ReachSection {
     /// Ball radius (m, > 0). Default: derived from the kinematics.
     pub max_leg_length: Option<f64>,
     /// Fraction of the stretched leg that the derived radius allows, in (0, 1]. Default 0.8:
-    /// a straight leg is a singularity of the differential kinematics.
+    /// a straight leg is a singularity of the differential kinematics. A robot that stands with
+    /// straighter legs needs more.
     pub leg_extension: f64,
 }
 
@@ -208,7 +210,8 @@ pub struct ControllerSection {
     pub swing_damping: Option<f64>,
     /// Stance-leg impedance damping (N·s/m). Default `0.4 m`.
     pub stance_damping: Option<f64>,
-    /// Joint damping of the safe command (N·m·s/rad). Default `0.02 m`.
+    /// Joint damping of the safe command (N·m·s/rad). Default `0.19 m L²`, `L` the shortest
+    /// stretched hip-to-foot length (see [`ReachSection`]).
     pub safe_damping: Option<f64>,
 }
 

@@ -24,7 +24,9 @@ mod semantics;
 
 use std::path::Path;
 
-use centroidal_dynamics::{Footholds, JumpSettings, WalkSettings};
+use centroidal_dynamics::{
+    CentroidalError, Footholds, Jump, JumpSettings, StaticWalk, WalkSettings,
+};
 use nalgebra::{DVector, Vector3};
 
 pub use builtin::BUILTIN_ROBOTS;
@@ -99,8 +101,9 @@ impl Robot {
     /// number outside its valid range, `what` being the field's path
     /// (`"limits.torque_overrides.FL_calf_joint"`); [`ModelError::UnknownName`] for a joint,
     /// frame or standing state that the URDF or SRDF does not have;
-    /// [`ModelError::DimensionMismatch`] for other than four feet; every error of the URDF
-    /// loader.
+    /// [`ModelError::DimensionMismatch`] for other than four feet; `[walk]` and `[jump]`
+    /// settings that the gait generators refuse, as `OutOfRange { what: "walk.step_length", .. }`;
+    /// every error of the URDF loader.
     pub fn from_parts(robot_toml: &str, urdf: &str, srdf: &str) -> Result<Self, ModelError> {
         Self::from_file_and_texts(file_from_toml(robot_toml)?, urdf, srdf)
     }
@@ -128,7 +131,7 @@ impl Robot {
         let feet = derive::feet(&model, urdf, &standing, &file.feet, &semantics)?;
         let derived = derive::Derived::new(&model, &standing, &feet, &file)?;
         derived.fill_defaults(&model, &mut file);
-        Ok(Self {
+        let robot = Self {
             name: file.name.clone(),
             foot_names: feet
                 .iter()
@@ -139,7 +142,38 @@ impl Robot {
             standing,
             file,
             derived,
-        })
+        };
+        robot.check_gaits()?;
+        Ok(robot)
+    }
+
+    /// Checks `[walk]` and `[jump]` with the gait generators of centroidal-dynamics.
+    ///
+    /// # Errors
+    /// Their [`ModelError::OutOfRange`] / [`ModelError::NonFinite`], the field prefixed by its
+    /// section (`walk.step_length`).
+    fn check_gaits(&self) -> Result<(), ModelError> {
+        let footholds = self.footholds()?;
+        let in_section = |section: &'static str| {
+            move |e: CentroidalError| match e {
+                CentroidalError::OutOfRange { what, value, valid } => ModelError::OutOfRange {
+                    what: format!("{section}.{what}"),
+                    value,
+                    valid,
+                },
+                CentroidalError::NonFinite { what, index } => ModelError::NonFinite {
+                    what: format!("{section}.{what}"),
+                    index,
+                },
+                other => ModelError::RobotFile {
+                    field: section.to_owned(),
+                    reason: other.to_string(),
+                },
+            }
+        };
+        StaticWalk::new(self.walk_settings(), footholds.clone()).map_err(in_section("walk"))?;
+        Jump::new(self.jump_settings(), footholds).map_err(in_section("jump"))?;
+        Ok(())
     }
 
     /// Total mass (kg).
@@ -171,10 +205,17 @@ impl Robot {
         self.derived.hip_offsets.clone()
     }
 
-    /// The radius of the reach balls (m): `[reach] max_leg_length`, else `leg_extension` times
-    /// the shortest leg's stretched hip-to-foot length.
+    /// The radius of the reach balls (m), which bound the ground points under the feet:
+    /// `[reach] max_leg_length`, else `leg_extension` times the shortest leg's stretched length
+    /// plus the foot radius.
     pub fn max_leg_length(&self) -> f64 {
         self.derived.max_leg_length
+    }
+
+    /// The shortest leg's stretched length (m): the largest distance from the hip flexion
+    /// joint's origin to the foot frame over the knee angle.
+    pub fn stretched_leg_length(&self) -> f64 {
+        self.derived.stretched_leg
     }
 
     /// The diagonal of the composite rotational inertia about the CoM at the standing pose
@@ -240,7 +281,7 @@ impl Robot {
 /// Parses a robot file's TOML text.
 fn file_from_toml(text: &str) -> Result<RobotFile, ModelError> {
     toml::from_str(text).map_err(|e| ModelError::RobotFile {
-        field: "robot file".to_owned(),
+        field: "text".to_owned(),
         reason: e.to_string(),
     })
 }
