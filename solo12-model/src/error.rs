@@ -106,21 +106,25 @@ pub enum ModelError {
         /// The offending field.
         field: &'static str,
     },
-    /// A link's mass is negative.
-    #[error("link `{link}` has negative mass {mass}")]
+    /// A moving body (the link a moving joint carries, merged with every link fixed to it) has
+    /// negative mass.
+    #[error("the body of link `{link}` (with the links fixed to it) has negative mass {mass}")]
     NegativeMass {
-        /// The link.
+        /// The body's link.
         link: String,
         /// Its mass.
         mass: f64,
     },
-    /// A link's rotational inertia is not positive semi-definite or violates the triangle
-    /// inequality of principal moments.
-    #[error("link `{link}` has a physically invalid inertia tensor (eigenvalues {eigenvalues:?})")]
+    /// A moving body's rotational inertia (the link a moving joint carries, merged with every
+    /// link fixed to it, about its centre of mass) is not positive semi-definite or violates
+    /// the triangle inequality of principal moments beyond the loader's tolerance.
+    #[error(
+        "the body of link `{link}` (with the links fixed to it) has a physically invalid inertia tensor (principal moments {eigenvalues:?} kg·m²)"
+    )]
     InvalidInertia {
-        /// The link.
+        /// The body's link.
         link: String,
-        /// The principal moments.
+        /// Its principal moments about its centre of mass, ascending.
         eigenvalues: [f64; 3],
     },
     /// A moving joint's axis has zero length.

@@ -3,6 +3,7 @@
 pub mod aba;
 pub mod all_terms;
 mod axis;
+mod body_inertia;
 pub mod centroidal;
 pub mod com;
 pub mod configuration;
@@ -27,6 +28,7 @@ mod symmetric;
 mod trig;
 pub mod urdf;
 mod vector;
+mod warning;
 mod xml_scan;
 
 pub use aba::aba;
@@ -47,6 +49,7 @@ pub use rnea::{generalized_gravity, nonlinear_effects, rnea};
 pub use solo12::Solo12;
 pub use spatial::{Force, Inertia, Motion, Placement};
 pub use urdf::{model_from_file, model_from_str};
+pub use warning::ModelWarning;
 
 /// The linear-algebra crate of this crate's public types.
 pub use nalgebra;

@@ -8,6 +8,7 @@ use centroidal_dynamics::validate::check_finite;
 use crate::error::ModelError;
 use crate::limits::{MAX_JOINTS, MAX_LINKS, MAX_NV, check_count};
 use crate::spatial::{Inertia, Placement, axis_rotation, quaternion_rotation};
+use crate::warning::ModelWarning;
 
 /// How the tree is attached to the world.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -127,12 +128,20 @@ pub struct Model {
     /// of the parent joint at a joint's first, `None` at a root. Following it from a joint's last
     /// coordinate visits the joint's support in O(depth), from linear storage.
     pub(crate) column_parent: Vec<Option<usize>>,
+    /// What the loader accepted but reports, in the order it met them.
+    pub(crate) warnings: Vec<ModelWarning>,
 }
 
 impl Model {
     /// The robot's name from the URDF.
     pub fn name(&self) -> &str {
         &self.name
+    }
+
+    /// What the loader accepted but reports about the description (questionable inertias,
+    /// massless moving bodies), in tree order; empty for a clean description.
+    pub fn warnings(&self) -> &[ModelWarning] {
+        &self.warnings
     }
 
     /// Whether the base is fixed or floating.

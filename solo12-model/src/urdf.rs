@@ -24,8 +24,9 @@ use std::collections::HashMap;
 use std::io::Read;
 use std::path::Path;
 
-use nalgebra::{DVector, Matrix3, SymmetricEigen, Unit, Vector3};
+use nalgebra::{DVector, Matrix3, Unit, Vector3};
 
+use crate::body_inertia::Bodies;
 use crate::error::ModelError;
 use crate::limits::{MAX_URDF_BYTES, check_count};
 use crate::model::{BaseKind, Frame, Joint, JointKind, Model};
@@ -35,7 +36,7 @@ use crate::xml_scan::{Scan, scan};
 /// Loads a model from URDF text.
 pub fn model_from_str(urdf: &str, base: BaseKind) -> Result<Model, ModelError> {
     let scan = scan(urdf)?;
-    let robot = parse(urdf)?;
+    let robot = parse(&scan.dynamics_text(urdf))?;
     build(&robot, &scan, base)
 }
 
@@ -79,6 +80,8 @@ fn all_finite(values: &[f64]) -> bool {
     values.iter().all(|v| v.is_finite())
 }
 
+/// A link's inertia in its own frame; every number must be finite (its physical validity is
+/// checked on the body it is merged into, [`check_bodies`]).
 fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
     let inertial = &link.inertial;
     let i = &inertial.inertia;
@@ -96,30 +99,12 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
     if !all_finite(&inertial.origin.xyz[..]) || !all_finite(&inertial.origin.rpy[..]) {
         return Err(nonfinite("inertial origin"));
     }
-    let mass = inertial.mass.value;
-    if mass < 0.0 {
-        return Err(ModelError::NegativeMass {
-            link: link.name.clone(),
-            mass,
-        });
-    }
     let tensor = Matrix3::new(
         i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
     );
-    let eig = SymmetricEigen::new(tensor).eigenvalues;
-    let mut e = [eig[0], eig[1], eig[2]];
-    e.sort_by(f64::total_cmp);
-    // Principal moments of a real body are non-negative and obey the triangle inequality.
-    let tol = 1e-12 * (1.0 + e[2].abs());
-    if e[0] < -tol || e[0] + e[1] < e[2] - tol {
-        return Err(ModelError::InvalidInertia {
-            link: link.name.clone(),
-            eigenvalues: e,
-        });
-    }
     let origin = Placement::from_xyz_rpy(*inertial.origin.xyz, *inertial.origin.rpy);
     Ok(Inertia::new(
-        mass,
+        inertial.mass.value,
         origin.translation,
         origin.rotation * tensor * origin.rotation.transpose(),
     ))
@@ -127,10 +112,6 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
 
 fn placement_is_finite(p: &Placement) -> bool {
     all_finite(p.rotation.as_slice()) && all_finite(p.translation.as_slice())
-}
-
-fn inertia_is_finite(i: &Inertia) -> bool {
-    i.mass.is_finite() && all_finite(i.lever.as_slice()) && all_finite(i.rotational.as_slice())
 }
 
 fn joint_origin(joint: &urdf_rs::Joint) -> Result<Placement, ModelError> {
@@ -287,34 +268,23 @@ fn root_attachment(base: BaseKind, joints: &mut Vec<Joint>, limits: &mut Limits)
     }
 }
 
-/// Adds a link's body to the moving joint it is attached to (if any) and to the robot's total
-/// mass; every accumulated quantity must stay finite.
+/// Merges a link into the body of the moving joint it is attached to (if any, else into the
+/// world) and adds it to the robot's total mass; every accumulated quantity must stay finite.
 fn merge_link(
     link: &urdf_rs::Link,
     at: &Attachment,
-    joints: &mut [Joint],
-    total_mass: &mut f64,
+    joints: &[Joint],
+    bodies: &mut Bodies,
 ) -> Result<(), ModelError> {
     let inertia = link_inertia(link)?;
-    let overflow = |quantity| ModelError::Overflow {
-        link: link.name.clone(),
-        quantity,
-    };
     if !placement_is_finite(&at.placement) {
-        return Err(overflow("placement"));
+        return Err(ModelError::Overflow {
+            link: link.name.clone(),
+            quantity: "placement",
+        });
     }
-    *total_mass += inertia.mass;
-    if !total_mass.is_finite() {
-        return Err(overflow("total mass"));
-    }
-    if let Some(j) = at.joint {
-        let body = inertia.transformed(&at.placement);
-        joints[j].inertia = joints[j].inertia.combined(&body);
-        if !inertia_is_finite(&joints[j].inertia) {
-            return Err(overflow("body inertia"));
-        }
-    }
-    Ok(())
+    let joint = at.joint.map(|j| (j, joints[j].name.as_str()));
+    bodies.merge(&link.name, &inertia, joint, &at.placement)
 }
 
 /// Walks the tree from the root: numbers the moving joints, merges the links fixed to them and
@@ -325,14 +295,14 @@ fn walk_tree(
     root_at: Attachment,
     joints: &mut Vec<Joint>,
     limits: &mut Limits,
-) -> Result<Vec<Frame>, ModelError> {
+) -> Result<(Vec<Frame>, Bodies), ModelError> {
     let mut frames: Vec<Frame> = Vec::new();
     // Depth-first traversal with an explicit stack. A joint is numbered when its child link is
     // visited, so every parent precedes its children and each subtree is contiguous. Every link
     // is reached once because the structure has a single root and one parent per link; links on
     // a cycle are never reached.
     let mut visited = vec![false; robot.links.len()];
-    let mut total_mass = 0.0;
+    let mut bodies = Bodies::default();
     let mut stack: Vec<(usize, Attachment, Option<usize>)> = vec![(graph.root, root_at, None)];
     while let Some((link, parent_at, via)) = stack.pop() {
         visited[link] = true;
@@ -340,7 +310,7 @@ fn walk_tree(
             None => parent_at,
             Some(cj) => attach_child(&robot.joints[cj], parent_at, joints, limits)?,
         };
-        merge_link(&robot.links[link], &at, joints, &mut total_mass)?;
+        merge_link(&robot.links[link], &at, joints, &mut bodies)?;
         frames.push(Frame {
             name: robot.links[link].name.clone(),
             joint: at.joint,
@@ -357,7 +327,7 @@ fn walk_tree(
             link: robot.links[unreached].name.clone(),
         });
     }
-    Ok(frames)
+    Ok((frames, bodies))
 }
 
 /// Checks what the tree walk does not: every revolute and prismatic joint has a `<limit>`
@@ -402,7 +372,8 @@ fn build(robot: &urdf_rs::Robot, scan: &Scan, base: BaseKind) -> Result<Model, M
         velocity: Vec::new(),
     };
     let root_at = root_attachment(base, &mut joints, &mut limits);
-    let frames = walk_tree(robot, &graph, root_at, &mut joints, &mut limits)?;
+    let (frames, bodies) = walk_tree(robot, &graph, root_at, &mut joints, &mut limits)?;
+    let warnings = bodies.check_into(&mut joints)?;
     let model = Model {
         name: robot.name.clone(),
         base,
@@ -417,6 +388,7 @@ fn build(robot: &urdf_rs::Robot, scan: &Scan, base: BaseKind) -> Result<Model, M
         velocity_limit: DVector::from_vec(limits.velocity),
         total_mass: 0.0,
         column_parent: Vec::new(),
+        warnings,
     };
     model.finish()
 }

@@ -1,9 +1,14 @@
 //! A streaming pass over the URDF text before it is parsed: it enforces the limits of
 //! [`crate::limits`] without building a tree (so without recursion), and records what the parsed
 //! description loses: whether a joint has a `<limit>` element (the parser fills a missing one with
-//! `[0, 0]`) and how many `<robot>` elements the text holds (the parser reads the first).
+//! `[0, 0]`) and how many `<robot>` elements the text holds (the parser reads the first). It also
+//! finds the elements that dynamics does not need, `<visual>` and `<collision>` of a link and the
+//! robot's `<material>`s, so that the parser never reads them ([`Scan::dynamics_text`]): a
+//! texture without a file name or a mesh the parser does not know does not block loading.
 
+use std::borrow::Cow;
 use std::collections::HashSet;
+use std::ops::Range;
 
 use quick_xml::events::{BytesStart, Event};
 
@@ -15,6 +20,35 @@ use crate::limits::{MAX_JOINTS, MAX_LINKS, MAX_URDF_BYTES, MAX_XML_DEPTH, check_
 pub(crate) struct Scan {
     /// Names of the `<joint>` elements of the robot that hold a `<limit>` element.
     pub(crate) joints_with_limit: HashSet<String>,
+    /// Byte ranges of the `<visual>` and `<collision>` elements of links and of the `<material>`
+    /// elements of the robot, in text order.
+    pub(crate) skipped: Vec<Range<usize>>,
+}
+
+impl Scan {
+    /// The text without the [`Scan::skipped`] elements (borrowed when there are none).
+    pub(crate) fn dynamics_text<'a>(&self, urdf: &'a str) -> Cow<'a, str> {
+        if self.skipped.is_empty() {
+            return Cow::Borrowed(urdf);
+        }
+        let mut text = String::with_capacity(urdf.len());
+        let mut from = 0;
+        for range in &self.skipped {
+            text.push_str(&urdf[from..range.start]);
+            from = range.end;
+        }
+        text.push_str(&urdf[from..]);
+        Cow::Owned(text)
+    }
+}
+
+/// Whether an element at `depth` (1 for `<robot>`) inside `parent` is skipped for dynamics.
+fn is_skipped(name: &[u8], depth: usize, parent_is_link: bool) -> bool {
+    match (depth, name) {
+        (2, b"material") => true,
+        (3, b"visual" | b"collision") => parent_is_link,
+        _ => false,
+    }
 }
 
 fn xml_error(e: impl std::fmt::Display) -> ModelError {
@@ -50,15 +84,25 @@ pub(crate) fn scan(urdf: &str) -> Result<Scan, ModelError> {
     let mut depth = 0_usize;
     // The name of the `<joint>` child of `<robot>` being read, if any.
     let mut joint: Option<String> = None;
+    let mut in_link = false;
+    // The start and depth of the skipped element being read, if any.
+    let mut skipping: Option<(usize, usize)> = None;
     loop {
-        let position = reader.buffer_position();
+        let position = reader.buffer_position() as usize;
         let (tag, opens) = match reader.read_event().map_err(xml_error)? {
             Event::Start(tag) => (tag, true),
             Event::Empty(tag) => (tag, false),
             Event::End(_) => {
+                if let Some((start, at)) = skipping
+                    && at == depth
+                {
+                    scan.skipped.push(start..reader.buffer_position() as usize);
+                    skipping = None;
+                }
                 depth = depth.saturating_sub(1);
                 if depth == 1 {
                     joint = None;
+                    in_link = false;
                 }
                 continue;
             }
@@ -72,8 +116,19 @@ pub(crate) fn scan(urdf: &str) -> Result<Scan, ModelError> {
             MAX_XML_DEPTH,
         )?;
         visit(&tag, element_depth, &mut counts, &mut joint, &mut scan)?;
+        if skipping.is_none() && is_skipped(tag.name().as_ref(), element_depth, in_link) {
+            if opens {
+                skipping = Some((position, element_depth));
+            } else {
+                scan.skipped
+                    .push(position..reader.buffer_position() as usize);
+            }
+        }
         if opens {
             depth = element_depth;
+            if depth == 2 {
+                in_link = tag.name().as_ref() == b"link";
+            }
         } else if element_depth == 2 {
             joint = None;
         }

@@ -5,6 +5,7 @@
 
 mod consistency;
 mod hostile_urdf;
+mod merged_inertia;
 mod overflow;
 mod pinocchio_fixture;
 mod pinocchio_generic;
