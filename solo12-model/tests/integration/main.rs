@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod consistency;
+mod example_robots;
 mod hostile_urdf;
 mod merged_inertia;
 mod overflow;
