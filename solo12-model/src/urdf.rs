@@ -2,8 +2,10 @@
 //!
 //! A streaming scan of the text comes first: it enforces the limits of [`crate::limits`] (text
 //! size, XML nesting depth, numbers of links and joints) before anything recursive runs, and
-//! rejects a text with several `<robot>` elements. Parsing is then done by `urdf-rs`; this module
-//! checks the description (tree structure, finite numbers, physical inertias, a finite total
+//! rejects a text with several `<robot>` elements; it also finds the `<visual>`, `<collision>`
+//! and `<material>` elements, which are left out of the text the parser reads (dynamics does not
+//! need them, and a texture without a file name would not parse). Parsing is then done by
+//! `urdf-rs`; this module checks the description (tree structure, finite numbers, a finite total
 //! mass, non-zero axes, the `<limit>` that revolute and prismatic joints require) and builds the
 //! kinematic tree:
 //! - every `revolute`, `continuous` and `prismatic` joint becomes a moving joint (a continuous
@@ -11,10 +13,22 @@
 //!   coordinates `(cos, sin)` for it);
 //! - every `fixed` joint is merged: the child link's inertia is added to its parent body, and the
 //!   child link keeps its own frame;
+//! - inertias are checked on the merged moving bodies (below): a body that is not physical is
+//!   [`ModelError::InvalidInertia`] or [`ModelError::NegativeMass`] naming it; what is
+//!   questionable but accepted is a [`crate::ModelWarning`] of [`Model::warnings`];
 //! - with [`BaseKind::Floating`] a free-flyer joint named `root_joint` carries the root link;
 //! - a joint with a `<mimic>` element is refused ([`ModelError::UnsupportedMimic`], or
 //!   [`ModelError::MissingMimickedJoint`] when the mimicked joint does not exist): every joint
 //!   of a [`Model`] is independent, and a coupling is never dropped silently.
+//!
+//! The inertia rule: a body's principal moments about its centre of mass `λ₁ ≤ λ₂ ≤ λ₃` are
+//! non-negative and obey the triangle inequality `λ₁ + λ₂ ≥ λ₃` for a real body. With the
+//! violation `v = max(−λ₁, λ₃ − λ₁ − λ₂, 0)` in kg·m², a body is physical when
+//! `v ≤ 1e-9 λ₃ + 1e-12` (the rounding of the description's numbers and of the merge), within
+//! tolerance (a warning) when `v ≤ 1e-3 λ₃ + 1e-9`, and not physical beyond (an error). A link's
+//! own inertia is classified the same way: a link beyond the tolerance, or of negative mass, is a
+//! warning when its body is physical (dummy inertias of sensor frames and bases). Pinocchio
+//! checks none of this when it loads a URDF; the rule refuses only what no rigid body can be.
 //!
 //! Joints are numbered depth first from the root, the children of a link taken in the
 //! alphabetical order of their joint names. This is the order Pinocchio's URDF parser produces,
