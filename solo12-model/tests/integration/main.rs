@@ -4,7 +4,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod consistency;
+mod example_robots;
 mod hostile_urdf;
+mod merged_inertia;
 mod overflow;
 mod pinocchio_fixture;
 mod pinocchio_generic;
