@@ -5,6 +5,7 @@
 //! ```text
 //! cargo run --release --example view_urdf -- --urdf examples/tests/fixtures/primitives.urdf --out primitives-viewer
 //! cargo run --release --example view_urdf -- --out solo12-viewer      # Solo12
+//! cargo run --release --example view_urdf -- --robot go2 --out go2-viewer
 //! ```
 
 use std::path::PathBuf;
@@ -12,6 +13,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use experiments::ExperimentError;
+use experiments::robot_setup::RobotSetup;
 use experiments::viewer::{self, RobotView, sweep::joint_sweep};
 use solo12_model::BaseKind;
 
@@ -19,9 +21,13 @@ use solo12_model::BaseKind;
 #[derive(Debug, Parser)]
 #[command(version, about)]
 struct Args {
-    /// The URDF (default: the workspace's Solo12); mesh names resolve beside it.
+    /// The URDF (default: `--robot`'s); mesh names resolve beside it.
     #[arg(long)]
     urdf: Option<PathBuf>,
+    /// A built-in robot (`solo12`, `go2`, `anymal_c`) or a robot file (`.toml`), when no
+    /// `--urdf` is given.
+    #[arg(long, default_value = "solo12")]
+    robot: String,
     /// The robot's root link is fixed to the world (default: a free-flying base).
     #[arg(long)]
     fixed_base: bool,
@@ -43,13 +49,16 @@ fn run(args: &Args) -> Result<viewer::ViewerFiles, ExperimentError> {
         BaseKind::Floating
     };
     let robot = match &args.urdf {
-        None => RobotView::solo12()?,
+        None => RobotSetup::load(&args.robot)?.viewer()?,
         Some(path) => {
             let text = std::fs::read_to_string(path).map_err(|e| ExperimentError::io(path, e))?;
             let folder = path.parent().map(PathBuf::from).unwrap_or_default();
             RobotView::from_urdf(&text, base, &folder)?
         }
     };
+    for mesh in &robot.missing_meshes {
+        eprintln!("view_urdf: {mesh} is missing or not STL: its link shows its collision geometry");
+    }
     let motion = joint_sweep(&robot.model, args.seconds, 0.01, &args.effectors);
     std::fs::create_dir_all(&args.out).map_err(|e| ExperimentError::io(&args.out, e))?;
     viewer::write(&args.out, &robot, &[motion])

@@ -88,7 +88,7 @@ impl Generators {
     /// # Errors
     /// [`ExperimentError::Stage`] if the footholds or the settings are rejected.
     pub fn for_robot(robot: &Robot) -> Result<Self, ExperimentError> {
-        Self::new(robot, robot.file.walk, robot.file.jump)
+        Self::new(robot, robot.walk_settings(), robot.jump_settings())
     }
 
     /// The static walk and jump of `robot` on its nominal footholds with `walk` and `jump`.

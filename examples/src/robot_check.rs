@@ -168,7 +168,7 @@ pub fn check_robot(setup: &RobotSetup, backend: Backend) -> Result<RobotCheck, E
         robot: setup.name().to_owned(),
         mass_kg: robot.mass(),
         standing_com_height_m: robot.standing_com_height(),
-        warnings: robot.warnings().iter().map(ToString::to_string).collect(),
+        warnings: robot.model.warnings().iter().map(ToString::to_string).collect(),
         standing,
         plans,
         training,

@@ -6,7 +6,7 @@
 //! learned planner, the controller and the simulator all see one robot: the same model, the
 //! same foot frames in the same order, the same foot radius.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use centroidal_dynamics::ReachLimit;
 use centroidal_net::FeatureLayout;
@@ -30,23 +30,31 @@ pub const FALL_HEIGHT_FRACTION: f64 = 0.45;
 #[derive(Clone, Debug)]
 pub struct RobotSetup {
     robot: Robot,
+    folder: PathBuf,
     generators: Generators,
+    layout: FeatureLayout,
     controller: WbcSettings,
 }
 
 impl RobotSetup {
-    /// Sets up `robot`: its gait generators (the robot file's `[walk]` and `[jump]` on its
-    /// nominal footholds) and its controller settings (the robot file's `[controller]`, the
-    /// contact point at the foot radius).
+    /// Sets up `robot`, whose robot file, URDF and meshes are in `folder`: its gait generators
+    /// (the robot file's `[walk]` and `[jump]` on its nominal footholds) and its controller
+    /// settings (the robot file's `[controller]`, the contact point at the foot radius).
     ///
     /// # Errors
-    /// [`ExperimentError::Stage`] if the robot file's gait or controller settings are rejected.
-    pub fn new(robot: Robot) -> Result<Self, ExperimentError> {
+    /// [`ExperimentError::Stage`] if the robot file's gait or controller settings are
+    /// rejected, or the network cannot encode the robot's state (not a floating-base robot).
+    pub fn new(robot: Robot, folder: PathBuf) -> Result<Self, ExperimentError> {
         let generators = Generators::for_robot(&robot)?;
         let controller = controller_settings(&robot);
+        let model = &robot.model;
+        let layout = FeatureLayout::new(model.nq(), model.nv(), robot.feet.len())
+            .map_err(|e| ExperimentError::stage("encoding", robot.name.clone(), e))?;
         Ok(Self {
             robot,
+            folder,
             generators,
+            layout,
             controller,
         })
     }
@@ -57,13 +65,16 @@ impl RobotSetup {
     /// # Errors
     /// [`ExperimentError::Stage`] for a robot that does not load, as [`RobotSetup::new`].
     pub fn load(name_or_file: &str) -> Result<Self, ExperimentError> {
-        let robot = if name_or_file.ends_with(".toml") {
-            Robot::from_file(Path::new(name_or_file))
+        let err = |e| ExperimentError::stage("loading", name_or_file, e);
+        if name_or_file.ends_with(".toml") {
+            let path = Path::new(name_or_file);
+            let robot = Robot::from_file(path).map_err(err)?;
+            let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
+            Self::new(robot, folder)
         } else {
-            Robot::builtin(name_or_file)
+            let robot = Robot::builtin(name_or_file).map_err(err)?;
+            Self::new(robot, builtin_folder(name_or_file))
         }
-        .map_err(|e| ExperimentError::stage("loading", name_or_file, e))?;
-        Self::new(robot)
     }
 
     /// The robot.
@@ -83,14 +94,13 @@ impl RobotSetup {
 
     /// The network's feature layout: the robot's `nq`, `nv` and number of feet.
     pub fn feature_layout(&self) -> FeatureLayout {
-        let model = &self.robot.model;
-        FeatureLayout::new(model.nq(), model.nv(), self.robot.feet.len())
+        self.layout
     }
 
     /// `settings` with the robot file's IK bounds (`[ik]`).
     fn with_robot_bounds(&self, settings: IkSettings) -> IkSettings {
         IkSettings {
-            max_joint_rate: self.robot.file.ik.max_joint_rate,
+            max_joint_rate: self.robot.max_joint_rate().unwrap_or(settings.max_joint_rate),
             ..settings
         }
     }
@@ -194,7 +204,7 @@ impl RobotSetup {
         let mut sim: Box<dyn Simulator> = match backend {
             Backend::Rust => {
                 let settings = RustSettings {
-                    friction: robot.file.contact.friction,
+                    friction: robot.ground_friction(),
                     body_geometry: body_geometry(robot),
                     ..RustSettings::default()
                 };
@@ -206,7 +216,7 @@ impl RobotSetup {
             #[cfg(feature = "mujoco")]
             Backend::Mujoco => {
                 let settings = legged_sim::MujocoSettings {
-                    friction: robot.file.contact.friction,
+                    friction: robot.ground_friction(),
                     body_geometry: body_geometry(robot),
                     ..legged_sim::MujocoSettings::default()
                 };
@@ -238,7 +248,7 @@ impl RobotSetup {
 /// The body-contact check of the robot file's `[body]`.
 fn body_geometry(robot: &Robot) -> BodyGeometry {
     BodyGeometry {
-        link_radius: robot.file.body.link_radius,
+        link_radius: robot.body_link_radius(),
         ..BodyGeometry::default()
     }
 }
@@ -246,10 +256,28 @@ fn body_geometry(robot: &Robot) -> BodyGeometry {
 /// The controller settings of the robot file's `[controller]`, the ground force acting at the
 /// foot radius below each foot frame.
 fn controller_settings(robot: &Robot) -> WbcSettings {
-    let gains = &robot.file.controller;
-    WbcSettings::from_gains(gains, robot.foot_radius())
+    let g = robot.controller_gains();
+    let defaults = WbcSettings::default();
+    WbcSettings {
+        centroidal: wbc::CentroidalGains {
+            kc: Vector3::repeat(robot.mass() * g.com_frequency * g.com_frequency),
+            dc: Vector3::repeat(g.com_damping),
+            kb: Vector3::from(g.base_stiffness),
+            db: Vector3::repeat(g.base_damping),
+        },
+        swing: wbc::ImpedanceGains {
+            stiffness: Vector3::repeat(g.swing_stiffness),
+            damping: Vector3::repeat(g.swing_damping),
+        },
+        stance: wbc::ImpedanceGains {
+            stiffness: Vector3::zeros(),
+            damping: Vector3::repeat(g.stance_damping),
+        },
+        contact_offset: robot.foot_radius(),
+        safe_damping: g.safe_damping,
+        ..defaults
+    }
 }
-
 impl RobotSetup {
     /// The robot as the viewer draws it: its URDF with the meshes found beside it (a link
     /// whose visual meshes are not there is drawn with its collision geometry).
@@ -257,10 +285,15 @@ impl RobotSetup {
     /// # Errors
     /// As [`RobotView::from_urdf`].
     pub fn viewer(&self) -> Result<RobotView, ExperimentError> {
-        RobotView::from_urdf(
-            self.robot.urdf(),
-            BaseKind::Floating,
-            self.robot.folder(),
-        )
+        let path = self.folder.join(&self.robot.file.urdf);
+        let urdf = std::fs::read_to_string(&path).map_err(|e| ExperimentError::io(&path, e))?;
+        RobotView::from_urdf(&urdf, BaseKind::Floating, &self.folder)
     }
+}
+
+/// The folder of a built-in robot's files in this workspace (solo12-model's `robots/<name>`).
+fn builtin_folder(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../solo12-model/robots")
+        .join(name)
 }

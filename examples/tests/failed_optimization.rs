@@ -70,6 +70,7 @@ fn a_non_converged_optimization_is_reported_as_failed_and_excluded_from_the_rati
     );
 
     let summary = Summary {
+        robot: "solo12".into(),
         seed: 0,
         quick: true,
         backend: "rust".into(),

@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use experiments::ExperimentError;
+use experiments::robot_setup::RobotSetup;
 use experiments::viewer::{self, RobotView, TrackView, sweep::joint_sweep};
 use serde_json::Value;
 use solo12_model::BaseKind;
@@ -93,7 +94,7 @@ fn a_robot_of_primitives_is_drawn_from_its_link_geometry() {
 
 #[test]
 fn solo12_is_drawn_from_its_meshes_with_their_licence() {
-    let robot = RobotView::solo12().unwrap();
+    let robot = RobotSetup::load("solo12").unwrap().viewer().unwrap();
     let motion = joint_sweep(&robot.model, 1.0, 0.01, &[]);
     let out = folder("solo12");
     let files = viewer::write(&out, &robot, &[motion]).unwrap();

@@ -171,61 +171,7 @@ fn go2_loads() {
     assert_eq!(robot.walk_settings().com_height, h);
 }
 
-/// ANYmal C's URDF with its products of inertia zeroed: its depth cameras and hatch have
-/// inertia tensors outside the triangle inequality. Masses and centres of mass are unchanged.
-fn anymal_urdf_without_products_of_inertia() -> String {
-    let mut urdf = include_str!("../robots/anymal_c/anymal.urdf").to_owned();
-    for key in ["ixy=\"", "ixz=\"", "iyz=\""] {
-        let mut out = String::with_capacity(urdf.len());
-        let mut rest = urdf.as_str();
-        while let Some(i) = rest.find(key) {
-            out.push_str(&rest[..i + key.len()]);
-            out.push('0');
-            let after = &rest[i + key.len()..];
-            rest = &after[after.find('"').unwrap()..];
-        }
-        out.push_str(rest);
-        urdf = out;
-    }
-    urdf
-}
-
-fn check_anymal(robot: &Robot) {
-    check_quadruped(robot);
-    assert_eq!(
-        robot.foot_names,
-        ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"]
-    );
-    assert!(
-        robot.mass() > 50.0 && robot.mass() < 53.0,
-        "{}",
-        robot.mass()
-    );
-    let h = robot.standing_com_height();
-    assert!(h > 0.4 && h < 0.6, "{h}");
-    assert!(
-        robot
-            .model
-            .effort_limit()
-            .iter()
-            .skip(6)
-            .all(|&e| e == 80.0)
-    );
-}
-
 #[test]
-fn anymal_c_loads_with_products_of_inertia_zeroed() {
-    let robot = Robot::from_parts(
-        include_str!("../robots/anymal_c/anymal_c.toml"),
-        &anymal_urdf_without_products_of_inertia(),
-        include_str!("../robots/anymal_c/anymal.srdf"),
-    )
-    .unwrap();
-    check_anymal(&robot);
-}
-
-#[test]
-#[ignore = "the URDF loader refuses the inertia tensors of ANYmal C's depth cameras until it accepts them"]
 fn anymal_c_loads() {
     check_anymal(&Robot::builtin("anymal_c").unwrap());
 }

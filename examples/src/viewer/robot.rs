@@ -91,15 +91,6 @@ struct MeshPage {
 const DEFAULT_COLOR: [f64; 4] = [0.7, 0.7, 0.72, 1.0];
 
 impl RobotView {
-    /// Solo12 from the workspace's URDF (solo12-model's `robots/solo12`) and its meshes.
-    ///
-    /// # Errors
-    /// As [`RobotView::from_urdf`].
-    pub fn solo12() -> Result<Self, ExperimentError> {
-        let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("../solo12-model/robots/solo12");
-        Self::from_urdf(solo12_model::solo12::URDF, BaseKind::Floating, &folder)
-    }
-
     /// The robot of the URDF text `urdf`; mesh file names resolve against `folder` (the URDF's
     /// folder): a relative name as is, a `package://` or `file://` name by the longest tail
     /// of its path that exists under `folder`.
