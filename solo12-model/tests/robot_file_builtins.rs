@@ -171,6 +171,29 @@ fn go2_loads() {
     assert_eq!(robot.walk_settings().com_height, h);
 }
 
+fn check_anymal(robot: &Robot) {
+    check_quadruped(robot);
+    assert_eq!(
+        robot.foot_names,
+        ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"]
+    );
+    assert!(
+        robot.mass() > 50.0 && robot.mass() < 53.0,
+        "{}",
+        robot.mass()
+    );
+    let h = robot.standing_com_height();
+    assert!(h > 0.4 && h < 0.6, "{h}");
+    assert!(
+        robot
+            .model
+            .effort_limit()
+            .iter()
+            .skip(6)
+            .all(|&e| e == 80.0)
+    );
+}
+
 #[test]
 fn anymal_c_loads() {
     check_anymal(&Robot::builtin("anymal_c").unwrap());
