@@ -121,11 +121,12 @@ fn solo12_derived_reach_is_near_momentumopts() {
     check_quadruped(&robot);
     let stretched = robot.stretched_leg_length();
     assert!((stretched - 0.3232).abs() < 1e-4, "{stretched}");
-    assert_relative_eq!(
-        robot.max_leg_length(),
-        0.8 * stretched + 0.016,
-        epsilon = 1e-12
-    );
+    // The standing margin of momentumopt's reach (1.18) on the derived hip points, within the
+    // stretched leg; 10 % longer than momentumopt's 0.26, whose ball centres sit at the CoM's
+    // height rather than at the hip joints.
+    let reach = robot.max_leg_length();
+    assert!(reach < 0.95 * stretched + 0.016, "{reach}");
+    assert!((reach - 0.26).abs() < 0.03, "{reach}");
     let hip = robot.hip_offsets()[0];
     assert!((hip.x - 0.1946).abs() < 1e-6, "{hip}");
     assert!(hip.y > 0.09 && hip.y < 0.142, "{hip}");

@@ -97,6 +97,9 @@ fn check_reach(reach: &ReachSection) -> Result<(), ModelError> {
             valid: "(0, 1]".to_owned(),
         });
     }
+    let m = reach.standing_margin;
+    check_finite("reach.standing_margin", &[m])?;
+    check_range("reach.standing_margin", m, 1.0, f64::INFINITY)?;
     Ok(())
 }
 

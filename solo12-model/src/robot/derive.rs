@@ -161,14 +161,16 @@ impl Derived {
             None => hip_offsets,
         };
         let inertia = composite_inertia(model, &mut data, q, &base)?;
+        let com_height = com.z - stance.ground;
+        let standing = standing_reach(&footholds, &hip_offsets, com_height);
         let derived = Self {
-            com_height: com.z - stance.ground,
+            com_height,
             footholds,
             hip_offsets,
-            max_leg_length: file
-                .reach
-                .max_leg_length
-                .unwrap_or(file.reach.leg_extension * stretched_leg + radius),
+            max_leg_length: file.reach.max_leg_length.unwrap_or_else(|| {
+                (file.reach.standing_margin * standing)
+                    .min(file.reach.leg_extension * stretched_leg + radius)
+            }),
             stretched_leg,
             inertia,
         };
@@ -191,13 +193,24 @@ impl Derived {
                     what: "reach.max_leg_length".to_owned(),
                     value: self.max_leg_length,
                     valid: format!(
-                        "> {distance:.4}, the distance of the standing foothold of `{name}` from its reach-ball centre (raise reach.leg_extension or give reach.max_leg_length)"
+                        "> {distance:.4}, the distance of the standing foothold of `{name}` from its reach-ball centre (give a larger reach.max_leg_length)"
                     ),
                 });
             }
         }
         Ok(())
     }
+}
+
+/// The largest distance of a standing foothold (robot ground frame) from its reach-ball centre
+/// (`hip_offsets`, relative to the CoM at `com_height` above the ground).
+fn standing_reach(footholds: &[Vector3<f64>], hip_offsets: &[Vector3<f64>], com_height: f64) -> f64 {
+    let com = Vector3::new(0.0, 0.0, com_height);
+    footholds
+        .iter()
+        .zip(hip_offsets)
+        .map(|(f, hip)| (f - (com + hip)).norm())
+        .fold(0.0, f64::max)
 }
 
 /// The rotation from the world to the robot ground frame: about z by minus the base's heading.

@@ -121,16 +121,23 @@ impl Default for ContactSection {
 }
 
 /// Default of [`ReachSection::leg_extension`].
-pub const DEFAULT_LEG_EXTENSION: f64 = 0.8;
+pub const DEFAULT_LEG_EXTENSION: f64 = 0.95;
+
+/// Default of [`ReachSection::standing_margin`]: momentumopt's Solo12 reach (0.26 m) over the
+/// distance of Solo12's standing footholds from its hip points (0.220 m).
+pub const DEFAULT_STANDING_MARGIN: f64 = 1.18;
 
 /// `[reach]`: a ball per leg that bounds the foot's position relative to the CoM.
 ///
 /// Derived where not given (see [`crate::Robot::hip_offsets`]): the centre of a leg's ball is
 /// the origin of its hip flexion joint (the second moving joint from the base on the path to the
 /// foot) at the standing pose, relative to the CoM, in the robot frame; the radius bounds the
-/// ground point under the foot ball: [`ReachSection::leg_extension`] times the stretched leg (the
-/// largest hip-to-foot-frame distance over the knee angle, the shortest of the four legs) plus
-/// the foot radius. Every standing foothold must lie within its ball.
+/// ground point under the foot ball: [`ReachSection::standing_margin`] times the largest
+/// distance of a standing foothold from its ball centre, at most
+/// [`ReachSection::leg_extension`] times the stretched leg (the largest hip-to-foot-frame
+/// distance over the knee angle, the shortest of the four legs) plus the foot radius. The
+/// margin is the legs' stroke for pushing off: a jump extends them from the standing length to
+/// the radius. Every standing foothold must lie within its ball.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ReachSection {
@@ -139,10 +146,12 @@ pub struct ReachSection {
     pub hip_offset: Option<[f64; 2]>,
     /// Ball radius (m, > 0). Default: derived from the kinematics.
     pub max_leg_length: Option<f64>,
-    /// Fraction of the stretched leg that the derived radius allows, in (0, 1]. Default 0.8:
-    /// a straight leg is a singularity of the differential kinematics. A robot that stands with
-    /// straighter legs needs more.
+    /// Largest fraction of the stretched leg that the derived radius allows, in (0, 1].
+    /// Default 0.95: a straight leg is a singularity of the differential kinematics.
     pub leg_extension: f64,
+    /// The derived radius over the largest standing foothold distance, ≥ 1. Default 1.18
+    /// ([`DEFAULT_STANDING_MARGIN`]).
+    pub standing_margin: f64,
 }
 
 impl Default for ReachSection {
@@ -151,6 +160,7 @@ impl Default for ReachSection {
             hip_offset: None,
             max_leg_length: None,
             leg_extension: DEFAULT_LEG_EXTENSION,
+            standing_margin: DEFAULT_STANDING_MARGIN,
         }
     }
 }

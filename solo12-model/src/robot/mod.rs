@@ -32,7 +32,7 @@ use nalgebra::{DVector, Vector3};
 pub use builtin::BUILTIN_ROBOTS;
 pub use defaults::{ControllerGains, DEFAULT_COM_FREQUENCY};
 pub use file::{
-    BodySection, ContactSection, ControllerSection, DEFAULT_LEG_EXTENSION, FeetSection, IkSection,
+    BodySection, ContactSection, ControllerSection, DEFAULT_LEG_EXTENSION, DEFAULT_STANDING_MARGIN, FeetSection, IkSection,
     JumpSection, LimitsSection, ReachSection, RobotFile, WalkSection,
 };
 
@@ -206,8 +206,9 @@ impl Robot {
     }
 
     /// The radius of the reach balls (m), which bound the ground points under the feet:
-    /// `[reach] max_leg_length`, else `leg_extension` times the shortest leg's stretched length
-    /// plus the foot radius.
+    /// `[reach] max_leg_length`, else `standing_margin` times the largest distance of a
+    /// standing foothold from its ball centre, at most `leg_extension` times the shortest leg's
+    /// stretched length plus the foot radius.
     pub fn max_leg_length(&self) -> f64 {
         self.derived.max_leg_length
     }
