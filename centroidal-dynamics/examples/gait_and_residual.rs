@@ -9,12 +9,12 @@
 //! rollout is the dynamics itself (its residual is at rounding level) and its vertical forces
 //! meet every constraint: the checker reports both.
 
-use centroidal_dynamics::gait::{Footholds, GroundPose, StaticWalk, WalkSettings};
+use centroidal_dynamics::gait::{GroundPose, StaticWalk, WalkSettings, solo12};
 use centroidal_dynamics::{CentroidalError, CentroidalModel, ContactForce, ContactForces};
 
 fn main() -> Result<(), CentroidalError> {
     // One static-walk cycle straight ahead: each foot swings once, the others stand.
-    let gait = StaticWalk::new(WalkSettings::default(), Footholds::solo12())?
+    let gait = StaticWalk::new(WalkSettings::default(), solo12::footholds())?
         .plan(&GroundPose::origin(), &[0.0])?;
     let plan = gait.contacts();
     for effector in plan.effectors() {

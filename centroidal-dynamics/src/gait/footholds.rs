@@ -6,20 +6,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::{CentroidalError, check};
 
-/// Solo12's foot frames, in the workspace's foot order (the order of the contact plans built
-/// from [`Footholds::solo12`]).
-pub const SOLO12_FOOT_NAMES: [&str; 4] = ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"];
-
-/// `|x|`, `|y|` of Solo12's standing footholds relative to the CoM's ground projection (m).
-pub const SOLO12_FOOTHOLD: [f64; 2] = [0.1946, 0.16891];
-
-/// Solo12's CoM height above the ground when standing (m).
-pub const SOLO12_COM_HEIGHT: f64 = 0.2125;
-
-/// Solo12's foot ball radius (m): the foot frame (ball centre) is this far above the ground
-/// contact point. Equal to `solo12_model::FOOT_RADIUS`.
-pub const SOLO12_FOOT_RADIUS: f64 = 0.016;
-
 /// Nominal footholds of a legged robot standing: one ground contact point per named effector,
 /// in the robot's ground frame (origin on the ground under the CoM, x along the heading, z up;
 /// see [`crate::gait`]), and the order in which a static walk swings them.
@@ -99,20 +85,17 @@ impl Footholds {
         })
     }
 
-    /// Solo12 standing: [`SOLO12_FOOT_NAMES`] at `(±0.1946, ±0.16891, 0)` (front +x, left +y,
-    /// ground points), swinging front left, hind right, front right, hind left.
-    #[must_use]
-    pub fn solo12() -> Self {
-        let [x, y] = SOLO12_FOOTHOLD;
-        let signs = [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)];
+    /// Footholds from parts the caller guarantees consistent: names unique and as many as
+    /// the finite positions, `swing_order` a permutation of their indices (the presets).
+    pub(super) fn from_parts_unchecked(
+        names: Vec<String>,
+        positions: Vec<Vector3<f64>>,
+        swing_order: Vec<usize>,
+    ) -> Self {
         Self {
-            names: SOLO12_FOOT_NAMES.iter().map(|n| (*n).to_owned()).collect(),
-            positions: signs
-                .iter()
-                .map(|(sx, sy)| Vector3::new(sx * x, sy * y, 0.0))
-                .collect(),
-            // FL, HR, FR, HL in the order FL FR HL HR.
-            swing_order: vec![0, 3, 1, 2],
+            names,
+            positions,
+            swing_order,
         }
     }
 

@@ -3,13 +3,15 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::Footholds;
 use super::build::{Builder, Common, check_sequence, grid_steps, in_range};
 use super::plan::{GaitKind, GaitPlan, GroundPose};
-use super::{Footholds, PLAN_DT, SOLO12_COM_HEIGHT};
 use crate::{CentroidalError, GRAVITY};
 
-/// The longest jump (m): a ballistic flight of 0.2 s covers 0.3 m at 1.5 m/s, about as fast as
-/// Solo12's legs (2.7 N·m) push its 2.5 kg horizontally in a few tenths of a second.
+/// The longest jump the generator accepts (m): a ballistic flight of 0.2 s covers 0.3 m at
+/// 1.5 m/s, about the horizontal speed a quadruped's legs build up in a ground phase of a few
+/// tenths of a second (Solo12's: [`solo12`](super::solo12)). A weaker robot chooses a
+/// shorter [`JumpSettings::distance`].
 pub const MAX_JUMP_DISTANCE: f64 = 0.3;
 
 /// Settings of a sequence of jumps. Plain data; checked once by [`Jump::new`].
@@ -17,7 +19,9 @@ pub const MAX_JUMP_DISTANCE: f64 = 0.3;
 /// A jump is an all-feet ground phase of `ground_duration` (landing of the previous jump,
 /// then push-off) followed by a flight of `flight_duration`; after the last landing all feet
 /// stand for `final_stance`. Durations are whole multiples of `dt`. A field missing from a
-/// file takes its default.
+/// file takes its default: the defaults are the jumps of the paper's Solo12 experiments
+/// ([`solo12::jump_settings`](super::solo12::jump_settings)), and another robot sets at least
+/// its own `com_height`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct JumpSettings {
@@ -25,8 +29,8 @@ pub struct JumpSettings {
     /// `[0, MAX_JUMP_DISTANCE]` (0 jumps in place). Longer needs more horizontal push-off.
     pub distance: f64,
     /// Flight time (s). Default 0.2: a ballistic rise of `g T²/8 ≈ 0.05` m, lift-off speed
-    /// `g T/2 ≈ 1` m/s (about 36 N of total push over 0.1 m of leg extension, well within
-    /// Solo12's 2.7 N·m torques). Longer flights need quadratically higher jumps.
+    /// `g T/2 ≈ 1` m/s. Longer flights need quadratically higher jumps (and a push-off that
+    /// grows with the robot's weight).
     pub flight_duration: f64,
     /// All-feet ground phase before each take-off (s). Default 0.8. Longer leaves more time to
     /// absorb the landing and prepare the next push.
@@ -38,27 +42,20 @@ pub struct JumpSettings {
     /// Default 0.05, in `[0, 0.2]`: about the body's ballistic rise, so the legs keep their
     /// shape in the air.
     pub swing_height: f64,
-    /// CoM height above the ground at the start and goal (m). Default 0.2125 (Solo12 standing).
+    /// CoM height above the ground at the start and goal (m): the robot's standing CoM
+    /// height. Default Solo12's, [`solo12::COM_HEIGHT`](super::solo12::COM_HEIGHT).
     pub com_height: f64,
-    /// Coulomb friction coefficient of every contact. Default 0.5 (momentumopt's Solo12
-    /// setting); higher allows larger tangential push-off forces.
+    /// Coulomb friction coefficient of every contact. Default 0.5 (momentumopt's setting);
+    /// higher allows larger tangential push-off forces.
     pub friction: f64,
-    /// Planning grid step (s). Default 0.01 ([`PLAN_DT`]).
+    /// Planning grid step (s). Default 0.01 ([`PLAN_DT`](super::PLAN_DT)).
     pub dt: f64,
 }
 
 impl Default for JumpSettings {
+    /// The Solo12 preset, [`solo12::jump_settings`](super::solo12::jump_settings).
     fn default() -> Self {
-        Self {
-            distance: 0.1,
-            flight_duration: 0.2,
-            ground_duration: 0.8,
-            final_stance: 1.0,
-            swing_height: 0.05,
-            com_height: SOLO12_COM_HEIGHT,
-            friction: 0.5,
-            dt: PLAN_DT,
-        }
+        super::solo12::jump_settings()
     }
 }
 

@@ -5,11 +5,11 @@
 //! # Frames
 //! - The *robot's ground frame* at a [`GroundPose`]: origin on the ground under the CoM of the
 //!   nominal stance, x axis along the heading (`yaw` about world z), z up.
-//! - [`Footholds`] are nominal contact positions in that frame (Solo12: `(±0.1946, ±0.16891,
-//!   0)`, [`Footholds::solo12`]).
+//! - [`Footholds`] are nominal contact positions in that frame (Solo12's:
+//!   [`solo12::footholds`]).
 //! - **Contact positions are ground points** (the point of the foot ball that touches the
 //!   ground, `z` = ground height), the point where contact forces act and CoPs are measured.
-//!   The foot frame (the ball centre) sits [`SOLO12_FOOT_RADIUS`] above it: a kinematics solver
+//!   The foot frame (the ball centre) sits one foot radius above it: a kinematics solver
 //!   that targets foot frames adds that offset (diff-ik's `contact_height_offset`).
 //! - A travel *direction* is an angle (rad) in the heading frame: 0 forward, `π/2` left, `π`
 //!   backward, `-π/2` right. The heading stays fixed over a sequence.
@@ -25,15 +25,16 @@
 //! [`TimeGrid::time`](crate::TimeGrid::time).
 //!
 //! A static-walk cycle ([`StaticWalk`]) is one step per foot, in the swing order of the
-//! footholds (Solo12: front left, hind right, front right, hind left); each step is an
-//! all-feet stance followed by one foot's swing. With the defaults (stance 0.1 s, swing 0.25 s,
-//! final stance 0.1 s) a cycle lasts `4 × (0.1 + 0.25) = 1.4` s and `n` cycles last
-//! `1.4 n + 0.1` s: 14.1 s for the paper's 10-cycle test walks, 70.1 s for its 50-cycle
-//! marathon. (The paper quotes 2.9 s for its 3-walk training motions, which is what two cycles
+//! footholds (Solo12's: front left, hind right, front right, hind left); each step is an
+//! all-feet stance followed by one foot's swing. With the settings of the paper's experiments
+//! ([`solo12::walk_settings`], the defaults: stance 0.1 s, swing 0.25 s, final stance 0.1 s)
+//! a four-legged cycle lasts `4 × (0.1 + 0.25) = 1.4` s and `n` cycles last `1.4 n + 0.1` s:
+//! 14.1 s for the paper's 10-cycle test walks, 70.1 s for its 50-cycle marathon. (The paper quotes 2.9 s for its 3-walk training motions, which is what two cycles
 //! give, `2 × 1.4 + 0.1`; three cycles give 4.3 s.)
 //!
-//! A jump ([`Jump`]) is a ground phase of all four feet (landing, then push-off) followed by
-//! a flight phase of all four. With the defaults (ground 0.8 s, flight 0.2 s, final landing
+//! A jump ([`Jump`]) is a ground phase of every foot (landing, then push-off) followed by
+//! a flight phase of every foot. With the settings of the paper's experiments
+//! ([`solo12::jump_settings`], the defaults: ground 0.8 s, flight 0.2 s, final landing
 //! stance 1.0 s) `n` jumps last `n + 1` s: 11.0 s for the paper's 10-jump tests.
 //!
 //! Motion pattern `k` covers cycle or jump `k`, `[T_k, T_{k+1})`; the last one also covers the
@@ -43,9 +44,9 @@
 //! the last grid sample `t_N = duration` is in contact under the half-open rule `[start, end)`.
 //!
 //! ```
-//! use centroidal_dynamics::gait::{Footholds, GroundPose, StaticWalk, WalkSettings};
+//! use centroidal_dynamics::gait::{GroundPose, StaticWalk, solo12};
 //!
-//! let walk = StaticWalk::new(WalkSettings::default(), Footholds::solo12())?;
+//! let walk = StaticWalk::new(solo12::walk_settings(), solo12::footholds())?;
 //! let plan = walk.plan(&GroundPose::origin(), &[0.0; 10])?; // 10 cycles forward
 //! assert!((plan.duration() - 14.1).abs() < 1e-9);
 //! assert_eq!(plan.patterns().len(), 10);
@@ -57,11 +58,10 @@ mod build;
 mod footholds;
 mod jump;
 mod plan;
+pub mod solo12;
 mod walk;
 
-pub use footholds::{
-    Footholds, SOLO12_COM_HEIGHT, SOLO12_FOOT_NAMES, SOLO12_FOOT_RADIUS, SOLO12_FOOTHOLD,
-};
+pub use footholds::Footholds;
 pub use jump::{Jump, JumpSettings, MAX_JUMP_DISTANCE};
 pub use plan::{ComViaPoint, GaitKind, GaitPlan, GroundPose};
 pub use walk::{MAX_STEP_LENGTH, StaticWalk, WalkSettings};

@@ -3,15 +3,17 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::Footholds;
 use super::build::{Builder, Common, check_sequence, grid_steps, in_range, positive};
 use super::plan::{GaitKind, GaitPlan, GroundPose};
-use super::{Footholds, PLAN_DT, SOLO12_COM_HEIGHT};
 use crate::CentroidalError;
 
-/// The longest step of a static-walk cycle (m): each foot moves at most this far per cycle.
-/// Solo12's foot reaches about 0.22 m horizontally from under its hip at standing height (leg
-/// length limit 0.3 m, hip 0.2 m up); a foot that lags one step behind the CoM, half a step
-/// either side of its nominal foothold, keeps a margin up to this length.
+/// The longest step the static-walk generator accepts (m): each foot moves at most this far
+/// per cycle. A foot lags up to one step behind the CoM, half a step either side of its
+/// nominal foothold, so a robot walks with steps up to about its horizontal reach from under
+/// the hip minus a margin; this bound keeps step lengths in the range of small and mid-size
+/// quadrupeds (Solo12's reach: [`solo12`](super::solo12)). A robot with a shorter reach
+/// chooses a shorter [`WalkSettings::step_length`].
 pub const MAX_STEP_LENGTH: f64 = 0.15;
 
 /// Settings of a static walk. Plain data; checked once by [`StaticWalk::new`].
@@ -19,7 +21,9 @@ pub const MAX_STEP_LENGTH: f64 = 0.15;
 /// A cycle is, for each foot in the footholds' swing order, an all-feet stance of
 /// `stance_duration` then that foot's swing of `swing_duration`; after the last cycle all feet
 /// stand for `final_stance`. Durations are whole multiples of `dt`. A field missing from a
-/// file takes its default.
+/// file takes its default: the defaults are the walk of the paper's Solo12 experiments
+/// ([`solo12::walk_settings`](super::solo12::walk_settings)), and another robot sets at least
+/// its own `com_height`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct WalkSettings {
@@ -39,27 +43,20 @@ pub struct WalkSettings {
     /// All-feet stance after the last cycle (s). Default 0.1 (the paper's 14.1 s and 70.1 s
     /// totals). Longer lets the robot settle to rest.
     pub final_stance: f64,
-    /// CoM height above the ground at the start and goal (m). Default 0.2125 (Solo12 standing).
+    /// CoM height above the ground at the start and goal (m): the robot's standing CoM
+    /// height. Default Solo12's, [`solo12::COM_HEIGHT`](super::solo12::COM_HEIGHT).
     pub com_height: f64,
-    /// Coulomb friction coefficient of every contact. Default 0.5 (momentumopt's Solo12
-    /// setting); higher allows larger tangential forces.
+    /// Coulomb friction coefficient of every contact. Default 0.5 (momentumopt's setting);
+    /// higher allows larger tangential forces.
     pub friction: f64,
-    /// Planning grid step (s). Default 0.01 ([`PLAN_DT`]).
+    /// Planning grid step (s). Default 0.01 ([`PLAN_DT`](super::PLAN_DT)).
     pub dt: f64,
 }
 
 impl Default for WalkSettings {
+    /// The Solo12 preset, [`solo12::walk_settings`](super::solo12::walk_settings).
     fn default() -> Self {
-        Self {
-            step_length: 0.06,
-            swing_height: 0.05,
-            stance_duration: 0.1,
-            swing_duration: 0.25,
-            final_stance: 0.1,
-            com_height: SOLO12_COM_HEIGHT,
-            friction: 0.5,
-            dt: PLAN_DT,
-        }
+        super::solo12::walk_settings()
     }
 }
 

@@ -7,13 +7,13 @@ use crate::gait_common;
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use centroidal_dynamics::gait::SOLO12_COM_HEIGHT;
+use centroidal_dynamics::gait::solo12;
 use centroidal_dynamics::nalgebra::Vector3;
-use centroidal_dynamics::{Footholds, GaitKind, GroundPose, Jump, JumpSettings};
+use centroidal_dynamics::{GaitKind, GroundPose, Jump, JumpSettings};
 use gait_common::{angle_diff, assert_all_times_on_grid, assert_patterns_tile, swings};
 
 fn jump() -> Jump {
-    Jump::new(JumpSettings::default(), Footholds::solo12()).unwrap()
+    Jump::new(JumpSettings::default(), solo12::footholds()).unwrap()
 }
 
 #[test]
@@ -37,7 +37,7 @@ fn all_feet_take_off_and_land_together() {
         ground_duration: 0.6,
         ..JumpSettings::default()
     };
-    let j = Jump::new(settings, Footholds::solo12()).unwrap();
+    let j = Jump::new(settings, solo12::footholds()).unwrap();
     let yaw = 2.5;
     let directions = [0.0, PI, FRAC_PI_2, -FRAC_PI_2, 0.9, -2.0, 0.0, 1.0];
     let plan = j
@@ -106,12 +106,12 @@ fn one_pattern_per_jump_with_a_ballistic_apex_hint() {
     // Mid-flight: 0.2 s flight rises g T²/8 = 0.04905 m above the CoM height.
     for v in plan.com_via() {
         assert_eq!(c.contact_count(v.time), 0);
-        assert!((v.position.z - SOLO12_COM_HEIGHT - 9.81 * 0.04 / 8.0).abs() < 1e-12);
+        assert!((v.position.z - solo12::COM_HEIGHT - 9.81 * 0.04 / 8.0).abs() < 1e-12);
     }
     let a = yaw + 0.3;
     let goal = start.position
         + Vector3::new(a.cos(), a.sin(), 0.0)
-        + Vector3::new(0.0, 0.0, SOLO12_COM_HEIGHT);
+        + Vector3::new(0.0, 0.0, solo12::COM_HEIGHT);
     assert!((plan.com_goal() - goal).norm() < 1e-12);
 }
 
@@ -121,7 +121,7 @@ fn a_jump_in_place_lands_where_it_took_off() {
         distance: 0.0,
         ..JumpSettings::default()
     };
-    let plan = Jump::new(settings, Footholds::solo12())
+    let plan = Jump::new(settings, solo12::footholds())
         .unwrap()
         .plan(&GroundPose::origin(), &[1.0])
         .unwrap();

@@ -2,19 +2,20 @@
 //! plan or footholds read from a file go through the same checks as the generators' output.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+use centroidal_dynamics::gait::solo12;
 use centroidal_dynamics::{
     CentroidalError, Footholds, GaitPlan, GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings,
 };
 
 fn walk_plan() -> GaitPlan {
-    StaticWalk::new(WalkSettings::default(), Footholds::solo12())
+    StaticWalk::new(WalkSettings::default(), solo12::footholds())
         .unwrap()
         .plan(&GroundPose::new(0.1, -0.3, 0.9), &[0.0, 1.0, -2.0])
         .unwrap()
 }
 
 fn jump_plan() -> GaitPlan {
-    Jump::new(JumpSettings::default(), Footholds::solo12())
+    Jump::new(JumpSettings::default(), solo12::footholds())
         .unwrap()
         .plan(&GroundPose::new(-1.0, 0.5, -2.0), &[0.5, 3.0])
         .unwrap()
@@ -43,7 +44,7 @@ fn settings_and_footholds_round_trip_through_json() {
     let j = JumpSettings::default();
     let text = serde_json::to_string(&j).unwrap();
     assert_eq!(serde_json::from_str::<JumpSettings>(&text).unwrap(), j);
-    let f = Footholds::solo12();
+    let f = solo12::footholds();
     let text = serde_json::to_string(&f).unwrap();
     assert_eq!(serde_json::from_str::<Footholds>(&text).unwrap(), f);
 }
@@ -63,7 +64,7 @@ fn tampered_files_are_rejected() {
         GaitPlan::from_json(&value.to_string()),
         Err(CentroidalError::Empty { .. })
     ));
-    let mut value: serde_json::Value = serde_json::to_value(Footholds::solo12()).unwrap();
+    let mut value: serde_json::Value = serde_json::to_value(solo12::footholds()).unwrap();
     value["swing_order"] = serde_json::json!([0, 0, 1, 2]);
     assert!(serde_json::from_value::<Footholds>(value.clone()).is_err());
     value["swing_order"] = serde_json::json!([0, 1, 2, 7]);

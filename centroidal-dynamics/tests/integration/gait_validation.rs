@@ -4,7 +4,7 @@
 
 use crate::gait_common;
 
-use centroidal_dynamics::gait::{MAX_JUMP_DISTANCE, MAX_STEP_LENGTH};
+use centroidal_dynamics::gait::{MAX_JUMP_DISTANCE, MAX_STEP_LENGTH, solo12};
 use centroidal_dynamics::nalgebra::Vector3;
 use centroidal_dynamics::{
     CentroidalError, Footholds, GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings,
@@ -13,11 +13,11 @@ use gait_common::{assert_all_times_on_grid, assert_patterns_tile, swings};
 use proptest::prelude::*;
 
 fn walk_err(s: WalkSettings) -> CentroidalError {
-    StaticWalk::new(s, Footholds::solo12()).unwrap_err()
+    StaticWalk::new(s, solo12::footholds()).unwrap_err()
 }
 
 fn jump_err(s: JumpSettings) -> CentroidalError {
-    Jump::new(s, Footholds::solo12()).unwrap_err()
+    Jump::new(s, solo12::footholds()).unwrap_err()
 }
 
 fn is_setting(e: &CentroidalError, name: &str) -> bool {
@@ -185,8 +185,8 @@ fn jump_settings_outside_their_ranges_are_rejected() {
 
 #[test]
 fn bad_sequences_and_footholds_are_rejected() {
-    let w = StaticWalk::new(WalkSettings::default(), Footholds::solo12()).unwrap();
-    let j = Jump::new(JumpSettings::default(), Footholds::solo12()).unwrap();
+    let w = StaticWalk::new(WalkSettings::default(), solo12::footholds()).unwrap();
+    let j = Jump::new(JumpSettings::default(), solo12::footholds()).unwrap();
     let origin = GroundPose::origin();
     assert!(matches!(
         w.plan(&origin, &[]),
@@ -221,7 +221,7 @@ fn bad_sequences_and_footholds_are_rejected() {
         Footholds::new(names(&["A"]), vec![Vector3::new(f64::NAN, 0.0, 0.0)]),
         Err(CentroidalError::NonFinite { .. })
     ));
-    let s = Footholds::solo12();
+    let s = solo12::footholds();
     assert!(matches!(
         s.clone()
             .with_swing_order(&["FL_FOOT", "FL_FOOT", "HL_FOOT", "HR_FOOT"]),
@@ -240,7 +240,7 @@ fn bad_sequences_and_footholds_are_rejected() {
 
 #[test]
 fn a_custom_swing_order_is_followed() {
-    let feet = Footholds::solo12()
+    let feet = solo12::footholds()
         .with_swing_order(&["HL_FOOT", "FL_FOOT", "HR_FOOT", "FR_FOOT"])
         .unwrap();
     let plan = StaticWalk::new(WalkSettings::default(), feet)
@@ -327,10 +327,10 @@ proptest! {
             && start.yaw.is_finite()
             && !directions.is_empty()
             && directions.iter().all(|d| d.is_finite());
-        let plan = StaticWalk::new(s, Footholds::solo12()).and_then(|w| w.plan(&start, &directions));
+        let plan = StaticWalk::new(s, solo12::footholds()).and_then(|w| w.plan(&start, &directions));
         prop_assert_eq!(valid, plan.is_ok(), "{:?}", plan.as_ref().err());
         let Ok(plan) = plan else { return Ok(()) };
-        let w = StaticWalk::new(s, Footholds::solo12()).unwrap();
+        let w = StaticWalk::new(s, solo12::footholds()).unwrap();
         prop_assert!((plan.duration() - w.duration(directions.len())).abs() < 1e-9);
         let expected = directions.len() as f64 * 4.0 * (stance_duration + swing_duration)
             + final_stance;
@@ -368,7 +368,7 @@ proptest! {
             && start.yaw.is_finite()
             && !directions.is_empty()
             && directions.iter().all(|d| d.is_finite());
-        let plan = Jump::new(s, Footholds::solo12()).and_then(|j| j.plan(&start, &directions));
+        let plan = Jump::new(s, solo12::footholds()).and_then(|j| j.plan(&start, &directions));
         prop_assert_eq!(valid, plan.is_ok(), "{:?}", plan.as_ref().err());
         let Ok(plan) = plan else { return Ok(()) };
         let expected = directions.len() as f64 * (ground_duration + flight_duration)
@@ -385,8 +385,8 @@ proptest! {
 
 #[test]
 fn durations_of_absurd_counts_do_not_overflow() {
-    let w = StaticWalk::new(WalkSettings::default(), Footholds::solo12()).unwrap();
-    let j = Jump::new(JumpSettings::default(), Footholds::solo12()).unwrap();
+    let w = StaticWalk::new(WalkSettings::default(), solo12::footholds()).unwrap();
+    let j = Jump::new(JumpSettings::default(), solo12::footholds()).unwrap();
     assert!(w.duration(usize::MAX) > 1e18);
     assert!(j.duration(usize::MAX) > 1e18);
     assert!((w.duration(0) - 0.1).abs() < 1e-12);

@@ -8,13 +8,13 @@ use crate::gait_common;
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use centroidal_dynamics::gait::{SOLO12_COM_HEIGHT, SOLO12_FOOTHOLD};
+use centroidal_dynamics::gait::solo12;
 use centroidal_dynamics::nalgebra::Vector3;
-use centroidal_dynamics::{Footholds, GaitKind, GroundPose, StaticWalk, WalkSettings};
+use centroidal_dynamics::{GaitKind, GroundPose, StaticWalk, WalkSettings};
 use gait_common::{angle_diff, assert_all_times_on_grid, assert_patterns_tile, swings};
 
 fn walk() -> StaticWalk {
-    StaticWalk::new(WalkSettings::default(), Footholds::solo12()).unwrap()
+    StaticWalk::new(WalkSettings::default(), solo12::footholds()).unwrap()
 }
 
 #[test]
@@ -73,7 +73,7 @@ fn feet_move_by_the_step_vector_in_any_direction_and_heading() {
         step_length: 0.07,
         ..WalkSettings::default()
     };
-    let w = StaticWalk::new(settings, Footholds::solo12()).unwrap();
+    let w = StaticWalk::new(settings, solo12::footholds()).unwrap();
     // Forward, backward, left, right, diagonal; headings including a turned robot.
     let directions = [0.0, PI, FRAC_PI_2, -FRAC_PI_2, 0.8, -2.4];
     let mut worst = 0.0_f64;
@@ -81,7 +81,7 @@ fn feet_move_by_the_step_vector_in_any_direction_and_heading() {
         let start = GroundPose::new(-0.4, 0.25, yaw);
         let plan = w.plan(&start, &directions).unwrap();
         // The start footholds: Solo12's, rotated by the heading about the start point.
-        let [x, y] = SOLO12_FOOTHOLD;
+        let [x, y] = solo12::FOOTHOLD;
         let (s, c) = yaw.sin_cos();
         let nominal = [(x, y), (x, -y), (-x, y), (-x, -y)];
         for (p, (nx, ny)) in plan.start_footholds().iter().zip(nominal) {
@@ -103,9 +103,9 @@ fn feet_move_by_the_step_vector_in_any_direction_and_heading() {
             let a = yaw + d;
             travelled += Vector3::new(0.07 * a.cos(), 0.07 * a.sin(), 0.0);
         }
-        let goal = Vector3::new(-0.4, 0.25, SOLO12_COM_HEIGHT) + travelled;
+        let goal = Vector3::new(-0.4, 0.25, solo12::COM_HEIGHT) + travelled;
         worst = worst.max((plan.com_goal() - goal).norm());
-        worst = worst.max((plan.com_start() - Vector3::new(-0.4, 0.25, SOLO12_COM_HEIGHT)).norm());
+        worst = worst.max((plan.com_start() - Vector3::new(-0.4, 0.25, solo12::COM_HEIGHT)).norm());
         let rest = plan.initial_state();
         assert_eq!(rest.com, plan.com_start());
         assert_eq!(
@@ -142,7 +142,7 @@ fn one_pattern_per_cycle_framed_at_the_footholds_centroid() {
     // A via point per step, on the ground under the support region, at the CoM height.
     assert_eq!(plan.com_via().len(), 40);
     for v in plan.com_via() {
-        assert!((v.position.z - SOLO12_COM_HEIGHT).abs() < 1e-12);
+        assert!((v.position.z - solo12::COM_HEIGHT).abs() < 1e-12);
         assert!(
             c.contact_count(v.time) == 3,
             "via point at {} mid-swing",
@@ -183,7 +183,7 @@ fn zero_step_length_walks_in_place() {
         step_length: 0.0,
         ..WalkSettings::default()
     };
-    let plan = StaticWalk::new(settings, Footholds::solo12())
+    let plan = StaticWalk::new(settings, solo12::footholds())
         .unwrap()
         .plan(&GroundPose::origin(), &[0.0, 1.0])
         .unwrap();

@@ -13,6 +13,7 @@ mod constructor_rejections;
 mod contact_queries;
 mod dynamics_residual;
 mod gait_jump;
+mod gait_presets;
 mod gait_serde;
 mod gait_validation;
 mod gait_walk;
