@@ -37,8 +37,9 @@ use crate::error::SimError;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BodyGeometry {
     /// Radius (m) of the sphere checked at the origin of every non-foot link frame (hips,
-    /// knees). Default 0.02 m, the half-width of Solo12's knee and hip housings; a larger
-    /// radius reports a contact earlier, a smaller one lets a joint sink into the ground first.
+    /// knees). Default 0.02 m, a default for small robots (the half-width of Solo12's knee
+    /// and hip housings); a robot file sets its own (`[body] link_radius`). A larger radius
+    /// reports a contact earlier, a smaller one lets a joint sink into the ground first.
     pub link_radius: f64,
     /// Whether the root link is checked as the box of its inertia (true) or as a sphere at its
     /// origin like the other links (false). Default true.

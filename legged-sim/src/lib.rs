@@ -1,5 +1,5 @@
-//! Simulation of a floating-base legged robot (Solo12) with sphere feet on the flat ground
-//! `z = 0`, for evaluating how well controllers track their plans.
+//! Simulation of a floating-base legged robot (any URDF model; Solo12 is the preset) with sphere
+//! feet on the flat ground `z = 0`, for evaluating how well controllers track their plans.
 //!
 //! One interface, [`Simulator`]: set the state, set joint torques (clamped to the model's effort
 //! limits, clamping reported), apply a wrench on the base for a while, [`Simulator::step`] by the
@@ -23,8 +23,8 @@
 //! `J_a M⁻¹ J_bᵀ = Z_aᵀ Z_b` sums over the coordinates that move both (the base).
 //!
 //! **Contact: a velocity-level impulse solver (time-stepping, Stewart–Trinkle / Anitescu).**
-//! Each foot is a sphere of radius `r` (0.016 m) centred on its foot frame; its gap is
-//! `φ = z_centre − r`. Per sub-step `h`, every foot with `φ < contact_margin` is a contact with
+//! Each foot is a sphere of radius `r` (the robot's foot radius) centred on its foot frame; its
+//! gap is `φ = z_centre − r`. Per sub-step `h`, every foot with `φ < contact_margin` is a contact with
 //! Jacobian `J_c` (the velocity of the sphere's lowest material point, world axes). With
 //! `v_free = v + h M⁻¹ (τ − C v − g)`, the impulses `λ` (3 per contact) solve
 //!

@@ -32,7 +32,7 @@ pub struct RustSettings {
     /// validation returns [`SimError::OutOfRange`].
     pub substeps: usize,
     /// Coulomb friction coefficient μ (isotropic cone ‖F_t‖ ≤ μ F_n). Default 0.8, in the 0.5–1
-    /// range used for Solo12 in simulation; the planners assume a smaller μ (0.2–0.6).
+    /// range of rubber feet on a floor; the planners assume a smaller μ (0.2–0.6).
     pub friction: f64,
     /// Baumgarte factor β ∈ (0, 1]: a penetration `d` is removed at the rate `β d / h` per
     /// sub-step. Default 0.2: penetration decays by 20 % per sub-step without adding visible

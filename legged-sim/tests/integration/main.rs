@@ -5,11 +5,14 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+#[path = "../common/go2.rs"]
+mod go2;
 
 mod bad_input;
 mod body_contact;
 mod contact_forces;
 mod free_flight;
+mod go2_standing;
 mod mujoco_bad_input;
 mod mujoco_body_contact;
 mod mujoco_contact_forces;
