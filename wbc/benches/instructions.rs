@@ -16,9 +16,7 @@
 
 use std::hint::black_box;
 
-use legged_wbc::{
-    AllocationSettings, ClarabelAllocation, ForceAllocation, WbcSettings, WholeBodyController,
-};
+use legged_wbc::{AllocationSettings, ClarabelAllocation, ForceAllocation, WholeBodyController};
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 use solo12_model::{Solo12, integrate};
 
@@ -31,7 +29,7 @@ fn main() {
     // relaxed stage runs too), 0.1 a feasible one.
     let scale: f64 = args.get(4).map_or(1.0, |s| s.parse().unwrap());
     let solo = Solo12::new().unwrap();
-    let mut wbc = WholeBodyController::solo12(WbcSettings::default()).unwrap();
+    let mut wbc = WholeBodyController::solo12().unwrap();
     // A state near the standing pose, moving, and a reference a little away from it.
     let q0 = solo.standing.as_slice().to_vec();
     let dq: Vec<f64> = (0..18)

@@ -17,8 +17,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use diff_ik::{DiffIk, IkSettings};
 use legged_sim::{RustSettings, RustSim, Simulator};
 use legged_wbc::{
-    AllocationSettings, ClarabelAllocation, ForceAllocation, PlanSampler, WbcSettings,
-    WholeBodyController,
+    AllocationSettings, ClarabelAllocation, ForceAllocation, PlanSampler, WholeBodyController,
 };
 use nalgebra::{Vector3, Vector6};
 use solo12_model::{Solo12, forward_kinematics, solo12::FOOT_RADIUS};
@@ -112,7 +111,7 @@ fn samples() -> (WholeBodyController, Vec<Sample>) {
     .unwrap();
     let reference = CentroidalTrajectory::new(0.0, 0.01, states, wrenches, None).unwrap();
     let motion = ik.track(&reference, &contacts, &q0, &v0).unwrap();
-    let mut wbc = WholeBodyController::solo12(WbcSettings::default()).unwrap();
+    let mut wbc = WholeBodyController::solo12().unwrap();
     let sampler =
         PlanSampler::for_controller(&wbc, &reference, &motion.whole_body, &contacts).unwrap();
     let mut sim = RustSim::solo12(RustSettings::default()).unwrap();

@@ -19,9 +19,7 @@
 use std::error::Error;
 use std::path::PathBuf;
 
-use centroidal_dynamics::gait::{
-    Footholds, GaitPlan, GroundPose, SOLO12_FOOT_RADIUS, StaticWalk, WalkSettings,
-};
+use centroidal_dynamics::gait::{GaitPlan, GroundPose, StaticWalk, WalkSettings, solo12};
 use centroidal_dynamics::{CentroidalTrajectory, WholeBodyTrajectory};
 use centroidal_net::{
     CentroidalNet, Dataset, FeatureEncoder, FeatureLayout, LearnedPlanner, MlpConfig, TrainConfig,
@@ -30,7 +28,7 @@ use centroidal_net::{
 use diff_ik::{DiffIk, IkSettings, PlanStepper};
 use kinodynamic_opt::{KinodynamicOptimizer, MotionDescription, solo12_reach_limits};
 use legged_sim::{RustSettings, RustSim};
-use legged_wbc::{PlanTracker, TrackingOutcome, WbcSettings, WholeBodyController};
+use legged_wbc::{PlanTracker, TrackingOutcome, WholeBodyController};
 
 /// The weights `cargo run --release --example reproduce` writes for the walk family.
 const DEFAULT_WEIGHTS: &str = "report/weights/walk.safetensors";
@@ -39,7 +37,7 @@ const DEFAULT_WEIGHTS: &str = "report/weights/walk.safetensors";
 const WALK: [f64; 4] = [0.0, 0.5, -0.8, 1.6];
 
 fn main() -> Result<(), Box<dyn Error>> {
-    let walk = StaticWalk::new(WalkSettings::default(), Footholds::solo12())?;
+    let walk = StaticWalk::new(WalkSettings::default(), solo12::footholds())?;
     let weights = std::env::args_os()
         .nth(1)
         .map_or_else(|| PathBuf::from(DEFAULT_WEIGHTS), PathBuf::from);
@@ -88,14 +86,14 @@ fn plan_and_track(
     gait: &GaitPlan,
 ) -> Result<TrackingOutcome, Box<dyn Error>> {
     let mut planner = LearnedPlanner::new(net.clone(), encoder(gait)?)?;
-    let settings = IkSettings::learned_planner(SOLO12_FOOT_RADIUS, gait.swing_height());
+    let settings = IkSettings::learned_planner(solo12::FOOT_RADIUS, gait.swing_height());
     let mut ik = DiffIk::solo12(settings)?;
-    let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS)?;
+    let (q0, v0) = ik.at_rest_on_ground(solo12::FOOT_RADIUS)?;
     let initial = ik.centroidal_state(&q0, &v0)?;
     let mut stepper = PlanStepper::new(ik, gait.contacts().clone(), &q0, 0.0)?;
     let plan = planner.plan(&q0, &v0, &initial, &mut stepper)?;
     let reference = stepper.into_ik().realized_centroidal(&plan.whole_body)?;
-    let mut controller = WholeBodyController::solo12(WbcSettings::default())?;
+    let mut controller = WholeBodyController::solo12()?;
     let mut sim = RustSim::solo12(RustSettings::default())?;
     let mut tracker = PlanTracker::new(&controller, &reference, &plan.whole_body, gait.contacts())?;
     Ok(tracker.run(&mut sim, &mut controller, |_| {})?)
@@ -140,10 +138,10 @@ fn optimize(
     gait: &GaitPlan,
 ) -> Result<(CentroidalTrajectory, WholeBodyTrajectory), Box<dyn Error>> {
     let mut ik = DiffIk::solo12(IkSettings::momentum_first(
-        SOLO12_FOOT_RADIUS,
+        solo12::FOOT_RADIUS,
         gait.swing_height(),
     ))?;
-    let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS)?;
+    let (q0, v0) = ik.at_rest_on_ground(solo12::FOOT_RADIUS)?;
     let offset = ik.centroidal_state(&q0, &v0)?.com - gait.com_start();
     let mass = ik.model().total_mass();
     let reach = solo12_reach_limits(gait.start_pose().yaw)?;
@@ -162,7 +160,7 @@ mod tests {
     /// millimetres.
     #[test]
     fn a_quickly_trained_network_plans_a_walk_the_controller_tracks() {
-        let walk = StaticWalk::new(WalkSettings::default(), Footholds::solo12()).unwrap();
+        let walk = StaticWalk::new(WalkSettings::default(), solo12::footholds()).unwrap();
         let path =
             std::env::temp_dir().join(format!("track-walk-{}.safetensors", std::process::id()));
         quick_network(&walk, 2, 4).unwrap().save(&path).unwrap();

@@ -34,11 +34,12 @@ use centroidal_dynamics::{CentroidalState, TorqueClamp, TrackingReference, Wrenc
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 use solo12_model::{
     BaseKind, Data, FrameId, JointKind, Model, Placement, Solo12, ccrba, forward_kinematics,
+    neutral,
 };
 
 use crate::allocation::{AllocationStatus, ForceAllocation};
 use crate::error::WbcError;
-use crate::settings::{CentroidalGains, WbcSettings};
+use crate::settings::WbcSettings;
 use crate::so3::orientation_error;
 
 /// The largest number of feet a controller takes.
@@ -173,6 +174,7 @@ pub struct WholeBodyController {
     feet: Vec<FrameId>,
     foot_names: Vec<String>,
     settings: WbcSettings,
+    gains: CentroidalStiffness,
     limits: Vec<f64>,
     mass: f64,
     data: Data,
@@ -195,12 +197,36 @@ pub struct WholeBodyController {
 }
 
 impl WholeBodyController {
-    /// A controller for `model` (floating base) with feet `feet` (1 to [`MAX_FEET`] frames).
+    /// A controller for `model` (floating base) with feet `feet` (1 to [`MAX_FEET`] frames),
+    /// its nominal configuration the model's neutral one (joints at zero): [`with_nominal`]
+    /// at [`neutral`].
+    ///
+    /// # Errors
+    /// As [`with_nominal`].
+    ///
+    /// [`with_nominal`]: Self::with_nominal
+    pub fn new(model: Model, feet: &[FrameId], settings: WbcSettings) -> Result<Self, WbcError> {
+        let q = neutral(&model);
+        Self::with_nominal(model, feet, &q, settings)
+    }
+
+    /// A controller for `model` (floating base) with feet `feet` (1 to [`MAX_FEET`] frames)
+    /// whose gains of eq. (3) are resolved at the nominal configuration `nominal` (the robot's
+    /// standing pose): `Kc = m ω_c²` with the total mass `m`, and a
+    /// [`BaseStiffness::NaturalFrequency`](crate::BaseStiffness::NaturalFrequency) `ω_b` as
+    /// `Kb = diag(I_G) ∘ ω_b²`, `I_G` the composite rotational inertia about the CoM at
+    /// `nominal` (joints locked, base axes).
     ///
     /// # Errors
     /// [`WbcError::FixedBase`], [`WbcError::OutOfRange`] (foot count, settings),
-    /// [`WbcError::FootFixedToWorld`], [`WbcError::Model`] (unknown frame).
-    pub fn new(model: Model, feet: &[FrameId], settings: WbcSettings) -> Result<Self, WbcError> {
+    /// [`WbcError::FootFixedToWorld`], [`WbcError::DimensionMismatch`] (`nominal`),
+    /// [`WbcError::Model`] (unknown frame, non-finite `nominal`).
+    pub fn with_nominal(
+        model: Model,
+        feet: &[FrameId],
+        nominal: &[f64],
+        settings: WbcSettings,
+    ) -> Result<Self, WbcError> {
         settings.validate()?;
         let floating = model.base() == BaseKind::Floating
             && model
@@ -217,13 +243,13 @@ impl WholeBodyController {
             placements: foot_placement,
             support,
         } = foot_chains(&model, feet)?;
-        let nv = model.nv();
-        let na = nv - 6;
-        let limits = model.effort_limit().as_slice()[6..].to_vec();
-        let nf = feet.len();
+        let mut data = Data::new(&model);
+        let inertia = composite_rotational_inertia(&model, &mut data, nominal)?;
         let mass = model.total_mass();
-        let data = Data::new(&model);
-        let command = Command::zeroed(na, nf);
+        let gains = CentroidalStiffness::resolve(&settings, mass, &inertia);
+        let nv = model.nv();
+        let nf = feet.len();
+        let command = Command::zeroed(nv - 6, nf);
         let jac_linear = support
             .iter()
             .map(|c| vec![Vector3::zeros(); c.len()])
@@ -243,11 +269,12 @@ impl WholeBodyController {
             contact: vec![false; nf],
             velocities: vec![Vector3::zeros(); nf],
             gravity: vec![0.0; nv],
+            limits: model.effort_limit().as_slice()[6..].to_vec(),
             model,
             feet: feet.to_vec(),
             foot_names,
             settings,
-            limits,
+            gains,
             mass,
             data,
             last_valid: LastValid::of(&command),
@@ -256,13 +283,27 @@ impl WholeBodyController {
     }
 
     /// Solo12 ([`Solo12::new`]: real torque limits of 2.7 N·m) with its feet in
-    /// `FL, FR, HL, HR` order.
+    /// `FL, FR, HL, HR` order, the settings of [`WbcSettings::solo12`] and its standing pose as
+    /// the nominal configuration.
     ///
     /// # Errors
-    /// As [`new`](Self::new).
-    pub fn solo12(settings: WbcSettings) -> Result<Self, WbcError> {
+    /// As [`with_nominal`](Self::with_nominal).
+    pub fn solo12() -> Result<Self, WbcError> {
         let solo = Solo12::new()?;
-        Self::new(solo.model, &solo.feet, settings)
+        let standing = solo.standing.as_slice().to_vec();
+        Self::with_nominal(solo.model, &solo.feet, &standing, WbcSettings::solo12())
+    }
+
+    /// The stiffness `Kc` (N/m, per world axis) of eq. (3), resolved at construction.
+    #[must_use]
+    pub fn com_stiffness(&self) -> &Vector3<f64> {
+        &self.gains.kc
+    }
+
+    /// The stiffness `Kb` (N·m/rad, per world axis) of eq. (3), resolved at construction.
+    #[must_use]
+    pub fn base_stiffness(&self) -> &Vector3<f64> {
+        &self.gains.kb
     }
 
     /// The model.
@@ -420,12 +461,7 @@ impl WholeBodyController {
         reference: &TrackingReference,
     ) -> Result<(), WbcError> {
         let measured = self.measure(q, v, reference)?;
-        let pd = centroidal_pd(
-            &self.settings.centroidal,
-            reference,
-            &measured,
-            &base_orientation(q),
-        );
+        let pd = centroidal_pd(&self.gains, reference, &measured, &base_orientation(q));
         if !pd.wrench.is_finite() {
             self.overflowed(v);
             return Ok(());
@@ -563,6 +599,48 @@ impl WholeBodyController {
     }
 }
 
+/// The gains of eq. (3) with the stiffnesses in N/m and N·m/rad (resolved from the settings
+/// with the robot's mass and inertia), the dampings in 1/s.
+#[derive(Clone, Copy, Debug)]
+struct CentroidalStiffness {
+    kc: Vector3<f64>,
+    dc: Vector3<f64>,
+    kb: Vector3<f64>,
+    db: Vector3<f64>,
+}
+
+impl CentroidalStiffness {
+    /// `Kc = m ω_c²`, `Kb` from [`BaseStiffness::resolve`](crate::BaseStiffness::resolve)
+    /// with the diagonal `inertia` of the composite rotational inertia.
+    fn resolve(settings: &WbcSettings, mass: f64, inertia: &Vector3<f64>) -> Self {
+        let c = &settings.centroidal;
+        Self {
+            kc: c.com_frequency.component_mul(&c.com_frequency) * mass,
+            dc: c.dc,
+            kb: c.kb.resolve(inertia),
+            db: c.db,
+        }
+    }
+}
+
+/// The diagonal of the composite rotational inertia `I_G` about the CoM (all joints locked,
+/// kg·m², base axes) at the joint positions of `q`: the angular block of the centroidal
+/// momentum matrix on the base's angular velocity columns, with the base orientation set to
+/// the identity so base and world axes coincide.
+fn composite_rotational_inertia(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+) -> Result<Vector3<f64>, WbcError> {
+    check_dimension("nominal configuration", model.nq(), q.len())?;
+    let mut level = q.to_vec();
+    level[3..7].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+    let v = vec![0.0; model.nv()];
+    ccrba(model, data, &level, &v)?;
+    let ag = data.centroidal_map();
+    Ok(Vector3::new(ag[(3, 3)], ag[(4, 4)], ag[(5, 5)]))
+}
+
 /// The desired wrench of eq. (3) and the errors it acts on.
 struct CentroidalPd {
     /// `W` (world axes, about the measured CoM, gravity excluded).
@@ -576,7 +654,7 @@ struct CentroidalPd {
 /// Step 2, eq. (3): `W = W_ref + [Kc∘(x_ref − x) + Dc∘(l_ref − l); Kb∘log(R_ref Rᵀ) +
 /// Db∘(k_ref − k)]` from the measured centroidal state and base orientation `rotation`.
 fn centroidal_pd(
-    gains: &CentroidalGains,
+    gains: &CentroidalStiffness,
     reference: &TrackingReference,
     measured: &CentroidalState,
     rotation: &UnitQuaternion<f64>,

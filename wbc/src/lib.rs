@@ -46,11 +46,11 @@
 //! - `mujoco`: `sim`, and the tracking tests on legged-sim's MuJoCo backend.
 //!
 //! ```
-//! use legged_wbc::{WbcSettings, WholeBodyController};
+//! use legged_wbc::WholeBodyController;
 //! use solo12_model::Solo12;
 //!
 //! let solo = Solo12::new()?;
-//! let mut wbc = WholeBodyController::solo12(WbcSettings::default())?;
+//! let mut wbc = WholeBodyController::solo12()?;
 //! let q = solo.standing.as_slice();
 //! let v = vec![0.0; 18];
 //! let reference = wbc.hold_reference(q)?; // hold this pose, all feet in contact
@@ -84,7 +84,10 @@ pub use dense_qp::{DenseQp, QpStatus};
 pub use error::WbcError;
 pub use metrics::{Fall, FallDetector, TrackingMetrics, TrackingSample, TrackingSummary};
 pub use sampler::PlanSampler;
-pub use settings::{AllocationSettings, CentroidalGains, ImpedanceGains, WbcSettings};
+pub use settings::{
+    AllocationSettings, BaseStiffness, CentroidalGains, ControllerGains, ImpedanceGains,
+    WbcSettings,
+};
 pub use so3::{orientation_error, quaternion_log};
 #[cfg(feature = "sim")]
 pub use tracking_loop::{DegradedTicks, FallReport, PlanTracker, TickRecord, TrackingOutcome};

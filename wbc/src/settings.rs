@@ -1,34 +1,37 @@
 //! Settings of the controller: gains of eq. (3) and (5), the allocation of eq. (4), and the
-//! safety behaviour. Plain `Copy` data with documented defaults for Solo12, validated once at
-//! construction.
+//! safety behaviour. Plain `Copy` data with documented defaults, validated once at
+//! construction; [`WbcSettings::from_gains`] builds them from the plain numbers of a robot
+//! file, [`WbcSettings::solo12`] is Solo12's preset.
 
 use centroidal_dynamics::validate::{check_positive, check_range};
 use nalgebra::Vector3;
 
 use crate::error::WbcError;
 
-/// Gains of the centroidal PD controller, eq. (3), per world axis.
+/// Gains of the centroidal PD controller, eq. (3), per world axis, in a form that does not
+/// depend on the robot: the controller turns them into stiffnesses with the robot's mass and
+/// inertia at construction.
 ///
 /// `W = W_ref + [Kc∘(x_ref − x) + Dc∘(l_ref − l); Kb∘(q_ref ⊟ q) + Db∘(k_ref − k)]`: the
 /// derivative terms act on momenta, as in the paper (mim_control writes them on the CoM and base
 /// velocities; `Dc` here is its `m·Dc` divided by `m`, so the same numbers in 1/s mean the same
-/// damping ratio).
+/// damping ratio on any robot).
 ///
-/// Defaults for Solo12 (m = 2.5 kg; composite rotational inertia about the CoM diag(0.031,
-/// 0.051, 0.070) kg·m² at the standing pose): `Kc = m·400` N/m and `Dc = 40` 1/s — per unit
-/// mass `ẍ = 400 e + 40 ė`, critically damped at 20 rad/s; `Kb = (10, 20, 20)` N·m/rad and
-/// `Db = 30` 1/s — `I θ̈ = Kb θ − Db I θ̇` gives 18, 20 and 17 rad/s (roll, pitch, yaw), damping
-/// ratios 0.83, 0.76, 0.89. Trade-off: higher position gains track tighter and ask more of the
-/// allocation (slack appears earlier when a foot's cone or the support polygon binds) and of
-/// the 2.7 N·m motors; higher damping filters measurement noise less.
+/// Defaults: CoM `ω_c = 20` rad/s (`Kc = m·400` N/m) and `Dc = 40` 1/s — per unit mass
+/// `ẍ = 400 e + 40 ė`, critically damped; base `ω_b = (18, 20, 17)` rad/s (roll, pitch, yaw)
+/// and `Db = 30` 1/s — `I θ̈ = Kb θ − Db I θ̇` at damping ratios 0.83, 0.75, 0.88. Trade-off:
+/// higher stiffness tracks tighter and asks more of the allocation (slack appears earlier when a
+/// foot's cone or the support polygon binds) and of the motors; higher damping filters
+/// measurement noise less.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CentroidalGains {
-    /// `Kc` (N/m) on the CoM position error.
-    pub kc: Vector3<f64>,
+    /// Natural frequency `ω_c` (rad/s) of the CoM position loop: `Kc = m ω_c²` (N/m), `m` the
+    /// robot's total mass.
+    pub com_frequency: Vector3<f64>,
     /// `Dc` (1/s) on the linear momentum error.
     pub dc: Vector3<f64>,
-    /// `Kb` (N·m/rad) on the base orientation error `log(R_ref Rᵀ)`.
-    pub kb: Vector3<f64>,
+    /// `Kb` on the base orientation error `log(R_ref Rᵀ)`.
+    pub kb: BaseStiffness,
     /// `Db` (1/s) on the angular momentum error.
     pub db: Vector3<f64>,
 }
@@ -36,10 +39,41 @@ pub struct CentroidalGains {
 impl Default for CentroidalGains {
     fn default() -> Self {
         Self {
-            kc: Vector3::repeat(2.5 * 400.0),
+            com_frequency: Vector3::repeat(20.0),
             dc: Vector3::repeat(40.0),
-            kb: Vector3::new(10.0, 20.0, 20.0),
+            kb: BaseStiffness::NaturalFrequency(Vector3::new(18.0, 20.0, 17.0)),
             db: Vector3::repeat(30.0),
+        }
+    }
+}
+
+/// The stiffness `Kb` of the base orientation loop, eq. (3), per axis.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BaseStiffness {
+    /// Natural frequencies `ω_b` (rad/s, roll, pitch, yaw): `Kb = diag(I_G) ∘ ω_b²`, with
+    /// `I_G` the composite rotational inertia about the CoM (all joints locked, base axes) at
+    /// the controller's nominal configuration
+    /// ([`WholeBodyController::with_nominal`](crate::WholeBodyController::with_nominal)).
+    NaturalFrequency(Vector3<f64>),
+    /// `Kb` (N·m/rad) per world axis, as given.
+    Stiffness(Vector3<f64>),
+}
+
+impl BaseStiffness {
+    /// `Kb` (N·m/rad) for a robot whose composite rotational inertia about the CoM has the
+    /// diagonal `inertia_diagonal` (kg·m², base axes).
+    #[must_use]
+    pub fn resolve(&self, inertia_diagonal: &Vector3<f64>) -> Vector3<f64> {
+        match self {
+            Self::NaturalFrequency(w) => inertia_diagonal.component_mul(&w.component_mul(w)),
+            Self::Stiffness(kb) => *kb,
+        }
+    }
+
+    fn values(&self) -> &Vector3<f64> {
+        match self {
+            Self::NaturalFrequency(v) | Self::Stiffness(v) => v,
         }
     }
 }
@@ -90,9 +124,10 @@ pub struct WbcSettings {
     /// Force allocation, eq. (4). Default: [`AllocationSettings::default`].
     pub allocation: AllocationSettings,
     /// Impedance of a swing leg, tracking its reference foot motion. Default `K = 300` N/m,
-    /// `D = 6` N·s/m: Solo12's effective foot mass `(J M⁻¹ Jᵀ)⁻¹` is 0.02–0.09 kg at the
-    /// standing pose, so 58–120 rad/s at damping ratios 0.6–1.2; `D·dt / m ≤ 0.3` keeps the
-    /// 1 kHz loop far from its stability limit (2).
+    /// `D = 6` N·s/m, for legs of a few hundred grams: with an effective foot mass
+    /// `m_f = (J M⁻¹ Jᵀ)⁻¹` the loop's frequency is `√(K/m_f)` and `D·dt / m_f` must stay well
+    /// below 2 for the 1 kHz loop to be stable, so a robot with heavier legs takes a higher
+    /// `K` and `D` ([`WbcSettings::solo12`] gives Solo12's numbers).
     pub swing: ImpedanceGains,
     /// Impedance of a stance leg, added to the allocated force. Default `K = 0`, `D = 1`
     /// N·s/m: a planted foot cannot follow a position error (the ground holds it), and any
@@ -100,14 +135,14 @@ pub struct WbcSettings {
     /// light damping quiets a foot that slips or bounces at touchdown.
     pub stance: ImpedanceGains,
     /// Add the joint-space gravity torques `g(q)` of the legs (RNEA at zero velocity). Not in
-    /// eq. (5); default `true`. Without it each leg's own weight (0.33 kg) is carried by the
-    /// position errors: the swing feet sag and, in stance, the allocated forces are not what
-    /// reaches the ground, biasing the CoM by a few millimetres.
+    /// eq. (5); default `true`. Without it each leg's own weight is carried by the position
+    /// errors: the swing feet sag and, in stance, the allocated forces are not what reaches
+    /// the ground, biasing the CoM.
     pub gravity_compensation: bool,
     /// Distance (m) from the foot frame to the point where the ground force acts, straight
-    /// down in the world frame: the foot ball's radius. Default 0.016 (Solo12's
-    /// `FOOT_RADIUS`); 0 for point feet. The allocation's moment arms and the force's Jacobian
-    /// use that point; the impedance uses the foot frame, as the references do.
+    /// down in the world frame: the foot ball's radius. Default 0 (point feet: the foot frame
+    /// touches the ground). The allocation's moment arms and the force's Jacobian use that
+    /// point; the impedance uses the foot frame, as the references do.
     pub contact_offset: f64,
     /// Joint damping (N·m·s/rad) of the safe command sent when a measurement or the reference
     /// is not finite: `τ = −d q̇` (zero torque if the joint rates themselves are not finite).
@@ -129,12 +164,115 @@ impl Default for WbcSettings {
                 damping: Vector3::repeat(1.0),
             },
             gravity_compensation: true,
-            contact_offset: solo12_model::solo12::FOOT_RADIUS,
+            contact_offset: 0.0,
             safe_damping: 0.05,
         }
     }
 }
 
+/// The controller's gains as the plain numbers of a robot file, the same on every axis except
+/// the base stiffness; [`WbcSettings::from_gains`] turns them into settings.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ControllerGains {
+    /// CoM natural frequency `ω_c` (rad/s): [`CentroidalGains::com_frequency`].
+    pub com_frequency: f64,
+    /// `Dc` (1/s): [`CentroidalGains::dc`].
+    pub com_damping: f64,
+    /// `Kb` (N·m/rad) per world axis: [`BaseStiffness::Stiffness`].
+    pub base_stiffness: [f64; 3],
+    /// `Db` (1/s): [`CentroidalGains::db`].
+    pub base_damping: f64,
+    /// Swing-leg stiffness `K` (N/m): [`WbcSettings::swing`].
+    pub swing_stiffness: f64,
+    /// Swing-leg damping `D` (N·s/m): [`WbcSettings::swing`].
+    pub swing_damping: f64,
+    /// Stance-leg damping `D` (N·s/m; the stance stiffness is 0): [`WbcSettings::stance`].
+    pub stance_damping: f64,
+    /// Safe joint damping (N·m·s/rad): [`WbcSettings::safe_damping`].
+    pub safe_damping: f64,
+    /// Contact offset (m), the foot radius: [`WbcSettings::contact_offset`].
+    pub contact_offset: f64,
+}
+
+impl WbcSettings {
+    /// Settings with `gains`, the default allocation ([`AllocationSettings::default`]) and
+    /// gravity compensation on. Checked when a controller is built.
+    #[must_use]
+    pub fn from_gains(gains: &ControllerGains) -> Self {
+        let g = gains;
+        Self {
+            centroidal: CentroidalGains {
+                com_frequency: Vector3::repeat(g.com_frequency),
+                dc: Vector3::repeat(g.com_damping),
+                kb: BaseStiffness::Stiffness(Vector3::from(g.base_stiffness)),
+                db: Vector3::repeat(g.base_damping),
+            },
+            allocation: AllocationSettings::default(),
+            swing: ImpedanceGains {
+                stiffness: Vector3::repeat(g.swing_stiffness),
+                damping: Vector3::repeat(g.swing_damping),
+            },
+            stance: ImpedanceGains {
+                stiffness: Vector3::zeros(),
+                damping: Vector3::repeat(g.stance_damping),
+            },
+            gravity_compensation: true,
+            contact_offset: g.contact_offset,
+            safe_damping: g.safe_damping,
+        }
+    }
+
+    /// Solo12's settings, the ones of the paper's experiments: [`WbcSettings::from_gains`] of
+    /// [`ControllerGains::solo12`].
+    #[must_use]
+    pub fn solo12() -> Self {
+        Self::from_gains(&ControllerGains::solo12())
+    }
+
+    /// Checks every field: gains finite and `>= 0`, the allocation as
+    /// [`AllocationSettings::validate`], `contact_offset` and `safe_damping` finite and `>= 0`.
+    ///
+    /// # Errors
+    /// [`WbcError::OutOfRange`] (or [`WbcError::NonFinite`]) naming the first bad field.
+    pub fn validate(&self) -> Result<(), WbcError> {
+        let c = &self.centroidal;
+        nonneg3("centroidal.com_frequency", &c.com_frequency)?;
+        nonneg3("centroidal.dc", &c.dc)?;
+        nonneg3("centroidal.kb", c.kb.values())?;
+        nonneg3("centroidal.db", &c.db)?;
+        self.allocation.validate()?;
+        nonneg3("swing.stiffness", &self.swing.stiffness)?;
+        nonneg3("swing.damping", &self.swing.damping)?;
+        nonneg3("stance.stiffness", &self.stance.stiffness)?;
+        nonneg3("stance.damping", &self.stance.damping)?;
+        nonneg("contact_offset", self.contact_offset)?;
+        nonneg("safe_damping", self.safe_damping)
+    }
+}
+
+impl ControllerGains {
+    /// Solo12's gains (2.5 kg; composite rotational inertia about the CoM diag(0.031, 0.051,
+    /// 0.070) kg·m² at the standing pose; 2.7 N·m motors): `ω_c = 20` rad/s, `Dc = 40` 1/s
+    /// (critically damped); `Kb = (10, 20, 20)` N·m/rad, `Db = 30` 1/s (18, 20 and 17 rad/s
+    /// at damping ratios 0.83, 0.76, 0.89); swing `K = 300` N/m, `D = 6` N·s/m (its effective
+    /// foot mass `(J M⁻¹ Jᵀ)⁻¹` is 0.02–0.09 kg at the standing pose, so 58–120 rad/s at
+    /// damping ratios 0.6–1.2, and `D·dt / m_f ≤ 0.3`); stance `D = 1` N·s/m; safe damping
+    /// 0.05 N·m·s/rad; contact offset its foot radius 0.016 m.
+    #[must_use]
+    pub fn solo12() -> Self {
+        Self {
+            com_frequency: 20.0,
+            com_damping: 40.0,
+            base_stiffness: [10.0, 20.0, 20.0],
+            base_damping: 30.0,
+            swing_stiffness: 300.0,
+            swing_damping: 6.0,
+            stance_damping: 1.0,
+            safe_damping: 0.05,
+            contact_offset: solo12_model::solo12::FOOT_RADIUS,
+        }
+    }
+}
 /// `Err(OutOfRange)` (or `NonFinite`) unless every component is finite and `>= 0`.
 fn nonneg3(name: &str, v: &Vector3<f64>) -> Result<(), WbcError> {
     for &x in v.iter() {
@@ -160,27 +298,5 @@ impl AllocationSettings {
         positive("allocation.friction", self.friction)?;
         positive("allocation.force_slack_weight", self.force_slack_weight)?;
         positive("allocation.moment_slack_weight", self.moment_slack_weight)
-    }
-}
-
-impl WbcSettings {
-    /// Checks every field: gains finite and `>= 0`, the allocation as
-    /// [`AllocationSettings::validate`], `contact_offset` and `safe_damping` finite and `>= 0`.
-    ///
-    /// # Errors
-    /// [`WbcError::OutOfRange`] (or [`WbcError::NonFinite`]) naming the first bad field.
-    pub fn validate(&self) -> Result<(), WbcError> {
-        let c = &self.centroidal;
-        nonneg3("centroidal.kc", &c.kc)?;
-        nonneg3("centroidal.dc", &c.dc)?;
-        nonneg3("centroidal.kb", &c.kb)?;
-        nonneg3("centroidal.db", &c.db)?;
-        self.allocation.validate()?;
-        nonneg3("swing.stiffness", &self.swing.stiffness)?;
-        nonneg3("swing.damping", &self.swing.damping)?;
-        nonneg3("stance.stiffness", &self.stance.stiffness)?;
-        nonneg3("stance.damping", &self.stance.damping)?;
-        nonneg("contact_offset", self.contact_offset)?;
-        nonneg("safe_damping", self.safe_damping)
     }
 }

@@ -1,4 +1,5 @@
-//! Unitree Go2 from the test fixture: a 12-joint quadruped other than Solo12.
+//! Unitree Go2 from legged-sim's test fixture: a 12-joint quadruped other than Solo12 (the
+//! tests of legged-sim and wbc share this file).
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use legged_sim::solo12_model::srdf::group_state_configuration;
@@ -7,7 +8,10 @@ use legged_sim::solo12_model::{
 };
 
 /// The fixture's directory.
-pub const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/go2");
+pub const DIR: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../legged-sim/tests/fixtures/go2"
+);
 /// Go2's foot frames, front-left, front-right, hind-left, hind-right.
 pub const FEET: [&str; 4] = ["FL_foot", "FR_foot", "RL_foot", "RR_foot"];
 /// Go2's foot ball radius (m).

@@ -8,7 +8,7 @@ use centroidal_dynamics::TrackingReference;
 use legged_sim::{Simulator, StepStatus};
 use legged_wbc::{
     Command, ControlStatus, Fall, FallDetector, PlanSampler, TrackingMetrics, TrackingSummary,
-    WbcSettings, WholeBodyController,
+    WholeBodyController,
 };
 use nalgebra::Vector3;
 use solo12_model::{Solo12, forward_kinematics, solo12::FOOT_RADIUS};
@@ -29,7 +29,7 @@ pub fn standing_on_ground(solo: &Solo12) -> Vec<f64> {
 }
 
 pub fn controller() -> WholeBodyController {
-    WholeBodyController::solo12(WbcSettings::default()).unwrap()
+    WholeBodyController::solo12().unwrap()
 }
 
 /// What a closed-loop run produced.

@@ -8,8 +8,8 @@ use crate::common;
 
 use centroidal_dynamics::{CentroidalTrajectory, Wrench};
 use legged_wbc::{
-    AllocationSettings, AllocationStatus, ControlStatus, PlanSampler, WbcError, WbcSettings,
-    WholeBodyController,
+    AllocationSettings, AllocationStatus, BaseStiffness, ControlStatus, PlanSampler, WbcError,
+    WbcSettings, WholeBodyController,
 };
 use nalgebra::{UnitQuaternion, Vector3};
 use proptest::prelude::*;
@@ -244,18 +244,32 @@ fn impossible_references_saturate_at_the_limits() {
     assert!(c.torques.iter().any(|t| (t.abs() - limit).abs() < 1e-12));
 }
 
+/// A controller for Solo12 with `settings`.
+fn solo12_with(settings: WbcSettings) -> Result<WholeBodyController, WbcError> {
+    let solo = Solo12::new().unwrap();
+    WholeBodyController::with_nominal(solo.model, &solo.feet, solo.standing.as_slice(), settings)
+}
+
 #[test]
 fn bad_settings_and_models_are_rejected() {
-    let mut s = WbcSettings::default();
-    s.centroidal.kc.x = -1.0;
+    let mut s = WbcSettings::solo12();
+    s.centroidal.com_frequency.x = -1.0;
     assert!(matches!(
-        WholeBodyController::solo12(s),
-        Err(WbcError::OutOfRange { ref what, value, .. }) if what == "centroidal.kc" && value == -1.0
+        solo12_with(s),
+        Err(WbcError::OutOfRange { ref what, value, .. })
+            if what == "centroidal.com_frequency" && value == -1.0
     ));
     let mut s = WbcSettings::default();
+    s.centroidal.kb = BaseStiffness::NaturalFrequency(Vector3::new(18.0, -2.0, 17.0));
+    assert!(matches!(
+        solo12_with(s),
+        Err(WbcError::OutOfRange { ref what, value, .. })
+            if what == "centroidal.kb" && value == -2.0
+    ));
+    let mut s = WbcSettings::solo12();
     s.swing.damping.z = f64::NAN;
     assert!(matches!(
-        WholeBodyController::solo12(s),
+        solo12_with(s),
         Err(WbcError::NonFinite { ref what, index: 0 }) if what == "swing.damping"
     ));
     for friction in [0.0, -0.5, f64::INFINITY] {
@@ -264,42 +278,59 @@ fn bad_settings_and_models_are_rejected() {
                 friction,
                 ..AllocationSettings::default()
             },
-            ..WbcSettings::default()
+            ..WbcSettings::solo12()
         };
         assert!(matches!(
-            WholeBodyController::solo12(s),
+            solo12_with(s),
             Err(WbcError::OutOfRange { ref what, .. } | WbcError::NonFinite { ref what, .. })
                 if what == "allocation.friction"
         ));
     }
     let s = WbcSettings {
         contact_offset: -0.01,
-        ..WbcSettings::default()
+        ..WbcSettings::solo12()
     };
-    assert!(WholeBodyController::solo12(s).is_err());
+    assert!(solo12_with(s).is_err());
     let solo = Solo12::new().unwrap();
     let fixed = model_from_str(URDF, BaseKind::Fixed).unwrap();
     assert!(matches!(
-        WholeBodyController::new(fixed, &solo.feet, WbcSettings::default()),
+        WholeBodyController::new(fixed, &solo.feet, WbcSettings::solo12()),
         Err(WbcError::FixedBase)
     ));
     assert!(matches!(
-        WholeBodyController::new(solo.model.clone(), &[], WbcSettings::default()),
+        WholeBodyController::new(solo.model.clone(), &[], WbcSettings::solo12()),
         Err(WbcError::OutOfRange { ref what, value, .. }) if what == "foot count" && value == 0.0
     ));
     let nine = [solo.feet[0]; 9];
     assert!(matches!(
-        WholeBodyController::new(solo.model.clone(), &nine, WbcSettings::default()),
+        WholeBodyController::new(solo.model.clone(), &nine, WbcSettings::solo12()),
         Err(WbcError::OutOfRange { ref what, value, .. }) if what == "foot count" && value == 9.0
     ));
     assert!(matches!(
         WholeBodyController::new(
             solo.model.clone(),
             &[solo12_model::FrameId(10_000)],
-            WbcSettings::default()
+            WbcSettings::solo12()
         ),
         Err(WbcError::Model(_))
     ));
+    let short = vec![0.0; 18];
+    assert!(matches!(
+        WholeBodyController::with_nominal(solo.model.clone(), &solo.feet, &short, WbcSettings::solo12()),
+        Err(WbcError::DimensionMismatch { ref what, expected: 19, actual: 18 })
+            if what == "nominal configuration"
+    ));
+    let mut nan = solo.standing.as_slice().to_vec();
+    nan[9] = f64::NAN;
+    assert!(
+        WholeBodyController::with_nominal(
+            solo.model.clone(),
+            &solo.feet,
+            &nan,
+            WbcSettings::default()
+        )
+        .is_err()
+    );
 }
 
 #[test]

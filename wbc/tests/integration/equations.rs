@@ -7,7 +7,7 @@
 
 use crate::common;
 
-use legged_wbc::{AllocationStatus, ControlStatus, WbcSettings};
+use legged_wbc::{AllocationStatus, BaseStiffness, ControlStatus, WbcSettings};
 use nalgebra::{DMatrix, Matrix3xX, Quaternion, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -65,7 +65,7 @@ fn fd_jacobian(
 fn eq3_and_eq5_as_written() {
     let solo = Solo12::new().unwrap();
     let q0 = common::standing_on_ground(&solo);
-    let settings = WbcSettings::default();
+    let settings = WbcSettings::solo12();
     let mut wbc = common::controller();
     let mut data = Data::new(&solo.model);
     let mut rng = ChaCha8Rng::seed_from_u64(3);
@@ -114,11 +114,15 @@ fn eq3_and_eq5_as_written() {
         );
         let e_rot = (reference.base_orientation * rotation(&q).inverse()).scaled_axis();
         let g = &settings.centroidal;
+        let kc = g.com_frequency.component_mul(&g.com_frequency) * solo.model.total_mass();
+        let BaseStiffness::Stiffness(kb) = g.kb else {
+            panic!("Solo12's preset gives Kb in N·m/rad");
+        };
         let force = reference.wrench.force
-            + g.kc.component_mul(&(reference.com - com))
+            + kc.component_mul(&(reference.com - com))
             + g.dc.component_mul(&(reference.linear_momentum - l));
         let moment = reference.wrench.moment
-            + g.kb.component_mul(&e_rot)
+            + kb.component_mul(&e_rot)
             + g.db.component_mul(&(reference.angular_momentum - k));
         let dw = (c.desired_wrench.force - force)
             .amax()

@@ -5,11 +5,15 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+#[path = "../../../legged-sim/tests/common/go2.rs"]
+mod go2;
 
 mod allocation_optimality;
 mod bad_input;
 mod dense_qp;
 mod equations;
+mod gains;
+mod go2_standing;
 mod sampler;
 mod so3;
 mod standing;
