@@ -74,7 +74,8 @@ pub struct FeatureLayout {
 }
 
 impl FeatureLayout {
-    /// Solo12: `nq = 19`, `nv = 18`, four feet.
+    /// Solo12's layout (a preset): `nq = 19`, `nv = 18`, four feet. Any other robot takes
+    /// [`FeatureLayout::new`].
     pub const fn solo12() -> Self {
         FeatureLayout {
             nq: 19,

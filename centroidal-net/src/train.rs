@@ -41,12 +41,15 @@ pub struct InputNoise {
     /// seeds: at 0.01 some learned jump sequences fall (2 and 5 of 8), at 0.1 the walks track
     /// less closely (see the repository README's Results).
     pub std: f64,
-    /// Input columns that receive noise. Default: the position/velocity history block of the
-    /// Solo12 feature layout, [`FeatureLayout::history_columns`].
+    /// Input columns that receive noise: the position/velocity history block of the robot's
+    /// feature layout, [`FeatureLayout::history_columns`] (as [`TrainConfig::for_layout`]
+    /// sets it).
     pub columns: Vec<Range<usize>>,
 }
 
-/// Training settings. [`Default`] is the paper's (§III-B).
+/// Training settings: the paper's (§III-B), with the input noise on the history columns of the
+/// robot's feature layout ([`TrainConfig::for_layout`]; [`Default`] is that of
+/// [`FeatureLayout::solo12`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrainConfig {
     /// Adam learning rate. Default 1e-4.
@@ -71,8 +74,8 @@ pub struct TrainConfig {
     pub validation_fraction: f64,
     /// Seed of every random draw. Default 0.
     pub seed: u64,
-    /// Input noise; `None` disables it. Default: std 0.03 on [`FeatureLayout::history_columns`]
-    /// of [`FeatureLayout::solo12`].
+    /// Input noise; `None` disables it. Default: std 0.03 on the layout's
+    /// [`FeatureLayout::history_columns`].
     pub noise: Option<InputNoise>,
     /// Output index ranges of the L1 groups; the loss is the sum of the groups' mean absolute
     /// errors, on standardised outputs. Default: CoM 0..3, linear momentum 3..6, angular
@@ -85,7 +88,17 @@ pub struct TrainConfig {
 }
 
 impl Default for TrainConfig {
+    /// [`TrainConfig::for_layout`] of [`FeatureLayout::solo12`].
     fn default() -> Self {
+        Self::for_layout(&FeatureLayout::solo12())
+    }
+}
+
+impl TrainConfig {
+    /// The paper's settings for a network on features of `layout`: the input noise goes on
+    /// that layout's position/velocity history ([`FeatureLayout::history_columns`]).
+    #[must_use]
+    pub fn for_layout(layout: &FeatureLayout) -> Self {
         TrainConfig {
             learning_rate: 1e-4,
             weight_decay: 1e-4,
@@ -98,15 +111,13 @@ impl Default for TrainConfig {
             seed: 0,
             noise: Some(InputNoise {
                 std: 0.03,
-                columns: vec![FeatureLayout::solo12().history_columns()],
+                columns: vec![layout.history_columns()],
             }),
             loss_groups: vec![0..3, 3..6, 6..9, 9..15],
             show_progress: true,
         }
     }
-}
 
-impl TrainConfig {
     fn validate(&self, input_dim: usize, output_dim: usize) -> Result<(), NetError> {
         check_positive("learning_rate", self.learning_rate)?;
         check_range("weight_decay", self.weight_decay, 0.0, f64::INFINITY)?;

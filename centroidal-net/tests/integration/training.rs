@@ -69,3 +69,15 @@ fn training_cuts_validation_loss_by_ninety_percent_and_is_deterministic() {
     .unwrap();
     assert_ne!(bits(a.net.mlp().params()), bits(c.net.mlp().params()));
 }
+
+#[test]
+fn training_noise_goes_on_the_history_of_the_robots_layout() {
+    // A six-legged robot with 18 joints: nq 25, nv 24.
+    let hexapod = FeatureLayout::new(25, 24, 6).unwrap();
+    let noise = TrainConfig::for_layout(&hexapod).noise.unwrap();
+    assert_eq!(noise.columns, vec![0..10 * (24 + 24)]);
+    assert!(noise.columns[0].end < hexapod.width());
+    let solo = TrainConfig::for_layout(&FeatureLayout::solo12());
+    assert_eq!(solo, TrainConfig::default());
+    assert_eq!(solo.noise.unwrap().columns, vec![0..10 * (18 + 18)]);
+}
