@@ -46,7 +46,7 @@ impl RobotSetup {
     /// rejected, or the network cannot encode the robot's state (not a floating-base robot).
     pub fn new(robot: Robot, folder: PathBuf) -> Result<Self, ExperimentError> {
         let generators = Generators::for_robot(&robot)?;
-        let controller = controller_settings(&robot);
+        let controller = WbcSettings::for_robot(&robot);
         let model = &robot.model;
         let layout = FeatureLayout::new(model.nq(), model.nv(), robot.feet.len())
             .map_err(|e| ExperimentError::stage("encoding", robot.name.clone(), e))?;
@@ -183,7 +183,7 @@ impl RobotSetup {
     /// # Errors
     /// [`ExperimentError::Stage`] if the controller rejects the model or the settings.
     pub fn controller(&self, motion: &str) -> Result<WholeBodyController, ExperimentError> {
-        WholeBodyController::new(self.robot.model.clone(), &self.robot.feet, self.controller)
+        WholeBodyController::for_robot(&self.robot, self.controller)
             .map_err(|e| ExperimentError::stage("tracking", motion, e))
     }
 
@@ -253,31 +253,6 @@ fn body_geometry(robot: &Robot) -> BodyGeometry {
     }
 }
 
-/// The controller settings of the robot file's `[controller]`, the ground force acting at the
-/// foot radius below each foot frame.
-fn controller_settings(robot: &Robot) -> WbcSettings {
-    let g = robot.controller_gains();
-    let defaults = WbcSettings::default();
-    WbcSettings {
-        centroidal: wbc::CentroidalGains {
-            kc: Vector3::repeat(robot.mass() * g.com_frequency * g.com_frequency),
-            dc: Vector3::repeat(g.com_damping),
-            kb: Vector3::from(g.base_stiffness),
-            db: Vector3::repeat(g.base_damping),
-        },
-        swing: wbc::ImpedanceGains {
-            stiffness: Vector3::repeat(g.swing_stiffness),
-            damping: Vector3::repeat(g.swing_damping),
-        },
-        stance: wbc::ImpedanceGains {
-            stiffness: Vector3::zeros(),
-            damping: Vector3::repeat(g.stance_damping),
-        },
-        contact_offset: robot.foot_radius(),
-        safe_damping: g.safe_damping,
-        ..defaults
-    }
-}
 impl RobotSetup {
     /// The robot as the viewer draws it: its URDF with the meshes found beside it (a link
     /// whose visual meshes are not there is drawn with its collision geometry).

@@ -14,9 +14,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use centroidal_dynamics::GaitPlan;
-use centroidal_dynamics::gait::{
-    Footholds, GroundPose, Jump, JumpSettings, SOLO12_FOOT_RADIUS, StaticWalk, WalkSettings,
-};
+use centroidal_dynamics::gait::{GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings, solo12};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
@@ -41,9 +39,9 @@ fn directions(seed: u64, n: usize) -> Vec<f64> {
 }
 
 fn motion(gait: &GaitPlan) -> Motion {
-    let settings = IkSettings::momentum_first(SOLO12_FOOT_RADIUS, gait.swing_height());
+    let settings = IkSettings::momentum_first(solo12::FOOT_RADIUS, gait.swing_height());
     let mut ik = DiffIk::solo12(settings).unwrap();
-    let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS).unwrap();
+    let (q0, v0) = ik.at_rest_on_ground(solo12::FOOT_RADIUS).unwrap();
     let com = ik.centroidal_state(&q0, &v0).unwrap().com;
     let description = MotionDescription::from_gait(
         gait,
@@ -60,7 +58,7 @@ fn motion(gait: &GaitPlan) -> Motion {
 }
 
 fn walk(cycles: usize) -> Motion {
-    let gait = StaticWalk::new(WalkSettings::default(), Footholds::solo12())
+    let gait = StaticWalk::new(WalkSettings::default(), solo12::footholds())
         .unwrap()
         .plan(&GroundPose::origin(), &directions(7, cycles))
         .unwrap();
@@ -68,7 +66,7 @@ fn walk(cycles: usize) -> Motion {
 }
 
 fn jumps(n: usize) -> Motion {
-    let gait = Jump::new(JumpSettings::default(), Footholds::solo12())
+    let gait = Jump::new(JumpSettings::default(), solo12::footholds())
         .unwrap()
         .plan(&GroundPose::origin(), &directions(11, n))
         .unwrap();

@@ -14,9 +14,7 @@ use std::error::Error;
 use std::time::Instant;
 
 use centroidal_dynamics::GaitPlan;
-use centroidal_dynamics::gait::{
-    Footholds, GroundPose, Jump, JumpSettings, SOLO12_FOOT_RADIUS, StaticWalk, WalkSettings,
-};
+use centroidal_dynamics::gait::{GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings, solo12};
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
     DynamicsOptimizer, KinodynamicOptimizer, LocalOptimumReport, LocalOptimumSettings,
@@ -105,9 +103,9 @@ fn print(label: &str, row: &Row, default: f64) {
 }
 
 fn compare(name: &str, gait: &GaitPlan, repeats: usize) -> Result<(), Box<dyn Error>> {
-    let settings = IkSettings::momentum_first(SOLO12_FOOT_RADIUS, gait.swing_height());
+    let settings = IkSettings::momentum_first(solo12::FOOT_RADIUS, gait.swing_height());
     let mut ik = DiffIk::solo12(settings)?;
-    let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS)?;
+    let (q0, v0) = ik.at_rest_on_ground(solo12::FOOT_RADIUS)?;
     let com = ik.centroidal_state(&q0, &v0)?.com;
     let mut d = MotionDescription::from_gait(
         gait,
@@ -133,10 +131,10 @@ fn main() -> Result<(), Box<dyn Error>> {
         Some(a) => a.parse()?,
         None => 3,
     };
-    let walk = StaticWalk::new(WalkSettings::default(), Footholds::solo12())?
+    let walk = StaticWalk::new(WalkSettings::default(), solo12::footholds())?
         .plan(&GroundPose::origin(), &directions(7, 10))?;
     compare("static walk, 10 cycles", &walk, repeats)?;
-    let jumps = Jump::new(JumpSettings::default(), Footholds::solo12())?
+    let jumps = Jump::new(JumpSettings::default(), solo12::footholds())?
         .plan(&GroundPose::origin(), &directions(11, 10))?;
     compare("10 jumps", &jumps, repeats)?;
     Ok(())

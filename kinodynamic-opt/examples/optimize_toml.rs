@@ -10,7 +10,7 @@
 
 use std::error::Error;
 
-use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
+use centroidal_dynamics::gait::solo12;
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{KinodynamicOptimizer, MotionDescription};
 
@@ -27,10 +27,10 @@ fn main() -> Result<(), Box<dyn Error>> {
     // diff-ik with the momentum tasks above the base orientation, so that the legs' angular
     // momentum shows in the kinematics as the dynamics needs it; feet one ball radius above
     // their ground contacts.
-    let settings = IkSettings::momentum_first(SOLO12_FOOT_RADIUS, SWING_APEX_HEIGHT);
+    let settings = IkSettings::momentum_first(solo12::FOOT_RADIUS, SWING_APEX_HEIGHT);
     let mut ik = DiffIk::solo12(settings)?;
     description.mass = ik.model().total_mass();
-    let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS)?;
+    let (q0, v0) = ik.at_rest_on_ground(solo12::FOOT_RADIUS)?;
 
     let plan = KinodynamicOptimizer::new(&description)?.optimize(&mut ik, &q0, &v0)?;
     println!(

@@ -3,7 +3,7 @@
 //! cost, and the absence of allocation in the refill of a subproblem and in the objective.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use centroidal_dynamics::gait::{Footholds, GroundPose, Jump, JumpSettings};
+use centroidal_dynamics::gait::{GroundPose, Jump, JumpSettings};
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -27,10 +27,13 @@ fn allocations(f: impl FnOnce()) -> usize {
 
 /// Two jumps: stance, flight and landing phases, reach limits, a free CoP and yaw torques.
 fn problem() -> Problem {
-    let gait = Jump::new(JumpSettings::default(), Footholds::solo12())
-        .unwrap()
-        .plan(&GroundPose::new(0.3, -0.2, 0.4), &[0.2, 2.0])
-        .unwrap();
+    let gait = Jump::new(
+        JumpSettings::default(),
+        centroidal_dynamics::gait::solo12::footholds(),
+    )
+    .unwrap()
+    .plan(&GroundPose::new(0.3, -0.2, 0.4), &[0.2, 2.0])
+    .unwrap();
     let mut d = MotionDescription::from_gait(
         &gait,
         solo12_model::Solo12::new().unwrap().model.total_mass(),
@@ -219,10 +222,13 @@ fn entries(p: &Problem) -> usize {
 /// steps: measured on a 10-cycle walk, extrapolated).
 #[test]
 fn a_walk_of_the_step_limit_fits_the_entry_limit() {
-    let gait = centroidal_dynamics::gait::StaticWalk::new(Default::default(), Footholds::solo12())
-        .unwrap()
-        .plan(&GroundPose::origin(), &[0.0; 10])
-        .unwrap();
+    let gait = centroidal_dynamics::gait::StaticWalk::new(
+        Default::default(),
+        centroidal_dynamics::gait::solo12::footholds(),
+    )
+    .unwrap()
+    .plan(&GroundPose::origin(), &[0.0; 10])
+    .unwrap();
     let d = MotionDescription::from_gait(
         &gait,
         2.5,

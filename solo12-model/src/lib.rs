@@ -47,7 +47,7 @@ pub use frames::{Kinematics, ReferenceFrame};
 pub use kinematics::forward_kinematics;
 pub use model::{BaseKind, Frame, FrameId, Joint, JointKind, Model};
 pub use rnea::{generalized_gravity, nonlinear_effects, rnea};
-pub use robot::{BUILTIN_ROBOTS, Robot, RobotFile};
+pub use robot::{BUILTIN_ROBOTS, ControllerGains, Robot, RobotFile};
 pub use solo12::Solo12;
 pub use spatial::{Force, Inertia, Motion, Placement};
 pub use urdf::{model_from_file, model_from_str};

@@ -4,7 +4,6 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use approx::assert_relative_eq;
-use centroidal_dynamics::Footholds;
 use solo12_model::nalgebra::Vector3;
 use solo12_model::{BUILTIN_ROBOTS, Data, Robot, Solo12, forward_kinematics, solo12};
 
@@ -106,7 +105,7 @@ fn solo12_gaits_gains_and_footholds_are_todays() {
     assert_eq!(robot.body_link_radius(), 0.02);
     assert_eq!(robot.ground_friction(), 0.8);
     let footholds = robot.footholds().unwrap();
-    let reference = Footholds::solo12();
+    let reference = centroidal_dynamics::gait::solo12::footholds();
     assert_eq!(footholds.names(), reference.names());
     assert_eq!(footholds.swing_order(), reference.swing_order());
     for (a, b) in footholds.positions().iter().zip(reference.positions()) {

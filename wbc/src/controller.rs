@@ -33,7 +33,7 @@ use centroidal_dynamics::validate::check_dimension;
 use centroidal_dynamics::{CentroidalState, TorqueClamp, TrackingReference, Wrench};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 use solo12_model::{
-    BaseKind, Data, FrameId, JointKind, Model, Placement, Solo12, ccrba, forward_kinematics,
+    BaseKind, Data, FrameId, JointKind, Model, Placement, Robot, ccrba, forward_kinematics,
     neutral,
 };
 
@@ -282,16 +282,25 @@ impl WholeBodyController {
         })
     }
 
-    /// Solo12 ([`Solo12::new`]: real torque limits of 2.7 N·m) with its feet in
+    /// The controller of `robot` with `settings` (e.g. [`WbcSettings::for_robot`]): its model,
+    /// its feet in [`Robot::feet`] order, its standing pose as the nominal configuration.
+    ///
+    /// # Errors
+    /// As [`with_nominal`](Self::with_nominal).
+    pub fn for_robot(robot: &Robot, settings: WbcSettings) -> Result<Self, WbcError> {
+        let standing = robot.standing.as_slice();
+        Self::with_nominal(robot.model.clone(), &robot.feet, standing, settings)
+    }
+
+    /// Solo12 ([`Robot::solo12`]: real torque limits of 2.7 N·m) with its feet in
     /// `FL, FR, HL, HR` order, the settings of [`WbcSettings::solo12`] and its standing pose as
     /// the nominal configuration.
     ///
     /// # Errors
     /// As [`with_nominal`](Self::with_nominal).
     pub fn solo12() -> Result<Self, WbcError> {
-        let solo = Solo12::new()?;
-        let standing = solo.standing.as_slice().to_vec();
-        Self::with_nominal(solo.model, &solo.feet, &standing, WbcSettings::solo12())
+        let robot = Robot::solo12()?;
+        Self::for_robot(&robot, WbcSettings::for_robot(&robot))
     }
 
     /// The stiffness `Kc` (N/m, per world axis) of eq. (3), resolved at construction.

@@ -85,7 +85,7 @@ pub use error::WbcError;
 pub use metrics::{Fall, FallDetector, TrackingMetrics, TrackingSample, TrackingSummary};
 pub use sampler::PlanSampler;
 pub use settings::{
-    AllocationSettings, BaseStiffness, CentroidalGains, ControllerGains, ImpedanceGains,
+    AllocationSettings, BaseStiffness, CentroidalGains, ImpedanceGains,
     WbcSettings,
 };
 pub use so3::{orientation_error, quaternion_log};

@@ -6,6 +6,8 @@
 use centroidal_dynamics::validate::{check_positive, check_range};
 use nalgebra::Vector3;
 
+use solo12_model::{ControllerGains, Robot};
+
 use crate::error::WbcError;
 
 /// Gains of the centroidal PD controller, eq. (3), per world axis, in a form that does not
@@ -170,35 +172,13 @@ impl Default for WbcSettings {
     }
 }
 
-/// The controller's gains as the plain numbers of a robot file, the same on every axis except
-/// the base stiffness; [`WbcSettings::from_gains`] turns them into settings.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct ControllerGains {
-    /// CoM natural frequency `ω_c` (rad/s): [`CentroidalGains::com_frequency`].
-    pub com_frequency: f64,
-    /// `Dc` (1/s): [`CentroidalGains::dc`].
-    pub com_damping: f64,
-    /// `Kb` (N·m/rad) per world axis: [`BaseStiffness::Stiffness`].
-    pub base_stiffness: [f64; 3],
-    /// `Db` (1/s): [`CentroidalGains::db`].
-    pub base_damping: f64,
-    /// Swing-leg stiffness `K` (N/m): [`WbcSettings::swing`].
-    pub swing_stiffness: f64,
-    /// Swing-leg damping `D` (N·s/m): [`WbcSettings::swing`].
-    pub swing_damping: f64,
-    /// Stance-leg damping `D` (N·s/m; the stance stiffness is 0): [`WbcSettings::stance`].
-    pub stance_damping: f64,
-    /// Safe joint damping (N·m·s/rad): [`WbcSettings::safe_damping`].
-    pub safe_damping: f64,
-    /// Contact offset (m), the foot radius: [`WbcSettings::contact_offset`].
-    pub contact_offset: f64,
-}
-
 impl WbcSettings {
-    /// Settings with `gains`, the default allocation ([`AllocationSettings::default`]) and
-    /// gravity compensation on. Checked when a controller is built.
+    /// Settings with a robot file's `gains` ([`Robot::controller_gains`]), the ground force
+    /// acting `contact_offset` (m, the foot radius) below each foot frame, the default
+    /// allocation ([`AllocationSettings::default`]) and gravity compensation on. Checked when a
+    /// controller is built.
     #[must_use]
-    pub fn from_gains(gains: &ControllerGains) -> Self {
+    pub fn from_gains(gains: &ControllerGains, contact_offset: f64) -> Self {
         let g = gains;
         Self {
             centroidal: CentroidalGains {
@@ -217,16 +197,31 @@ impl WbcSettings {
                 damping: Vector3::repeat(g.stance_damping),
             },
             gravity_compensation: true,
-            contact_offset: g.contact_offset,
+            contact_offset,
             safe_damping: g.safe_damping,
         }
     }
 
-    /// Solo12's settings, the ones of the paper's experiments: [`WbcSettings::from_gains`] of
-    /// [`ControllerGains::solo12`].
+    /// The settings of `robot`'s robot file: [`WbcSettings::from_gains`] of its
+    /// `[controller]` gains, the contact point at its foot radius.
     #[must_use]
-    pub fn solo12() -> Self {
-        Self::from_gains(&ControllerGains::solo12())
+    pub fn for_robot(robot: &Robot) -> Self {
+        Self::from_gains(&robot.controller_gains(), robot.foot_radius())
+    }
+
+    /// Solo12's settings, the ones of the paper's experiments: [`WbcSettings::from_gains`] of
+    /// its robot file's gains (2.5 kg; composite rotational inertia about the CoM
+    /// diag(0.031, 0.051, 0.070) kg·m² at the standing pose; 2.7 N·m motors): `ω_c = 20` rad/s,
+    /// `Dc = 40` 1/s (critically damped); `Kb = (10, 20, 20)` N·m/rad, `Db = 30` 1/s (18, 20 and
+    /// 17 rad/s at damping ratios 0.83, 0.76, 0.89); swing `K = 300` N/m, `D = 6` N·s/m (its
+    /// effective foot mass `(J M⁻¹ Jᵀ)⁻¹` is 0.02–0.09 kg at the standing pose, so 58–120 rad/s
+    /// at damping ratios 0.6–1.2, and `D·dt / m_f ≤ 0.3`); stance `D = 1` N·s/m; safe damping
+    /// 0.05 N·m·s/rad; contact offset its foot radius 0.016 m.
+    ///
+    /// # Errors
+    /// As [`Robot::solo12`] (never for the built-in files).
+    pub fn solo12() -> Result<Self, WbcError> {
+        Ok(Self::for_robot(&Robot::solo12()?))
     }
 
     /// Checks every field: gains finite and `>= 0`, the allocation as
@@ -250,29 +245,6 @@ impl WbcSettings {
     }
 }
 
-impl ControllerGains {
-    /// Solo12's gains (2.5 kg; composite rotational inertia about the CoM diag(0.031, 0.051,
-    /// 0.070) kg·m² at the standing pose; 2.7 N·m motors): `ω_c = 20` rad/s, `Dc = 40` 1/s
-    /// (critically damped); `Kb = (10, 20, 20)` N·m/rad, `Db = 30` 1/s (18, 20 and 17 rad/s
-    /// at damping ratios 0.83, 0.76, 0.89); swing `K = 300` N/m, `D = 6` N·s/m (its effective
-    /// foot mass `(J M⁻¹ Jᵀ)⁻¹` is 0.02–0.09 kg at the standing pose, so 58–120 rad/s at
-    /// damping ratios 0.6–1.2, and `D·dt / m_f ≤ 0.3`); stance `D = 1` N·s/m; safe damping
-    /// 0.05 N·m·s/rad; contact offset its foot radius 0.016 m.
-    #[must_use]
-    pub fn solo12() -> Self {
-        Self {
-            com_frequency: 20.0,
-            com_damping: 40.0,
-            base_stiffness: [10.0, 20.0, 20.0],
-            base_damping: 30.0,
-            swing_stiffness: 300.0,
-            swing_damping: 6.0,
-            stance_damping: 1.0,
-            safe_damping: 0.05,
-            contact_offset: solo12_model::solo12::FOOT_RADIUS,
-        }
-    }
-}
 /// `Err(OutOfRange)` (or `NonFinite`) unless every component is finite and `>= 0`.
 fn nonneg3(name: &str, v: &Vector3<f64>) -> Result<(), WbcError> {
     for &x in v.iter() {

@@ -4,7 +4,7 @@
 use centroidal_dynamics::{CentroidalTarget, FootReference, TrackingReference, Wrench};
 use diff_ik::{DiffIk, FootTarget, IkSettings, StepTargets};
 use solo12_model::Solo12;
-use wbc::{Command, WbcSettings, WholeBodyController};
+use wbc::{Command, WholeBodyController};
 
 use super::values::{Values, nominal_control};
 use super::{InputKind, Target, setup_error};
@@ -110,8 +110,8 @@ pub(super) struct Wbc {
 impl Wbc {
     pub(super) fn new() -> Result<Self, String> {
         let solo = Solo12::new().map_err(|e| setup_error("Solo12", e))?;
-        let template = WholeBodyController::solo12(WbcSettings::default())
-            .map_err(|e| setup_error("WholeBodyController", e))?;
+        let template =
+            WholeBodyController::solo12().map_err(|e| setup_error("WholeBodyController", e))?;
         Ok(Self { solo, template })
     }
 }

@@ -2,9 +2,7 @@
 //! the checks every converged plan must pass.
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use centroidal_dynamics::gait::{
-    Footholds, GroundPose, Jump, JumpSettings, SOLO12_FOOT_RADIUS, StaticWalk, WalkSettings,
-};
+use centroidal_dynamics::gait::{GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings, solo12};
 use centroidal_dynamics::{
     CentroidalState, CentroidalTrajectory, ContactPhase, ContactPlan, EffectorContacts, GaitPlan,
     MotionPatterns,
@@ -27,12 +25,12 @@ pub const TOLERANCE: f64 = 1e-6;
 
 /// diff-ik for the consensus (see [`IkSettings::momentum_first`]).
 pub fn ik_settings(gait: &GaitPlan) -> IkSettings {
-    IkSettings::momentum_first(SOLO12_FOOT_RADIUS, gait.swing_height())
+    IkSettings::momentum_first(solo12::FOOT_RADIUS, gait.swing_height())
 }
 
 /// The robot standing on its feet (foot frames one ball radius above the ground) and at rest.
 pub fn standing(ik: &mut DiffIk) -> (Vec<f64>, Vec<f64>) {
-    ik.at_rest_on_ground(SOLO12_FOOT_RADIUS).unwrap()
+    ik.at_rest_on_ground(solo12::FOOT_RADIUS).unwrap()
 }
 
 /// A gait's description, its CoM moved to the standing robot's, and the kinematics.
@@ -63,14 +61,14 @@ pub fn setup(gait: &GaitPlan) -> Setup {
 }
 
 pub fn walk(directions: &[f64]) -> GaitPlan {
-    StaticWalk::new(WalkSettings::default(), Footholds::solo12())
+    StaticWalk::new(WalkSettings::default(), solo12::footholds())
         .unwrap()
         .plan(&GroundPose::origin(), directions)
         .unwrap()
 }
 
 pub fn jump(directions: &[f64]) -> GaitPlan {
-    Jump::new(JumpSettings::default(), Footholds::solo12())
+    Jump::new(JumpSettings::default(), solo12::footholds())
         .unwrap()
         .plan(&GroundPose::origin(), directions)
         .unwrap()
@@ -87,7 +85,7 @@ pub fn directions(seed: u64, n: usize) -> Vec<f64> {
 /// Solo12's feet standing on the ground at the nominal footholds, in contact over
 /// `[0, end)`.
 pub fn four_feet(end: f64) -> ContactPlan {
-    let feet = Footholds::solo12();
+    let feet = solo12::footholds();
     ContactPlan::new(
         feet.names()
             .iter()

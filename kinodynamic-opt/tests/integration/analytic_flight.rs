@@ -7,14 +7,14 @@
 
 use crate::common;
 
-use centroidal_dynamics::gait::Footholds;
+use centroidal_dynamics::gait::solo12;
 use centroidal_dynamics::{ContactPhase, ContactPlan, EffectorContacts, GRAVITY};
 use kinodynamic_opt::{DynamicsStatus, optimize_dynamics};
 use nalgebra::Vector3;
 
 #[test]
 fn flight_is_ballistic() {
-    let feet = Footholds::solo12();
+    let feet = solo12::footholds();
     let hop = Vector3::new(0.05, 0.0, 0.0);
     let plan = ContactPlan::new(
         feet.names()

@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use centroidal_dynamics::gait::Footholds;
+use centroidal_dynamics::gait::solo12;
 use centroidal_dynamics::{
     CentroidalError, ContactPhase, ContactPlan, CopBox, EffectorContacts, ReachLimit,
 };
@@ -58,7 +58,7 @@ fn overlapping_phases_are_a_typed_error_in_both_formats() {
 #[test]
 fn footholds_out_of_reach() {
     // Two feet in contact together, 1.5 m apart: no CoM reaches both.
-    let feet = Footholds::solo12();
+    let feet = solo12::footholds();
     let plan = ContactPlan::new(
         feet.names()
             .iter()

@@ -5,7 +5,7 @@
 
 use crate::common;
 
-use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
+use centroidal_dynamics::gait::solo12;
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{KinodynamicOptimizer, MotionDescription};
 
@@ -14,7 +14,7 @@ fn the_example_description_converges() {
     let mut d = MotionDescription::from_toml(include_str!("../../examples/walk.toml")).unwrap();
     assert_eq!(d.contact_plan.len(), 4);
     assert_eq!(d.reach.len(), 4);
-    let mut ik = DiffIk::solo12(IkSettings::momentum_first(SOLO12_FOOT_RADIUS, 0.05)).unwrap();
+    let mut ik = DiffIk::solo12(IkSettings::momentum_first(solo12::FOOT_RADIUS, 0.05)).unwrap();
     d.mass = ik.model().total_mass();
     let (q0, v0) = common::standing(&mut ik);
     let plan = KinodynamicOptimizer::new(&d)

@@ -252,7 +252,7 @@ fn solo12_with(settings: WbcSettings) -> Result<WholeBodyController, WbcError> {
 
 #[test]
 fn bad_settings_and_models_are_rejected() {
-    let mut s = WbcSettings::solo12();
+    let mut s = WbcSettings::solo12().unwrap();
     s.centroidal.com_frequency.x = -1.0;
     assert!(matches!(
         solo12_with(s),
@@ -266,7 +266,7 @@ fn bad_settings_and_models_are_rejected() {
         Err(WbcError::OutOfRange { ref what, value, .. })
             if what == "centroidal.kb" && value == -2.0
     ));
-    let mut s = WbcSettings::solo12();
+    let mut s = WbcSettings::solo12().unwrap();
     s.swing.damping.z = f64::NAN;
     assert!(matches!(
         solo12_with(s),
@@ -278,7 +278,7 @@ fn bad_settings_and_models_are_rejected() {
                 friction,
                 ..AllocationSettings::default()
             },
-            ..WbcSettings::solo12()
+            ..WbcSettings::solo12().unwrap()
         };
         assert!(matches!(
             solo12_with(s),
@@ -288,35 +288,35 @@ fn bad_settings_and_models_are_rejected() {
     }
     let s = WbcSettings {
         contact_offset: -0.01,
-        ..WbcSettings::solo12()
+        ..WbcSettings::solo12().unwrap()
     };
     assert!(solo12_with(s).is_err());
     let solo = Solo12::new().unwrap();
     let fixed = model_from_str(URDF, BaseKind::Fixed).unwrap();
     assert!(matches!(
-        WholeBodyController::new(fixed, &solo.feet, WbcSettings::solo12()),
+        WholeBodyController::new(fixed, &solo.feet, WbcSettings::solo12().unwrap()),
         Err(WbcError::FixedBase)
     ));
     assert!(matches!(
-        WholeBodyController::new(solo.model.clone(), &[], WbcSettings::solo12()),
+        WholeBodyController::new(solo.model.clone(), &[], WbcSettings::solo12().unwrap()),
         Err(WbcError::OutOfRange { ref what, value, .. }) if what == "foot count" && value == 0.0
     ));
     let nine = [solo.feet[0]; 9];
     assert!(matches!(
-        WholeBodyController::new(solo.model.clone(), &nine, WbcSettings::solo12()),
+        WholeBodyController::new(solo.model.clone(), &nine, WbcSettings::solo12().unwrap()),
         Err(WbcError::OutOfRange { ref what, value, .. }) if what == "foot count" && value == 9.0
     ));
     assert!(matches!(
         WholeBodyController::new(
             solo.model.clone(),
             &[solo12_model::FrameId(10_000)],
-            WbcSettings::solo12()
+            WbcSettings::solo12().unwrap()
         ),
         Err(WbcError::Model(_))
     ));
     let short = vec![0.0; 18];
     assert!(matches!(
-        WholeBodyController::with_nominal(solo.model.clone(), &solo.feet, &short, WbcSettings::solo12()),
+        WholeBodyController::with_nominal(solo.model.clone(), &solo.feet, &short, WbcSettings::solo12().unwrap()),
         Err(WbcError::DimensionMismatch { ref what, expected: 19, actual: 18 })
             if what == "nominal configuration"
     ));

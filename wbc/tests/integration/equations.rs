@@ -65,7 +65,7 @@ fn fd_jacobian(
 fn eq3_and_eq5_as_written() {
     let solo = Solo12::new().unwrap();
     let q0 = common::standing_on_ground(&solo);
-    let settings = WbcSettings::solo12();
+    let settings = WbcSettings::solo12().unwrap();
     let mut wbc = common::controller();
     let mut data = Data::new(&solo.model);
     let mut rng = ChaCha8Rng::seed_from_u64(3);

@@ -3,7 +3,8 @@
 //! `Kb = diag(I_G) ∘ ω_b²` at the nominal configuration — and the default frequencies give back
 //! Solo12's tuned stiffnesses; the Solo12 preset is the robot file's plain numbers.
 
-use legged_wbc::{BaseStiffness, ControllerGains, WbcSettings, WholeBodyController};
+use legged_wbc::{BaseStiffness, WbcSettings, WholeBodyController};
+use solo12_model::{ControllerGains, Robot};
 use nalgebra::Vector3;
 use solo12_model::{Data, Solo12, ccrba};
 
@@ -77,9 +78,8 @@ fn from_gains_maps_the_robot_files_numbers() {
         swing_damping: 40.0,
         stance_damping: 5.0,
         safe_damping: 0.5,
-        contact_offset: 0.03,
     };
-    let s = WbcSettings::from_gains(&g);
+    let s = WbcSettings::from_gains(&g, 0.03);
     assert_eq!(s.centroidal.com_frequency, Vector3::repeat(12.0));
     assert_eq!(s.centroidal.dc, Vector3::repeat(25.0));
     assert_eq!(
@@ -94,8 +94,10 @@ fn from_gains_maps_the_robot_files_numbers() {
     assert_eq!((s.safe_damping, s.contact_offset), (0.5, 0.03));
     assert!(s.gravity_compensation);
     // Solo12's preset: its tuned numbers and foot radius; the default has point feet.
-    let solo = WbcSettings::solo12();
-    assert_eq!(solo, WbcSettings::from_gains(&ControllerGains::solo12()));
+    let solo = WbcSettings::solo12().unwrap();
+    let robot = Robot::solo12().unwrap();
+    assert_eq!(solo, WbcSettings::from_gains(&robot.controller_gains(), 0.016));
+    assert_eq!(solo, WbcSettings::for_robot(&robot));
     assert_eq!(solo.contact_offset, solo12_model::solo12::FOOT_RADIUS);
     assert_eq!(WbcSettings::default().contact_offset, 0.0);
 }

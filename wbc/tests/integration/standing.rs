@@ -125,7 +125,7 @@ fn standing_ten_seconds_rust() {
     let solo = Solo12::new().unwrap();
     let q0 = common::standing_on_ground(&solo);
     let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
-    let s = stand(&mut sim, WbcSettings::solo12(), &q0, 10.0, None);
+    let s = stand(&mut sim, WbcSettings::solo12().unwrap(), &q0, 10.0, None);
     report("standing 10 s", "rust", &s);
     check_standing(&s);
     assert!(
@@ -143,7 +143,7 @@ fn drop_and_push_recover_rust() {
     let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
     let s = stand(
         &mut sim,
-        WbcSettings::solo12(),
+        WbcSettings::solo12().unwrap(),
         solo.standing.as_slice(),
         4.0,
         Some((2.0, Vector3::new(0.0, 3.0, 0.0))),
@@ -190,7 +190,7 @@ fn gravity_compensation_keeps_the_com_on_target() {
     let q0 = common::standing_on_ground(&solo);
     let without = WbcSettings {
         gravity_compensation: false,
-        ..WbcSettings::solo12()
+        ..WbcSettings::solo12().unwrap()
     };
     let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
     let s = stand(&mut sim, without, &q0, 3.0, None);
@@ -213,7 +213,7 @@ mod mujoco {
         let solo = Solo12::new().unwrap();
         let q0 = common::standing_on_ground(&solo);
         let mut sim = MujocoSim::solo12(MujocoSettings::default()).unwrap();
-        let s = stand(&mut sim, WbcSettings::solo12(), &q0, 10.0, None);
+        let s = stand(&mut sim, WbcSettings::solo12().unwrap(), &q0, 10.0, None);
         report("standing 10 s", "mujoco", &s);
         check_standing(&s);
         // MuJoCo's contact is soft: its forces match to the creep of a regularised solver.
@@ -230,7 +230,7 @@ mod mujoco {
         let mut sim = MujocoSim::solo12(MujocoSettings::default()).unwrap();
         let s = stand(
             &mut sim,
-            WbcSettings::solo12(),
+            WbcSettings::solo12().unwrap(),
             solo.standing.as_slice(),
             4.0,
             Some((2.0, Vector3::new(0.0, 3.0, 0.0))),
