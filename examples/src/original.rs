@@ -7,7 +7,7 @@ use centroidal_dynamics::gait::SOLO12_FOOT_RADIUS;
 use centroidal_dynamics::{CentroidalTrajectory, WholeBodyTrajectory};
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
-    ConsensusStatus, KinodynamicOptimizer, MotionDescription, SolverSettings, solo12_reach_limits,
+    ConsensusStatus, KinodynamicOptimizer, MotionDescription, SolverSettings, solo12,
 };
 use nalgebra::Vector3;
 
@@ -113,7 +113,7 @@ pub fn optimize_from(
     let err = |e| ExperimentError::stage("optimizing", motion.name.clone(), e);
     let started = Instant::now();
     let ik = &mut start.ik;
-    let reach = solo12_reach_limits(motion.gait.start_pose().yaw).map_err(err)?;
+    let reach = solo12::reach_limits(motion.gait.start_pose().yaw).map_err(err)?;
     let mut description =
         MotionDescription::from_gait(&motion.gait, ik.model().total_mass(), reach, start.offset);
     description.settings = *settings;

@@ -20,8 +20,7 @@ use centroidal_dynamics::gait::{
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
-    ConsensusStatus, KinoError, KinodynamicOptimizer, MotionDescription, optimize_dynamics,
-    solo12_reach_limits,
+    ConsensusStatus, KinoError, KinodynamicOptimizer, MotionDescription, optimize_dynamics, solo12,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -48,7 +47,7 @@ fn motion(gait: &GaitPlan) -> Motion {
     let description = MotionDescription::from_gait(
         gait,
         ik.model().total_mass(),
-        solo12_reach_limits(0.0).unwrap(),
+        solo12::reach_limits(0.0).unwrap(),
         com - gait.com_start(),
     );
     Motion {

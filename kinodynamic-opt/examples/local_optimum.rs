@@ -20,7 +20,7 @@ use centroidal_dynamics::gait::{
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
     DynamicsOptimizer, KinodynamicOptimizer, LocalOptimumReport, LocalOptimumSettings,
-    MotionDescription, solo12_reach_limits,
+    MotionDescription, solo12,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -112,7 +112,7 @@ fn compare(name: &str, gait: &GaitPlan, repeats: usize) -> Result<(), Box<dyn Er
     let mut d = MotionDescription::from_gait(
         gait,
         ik.model().total_mass(),
-        solo12_reach_limits(0.0)?,
+        solo12::reach_limits(0.0)?,
         com - gait.com_start(),
     );
     println!("{name} ({} steps):", (d.horizon / d.dt).round());

@@ -11,6 +11,10 @@ use crate::{CostWeights, KinoError, SolverSettings};
 /// The default planning time step (s): the workspace's 100 Hz grid.
 pub const DEFAULT_DT: f64 = 0.01;
 
+/// The smallest length scale (m) of [`MotionDescription::length_scale`]: a description
+/// whose CoM starts at (or below) its contacts still normalizes by a positive length.
+pub const MIN_LENGTH_SCALE: f64 = 0.01;
+
 fn default_dt() -> f64 {
     DEFAULT_DT
 }
@@ -108,10 +112,13 @@ pub struct MotionDescription {
     /// one are not limited). Default none.
     #[serde(default)]
     pub reach: Vec<ReachLimit>,
-    /// Cost weights. Default [`CostWeights::default`] (Solo12).
+    /// Cost weights, normalized by the mass and by [`Self::length_scale`]. Default
+    /// [`CostWeights::default`] (tuned on Solo12).
     #[serde(default)]
     pub weights: CostWeights,
-    /// Solver settings. Default [`SolverSettings::default`].
+    /// Solver settings. Default [`SolverSettings::default`], whose consensus momentum
+    /// tolerances are Solo12's; [`Self::from_gait`] takes those of
+    /// [`SolverSettings::for_robot`] for its mass and length.
     #[serde(default)]
     pub settings: SolverSettings,
 }
@@ -144,6 +151,33 @@ impl MotionDescription {
             reach: Vec::new(),
             weights: CostWeights::default(),
             settings: SolverSettings::default(),
+        }
+    }
+
+    /// The robot's length `L` (m) that normalizes the weights ([`CostWeights`]) and the
+    /// consensus tolerances ([`SolverSettings`]): the mean maximum leg length `L_e` of the
+    /// reach limits, the length legged gaits are compared by (as in the Froude number
+    /// `v² / (g L)`), 0.26 m for [`crate::solo12::reach_limits`]. A description without reach
+    /// limits uses the initial CoM's height above its lowest contact position instead, at
+    /// least [`MIN_LENGTH_SCALE`].
+    #[must_use]
+    pub fn length_scale(&self) -> f64 {
+        if !self.reach.is_empty() {
+            let total: f64 = self.reach.iter().map(ReachLimit::max_length).sum();
+            return total / self.reach.len() as f64;
+        }
+        let lowest = self
+            .contact_plan
+            .effectors()
+            .iter()
+            .flat_map(|e| e.phases())
+            .map(|p| p.position().z)
+            .fold(f64::INFINITY, f64::min);
+        let height = self.initial_state.com.z - lowest;
+        if height.is_finite() {
+            height.max(MIN_LENGTH_SCALE)
+        } else {
+            MIN_LENGTH_SCALE
         }
     }
 

@@ -242,7 +242,7 @@ impl DynamicsOptimizer {
         self.problem.steps
     }
 
-    /// The settings.
+    /// The settings (the description's).
     #[must_use]
     pub fn settings(&self) -> &crate::SolverSettings {
         &self.problem.settings

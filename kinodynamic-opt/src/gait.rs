@@ -1,50 +1,46 @@
-//! Motion descriptions from the gait generators of `centroidal_dynamics::gait`, and Solo12's
-//! reach limits.
+//! Motion descriptions from the gait generators of `centroidal_dynamics::gait`, and reach
+//! limits from a robot's hip offsets and leg length.
 
 use centroidal_dynamics::validate::check_finite;
 use centroidal_dynamics::{GaitPlan, ReachLimit};
 use nalgebra::{Rotation3, Vector3};
 
-use crate::{KinoError, MotionDescription, ViaPoint};
-
-/// Solo12's maximum distance between a hip point and its foot's contact (m). Tighter than
-/// momentumopt's 0.3: with the hip points at the CoM's height, 0.3 lets a jump's push-off
-/// stretch the legs straight (the hip joints sit about 2 cm above the CoM and the legs are
-/// 0.32 m long), where differential inverse kinematics is singular; 0.26 keeps the knees bent.
-pub const SOLO12_MAX_LEG_LENGTH: f64 = 0.26;
-
-/// `|x|`, `|y|` of Solo12's hip points relative to the CoM in the robot's frame (m),
-/// momentumopt's `eff_offset`.
-pub const SOLO12_HIP_OFFSET: [f64; 2] = [0.2, 0.142];
+use crate::{KinoError, MotionDescription, SolverSettings, ViaPoint};
 
 /// Default weight of a gait's CoM via points (m⁻², per axis): the via points of a static walk
 /// lean the CoM towards the next support triangle, those of a jump mark the flight apex.
 pub const DEFAULT_VIA_WEIGHT: [f64; 3] = [100.0, 100.0, 10.0];
 
-/// Solo12's reach limits for the feet `FL_FOOT FR_FOOT HL_FOOT HR_FOOT` of a robot with heading
-/// `yaw` (rad): hip offsets [`SOLO12_HIP_OFFSET`] rotated onto world axes, maximum length
-/// [`SOLO12_MAX_LEG_LENGTH`].
+/// The reach limits (2f) `‖p_e − (x + R(yaw) o_e)‖ <= L` of a robot with heading `yaw` (rad):
+/// one per `(effector, o_e)` of `feet`, where `o_e` is the hip offset of the effector, the
+/// centre of its reach ball relative to the CoM in the robot's frame (x forward, z up; m),
+/// rotated about the vertical by the heading onto world axes, and `L = max_leg_length` (m)
+/// the ball's radius. [`crate::solo12::reach_limits`] is Solo12's.
+///
+/// ```
+/// use kinodynamic_opt::reach_limits;
+/// use nalgebra::Vector3;
+///
+/// let feet = [("LEFT", Vector3::new(0.0, 0.1, 0.0)), ("RIGHT", Vector3::new(0.0, -0.1, 0.0))];
+/// let limits = reach_limits(&feet, 0.3, std::f64::consts::FRAC_PI_2)?;
+/// // Facing +y, the left hip is on the −x side of the CoM.
+/// assert!((limits[0].offset() - Vector3::new(-0.1, 0.0, 0.0)).norm() < 1e-12);
+/// # Ok::<(), kinodynamic_opt::KinoError>(())
+/// ```
 ///
 /// # Errors
-/// [`KinoError::NonFinite`] for a non-finite `yaw`.
-pub fn solo12_reach_limits(yaw: f64) -> Result<Vec<ReachLimit>, KinoError> {
+/// [`KinoError::NonFinite`] for a non-finite `yaw`; [`KinoError::Centroidal`] for a
+/// non-finite offset or a leg length that is not positive (as [`ReachLimit::new`]).
+pub fn reach_limits<S: AsRef<str>>(
+    feet: &[(S, Vector3<f64>)],
+    max_leg_length: f64,
+    yaw: f64,
+) -> Result<Vec<ReachLimit>, KinoError> {
     check_finite("heading", &[yaw])?;
     let r = Rotation3::from_axis_angle(&Vector3::z_axis(), yaw);
-    let [x, y] = SOLO12_HIP_OFFSET;
-    let feet = [
-        ("FL_FOOT", x, y),
-        ("FR_FOOT", x, -y),
-        ("HL_FOOT", -x, y),
-        ("HR_FOOT", -x, -y),
-    ];
     feet.iter()
-        .map(|(name, ox, oy)| {
-            ReachLimit::new(
-                *name,
-                SOLO12_MAX_LEG_LENGTH,
-                r * Vector3::new(*ox, *oy, 0.0),
-            )
-            .map_err(KinoError::from)
+        .map(|(name, offset)| {
+            ReachLimit::new(name.as_ref(), max_leg_length, r * offset).map_err(KinoError::from)
         })
         .collect()
 }
@@ -53,7 +49,9 @@ impl MotionDescription {
     /// The description of a gait plan for a robot of total mass `mass` (kg, the robot
     /// model's, e.g. `solo12_model::Model::total_mass`): its contacts, patterns,
     /// grid, CoM start (at rest), goal and via points (weight [`DEFAULT_VIA_WEIGHT`]), with the
-    /// reach limits `reach` and default weights and settings. `com_offset` (world, m) is added
+    /// reach limits `reach`, the default weights and the settings of
+    /// [`SolverSettings::for_robot`] for `mass` and the description's
+    /// [`length_scale`](Self::length_scale). `com_offset` (world, m) is added
     /// to every CoM of the plan: the difference between the robot's actual initial CoM and the
     /// plan's nominal one (e.g. 3 mm for Solo12 standing on its feet).
     #[must_use]
@@ -76,6 +74,7 @@ impl MotionDescription {
         d.dt = gait.dt();
         d.start_time = gait.grid().t0();
         d.reach = reach;
+        d.settings = SolverSettings::for_robot(mass, d.length_scale());
         d.via_points = gait
             .com_via()
             .iter()

@@ -113,6 +113,7 @@ pub mod limits;
 pub mod local_optimum;
 mod problem;
 mod settings;
+pub mod solo12;
 mod sparse;
 mod start;
 mod status;
@@ -125,15 +126,17 @@ pub use consensus::{
     ConsensusIteration, ConsensusResidual, KinodynamicOptimizer, KinodynamicPlan,
     optimize_kinodynamic,
 };
-pub use description::{DEFAULT_DT, MotionDescription, ViaPoint};
+pub use description::{DEFAULT_DT, MIN_LENGTH_SCALE, MotionDescription, ViaPoint};
 pub use dynamics::{
     DynamicsOptimizer, DynamicsSolution, Subproblem, SubproblemRole, optimize_dynamics,
 };
 pub use error::KinoError;
-pub use gait::{DEFAULT_VIA_WEIGHT, SOLO12_HIP_OFFSET, SOLO12_MAX_LEG_LENGTH, solo12_reach_limits};
+pub use gait::{DEFAULT_VIA_WEIGHT, reach_limits};
 pub use limits::{MAX_EFFECTOR_STEPS, MAX_ITERATIONS, MAX_MATRIX_ENTRIES, MAX_STEPS};
 pub use local_optimum::{LocalOptimumReport, LocalOptimumSettings, LocalOptimumStop};
-pub use settings::SolverSettings;
+pub use settings::{
+    CONSENSUS_ANGULAR_VELOCITY_TOLERANCE, CONSENSUS_VELOCITY_TOLERANCE, SolverSettings,
+};
 pub use status::{ConicStatus, ConsensusStatus, DynamicsStatus, Timings};
 pub use weights::CostWeights;
 

@@ -81,6 +81,7 @@ pub(crate) struct Problem {
     pub goal: Vector3<f64>,
     pub via: Vec<GridViaPoint>,
     pub yaw_torque_limit: f64,
+    /// The description's weights in SI units ([`CostWeights::to_si`]).
     pub weights: CostWeights,
     pub settings: SolverSettings,
     /// The contact plan with the description's friction and CoP overrides applied.
@@ -131,7 +132,7 @@ impl Problem {
             goal: d.com_goal - origin,
             via,
             yaw_torque_limit: d.yaw_torque_limit,
-            weights: d.weights,
+            weights: d.weights.to_si(d.mass, d.length_scale()),
             settings: d.settings,
             plan,
             reach: d.reach.clone(),

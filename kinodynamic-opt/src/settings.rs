@@ -8,6 +8,7 @@ use centroidal_dynamics::validate::{check_finite, check_positive, check_range};
 use crate::KinoError;
 use crate::limits::MAX_ITERATIONS;
 use crate::local_optimum::LocalOptimumSettings;
+use crate::solo12;
 
 /// Settings of the dynamics optimizer and of the kino-dynamic consensus.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -65,14 +66,17 @@ pub struct SolverSettings {
     /// Consensus tolerance on the CoM, `max_t ‖x_dyn,t − com(q_kin,t)‖` (m). Default 1e-3.
     pub consensus_com_tolerance: f64,
     /// Consensus tolerance on the linear momentum, `max_t ‖l_dyn,t − (A_g v)_lin‖` (kg·m/s).
-    /// Default 5e-2 (2 cm/s of CoM velocity for Solo12). A first-order kinematics step solves
-    /// its velocity at `q_t` and the momentum is measured at `q_{t+1}`: during a jump's
-    /// push-off (1 m/s) that alone makes the momenta differ by about 1%, 3e-2 kg·m/s, whatever
-    /// the dynamics does.
+    /// Default Solo12's 5e-2 (2 cm/s of CoM velocity); [`SolverSettings::for_robot`] scales it
+    /// with the mass ([`CONSENSUS_VELOCITY_TOLERANCE`] × `m`). A first-order kinematics step
+    /// solves its velocity at `q_t` and the momentum is measured at `q_{t+1}`: during a jump's
+    /// push-off (1 m/s) that alone makes the momenta differ by about 1%, 3e-2 kg·m/s for
+    /// Solo12, whatever the dynamics does.
     pub consensus_linear_momentum_tolerance: f64,
-    /// Consensus tolerance on the angular momentum, `max_t ‖k_dyn,t − (A_g v)_ang‖` (kg·m²/s).
-    /// Default 1e-2. In flight the dynamics' angular momentum is constant, so the kinematics'
-    /// must be too: its angular-momentum task must dominate its base-orientation task.
+    /// Consensus tolerance on the angular momentum, `max_t ‖k_dyn,t − (A_g v)_ang‖`
+    /// (kg·m²/s). Default Solo12's 1e-2; [`SolverSettings::for_robot`] scales it with the mass
+    /// and the length ([`CONSENSUS_ANGULAR_VELOCITY_TOLERANCE`] × `m L`). In flight the
+    /// dynamics' angular momentum is constant, so the kinematics' must be too: its
+    /// angular-momentum task must dominate its base-orientation task.
     pub consensus_angular_momentum_tolerance: f64,
     /// Trust-region steps from the schedule's iterate until the objective stops decreasing
     /// (see [`crate::local_optimum`]); `None` (the default, and what a description without the
@@ -83,8 +87,56 @@ pub struct SolverSettings {
     pub local_optimum: Option<LocalOptimumSettings>,
 }
 
+/// The consensus tolerance on the linear momentum per kilogram (m/s, a CoM velocity) of
+/// [`SolverSettings::for_robot`]: Solo12's 5e-2 kg·m/s divided by its mass
+/// ([`solo12::MASS`]), 2 cm/s.
+pub const CONSENSUS_VELOCITY_TOLERANCE: f64 = 5e-2 / solo12::MASS;
+
+/// The consensus tolerance on the angular momentum per `m L` (m/s; `L` the description's
+/// [`length_scale`](crate::MotionDescription::length_scale)) of [`SolverSettings::for_robot`]:
+/// Solo12's 1e-2 kg·m²/s divided by its `m L` ([`solo12::MASS`], [`solo12::LENGTH_SCALE`]),
+/// about 1.5 cm/s.
+pub const CONSENSUS_ANGULAR_VELOCITY_TOLERANCE: f64 = 1e-2 / (solo12::MASS * solo12::LENGTH_SCALE);
+
 impl Default for SolverSettings {
+    /// The settings of [`SolverSettings::for_robot`] for Solo12 ([`solo12::MASS`],
+    /// [`solo12::LENGTH_SCALE`]): every default as documented on its field.
     fn default() -> Self {
+        Self::for_robot(solo12::MASS, solo12::LENGTH_SCALE)
+    }
+}
+
+impl SolverSettings {
+    /// The default settings for a robot of mass `mass` (kg) and length `length` (m, a
+    /// description's [`length_scale`](crate::MotionDescription::length_scale)): the consensus
+    /// momentum tolerances [`CONSENSUS_VELOCITY_TOLERANCE`] × `m` and
+    /// [`CONSENSUS_ANGULAR_VELOCITY_TOLERANCE`] × `m L`, the same CoM velocities for any
+    /// robot; every other field as documented (the trust-region weights act on the CoM, in
+    /// m⁻², and the dynamics tolerance is the accuracy of the SI dynamics residual every plan
+    /// is checked at). [`MotionDescription::from_gait`](crate::MotionDescription::from_gait)
+    /// uses it.
+    ///
+    /// ```
+    /// use kinodynamic_opt::{SolverSettings, solo12};
+    ///
+    /// let solo = SolverSettings::for_robot(solo12::MASS, solo12::LENGTH_SCALE);
+    /// assert_eq!(solo, SolverSettings::default());
+    /// let heavy = SolverSettings::for_robot(16.0, 0.34);
+    /// assert!((heavy.consensus_linear_momentum_tolerance - 16.0 * 0.05 / solo12::MASS).abs() < 1e-12);
+    /// ```
+    #[must_use]
+    pub fn for_robot(mass: f64, length: f64) -> Self {
+        Self {
+            consensus_linear_momentum_tolerance: CONSENSUS_VELOCITY_TOLERANCE * mass,
+            consensus_angular_momentum_tolerance: CONSENSUS_ANGULAR_VELOCITY_TOLERANCE
+                * mass
+                * length,
+            ..Self::base()
+        }
+    }
+
+    /// Every field but the two consensus momentum tolerances (zero here).
+    fn base() -> Self {
         Self {
             max_sca_iterations: 6,
             dynamics_tolerance: 5e-7,
@@ -99,14 +151,12 @@ impl Default for SolverSettings {
             coarse_gap_tolerance: 1e-5,
             max_consensus_iterations: 8,
             consensus_com_tolerance: 1e-3,
-            consensus_linear_momentum_tolerance: 5e-2,
-            consensus_angular_momentum_tolerance: 1e-2,
+            consensus_linear_momentum_tolerance: 0.0,
+            consensus_angular_momentum_tolerance: 0.0,
             local_optimum: None,
         }
     }
-}
 
-impl SolverSettings {
     /// Checks every field: the iteration counts in `[1, MAX_ITERATIONS]`
     /// ([`MAX_ITERATIONS`](crate::MAX_ITERATIONS)), the tolerances positive, the weights
     /// non-negative, the growth above 1.

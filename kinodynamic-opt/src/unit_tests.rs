@@ -1,6 +1,7 @@
 //! Unit tests of the internals: the linearized dynamics rows against the exact cross products,
 //! the exact residual against the centroidal-dynamics checker, the objective against the conic
-//! cost, and the absence of allocation in the refill of a subproblem and in the objective.
+//! cost, the absence of allocation in the refill of a subproblem and in the objective, and the
+//! normalization of the weights.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use centroidal_dynamics::gait::{Footholds, GroundPose, Jump, JumpSettings};
@@ -15,7 +16,7 @@ use crate::iterate::{dynamics_residual, initial_guess, objective, to_trajectory}
 use crate::layout::Layout;
 use crate::problem::{G, Problem};
 use crate::sparse::{Pattern, refill};
-use crate::{MotionDescription, solo12_reach_limits};
+use crate::{MotionDescription, solo12};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
@@ -34,7 +35,7 @@ fn problem() -> Problem {
     let mut d = MotionDescription::from_gait(
         &gait,
         solo12_model::Solo12::new().unwrap().model.total_mass(),
-        solo12_reach_limits(0.4).unwrap(),
+        solo12::reach_limits(0.4).unwrap(),
         Vector3::zeros(),
     );
     d.cop_box =
@@ -226,7 +227,7 @@ fn a_walk_of_the_step_limit_fits_the_entry_limit() {
     let d = MotionDescription::from_gait(
         &gait,
         2.5,
-        solo12_reach_limits(0.0).unwrap(),
+        solo12::reach_limits(0.0).unwrap(),
         Vector3::zeros(),
     );
     let p = Problem::new(&d).unwrap();
@@ -243,4 +244,72 @@ fn a_walk_of_the_step_limit_fits_the_entry_limit() {
     let mut recorded = Pattern::default();
     emit_a(&p, &l, &lin, &mut recorded);
     assert_eq!(recorded.finish(l.m, l.n).slots.len(), pattern.0);
+}
+
+#[test]
+fn solo12_mass_is_its_models() {
+    let model = solo12_model::Solo12::new().unwrap().model.total_mass();
+    assert_eq!(crate::solo12::MASS, model);
+}
+
+#[test]
+fn default_weights_give_solo12_its_tuned_si_weights() {
+    let si = crate::CostWeights::default().to_si(crate::solo12::MASS, crate::solo12::LENGTH_SCALE);
+    assert_eq!(si.com_final, Vector3::new(1000.0, 1000.0, 10000.0));
+    assert_eq!(si.linear_momentum_final, Vector3::new(10.0, 10.0, 100.0));
+    assert_eq!(si.angular_momentum_final, Vector3::repeat(100.0));
+    assert_eq!(si.linear_momentum, Vector3::repeat(0.1));
+    assert_eq!(si.angular_momentum, Vector3::repeat(100.0));
+    assert_eq!(si.linear_momentum_rate, Vector3::repeat(1e-3));
+    assert_eq!(si.angular_momentum_rate, Vector3::repeat(1.0));
+    assert_eq!((si.force, si.cop, si.yaw_torque), (1e-4, 1.0, 1.0));
+    assert_eq!(si.force_rate, Vector3::zeros());
+    assert_eq!(si.com_tracking, Vector3::repeat(1e3));
+    assert_eq!(si.linear_momentum_tracking, Vector3::repeat(10.0));
+    assert_eq!(si.angular_momentum_tracking, Vector3::repeat(1e4));
+    let s = crate::SolverSettings::default();
+    assert_eq!(s.consensus_linear_momentum_tolerance, 5e-2);
+    assert_eq!(s.consensus_angular_momentum_tolerance, 1e-2);
+}
+
+#[test]
+fn weights_scale_with_mass_and_length() {
+    // A robot k times heavier and l times longer: momentum weights (per kg·m/s) shrink by
+    // k², angular ones by (k l)², force ones by k², torque ones by (k l)²; CoM ones stay.
+    let (m, length, k, l) = (2.0, 0.3, 8.0, 1.5);
+    let w = crate::CostWeights::default();
+    let (a, b) = (w.to_si(m, length), w.to_si(k * m, l * length));
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 * x.abs();
+    assert_eq!(a.com_final, b.com_final);
+    assert!(close(a.linear_momentum.x, b.linear_momentum.x * k * k));
+    assert!(close(
+        a.angular_momentum.x,
+        b.angular_momentum.x * (k * l).powi(2)
+    ));
+    assert!(close(a.force, b.force * k * k));
+    assert!(close(a.yaw_torque, b.yaw_torque * (k * l).powi(2)));
+    assert!(close(
+        a.angular_momentum_rate.y,
+        b.angular_momentum_rate.y * (k * l).powi(2)
+    ));
+}
+
+#[test]
+fn length_scale_is_the_leg_length_or_the_standing_height() {
+    let gait = centroidal_dynamics::gait::StaticWalk::new(Default::default(), Footholds::solo12())
+        .unwrap()
+        .plan(&GroundPose::origin(), &[0.0])
+        .unwrap();
+    let mut d = MotionDescription::from_gait(
+        &gait,
+        2.5,
+        solo12::reach_limits(0.3).unwrap(),
+        Vector3::zeros(),
+    );
+    assert_eq!(d.length_scale(), solo12::MAX_LEG_LENGTH);
+    d.reach.clear();
+    // The walk's footholds are ground points (z = 0).
+    assert!((d.length_scale() - gait.com_start().z).abs() < 1e-12);
+    d.initial_state.com.z = -1.0;
+    assert_eq!(d.length_scale(), crate::MIN_LENGTH_SCALE);
 }

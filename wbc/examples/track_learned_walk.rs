@@ -28,7 +28,7 @@ use centroidal_net::{
     append_samples, features::OUTPUT_DIM, train,
 };
 use diff_ik::{DiffIk, IkSettings, PlanStepper};
-use kinodynamic_opt::{KinodynamicOptimizer, MotionDescription, solo12_reach_limits};
+use kinodynamic_opt::{KinodynamicOptimizer, MotionDescription, solo12};
 use legged_sim::{RustSettings, RustSim};
 use legged_wbc::{PlanTracker, TrackingOutcome, WbcSettings, WholeBodyController};
 
@@ -146,7 +146,7 @@ fn optimize(
     let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS)?;
     let offset = ik.centroidal_state(&q0, &v0)?.com - gait.com_start();
     let mass = ik.model().total_mass();
-    let reach = solo12_reach_limits(gait.start_pose().yaw)?;
+    let reach = solo12::reach_limits(gait.start_pose().yaw)?;
     let description = MotionDescription::from_gait(gait, mass, reach, offset);
     let plan = KinodynamicOptimizer::new(&description)?.optimize(&mut ik, &q0, &v0)?;
     Ok((plan.centroidal, plan.whole_body))

@@ -11,7 +11,7 @@ use centroidal_dynamics::{
 };
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
-    ConsensusStatus, KinodynamicPlan, MotionDescription, SolverSettings, solo12_reach_limits,
+    ConsensusStatus, KinodynamicPlan, MotionDescription, SolverSettings, solo12,
 };
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
@@ -51,7 +51,7 @@ pub fn setup(gait: &GaitPlan) -> Setup {
     let description = MotionDescription::from_gait(
         gait,
         ik.model().total_mass(),
-        solo12_reach_limits(gait.start_pose().yaw).unwrap(),
+        solo12::reach_limits(gait.start_pose().yaw).unwrap(),
         offset,
     );
     Setup {
@@ -115,7 +115,7 @@ pub fn at_rest(plan: ContactPlan, horizon: f64, h: f64) -> MotionDescription {
         CentroidalState::at_rest(com),
         com,
     );
-    d.reach = solo12_reach_limits(0.0).unwrap();
+    d.reach = solo12::reach_limits(0.0).unwrap();
     d
 }
 

@@ -18,9 +18,7 @@ use centroidal_dynamics::gait::{
     WalkSettings,
 };
 use diff_ik::{DiffIk, IkSettings};
-use kinodynamic_opt::{
-    KinodynamicOptimizer, KinodynamicPlan, MotionDescription, solo12_reach_limits,
-};
+use kinodynamic_opt::{KinodynamicOptimizer, KinodynamicPlan, MotionDescription, solo12};
 use legged_sim::{RustSettings, RustSim, Simulator};
 use legged_wbc::PlanSampler;
 use rand::{RngExt, SeedableRng};
@@ -38,7 +36,7 @@ fn optimize(gait: &GaitPlan) -> KinodynamicPlan {
     let mut ik = DiffIk::solo12(settings).unwrap();
     let (q0, v0) = ik.at_rest_on_ground(SOLO12_FOOT_RADIUS).unwrap();
     let offset = ik.centroidal_state(&q0, &v0).unwrap().com - gait.com_start();
-    let reach = solo12_reach_limits(gait.start_pose().yaw).unwrap();
+    let reach = solo12::reach_limits(gait.start_pose().yaw).unwrap();
     let description = MotionDescription::from_gait(gait, ik.model().total_mass(), reach, offset);
     let started = std::time::Instant::now();
     let plan = KinodynamicOptimizer::new(&description)
