@@ -85,6 +85,22 @@ pub enum IkError {
         /// The solver's dt (s).
         solver: f64,
     },
+    /// A foot in contact at the start of a plan is not on its contact in the initial
+    /// configuration: farther than [`INITIAL_FOOT_TOLERANCE`](crate::INITIAL_FOOT_TOLERANCE)
+    /// from the contact position raised by `contact_height_offset` (for instance a robot
+    /// standing at the origin given a plan that starts elsewhere: stand it where the plan
+    /// starts with [`DiffIk::at_rest_on_ground_at`](crate::DiffIk::at_rest_on_ground_at)).
+    #[error(
+        "foot `{effector}` is {distance} m from its first contact in the initial configuration \
+         (at most {tolerance} m)",
+        tolerance = crate::INITIAL_FOOT_TOLERANCE
+    )]
+    InitialFeetOffContacts {
+        /// The foot (its frame's name, the plan's effector).
+        effector: String,
+        /// Its distance from the contact position raised by the contact height offset (m).
+        distance: f64,
+    },
 }
 
 impl From<InputError> for IkError {

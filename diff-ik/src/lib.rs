@@ -112,16 +112,17 @@ mod linearization;
 mod plan;
 mod realized;
 mod settings;
+pub mod solo12;
 mod solver;
 mod swing;
 mod targets;
 
 pub use error::IkError;
 pub use linearization::Linearization;
-pub use plan::{FootPlan, PlanStepper, track_plan};
+pub use plan::{FootPlan, INITIAL_FOOT_TOLERANCE, PlanStepper, track_plan};
 pub use realized::RecordingStepper;
 pub use settings::IkSettings;
-pub use solver::DiffIk;
+pub use solver::{DiffIk, MIN_LENGTH_SCALE};
 pub use swing::{SwingSample, SwingTrajectory};
 pub use targets::{FootTarget, StepReport, StepTargets};
 

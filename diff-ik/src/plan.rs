@@ -25,6 +25,12 @@ use crate::solver::DiffIk;
 use crate::swing::SwingTrajectory;
 use crate::targets::{FootTarget, StepReport, StepTargets};
 
+/// The largest distance (m) between a foot in contact at the start of a plan and its contact
+/// (raised by the contact height offset) that [`PlanStepper::new`] accepts in the initial
+/// configuration: 1 cm, well above the fraction of a millimetre by which a robot standing on
+/// its nominal footholds misses them, well below a step.
+pub const INITIAL_FOOT_TOLERANCE: f64 = 0.01;
+
 /// Foot references of a contact plan for the feet of a [`DiffIk`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct FootPlan {
@@ -89,6 +95,29 @@ impl FootPlan {
     #[must_use]
     pub fn plan(&self) -> &ContactPlan {
         &self.plan
+    }
+
+    /// Checks that every foot in contact at the start time is on its contact at its initial
+    /// position: within [`INITIAL_FOOT_TOLERANCE`] of the contact position raised by the
+    /// contact height offset (world z).
+    ///
+    /// # Errors
+    /// [`IkError::InitialFeetOffContacts`] naming the first foot beyond it, and its distance.
+    pub fn check_initial_feet(&self, foot_names: &[String]) -> Result<(), IkError> {
+        let lift = Vector3::new(0.0, 0.0, self.offset);
+        for (foot, (initial, effector)) in self.initial.iter().zip(&self.effector).enumerate() {
+            let phase = effector.and_then(|e| self.plan.active_phase(e, self.t_start));
+            let Some(phase) = phase else { continue };
+            let distance = (initial - (phase.position() + lift)).norm();
+            if distance > INITIAL_FOOT_TOLERANCE {
+                let name = foot_names.get(foot).cloned().unwrap_or_default();
+                return Err(IkError::InitialFeetOffContacts {
+                    effector: name,
+                    distance,
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Reference position of foot `foot` at `t` (world, m) and whether it is in stance.
@@ -237,10 +266,13 @@ pub struct PlanStepper {
 }
 
 impl PlanStepper {
-    /// A stepper following `plan` from the configuration `q0` at time `t_start`.
+    /// A stepper following `plan` from the configuration `q0` at time `t_start`. The feet in
+    /// contact at `t_start` must be on their contacts at `q0` ([`FootPlan::check_initial_feet`]):
+    /// the stance task would otherwise drag them there over the first steps.
     ///
     /// # Errors
-    /// As [`FootPlan::new`] and [`DiffIk::foot_positions`].
+    /// As [`FootPlan::new`] and [`DiffIk::foot_positions`];
+    /// [`IkError::InitialFeetOffContacts`] for a foot off its first contact.
     pub fn new(
         mut ik: DiffIk,
         plan: ContactPlan,
@@ -258,6 +290,7 @@ impl PlanStepper {
             s.swing_apex_height,
             s.contact_height_offset,
         )?;
+        feet.check_initial_feet(ik.foot_names())?;
         let targets = vec![FootTarget::stance(Vector3::zeros()); initial.len()];
         Ok(Self {
             orientation: yaw_of(q0)?,

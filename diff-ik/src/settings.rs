@@ -3,12 +3,18 @@
 use centroidal_dynamics::validate::{check_finite, check_positive, check_range};
 
 use crate::error::IkError;
+use crate::solo12;
 
 /// Gains, weights, damping and bounds of [`DiffIk`](crate::DiffIk).
 ///
-/// Weights multiply squared task residuals (`Σ w_i ‖J_i v − ẋ_i‖²`), in the task's own units
-/// (kg·m/s for linear momentum, kg·m²/s for angular momentum, m/s for feet, rad/s for the base
-/// orientation and the posture). Gains are proportional feedback gains (1/s) on position-level
+/// Weights multiply squared task residuals (`Σ w_i ‖J_i v − ẋ_i‖²`). The momentum tasks' are
+/// normalized by the robot's mass `m` and length `L` ([`DiffIk::length_scale`](crate::DiffIk::length_scale)):
+/// they weigh the linear momentum divided by `m` and the angular momentum divided by `m L`,
+/// both velocities (m/s), so that they mean the same for any robot against the feet's (m/s),
+/// the base orientation's and the posture's (rad/s); in SI units they are `w / m²` and
+/// `w / (m L)²` ([`DiffIk::momentum_weights`](crate::DiffIk::momentum_weights)). The
+/// defaults are tuned on Solo12 as SI weights and normalized with Solo12's `m` and `L`
+/// ([`solo12`](crate::solo12)), so that Solo12 gets exactly the tuned SI weights. Gains are proportional feedback gains (1/s) on position-level
 /// errors. Validated once by [`DiffIk::new`](crate::DiffIk::new): every value finite, weights and
 /// gains `>= 0`, `dt > 0`, `damping > 0`, bounds `> 0`, `gain·dt <= 1`.
 ///
@@ -23,11 +29,13 @@ use crate::error::IkError;
 pub struct IkSettings {
     /// Planning time step `dt` (s). Default 0.01 (100 Hz, the workspace's planning grid).
     pub dt: f64,
-    /// Weight of the linear momentum rows of the centroidal task. Default 100.
-    /// Trade-off: higher tracks the CoM tighter, and pushes harder on the feet when the
-    /// reference is inconsistent with the contacts.
+    /// Weight of the linear momentum rows of the centroidal task, on `l / m` ((m/s)⁻²).
+    /// Default Solo12's SI 100 (kg·m/s)⁻² times its `m²`: about 625. Trade-off: higher
+    /// tracks the CoM tighter, and pushes harder on the feet when the reference is
+    /// inconsistent with the contacts.
     pub w_linear_momentum: f64,
-    /// Weight of the angular momentum rows of the centroidal task. Default 10.
+    /// Weight of the angular momentum rows of the centroidal task, on `k / (m L)` ((m/s)⁻²).
+    /// Default Solo12's SI 10 (kg·m²/s)⁻² times its `(m L)²`: about 2.34.
     pub w_angular_momentum: f64,
     /// Weight of the base orientation task. Default 1 (a stabilizer, below the momentum task).
     pub w_orientation: f64,
@@ -89,8 +97,8 @@ impl Default for IkSettings {
     fn default() -> Self {
         Self {
             dt: 0.01,
-            w_linear_momentum: 100.0,
-            w_angular_momentum: 10.0,
+            w_linear_momentum: 100.0 / solo12::INVERSE_LINEAR_MOMENTUM_SCALE,
+            w_angular_momentum: 10.0 / solo12::INVERSE_ANGULAR_MOMENTUM_SCALE,
             w_orientation: 1.0,
             w_stance: 1e4,
             w_swing: 100.0,
@@ -117,7 +125,8 @@ impl Default for IkSettings {
 
 impl IkSettings {
     /// The settings for the kinematic half of a kino-dynamic consensus: the momentum tasks
-    /// weighted above the base orientation (linear 1e3, angular 1e4, orientation 0.3), so that
+    /// weighted above the base orientation (Solo12's SI linear 1e3 (kg·m/s)⁻² and angular
+    /// 1e4 (kg·m²/s)⁻², normalized as the defaults: about 6250 and 2337; orientation 0.3), so that
     /// the legs' angular momentum shows in the kinematics as the centroidal dynamics needs it
     /// (constant in flight); feet targeted `contact_height_offset` above the plan's contact
     /// positions (the ball radius for ground points), swing apex `swing_apex_height`; the
@@ -125,8 +134,8 @@ impl IkSettings {
     #[must_use]
     pub fn momentum_first(contact_height_offset: f64, swing_apex_height: f64) -> Self {
         Self {
-            w_linear_momentum: 1e3,
-            w_angular_momentum: 1e4,
+            w_linear_momentum: 1e3 / solo12::INVERSE_LINEAR_MOMENTUM_SCALE,
+            w_angular_momentum: 1e4 / solo12::INVERSE_ANGULAR_MOMENTUM_SCALE,
             w_orientation: 0.3,
             contact_height_offset,
             swing_apex_height,

@@ -17,6 +17,7 @@
 //! The dense storage of the Jacobians and of the normal equations, and the SIMD kernels that
 //! assemble them, are in `crate::layout`.
 
+use centroidal_dynamics::gait::GroundPose;
 use centroidal_dynamics::validate::{check_dimension, check_finite};
 use centroidal_dynamics::{CentroidalState, CentroidalTarget, GRAVITY, KinematicsStatus};
 use nalgebra::{Matrix3, Matrix3xX, Matrix6xX, Quaternion, UnitQuaternion, Vector3};
@@ -45,6 +46,11 @@ pub struct DiffIk {
     pub(crate) joint_columns: Vec<(usize, usize)>,
     posture: Vec<f64>,
     pub(crate) mass: f64,
+    /// The length `L` that normalizes the angular-momentum task ([`DiffIk::length_scale`]).
+    length_scale: f64,
+    /// The SI weights of the momentum rows, `w_linear_momentum / m²` (×3) and
+    /// `w_angular_momentum / (m L)²` (×3).
+    momentum_weights: [f64; 6],
     pub(crate) nq: usize,
     pub(crate) nv: usize,
     // Workspace of the linearization.
@@ -96,6 +102,18 @@ fn clamp_norm(x: &mut Vector3<f64>, max: f64) -> bool {
 /// The base rotation of a checked configuration (quaternion normalized).
 pub(crate) fn base_rotation(q: &[f64]) -> UnitQuaternion<f64> {
     UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5]))
+}
+
+/// The smallest length scale (m) of [`DiffIk::length_scale`]: a posture whose CoM is at (or
+/// below) its feet still normalizes by a positive length.
+pub const MIN_LENGTH_SCALE: f64 = 0.01;
+
+/// The SI weights of the momentum rows (see [`IkSettings::w_linear_momentum`]): the
+/// normalized weights divided by `m²` and `(m L)²`.
+fn momentum_weights(s: &IkSettings, mass: f64, length: f64) -> [f64; 6] {
+    let linear = s.w_linear_momentum * (1.0 / (mass * mass));
+    let angular = s.w_angular_momentum * (1.0 / ((mass * length) * (mass * length)));
+    [linear, linear, linear, angular, angular, angular]
 }
 
 /// Checks that `model` has a free-flyer root joint at the start of `q` and `v`.
@@ -203,9 +221,11 @@ impl DiffIk {
             .filter(|j| j.kind != JointKind::FreeFlyer)
             .map(|j| (j.idx_q, j.idx_v))
             .collect();
-        Ok(Self {
+        let mut ik = Self {
             data: Data::new(&model),
             mass: model.total_mass(),
+            length_scale: 1.0,
+            momentum_weights: [0.0; 6],
             settings,
             feet: feet.to_vec(),
             foot_names: found.names,
@@ -235,6 +255,25 @@ impl DiffIk {
             v_dt: vec![0.0; nv],
             q_next: vec![0.0; nq],
             model,
+        };
+        ik.length_scale = ik.standing_height(default_posture)?;
+        ik.momentum_weights = momentum_weights(&ik.settings, ik.mass, ik.length_scale);
+        Ok(ik)
+    }
+
+    /// The height of the CoM above the lowest foot frame at `posture` (m), at least
+    /// [`MIN_LENGTH_SCALE`].
+    fn standing_height(&mut self, posture: &[f64]) -> Result<f64, IkError> {
+        let zero = vec![0.0; self.nv];
+        let com = self.centroidal_state(posture, &zero)?.com;
+        let mut feet = vec![Vector3::zeros(); self.feet.len()];
+        self.foot_positions(posture, &mut feet)?;
+        let lowest = feet.iter().map(|f| f.z).fold(f64::INFINITY, f64::min);
+        let height = com.z - lowest;
+        Ok(if height.is_finite() {
+            height.max(MIN_LENGTH_SCALE)
+        } else {
+            MIN_LENGTH_SCALE
         })
     }
 
@@ -258,6 +297,22 @@ impl DiffIk {
     #[must_use]
     pub fn settings(&self) -> &IkSettings {
         &self.settings
+    }
+
+    /// The robot's length `L` (m) that normalizes the angular-momentum task (see
+    /// [`IkSettings::w_angular_momentum`]): the height of the CoM above the lowest foot frame
+    /// at the default posture given to [`DiffIk::new`] (for Solo12 standing,
+    /// [`solo12::LENGTH_SCALE`](crate::solo12::LENGTH_SCALE)), at least [`MIN_LENGTH_SCALE`].
+    #[must_use]
+    pub fn length_scale(&self) -> f64 {
+        self.length_scale
+    }
+
+    /// The weights of the momentum rows in SI units, `[(kg·m/s)⁻² ×3, (kg·m²/s)⁻² ×3]`: the
+    /// settings' normalized weights divided by `m²` and `(m L)²`.
+    #[must_use]
+    pub fn momentum_weights(&self) -> [f64; 6] {
+        self.momentum_weights
     }
 
     /// The foot frames, in the order of [`StepTargets::feet`].
@@ -336,7 +391,9 @@ impl DiffIk {
 
     /// The robot at rest in its default posture, lowered so that its lowest foot frame is
     /// `clearance` above the ground plane `z = 0` (for ball feet, the ball radius: the balls
-    /// then touch the ground). Returns `(q, v)` with `v = 0`. Allocates; for setting up.
+    /// then touch the ground), at the posture's horizontal position and heading (the world
+    /// origin for an SRDF standing pose). Returns `(q, v)` with `v = 0`. Allocates; for
+    /// setting up. [`DiffIk::at_rest_on_ground_at`] stands it at any ground pose.
     ///
     /// # Errors
     /// As [`DiffIk::foot_positions`], and [`IkError::NonFinite`] for a non-finite `clearance`.
@@ -350,6 +407,46 @@ impl DiffIk {
             q[2] -= lowest - clearance;
         }
         Ok((q, vec![0.0; self.nv]))
+    }
+
+    /// The robot at rest in its default posture standing on the ground at `pose` (a gait's
+    /// start pose, [`GaitPlan::start_pose`](centroidal_dynamics::GaitPlan::start_pose)): the
+    /// configuration of [`DiffIk::at_rest_on_ground`] moved by the pose, its base position
+    /// mapped by `R_z(yaw) p + position` and its base orientation turned by `R_z(yaw)`, so its
+    /// lowest foot frame is `clearance` above the ground plane `z = pose.position.z` and its
+    /// feet stand where a plan of the same footholds starting at `pose` puts them. Returns
+    /// `(q, v)` with `v = 0`. Allocates; for setting up.
+    ///
+    /// ```
+    /// use centroidal_dynamics::gait::{Footholds, GroundPose, StaticWalk, WalkSettings};
+    /// use diff_ik::{DiffIk, IkSettings, PlanStepper};
+    ///
+    /// let pose = GroundPose::new(1.3, -0.7, 2.1);
+    /// let gait = StaticWalk::new(WalkSettings::default(), Footholds::solo12())?.plan(&pose, &[0.0])?;
+    /// let mut ik = DiffIk::solo12(IkSettings::momentum_first(0.016, gait.swing_height()))?;
+    /// let (q0, _v0) = ik.at_rest_on_ground_at(&gait.start_pose(), 0.016)?;
+    /// // The feet are on the plan's first contacts: the stepper accepts the start.
+    /// let stepper = PlanStepper::new(ik, gait.contacts().clone(), &q0, gait.grid().t0())?;
+    /// # let _ = stepper;
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`DiffIk::at_rest_on_ground`], and [`IkError::NonFinite`] for a non-finite pose.
+    pub fn at_rest_on_ground_at(
+        &mut self,
+        pose: &GroundPose,
+        clearance: f64,
+    ) -> Result<(Vec<f64>, Vec<f64>), IkError> {
+        check_finite("ground pose position", pose.position.as_slice())?;
+        check_finite("ground pose yaw", &[pose.yaw])?;
+        let (mut q, v) = self.at_rest_on_ground(clearance)?;
+        let base = pose.to_world(&Vector3::new(q[0], q[1], q[2]));
+        let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), pose.yaw);
+        let rotation = turn * base_rotation(&q);
+        let c = rotation.quaternion().coords;
+        q[..7].copy_from_slice(&[base.x, base.y, base.z, c.x, c.y, c.z, c.w]);
+        Ok((q, v))
     }
 
     /// Advances `q`, `v` by one step `dt` towards `targets` (at `t_{i+1}`). Allocates nothing.
@@ -476,9 +573,8 @@ impl DiffIk {
     /// `w_q I` on the joints (posture, `q̇_j = K_q (q_default − q)`).
     fn normal_equations(&mut self, tasks: &TaskVelocities, damping: f64, q: &[f64]) {
         let s = &self.settings;
-        let (wl, wk) = (s.w_linear_momentum, s.w_angular_momentum);
         let eq = &mut self.equations;
-        eq.set_momentum_task(&self.rows, [wl, wl, wl, wk, wk, wk], tasks.momentum);
+        eq.set_momentum_task(&self.rows, self.momentum_weights, tasks.momentum);
         for (k, (support, (desired, w))) in
             self.foot_support.iter().zip(&self.foot_tasks).enumerate()
         {

@@ -9,6 +9,7 @@ mod common;
 mod ballistic_flight;
 mod feasible_reference;
 mod jacobians_fd;
+mod momentum_normalization;
 mod realized_reference;
 mod static_walk_no_slip;
 mod step_report;
