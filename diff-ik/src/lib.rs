@@ -60,9 +60,15 @@
 //! and the errors of each step.
 //!
 //! # Use
-//! - [`DiffIk`]: the solver and its workspace; [`DiffIk::step`] with explicit [`StepTargets`].
+//! - [`DiffIk`]: the solver and its workspace, for any floating-base model;
+//!   [`DiffIk::step`] with explicit [`StepTargets`]; [`DiffIk::at_rest_on_ground_at`] stands
+//!   the robot at rest at any ground pose. The momentum task's weights are normalized by the
+//!   robot's mass and [`length_scale`](DiffIk::length_scale) ([`IkSettings`]); [`solo12`]
+//!   holds the Solo12 numbers the defaults are tuned at.
 //! - [`PlanStepper`]: a [`DiffIk`] with a contact plan's foot references ([`FootPlan`]);
 //!   implements [`KinematicsStep`](centroidal_dynamics::KinematicsStep) for the learned planner.
+//!   It starts only from a configuration whose feet stand on the plan's first contacts
+//!   ([`IkError::InitialFeetOffContacts`] otherwise).
 //! - [`track_plan`] and `impl TrajectoryKinematics for DiffIk`: a whole centroidal plan into a
 //!   whole-body plan, for the optimizer's consensus loop.
 //! - The learned planner's flow: [`IkSettings::learned_planner`] for its kinematics step (a

@@ -14,8 +14,8 @@
 
 use centroidal_dynamics::validate::{check_dimension, check_finite};
 use centroidal_dynamics::{
-    CentroidalTarget, CentroidalTrajectory, ContactPlan, KinematicsStatus, KinematicsStep,
-    TrackedMotion, TrajectoryKinematics, WholeBodyTrajectory,
+    CentroidalTarget, CentroidalTrajectory, ContactPhase, ContactPlan, KinematicsStatus,
+    KinematicsStep, TrackedMotion, TrajectoryKinematics, WholeBodyTrajectory,
 };
 use nalgebra::{UnitQuaternion, Vector3};
 use solo12_model::quaternion_to_rpy;
@@ -30,6 +30,14 @@ use crate::targets::{FootTarget, StepReport, StepTargets};
 /// configuration: 1 cm, well above the fraction of a millimetre by which a robot standing on
 /// its nominal footholds misses them, well below a step.
 pub const INITIAL_FOOT_TOLERANCE: f64 = 0.01;
+
+/// The first contact phase of effector `e` of `plan`, if it is active at `t`.
+fn first_phase_at(plan: &ContactPlan, e: usize, t: f64) -> Option<&ContactPhase> {
+    let contacts = plan.effector(e)?;
+    (contacts.active_phase_index(t) == Some(0))
+        .then(|| contacts.phases().first())
+        .flatten()
+}
 
 /// Foot references of a contact plan for the feet of a [`DiffIk`].
 #[derive(Clone, Debug, PartialEq)]
@@ -97,17 +105,20 @@ impl FootPlan {
         &self.plan
     }
 
-    /// Checks that every foot in contact at the start time is on its contact at its initial
-    /// position: within [`INITIAL_FOOT_TOLERANCE`] of the contact position raised by the
-    /// contact height offset (world z).
+    /// Checks that every foot on its first contact phase at the start time is there at its
+    /// initial position: within [`INITIAL_FOOT_TOLERANCE`] of the contact position raised by
+    /// the contact height offset (world z). A foot in a later phase at the start time (a
+    /// stepper started within the plan) or in the air is not checked.
     ///
     /// # Errors
     /// [`IkError::InitialFeetOffContacts`] naming the first foot beyond it, and its distance.
     pub fn check_initial_feet(&self, foot_names: &[String]) -> Result<(), IkError> {
         let lift = Vector3::new(0.0, 0.0, self.offset);
         for (foot, (initial, effector)) in self.initial.iter().zip(&self.effector).enumerate() {
-            let phase = effector.and_then(|e| self.plan.active_phase(e, self.t_start));
-            let Some(phase) = phase else { continue };
+            let Some(phase) = effector.and_then(|e| first_phase_at(&self.plan, e, self.t_start))
+            else {
+                continue;
+            };
             let distance = (initial - (phase.position() + lift)).norm();
             if distance > INITIAL_FOOT_TOLERANCE {
                 let name = foot_names.get(foot).cloned().unwrap_or_default();
@@ -266,14 +277,21 @@ pub struct PlanStepper {
 }
 
 impl PlanStepper {
-    /// A stepper following `plan` from the configuration `q0` at time `t_start`. The feet in
-    /// contact at `t_start` must be on their contacts at `q0` ([`FootPlan::check_initial_feet`]):
+    /// A stepper following `plan` from the configuration `q0` at time `t_start`. The feet on
+    /// their first contacts at `t_start` must be there at `q0` ([`FootPlan::check_initial_feet`]):
     /// the stance task would otherwise drag them there over the first steps.
     ///
     /// # Errors
     /// As [`FootPlan::new`] and [`DiffIk::foot_positions`];
     /// [`IkError::InitialFeetOffContacts`] for a foot off its first contact.
-    pub fn new(
+    pub fn new(ik: DiffIk, plan: ContactPlan, q0: &[f64], t_start: f64) -> Result<Self, IkError> {
+        let stepper = Self::unchecked(ik, plan, q0, t_start)?;
+        stepper.feet.check_initial_feet(stepper.ik.foot_names())?;
+        Ok(stepper)
+    }
+
+    /// [`PlanStepper::new`] without the check of the initial feet.
+    fn unchecked(
         mut ik: DiffIk,
         plan: ContactPlan,
         q0: &[f64],
@@ -290,7 +308,6 @@ impl PlanStepper {
             s.swing_apex_height,
             s.contact_height_offset,
         )?;
-        feet.check_initial_feet(ik.foot_names())?;
         let targets = vec![FootTarget::stance(Vector3::zeros()); initial.len()];
         Ok(Self {
             orientation: yaw_of(q0)?,
@@ -507,10 +524,13 @@ impl TrajectoryKinematics for DiffIk {
 }
 
 /// Runs a whole centroidal plan into a whole-body plan: [`PlanStepper::track`] with `contacts`,
-/// starting from `(q0, v0)` at `reference.t0()`.
+/// starting from `(q0, v0)` at `reference.t0()`. It does not check that the feet of `q0` are
+/// on the first contacts (as [`PlanStepper::new`] does): the kino-dynamic optimizer that calls
+/// it through [`TrajectoryKinematics`] checks the centroidal state of `q0` against its own
+/// initial state first, and the robot's feet with its own check.
 ///
 /// # Errors
-/// As [`PlanStepper::new`] and [`PlanStepper::track`].
+/// As [`PlanStepper::new`] (but for the initial feet) and [`PlanStepper::track`].
 pub fn track_plan(
     ik: &DiffIk,
     reference: &CentroidalTrajectory,
@@ -518,6 +538,6 @@ pub fn track_plan(
     q0: &[f64],
     v0: &[f64],
 ) -> Result<TrackedMotion, IkError> {
-    let mut stepper = PlanStepper::new(ik.clone(), contacts.clone(), q0, reference.t0())?;
+    let mut stepper = PlanStepper::unchecked(ik.clone(), contacts.clone(), q0, reference.t0())?;
     stepper.track(reference, q0, v0)
 }

@@ -359,7 +359,10 @@ impl KinodynamicOptimizer {
     /// non-finite `q0`/`v0`, or for a kinematics result that breaks the
     /// [`TrajectoryKinematics`] contract; [`KinoError::Kinematics`] for an error of the
     /// kinematics solver; [`KinoError::InitialStateMismatch`] (checked before any solve); and
-    /// as [`DynamicsOptimizer::solve`].
+    /// as [`DynamicsOptimizer::solve`]. The feet of `q0` must stand on the plan's first
+    /// contacts: [`KinodynamicOptimizer::check_initial_feet`] reports one that does not as
+    /// [`KinoError::InitialFeetOffContacts`] (the kinematics trait gives no foot positions, so
+    /// this method sees such a `q0` only through its centroidal state).
     pub fn optimize<K: TrajectoryKinematics>(
         &mut self,
         kinematics: &mut K,

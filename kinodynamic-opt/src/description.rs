@@ -76,8 +76,10 @@ pub struct MotionDescription {
     /// The motion patterns (passed through to the plan, for the learned planner).
     pub motion_patterns: MotionPatterns,
     /// Total mass `m` (kg, positive): the robot model's, for instance
-    /// `solo12_model::Model::total_mass` (this crate holds no robot's mass; the kinematics of
-    /// the consensus must describe a robot of this mass, or the linear momenta cannot agree).
+    /// `solo12_model::Model::total_mass` (the crate knows no robot's mass but the one its
+    /// defaults are tuned at, [`crate::solo12::MASS`]; the kinematics of the consensus must
+    /// describe a robot of this mass, or the linear momenta cannot agree). It normalizes the
+    /// weights ([`CostWeights`]).
     /// A file may leave it out, so that it describes the motion and the robot model supplies
     /// the mass: it then reads as 0, which validation rejects until it is set.
     #[serde(default)]

@@ -143,6 +143,23 @@ pub enum KinoError {
         /// The least height above that limit (m).
         excess: f64,
     },
+    /// A foot in contact at the start of the plan is not on its contact in the initial
+    /// configuration: farther than [`INITIAL_FOOT_TOLERANCE`](crate::INITIAL_FOOT_TOLERANCE)
+    /// from the contact position raised by the contact height offset (for instance a robot
+    /// standing at the origin given a plan that starts elsewhere; stand it where the plan
+    /// starts, as diff-ik's `DiffIk::at_rest_on_ground_at` does).
+    #[error(
+        "foot `{effector}` is {distance} m from its first contact in the initial configuration \
+         (at most {tolerance} m)",
+        tolerance = crate::INITIAL_FOOT_TOLERANCE
+    )]
+    InitialFeetOffContacts {
+        /// The effector.
+        effector: String,
+        /// Its foot's distance from the contact position raised by the contact height offset
+        /// (m).
+        distance: f64,
+    },
     /// The initial configuration's centroidal state differs from the description's initial
     /// state by more than the consensus tolerances (the consensus could never hold at the
     /// first sample).

@@ -51,7 +51,14 @@
 //! # Use
 //! - [`MotionDescription`]: the input (contact plan and motion patterns, mass, grid, boundary
 //!   conditions, via points, limits, [`CostWeights`], [`SolverSettings`]); TOML or JSON;
-//!   [`MotionDescription::from_gait`] builds one from `centroidal_dynamics::gait`.
+//!   [`MotionDescription::from_gait`] builds one from `centroidal_dynamics::gait`, with the
+//!   reach limits of [`reach_limits`] (any robot's hip offsets and leg length) or of the
+//!   Solo12 preset [`solo12::reach_limits`]. The weights are normalized by the mass and the
+//!   description's [`length_scale`](MotionDescription::length_scale), so one set means the
+//!   same for any robot ([`CostWeights`]).
+//! - [`MotionDescription::check_initial_feet`] / [`KinodynamicOptimizer::check_initial_feet`]:
+//!   the robot's feet at `q0` on the plan's first contacts
+//!   ([`KinoError::InitialFeetOffContacts`] otherwise).
 //! - [`DynamicsOptimizer`] / [`optimize_dynamics`]: the dynamics alone → [`DynamicsSolution`].
 //! - [`KinodynamicOptimizer`] / [`optimize_kinodynamic`]: with any
 //!   [`TrajectoryKinematics`](centroidal_dynamics::TrajectoryKinematics) → [`KinodynamicPlan`]
@@ -107,6 +114,7 @@ mod description;
 pub mod dynamics;
 mod error;
 mod gait;
+mod initial_feet;
 mod iterate;
 mod layout;
 pub mod limits;
@@ -132,6 +140,7 @@ pub use dynamics::{
 };
 pub use error::KinoError;
 pub use gait::{DEFAULT_VIA_WEIGHT, reach_limits};
+pub use initial_feet::INITIAL_FOOT_TOLERANCE;
 pub use limits::{MAX_EFFECTOR_STEPS, MAX_ITERATIONS, MAX_MATRIX_ENTRIES, MAX_STEPS};
 pub use local_optimum::{LocalOptimumReport, LocalOptimumSettings, LocalOptimumStop};
 pub use settings::{

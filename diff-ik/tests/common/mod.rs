@@ -123,8 +123,9 @@ pub fn static_walk(ik: &mut DiffIk, duration: f64, step: f64) -> StaticWalk {
     }
 }
 
-/// A jump in place: every foot on the ground below where it is at `q0` until `lift`, in the
-/// air until `land`, then down again until `end`.
+/// A jump in place: every foot in contact where it is at `q0` until `lift` (so a stepper with
+/// no contact height offset starts with its feet on their first contacts), in the air until
+/// `land`, then down again until `end`.
 pub fn jump_plan(ik: &mut DiffIk, q0: &[f64], lift: f64, land: f64, end: f64) -> ContactPlan {
     let mut feet = [Vector3::zeros(); 4];
     ik.foot_positions(q0, &mut feet).unwrap();
@@ -133,10 +134,9 @@ pub fn jump_plan(ik: &mut DiffIk, q0: &[f64], lift: f64, land: f64, end: f64) ->
         .iter()
         .zip(feet)
         .map(|(name, p)| {
-            let ground = Vector3::new(p.x, p.y, 0.0);
             let phases = vec![
-                ContactPhase::flat(0.0, lift, ground, 0.8).unwrap(),
-                ContactPhase::flat(land, end, ground, 0.8).unwrap(),
+                ContactPhase::flat(0.0, lift, p, 0.8).unwrap(),
+                ContactPhase::flat(land, end, p, 0.8).unwrap(),
             ];
             EffectorContacts::new(name.clone(), phases).unwrap()
         })

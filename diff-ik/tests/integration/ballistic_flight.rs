@@ -17,8 +17,8 @@ fn rising_robot(ballistic: bool, pitch_rate: f64) -> (DiffIk, Vec<f64>, Vec<f64>
         ..IkSettings::momentum_first(0.0, 0.05)
     };
     let mut ik = DiffIk::solo12(settings).unwrap();
-    let q0 = ik.default_posture().to_vec();
-    let mut v0 = vec![0.0; ik.nv()];
+    // The feet on the ground, where the plan's first contacts are (no contact height offset).
+    let (q0, mut v0) = ik.at_rest_on_ground(0.0).unwrap();
     v0[2] = 0.6;
     v0[4] = pitch_rate;
     let plan = common::jump_plan(&mut ik, &q0, 0.5, 0.8, 2.0);
@@ -60,8 +60,9 @@ fn flight_steps_follow_the_centroidal_dynamics_and_stance_steps_are_unchanged() 
         dk.norm()
     );
     // To the first order of the step (the momentum is A_g(q) v at the configuration the step
-    // ends at, not the one it linearized at) and the swing feet's pull.
-    assert!(error < 0.1 * (mass * 9.81 * dt), "{error}");
+    // ends at, not the one it linearized at) and the swing feet's pull, which lifts them off
+    // the ground towards their apex.
+    assert!(error < 0.15 * (mass * 9.81 * dt), "{error}");
     assert!(dk.norm() < 1e-3);
     // The same step without the setting follows the target instead.
     let (_, l1_target, _, _) = step_at(0.6, false);

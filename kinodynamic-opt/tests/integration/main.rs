@@ -12,6 +12,7 @@ mod bad_descriptions;
 mod example_description;
 mod gait_consensus;
 mod infeasible_walks;
+mod initial_feet;
 mod initial_forces;
 mod local_optimum;
 mod serde_round_trip;
