@@ -41,7 +41,6 @@ use experiments::original::{self, OptimizedMotion, OptimizerStart};
 use experiments::pipeline::Backend;
 use experiments::robot_setup::RobotSetup;
 use experiments::summary::{Family, Planner};
-use kinodynamic_opt::SolverSettings;
 use legged_sim::Simulator;
 use wbc::PlanSampler;
 
@@ -97,7 +96,7 @@ fn plans(c: &mut Criterion, s: &Setup) {
     let network_ik = learned::ik_for_network(&s.robot, Planner::Network, &s.walk).unwrap();
     let mut planner = learned::planner(&s.robot, &s.net, &s.walk).unwrap();
     let optimizer = original::optimizer_start(&s.robot, &s.walk).unwrap();
-    let solver = SolverSettings::default();
+    let solver = s.robot.solver_settings();
     check_plans_match_experiments(s, &inputs, &mut planner, &network_ik, &optimizer);
     let mut group = c.benchmark_group("plan_walk_10_cycles");
     group
@@ -149,7 +148,7 @@ fn check_plans_match_experiments(
     let plan = original::optimize_from(
         robot,
         walk,
-        &SolverSettings::default(),
+        &s.robot.solver_settings(),
         &mut optimizer.clone(),
     )
     .unwrap();
@@ -162,8 +161,7 @@ fn check_plans_match_experiments(
         learned::plan_with_network(robot, &mut fresh_planner, ik, walk, q0, v0, initial).unwrap();
     for run in 0..2 {
         let ik = network_ik.clone();
-        let reused =
-            learned::plan_with_network(robot, planner, ik, walk, q0, v0, initial).unwrap();
+        let reused = learned::plan_with_network(robot, planner, ik, walk, q0, v0, initial).unwrap();
         assert_eq!(reused.plan, fresh.plan, "network's plan, run {run}");
         assert_eq!(
             reused.reference, fresh.reference,

@@ -126,4 +126,25 @@ pub trait TrajectoryKinematics {
         q0: &[f64],
         v0: &[f64],
     ) -> Result<TrackedMotion, Self::Error>;
+
+    /// The solver's feet at `q`, for checking them against a plan's first contacts before
+    /// tracking it: each foot's effector name and position (world, m), and the height its
+    /// targets sit above the plan's contact positions (the foot ball's radius for ground
+    /// points). The default, `None`, is a solver that does not know where its feet are.
+    ///
+    /// # Errors
+    /// As [`TrajectoryKinematics::track`], for bad input.
+    fn initial_feet(&mut self, q: &[f64]) -> Result<Option<InitialFeet>, Self::Error> {
+        let _ = q;
+        Ok(None)
+    }
+}
+
+/// Where a kinematics solver's feet are in a configuration ([`TrajectoryKinematics::initial_feet`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct InitialFeet {
+    /// Per foot, its effector name and its position (world, m).
+    pub feet: Vec<(String, Vector3<f64>)>,
+    /// Height (world z, m) of the foot targets above the plan's contact positions.
+    pub contact_height_offset: f64,
 }

@@ -103,7 +103,8 @@ pub use gait::{
     WalkSettings,
 };
 pub use kinematics::{
-    CentroidalTarget, KinematicsStatus, KinematicsStep, TrackedMotion, TrajectoryKinematics,
+    CentroidalTarget, InitialFeet, KinematicsStatus, KinematicsStep, TrackedMotion,
+    TrajectoryKinematics,
 };
 pub use nalgebra;
 pub use pattern::{MotionPattern, MotionPatterns, PatternFrame};

@@ -21,12 +21,13 @@ use crate::summary::{
 };
 use crate::track::{TrackedRun, track_plan};
 
-/// The solver settings of the optimality study: the default schedule continued by
-/// trust-region steps until the objective stops decreasing.
-pub fn local_optimum_settings() -> SolverSettings {
+/// The solver settings of the optimality study: the robot's default schedule
+/// ([`RobotSetup::solver_settings`]) continued by trust-region steps until the objective stops
+/// decreasing.
+pub fn local_optimum_settings(setup: &RobotSetup) -> SolverSettings {
     SolverSettings {
         local_optimum: Some(Default::default()),
-        ..SolverSettings::default()
+        ..setup.solver_settings()
     }
 }
 
@@ -136,7 +137,7 @@ pub fn plan_test(
         }
         paper = Some(plan_network(Planner::NetworkPaper)?);
         learned = Some(ours);
-        let local = original::optimize_with(setup, &motion, &local_optimum_settings())?;
+        let local = original::optimize_with(setup, &motion, &local_optimum_settings(setup))?;
         local_optimum = local.summary.converged.then_some(local);
     }
     Ok(TestPlans {

@@ -5,8 +5,8 @@ use std::time::Instant;
 
 use centroidal_dynamics::{CentroidalState, CentroidalTrajectory, WholeBodyTrajectory};
 use centroidal_net::{
-    CentroidalNet, Dataset, FeatureEncoder, LearnedPlan, LearnedPlanner, MlpConfig,
-    TrainConfig, append_samples, train,
+    CentroidalNet, Dataset, FeatureEncoder, LearnedPlan, LearnedPlanner, MlpConfig, TrainConfig,
+    append_samples, train,
 };
 use diff_ik::{DiffIk, PlanStepper, RecordingStepper};
 
@@ -41,7 +41,7 @@ pub fn empty_dataset(setup: &RobotSetup) -> Result<Dataset, ExperimentError> {
         setup.feature_layout().width(),
         centroidal_net::features::OUTPUT_DIM,
     )
-        .map_err(|e| ExperimentError::stage("recording", "dataset", e))
+    .map_err(|e| ExperimentError::stage("recording", "dataset", e))
 }
 
 /// Appends the samples of one optimized motion to `dataset`.

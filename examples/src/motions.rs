@@ -6,7 +6,9 @@
 
 use std::f64::consts::PI;
 
-use centroidal_dynamics::gait::{GaitPlan, GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings};
+use centroidal_dynamics::gait::{
+    GaitPlan, GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings,
+};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use solo12_model::Robot;
@@ -110,7 +112,7 @@ impl Generators {
         })
     }
 
-    /// One motion of `family` starting at the world origin with heading 0.
+    /// One motion of `family` starting at the world origin with heading 0 ([`Generators::motion_at`]).
     ///
     /// # Errors
     /// [`ExperimentError::Stage`] if the generator rejects the directions.
@@ -120,10 +122,24 @@ impl Generators {
         family: Family,
         directions: Vec<f64>,
     ) -> Result<Motion, ExperimentError> {
-        let start = GroundPose::origin();
+        self.motion_at(name, family, directions, &GroundPose::origin())
+    }
+
+    /// One motion of `family` starting at the ground pose `start`: each cycle or jump in its
+    /// direction (rad) of `directions`, relative to the start heading.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Stage`] if the generator rejects the directions or the pose.
+    pub fn motion_at(
+        &self,
+        name: String,
+        family: Family,
+        directions: Vec<f64>,
+        start: &GroundPose,
+    ) -> Result<Motion, ExperimentError> {
         let gait = match family {
-            Family::Walk => self.walk.plan(&start, &directions),
-            Family::Jump => self.jump.plan(&start, &directions),
+            Family::Walk => self.walk.plan(start, &directions),
+            Family::Jump => self.jump.plan(start, &directions),
         }
         .map_err(|e| ExperimentError::stage("generating", name.clone(), e))?;
         Ok(Motion {

@@ -29,8 +29,8 @@ pub struct OptimizedMotion {
 }
 
 /// What the optimizer starts a motion from: the robot's IK in the consensus settings, the robot
-/// at rest in its default posture with the feet on the ground at the motion's start, and its
-/// CoM's offset from the gait's nominal CoM.
+/// at rest in its default posture with the feet on the ground at the motion's start pose
+/// ([`DiffIk::at_rest_on_ground_at`]), and its CoM's offset from the gait's nominal CoM.
 #[derive(Clone, Debug)]
 pub struct OptimizerStart {
     /// The consensus IK ([`RobotSetup::consensus_ik_settings`]).
@@ -54,7 +54,7 @@ pub fn optimizer_start(
     let err = |e| ExperimentError::stage("kinematics", motion.name.clone(), e);
     let mut ik = setup.ik(setup.consensus_ik_settings(motion), &motion.name)?;
     let (q0, v0) = ik
-        .at_rest_on_ground(setup.robot().foot_radius())
+        .at_rest_on_ground_at(&motion.gait.start_pose(), setup.robot().foot_radius())
         .map_err(err)?;
     let start = ik.centroidal_state(&q0, &v0).map_err(err)?;
     Ok(OptimizerStart {
@@ -65,12 +65,13 @@ pub fn optimizer_start(
     })
 }
 
-/// Optimizes `motion` with the default solver settings ([`optimize_with`]).
+/// Optimizes `motion` with the robot's solver settings ([`RobotSetup::solver_settings`],
+/// [`optimize_with`]).
 ///
 /// # Errors
 /// As [`optimize_with`].
 pub fn optimize(setup: &RobotSetup, motion: &Motion) -> Result<OptimizedMotion, ExperimentError> {
-    optimize_with(setup, motion, &SolverSettings::default())
+    optimize_with(setup, motion, &setup.solver_settings())
 }
 
 /// Optimizes `motion` with `settings`, and computes the centroidal motion its whole-body plan
@@ -86,7 +87,12 @@ pub fn optimize_with(
     motion: &Motion,
     settings: &SolverSettings,
 ) -> Result<OptimizedMotion, ExperimentError> {
-    optimize_from(setup, motion, settings, &mut optimizer_start(setup, motion)?)
+    optimize_from(
+        setup,
+        motion,
+        settings,
+        &mut optimizer_start(setup, motion)?,
+    )
 }
 
 /// [`optimize_with`] from a prepared start (its IK is used and left in the plan's final

@@ -22,9 +22,8 @@ use crate::summary::{
     Family, HEADLINE_REFERENCE, Planner, Summary, TaskSummary, Timing, TrainingSummary,
 };
 use crate::track::TrackedRun;
-use crate::viewer::experiment::{TestMotion, motion_view};
 use crate::viewer;
-use kinodynamic_opt::SolverSettings;
+use crate::viewer::experiment::{TestMotion, motion_view};
 
 /// Simulator used for tracking.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -155,11 +154,7 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
 }
 
 /// [`run`] into the folder `out`.
-fn run_into(
-    setup: &RobotSetup,
-    options: &Options,
-    out: &Path,
-) -> Result<Summary, ExperimentError> {
+fn run_into(setup: &RobotSetup, options: &Options, out: &Path) -> Result<Summary, ExperimentError> {
     let started = Instant::now();
     let counts = options.counts.unwrap_or(if options.quick {
         MotionCounts::quick()
@@ -298,7 +293,13 @@ fn record_dataset(
     let mut failed = 0;
     for (motion, plan) in motions.iter().zip(&optimized) {
         if plan.summary.converged {
-            learned::record(setup, &mut dataset, motion, &plan.whole_body, &plan.centroidal)?;
+            learned::record(
+                setup,
+                &mut dataset,
+                motion,
+                &plan.whole_body,
+                &plan.centroidal,
+            )?;
         } else {
             failed += 1;
         }
@@ -323,7 +324,7 @@ fn plan_tests(
     let progress = bar(options.progress, tests.len(), "planning test motions");
     let mut planned = Vec::new();
     let mut planners: Vec<(Family, LearnedPlanner<f32>)> = Vec::new();
-    let solver = SolverSettings::default();
+    let solver = setup.solver_settings();
     for motion in tests {
         // One planner per family, arranged for planning once, as loading the network is.
         let k = match planners.iter().position(|(f, _)| *f == motion.family) {

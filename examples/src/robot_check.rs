@@ -99,7 +99,10 @@ impl RobotCheck {
         for p in &self.plans {
             let name = p.family.name();
             if !p.converged {
-                out.push(format!("{name}: the optimizer did not converge ({})", p.status));
+                out.push(format!(
+                    "{name}: the optimizer did not converge ({})",
+                    p.status
+                ));
             } else if !(p.dynamics_residual <= MAX_DYNAMICS_RESIDUAL) {
                 out.push(format!(
                     "{name}: dynamics residual {:.1e} above {MAX_DYNAMICS_RESIDUAL:.0e}",
@@ -132,9 +135,11 @@ pub fn check_robot(setup: &RobotSetup, backend: Backend) -> Result<RobotCheck, E
     let mut dataset = learned::empty_dataset(setup)?;
     let mut motions = 0;
     for family in Family::ALL {
-        let motion = setup
-            .generators()
-            .motion(format!("check-{}", family.name()), family, vec![0.0, 0.5])?;
+        let motion = setup.generators().motion(
+            format!("check-{}", family.name()),
+            family,
+            vec![0.0, 0.5],
+        )?;
         let optimized = original::optimize(setup, &motion)?;
         plans.push(check_plan(setup, backend, family, &motion, &optimized)?);
         if optimized.summary.converged {
@@ -156,8 +161,15 @@ pub fn check_robot(setup: &RobotSetup, backend: Backend) -> Result<RobotCheck, E
             train_loss: (f64::NAN, f64::NAN),
         }
     } else {
-        let (_, summary) =
-            learned::train_family(Family::Walk, &dataset, motions, 0, Some(epochs), None, false)?;
+        let (_, summary) = learned::train_family(
+            Family::Walk,
+            &dataset,
+            motions,
+            0,
+            Some(epochs),
+            None,
+            false,
+        )?;
         TrainingCheck {
             samples: summary.train_samples,
             epochs,
@@ -168,7 +180,12 @@ pub fn check_robot(setup: &RobotSetup, backend: Backend) -> Result<RobotCheck, E
         robot: setup.name().to_owned(),
         mass_kg: robot.mass(),
         standing_com_height_m: robot.standing_com_height(),
-        warnings: robot.model.warnings().iter().map(ToString::to_string).collect(),
+        warnings: robot
+            .model
+            .warnings()
+            .iter()
+            .map(ToString::to_string)
+            .collect(),
         standing,
         plans,
         training,

@@ -11,8 +11,9 @@ use std::path::{Path, PathBuf};
 use centroidal_dynamics::ReachLimit;
 use centroidal_net::FeatureLayout;
 use diff_ik::{DiffIk, IkSettings};
+use kinodynamic_opt::SolverSettings;
 use legged_sim::{BodyGeometry, RustSettings, RustSim, Simulator};
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::Vector3;
 use solo12_model::{BaseKind, Robot};
 use wbc::{FallDetector, WbcSettings, WholeBodyController};
 
@@ -100,7 +101,10 @@ impl RobotSetup {
     /// `settings` with the robot file's IK bounds (`[ik]`).
     fn with_robot_bounds(&self, settings: IkSettings) -> IkSettings {
         IkSettings {
-            max_joint_rate: self.robot.max_joint_rate().unwrap_or(settings.max_joint_rate),
+            max_joint_rate: self
+                .robot
+                .max_joint_rate()
+                .unwrap_or(settings.max_joint_rate),
             ..settings
         }
     }
@@ -134,6 +138,12 @@ impl RobotSetup {
         }
     }
 
+    /// The optimizer's settings for the robot: [`SolverSettings::for_robot`] of its mass and
+    /// its reach limits' leg length (the length its cost weights are normalized by).
+    pub fn solver_settings(&self) -> SolverSettings {
+        SolverSettings::for_robot(self.robot.mass(), self.robot.max_leg_length())
+    }
+
     /// The robot's differential IK with `settings`, its standing pose as the default posture.
     ///
     /// # Errors
@@ -151,22 +161,24 @@ impl RobotSetup {
 
     /// The reach limits of the feet of the robot with heading `yaw` (rad): a ball of radius
     /// [`Robot::max_leg_length`] around each hip point ([`Robot::hip_offsets`], relative to
-    /// the CoM in the robot frame) rotated onto world axes.
+    /// the CoM in the robot frame) rotated onto world axes ([`kinodynamic_opt::reach_limits`]).
     ///
     /// # Errors
     /// [`ExperimentError::Stage`] for a non-finite heading.
-    pub fn reach_limits(&self, yaw: f64, motion: &Motion) -> Result<Vec<ReachLimit>, ExperimentError> {
-        let r = Rotation3::from_axis_angle(&Vector3::z_axis(), yaw);
-        let length = self.robot.max_leg_length();
-        self.robot
+    pub fn reach_limits(
+        &self,
+        yaw: f64,
+        motion: &Motion,
+    ) -> Result<Vec<ReachLimit>, ExperimentError> {
+        let feet: Vec<(&str, Vector3<f64>)> = self
+            .robot
             .foot_names
             .iter()
+            .map(String::as_str)
             .zip(self.robot.hip_offsets())
-            .map(|(name, hip)| {
-                ReachLimit::new(name.as_str(), length, r * hip)
-                    .map_err(|e| ExperimentError::stage("optimizing", motion.name.clone(), e))
-            })
-            .collect()
+            .collect();
+        kinodynamic_opt::reach_limits(&feet, self.robot.max_leg_length(), yaw)
+            .map_err(|e| ExperimentError::stage("optimizing", motion.name.clone(), e))
     }
 
     /// The fall detector of the robot: [`FallDetector::default`] with the base height
@@ -209,8 +221,13 @@ impl RobotSetup {
                     ..RustSettings::default()
                 };
                 Box::new(
-                    RustSim::new(robot.model.clone(), &robot.feet, robot.foot_radius(), settings)
-                        .map_err(err)?,
+                    RustSim::new(
+                        robot.model.clone(),
+                        &robot.feet,
+                        robot.foot_radius(),
+                        settings,
+                    )
+                    .map_err(err)?,
                 )
             }
             #[cfg(feature = "mujoco")]

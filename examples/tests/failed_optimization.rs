@@ -37,14 +37,21 @@ fn a_non_converged_optimization_is_reported_as_failed_and_excluded_from_the_rati
         learned::train_family(Family::Walk, &dataset, 1, 0, Some(2), None, false).unwrap();
     let mut planner = learned::planner(&setup, &net, &motion).unwrap();
 
-    let converged = plan_test(&setup, motion.clone(), &mut planner, &SolverSettings::default(), 1).unwrap();
+    let converged = plan_test(
+        &setup,
+        motion.clone(),
+        &mut planner,
+        &setup.solver_settings(),
+        1,
+    )
+    .unwrap();
     let converged = task_summary(&track_test(&setup, converged, Backend::Rust).unwrap());
     assert!(converged.optimizer.converged);
     assert!(!converged.runs.is_empty());
 
     let capped = SolverSettings {
         max_consensus_iterations: 1,
-        ..SolverSettings::default()
+        ..setup.solver_settings()
     };
     let mut failed_motion = motion.clone();
     failed_motion.name = "walk-capped".into();

@@ -60,7 +60,9 @@ fn a_robot_file_with_a_bad_field_is_an_error_naming_it() {
     let text = guide_robot_file().replace("radius = 0.023", "radius = -0.023");
     let path = dir.join("bad.toml");
     std::fs::write(&path, text).unwrap();
-    let err = RobotSetup::load(path.to_str().unwrap()).unwrap_err().to_string();
+    let err = RobotSetup::load(path.to_str().unwrap())
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("feet.radius"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -359,7 +359,10 @@ impl KinodynamicOptimizer {
     /// non-finite `q0`/`v0`, or for a kinematics result that breaks the
     /// [`TrajectoryKinematics`] contract; [`KinoError::Kinematics`] for an error of the
     /// kinematics solver; [`KinoError::InitialStateMismatch`] (checked before any solve); and
-    /// as [`DynamicsOptimizer::solve`].
+    /// as [`DynamicsOptimizer::solve`]. The feet of `q0` must stand on the plan's first
+    /// contacts: [`KinodynamicOptimizer::check_initial_feet`] reports one that does not as
+    /// [`KinoError::InitialFeetOffContacts`] (the kinematics trait gives no foot positions, so
+    /// this method sees such a `q0` only through its centroidal state).
     pub fn optimize<K: TrajectoryKinematics>(
         &mut self,
         kinematics: &mut K,
@@ -367,6 +370,12 @@ impl KinodynamicOptimizer {
         v0: &[f64],
     ) -> Result<KinodynamicPlan, KinoError> {
         let start = Instant::now();
+        // The feet first: a robot standing away from the plan's start is told so by foot,
+        // before the centroidal state it then also misses.
+        check_dimension("initial configuration q0", kinematics.nq(), q0.len())?;
+        if let Some(feet) = kinematics.initial_feet(q0).map_err(kinematics_error)? {
+            self.check_initial_feet(&feet.feet, feet.contact_height_offset)?;
+        }
         self.check_initial(kinematics, q0, v0)?;
         let settings = *self.dynamics.settings();
         let plan = self.dynamics.contact_plan().clone();

@@ -11,6 +11,10 @@ use crate::{CostWeights, KinoError, SolverSettings};
 /// The default planning time step (s): the workspace's 100 Hz grid.
 pub const DEFAULT_DT: f64 = 0.01;
 
+/// The smallest length scale (m) of [`MotionDescription::length_scale`]: a description
+/// whose CoM starts at (or below) its contacts still normalizes by a positive length.
+pub const MIN_LENGTH_SCALE: f64 = 0.01;
+
 fn default_dt() -> f64 {
     DEFAULT_DT
 }
@@ -72,8 +76,10 @@ pub struct MotionDescription {
     /// The motion patterns (passed through to the plan, for the learned planner).
     pub motion_patterns: MotionPatterns,
     /// Total mass `m` (kg, positive): the robot model's, for instance
-    /// `solo12_model::Model::total_mass` (this crate holds no robot's mass; the kinematics of
-    /// the consensus must describe a robot of this mass, or the linear momenta cannot agree).
+    /// `solo12_model::Model::total_mass` (the crate knows no robot's mass but the one its
+    /// defaults are tuned at, [`crate::solo12::MASS`]; the kinematics of the consensus must
+    /// describe a robot of this mass, or the linear momenta cannot agree). It normalizes the
+    /// weights ([`CostWeights`]).
     /// A file may leave it out, so that it describes the motion and the robot model supplies
     /// the mass: it then reads as 0, which validation rejects until it is set.
     #[serde(default)]
@@ -108,10 +114,13 @@ pub struct MotionDescription {
     /// one are not limited). Default none.
     #[serde(default)]
     pub reach: Vec<ReachLimit>,
-    /// Cost weights. Default [`CostWeights::default`] (Solo12).
+    /// Cost weights, normalized by the mass and by [`Self::length_scale`]. Default
+    /// [`CostWeights::default`] (tuned on Solo12).
     #[serde(default)]
     pub weights: CostWeights,
-    /// Solver settings. Default [`SolverSettings::default`].
+    /// Solver settings. Default [`SolverSettings::default`], whose consensus momentum
+    /// tolerances are Solo12's; [`Self::from_gait`] takes those of
+    /// [`SolverSettings::for_robot`] for its mass and length.
     #[serde(default)]
     pub settings: SolverSettings,
 }
@@ -144,6 +153,33 @@ impl MotionDescription {
             reach: Vec::new(),
             weights: CostWeights::default(),
             settings: SolverSettings::default(),
+        }
+    }
+
+    /// The robot's length `L` (m) that normalizes the weights ([`CostWeights`]) and the
+    /// consensus tolerances ([`SolverSettings`]): the mean maximum leg length `L_e` of the
+    /// reach limits, the length legged gaits are compared by (as in the Froude number
+    /// `v² / (g L)`), 0.26 m for [`crate::solo12::reach_limits`]. A description without reach
+    /// limits uses the initial CoM's height above its lowest contact position instead, at
+    /// least [`MIN_LENGTH_SCALE`].
+    #[must_use]
+    pub fn length_scale(&self) -> f64 {
+        if !self.reach.is_empty() {
+            let total: f64 = self.reach.iter().map(ReachLimit::max_length).sum();
+            return total / self.reach.len() as f64;
+        }
+        let lowest = self
+            .contact_plan
+            .effectors()
+            .iter()
+            .flat_map(|e| e.phases())
+            .map(|p| p.position().z)
+            .fold(f64::INFINITY, f64::min);
+        let height = self.initial_state.com.z - lowest;
+        if height.is_finite() {
+            height.max(MIN_LENGTH_SCALE)
+        } else {
+            MIN_LENGTH_SCALE
         }
     }
 

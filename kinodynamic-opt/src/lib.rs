@@ -51,7 +51,14 @@
 //! # Use
 //! - [`MotionDescription`]: the input (contact plan and motion patterns, mass, grid, boundary
 //!   conditions, via points, limits, [`CostWeights`], [`SolverSettings`]); TOML or JSON;
-//!   [`MotionDescription::from_gait`] builds one from `centroidal_dynamics::gait`.
+//!   [`MotionDescription::from_gait`] builds one from `centroidal_dynamics::gait`, with the
+//!   reach limits of [`reach_limits`] (any robot's hip offsets and leg length) or of the
+//!   Solo12 preset [`solo12::reach_limits`]. The weights are normalized by the mass and the
+//!   description's [`length_scale`](MotionDescription::length_scale), so one set means the
+//!   same for any robot ([`CostWeights`]).
+//! - [`MotionDescription::check_initial_feet`] / [`KinodynamicOptimizer::check_initial_feet`]:
+//!   the robot's feet at `q0` on the plan's first contacts
+//!   ([`KinoError::InitialFeetOffContacts`] otherwise).
 //! - [`DynamicsOptimizer`] / [`optimize_dynamics`]: the dynamics alone → [`DynamicsSolution`].
 //! - [`KinodynamicOptimizer`] / [`optimize_kinodynamic`]: with any
 //!   [`TrajectoryKinematics`](centroidal_dynamics::TrajectoryKinematics) → [`KinodynamicPlan`]
@@ -107,12 +114,14 @@ mod description;
 pub mod dynamics;
 mod error;
 mod gait;
+mod initial_feet;
 mod iterate;
 mod layout;
 pub mod limits;
 pub mod local_optimum;
 mod problem;
 mod settings;
+pub mod solo12;
 mod sparse;
 mod start;
 mod status;
@@ -125,15 +134,18 @@ pub use consensus::{
     ConsensusIteration, ConsensusResidual, KinodynamicOptimizer, KinodynamicPlan,
     optimize_kinodynamic,
 };
-pub use description::{DEFAULT_DT, MotionDescription, ViaPoint};
+pub use description::{DEFAULT_DT, MIN_LENGTH_SCALE, MotionDescription, ViaPoint};
 pub use dynamics::{
     DynamicsOptimizer, DynamicsSolution, Subproblem, SubproblemRole, optimize_dynamics,
 };
 pub use error::KinoError;
-pub use gait::{DEFAULT_VIA_WEIGHT, SOLO12_HIP_OFFSET, SOLO12_MAX_LEG_LENGTH, solo12_reach_limits};
+pub use gait::{DEFAULT_VIA_WEIGHT, reach_limits};
+pub use initial_feet::INITIAL_FOOT_TOLERANCE;
 pub use limits::{MAX_EFFECTOR_STEPS, MAX_ITERATIONS, MAX_MATRIX_ENTRIES, MAX_STEPS};
 pub use local_optimum::{LocalOptimumReport, LocalOptimumSettings, LocalOptimumStop};
-pub use settings::SolverSettings;
+pub use settings::{
+    CONSENSUS_ANGULAR_VELOCITY_TOLERANCE, CONSENSUS_VELOCITY_TOLERANCE, SolverSettings,
+};
 pub use status::{ConicStatus, ConsensusStatus, DynamicsStatus, Timings};
 pub use weights::CostWeights;
 

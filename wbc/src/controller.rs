@@ -33,8 +33,7 @@ use centroidal_dynamics::validate::check_dimension;
 use centroidal_dynamics::{CentroidalState, TorqueClamp, TrackingReference, Wrench};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 use solo12_model::{
-    BaseKind, Data, FrameId, JointKind, Model, Placement, Robot, ccrba, forward_kinematics,
-    neutral,
+    BaseKind, Data, FrameId, JointKind, Model, Placement, Robot, ccrba, forward_kinematics, neutral,
 };
 
 use crate::allocation::{AllocationStatus, ForceAllocation};

@@ -204,7 +204,11 @@ impl Derived {
 
 /// The largest distance of a standing foothold (robot ground frame) from its reach-ball centre
 /// (`hip_offsets`, relative to the CoM at `com_height` above the ground).
-fn standing_reach(footholds: &[Vector3<f64>], hip_offsets: &[Vector3<f64>], com_height: f64) -> f64 {
+fn standing_reach(
+    footholds: &[Vector3<f64>],
+    hip_offsets: &[Vector3<f64>],
+    com_height: f64,
+) -> f64 {
     let com = Vector3::new(0.0, 0.0, com_height);
     footholds
         .iter()

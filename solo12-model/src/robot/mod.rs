@@ -32,8 +32,8 @@ use nalgebra::{DVector, Vector3};
 pub use builtin::BUILTIN_ROBOTS;
 pub use defaults::{ControllerGains, DEFAULT_COM_FREQUENCY};
 pub use file::{
-    BodySection, ContactSection, ControllerSection, DEFAULT_LEG_EXTENSION, DEFAULT_STANDING_MARGIN, FeetSection, IkSection,
-    JumpSection, LimitsSection, ReachSection, RobotFile, WalkSection,
+    BodySection, ContactSection, ControllerSection, DEFAULT_LEG_EXTENSION, DEFAULT_STANDING_MARGIN,
+    FeetSection, IkSection, JumpSection, LimitsSection, ReachSection, RobotFile, WalkSection,
 };
 
 use crate::error::ModelError;

@@ -4,8 +4,8 @@
 //! Solo12's tuned stiffnesses; the Solo12 preset is the robot file's plain numbers.
 
 use legged_wbc::{BaseStiffness, WbcSettings, WholeBodyController};
-use solo12_model::{ControllerGains, Robot};
 use nalgebra::Vector3;
+use solo12_model::{ControllerGains, Robot};
 use solo12_model::{Data, Solo12, ccrba};
 
 #[test]
@@ -96,7 +96,10 @@ fn from_gains_maps_the_robot_files_numbers() {
     // Solo12's preset: its tuned numbers and foot radius; the default has point feet.
     let solo = WbcSettings::solo12().unwrap();
     let robot = Robot::solo12().unwrap();
-    assert_eq!(solo, WbcSettings::from_gains(&robot.controller_gains(), 0.016));
+    assert_eq!(
+        solo,
+        WbcSettings::from_gains(&robot.controller_gains(), 0.016)
+    );
     assert_eq!(solo, WbcSettings::for_robot(&robot));
     assert_eq!(solo.contact_offset, solo12_model::solo12::FOOT_RADIUS);
     assert_eq!(WbcSettings::default().contact_offset, 0.0);
