@@ -418,11 +418,11 @@ impl DiffIk {
     /// `(q, v)` with `v = 0`. Allocates; for setting up.
     ///
     /// ```
-    /// use centroidal_dynamics::gait::{Footholds, GroundPose, StaticWalk, WalkSettings};
+    /// use centroidal_dynamics::gait::{GroundPose, StaticWalk, WalkSettings, solo12};
     /// use diff_ik::{DiffIk, IkSettings, PlanStepper};
     ///
     /// let pose = GroundPose::new(1.3, -0.7, 2.1);
-    /// let gait = StaticWalk::new(WalkSettings::default(), Footholds::solo12())?.plan(&pose, &[0.0])?;
+    /// let gait = StaticWalk::new(WalkSettings::default(), solo12::footholds())?.plan(&pose, &[0.0])?;
     /// let mut ik = DiffIk::solo12(IkSettings::momentum_first(0.016, gait.swing_height()))?;
     /// let (q0, _v0) = ik.at_rest_on_ground_at(&gait.start_pose(), 0.016)?;
     /// // The feet are on the plan's first contacts: the stepper accepts the start.

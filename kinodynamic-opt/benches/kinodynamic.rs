@@ -14,7 +14,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use centroidal_dynamics::GaitPlan;
-use centroidal_dynamics::gait::{GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings, solo12};
+use centroidal_dynamics::gait::{
+    GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings, solo12 as gait_solo12,
+};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
@@ -38,9 +40,9 @@ fn directions(seed: u64, n: usize) -> Vec<f64> {
 }
 
 fn motion(gait: &GaitPlan) -> Motion {
-    let settings = IkSettings::momentum_first(solo12::FOOT_RADIUS, gait.swing_height());
+    let settings = IkSettings::momentum_first(gait_solo12::FOOT_RADIUS, gait.swing_height());
     let mut ik = DiffIk::solo12(settings).unwrap();
-    let (q0, v0) = ik.at_rest_on_ground(solo12::FOOT_RADIUS).unwrap();
+    let (q0, v0) = ik.at_rest_on_ground(gait_solo12::FOOT_RADIUS).unwrap();
     let com = ik.centroidal_state(&q0, &v0).unwrap().com;
     let description = MotionDescription::from_gait(
         gait,
@@ -57,7 +59,7 @@ fn motion(gait: &GaitPlan) -> Motion {
 }
 
 fn walk(cycles: usize) -> Motion {
-    let gait = StaticWalk::new(WalkSettings::default(), solo12::footholds())
+    let gait = StaticWalk::new(WalkSettings::default(), gait_solo12::footholds())
         .unwrap()
         .plan(&GroundPose::origin(), &directions(7, cycles))
         .unwrap();
@@ -65,7 +67,7 @@ fn walk(cycles: usize) -> Motion {
 }
 
 fn jumps(n: usize) -> Motion {
-    let gait = Jump::new(JumpSettings::default(), solo12::footholds())
+    let gait = Jump::new(JumpSettings::default(), gait_solo12::footholds())
         .unwrap()
         .plan(&GroundPose::origin(), &directions(11, n))
         .unwrap();

@@ -14,7 +14,9 @@ use std::error::Error;
 use std::time::Instant;
 
 use centroidal_dynamics::GaitPlan;
-use centroidal_dynamics::gait::{GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings, solo12};
+use centroidal_dynamics::gait::{
+    GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings, solo12 as gait_solo12,
+};
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{
     DynamicsOptimizer, KinodynamicOptimizer, LocalOptimumReport, LocalOptimumSettings,
@@ -103,9 +105,9 @@ fn print(label: &str, row: &Row, default: f64) {
 }
 
 fn compare(name: &str, gait: &GaitPlan, repeats: usize) -> Result<(), Box<dyn Error>> {
-    let settings = IkSettings::momentum_first(solo12::FOOT_RADIUS, gait.swing_height());
+    let settings = IkSettings::momentum_first(gait_solo12::FOOT_RADIUS, gait.swing_height());
     let mut ik = DiffIk::solo12(settings)?;
-    let (q0, v0) = ik.at_rest_on_ground(solo12::FOOT_RADIUS)?;
+    let (q0, v0) = ik.at_rest_on_ground(gait_solo12::FOOT_RADIUS)?;
     let com = ik.centroidal_state(&q0, &v0)?.com;
     let mut d = MotionDescription::from_gait(
         gait,
@@ -131,10 +133,10 @@ fn main() -> Result<(), Box<dyn Error>> {
         Some(a) => a.parse()?,
         None => 3,
     };
-    let walk = StaticWalk::new(WalkSettings::default(), solo12::footholds())?
+    let walk = StaticWalk::new(WalkSettings::default(), gait_solo12::footholds())?
         .plan(&GroundPose::origin(), &directions(7, 10))?;
     compare("static walk, 10 cycles", &walk, repeats)?;
-    let jumps = Jump::new(JumpSettings::default(), solo12::footholds())?
+    let jumps = Jump::new(JumpSettings::default(), gait_solo12::footholds())?
         .plan(&GroundPose::origin(), &directions(11, 10))?;
     compare("10 jumps", &jumps, repeats)?;
     Ok(())

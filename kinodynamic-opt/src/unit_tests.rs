@@ -302,10 +302,13 @@ fn weights_scale_with_mass_and_length() {
 
 #[test]
 fn length_scale_is_the_leg_length_or_the_standing_height() {
-    let gait = centroidal_dynamics::gait::StaticWalk::new(Default::default(), Footholds::solo12())
-        .unwrap()
-        .plan(&GroundPose::origin(), &[0.0])
-        .unwrap();
+    let gait = centroidal_dynamics::gait::StaticWalk::new(
+        Default::default(),
+        centroidal_dynamics::gait::solo12::footholds(),
+    )
+    .unwrap()
+    .plan(&GroundPose::origin(), &[0.0])
+    .unwrap();
     let mut d = MotionDescription::from_gait(
         &gait,
         2.5,

@@ -19,7 +19,9 @@
 use std::error::Error;
 use std::path::PathBuf;
 
-use centroidal_dynamics::gait::{GaitPlan, GroundPose, StaticWalk, WalkSettings, solo12};
+use centroidal_dynamics::gait::{
+    GaitPlan, GroundPose, StaticWalk, WalkSettings, solo12 as gait_solo12,
+};
 use centroidal_dynamics::{CentroidalTrajectory, WholeBodyTrajectory};
 use centroidal_net::{
     CentroidalNet, Dataset, FeatureEncoder, FeatureLayout, LearnedPlanner, MlpConfig, TrainConfig,
@@ -37,7 +39,7 @@ const DEFAULT_WEIGHTS: &str = "report/weights/walk.safetensors";
 const WALK: [f64; 4] = [0.0, 0.5, -0.8, 1.6];
 
 fn main() -> Result<(), Box<dyn Error>> {
-    let walk = StaticWalk::new(WalkSettings::default(), solo12::footholds())?;
+    let walk = StaticWalk::new(WalkSettings::default(), gait_solo12::footholds())?;
     let weights = std::env::args_os()
         .nth(1)
         .map_or_else(|| PathBuf::from(DEFAULT_WEIGHTS), PathBuf::from);
@@ -86,9 +88,9 @@ fn plan_and_track(
     gait: &GaitPlan,
 ) -> Result<TrackingOutcome, Box<dyn Error>> {
     let mut planner = LearnedPlanner::new(net.clone(), encoder(gait)?)?;
-    let settings = IkSettings::learned_planner(solo12::FOOT_RADIUS, gait.swing_height());
+    let settings = IkSettings::learned_planner(gait_solo12::FOOT_RADIUS, gait.swing_height());
     let mut ik = DiffIk::solo12(settings)?;
-    let (q0, v0) = ik.at_rest_on_ground(solo12::FOOT_RADIUS)?;
+    let (q0, v0) = ik.at_rest_on_ground(gait_solo12::FOOT_RADIUS)?;
     let initial = ik.centroidal_state(&q0, &v0)?;
     let mut stepper = PlanStepper::new(ik, gait.contacts().clone(), &q0, 0.0)?;
     let plan = planner.plan(&q0, &v0, &initial, &mut stepper)?;
@@ -138,10 +140,10 @@ fn optimize(
     gait: &GaitPlan,
 ) -> Result<(CentroidalTrajectory, WholeBodyTrajectory), Box<dyn Error>> {
     let mut ik = DiffIk::solo12(IkSettings::momentum_first(
-        solo12::FOOT_RADIUS,
+        gait_solo12::FOOT_RADIUS,
         gait.swing_height(),
     ))?;
-    let (q0, v0) = ik.at_rest_on_ground(solo12::FOOT_RADIUS)?;
+    let (q0, v0) = ik.at_rest_on_ground(gait_solo12::FOOT_RADIUS)?;
     let offset = ik.centroidal_state(&q0, &v0)?.com - gait.com_start();
     let mass = ik.model().total_mass();
     let reach = solo12::reach_limits(gait.start_pose().yaw)?;
@@ -160,7 +162,7 @@ mod tests {
     /// millimetres.
     #[test]
     fn a_quickly_trained_network_plans_a_walk_the_controller_tracks() {
-        let walk = StaticWalk::new(WalkSettings::default(), solo12::footholds()).unwrap();
+        let walk = StaticWalk::new(WalkSettings::default(), gait_solo12::footholds()).unwrap();
         let path =
             std::env::temp_dir().join(format!("track-walk-{}.safetensors", std::process::id()));
         quick_network(&walk, 2, 4).unwrap().save(&path).unwrap();

@@ -2,7 +2,9 @@
 //! the checks every converged plan must pass.
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use centroidal_dynamics::gait::{GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings, solo12};
+use centroidal_dynamics::gait::{
+    GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings, solo12 as gait_solo12,
+};
 use centroidal_dynamics::{
     CentroidalState, CentroidalTrajectory, ContactPhase, ContactPlan, EffectorContacts, GaitPlan,
     MotionPatterns,
@@ -25,12 +27,12 @@ pub const TOLERANCE: f64 = 1e-6;
 
 /// diff-ik for the consensus (see [`IkSettings::momentum_first`]).
 pub fn ik_settings(gait: &GaitPlan) -> IkSettings {
-    IkSettings::momentum_first(solo12::FOOT_RADIUS, gait.swing_height())
+    IkSettings::momentum_first(gait_solo12::FOOT_RADIUS, gait.swing_height())
 }
 
 /// The robot standing on its feet (foot frames one ball radius above the ground) and at rest.
 pub fn standing(ik: &mut DiffIk) -> (Vec<f64>, Vec<f64>) {
-    ik.at_rest_on_ground(solo12::FOOT_RADIUS).unwrap()
+    ik.at_rest_on_ground(gait_solo12::FOOT_RADIUS).unwrap()
 }
 
 /// A gait's description, its CoM moved to the standing robot's, and the kinematics.
@@ -61,14 +63,14 @@ pub fn setup(gait: &GaitPlan) -> Setup {
 }
 
 pub fn walk(directions: &[f64]) -> GaitPlan {
-    StaticWalk::new(WalkSettings::default(), solo12::footholds())
+    StaticWalk::new(WalkSettings::default(), gait_solo12::footholds())
         .unwrap()
         .plan(&GroundPose::origin(), directions)
         .unwrap()
 }
 
 pub fn jump(directions: &[f64]) -> GaitPlan {
-    Jump::new(JumpSettings::default(), solo12::footholds())
+    Jump::new(JumpSettings::default(), gait_solo12::footholds())
         .unwrap()
         .plan(&GroundPose::origin(), directions)
         .unwrap()
@@ -85,7 +87,7 @@ pub fn directions(seed: u64, n: usize) -> Vec<f64> {
 /// Solo12's feet standing on the ground at the nominal footholds, in contact over
 /// `[0, end)`.
 pub fn four_feet(end: f64) -> ContactPlan {
-    let feet = solo12::footholds();
+    let feet = gait_solo12::footholds();
     ContactPlan::new(
         feet.names()
             .iter()

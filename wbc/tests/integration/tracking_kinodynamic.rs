@@ -14,7 +14,7 @@ use std::f64::consts::PI;
 use std::sync::OnceLock;
 
 use centroidal_dynamics::gait::{
-    GaitPlan, GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings, solo12,
+    GaitPlan, GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings, solo12 as gait_solo12,
 };
 use diff_ik::{DiffIk, IkSettings};
 use kinodynamic_opt::{KinodynamicOptimizer, KinodynamicPlan, MotionDescription, solo12};
@@ -31,9 +31,9 @@ fn directions(seed: u64, n: usize) -> Vec<f64> {
 
 /// The optimizer's plan of `gait` from Solo12 standing on the ground.
 fn optimize(gait: &GaitPlan) -> KinodynamicPlan {
-    let settings = IkSettings::momentum_first(solo12::FOOT_RADIUS, gait.swing_height());
+    let settings = IkSettings::momentum_first(gait_solo12::FOOT_RADIUS, gait.swing_height());
     let mut ik = DiffIk::solo12(settings).unwrap();
-    let (q0, v0) = ik.at_rest_on_ground(solo12::FOOT_RADIUS).unwrap();
+    let (q0, v0) = ik.at_rest_on_ground(gait_solo12::FOOT_RADIUS).unwrap();
     let offset = ik.centroidal_state(&q0, &v0).unwrap().com - gait.com_start();
     let reach = solo12::reach_limits(gait.start_pose().yaw).unwrap();
     let description = MotionDescription::from_gait(gait, ik.model().total_mass(), reach, offset);
@@ -56,7 +56,7 @@ fn optimize(gait: &GaitPlan) -> KinodynamicPlan {
 fn walk_plan() -> &'static KinodynamicPlan {
     static PLAN: OnceLock<KinodynamicPlan> = OnceLock::new();
     PLAN.get_or_init(|| {
-        let walk = StaticWalk::new(WalkSettings::default(), solo12::footholds()).unwrap();
+        let walk = StaticWalk::new(WalkSettings::default(), gait_solo12::footholds()).unwrap();
         optimize(
             &walk
                 .plan(&GroundPose::origin(), &directions(1, 10))
@@ -68,7 +68,7 @@ fn walk_plan() -> &'static KinodynamicPlan {
 fn jumps_10() -> &'static KinodynamicPlan {
     static PLAN: OnceLock<KinodynamicPlan> = OnceLock::new();
     PLAN.get_or_init(|| {
-        let jump = Jump::new(JumpSettings::default(), solo12::footholds()).unwrap();
+        let jump = Jump::new(JumpSettings::default(), gait_solo12::footholds()).unwrap();
         optimize(
             &jump
                 .plan(&GroundPose::origin(), &directions(2, 10))
