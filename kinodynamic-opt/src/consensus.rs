@@ -358,11 +358,11 @@ impl KinodynamicOptimizer {
     /// [`KinoError::DimensionMismatch`] or [`KinoError::NonFinite`] for a mis-sized or
     /// non-finite `q0`/`v0`, or for a kinematics result that breaks the
     /// [`TrajectoryKinematics`] contract; [`KinoError::Kinematics`] for an error of the
-    /// kinematics solver; [`KinoError::InitialStateMismatch`] (checked before any solve); and
-    /// as [`DynamicsOptimizer::solve`]. The feet of `q0` must stand on the plan's first
-    /// contacts: [`KinodynamicOptimizer::check_initial_feet`] reports one that does not as
-    /// [`KinoError::InitialFeetOffContacts`] (the kinematics trait gives no foot positions, so
-    /// this method sees such a `q0` only through its centroidal state).
+    /// kinematics solver; [`KinoError::InitialFeetOffContacts`] for a foot of `q0` off the
+    /// plan's first contacts ([`KinodynamicOptimizer::check_initial_feet`], for a kinematics
+    /// solver that gives its feet, [`TrajectoryKinematics::initial_feet`]) and
+    /// [`KinoError::InitialStateMismatch`] (both checked before any solve); and as
+    /// [`DynamicsOptimizer::solve`].
     pub fn optimize<K: TrajectoryKinematics>(
         &mut self,
         kinematics: &mut K,
@@ -373,6 +373,7 @@ impl KinodynamicOptimizer {
         // The feet first: a robot standing away from the plan's start is told so by foot,
         // before the centroidal state it then also misses.
         check_dimension("initial configuration q0", kinematics.nq(), q0.len())?;
+        check_finite("initial configuration q0", q0)?;
         if let Some(feet) = kinematics.initial_feet(q0).map_err(kinematics_error)? {
             self.check_initial_feet(&feet.feet, feet.contact_height_offset)?;
         }

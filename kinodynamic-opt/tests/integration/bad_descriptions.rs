@@ -449,11 +449,19 @@ fn kinematics_inputs_are_checked() {
         opt.optimize(&mut s.ik, &q, &s.v0),
         Err(KinoError::NonFinite { index: 0, .. })
     ));
-    // A configuration whose CoM is 2 cm off the description's initial CoM.
+    // A configuration 2 cm off the plan's start: its feet are off the first contacts.
     let mut q = s.q0.clone();
     q[0] += 0.02;
     assert!(matches!(
         opt.optimize(&mut s.ik, &q, &s.v0),
+        Err(KinoError::InitialFeetOffContacts { ref effector, distance })
+            if effector == "FL_FOOT" && (distance - 0.02).abs() < 1e-3
+    ));
+    // The feet on their contacts, the base moving: the initial momentum is off.
+    let mut v = s.v0.clone();
+    v[0] += 0.5;
+    assert!(matches!(
+        opt.optimize(&mut s.ik, &s.q0, &v),
         Err(KinoError::InitialStateMismatch { .. })
     ));
 }

@@ -81,12 +81,12 @@ fn standing_where_the_plan_starts_passes_and_elsewhere_names_the_foot() {
         Err(KinoError::Centroidal(_))
     ));
 
-    // The consensus, whose kinematics gives no foot positions, refuses it by its
-    // centroidal state, before any solve.
+    // The consensus checks the kinematics' feet itself, before any solve.
     let mut optimizer = KinodynamicOptimizer::new(&d).unwrap();
     let err = optimizer.optimize(&mut ik, &origin, &v0).unwrap_err();
     assert!(
-        matches!(err, KinoError::InitialStateMismatch { com, .. } if com > 1.0),
+        matches!(err, KinoError::InitialFeetOffContacts { ref effector, distance }
+            if effector == "FL_FOOT" && distance > 1.0),
         "{err:?}"
     );
     // A plan stepper names the foot, with the same variant name.
