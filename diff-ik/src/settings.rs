@@ -170,9 +170,10 @@ impl IkSettings {
     /// `contact_height_offset` and `swing_apex_height` as in [`IkSettings::momentum_first`].
     ///
     /// ```
+    /// use centroidal_dynamics::gait::solo12;
     /// use diff_ik::{DiffIk, IkSettings};
     ///
-    /// let settings = IkSettings::learned_planner(0.016, 0.05);
+    /// let settings = IkSettings::learned_planner(solo12::FOOT_RADIUS, 0.05);
     /// assert_eq!(settings.k_com, IkSettings::LEARNED_PLANNER_K_COM);
     /// assert!(settings.ballistic_flight);
     /// let ik = DiffIk::solo12(settings)?;

@@ -423,8 +423,9 @@ impl DiffIk {
     ///
     /// let pose = GroundPose::new(1.3, -0.7, 2.1);
     /// let gait = StaticWalk::new(WalkSettings::default(), solo12::footholds())?.plan(&pose, &[0.0])?;
-    /// let mut ik = DiffIk::solo12(IkSettings::momentum_first(0.016, gait.swing_height()))?;
-    /// let (q0, _v0) = ik.at_rest_on_ground_at(&gait.start_pose(), 0.016)?;
+    /// let radius = solo12::FOOT_RADIUS;
+    /// let mut ik = DiffIk::solo12(IkSettings::momentum_first(radius, gait.swing_height()))?;
+    /// let (q0, _v0) = ik.at_rest_on_ground_at(&gait.start_pose(), radius)?;
     /// // The feet are on the plan's first contacts: the stepper accepts the start.
     /// let stepper = PlanStepper::new(ik, gait.contacts().clone(), &q0, gait.grid().t0())?;
     /// # let _ = stepper;

@@ -111,15 +111,12 @@ impl RobotSetup {
 
     /// The settings of the optimizer's kinematic half on `motion`:
     /// [`IkSettings::momentum_first`] with the feet at their ball centres (the gait's contact
-    /// positions are ground points), the gait's swing apex and the robot file's factor on the
-    /// angular-momentum weight ([`Robot::consensus_angular_momentum_factor`]).
+    /// positions are ground points) and the gait's swing apex.
     pub fn consensus_ik_settings(&self, motion: &Motion) -> IkSettings {
-        let settings = IkSettings::momentum_first(self.robot.foot_radius(), motion.gait.swing_height());
-        self.with_robot_bounds(IkSettings {
-            w_angular_momentum: settings.w_angular_momentum
-                * self.robot.consensus_angular_momentum_factor(),
-            ..settings
-        })
+        self.with_robot_bounds(IkSettings::momentum_first(
+            self.robot.foot_radius(),
+            motion.gait.swing_height(),
+        ))
     }
 
     /// The settings of `planner`'s kinematics step on `motion`, with the feet at their ball

@@ -144,7 +144,7 @@ pub use initial_feet::INITIAL_FOOT_TOLERANCE;
 pub use limits::{MAX_EFFECTOR_STEPS, MAX_ITERATIONS, MAX_MATRIX_ENTRIES, MAX_STEPS};
 pub use local_optimum::{LocalOptimumReport, LocalOptimumSettings, LocalOptimumStop};
 pub use settings::{
-    CONSENSUS_ANGULAR_VELOCITY_TOLERANCE, CONSENSUS_VELOCITY_TOLERANCE, SolverSettings,
+    CONSENSUS_ANGULAR_RATE_TOLERANCE, CONSENSUS_VELOCITY_TOLERANCE, SolverSettings,
 };
 pub use status::{ConicStatus, ConsensusStatus, DynamicsStatus, Timings};
 pub use weights::CostWeights;

@@ -74,7 +74,8 @@ pub struct SolverSettings {
     pub consensus_linear_momentum_tolerance: f64,
     /// Consensus tolerance on the angular momentum, `max_t ‖k_dyn,t − (A_g v)_ang‖`
     /// (kg·m²/s). Default Solo12's 1e-2; [`SolverSettings::for_robot`] scales it with the mass
-    /// and the length ([`CONSENSUS_ANGULAR_VELOCITY_TOLERANCE`] × `m L`). In flight the
+    /// and the length squared ([`CONSENSUS_ANGULAR_RATE_TOLERANCE`] × `m L²`: angular momentum
+    /// is an inertia, which grows as `m L²`, times a rate). In flight the
     /// dynamics' angular momentum is constant, so the kinematics' must be too: its
     /// angular-momentum task must dominate its base-orientation task.
     pub consensus_angular_momentum_tolerance: f64,
@@ -92,11 +93,15 @@ pub struct SolverSettings {
 /// ([`solo12::MASS`]), 2 cm/s.
 pub const CONSENSUS_VELOCITY_TOLERANCE: f64 = 5e-2 / solo12::MASS;
 
-/// The consensus tolerance on the angular momentum per `m L` (m/s; `L` the description's
+/// The consensus tolerance on the angular momentum per `m L²` (rad/s; `L` the description's
 /// [`length_scale`](crate::MotionDescription::length_scale)) of [`SolverSettings::for_robot`]:
-/// Solo12's 1e-2 kg·m²/s divided by its `m L` ([`solo12::MASS`], [`solo12::LENGTH_SCALE`]),
-/// about 1.5 cm/s.
-pub const CONSENSUS_ANGULAR_VELOCITY_TOLERANCE: f64 = 1e-2 / (solo12::MASS * solo12::LENGTH_SCALE);
+/// Solo12's 1e-2 kg·m²/s divided by its `m L²` ([`solo12::MASS`], [`solo12::LENGTH_SCALE`]),
+/// about 0.06 rad/s. A robot of another size moving at the same rates then meets the same
+/// tolerance: its angular momenta grow with its inertia, as `m L²` (a tolerance that grows
+/// as `m L` stops the consensus of Go2's 10-jump motions with the angular-momentum residual
+/// just above it).
+pub const CONSENSUS_ANGULAR_RATE_TOLERANCE: f64 =
+    1e-2 / (solo12::MASS * solo12::LENGTH_SCALE * solo12::LENGTH_SCALE);
 
 impl Default for SolverSettings {
     /// The settings of [`SolverSettings::for_robot`] for Solo12 ([`solo12::MASS`],
@@ -110,7 +115,7 @@ impl SolverSettings {
     /// The default settings for a robot of mass `mass` (kg) and length `length` (m, a
     /// description's [`length_scale`](crate::MotionDescription::length_scale)): the consensus
     /// momentum tolerances [`CONSENSUS_VELOCITY_TOLERANCE`] × `m` and
-    /// [`CONSENSUS_ANGULAR_VELOCITY_TOLERANCE`] × `m L`, the same CoM velocities for any
+    /// [`CONSENSUS_ANGULAR_RATE_TOLERANCE`] × `m L²`, the same CoM velocities and rates for any
     /// robot; every other field as documented (the trust-region weights act on the CoM, in
     /// m⁻², and the dynamics tolerance is the accuracy of the SI dynamics residual every plan
     /// is checked at). [`MotionDescription::from_gait`](crate::MotionDescription::from_gait)
@@ -128,9 +133,8 @@ impl SolverSettings {
     pub fn for_robot(mass: f64, length: f64) -> Self {
         Self {
             consensus_linear_momentum_tolerance: CONSENSUS_VELOCITY_TOLERANCE * mass,
-            consensus_angular_momentum_tolerance: CONSENSUS_ANGULAR_VELOCITY_TOLERANCE
-                * mass
-                * length,
+            consensus_angular_momentum_tolerance: CONSENSUS_ANGULAR_RATE_TOLERANCE
+                * (mass * length * length),
             ..Self::base()
         }
     }

@@ -1,4 +1,4 @@
-//! A quadruped other than Solo12 (Unitree Go2, 15 kg, 12 joints, feet of 0.022 m) in the Rust
+//! A quadruped other than Solo12 (Unitree Go2, 16 kg, 12 joints, feet of 0.023 m) in the Rust
 //! backend and in the MJCF generator: nothing in the simulator assumes Solo12.
 //!
 //! Physical invariant: Go2 placed at its SRDF standing pose on flat ground and held by a joint

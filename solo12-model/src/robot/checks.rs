@@ -31,9 +31,6 @@ impl RobotFile {
             check_optional(&format!("jump.{name}"), value)?;
         }
         check_controller(&self.controller)?;
-        if let Some(factor) = self.ik.consensus_angular_momentum_factor {
-            check_positive("ik.consensus_angular_momentum_factor", factor)?;
-        }
         if let Some(rate) = self.ik.max_joint_rate {
             check_positive("ik.max_joint_rate", rate)?;
         }

@@ -232,11 +232,6 @@ pub struct IkSection {
     /// Bound on each joint rate (rad/s, > 0). Default: the smallest velocity limit of the
     /// URDF's actuated joints.
     pub max_joint_rate: Option<f64>,
-    /// Factor (> 0) on the angular-momentum weight of the optimizer's kinematic half (diff-ik's
-    /// `IkSettings::momentum_first`, whose weights are normalized by the robot's mass and
-    /// size). Default 1. A robot whose consensus stops with the angular-momentum residual just
-    /// above its tolerance converges with a larger one.
-    pub consensus_angular_momentum_factor: Option<f64>,
 }
 
 /// `[body]`: the simulator's body contact.

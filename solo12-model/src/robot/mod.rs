@@ -249,12 +249,6 @@ impl Robot {
         ControllerGains::from_section(&self.file.controller)
     }
 
-    /// Factor on the angular-momentum weight of the optimizer's kinematic half:
-    /// `[ik] consensus_angular_momentum_factor`, else 1.
-    pub fn consensus_angular_momentum_factor(&self) -> f64 {
-        self.file.ik.consensus_angular_momentum_factor.unwrap_or(1.0)
-    }
-
     /// Bound on each joint rate for the differential kinematics (rad/s): `[ik] max_joint_rate`,
     /// else the smallest URDF velocity limit; `None` if neither gives a finite one.
     pub fn max_joint_rate(&self) -> Option<f64> {

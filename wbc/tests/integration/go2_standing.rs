@@ -1,5 +1,5 @@
-//! Invariant: the controller holds a quadruped other than Solo12 — Unitree Go2 (15 kg, feet of
-//! 0.022 m, 23.7 / 45.4 N·m) — at its SRDF standing pose in the simulator with the default,
+//! Invariant: the controller holds a quadruped other than Solo12 — Unitree Go2 (16 kg, feet of
+//! 0.023 m, 23.7 / 45.43 N·m) — at its SRDF standing pose in the simulator with the default,
 //! robot-independent gains: dropped from 1 cm above the ground it lands, stands 2 s without a
 //! fall or a body on the ground, and settles with the CoM on its reference and the allocated
 //! forces carrying the weight.
