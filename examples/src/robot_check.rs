@@ -103,7 +103,7 @@ impl RobotCheck {
                     "{name}: the optimizer did not converge ({})",
                     p.status
                 ));
-            } else if !(p.dynamics_residual <= MAX_DYNAMICS_RESIDUAL) {
+            } else if p.dynamics_residual.is_nan() || p.dynamics_residual > MAX_DYNAMICS_RESIDUAL {
                 out.push(format!(
                     "{name}: dynamics residual {:.1e} above {MAX_DYNAMICS_RESIDUAL:.0e}",
                     p.dynamics_residual
@@ -114,7 +114,8 @@ impl RobotCheck {
             }
         }
         let (first, last) = self.training.train_loss;
-        if !(last < first) {
+        // A NaN loss (no training) fails too.
+        if last.is_nan() || first.is_nan() || last >= first {
             out.push(format!(
                 "training: the loss did not fall ({first:.3e} to {last:.3e})"
             ));
