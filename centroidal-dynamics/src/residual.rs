@@ -58,8 +58,8 @@ impl TryFrom<ReachLimitData> for ReachLimit {
 
 impl ReachLimit {
     /// The limit of effector `effector`: maximum distance `max_length` (m, positive) between
-    /// the contact position and the hip point `x + offset` (`offset` on world axes, m; Solo12
-    /// in momentumopt: `(±0.2, ±0.142, 0)` with `max_length` 0.3).
+    /// the contact position and the hip point `x + offset` (`offset` on world axes, m: for
+    /// instance the leg's hip joint relative to the CoM).
     ///
     /// # Errors
     /// [`CentroidalError::NonFinite`], [`CentroidalError::OutOfRange`].
