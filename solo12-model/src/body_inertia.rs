@@ -11,7 +11,7 @@
 //!   gram at a millimetre): within tolerance, accepted with a warning;
 //! - beyond: not physical.
 
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, SymmetricEigen};
 
 use crate::error::ModelError;
 use crate::model::Joint;
@@ -61,51 +61,18 @@ pub(crate) fn physicality(moments: &[f64; 3]) -> Physicality {
 }
 
 /// The inertia of a union of links in a joint frame: mass, centre of mass and rotational
-/// inertia about it. Two parts `a`, `b` with masses of any sign and a non-zero sum
-/// `m = m_a + m_b` combine as `c = (m_a c_a + m_b c_b) / m` and
-/// `I = I_a + I_b + (m_a m_b / m) (|d|² 1 − d dᵀ)`, `d = c_a − c_b` (the parallel-axis theorem,
-/// as Pinocchio's `Inertia::operator+=`); a massless part adds its rotational inertia only,
-/// wherever its centre of mass is. When both masses are zero, or they cancel exactly (only
-/// possible with a negative mass, which [`Bodies::merge`] reports), the rotational inertias add
-/// and the centre of mass is the origin.
+/// inertia about it, summed part by part with [`Inertia::combined`] (masses of any sign; a
+/// negative mass is what [`Bodies::merge`] reports).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct BodySum {
     inertia: Inertia,
-}
-
-/// `|d|² 1 − d dᵀ`, the parallel-axis term per unit mass.
-fn parallel_axis(d: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::identity() * d.norm_squared() - d * d.transpose()
-}
-
-/// The union of two parts expressed in the same frame (the rule of [`BodySum`]).
-fn union(a: &Inertia, b: &Inertia) -> Inertia {
-    let mass = a.mass + b.mass;
-    let rotational = a.rotational + b.rotational;
-    if a.mass == 0.0 {
-        let lever = if mass == 0.0 {
-            Vector3::zeros()
-        } else {
-            b.lever
-        };
-        return Inertia::new(mass, lever, rotational);
-    }
-    if b.mass == 0.0 {
-        return Inertia::new(mass, a.lever, rotational);
-    }
-    if mass == 0.0 {
-        return Inertia::new(0.0, Vector3::zeros(), rotational);
-    }
-    let lever = a.lever * (a.mass / mass) + b.lever * (b.mass / mass);
-    let coupling = parallel_axis(&(a.lever - b.lever)) * (a.mass * (b.mass / mass));
-    Inertia::new(mass, lever, rotational + coupling)
 }
 
 impl BodySum {
     /// Adds a link whose inertia `link` is expressed in its own frame, placed at `placement`
     /// in the joint frame.
     pub(crate) fn add(&mut self, link: &Inertia, placement: &Placement) {
-        self.inertia = union(&self.inertia, &link.transformed(placement));
+        self.inertia = self.inertia.combined(&link.transformed(placement));
     }
 
     /// Total mass (kg).
@@ -225,6 +192,7 @@ impl Bodies {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
 
     #[test]
     fn the_classes_of_principal_moments() {

@@ -377,26 +377,39 @@ impl Inertia {
         }
     }
 
-    /// The inertia of the union of two bodies expressed in the same frame (parallel-axis theorem).
+    /// The inertia of the union of two bodies expressed in the same frame. Masses of any sign
+    /// with a non-zero sum `m = m_a + m_b` combine as `c = (m_a c_a + m_b c_b) / m` and
+    /// `I = I_a + I_b + (m_a m_b / m) (|d|² 1 − d dᵀ)`, `d = c_a − c_b` (the parallel-axis
+    /// theorem, as Pinocchio's `Inertia::operator+=`); a massless body adds its rotational
+    /// inertia only, wherever its centre of mass is. When both masses are zero, or they cancel
+    /// exactly (only possible with a negative mass), the rotational inertias add and the centre
+    /// of mass is the origin.
     pub fn combined(&self, other: &Inertia) -> Inertia {
-        let mass = self.mass + other.mass;
-        if mass <= 0.0 {
-            return Inertia::zero();
+        let (a, b) = (self, other);
+        let mass = a.mass + b.mass;
+        let rotational = a.rotational + b.rotational;
+        if a.mass == 0.0 {
+            let lever = if mass == 0.0 {
+                Vector3::zeros()
+            } else {
+                b.lever
+            };
+            return Inertia::new(mass, lever, rotational);
         }
-        let lever = (self.lever * self.mass + other.lever * other.mass) / mass;
-        let shift = |i: &Inertia| {
-            // A massless body adds its rotational inertia only, wherever its lever is.
-            if i.mass == 0.0 {
-                return i.rotational;
-            }
-            let d = i.lever - lever;
-            i.rotational + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * i.mass
-        };
-        Inertia {
+        if b.mass == 0.0 {
+            return Inertia::new(mass, a.lever, rotational);
+        }
+        if mass == 0.0 {
+            return Inertia::new(0.0, Vector3::zeros(), rotational);
+        }
+        let lever = a.lever * (a.mass / mass) + b.lever * (b.mass / mass);
+        let d = a.lever - b.lever;
+        let parallel_axis = Matrix3::identity() * d.norm_squared() - d * d.transpose();
+        Inertia::new(
             mass,
             lever,
-            rotational: shift(self) + shift(other),
-        }
+            rotational + parallel_axis * (a.mass * (b.mass / mass)),
+        )
     }
 
     /// The 6×6 spatial inertia matrix about the frame origin, linear rows first:

@@ -48,8 +48,8 @@ struct Fixture {
     samples: Vec<Sample>,
 }
 
-/// The robots the loader's inertia rule is about (they were refused when each link's inertia
-/// was checked alone, or by a `<texture/>`), and robots loaded with no warning.
+/// The robots the loader's inertia rule is about (a check of each link's inertia alone, or a
+/// parser that reads visual elements, refuses them), and robots loaded with no warning.
 const REQUIRED: [&str; 10] = [
     "anymal", "anymal_c", "hyq", "go1", "b1", "pr2", "tiago", "icub", "solo12", "go2",
 ];
