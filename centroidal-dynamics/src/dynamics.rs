@@ -228,6 +228,17 @@ impl CentroidalModel {
         CentroidalTrajectory::new(grid.t0(), grid.dt(), states, wrenches, Some(forces))
     }
 
+    /// The wrench that moves the momenta from state `a` to state `b` in `dt` under the
+    /// semi-implicit dynamics of eq. (2b)–(2c):
+    /// `W = [(l_b − l_a)/dt − m g ; (k_b − k_a)/dt]` (world axes, about the CoM).
+    #[must_use]
+    pub fn wrench_between(&self, a: &CentroidalState, b: &CentroidalState, dt: f64) -> Wrench {
+        Wrench {
+            force: (b.linear_momentum - a.linear_momentum) / dt - self.weight(),
+            moment: (b.angular_momentum - a.angular_momentum) / dt,
+        }
+    }
+
     /// The trajectory through `states` (sample `i` at `grid.time(i)`) with the wrenches that
     /// eq. (2b)–(2c) need to move between consecutive samples:
     ///
@@ -254,11 +265,7 @@ impl CentroidalModel {
         let mut wrenches: Vec<Wrench> = (0..states.len())
             .map(|i| match i.checked_sub(1) {
                 None => hold,
-                Some(j) => Wrench {
-                    force: (states[i].linear_momentum - states[j].linear_momentum) / dt
-                        - self.weight(),
-                    moment: (states[i].angular_momentum - states[j].angular_momentum) / dt,
-                },
+                Some(j) => self.wrench_between(&states[j], &states[i], dt),
             })
             .collect();
         if wrenches.len() > 1 {

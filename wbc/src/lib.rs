@@ -33,16 +33,18 @@
 //!   planner.
 //! - [`TrackingMetrics`] (the paper's Fig. 3: CoM and base-orientation errors, mean and max)
 //!   and [`FallDetector`].
-//! - `PlanTracker` (feature `sim`, module `tracking_loop`): the closed loop sampler →
-//!   controller → simulator of the experiments, on any `legged_sim::Simulator`. The loop is
+//! - `run_loop` and `PlanTracker` (feature `sim`, module `tracking_loop`): the closed loop
+//!   state estimate → reference source → controller → simulator of the experiments, on any
+//!   `legged_sim::Simulator`, with pushes on the base; the reference source is a plan
+//!   (`PlanSampler`) or a planner that replans from the measured state. The loop is
 //!   the controller's use of a simulator, so it lives here behind an optional dependency on
 //!   `legged-sim` (which depends on `solo12-model` and `centroidal-dynamics` only: no cycle);
 //!   without the feature the crate needs no simulator.
 //!
 //! # Features
 //! - `clarabel`: `ClarabelAllocation`, eq. (4) on Clarabel (adds Clarabel to the build).
-//! - `sim`: `tracking_loop` (`PlanTracker`, `TickRecord`, `TrackingOutcome`, `DegradedTicks`,
-//!   `FallReport`) and `WbcError::Simulator` (adds `legged-sim` to the build).
+//! - `sim`: `tracking_loop` (`run_loop`, `PlanTracker`, `ReferenceSource`, `StateEstimate`,
+//!   `Push`, `TickRecord`, `TrackingOutcome`, `DegradedTicks`, `FallReport`) and `WbcError::Simulator` (adds `legged-sim` to the build).
 //! - `mujoco`: `sim`, and the tracking tests on legged-sim's MuJoCo backend.
 //!
 //! ```
@@ -89,7 +91,10 @@ pub use settings::{
 };
 pub use so3::{orientation_error, quaternion_log};
 #[cfg(feature = "sim")]
-pub use tracking_loop::{DegradedTicks, FallReport, PlanTracker, TickRecord, TrackingOutcome};
+pub use tracking_loop::{
+    DegradedTicks, ExactState, FallReport, LoopRun, PlanTracker, Push, ReferenceSource,
+    StateEstimate, TickRecord, TrackingOutcome, run_loop,
+};
 
 /// The linear-algebra crate of this crate's public types.
 pub use nalgebra;

@@ -1,6 +1,8 @@
-//! The closed tracking loop of the paper's §IV (feature `sim`): at every control period the
-//! [`PlanSampler`] gives the reference, the [`WholeBodyController`] the torques, and a
-//! [`Simulator`] applies them for one step; the loop accumulates the Fig. 3 errors
+//! The closed tracking loop of the paper's §IV (feature `sim`): at every control period a
+//! [`StateEstimate`] gives the measured state, a [`ReferenceSource`] the reference (a plan made
+//! beforehand, [`PlanSampler`], or a planner replanning from the measured state), the
+//! [`WholeBodyController`] the torques, and a [`Simulator`] applies them, with any [`Push`] on
+//! the base, for one step; the loop accumulates the Fig. 3 errors
 //! ([`TrackingMetrics`]) and counts degraded ticks by kind ([`DegradedTicks`]) until the plan
 //! ends or the robot falls.
 //!
@@ -15,6 +17,7 @@
 //! `centroidal-dynamics` only) adds no cycle, and a build without the feature needs no
 //! simulator.
 //!
+//! [`run_loop`] is the loop, written once; [`PlanTracker`] runs it on a plan.
 //! [`PlanTracker::new`] allocates the reference and keeps the plan's first whole-body sample as
 //! the start state; [`PlanTracker::run`] then allocates nothing in its loop (the allocations of
 //! the caller's observer aside): the fall's description, which names the body, is built after
@@ -25,7 +28,7 @@ use centroidal_dynamics::{
 };
 use std::fmt;
 
-use legged_sim::{FootContact, Simulator, StepStatus};
+use legged_sim::{BaseWrench, FootContact, Simulator, StepStatus};
 use serde::{Deserialize, Serialize};
 
 use crate::allocation::AllocationStatus;
@@ -177,8 +180,146 @@ impl TrackingOutcome {
     }
 }
 
-/// A plan ready to be tracked: its sampler, the reference buffer of the loop, the start state
-/// and the fall detector (see the [module docs](self)).
+/// Where a tracking loop's reference comes from, tick by tick: a plan made beforehand
+/// ([`PlanSampler`]) or a planner that replans from the measured state.
+pub trait ReferenceSource {
+    /// Writes the reference at plan time `time` into `out` (feet in the controller's order),
+    /// given the state the tick measured (`q`, `v`: the workspace's conventions). Called once
+    /// per tick, before the controller; a loop's ticks allocate nothing if this does not.
+    ///
+    /// # Errors
+    /// A [`WbcError`] for a time or state the source rejects; the loop stops with it.
+    fn reference(
+        &mut self,
+        time: f64,
+        q: &[f64],
+        v: &[f64],
+        out: &mut TrackingReference,
+    ) -> Result<(), WbcError>;
+}
+
+impl ReferenceSource for PlanSampler {
+    /// The plan's reference at `time` ([`PlanSampler::sample`]); the measured state is not used.
+    fn reference(
+        &mut self,
+        time: f64,
+        _q: &[f64],
+        _v: &[f64],
+        out: &mut TrackingReference,
+    ) -> Result<(), WbcError> {
+        self.sample(time, out)
+    }
+}
+
+/// The state a loop's controller and reference source see: what a state estimator gives from
+/// the simulator's state.
+pub trait StateEstimate {
+    /// The estimate `(q, v)` of the simulator's state `(q, v)`.
+    fn estimate<'a>(&'a mut self, q: &'a [f64], v: &'a [f64]) -> (&'a [f64], &'a [f64]);
+}
+
+/// The exact state: the simulator's own.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ExactState;
+
+impl StateEstimate for ExactState {
+    fn estimate<'a>(&'a mut self, q: &'a [f64], v: &'a [f64]) -> (&'a [f64], &'a [f64]) {
+        (q, v)
+    }
+}
+
+/// A push on the robot's base during a run: `wrench` applied from the tick at plan time
+/// `time` on, for its duration.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Push {
+    /// Plan time at which the push starts (s).
+    pub time: f64,
+    /// The wrench and how long it acts.
+    pub wrench: BaseWrench,
+}
+
+/// What a loop runs: the start state and time, how many ticks, the fall detector and the
+/// pushes.
+#[derive(Clone, Copy, Debug)]
+pub struct LoopRun<'a> {
+    /// Start configuration (the simulator is set to it).
+    pub q0: &'a [f64],
+    /// Start velocity.
+    pub v0: &'a [f64],
+    /// Plan time of the first tick (s).
+    pub start_time: f64,
+    /// Ticks to run unless the robot falls first.
+    pub ticks: usize,
+    /// The fall detector.
+    pub detector: FallDetector,
+    /// Pushes, by start time.
+    pub pushes: &'a [Push],
+}
+
+/// The closed loop (see the [module docs](self)): sets `sim` to the start state, then per tick
+/// estimates the state, asks `source` for the reference at the tick's plan time, runs
+/// `controller`, applies its torques and any push that starts at the tick, steps `sim`,
+/// checks for a fall and calls `observe`. The first fall stops the run (after its tick is
+/// observed). Allocates nothing in the loop if `source`, `estimator` and `observe` do not.
+///
+/// # Errors
+/// [`WbcError::Simulator`] if the simulator rejects the start state, a command or a push;
+/// the errors of `source`; [`WbcError::DimensionMismatch`] if `reference` or `controller` do
+/// not fit the simulator's robot.
+pub fn run_loop<R: ReferenceSource + ?Sized, E: StateEstimate + ?Sized>(
+    sim: &mut dyn Simulator,
+    controller: &mut WholeBodyController,
+    source: &mut R,
+    estimator: &mut E,
+    reference: &mut TrackingReference,
+    run: &LoopRun<'_>,
+    mut observe: impl FnMut(&TickRecord<'_>),
+) -> Result<TrackingOutcome, WbcError> {
+    sim.set_state(run.q0, run.v0)?;
+    let (t0, period) = (sim.time(), sim.period());
+    let mut metrics = TrackingMetrics::new();
+    let mut degraded = DegradedTicks::default();
+    let (mut ticks, mut next_push) = (0, 0);
+    let mut first_fall = None;
+    while ticks < run.ticks && first_fall.is_none() {
+        let time = run.start_time + (sim.time() - t0);
+        let (q, v) = estimator.estimate(sim.q(), sim.v());
+        source.reference(time, q, v, reference)?;
+        let command = controller.tick(q, v, reference)?;
+        metrics.push_command(time, command);
+        sim.set_joint_torques(&command.torques)?;
+        while let Some(push) = run.pushes.get(next_push)
+            && push.time <= time + 0.5 * period
+        {
+            sim.apply_base_wrench(&push.wrench)?;
+            next_push += 1;
+        }
+        let step = sim.step();
+        degraded.record(command, step);
+        let fall = fall_after(&run.detector, sim, step);
+        first_fall = fall.map(|f| (time, f));
+        observe(&TickRecord {
+            index: ticks,
+            time,
+            command,
+            step,
+            fall,
+            q: sim.q(),
+            contacts: sim.contacts(),
+        });
+        ticks += 1;
+    }
+    Ok(TrackingOutcome {
+        errors: metrics.summary(),
+        ticks,
+        planned_ticks: run.ticks,
+        degraded,
+        first_fall: first_fall.map(|(time, cause)| fall_report(sim, time, cause)),
+    })
+}
+
+/// A plan ready to be tracked: its sampler, the reference buffer of the loop, the start state,
+/// the fall detector and the pushes (see the [module docs](self)).
 #[derive(Clone, Debug)]
 pub struct PlanTracker {
     sampler: PlanSampler,
@@ -186,11 +327,14 @@ pub struct PlanTracker {
     q0: Vec<f64>,
     v0: Vec<f64>,
     detector: FallDetector,
+    pushes: Vec<Push>,
+    end_time: Option<f64>,
 }
 
 impl PlanTracker {
     /// A tracker of the plan `(centroidal, whole_body, contacts)` for `controller`'s robot,
-    /// starting from the whole-body plan's first sample, with the default [`FallDetector`].
+    /// starting from the whole-body plan's first sample, with the default [`FallDetector`] and
+    /// no push.
     ///
     /// # Errors
     /// As [`PlanSampler::for_controller`]; [`WbcError::OutOfRange`] if the whole-body plan has
@@ -215,6 +359,8 @@ impl PlanTracker {
             q0: q0.to_vec(),
             v0: v0.to_vec(),
             detector: FallDetector::default(),
+            pushes: Vec::new(),
+            end_time: None,
         })
     }
 
@@ -225,80 +371,90 @@ impl PlanTracker {
         self
     }
 
+    /// The same tracker with pushes on the base (sorted here by start time).
+    ///
+    /// # Errors
+    /// [`WbcError::NonFinite`] for a push time that is not finite.
+    pub fn with_pushes(mut self, mut pushes: Vec<Push>) -> Result<Self, WbcError> {
+        for (i, p) in pushes.iter().enumerate() {
+            if !p.time.is_finite() {
+                return Err(WbcError::NonFinite {
+                    what: "push time".to_owned(),
+                    index: i,
+                });
+            }
+        }
+        pushes.sort_by(|a, b| a.time.total_cmp(&b.time));
+        self.pushes = pushes;
+        Ok(self)
+    }
+
+    /// The same tracker stopping at plan time `end_time` (s) if that comes before the plan's
+    /// end.
+    #[must_use]
+    pub fn with_end_time(mut self, end_time: f64) -> Self {
+        self.end_time = Some(end_time);
+        self
+    }
+
     /// The plan's sampler.
     #[must_use]
     pub fn sampler(&self) -> &PlanSampler {
         &self.sampler
     }
 
-    /// The number of control ticks of a run at the control `period` (s): the plan's duration.
+    /// The number of control ticks of a run at the control `period` (s): the plan's duration,
+    /// or up to the end time if one is set and earlier.
     #[must_use]
     pub fn ticks(&self, period: f64) -> usize {
-        ((self.sampler.end_time() - self.sampler.start_time()) / period).round() as usize
+        let end = self
+            .end_time
+            .map_or(self.sampler.end_time(), |t| t.min(self.sampler.end_time()));
+        ((end - self.sampler.start_time()) / period)
+            .round()
+            .max(0.0) as usize
     }
 
-    /// Tracks the plan until it ends or the robot falls: sets `sim` to the start state, then
-    /// per tick samples the reference at the simulator's time, runs `controller`, applies its
-    /// torques, steps `sim`, checks for a fall (see the [module docs](self)) and calls
-    /// `observe`. The first fall stops the run (after its tick is observed); the outcome reports
-    /// it. Allocates nothing in the loop.
+    /// Tracks the plan until it ends or the robot falls ([`run_loop`] with the plan's sampler
+    /// as the source and the exact state). Allocates nothing in its loop (the allocations of
+    /// the caller's observer aside).
     ///
     /// # Errors
-    /// [`WbcError::Simulator`] if the simulator rejects the start state or a command,
-    /// [`WbcError::DimensionMismatch`] if `controller` is not the one the tracker was made
-    /// for (other feet, another model).
+    /// As [`run_loop`].
     pub fn run(
         &mut self,
         sim: &mut dyn Simulator,
         controller: &mut WholeBodyController,
-        mut observe: impl FnMut(&TickRecord<'_>),
+        observe: impl FnMut(&TickRecord<'_>),
     ) -> Result<TrackingOutcome, WbcError> {
-        sim.set_state(&self.q0, &self.v0)?;
-        let (t0, period) = (sim.time(), sim.period());
-        let planned_ticks = self.ticks(period);
-        let mut metrics = TrackingMetrics::new();
-        let mut degraded = DegradedTicks::default();
-        let mut ticks = 0;
-        let mut first_fall = None;
-        while ticks < planned_ticks && first_fall.is_none() {
-            let time = self.sampler.start_time() + (sim.time() - t0);
-            self.sampler.sample(time, &mut self.reference)?;
-            let command = controller.tick(sim.q(), sim.v(), &self.reference)?;
-            metrics.push_command(time, command);
-            sim.set_joint_torques(&command.torques)?;
-            let step = sim.step();
-            degraded.record(command, step);
-            let fall = self.fall_after(sim, step);
-            first_fall = fall.map(|f| (time, f));
-            observe(&TickRecord {
-                index: ticks,
-                time,
-                command,
-                step,
-                fall,
-                q: sim.q(),
-                contacts: sim.contacts(),
-            });
-            ticks += 1;
-        }
-        Ok(TrackingOutcome {
-            errors: metrics.summary(),
-            ticks,
-            planned_ticks,
-            degraded,
-            first_fall: first_fall.map(|(time, cause)| fall_report(sim, time, cause)),
-        })
+        let run = LoopRun {
+            q0: &self.q0,
+            v0: &self.v0,
+            start_time: self.sampler.start_time(),
+            ticks: self.ticks(sim.period()),
+            detector: self.detector,
+            pushes: &self.pushes,
+        };
+        run_loop(
+            sim,
+            controller,
+            &mut self.sampler,
+            &mut ExactState,
+            &mut self.reference,
+            &run,
+            observe,
+        )
     }
+}
 
-    /// The verdict after a step: [`Fall::Diverged`] for a diverged step, else the detector's on
-    /// the base pose and the simulator's body contact.
-    fn fall_after(&self, sim: &dyn Simulator, step: StepStatus) -> Option<Fall> {
-        if step == StepStatus::Diverged {
-            return Some(Fall::Diverged);
-        }
-        let body = sim.body_contact().map(|c| c.link);
-        self.detector.check_with_body_contact(sim.q(), body)
+/// The verdict after a step: [`Fall::Diverged`] for a diverged step, else the detector's on the
+/// base pose and the simulator's body contact.
+fn fall_after(detector: &FallDetector, sim: &dyn Simulator, step: StepStatus) -> Option<Fall> {
+    if step == StepStatus::Diverged {
+        return Some(Fall::Diverged);
     }
+    let body = sim.body_contact().map(|c| c.link);
+    detector.check_with_body_contact(sim.q(), body)
 }
 
 /// The report of a fall at plan time `time`, naming the body of a body contact.

@@ -20,3 +20,4 @@ mod standing;
 mod tracking_diff_ik;
 mod tracking_falls;
 mod tracking_kinodynamic;
+mod tracking_pushes;
