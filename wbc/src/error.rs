@@ -98,6 +98,9 @@ pub enum WbcError {
         /// Its number of samples.
         whole_body_len: usize,
     },
+    /// A [`SegmentSampler`](crate::SegmentSampler) is sampled before its first segment is set.
+    #[error("the segment sampler holds no segment: set one first")]
+    NoSegment,
     /// A problem is larger than the capacity its solver was built with.
     #[error("{what}: {actual} exceeds the capacity {capacity}")]
     Capacity {

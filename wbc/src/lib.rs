@@ -31,6 +31,8 @@
 //! - [`PlanSampler`]: a [`TrackingReference`](centroidal_dynamics::TrackingReference) at any
 //!   time from a 100 Hz plan (centroidal + whole-body trajectories + contact plan), for either
 //!   planner.
+//! - [`SegmentSampler`]: the same reference on one segment `[t_a, t_a + dt]` of a plan made
+//!   online, one planning step at a time (the learned planner inside the control loop).
 //! - [`TrackingMetrics`] (the paper's Fig. 3: CoM and base-orientation errors, mean and max)
 //!   and [`FallDetector`].
 //! - `PlanTracker` (feature `sim`, module `tracking_loop`): the closed loop sampler →
@@ -70,6 +72,7 @@ pub mod dense_qp;
 mod error;
 pub mod metrics;
 pub mod sampler;
+pub mod segment;
 mod settings;
 pub mod so3;
 #[cfg(feature = "sim")]
@@ -84,6 +87,7 @@ pub use dense_qp::{DenseQp, QpStatus};
 pub use error::WbcError;
 pub use metrics::{Fall, FallDetector, TrackingMetrics, TrackingSample, TrackingSummary};
 pub use sampler::PlanSampler;
+pub use segment::SegmentSampler;
 pub use settings::{
     AllocationSettings, BaseStiffness, CentroidalGains, ImpedanceGains, WbcSettings,
 };

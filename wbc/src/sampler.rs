@@ -17,9 +17,14 @@
 //! | contact flag | the contact plan's at `t` (phases are half-open, `[start, end)`) |
 //!
 //! Before the first sample the reference is sample 0; from the last sample on it holds the last
-//! sample (wrench included) at zero foot velocity. Feet are in the order of the foot frames
-//! given at construction (the controller's order); plan effectors are matched by name, and a
-//! foot the plan does not name is never in contact.
+//! sample (wrench included) at zero foot velocity. A time within `GRID_TOLERANCE` steps before a
+//! sample counts as that sample, as in `TimeGrid::floor_index`. Feet are in the order of the
+//! foot frames given at construction (the controller's order); plan effectors are matched by
+//! name, and a foot the plan does not name is never in contact.
+//!
+//! [`SegmentSampler`](crate::SegmentSampler), the reference of a plan made online one step at a
+//! time, is this table on a plan of two samples (`i = a`, `i + 1 = b`): both samplers call one
+//! implementation of it.
 
 use centroidal_dynamics::validate::{check_dimension, check_finite};
 use centroidal_dynamics::{
@@ -35,16 +40,8 @@ use crate::error::WbcError;
 /// A plan resampled at any time (see the [module docs](self)).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanSampler {
-    t0: f64,
-    dt: f64,
-    states: Vec<CentroidalState>,
-    wrenches: Vec<Wrench>,
-    orientations: Vec<UnitQuaternion<f64>>,
-    /// `feet` positions per sample, sample-major.
-    positions: Vec<Vector3<f64>>,
-    feet: usize,
-    plan: ContactPlan,
-    effector: Vec<Option<usize>>,
+    knots: Knots,
+    contacts: FootContacts,
 }
 
 impl PlanSampler {
@@ -80,30 +77,23 @@ impl PlanSampler {
         check_dimension("whole-body nq", model.nq(), whole_body.nq())?;
         check_dimension("whole-body nv", model.nv(), whole_body.nv())?;
         check_dimension("foot names", feet.len(), foot_names.len())?;
-        for name in contacts.names() {
-            if !foot_names.iter().any(|f| f == name) {
-                return Err(WbcError::UnknownName {
-                    kind: "effector".to_owned(),
-                    name: name.to_owned(),
-                });
-            }
-        }
-        let effector = foot_names
-            .iter()
-            .map(|f| contacts.effector_index(f).ok())
-            .collect();
+        let contacts = FootContacts::new(foot_names, contacts)?;
         let mut data = Data::new(model);
         let n = whole_body.len();
         let mut orientations = Vec::with_capacity(n);
-        let mut positions = Vec::with_capacity(n * feet.len());
-        for q in whole_body.positions() {
+        let nf = feet.len();
+        let mut positions = vec![Vector3::zeros(); n * nf];
+        for (i, q) in whole_body.positions().enumerate() {
             orientations.push(base_orientation(q));
-            let kin = forward_kinematics(model, &mut data, q)?;
-            for &f in feet {
-                positions.push(kin.frame_placement(f)?.translation);
-            }
+            foot_positions(
+                model,
+                &mut data,
+                feet,
+                q,
+                &mut positions[i * nf..(i + 1) * nf],
+            )?;
         }
-        Ok(Self {
+        let knots = Knots {
             t0: centroidal.t0(),
             dt: centroidal.dt(),
             states: centroidal.states().to_vec(),
@@ -111,9 +101,8 @@ impl PlanSampler {
             orientations,
             positions,
             feet: feet.len(),
-            plan: contacts.clone(),
-            effector,
-        })
+        };
+        Ok(Self { knots, contacts })
     }
 
     /// A sampler for `controller`'s model and feet.
@@ -139,31 +128,31 @@ impl PlanSampler {
     /// Time of the first sample (s).
     #[must_use]
     pub fn start_time(&self) -> f64 {
-        self.t0
+        self.knots.t0
     }
 
     /// Time of the last sample (s).
     #[must_use]
     pub fn end_time(&self) -> f64 {
-        self.t0 + (self.states.len() - 1) as f64 * self.dt
+        self.knots.t0 + (self.knots.states.len() - 1) as f64 * self.knots.dt
     }
 
     /// The plan's grid step (s).
     #[must_use]
     pub fn dt(&self) -> f64 {
-        self.dt
+        self.knots.dt
     }
 
     /// The contact plan.
     #[must_use]
     pub fn contact_plan(&self) -> &ContactPlan {
-        &self.plan
+        &self.contacts.plan
     }
 
     /// Number of feet of every sample.
     #[must_use]
     pub fn feet(&self) -> usize {
-        self.feet
+        self.knots.feet
     }
 
     /// The reference at `t`, allocated (see [`sample`](Self::sample) for the loop).
@@ -179,6 +168,78 @@ impl PlanSampler {
     /// A reference with the right number of feet, to be filled by [`sample`](Self::sample).
     #[must_use]
     pub fn empty_reference(&self) -> TrackingReference {
+        self.knots.empty_reference()
+    }
+
+    /// Writes the reference at `t` into `out` (the table of the [module docs](self)).
+    /// Allocates nothing.
+    ///
+    /// # Errors
+    /// [`WbcError::NonFinite`] if `t` is not finite; [`WbcError::DimensionMismatch`] if
+    /// `out.feet` does not have one entry per foot (make it with
+    /// [`empty_reference`](Self::empty_reference)).
+    pub fn sample(&self, t: f64, out: &mut TrackingReference) -> Result<(), WbcError> {
+        self.knots.sample(t, &self.contacts, out)
+    }
+}
+
+/// The feet's contact flags from a contact plan: plan effectors matched to the feet by name.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct FootContacts {
+    pub(crate) plan: ContactPlan,
+    /// The plan effector of each foot (the controller's foot order), if the plan names it.
+    effector: Vec<Option<usize>>,
+}
+
+impl FootContacts {
+    /// The flags of `contacts` for the feet `foot_names`.
+    ///
+    /// # Errors
+    /// [`WbcError::UnknownName`] if a plan effector is not a foot.
+    pub(crate) fn new(foot_names: &[String], contacts: &ContactPlan) -> Result<Self, WbcError> {
+        if let Some(name) = contacts
+            .names()
+            .find(|name| !foot_names.iter().any(|f| f == name))
+        {
+            return Err(WbcError::UnknownName {
+                kind: "effector".to_owned(),
+                name: name.to_owned(),
+            });
+        }
+        let effector = foot_names
+            .iter()
+            .map(|f| contacts.effector_index(f).ok())
+            .collect();
+        Ok(Self {
+            plan: contacts.clone(),
+            effector,
+        })
+    }
+
+    /// Whether foot `foot` is in contact at `t` (never, for a foot the plan does not name).
+    fn in_contact(&self, foot: usize, t: f64) -> bool {
+        self.effector[foot].is_some_and(|e| self.plan.is_in_contact(e, t))
+    }
+}
+
+/// Plan samples on the uniform grid `t_i = t0 + i dt` as the table of the [module docs](self)
+/// reads them: per sample the centroidal state, the wrench `W_i`, the base orientation and the
+/// foot positions (world). At least one sample.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Knots {
+    pub(crate) t0: f64,
+    pub(crate) dt: f64,
+    pub(crate) states: Vec<CentroidalState>,
+    pub(crate) wrenches: Vec<Wrench>,
+    pub(crate) orientations: Vec<UnitQuaternion<f64>>,
+    /// `feet` positions per sample, sample-major.
+    pub(crate) positions: Vec<Vector3<f64>>,
+    pub(crate) feet: usize,
+}
+
+impl Knots {
+    /// A reference with `feet` feet, its time `t0`.
+    pub(crate) fn empty_reference(&self) -> TrackingReference {
         TrackingReference {
             time: self.t0,
             com: Vector3::zeros(),
@@ -197,29 +258,21 @@ impl PlanSampler {
         }
     }
 
-    /// Writes the reference at `t` into `out`. Allocates nothing.
+    /// Writes the reference at `t` into `out`: the table of the [module docs](self), the one
+    /// implementation of both samplers. Allocates nothing.
     ///
     /// # Errors
-    /// [`WbcError::NonFinite`] if `t` is not finite; [`WbcError::DimensionMismatch`] if
-    /// `out.feet` does not have one entry per foot (make it with
-    /// [`empty_reference`](Self::empty_reference)).
-    pub fn sample(&self, t: f64, out: &mut TrackingReference) -> Result<(), WbcError> {
+    /// [`WbcError::NonFinite`] (`t`), [`WbcError::DimensionMismatch`] (`out.feet`).
+    pub(crate) fn sample(
+        &self,
+        t: f64,
+        contacts: &FootContacts,
+        out: &mut TrackingReference,
+    ) -> Result<(), WbcError> {
         check_finite("sample time", &[t])?;
         check_dimension("reference feet", self.feet, out.feet.len())?;
-        let last = self.states.len() - 1;
-        // Grid position, snapped as `TimeGrid::floor_index` does: a time within
-        // `GRID_TOLERANCE` steps before a sample counts as that sample (`i·dt` rounds).
-        let u = (t - self.t0) / self.dt + GRID_TOLERANCE;
-        // (i, s, moving): interval [t_i, t_{i+1}) at fraction s; `moving` false at the ends.
-        let (i, s, moving) = if u < 0.0 {
-            (0, 0.0, false)
-        } else if u >= last as f64 {
-            (last, 0.0, false)
-        } else {
-            let i = (u.floor() as usize).min(last - 1);
-            (i, (u - GRID_TOLERANCE - i as f64).clamp(0.0, 1.0), true)
-        };
-        let j = (i + 1).min(last);
+        let (i, s, moving) = self.grid_position(t);
+        let j = (i + 1).min(self.states.len() - 1);
         let (a, b) = (&self.states[i], &self.states[j]);
         out.time = t;
         out.com = a.com.lerp(&b.com, s);
@@ -244,8 +297,44 @@ impl PlanSampler {
             } else {
                 Vector3::zeros()
             };
-            foot.in_contact = self.effector[f].is_some_and(|e| self.plan.is_in_contact(e, t));
+            foot.in_contact = contacts.in_contact(f, t);
         }
         Ok(())
     }
+
+    /// `(i, s, moving)`: `t` in the interval `[t_i, t_{i+1})` at fraction `s`, or a held end
+    /// (`moving` false: sample 0 before the grid, the last sample from its time on). Snapped as
+    /// `TimeGrid::floor_index` does: a time within `GRID_TOLERANCE` steps before a sample
+    /// counts as that sample (`i·dt` rounds).
+    fn grid_position(&self, t: f64) -> (usize, f64, bool) {
+        let last = self.states.len() - 1;
+        let u = (t - self.t0) / self.dt + GRID_TOLERANCE;
+        if u < 0.0 {
+            (0, 0.0, false)
+        } else if u >= last as f64 {
+            (last, 0.0, false)
+        } else {
+            let i = (u.floor() as usize).min(last - 1);
+            (i, (u - GRID_TOLERANCE - i as f64).clamp(0.0, 1.0), true)
+        }
+    }
+}
+
+/// Writes the world positions of the frames `feet` at configuration `q` into `out` (one per
+/// foot), by forward kinematics in `data`. Allocates nothing.
+///
+/// # Errors
+/// [`WbcError::Model`] for a configuration or a frame the model rejects.
+pub(crate) fn foot_positions(
+    model: &Model,
+    data: &mut Data,
+    feet: &[FrameId],
+    q: &[f64],
+    out: &mut [Vector3<f64>],
+) -> Result<(), WbcError> {
+    let kin = forward_kinematics(model, data, q)?;
+    for (&f, p) in feet.iter().zip(out.iter_mut()) {
+        *p = kin.frame_placement(f)?.translation;
+    }
+    Ok(())
 }

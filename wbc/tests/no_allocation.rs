@@ -2,14 +2,17 @@
 //! relaxed, no contact, failed) and on the safe path (non-finite measurement or reference, a
 //! result that overflows); nor does sampling the reference or recording the metrics within
 //! their reserved capacity, nor a whole run of the tracking loop (`PlanTracker::run`: sampler,
-//! controller, simulator). A counting global allocator counts the allocations made on the
-//! test's thread.
+//! controller, simulator), nor the online loop's reference (`SegmentSampler::set_segment` every
+//! planning step, `sample` and a tick every control step). A counting global allocator counts
+//! the allocations made on the test's thread.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
 
 use legged_sim::{RustSettings, RustSim};
-use legged_wbc::{AllocationStatus, ControlStatus, PlanSampler, PlanTracker, TrackingMetrics};
+use legged_wbc::{
+    AllocationStatus, ControlStatus, PlanSampler, PlanTracker, SegmentSampler, TrackingMetrics,
+};
 use solo12_model::Solo12;
 use test_support::{CountingAllocator, count_allocations};
 
@@ -94,4 +97,45 @@ fn tick_sampler_and_metrics_do_not_allocate() {
     assert_eq!(observed, outcome.ticks);
     assert!(outcome.ticks >= 2900, "{outcome:?}");
     assert!(!outcome.fell(), "{outcome:?}");
+}
+
+#[test]
+fn segment_sampler_and_tick_do_not_allocate() {
+    let solo = Solo12::new().unwrap();
+    let q0 = common::standing_on_ground(&solo);
+    let plan = common::plans::static_walk(&q0, 3.0, 0.05);
+    let mut wbc = common::controller();
+    let dt = plan.centroidal.dt();
+    let mut segment = SegmentSampler::new(&wbc, &plan.contacts, dt).unwrap();
+    let mut reference = segment.empty_reference();
+    let v = vec![0.0; 18];
+    let (states, wrenches) = (plan.centroidal.states(), plan.centroidal.wrenches());
+    let mut ticks = 0;
+
+    let ((), allocations) = count_allocations(|| {
+        for i in 0..plan.centroidal.len() - 1 {
+            let (q_a, q_b) = (
+                plan.whole_body.q(i).unwrap(),
+                plan.whole_body.q(i + 1).unwrap(),
+            );
+            let t_a = plan.centroidal.time(i);
+            segment
+                .set_segment(t_a, q_a, &states[i], q_b, &states[i + 1], &wrenches[i + 1])
+                .unwrap();
+            // The 1 kHz ticks of the 10 ms step, measured at the plan's own configuration.
+            for k in 0..10 {
+                segment
+                    .sample(t_a + k as f64 * dt / 10.0, &mut reference)
+                    .unwrap();
+                let command = wbc.tick(q_a, &v, &reference).unwrap();
+                assert_eq!(command.status, ControlStatus::Ok);
+                ticks += 1;
+            }
+        }
+    });
+    assert_eq!(
+        allocations, 0,
+        "{allocations} allocations in {ticks} segment ticks"
+    );
+    assert_eq!(ticks, 10 * (plan.centroidal.len() - 1));
 }

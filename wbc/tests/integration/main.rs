@@ -15,6 +15,7 @@ mod equations;
 mod gains;
 mod go2_standing;
 mod sampler;
+mod segment;
 mod so3;
 mod standing;
 mod tracking_diff_ik;
