@@ -23,6 +23,11 @@ pub enum WbcError {
     #[cfg(feature = "sim")]
     #[error("simulator: {0}")]
     Simulator(#[from] legged_sim::SimError),
+    /// A tracking loop's reference source rejected a tick (feature `sim`): for a planner that
+    /// replans from the measured state, the planner's or its kinematics' error.
+    #[cfg(feature = "sim")]
+    #[error("reference source: {0}")]
+    ReferenceSource(#[source] Box<dyn std::error::Error + Send + Sync + 'static>),
     /// An input has the wrong size.
     #[error("{what} has size {actual}, expected {expected}")]
     DimensionMismatch {

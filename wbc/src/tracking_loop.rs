@@ -27,6 +27,7 @@ use centroidal_dynamics::{
     CentroidalTrajectory, ContactPlan, TrackingReference, WholeBodyTrajectory,
 };
 use std::fmt;
+use std::time::Instant;
 
 use legged_sim::{BaseWrench, FootContact, Simulator, StepStatus};
 use serde::{Deserialize, Serialize};
@@ -46,6 +47,8 @@ pub struct TickRecord<'a> {
     pub time: f64,
     /// The controller's command of the tick (its errors are those before the step).
     pub command: &'a Command,
+    /// Wall time of the controller's tick (s).
+    pub controller_seconds: f64,
     /// The simulator's outcome of the step.
     pub step: StepStatus,
     /// The verdict after the step: a diverged step, or the fall detector's (the run stops at
@@ -285,7 +288,9 @@ pub fn run_loop<R: ReferenceSource + ?Sized, E: StateEstimate + ?Sized>(
         let time = run.start_time + (sim.time() - t0);
         let (q, v) = estimator.estimate(sim.q(), sim.v());
         source.reference(time, q, v, reference)?;
+        let started = Instant::now();
         let command = controller.tick(q, v, reference)?;
+        let controller_seconds = started.elapsed().as_secs_f64();
         metrics.push_command(time, command);
         sim.set_joint_torques(&command.torques)?;
         while let Some(push) = run.pushes.get(next_push)
@@ -302,6 +307,7 @@ pub fn run_loop<R: ReferenceSource + ?Sized, E: StateEstimate + ?Sized>(
             index: ticks,
             time,
             command,
+            controller_seconds,
             step,
             fall,
             q: sim.q(),
