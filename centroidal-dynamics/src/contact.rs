@@ -354,6 +354,36 @@ impl EffectorContacts {
         &self.phases
     }
 
+    /// Moves phase `phase` to `position` (world, m): the foothold of that contact changes, and
+    /// its timing, orientation, friction and CoP box stay, so the phases stay sorted and
+    /// disjoint. This is how a foothold of the plan is moved online (after a push, say) while
+    /// everything that depends on the plan's timing stays valid. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`CentroidalError::OutOfRange`] if the effector has no phase `phase`;
+    /// [`CentroidalError::NonFinite`] if `position` is not finite. The phases are unchanged on
+    /// error.
+    pub fn move_contact(
+        &mut self,
+        phase: usize,
+        position: Vector3<f64>,
+    ) -> Result<(), CentroidalError> {
+        let count = self.phases.len();
+        let name = &self.name;
+        let Some(p) = self.phases.get_mut(phase) else {
+            return Err(CentroidalError::OutOfRange {
+                what: format!("effector {name}, phase index"),
+                value: phase as f64,
+                valid: format!("< {count} (the effector's phases)"),
+            });
+        };
+        check::finite3(&position, || {
+            format!("effector {name}, phase {phase}, moved position")
+        })?;
+        p.position = position;
+        Ok(())
+    }
+
     /// Index of the first phase that has not ended at `t` (`t < end - TIME_TOLERANCE`).
     fn first_unfinished(&self, t: f64) -> usize {
         self.phases.partition_point(|p| t >= p.end - TIME_TOLERANCE)
@@ -555,6 +585,31 @@ impl ContactPlan {
     #[must_use]
     pub fn effector(&self, e: usize) -> Option<&EffectorContacts> {
         self.effectors.get(e)
+    }
+
+    /// Moves phase `phase` of effector `effector` to `position` (world, m), as
+    /// [`EffectorContacts::move_contact`]: timing, orientation, friction and CoP box stay.
+    /// Allocates nothing.
+    ///
+    /// # Errors
+    /// [`CentroidalError::OutOfRange`] for an effector or phase index out of range,
+    /// [`CentroidalError::NonFinite`] for a position that is not finite. The plan is unchanged
+    /// on error.
+    pub fn move_contact(
+        &mut self,
+        effector: usize,
+        phase: usize,
+        position: Vector3<f64>,
+    ) -> Result<(), CentroidalError> {
+        let count = self.effectors.len();
+        let Some(contacts) = self.effectors.get_mut(effector) else {
+            return Err(CentroidalError::OutOfRange {
+                what: "effector index of the contact plan".to_owned(),
+                value: effector as f64,
+                valid: format!("< {count} (the plan's effectors)"),
+            });
+        };
+        contacts.move_contact(phase, position)
     }
 
     /// Number of effectors.

@@ -7,7 +7,8 @@
 //!   and [`Wrench`] (force, moment: linear first).
 //! - Contact plans: [`ContactPlan`] → per named effector [`EffectorContacts`] → time-ordered
 //!   [`ContactPhase`]s (interval, position, orientation, friction, [`CopBox`]); queries of the
-//!   contact state, the active phase and the [`NextContact`] at any time.
+//!   contact state, the active phase and the [`NextContact`] at any time; footholds moved
+//!   online with [`ContactPlan::move_contact`] (position only, timing kept).
 //! - Motion patterns: [`MotionPatterns`] → [`MotionPattern`] (interval, local [`PatternFrame`],
 //!   last-pattern flag), with world ↔ local transforms of points, vectors, states and wrenches.
 //! - Trajectories: [`CentroidalTrajectory`] (states, wrenches and optional [`ContactForces`]

@@ -10,6 +10,7 @@ mod gait_common;
 
 mod constraint_violations;
 mod constructor_rejections;
+mod contact_moves;
 mod contact_queries;
 mod dynamics_residual;
 mod gait_jump;
