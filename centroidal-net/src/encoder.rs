@@ -20,17 +20,27 @@
 //!
 //! The encoder also finds, once, the runs of equal contact samples in its table, which the
 //! planner's evaluation of the first layer uses (module `windowed`).
+//!
+//! # Moved footholds
+//!
+//! [`FeatureEncoder::update_contacts`] re-reads one effector's contacts from a plan whose
+//! footholds have moved ([`ContactPlan::move_contact`]) from some step on: the same row
+//! function writes those rows, so they are the rows of an encoder built afresh on the moved
+//! plan, and the effector's runs are found again from there on. The plan's phase timing must
+//! be the one the encoder was built with (it keeps the intervals to check): the patterns, the
+//! grid and the runs' swing states depend on it.
 
 use centroidal_dynamics::validate::check_dimension;
-use centroidal_dynamics::{ContactPlan, MotionPatterns};
+use centroidal_dynamics::{ContactPlan, EffectorContacts, MotionPatterns};
 use nalgebra::{Isometry3, Vector3};
+use std::ops::Range;
 
 use crate::error::NetError;
 use crate::features::{
     CONTACT_ENTRIES, FeatureLayout, HISTORY_STEPS, LAST_PATTERN_FLAG, WINDOW_AHEAD, WINDOW_BACK,
     WINDOW_SAMPLES, encode_state,
 };
-use crate::windowed::{Run, contact_runs};
+use crate::windowed::{Run, contact_runs_from};
 
 /// Encodes the network input of §III-B for one contact plan and its motion patterns on a
 /// fixed grid `t_i = t0 + i·dt`, `i = 0..=n_steps`.
@@ -42,8 +52,11 @@ pub struct FeatureEncoder {
     n_steps: usize,
     /// Row `r` = grid instant `r − WINDOW_BACK`: per effector `[x, y, z, time until]` (world).
     contacts: Vec<f64>,
-    /// Per effector, the runs of rows of `contacts` with the same location and swing state.
+    /// Per effector, the runs of rows of `contacts` with the same location and swing state
+    /// (capacity for any positions of the effector's phases: [`run_capacity`]).
     runs: Vec<Vec<Run>>,
+    /// Per effector, the `(start, end)` of each phase of the plan the encoder was built from.
+    timing: Vec<Vec<(f64, f64)>>,
     /// Per grid instant `0..=n_steps`: (pattern frame, last flag).
     frames: Vec<(Isometry3<f64>, bool)>,
 }
@@ -73,8 +86,21 @@ impl FeatureEncoder {
         }
         let contacts = contact_table(&layout, plan, t0, dt, n_steps);
         let frames = pattern_frames(patterns, t0, dt, n_steps);
-        let runs = (0..layout.n_effectors)
-            .map(|e| contact_runs(&contacts, layout.n_effectors, e))
+        let rows = table_rows(n_steps);
+        let runs = plan
+            .effectors()
+            .iter()
+            .enumerate()
+            .map(|(e, c)| {
+                let mut runs = Vec::with_capacity(run_capacity(c, rows));
+                contact_runs_from(&contacts, layout.n_effectors, e, 0, &mut runs);
+                runs
+            })
+            .collect();
+        let timing = plan
+            .effectors()
+            .iter()
+            .map(|c| c.phases().iter().map(|p| (p.start(), p.end())).collect())
             .collect();
         Ok(FeatureEncoder {
             layout,
@@ -83,8 +109,59 @@ impl FeatureEncoder {
             n_steps,
             contacts,
             runs,
+            timing,
             frames,
         })
+    }
+
+    /// Re-reads effector `effector`'s contacts from `plan` into the contact table, for every
+    /// row whose instant is `>= from_step − WINDOW_BACK` (table rows `from_step..`, the rows
+    /// the windows of the instants `>= from_step` read); the rows before stay. `plan` must
+    /// have, for that effector, the phase timing of the plan the encoder was built from (only
+    /// the positions may differ, as after [`ContactPlan::move_contact`]). The rows are written
+    /// by the function that builds the table, so they equal, bit for bit, those of an encoder
+    /// built afresh on `plan`, and [`FeatureEncoder::encode`] at every instant `>= from_step`
+    /// gives that encoder's features. The effector's runs of equal samples are found again
+    /// from `from_step` on. A `from_step` past the grid changes nothing. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`NetError::DimensionMismatch`] if `plan` has another number of effectors,
+    /// [`NetError::OutOfRange`] for an effector index out of range, [`NetError::Incompatible`]
+    /// if the effector's phases are not those the encoder was built with (number, starts,
+    /// ends). The encoder is unchanged on error.
+    pub fn update_contacts(
+        &mut self,
+        plan: &ContactPlan,
+        effector: usize,
+        from_step: usize,
+    ) -> Result<(), NetError> {
+        let n_e = self.layout.n_effectors;
+        check_dimension("contact plan effectors", n_e, plan.len())?;
+        let (Some(contacts), Some(timing), Some(runs)) = (
+            plan.effector(effector),
+            self.timing.get(effector),
+            self.runs.get_mut(effector),
+        ) else {
+            return Err(NetError::OutOfRange {
+                what: "effector index of the contact update".into(),
+                value: effector as f64,
+                valid: format!("< {n_e} (the encoder's effectors)"),
+            });
+        };
+        check_same_timing(contacts, timing)?;
+        let rows = table_rows(self.n_steps);
+        let first = from_step.min(rows);
+        let grid = (self.t0, self.dt);
+        fill_contact_rows(
+            &mut self.contacts,
+            n_e,
+            effector,
+            contacts,
+            grid,
+            first..rows,
+        );
+        contact_runs_from(&self.contacts, n_e, effector, first, runs);
+        Ok(())
     }
 
     /// The layout.
@@ -189,6 +266,12 @@ impl FeatureEncoder {
     }
 }
 
+/// Rows of the contact table of a grid of `n_steps` steps: the instants `−WINDOW_BACK` to
+/// `n_steps + WINDOW_AHEAD`.
+fn table_rows(n_steps: usize) -> usize {
+    n_steps + 1 + WINDOW_BACK + WINDOW_AHEAD
+}
+
 /// The world-frame contact table of the grid `t0 + i·dt`: row `r` is instant `r − WINDOW_BACK`
 /// (rows before `t0` repeat `t0`), per effector `[x, y, z, time until contact]`.
 fn contact_table(
@@ -199,28 +282,96 @@ fn contact_table(
     n_steps: usize,
 ) -> Vec<f64> {
     let e_n = layout.n_effectors;
-    let rows = n_steps + 1 + WINDOW_BACK + WINDOW_AHEAD;
+    let rows = table_rows(n_steps);
     let mut contacts = vec![0.0; rows * e_n * CONTACT_ENTRIES];
-    // The rows' times only grow: each effector's phases are searched from the last row's.
-    let mut cursors = vec![0; e_n];
-    for r in 0..rows {
-        // Before t0 the robot is taken to have been standing as at t0.
-        let t = t0 + (r as f64 - WINDOW_BACK as f64).max(0.0) * dt;
-        for (e, cursor) in cursors.iter_mut().enumerate() {
-            let row = &mut contacts[(r * e_n + e) * CONTACT_ENTRIES..][..CONTACT_ENTRIES];
-            let next = plan.effector(e).and_then(|c| c.around_from(t, cursor).next);
-            let (p, tu) = match next {
-                Some(nc) => (nc.position, nc.time_until),
-                None => match plan.effector(e).and_then(|c| c.phases().last()) {
-                    Some(last) => (last.position(), 0.0),
-                    None => (Vector3::zeros(), 0.0),
-                },
-            };
-            row[..3].copy_from_slice(p.as_slice());
-            row[3] = tu;
-        }
+    for (e, c) in plan.effectors().iter().enumerate().take(e_n) {
+        fill_contact_rows(&mut contacts, e_n, e, c, (t0, dt), 0..rows);
     }
     contacts
+}
+
+/// Writes effector `e`'s entries of the table rows `rows` (of `n_effectors` effectors, on the
+/// grid `(t0, dt)`) from its contacts: the one implementation of a table row, for the table's
+/// construction and its updates. Allocation-free.
+fn fill_contact_rows(
+    table: &mut [f64],
+    n_effectors: usize,
+    e: usize,
+    contacts: &EffectorContacts,
+    (t0, dt): (f64, f64),
+    rows: Range<usize>,
+) {
+    // The rows' times only grow: the phases are searched from the last row's.
+    let mut cursor = 0;
+    for r in rows {
+        // Before t0 the robot is taken to have been standing as at t0.
+        let t = t0 + (r as f64 - WINDOW_BACK as f64).max(0.0) * dt;
+        let (p, time_until) = contact_entry(contacts, t, &mut cursor);
+        let at = (r * n_effectors + e) * CONTACT_ENTRIES;
+        let entry = &mut table[at..at + CONTACT_ENTRIES];
+        entry[..3].copy_from_slice(p.as_slice());
+        entry[3] = time_until;
+    }
+}
+
+/// The contact feature of an effector at `t` (world): the current or next contact's position
+/// and the time until it (0 in contact); after the last lift-off the last contact's position
+/// and 0 (a foot that stays up); the origin and 0 for an effector without phases. The phases
+/// are searched from `cursor` ([`EffectorContacts::around_from`]).
+fn contact_entry(contacts: &EffectorContacts, t: f64, cursor: &mut usize) -> (Vector3<f64>, f64) {
+    match contacts.around_from(t, cursor).next {
+        Some(next) => (next.position, next.time_until),
+        None => contacts
+            .phases()
+            .last()
+            .map_or((Vector3::zeros(), 0.0), |last| (last.position(), 0.0)),
+    }
+}
+
+/// A bound on the number of runs (module `windowed`) of an effector in a table of `rows`
+/// rows, for any positions of its `n` phases, so that finding them again after a move
+/// allocates nothing. A row's location is that of the phase it looks at (the current or next
+/// one), so the location changes only where that phase does, at most `n` times; the rows of
+/// one phase are a swing, then a stance, one change of the swing state; the times of a swing
+/// fall by `dt` per row but for the rows before `t0`, which repeat `t0`, one change of slope.
+/// Hence at most `2n + 1` run boundaries, `2n + 2` runs, and never more than the rows.
+fn run_capacity(contacts: &EffectorContacts, rows: usize) -> usize {
+    (2 * contacts.phases().len() + 2).min(rows)
+}
+
+/// Errors unless `contacts` has the phase intervals `timing`, exactly.
+fn check_same_timing(contacts: &EffectorContacts, timing: &[(f64, f64)]) -> Result<(), NetError> {
+    let phases = contacts.phases();
+    let same = phases.len() == timing.len()
+        && phases
+            .iter()
+            .zip(timing)
+            .all(|(p, &(start, end))| p.start() == start && p.end() == end);
+    if same {
+        return Ok(());
+    }
+    let differs = phases
+        .iter()
+        .zip(timing)
+        .position(|(p, &(start, end))| p.start() != start || p.end() != end);
+    Err(NetError::Incompatible {
+        reason: match differs {
+            Some(k) => format!(
+                "effector {}: phase {k} is [{}, {}) s, the encoder's [{}, {}) s (only positions may change)",
+                contacts.name(),
+                phases[k].start(),
+                phases[k].end(),
+                timing[k].0,
+                timing[k].1
+            ),
+            None => format!(
+                "effector {} has {} phases, the encoder's plan {} (only positions may change)",
+                contacts.name(),
+                phases.len(),
+                timing.len()
+            ),
+        },
+    })
 }
 
 /// The current pattern's frame (local → world) and last flag at every instant `0..=n_steps`
@@ -244,4 +395,81 @@ fn pattern_frames(
             Some((p.frame().isometry(), p.is_last()))
         })
         .collect()
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::windowed::contact_runs;
+    use centroidal_dynamics::{ContactPhase, MotionPattern, PatternFrame};
+    use rand::{RngExt, SeedableRng};
+
+    fn one_pattern() -> MotionPatterns {
+        let frame = PatternFrame::from_yaw(Vector3::zeros(), 0.0).unwrap();
+        MotionPatterns::new(vec![MotionPattern::new(0.0, 10.0, frame, true).unwrap()]).unwrap()
+    }
+
+    fn single_effector(phases: Vec<ContactPhase>) -> ContactPlan {
+        ContactPlan::new(vec![EffectorContacts::new("foot", phases).unwrap()]).unwrap()
+    }
+
+    /// Two touching stances on one foothold are one run; moving the second splits it. The
+    /// runs found again are the scan of the whole updated table, in the buffer they had.
+    #[test]
+    fn runs_found_again_after_a_move_are_the_scan_of_the_whole_table() {
+        let p = Vector3::new(0.2, 0.1, 0.0);
+        let plan = single_effector(vec![
+            ContactPhase::flat(0.0, 0.3, p, 0.7).unwrap(),
+            ContactPhase::flat(0.3, 0.6, p, 0.7).unwrap(),
+            ContactPhase::flat(0.8, 2.0, p + Vector3::x() * 0.05, 0.7).unwrap(),
+        ]);
+        let layout = FeatureLayout::new(7, 6, 1).unwrap();
+        let mut encoder =
+            FeatureEncoder::new(layout, &plan, &one_pattern(), 0.0, 0.01, 150).unwrap();
+        let before = encoder.runs[0].clone();
+        let buffer = encoder.runs[0].as_ptr();
+        let mut moved = plan.clone();
+        moved.move_contact(0, 1, p + Vector3::y() * 0.03).unwrap();
+        encoder.update_contacts(&moved, 0, 20).unwrap();
+        let after = &encoder.runs[0];
+        assert_eq!(after, &contact_runs(&encoder.contacts, 1, 0));
+        assert_eq!(after.len(), before.len() + 1, "{before:?} → {after:?}");
+        assert_eq!(after.as_ptr(), buffer, "the runs were reallocated");
+        // Moving it back from step 0 gives the runs of the original plan.
+        encoder.update_contacts(&plan, 0, 0).unwrap();
+        assert_eq!(encoder.runs[0], before);
+    }
+
+    /// The bound of `run_capacity` holds for random plans: stances and swings of random
+    /// lengths (touching stances included, some not on the grid), every foothold distinct or
+    /// every foothold the same, grids starting in swing or in stance.
+    #[test]
+    fn runs_stay_within_their_capacity() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let layout = FeatureLayout::new(7, 6, 1).unwrap();
+        for case in 0..200 {
+            let same_place = case % 2 == 0;
+            let mut phases = Vec::new();
+            let mut start = rng.random_range(-0.3..0.2);
+            while start < 2.5 {
+                let end = start + rng.random_range(0.004..0.5);
+                let x = if same_place { 0.1 } else { start };
+                phases
+                    .push(ContactPhase::flat(start, end, Vector3::new(x, 0.0, 0.0), 0.7).unwrap());
+                start = end + [0.0, 0.0, 0.005, 0.2][rng.random_range(0..4)];
+            }
+            let plan = single_effector(phases);
+            let t0 = rng.random_range(0.0..0.3);
+            let encoder =
+                FeatureEncoder::new(layout, &plan, &one_pattern(), t0, 0.01, 200).unwrap();
+            let bound = run_capacity(plan.effector(0).unwrap(), table_rows(200));
+            assert!(
+                encoder.runs[0].len() <= bound,
+                "case {case}: {} runs, bound {bound}",
+                encoder.runs[0].len()
+            );
+            assert!(encoder.runs[0].capacity() >= bound);
+        }
+    }
 }

@@ -122,9 +122,10 @@ pub enum NetError {
         /// The dtype required.
         expected: String,
     },
-    /// The network's input or output width does not match the feature layout or contact plan
-    /// it is used with.
-    #[error("incompatible network: {reason}")]
+    /// Two things used together do not match: the network's input or output width and the
+    /// feature layout or contact plan it is used with, or a contact plan's phase timing and
+    /// the one an encoder was built with ([`crate::FeatureEncoder::update_contacts`]).
+    #[error("incompatible input: {reason}")]
     Incompatible {
         /// What does not match.
         reason: String,

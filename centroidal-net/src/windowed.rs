@@ -73,13 +73,38 @@ const SLOPE_TOLERANCE: f64 = 1e-9;
 /// The runs of effector `e` in the contact table `contacts` (rows of `n_effectors` entries of
 /// [`CONTACT_ENTRIES`]), in row order: a run starts at row 0 and wherever the location or
 /// the swing state changes, or the time until contact leaves the run's slope.
+#[cfg(test)]
 pub(crate) fn contact_runs(contacts: &[f64], n_effectors: usize, e: usize) -> Vec<Run> {
+    let mut runs = Vec::new();
+    contact_runs_from(contacts, n_effectors, e, 0, &mut runs);
+    runs
+}
+
+/// Brings `runs`, the runs of effector `e` in `contacts` (see [`contact_runs`]) of a table
+/// whose rows before `from_row` have not changed since, up to date with the table: the runs
+/// before the last one that starts before `from_row` stay, and the rows from that run's start
+/// `a` on are scanned again. Whether a run starts at a row depends on that row and the rows
+/// before it only, so the scan of the whole table starts a run at `a` as well, and the result
+/// is the scan of the whole table; an empty `runs` (or `from_row` 0) scans all. Allocates
+/// nothing while `runs` has the capacity.
+pub(crate) fn contact_runs_from(
+    contacts: &[f64],
+    n_effectors: usize,
+    e: usize,
+    from_row: usize,
+    runs: &mut Vec<Run>,
+) {
     let row_len = n_effectors * CONTACT_ENTRIES;
-    let mut runs: Vec<Run> = Vec::new();
+    let kept = runs
+        .partition_point(|r| r.start < from_row)
+        .saturating_sub(1);
+    let first_row = runs.get(kept).map_or(0, |r| r.start);
+    runs.truncate(kept);
     // The previous entry, and the run's time increment once it has two rows.
     let mut last: Option<&[f64]> = None;
     let mut slope: Option<f64> = None;
-    for (r, row) in contacts.chunks_exact(row_len).enumerate() {
+    let rows = contacts.chunks_exact(row_len).enumerate().skip(first_row);
+    for (r, row) in rows {
         let entry = &row[e * CONTACT_ENTRIES..(e + 1) * CONTACT_ENTRIES];
         let swing = entry[3] != 0.0;
         let continues = last.is_some_and(|l| {
@@ -96,7 +121,6 @@ pub(crate) fn contact_runs(contacts: &[f64], n_effectors: usize, e: usize) -> Ve
         }
         last = Some(entry);
     }
-    runs
 }
 
 /// The first layer of a network rearranged for the planner's input (see the module docs): its

@@ -6,6 +6,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod contact_updates;
 mod features;
 mod gradients;
 mod hostile;

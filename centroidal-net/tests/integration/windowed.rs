@@ -5,7 +5,8 @@
 //! the rounding of the network's type. Checked on random networks (widths, depths,
 //! activations, standardisations), random layouts (joints, effectors), random contact plans
 //! and motion patterns, and random histories (a kinematics step that moves the robot at
-//! random), all drawn from a seeded ChaCha8 stream.
+//! random), all drawn from a seeded ChaCha8 stream; and on encoders updated with moved
+//! footholds (`FeatureEncoder::update_contacts`), whose runs of equal samples are found again.
 //!
 //! Tolerance, relative to each output's spread `σ_out`: `predict` rounds every standardised
 //! input to `T` and sums the first layer's 300–2000 products in `T`; the planner sums the
@@ -171,15 +172,47 @@ fn random_state(rng: &mut ChaCha8Rng, layout: &FeatureLayout) -> (Vec<f64>, Vec<
     (q, v)
 }
 
+/// `moves` random footholds of `plan` moved (a random phase of a random effector by up to
+/// 0.15 m, or onto the foothold before it), each followed by the update of `encoder` from a
+/// random step.
+fn move_footholds(
+    rng: &mut ChaCha8Rng,
+    plan: &mut ContactPlan,
+    encoder: &mut FeatureEncoder,
+    moves: usize,
+) {
+    for _ in 0..moves {
+        let e = rng.random_range(0..plan.len());
+        let phases = plan.effector(e).unwrap().phases();
+        let k = rng.random_range(0..phases.len());
+        let to = if k > 0 && rng.random_bool(0.25) {
+            phases[k - 1].position()
+        } else {
+            phases[k].position()
+                + Vector3::new(
+                    rng.random_range(-0.15..0.15),
+                    rng.random_range(-0.15..0.15),
+                    rng.random_range(-0.03..0.03),
+                )
+        };
+        plan.move_contact(e, k, to).unwrap();
+        encoder
+            .update_contacts(plan, e, rng.random_range(0..=STEPS))
+            .unwrap();
+    }
+}
+
 /// The worst difference, over one random rollout, between the planner's predictions and
-/// `predict` on the encoded features, relative to each output's spread.
-fn worst_difference<T: Scalar>(rng: &mut ChaCha8Rng) -> f64 {
+/// `predict` on the encoded features, relative to each output's spread; the encoder is
+/// updated with `moves` moved footholds before the planner is built on it.
+fn worst_difference<T: Scalar>(rng: &mut ChaCha8Rng, moves: usize) -> f64 {
     let joints = [0, 3, 12][rng.random_range(0..3)];
     let layout = FeatureLayout::new(7 + joints, 6 + joints, rng.random_range(1..=4)).unwrap();
     let net = random_net::<T>(rng, &layout);
-    let plan = random_plan(rng, layout.n_effectors);
+    let mut plan = random_plan(rng, layout.n_effectors);
     let patterns = random_patterns(rng);
-    let encoder = FeatureEncoder::new(layout, &plan, &patterns, 0.0, 0.01, STEPS).unwrap();
+    let mut encoder = FeatureEncoder::new(layout, &plan, &patterns, 0.0, 0.01, STEPS).unwrap();
+    move_footholds(rng, &mut plan, &mut encoder, moves);
     let mut planner = LearnedPlanner::new(net.clone(), encoder.clone()).unwrap();
     let (q0, v0) = random_state(rng, &layout);
     let mut kin = RandomKinematics {
@@ -206,10 +239,10 @@ fn worst_difference<T: Scalar>(rng: &mut ChaCha8Rng) -> f64 {
     worst
 }
 
-fn planner_evaluation_equals_predict<T: Scalar>(seed: u64, tolerance: f64) {
+fn planner_evaluation_equals_predict<T: Scalar>(seed: u64, moves: usize, tolerance: f64) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     for case in 0..6 {
-        let worst = worst_difference::<T>(&mut rng);
+        let worst = worst_difference::<T>(&mut rng, moves);
         println!("case {case}: worst difference {worst:.2e} of the output's spread");
         assert!(worst <= tolerance, "case {case}: {worst:e} > {tolerance:e}");
     }
@@ -217,10 +250,22 @@ fn planner_evaluation_equals_predict<T: Scalar>(seed: u64, tolerance: f64) {
 
 #[test]
 fn planner_evaluation_equals_predict_f32() {
-    planner_evaluation_equals_predict::<f32>(17, 1e-5);
+    planner_evaluation_equals_predict::<f32>(17, 0, 1e-5);
 }
 
 #[test]
 fn planner_evaluation_equals_predict_f64() {
-    planner_evaluation_equals_predict::<f64>(18, 1e-12);
+    planner_evaluation_equals_predict::<f64>(18, 0, 1e-12);
+}
+
+/// The runs an encoder finds again after moved footholds describe its updated table: the
+/// planner on the updated encoder still evaluates `predict` on its features.
+#[test]
+fn planner_evaluation_equals_predict_after_moved_footholds_f32() {
+    planner_evaluation_equals_predict::<f32>(19, 8, 1e-5);
+}
+
+#[test]
+fn planner_evaluation_equals_predict_after_moved_footholds_f64() {
+    planner_evaluation_equals_predict::<f64>(20, 8, 1e-12);
 }
