@@ -43,7 +43,17 @@ impl KinematicsStep for Hold {
     }
 }
 
-fn setup() -> Option<(LearnedPlanner, Vec<f64>, Vec<f64>, CentroidalState)> {
+/// A planner, its start state `(q, v)` and centroidal state, and its contact plan.
+type Setup = (
+    LearnedPlanner,
+    Vec<f64>,
+    Vec<f64>,
+    CentroidalState,
+    ContactPlan,
+);
+
+/// A planner of `steps` steps on a two-phase plan per foot, its start state, and the plan.
+fn setup(steps: usize) -> Option<Setup> {
     let l = FeatureLayout::solo12();
     let feet = [(0.2, 0.15), (0.2, -0.15), (-0.2, 0.15), (-0.2, -0.15)];
     let effs = feet
@@ -64,7 +74,6 @@ fn setup() -> Option<(LearnedPlanner, Vec<f64>, Vec<f64>, CentroidalState)> {
     let frame = PatternFrame::from_yaw(Vector3::new(0.3, -0.2, 0.0), 0.4).ok()?;
     let patterns =
         MotionPatterns::new(vec![MotionPattern::new(0.0, 100.0, frame, true).ok()?]).ok()?;
-    let steps = 20_000;
     let enc = FeatureEncoder::new(l, &plan, &patterns, 0.0, 0.01, steps).ok()?;
     let mlp = Mlp::<f32>::new(&MlpConfig::paper(l.width()), 0).ok()?;
     let mut onorm = Standardization::identity(15);
@@ -81,11 +90,12 @@ fn setup() -> Option<(LearnedPlanner, Vec<f64>, Vec<f64>, CentroidalState)> {
         q,
         v,
         CentroidalState::at_rest(Vector3::new(0.0, 0.0, 0.235)),
+        plan,
     ))
 }
 
 fn benches(c: &mut Criterion) {
-    let Some((mut planner, q, v, s)) = setup() else {
+    let Some((mut planner, q, v, s, _)) = setup(20_000) else {
         return;
     };
     if planner.reset(&q, &v, &s).is_err() {
@@ -116,5 +126,33 @@ fn benches(c: &mut Criterion) {
     });
 }
 
-criterion_group!(name = group; config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(3)); targets = benches);
+/// Online use on a 4 s horizon: the cost of re-reading an effector's contacts
+/// (`update_contacts`, the rows from the current step to the horizon's end), and of the
+/// prediction after it, which encodes its features afresh, against the incremental one.
+fn online_benches(c: &mut Criterion) {
+    let Some((mut planner, q, v, s, plan)) = setup(400) else {
+        return;
+    };
+    if planner.reset(&q, &v, &s).is_err() {
+        return;
+    }
+    let mut kin = Hold;
+    for _ in 0..40 {
+        let _ = planner.step(&mut kin);
+    }
+    c.bench_function("planner_online_predict_incremental", |b| {
+        b.iter(|| black_box(planner.predict().map(|p| p[0])))
+    });
+    c.bench_function("planner_online_update_contacts", |b| {
+        b.iter(|| black_box(planner.update_contacts(&plan, 0)))
+    });
+    c.bench_function("planner_online_update_contacts_then_predict", |b| {
+        b.iter(|| {
+            let _ = black_box(planner.update_contacts(&plan, 0));
+            black_box(planner.predict().map(|p| p[0]))
+        })
+    });
+}
+
+criterion_group!(name = group; config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(3)); targets = benches, online_benches);
 criterion_main!(group);

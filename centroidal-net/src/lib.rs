@@ -147,6 +147,13 @@
 //! sums, the packed weights); [`LearnedPlanner::retarget`] points the same planner at another
 //! motion without redoing that, and its clones share the arrangement.
 //!
+//! Online, in a control loop, the planner plans from the measured state
+//! ([`LearnedPlanner::observe`] puts it into the network's history,
+//! [`LearnedPlanner::set_state`] starts the kinematics step from it), and footholds moved in
+//! the contact plan ([`centroidal_dynamics::ContactPlan::move_contact`]) enter its contact
+//! features through [`LearnedPlanner::update_contacts`] ([`FeatureEncoder::update_contacts`]
+//! underneath). None of them allocates.
+//!
 //! ```
 //! use centroidal_net::{CentroidalNet, Mlp, MlpConfig, Standardization};
 //! let mlp = Mlp::<f32>::new(&MlpConfig::paper(1977), 0)?;

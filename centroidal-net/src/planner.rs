@@ -12,6 +12,18 @@
 //! The values are those of [`FeatureEncoder::encode`] bit for bit (the same functions on the
 //! same inputs).
 //!
+//! # Online use
+//!
+//! In a control loop the planner plans from the measured state: before a step,
+//! [`LearnedPlanner::observe`] replaces the newest state of the history (the one the last
+//! step produced) with the measured one, and [`LearnedPlanner::set_state`] starts the
+//! kinematics step from it; both only copy, and the cache encodes the newest state at every
+//! step anyway. Footholds moved in the contact plan enter the features through
+//! [`LearnedPlanner::update_contacts`], which rewrites the encoder's contact rows of the
+//! effector from the current step on; the next step then encodes all its features afresh (ten
+//! states and 101 contact rows instead of one of each; the bench
+//! `planner_online_update_contacts_then_predict` times it).
+//!
 //! # The network's evaluation
 //!
 //! A step evaluates [`CentroidalNet::predict`] on these features, restructured for the
@@ -21,20 +33,20 @@
 //! encoder finds the runs once, in its world-frame contact table. The prediction equals
 //! `predict` on the encoded features to the rounding of the network's type.
 
-use centroidal_dynamics::validate::{check_dimension, check_finite};
+use centroidal_dynamics::validate::check_dimension;
 use std::sync::Arc;
 
 use centroidal_dynamics::{
-    CentroidalState, CentroidalTarget, CentroidalTrajectory, KinematicsStatus, KinematicsStep,
-    WholeBodyTrajectory, Wrench,
+    CentroidalState, CentroidalTarget, CentroidalTrajectory, ContactPlan, KinematicsStatus,
+    KinematicsStep, WholeBodyTrajectory, Wrench,
 };
 use nalgebra::{Isometry3, Vector3};
 
 use crate::encoder::FeatureEncoder;
 use crate::error::{NetError, check_finite_f64};
 use crate::features::{
-    CONTACT_ENTRIES, CentroidalSample, HISTORY_STEPS, LAST_PATTERN_FLAG, OUTPUT_DIM,
-    WINDOW_SAMPLES, encode_state,
+    CONTACT_ENTRIES, CentroidalSample, FeatureLayout, HISTORY_STEPS, LAST_PATTERN_FLAG, OUTPUT_DIM,
+    WINDOW_SAMPLES, base_rotation, encode_state,
 };
 use crate::network::CentroidalNet;
 use crate::scalar::Scalar;
@@ -224,11 +236,7 @@ impl<T: Scalar> LearnedPlanner<T> {
         initial: &CentroidalState,
     ) -> Result<(), NetError> {
         let l = *self.encoder.layout();
-        check_dimension("q0", l.nq, q0.len())?;
-        check_dimension("v0", l.nv, v0.len())?;
-        check_finite("q0", q0)?;
-        check_finite("v0", v0)?;
-        crate::features::base_rotation(q0)?;
+        check_state(&l, ("q0", "v0"), q0, v0)?;
         if !initial.is_finite() {
             return Err(NetError::NonFinite {
                 what: "initial centroidal state".into(),
@@ -252,6 +260,60 @@ impl<T: Scalar> LearnedPlanner<T> {
         self.states.push(*initial);
         self.wrenches.push(Wrench::zero());
         self.status = RolloutStatus::default();
+        Ok(())
+    }
+
+    /// The measured state at the current step replaces the newest state of the network's
+    /// history: the state the last step produced (or `q0` after a reset), which the next
+    /// prediction encodes as the current step's (history slot 9 of the features); the older
+    /// states stay. `q` (`nq`) and `v` (`nv`) are world-frame, in Pinocchio's layout, as the
+    /// planner's own states. The state the next kinematics step starts from is
+    /// [`LearnedPlanner::set_state`]'s, and the recorded whole-body plan keeps the states the
+    /// steps produced. The feature cache encodes the newest state at every step, so the next
+    /// prediction sees `(q, v)`. Allocation-free.
+    ///
+    /// # Errors
+    /// [`NetError::DimensionMismatch`], [`NetError::NonFinite`], [`NetError::OutOfRange`] (a
+    /// base quaternion of norm ≤ 1e-9), as for [`LearnedPlanner::reset`]; the planner is
+    /// unchanged on error.
+    pub fn observe(&mut self, q: &[f64], v: &[f64]) -> Result<(), NetError> {
+        let l = *self.encoder.layout();
+        check_state(&l, ("observed q", "observed v"), q, v)?;
+        // The ring's head is the oldest state; the newest is the slot before it.
+        let newest = (self.head + HISTORY_STEPS - 1) % HISTORY_STEPS;
+        self.ring_q[newest * l.nq..(newest + 1) * l.nq].copy_from_slice(q);
+        self.ring_v[newest * l.nv..(newest + 1) * l.nv].copy_from_slice(v);
+        Ok(())
+    }
+
+    /// Sets the state `(q, v)` (world, Pinocchio's layout) the next kinematics step starts
+    /// from, and that [`KinematicsStep::prescribed_target`] is asked about, without touching
+    /// the network's history ([`LearnedPlanner::observe`] does that) or the recorded plan.
+    /// Allocation-free.
+    ///
+    /// # Errors
+    /// As [`LearnedPlanner::observe`]; the planner is unchanged on error.
+    pub fn set_state(&mut self, q: &[f64], v: &[f64]) -> Result<(), NetError> {
+        let l = *self.encoder.layout();
+        check_state(&l, ("state q", "state v"), q, v)?;
+        self.q.copy_from_slice(q);
+        self.v.copy_from_slice(v);
+        Ok(())
+    }
+
+    /// Re-reads effector `effector`'s contacts from `plan`, a plan with the encoder's phase
+    /// timing whose footholds may have moved ([`centroidal_dynamics::ContactPlan::move_contact`]),
+    /// from the current step on: [`FeatureEncoder::update_contacts`]`(plan, effector,
+    /// self.steps_taken())`. The feature cache then encodes the next step's features afresh
+    /// (the ten states and the 101 contact rows), so the prediction equals that of a planner
+    /// built on `plan` with the same history, to the rounding of the network's type.
+    /// Allocation-free.
+    ///
+    /// # Errors
+    /// As [`FeatureEncoder::update_contacts`]; the planner is unchanged on error.
+    pub fn update_contacts(&mut self, plan: &ContactPlan, effector: usize) -> Result<(), NetError> {
+        self.encoder.update_contacts(plan, effector, self.step)?;
+        self.cache.valid_for = None;
         Ok(())
     }
 
@@ -527,4 +589,20 @@ impl<T: Scalar> LearnedPlanner<T> {
             status: self.status,
         })
     }
+}
+
+/// Checks a state `(q, v)` of `layout`'s robot (names `what`): sizes, finiteness, and a base
+/// quaternion that can be normalised.
+fn check_state(
+    layout: &FeatureLayout,
+    (what_q, what_v): (&str, &str),
+    q: &[f64],
+    v: &[f64],
+) -> Result<(), NetError> {
+    check_dimension(what_q, layout.nq, q.len())?;
+    check_dimension(what_v, layout.nv, v.len())?;
+    check_finite_f64(what_q, q)?;
+    check_finite_f64(what_v, v)?;
+    base_rotation(q)?;
+    Ok(())
 }

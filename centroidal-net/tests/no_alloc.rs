@@ -1,7 +1,8 @@
 //! Hot paths allocate nothing after construction: single-sample inference of the paper's
 //! network (also when the workspace has to repack the weights after a parameter change) and
 //! the learned planner's step (features + MLP + the frame transforms; the dummy
-//! kinematics step allocates nothing either). Proven with the counting global allocator of
+//! kinematics step allocates nothing either), also used online (a measured state observed and
+//! set each step, moved footholds re-read). Proven with the counting global allocator of
 //! `test-support`, which counts the allocations made on the test's thread.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -9,7 +10,7 @@ mod common;
 
 use centroidal_net::{FeatureEncoder, FeatureLayout, LearnedPlanner};
 use common::*;
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Vector3};
 use test_support::{CountingAllocator, count_allocations as count};
 
 #[global_allocator]
@@ -72,5 +73,42 @@ fn inference_and_planner_steps_do_not_allocate() {
     });
     r.unwrap();
     assert_eq!(n, 0, "reset + predict allocated {n} times");
-    println!("0 allocations in 100 inferences, {steps} planner steps, reset + predict");
+
+    // Online: every step observes a measured state and starts the kinematics from it; every
+    // 20 steps an upcoming foothold moves and the planner re-reads it.
+    let mut moved = plan.clone();
+    let (mut q, mut v) = (q0.clone(), v0.clone());
+    planner.reset(&q0, &v0, &s0).unwrap();
+    let (r, n) = count(|| {
+        for i in 0..steps {
+            let (pq, pv) = planner.state();
+            q.copy_from_slice(pq);
+            v.copy_from_slice(pv);
+            q[0] += 1e-4;
+            v[6] -= 1e-3;
+            planner.observe(&q, &v)?;
+            planner.set_state(&q, &v)?;
+            if i % 20 == 0 {
+                let e = (i / 20) % moved.len();
+                let contacts = moved.effector(e).unwrap();
+                let t = planner.encoder().time(i);
+                let k = contacts
+                    .next_contact(t)
+                    .map_or(contacts.phases().len() - 1, |c| c.phase);
+                let p = contacts.phases()[k].position();
+                moved
+                    .move_contact(e, k, p + Vector3::new(0.01, -0.005, 0.0))
+                    .unwrap();
+                planner.update_contacts(&moved, e)?;
+            }
+            planner.step(&mut kin)?;
+        }
+        Ok::<_, centroidal_net::NetError>(())
+    });
+    r.unwrap();
+    assert_eq!(n, 0, "{steps} online planner steps allocated {n} times");
+    println!(
+        "0 allocations in 100 inferences, {steps} planner steps, reset + predict, and {steps} \
+         online steps (observe, set_state, update_contacts every 20 steps, step)"
+    );
 }

@@ -12,6 +12,7 @@ mod gradients;
 mod hostile;
 mod inference;
 mod planner;
+mod planner_online;
 mod training;
 mod weights;
 mod windowed;
