@@ -103,6 +103,30 @@ pub enum IkError {
     },
 }
 
+impl IkError {
+    /// A contact plan's error on bad input in this crate's vocabulary: the variants shared by
+    /// every crate (`DimensionMismatch`, `NonFinite`, `OutOfRange`) as this crate's, the rest
+    /// as [`IkError::Centroidal`].
+    pub(crate) fn from_contact_input(e: CentroidalError) -> Self {
+        match e {
+            CentroidalError::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            } => Self::DimensionMismatch {
+                what,
+                expected,
+                actual,
+            },
+            CentroidalError::NonFinite { what, index } => Self::NonFinite { what, index },
+            CentroidalError::OutOfRange { what, value, valid } => {
+                Self::OutOfRange { what, value, valid }
+            }
+            other => Self::Centroidal(other),
+        }
+    }
+}
+
 impl From<InputError> for IkError {
     fn from(e: InputError) -> Self {
         match e {

@@ -68,7 +68,8 @@
 //! - [`PlanStepper`]: a [`DiffIk`] with a contact plan's foot references ([`FootPlan`]);
 //!   implements [`KinematicsStep`](centroidal_dynamics::KinematicsStep) for the learned planner.
 //!   It starts only from a configuration whose feet stand on the plan's first contacts
-//!   ([`IkError::InitialFeetOffContacts`] otherwise).
+//!   ([`IkError::InitialFeetOffContacts`] otherwise); [`PlanStepper::move_contact`] moves a
+//!   foothold online, and the swing toward it retargets.
 //! - [`track_plan`] and `impl TrajectoryKinematics for DiffIk`: a whole centroidal plan into a
 //!   whole-body plan, for the optimizer's consensus loop.
 //! - The learned planner's flow: [`IkSettings::learned_planner`] for its kinematics step (a

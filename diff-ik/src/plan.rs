@@ -11,6 +11,10 @@
 //! - a foot whose frame the plan does not name is held at its initial position (stance).
 //!
 //! A step to `t_{i+1}` targets `p_ref(t_{i+1})` with velocity `(p_ref(t_{i+1}) − p_ref(t_i))/dt`.
+//!
+//! A foothold moved online ([`PlanStepper::move_contact`]) changes these references from the
+//! next step on: a swing towards it retargets (the swing from its lift-off position to the
+//! new touchdown, at the same `s`), and a stance on it targets the new position.
 
 use centroidal_dynamics::validate::{check_dimension, check_finite};
 use centroidal_dynamics::{
@@ -103,6 +107,25 @@ impl FootPlan {
     #[must_use]
     pub fn plan(&self) -> &ContactPlan {
         &self.plan
+    }
+
+    /// Moves phase `phase` of plan effector `effector` to `position` (world, m), as
+    /// [`ContactPlan::move_contact`] (timing, orientation, friction and CoP box stay): the
+    /// references of [`FootPlan::reference`] follow the new foothold. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`IkError::OutOfRange`] for an effector or phase index out of range,
+    /// [`IkError::NonFinite`] for a position that is not finite; the plan is unchanged on
+    /// error.
+    pub fn move_contact(
+        &mut self,
+        effector: usize,
+        phase: usize,
+        position: Vector3<f64>,
+    ) -> Result<(), IkError> {
+        self.plan
+            .move_contact(effector, phase, position)
+            .map_err(IkError::from_contact_input)
     }
 
     /// Checks that every foot on its first contact phase at the start time is there at its
@@ -357,6 +380,26 @@ impl PlanStepper {
         self.orientation = orientation;
     }
 
+    /// Moves phase `phase` of plan effector `effector` to `position` (world, m)
+    /// ([`FootPlan::move_contact`]); the swing toward it retargets from the next step on. The
+    /// foot references kept from the last step's end are dropped, so that the next step
+    /// evaluates both ends of its reference velocity on the moved plan; the phase cursors stay
+    /// valid (the timing is unchanged). Moving the phase a foot stands on moves its stance
+    /// target, which the stance task then pulls the foot to. Allocation-free.
+    ///
+    /// # Errors
+    /// As [`FootPlan::move_contact`]; the stepper is unchanged on error.
+    pub fn move_contact(
+        &mut self,
+        effector: usize,
+        phase: usize,
+        position: Vector3<f64>,
+    ) -> Result<(), IkError> {
+        self.feet.move_contact(effector, phase, position)?;
+        self.references_at = f64::NAN;
+        Ok(())
+    }
+
     /// The report of the last successful step.
     #[must_use]
     pub fn last_report(&self) -> Option<&StepReport> {
@@ -551,4 +594,93 @@ pub fn track_plan(
 ) -> Result<TrackedMotion, IkError> {
     let mut stepper = PlanStepper::unchecked(ik.clone(), contacts.clone(), q0, reference.t0())?;
     stepper.track(reference, q0, v0)
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::IkSettings;
+    use centroidal_dynamics::EffectorContacts;
+
+    /// Solo12 standing; FL (foot 0) swings over [0.3, 0.6) to a foothold 5 cm ahead, the other
+    /// feet stand throughout.
+    fn stepper() -> (PlanStepper, Vec<f64>) {
+        let mut ik = DiffIk::solo12(IkSettings::default()).unwrap();
+        let q0 = ik.default_posture().to_vec();
+        let mut feet = vec![Vector3::zeros(); 4];
+        ik.foot_positions(&q0, &mut feet).unwrap();
+        let effectors = ik
+            .foot_names()
+            .iter()
+            .zip(&feet)
+            .enumerate()
+            .map(|(k, (name, &p))| {
+                let phases = if k == 0 {
+                    vec![
+                        ContactPhase::flat(0.0, 0.3, p, 0.8).unwrap(),
+                        ContactPhase::flat(0.6, 2.0, p + Vector3::x() * 0.05, 0.8).unwrap(),
+                    ]
+                } else {
+                    vec![ContactPhase::flat(0.0, 2.0, p, 0.8).unwrap()]
+                };
+                EffectorContacts::new(name.clone(), phases).unwrap()
+            })
+            .collect();
+        let plan = ContactPlan::new(effectors).unwrap();
+        (PlanStepper::new(ik, plan, &q0, 0.0).unwrap(), q0)
+    }
+
+    fn hold(t: f64, q: &[f64]) -> CentroidalTarget {
+        CentroidalTarget {
+            time: t,
+            com: Vector3::new(q[0], q[1], 0.2),
+            linear_momentum: Vector3::zeros(),
+            angular_momentum: Vector3::zeros(),
+        }
+    }
+
+    /// Mid-swing, the touchdown moves: the next step's foot target and velocity are those of
+    /// the swing from the lift-off position to the new touchdown, both ends of the velocity
+    /// on the moved plan.
+    #[test]
+    fn a_moved_touchdown_retargets_the_swing_from_the_next_step() {
+        let (mut stepper, q0) = stepper();
+        let mut unmoved = stepper.clone();
+        let (mut q, mut v) = (q0.clone(), vec![0.0; 18]);
+        let (mut qu, mut vu) = (q0, vec![0.0; 18]);
+        for i in 1..=45 {
+            let t = i as f64 * 0.01;
+            stepper
+                .step_with_report(&hold(t, &q), &mut q, &mut v)
+                .unwrap();
+            unmoved
+                .step_with_report(&hold(t, &qu), &mut qu, &mut vu)
+                .unwrap();
+        }
+        let old = stepper.foot_plan().plan().effector(0).unwrap().phases()[1].position();
+        let new = old + Vector3::new(0.03, 0.04, 0.01);
+        stepper.move_contact(0, 1, new).unwrap();
+        let t = 0.46;
+        stepper
+            .step_with_report(&hold(t, &q), &mut q, &mut v)
+            .unwrap();
+        unmoved
+            .step_with_report(&hold(t, &qu), &mut qu, &mut vu)
+            .unwrap();
+        let lift_off = stepper.foot_plan().plan().effector(0).unwrap().phases()[0].position();
+        let s = |t: f64| (t - 0.3) / (0.6 - 0.3);
+        let swing = SwingTrajectory::new(lift_off, new, stepper.ik.settings().swing_apex_height);
+        let target = stepper.targets[0];
+        assert!((target.position - swing.position(s(t))).norm() < 1e-12);
+        let velocity = (swing.position(s(t)) - swing.position(s(t - 0.01))) / 0.01;
+        assert!((target.velocity - velocity).norm() < 1e-9, "{target:?}");
+        assert!(!target.in_contact);
+        // Towards the new touchdown, away from the old one.
+        let before = unmoved.targets[0];
+        assert!((target.position - new).norm() < (before.position - new).norm());
+        assert!((target.position - old).norm() > (before.position - old).norm());
+        // The other feet keep their targets.
+        assert_eq!(stepper.targets[1..], unmoved.targets[1..]);
+    }
 }

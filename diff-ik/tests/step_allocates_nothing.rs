@@ -1,7 +1,7 @@
 //! Invariant: after construction, a step allocates nothing. A counting global allocator counts
 //! the allocations made on this thread while [`DiffIk::step`] and the plan stepper's
-//! [`KinematicsStep::step`] run (stance, swing, damped and ballistic flight steps included):
-//! zero.
+//! [`KinematicsStep::step`] run (stance, swing, damped and ballistic flight steps included),
+//! and while the stepper moves footholds online ([`PlanStepper::move_contact`]): zero.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
@@ -60,12 +60,28 @@ fn steps_allocate_nothing() {
             linear_momentum: s.linear_momentum,
             angular_momentum: s.angular_momentum,
         };
+        if i % 25 == 0 {
+            // A foothold moved online: the next one of a foot, 2 mm ahead.
+            let foot = (i / 25) % 4;
+            let contacts = stepper.foot_plan().plan().effector(foot).unwrap();
+            let last = contacts.phases().len() - 1;
+            let phase = match contacts.next_contact(target.time) {
+                Some(c) if c.time_until > 0.0 => c.phase,
+                Some(c) => (c.phase + 1).min(last),
+                None => last,
+            };
+            let p = contacts.phases()[phase].position() + Vector3::new(0.002, 0.0, 0.0);
+            let (r, n) = counted(|| stepper.move_contact(foot, phase, p));
+            r.unwrap();
+            total += n;
+        }
         let (r, n) = counted(|| stepper.step(&target, &mut q, &mut v));
         r.unwrap();
         total += n;
     }
     println!(
-        "PlanStepper::step over a 3 s walk ({} steps): total allocations {total}",
+        "PlanStepper::step over a 3 s walk ({} steps, a foothold moved every 25): total \
+         allocations {total}",
         walk.reference.len() - 1
     );
     // A jump with ballistic flight: all feet up from 0.3 s to 0.5 s.

@@ -10,6 +10,7 @@ mod ballistic_flight;
 mod feasible_reference;
 mod jacobians_fd;
 mod momentum_normalization;
+mod moved_contacts;
 mod realized_reference;
 mod static_walk_no_slip;
 mod step_report;
