@@ -257,6 +257,9 @@ impl<T: Scalar> LearnedPlanner<T> {
         self.states.clear();
         self.wrenches.clear();
         self.local.clear();
+        // A clone's records have room for their length only: make room for the horizon (no
+        // allocation when there is).
+        self.size_records();
         self.states.push(*initial);
         self.wrenches.push(Wrench::zero());
         self.status = RolloutStatus::default();

@@ -174,7 +174,7 @@ pub(crate) struct WindowedInput<'a> {
 /// multiply-adds instead of 52 000 for the paper's network, from tables that fit in L1. The
 /// rest is the network's own: the same standardisation, the same kernel for the dense
 /// columns, the network's [`crate::Mlp`] for every layer after the first.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub(crate) struct WindowedPredict<T: Scalar> {
     net: Arc<CentroidalNet<T>>,
     first: Arc<WindowedFirstLayer<T>>,
@@ -191,6 +191,23 @@ pub(crate) struct WindowedPredict<T: Scalar> {
     /// The window's run boundaries, collected per step (capacity for every sample of every
     /// effector).
     terms: Vec<BoundaryTerm>,
+}
+
+impl<T: Scalar> Clone for WindowedPredict<T> {
+    /// A copy with the same capacity for the run boundaries (a cloned `Vec` only has room for
+    /// its length), so that a cloned planner's steps allocate nothing either.
+    fn clone(&self) -> Self {
+        Self {
+            net: Arc::clone(&self.net),
+            first: Arc::clone(&self.first),
+            ws: self.ws.clone(),
+            x: self.x.clone(),
+            z: self.z.clone(),
+            y: self.y.clone(),
+            acc: self.acc.clone(),
+            terms: Vec::with_capacity(self.terms.capacity()),
+        }
+    }
 }
 
 /// One boundary's part of the window product: `Σ_ch coef[ch] prefix[at + ch·f..]`.

@@ -74,6 +74,21 @@ fn inference_and_planner_steps_do_not_allocate() {
     r.unwrap();
     assert_eq!(n, 0, "reset + predict allocated {n} times");
 
+    // A clone plans without allocating too (a cloned buffer keeps its room).
+    let mut cloned = planner.clone();
+    cloned.reset(&q0, &v0, &s0).unwrap();
+    let (r, n) = count(|| {
+        for _ in 0..steps {
+            cloned.step(&mut kin)?;
+        }
+        Ok::<_, centroidal_net::NetError>(())
+    });
+    r.unwrap();
+    assert_eq!(
+        n, 0,
+        "{steps} steps of a cloned planner allocated {n} times"
+    );
+
     // Online: every step observes a measured state and starts the kinematics from it; every
     // 20 steps an upcoming foothold moves and the planner re-reads it.
     let mut moved = plan.clone();

@@ -48,6 +48,11 @@ pub struct Args {
     /// 1 with --quick).
     #[arg(long)]
     pub timing_runs: Option<usize>,
+    /// Also run the test motions online (the learned planner replanning at 100 Hz from the
+    /// measured state, with adaptive footholds) and the push benchmark (4 directions and 1
+    /// seed with --quick, else 12 and 5).
+    #[arg(long)]
+    pub online: bool,
     /// No progress bars.
     #[arg(long)]
     pub no_progress: bool,
@@ -74,6 +79,7 @@ impl Args {
             noise_std: self.noise_std,
             counts: None,
             timing_runs: self.timing_runs,
+            online: self.online,
             progress: !self.no_progress,
             replace: self.replace,
         }

@@ -9,6 +9,7 @@ pub mod evaluation;
 pub mod figures;
 pub mod learned;
 pub mod motions;
+pub mod online;
 pub mod original;
 pub mod pipeline;
 pub mod plot;

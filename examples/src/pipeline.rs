@@ -69,6 +69,9 @@ pub struct Options {
     /// timing (default [`TIMING_RUNS`]; quick runs 1). The fastest run of each planner is
     /// reported; the plans of every run are the same.
     pub timing_runs: Option<usize>,
+    /// Also run the online stage ([`crate::online::stage`]): the test motions online and the
+    /// push benchmark.
+    pub online: bool,
     /// Progress bars on stderr.
     pub progress: bool,
     /// Replace `out` even if it is a non-empty folder that holds no complete report (an
@@ -127,6 +130,7 @@ impl Options {
                 "marathon_cycles": c.marathon_cycles,
             })),
             "timing_runs": self.timing_runs,
+            "online": self.online,
         })
     }
 }
@@ -170,6 +174,7 @@ fn run_into(setup: &RobotSetup, options: &Options, out: &Path) -> Result<Summary
         .max(1);
     let planned = plan_tests(setup, options, tests, &networks.nets, timing_runs)?;
     let results = track_tests(setup, options, planned)?;
+    let online = online_stage(setup, options, &results, &networks.nets)?;
 
     let tasks: Vec<TaskSummary> = results.iter().map(evaluation::task_summary).collect();
     let families = Family::ALL
@@ -177,7 +182,10 @@ fn run_into(setup: &RobotSetup, options: &Options, out: &Path) -> Result<Summary
         .map(|&f| family_summary(f, &tasks))
         .collect();
     let table = timing_table(&tasks);
-    let plots = write_figures(out, &results)?;
+    let mut plots = write_figures(out, &results)?;
+    if let Some(online) = &online {
+        plots.extend(crate::online::figures::write(out, online)?);
+    }
     write_viewer(setup, out, &results, &tasks)?;
     let summary = Summary {
         robot: setup.name().to_owned(),
@@ -187,6 +195,7 @@ fn run_into(setup: &RobotSetup, options: &Options, out: &Path) -> Result<Summary
         training: networks.training,
         families,
         tasks,
+        online,
         timing: Timing {
             table,
             runs: timing_runs,
@@ -201,6 +210,31 @@ fn run_into(setup: &RobotSetup, options: &Options, out: &Path) -> Result<Summary
     )?;
     write(&out.join("report.md"), &report::render(&summary, &plots))?;
     Ok(summary)
+}
+
+/// The online stage, if the options ask for it.
+fn online_stage(
+    setup: &RobotSetup,
+    options: &Options,
+    results: &[TestResult],
+    nets: &[(Family, CentroidalNet<f32>)],
+) -> Result<Option<crate::online::summary::OnlineSummary>, ExperimentError> {
+    if !options.online {
+        return Ok(None);
+    }
+    let progress = bar(options.progress, 1, "online runs and pushes");
+    let stage = crate::online::stage::StageOptions {
+        backend: options.backend,
+        pushes: if options.quick {
+            crate::online::push::PushSettings::quick()
+        } else {
+            crate::online::push::PushSettings::default()
+        },
+        seed: options.seed,
+    };
+    let summary = crate::online::stage::run(setup, &stage, results, nets)?;
+    progress.finish_and_clear();
+    Ok(Some(summary))
 }
 
 /// One network per family, with its training summary and the stages' wall-clock times.

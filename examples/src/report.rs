@@ -37,6 +37,9 @@ pub fn render(summary: &Summary, plots: &[(String, String)]) -> String {
     optimality_table(&mut md, summary);
     task_table(&mut md, summary);
     training_table(&mut md, summary);
+    if let Some(online) = &summary.online {
+        crate::online::report::render(&mut md, online);
+    }
     if !plots.is_empty() {
         let _ = writeln!(md, "## Plots\n");
         for (caption, file) in plots {

@@ -474,6 +474,9 @@ pub struct Summary {
     pub families: Vec<FamilySummary>,
     /// Every test motion.
     pub tasks: Vec<TaskSummary>,
+    /// The online stage (`--online`): the test motions run online and the push benchmark.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub online: Option<crate::online::summary::OnlineSummary>,
     /// Wall-clock times (the only non-deterministic part).
     pub timing: Timing,
 }

@@ -24,6 +24,7 @@ fn options(out: std::path::PathBuf) -> Options {
             marathon_cycles: 0,
         }),
         timing_runs: Some(2),
+        online: false,
         progress: false,
         replace: false,
     }

@@ -84,6 +84,7 @@ fn a_non_converged_optimization_is_reported_as_failed_and_excluded_from_the_rati
         training: Vec::new(),
         families: vec![both],
         tasks,
+        online: None,
         timing: Timing {
             table: Vec::new(),
             runs: 1,

@@ -34,6 +34,7 @@ fn options(out: PathBuf) -> Options {
             marathon_cycles: 0,
         }),
         timing_runs: Some(1),
+        online: false,
         progress: false,
         replace: false,
     }

@@ -1,0 +1,340 @@
+//! One motion run online: the learned planner replanning from the measured state inside the
+//! 1 kHz loop ([`wbc::run_loop`] with [`OnlinePlanner`] as the reference source and
+//! [`NoisyEstimate`] as the state estimate), measured against the motion's nominal plan (the
+//! optimizer's), with optional pushes.
+
+use centroidal_dynamics::{ContactPlan, TrackingReference};
+use centroidal_net::LearnedPlanner;
+use diff_ik::PlanStepper;
+use nalgebra::{UnitQuaternion, Vector3};
+use solo12_model::{Data, center_of_mass};
+use wbc::{LoopRun, Push, SegmentSampler, TrackingOutcome, run_loop};
+
+use crate::error::ExperimentError;
+use crate::learned;
+use crate::motions::Motion;
+use crate::online::estimate::{NoisyEstimate, StateNoise};
+use crate::online::source::{OnlinePlanner, OnlineSettings, StepRecord};
+use crate::original::{self, OptimizedMotion};
+use crate::pipeline::Backend;
+use crate::robot_setup::RobotSetup;
+use crate::summary::Planner;
+use crate::track::SERIES_PERIOD;
+
+/// What one online run is asked to do.
+#[derive(Clone, Debug)]
+pub struct OnlineTrial<'a> {
+    /// The motion and its optimized (nominal) plan.
+    pub motion: &'a Motion,
+    /// The nominal plan: the optimizer's, converged.
+    pub nominal: &'a OptimizedMotion,
+    /// How the planner uses the measured state.
+    pub settings: OnlineSettings,
+    /// The estimate's noise and its seed.
+    pub noise: StateNoise,
+    /// Seed of the estimate's noise.
+    pub noise_seed: u64,
+    /// Pushes on the base.
+    pub pushes: &'a [Push],
+    /// Plan time at which the run stops, if before the motion's end (s).
+    pub end_time: Option<f64>,
+}
+
+/// Where a foot touched down: after a swing, the first tick the simulator reports its contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Landing {
+    /// Plan time (s).
+    pub time: f64,
+    /// Foot index (the robot's foot order).
+    pub foot: usize,
+    /// Ground point under the foot's centre (world, m).
+    pub position: Vector3<f64>,
+}
+
+/// The outcome of one online run.
+#[derive(Clone, Debug)]
+pub struct OnlineRun {
+    /// Falls, degraded ticks and the controller's errors against the online reference.
+    pub outcome: TrackingOutcome,
+    /// Per planning period: the realized CoM's distance from the nominal plan's (m).
+    pub com_deviation: Vec<f64>,
+    /// Per planning period: the angle between the realized and nominal base orientation (rad).
+    pub orientation_deviation: Vec<f64>,
+    /// Touchdowns after swings.
+    pub landings: Vec<Landing>,
+    /// The planner's record: step times, footholds moved.
+    pub steps: StepRecord,
+    /// Wall time of every controller tick (s).
+    pub controller_seconds: Vec<f64>,
+    /// The contact plan as planned.
+    pub planned: ContactPlan,
+    /// The contact plan with the footholds the loop moved.
+    pub adapted: ContactPlan,
+}
+
+/// Runs `trial` on `backend` with the learned planner `planner` (any motion's: it is
+/// retargeted here): [`OnlineLoop::new`], [`OnlineLoop::run`], [`OnlineLoop::into_run`].
+///
+/// # Errors
+/// As [`OnlineLoop::new`] and [`OnlineLoop::run`]; a fall is an outcome, not an error.
+pub fn run_online(
+    setup: &RobotSetup,
+    planner: &LearnedPlanner<f32>,
+    backend: Backend,
+    trial: &OnlineTrial<'_>,
+) -> Result<OnlineRun, ExperimentError> {
+    let mut online = OnlineLoop::new(setup, planner, backend, trial)?;
+    let outcome = online.run()?;
+    Ok(online.into_run(outcome))
+}
+
+/// Everything one online run uses, built before it runs: its loop allocates nothing.
+pub struct OnlineLoop<'a> {
+    trial: OnlineTrial<'a>,
+    source: OnlinePlanner,
+    wbc: wbc::WholeBodyController,
+    sim: Box<dyn legged_sim::Simulator>,
+    estimate: NoisyEstimate,
+    reference: TrackingReference,
+    observer: Observer<'a>,
+    q0: Vec<f64>,
+    v0: Vec<f64>,
+    t0: f64,
+    ticks: usize,
+    detector: wbc::FallDetector,
+}
+
+impl<'a> OnlineLoop<'a> {
+    /// The loop of `trial` on `backend` with the learned planner `planner` (any motion's: it
+    /// is retargeted here).
+    ///
+    /// # Errors
+    /// [`ExperimentError::Stage`] for a plan, planner, controller or simulator that rejects
+    /// its input.
+    pub fn new(
+        setup: &RobotSetup,
+        planner: &LearnedPlanner<f32>,
+        backend: Backend,
+        trial: &OnlineTrial<'a>,
+    ) -> Result<Self, ExperimentError> {
+        let motion = trial.motion;
+        let name = motion.name.as_str();
+        let (q0, v0) = original::initial_robot_state(trial.nominal)?;
+        let source = online_planner(setup, planner, trial, q0, v0)?;
+        let wbc = setup.controller(name)?;
+        let sim = setup.simulator(backend, name)?;
+        let estimate = NoisyEstimate::new(trial.noise, q0.len(), v0.len(), trial.noise_seed);
+        let reference = empty_reference(wbc.feet().len());
+        let t0 = motion.gait.grid().t0();
+        let plan_end = t0 + motion.gait.duration();
+        let end = trial.end_time.map_or(plan_end, |t| t.min(plan_end));
+        let period = sim.period();
+        let ticks = ((end - t0) / period).round().max(0.0) as usize;
+        Ok(Self {
+            observer: Observer::new(setup, trial.nominal, ticks, period),
+            trial: trial.clone(),
+            source,
+            wbc,
+            sim,
+            estimate,
+            reference,
+            q0: q0.to_vec(),
+            v0: v0.to_vec(),
+            t0,
+            ticks,
+            detector: setup.fall_detector(),
+        })
+    }
+
+    /// Runs the loop ([`wbc::run_loop`]) until the motion's (or the trial's) end or a fall.
+    /// Allocates nothing after the simulator's start state is set, but for a fall's report.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Stage`] for a planner, controller or simulator that rejects a tick.
+    pub fn run(&mut self) -> Result<TrackingOutcome, ExperimentError> {
+        let run = LoopRun {
+            q0: &self.q0,
+            v0: &self.v0,
+            start_time: self.t0,
+            ticks: self.ticks,
+            detector: self.detector,
+            pushes: self.trial.pushes,
+        };
+        let observer = &mut self.observer;
+        run_loop(
+            self.sim.as_mut(),
+            &mut self.wbc,
+            &mut self.source,
+            &mut self.estimate,
+            &mut self.reference,
+            &run,
+            |tick| observer.observe(tick),
+        )
+        .map_err(|e| ExperimentError::stage("online", self.trial.motion.name.as_str(), e))
+    }
+
+    /// The run's records, with the outcome [`OnlineLoop::run`] returned.
+    #[must_use]
+    pub fn into_run(self, outcome: TrackingOutcome) -> OnlineRun {
+        OnlineRun {
+            outcome,
+            com_deviation: self.observer.com_deviation,
+            orientation_deviation: self.observer.orientation_deviation,
+            landings: self.observer.landings,
+            steps: self.source.record().clone(),
+            controller_seconds: self.observer.controller_seconds,
+            planned: self.trial.motion.gait.contacts().clone(),
+            adapted: self.source.contacts().clone(),
+        }
+    }
+}
+
+/// The online planner of `trial`: the network's planner retargeted to the motion and reset at
+/// its start, the IK on its contact plan, the controller's segment sampler.
+fn online_planner(
+    setup: &RobotSetup,
+    planner: &LearnedPlanner<f32>,
+    trial: &OnlineTrial<'_>,
+    q0: &[f64],
+    v0: &[f64],
+) -> Result<OnlinePlanner, ExperimentError> {
+    let motion = trial.motion;
+    let name = motion.name.as_str();
+    let net = |e: centroidal_net::NetError| ExperimentError::stage("online", name, e);
+    let wbc_err = |e: wbc::WbcError| ExperimentError::stage("online", name, e);
+    let contacts = motion.gait.contacts().clone();
+    let mut planner = planner.clone();
+    planner
+        .retarget(learned::encoder(setup, motion)?)
+        .map_err(net)?;
+    let initial = trial.nominal.centroidal.states()[0];
+    planner.reset(q0, v0, &initial).map_err(net)?;
+    let ik = learned::ik_for_network(setup, Planner::Network, motion)?;
+    let t0 = planner.encoder().time(0);
+    let stepper = PlanStepper::new(ik, contacts.clone(), q0, t0)
+        .map_err(|e| ExperimentError::stage("online", name, e))?;
+    let wbc = setup.controller(name)?;
+    let segment = SegmentSampler::new(&wbc, &contacts, planner.encoder().dt()).map_err(wbc_err)?;
+    let hips = plan_hips(setup, &contacts);
+    OnlinePlanner::new(
+        planner,
+        stepper,
+        segment,
+        contacts,
+        trial.nominal.realized.clone(),
+        hips,
+        trial.settings,
+    )
+    .map_err(wbc_err)
+}
+
+/// The hip offsets of the plan's effectors, matched to the robot's feet by name (zero for an
+/// effector that is no foot: the plan's checks reject it before it is used).
+fn plan_hips(setup: &RobotSetup, contacts: &ContactPlan) -> Vec<Vector3<f64>> {
+    let robot = setup.robot();
+    let hips = robot.hip_offsets();
+    contacts
+        .names()
+        .map(|name| {
+            robot
+                .foot_names
+                .iter()
+                .position(|f| f == name)
+                .and_then(|k| hips.get(k).copied())
+                .unwrap_or_default()
+        })
+        .collect()
+}
+
+fn empty_reference(feet: usize) -> TrackingReference {
+    TrackingReference {
+        time: 0.0,
+        com: Vector3::zeros(),
+        linear_momentum: Vector3::zeros(),
+        angular_momentum: Vector3::zeros(),
+        base_orientation: UnitQuaternion::identity(),
+        wrench: centroidal_dynamics::Wrench::zero(),
+        feet: vec![
+            centroidal_dynamics::FootReference {
+                position: Vector3::zeros(),
+                velocity: Vector3::zeros(),
+                in_contact: false,
+            };
+            feet
+        ],
+    }
+}
+
+/// What the loop's observer measures, in buffers sized for the whole run.
+struct Observer<'a> {
+    nominal: &'a OptimizedMotion,
+    model: solo12_model::Model,
+    data: Data,
+    foot_radius: f64,
+    decimation: usize,
+    was_in_contact: Vec<bool>,
+    com_deviation: Vec<f64>,
+    orientation_deviation: Vec<f64>,
+    landings: Vec<Landing>,
+    controller_seconds: Vec<f64>,
+}
+
+impl<'a> Observer<'a> {
+    fn new(setup: &RobotSetup, nominal: &'a OptimizedMotion, ticks: usize, period: f64) -> Self {
+        let robot = setup.robot();
+        let decimation = ((SERIES_PERIOD / period).round() as usize).max(1);
+        let phases = (ticks as f64 * period / 0.05).ceil() as usize;
+        Self {
+            nominal,
+            model: robot.model.clone(),
+            data: Data::new(&robot.model),
+            foot_radius: robot.foot_radius(),
+            decimation,
+            was_in_contact: vec![true; robot.feet.len()],
+            com_deviation: Vec::with_capacity(ticks / decimation + 1),
+            orientation_deviation: Vec::with_capacity(ticks / decimation + 1),
+            landings: Vec::with_capacity(phases + robot.feet.len()),
+            controller_seconds: Vec::with_capacity(ticks),
+        }
+    }
+
+    /// Records the tick: its controller time, touchdowns, and on the planning grid the
+    /// deviations from the nominal plan.
+    fn observe(&mut self, tick: &wbc::TickRecord<'_>) {
+        self.controller_seconds.push(tick.controller_seconds);
+        for (foot, contact) in tick.contacts.iter().enumerate() {
+            let was = self.was_in_contact.get(foot).copied().unwrap_or(true);
+            if contact.in_contact && !was && self.landings.len() < self.landings.capacity() {
+                self.landings.push(Landing {
+                    time: tick.time,
+                    foot,
+                    position: contact.center - Vector3::new(0.0, 0.0, self.foot_radius),
+                });
+            }
+            if let Some(w) = self.was_in_contact.get_mut(foot) {
+                *w = contact.in_contact;
+            }
+        }
+        let next = tick.index + 1;
+        if next % self.decimation != 0 {
+            return;
+        }
+        let i = next / self.decimation;
+        let states = self.nominal.realized.states();
+        let Some(nominal) = states.get(i.min(states.len() - 1)) else {
+            return;
+        };
+        if let Ok(com) = center_of_mass(&self.model, &mut self.data, tick.q) {
+            self.com_deviation.push((com - nominal.com).norm());
+        }
+        let j = i.min(self.nominal.whole_body.len() - 1);
+        if let Some(qn) = self.nominal.whole_body.q(j) {
+            let angle = base_orientation(tick.q).angle_to(&base_orientation(qn));
+            self.orientation_deviation.push(angle);
+        }
+    }
+}
+
+fn base_orientation(q: &[f64]) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[6], q[3], q[4], q[5]))
+}

@@ -1,0 +1,184 @@
+//! The online stage of the experiment: every test motion run online without pushes (with
+//! and without the estimate's noise), the loop's timing, and the push benchmark of the walks
+//! and the jumps.
+
+use centroidal_net::{CentroidalNet, LearnedPlanner};
+use rayon::prelude::*;
+
+use crate::error::ExperimentError;
+use crate::evaluation::TestResult;
+use crate::learned;
+use crate::online::benchmark::{Bench, PushedMotion, run_family, summarize};
+use crate::online::estimate::StateNoise;
+use crate::online::footholds::FootholdRule;
+use crate::online::push::PushSettings;
+use crate::online::run::{OnlineRun, OnlineTrial, run_online};
+use crate::online::source::OnlineSettings;
+use crate::online::summary::{Latency, OnlineSummary, OnlineTiming, task_summary};
+use crate::pipeline::Backend;
+use crate::robot_setup::RobotSetup;
+use crate::summary::{Family, HEADLINE_REFERENCE, Planner};
+
+/// The blend of the kinematics' start state (1: the measured state).
+pub const BLEND: f64 = 1.0;
+
+/// The online planner's settings for `setup`'s robot: [`BLEND`] and the capture-point
+/// footholds with the robot's leg length and friction.
+pub fn online_settings(setup: &RobotSetup, adaptive_footholds: bool) -> OnlineSettings {
+    let robot = setup.robot();
+    OnlineSettings {
+        blend: BLEND,
+        footholds: adaptive_footholds.then(|| FootholdRule {
+            gain: 1.0,
+            gravity: 9.81,
+            leg_length: robot.max_leg_length(),
+            reach_margin: 0.05,
+            friction: robot.ground_friction(),
+            friction_margin: 0.8,
+            freeze_before_touchdown: 0.03,
+        }),
+    }
+}
+
+/// What the stage runs.
+#[derive(Clone, Copy, Debug)]
+pub struct StageOptions {
+    /// Tracking simulator.
+    pub backend: Backend,
+    /// The push benchmark's settings.
+    pub pushes: PushSettings,
+    /// Seed of the push cases and the estimate's noise.
+    pub seed: u64,
+}
+
+/// Runs the stage on the tested motions `results` with each family's network `nets`.
+///
+/// # Errors
+/// The first run that a planner, controller or simulator rejects.
+pub fn run(
+    setup: &RobotSetup,
+    options: &StageOptions,
+    results: &[TestResult],
+    nets: &[(Family, CentroidalNet<f32>)],
+) -> Result<OnlineSummary, ExperimentError> {
+    let planners = family_planners(setup, results, nets)?;
+    let settings = online_settings(setup, true);
+    let planner_of = |f: Family| planners.iter().find(|(g, _)| *g == f).map(|(_, p)| p);
+    let jobs: Vec<(&TestResult, bool)> = results
+        .iter()
+        .filter(|r| r.plans.learned.is_some() && r.plans.optimized.summary.converged)
+        .flat_map(|r| [(r, false), (r, true)])
+        .collect();
+    let runs = jobs
+        .par_iter()
+        .filter_map(|&(r, noisy)| {
+            let planner = planner_of(r.plans.motion.family)?;
+            Some(calm_run(setup, planner, options, r, settings, noisy).map(|run| (r, noisy, run)))
+        })
+        .collect::<Result<Vec<_>, ExperimentError>>()?;
+    let tasks = runs
+        .iter()
+        .map(|(r, noisy, run)| {
+            let offline = r
+                .run(Planner::Optimizer, HEADLINE_REFERENCE)
+                .map_or(f64::NAN, |t| t.summary.com_mean_mm);
+            let m = &r.plans.motion;
+            task_summary(setup, &m.name, m.family, *noisy, run, offline)
+        })
+        .collect();
+    let timing = OnlineTiming {
+        planner_step: Latency::of(
+            runs.iter()
+                .flat_map(|(_, _, r)| r.steps.seconds.clone())
+                .collect(),
+        ),
+        controller_tick: Latency::of(
+            runs.iter()
+                .flat_map(|(_, _, r)| r.controller_seconds.clone())
+                .collect(),
+        ),
+    };
+    let mut pushes = Vec::new();
+    for family in Family::ALL {
+        let Some(planner) = planner_of(family) else {
+            continue;
+        };
+        let bench = Bench {
+            setup,
+            planner,
+            backend: options.backend,
+            settings: options.pushes,
+            online: settings,
+            noise: StateNoise::default(),
+        };
+        let motions = pushed_motions(results, family);
+        let outcomes = run_family(&bench, &motions, options.seed)?;
+        pushes.push(summarize(family, options.pushes, outcomes));
+    }
+    Ok(OnlineSummary {
+        blend: settings.blend,
+        adaptive_footholds: settings.footholds.is_some(),
+        tasks,
+        timing,
+        pushes,
+    })
+}
+
+/// One motion online without pushes.
+fn calm_run(
+    setup: &RobotSetup,
+    planner: &LearnedPlanner<f32>,
+    options: &StageOptions,
+    r: &TestResult,
+    settings: OnlineSettings,
+    noisy: bool,
+) -> Result<OnlineRun, ExperimentError> {
+    let trial = OnlineTrial {
+        motion: &r.plans.motion,
+        nominal: &r.plans.optimized,
+        settings,
+        noise: if noisy {
+            StateNoise::estimator()
+        } else {
+            StateNoise::default()
+        },
+        noise_seed: options.seed,
+        pushes: &[],
+        end_time: None,
+    };
+    run_online(setup, planner, options.backend, &trial)
+}
+
+/// Each family's learned planner.
+fn family_planners(
+    setup: &RobotSetup,
+    results: &[TestResult],
+    nets: &[(Family, CentroidalNet<f32>)],
+) -> Result<Vec<(Family, LearnedPlanner<f32>)>, ExperimentError> {
+    nets.iter()
+        .filter_map(|(family, net)| {
+            let motion = results
+                .iter()
+                .find(|r| r.plans.motion.family == *family)
+                .map(|r| &r.plans.motion)?;
+            Some(learned::planner(setup, net, motion).map(|p| (*family, p)))
+        })
+        .collect()
+}
+
+/// The family's test motions that both planners planned, the marathon aside (the benchmark
+/// pushes the 8 test walks and the 8 test jump sequences).
+fn pushed_motions(results: &[TestResult], family: Family) -> Vec<PushedMotion<'_>> {
+    results
+        .iter()
+        .filter(|r| r.plans.motion.family == family && r.plans.motion.name != "marathon")
+        .filter(|r| r.plans.optimized.summary.converged)
+        .filter_map(|r| {
+            Some(PushedMotion {
+                motion: &r.plans.motion,
+                optimized: &r.plans.optimized,
+                learned: r.plans.learned.as_ref()?,
+            })
+        })
+        .collect()
+}
