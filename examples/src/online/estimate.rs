@@ -117,6 +117,7 @@ impl StateEstimate for NoisyEstimate {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::panic)]
 mod tests {
     use super::*;
 

@@ -18,9 +18,11 @@
 //! - **reach**: within the leg length `L` of the hip at touchdown, `c_td + R_z(ψ) o_hip` (the
 //!   optimizer's reach ball, [`kinodynamic_opt::reach_limits`]), shrunk by
 //!   [`FootholdRule::reach_margin`]: on the ground plane, a disc around the hip's projection;
-//! - **friction**: the force from the foothold toward `c_td` inside the friction cone,
-//!   `|p_xy − c_td,xy| ≤ μ_s (c_td,z − p_z)`, with `μ_s` the friction coefficient times
-//!   [`FootholdRule::friction_margin`]: a disc around the CoM's projection.
+//! - **friction**: the step's offset within what the ground can push: stepping `δ` from the
+//!   plan's foothold takes, about the new foothold, the horizontal force `m g |δ| / h` of the
+//!   inverted pendulum (`m ω² δ`) against the weight `m g`, so `|δ| ≤ μ_s h`, with `μ_s` the
+//!   friction coefficient times [`FootholdRule::friction_margin`]: a disc around the plan's
+//!   foothold.
 //!
 //! The foothold is the point of both discs nearest to `p + δ` (the Euclidean projection onto
 //! their intersection, exact: inside both, on one circle, or at a corner where the circles
@@ -85,7 +87,7 @@ impl FootholdRule {
     ) -> Foothold {
         let c_td = com.position + com.velocity * time_until_touchdown.max(0.0);
         let height = c_td.z - planned.z;
-        if !(height > 0.0) {
+        if height.is_nan() || height <= 0.0 {
             return Foothold::Infeasible;
         }
         let omega = (self.gravity / height).sqrt();
@@ -95,7 +97,7 @@ impl FootholdRule {
         let reach = self.leg_length * (1.0 - self.reach_margin);
         let reach_sq = reach * reach - (hip.z - planned.z).powi(2);
         let friction = Disc {
-            center: c_td.xy(),
+            center: planned.xy(),
             radius: self.friction * self.friction_margin * height,
         };
         if reach_sq <= 0.0 {
@@ -181,6 +183,7 @@ pub(crate) fn project_onto_both(p: &Vector2<f64>, a: &Disc, b: &Disc) -> Option<
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::panic)]
 mod tests {
     use super::*;
     use rand::{RngExt, SeedableRng};
@@ -262,8 +265,8 @@ mod tests {
                     let hip_td =
                         c_td + Rotation3::from_axis_angle(&Vector3::z_axis(), motion.yaw) * hip;
                     assert!((p - hip_td).norm() <= r.leg_length * (1.0 - r.reach_margin) + 1e-9);
-                    let horizontal = (p.xy() - c_td.xy()).norm();
-                    assert!(horizontal <= r.friction * r.friction_margin * (c_td.z - p.z) + 1e-9);
+                    let offset = (p.xy() - planned.xy()).norm();
+                    assert!(offset <= r.friction * r.friction_margin * (c_td.z - p.z) + 1e-9);
                     assert_eq!(p.z, planned.z);
                 }
                 Foothold::Infeasible => infeasible += 1,

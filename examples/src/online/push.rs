@@ -199,6 +199,7 @@ pub fn largest_survived<E>(
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::panic)]
 mod tests {
     use super::*;
 

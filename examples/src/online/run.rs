@@ -40,7 +40,8 @@ pub struct OnlineTrial<'a> {
     pub end_time: Option<f64>,
 }
 
-/// Where a foot touched down: after a swing, the first tick the simulator reports its contact.
+/// Where a foot touched down: the first tick the simulator reports its contact after at least
+/// `MIN_SWING` off the ground.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Landing {
     /// Plan time (s).
@@ -265,6 +266,10 @@ fn empty_reference(feet: usize) -> TrackingReference {
     }
 }
 
+/// The shortest time off the ground (s) after which a foot's contact counts as a touchdown:
+/// shorter gaps are a stance foot's contact flickering.
+const MIN_SWING: f64 = 0.05;
+
 /// What the loop's observer measures, in buffers sized for the whole run.
 struct Observer<'a> {
     nominal: &'a OptimizedMotion,
@@ -272,7 +277,8 @@ struct Observer<'a> {
     data: Data,
     foot_radius: f64,
     decimation: usize,
-    was_in_contact: Vec<bool>,
+    /// Per foot, the plan time it last touched the ground.
+    last_contact: Vec<f64>,
     com_deviation: Vec<f64>,
     orientation_deviation: Vec<f64>,
     landings: Vec<Landing>,
@@ -290,7 +296,7 @@ impl<'a> Observer<'a> {
             data: Data::new(&robot.model),
             foot_radius: robot.foot_radius(),
             decimation,
-            was_in_contact: vec![true; robot.feet.len()],
+            last_contact: vec![f64::INFINITY; robot.feet.len()],
             com_deviation: Vec::with_capacity(ticks / decimation + 1),
             orientation_deviation: Vec::with_capacity(ticks / decimation + 1),
             landings: Vec::with_capacity(phases + robot.feet.len()),
@@ -303,20 +309,24 @@ impl<'a> Observer<'a> {
     fn observe(&mut self, tick: &wbc::TickRecord<'_>) {
         self.controller_seconds.push(tick.controller_seconds);
         for (foot, contact) in tick.contacts.iter().enumerate() {
-            let was = self.was_in_contact.get(foot).copied().unwrap_or(true);
-            if contact.in_contact && !was && self.landings.len() < self.landings.capacity() {
+            let Some(last) = self.last_contact.get_mut(foot) else {
+                continue;
+            };
+            if !contact.in_contact {
+                continue;
+            }
+            // A touchdown after a swing: a foot off the ground for at least `MIN_SWING`.
+            if tick.time - *last >= MIN_SWING && self.landings.len() < self.landings.capacity() {
                 self.landings.push(Landing {
                     time: tick.time,
                     foot,
                     position: contact.center - Vector3::new(0.0, 0.0, self.foot_radius),
                 });
             }
-            if let Some(w) = self.was_in_contact.get_mut(foot) {
-                *w = contact.in_contact;
-            }
+            *last = tick.time;
         }
         let next = tick.index + 1;
-        if next % self.decimation != 0 {
+        if !next.is_multiple_of(self.decimation) {
             return;
         }
         let i = next / self.decimation;

@@ -41,6 +41,8 @@ pub struct OnlineSettings {
     /// The blend α of the kinematics' start state between the planner's own state (0) and
     /// the measured one (1).
     pub blend: f64,
+    /// Whether the network's history takes the measured states (else the planner's own).
+    pub measured_history: bool,
     /// The foothold rule; `None` keeps the contact plan's footholds.
     pub footholds: Option<FootholdRule>,
 }
@@ -147,7 +149,9 @@ impl OnlinePlanner {
         let started = Instant::now();
         let i = self.planner.steps_taken();
         let t_i = self.planner.encoder().time(i);
-        self.planner.observe(q, v).map_err(source_error)?;
+        if self.settings.measured_history {
+            self.planner.observe(q, v).map_err(source_error)?;
+        }
         self.blend_start(q, v)?;
         self.planner
             .set_state(&self.q_start, &self.v_start)

@@ -28,6 +28,7 @@ pub fn online_settings(setup: &RobotSetup, adaptive_footholds: bool) -> OnlineSe
     let robot = setup.robot();
     OnlineSettings {
         blend: BLEND,
+        measured_history: true,
         footholds: adaptive_footholds.then(|| FootholdRule {
             gain: 1.0,
             gravity: 9.81,
