@@ -125,7 +125,7 @@ impl<'a> OnlineLoop<'a> {
         let wbc = setup.controller(name)?;
         let sim = setup.simulator(backend, name)?;
         let estimate = NoisyEstimate::new(trial.noise, q0.len(), v0.len(), trial.noise_seed);
-        let reference = empty_reference(wbc.feet().len());
+        let reference = source.empty_reference();
         let t0 = motion.gait.grid().t0();
         let plan_end = t0 + motion.gait.duration();
         let end = trial.end_time.map_or(plan_end, |t| t.min(plan_end));
@@ -245,25 +245,6 @@ fn plan_hips(setup: &RobotSetup, contacts: &ContactPlan) -> Vec<Vector3<f64>> {
                 .unwrap_or_default()
         })
         .collect()
-}
-
-fn empty_reference(feet: usize) -> TrackingReference {
-    TrackingReference {
-        time: 0.0,
-        com: Vector3::zeros(),
-        linear_momentum: Vector3::zeros(),
-        angular_momentum: Vector3::zeros(),
-        base_orientation: UnitQuaternion::identity(),
-        wrench: centroidal_dynamics::Wrench::zero(),
-        feet: vec![
-            centroidal_dynamics::FootReference {
-                position: Vector3::zeros(),
-                velocity: Vector3::zeros(),
-                in_contact: false,
-            };
-            feet
-        ],
-    }
 }
 
 /// The shortest time off the ground (s) after which a foot's contact counts as a touchdown:

@@ -138,6 +138,12 @@ impl OnlinePlanner {
         &self.record
     }
 
+    /// A reference buffer for [`ReferenceSource::reference`], one entry per foot.
+    #[must_use]
+    pub fn empty_reference(&self) -> TrackingReference {
+        self.segment.empty_reference()
+    }
+
     /// The contact plan with the footholds as moved so far.
     #[must_use]
     pub fn contacts(&self) -> &ContactPlan {
