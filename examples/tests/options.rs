@@ -77,3 +77,9 @@ fn an_unwritable_folder_is_refused_before_any_work() {
     assert!(matches!(err, ExperimentError::Io { .. }), "{err}");
     assert!(started.elapsed().as_secs_f64() < 1.0);
 }
+
+#[test]
+fn online_is_off_unless_asked_for() {
+    assert!(!parse(&[]).options().online);
+    assert!(parse(&["--online", "--quick"]).options().online);
+}
