@@ -266,7 +266,9 @@ pub struct LoopRun<'a> {
 /// observed). Allocates nothing in the loop if `source`, `estimator` and `observe` do not.
 ///
 /// # Errors
-/// [`WbcError::Simulator`] if the simulator rejects the start state, a command or a push;
+/// [`WbcError::NonFinite`] or [`WbcError::InvalidSetting`] for a push time that is not finite
+/// or pushes out of time order; [`WbcError::Simulator`] if the simulator rejects the start
+/// state, a command or a push;
 /// the errors of `source`; [`WbcError::DimensionMismatch`] if `reference` or `controller` do
 /// not fit the simulator's robot.
 pub fn run_loop<R: ReferenceSource + ?Sized, E: StateEstimate + ?Sized>(
@@ -278,6 +280,7 @@ pub fn run_loop<R: ReferenceSource + ?Sized, E: StateEstimate + ?Sized>(
     run: &LoopRun<'_>,
     mut observe: impl FnMut(&TickRecord<'_>),
 ) -> Result<TrackingOutcome, WbcError> {
+    check_pushes(run.pushes)?;
     sim.set_state(run.q0, run.v0)?;
     let (t0, period) = (sim.time(), sim.period());
     let mut metrics = TrackingMetrics::new();
@@ -322,6 +325,25 @@ pub fn run_loop<R: ReferenceSource + ?Sized, E: StateEstimate + ?Sized>(
         degraded,
         first_fall: first_fall.map(|(time, cause)| fall_report(sim, time, cause)),
     })
+}
+
+/// Checks that every push time is finite and that they come in time order.
+fn check_pushes(pushes: &[Push]) -> Result<(), WbcError> {
+    for (i, p) in pushes.iter().enumerate() {
+        if !p.time.is_finite() {
+            return Err(WbcError::NonFinite {
+                what: "push time".to_owned(),
+                index: i,
+            });
+        }
+    }
+    if !pushes.is_sorted_by(|a, b| a.time <= b.time) {
+        return Err(WbcError::InvalidSetting {
+            what: "pushes".to_owned(),
+            reason: "not in time order".to_owned(),
+        });
+    }
+    Ok(())
 }
 
 /// A plan ready to be tracked: its sampler, the reference buffer of the loop, the start state,
@@ -382,15 +404,8 @@ impl PlanTracker {
     /// # Errors
     /// [`WbcError::NonFinite`] for a push time that is not finite.
     pub fn with_pushes(mut self, mut pushes: Vec<Push>) -> Result<Self, WbcError> {
-        for (i, p) in pushes.iter().enumerate() {
-            if !p.time.is_finite() {
-                return Err(WbcError::NonFinite {
-                    what: "push time".to_owned(),
-                    index: i,
-                });
-            }
-        }
         pushes.sort_by(|a, b| a.time.total_cmp(&b.time));
+        check_pushes(&pushes)?;
         self.pushes = pushes;
         Ok(self)
     }

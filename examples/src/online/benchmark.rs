@@ -101,6 +101,7 @@ pub fn run_family(
     motions: &[PushedMotion<'_>],
     seed: u64,
 ) -> Result<Vec<PushOutcome>, ExperimentError> {
+    bench.settings.validate()?;
     let durations: Vec<f64> = motions.iter().map(|m| m.motion.gait.duration()).collect();
     let headings: Vec<f64> = motions
         .iter()
@@ -128,7 +129,8 @@ pub fn run_family(
         .collect()
 }
 
-/// Whether `subject` survives `case` at force level `n`.
+/// Whether `subject` survives `case` at force level `n`. A failed replan of the online loop
+/// counts as a fall; the offline subjects' errors are errors.
 fn survives(
     bench: &Bench<'_>,
     subject: Subject,
@@ -151,8 +153,12 @@ fn survives(
                 pushes: &[push],
                 end_time: Some(end),
             };
-            let run = run_online(bench.setup, bench.planner, bench.backend, &trial)?;
-            Ok(!run.outcome.fell())
+            // A replan that fails (the network's output or the IK's state not finite, from a
+            // measured state no plan starts from) is the planner giving up: a fall.
+            Ok(
+                run_online(bench.setup, bench.planner, bench.backend, &trial)
+                    .is_ok_and(|run| !run.outcome.fell()),
+            )
         }
         offline => {
             let (centroidal, whole_body) = match offline {

@@ -51,7 +51,7 @@ fn polar_panel(summary: &crate::online::benchmark::PushSummary) -> Panel {
         .subjects
         .iter()
         .enumerate()
-        .filter(|(_, s)| !s.per_direction.is_empty())
+        .filter(|(_, s)| directions > 0 && s.per_direction.len() == directions)
         .map(|(k, s)| {
             let points: Vec<(f64, f64)> = (0..=directions)
                 .map(|j| {

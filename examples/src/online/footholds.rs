@@ -12,8 +12,9 @@
 //!
 //! `ċ` the measured CoM velocity, `ċ_nom` the nominal one at the same instant, `h` the CoM's
 //! height above the foothold, `k` the gain ([`FootholdRule::gain`]). The moved foothold is then
-//! kept where the leg reaches and the ground holds, at the CoM predicted for touchdown,
-//! `c_td = c + ċ (t_td − t)` (world axes):
+//! kept where the leg reaches and the ground holds, at the CoM predicted for touchdown: moved
+//! horizontally by `ċ (t_td − t)`, at the nominal plan's height at touchdown (in flight the
+//! CoM falls; the plan's height is where it lands), world axes:
 //!
 //! - **reach**: within the leg length `L` of the hip at touchdown, `c_td + R_z(ψ) o_hip` (the
 //!   optimizer's reach ball, [`kinodynamic_opt::reach_limits`]), shrunk by
@@ -71,6 +72,8 @@ pub struct ComMotion {
     pub nominal_velocity: Vector3<f64>,
     /// The robot's heading `ψ` (rad), which turns the hip offsets onto world axes.
     pub yaw: f64,
+    /// The nominal plan's CoM height at the touchdown (m, world z).
+    pub touchdown_height: f64,
 }
 
 impl FootholdRule {
@@ -85,7 +88,8 @@ impl FootholdRule {
         planned: &Vector3<f64>,
         time_until_touchdown: f64,
     ) -> Foothold {
-        let c_td = com.position + com.velocity * time_until_touchdown.max(0.0);
+        let mut c_td = com.position + com.velocity * time_until_touchdown.max(0.0);
+        c_td.z = com.touchdown_height;
         let height = c_td.z - planned.z;
         if height.is_nan() || height <= 0.0 {
             return Foothold::Infeasible;
@@ -207,6 +211,7 @@ mod tests {
             velocity,
             nominal_velocity: Vector3::zeros(),
             yaw: 0.0,
+            touchdown_height: 0.22,
         }
     }
 
@@ -250,6 +255,7 @@ mod tests {
                 ),
                 nominal_velocity: Vector3::new(rng.random_range(-0.3..0.3), 0.0, 0.0),
                 yaw: rng.random_range(-3.2..3.2),
+                touchdown_height: 0.22,
             };
             let hip = Vector3::new(0.19 * [-1.0, 1.0][rng.random_range(0..2)], 0.14, 0.0);
             let planned = Vector3::new(
@@ -261,7 +267,8 @@ mod tests {
             match r.foothold(&motion, &hip, &planned, t) {
                 Foothold::Moved(p) => {
                     moved += 1;
-                    let c_td = motion.position + motion.velocity * t;
+                    let mut c_td = motion.position + motion.velocity * t;
+                    c_td.z = motion.touchdown_height;
                     let hip_td =
                         c_td + Rotation3::from_axis_angle(&Vector3::z_axis(), motion.yaw) * hip;
                     assert!((p - hip_td).norm() <= r.leg_length * (1.0 - r.reach_margin) + 1e-9);

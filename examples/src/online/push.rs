@@ -22,6 +22,8 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::error::ExperimentError;
+
 /// The benchmark's settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PushSettings {
@@ -69,6 +71,46 @@ impl PushSettings {
             seeds: 1,
             ..Self::default()
         }
+    }
+
+    /// Checks the settings: at least one direction and seed, a duration, first force, settle
+    /// and recovery time that are finite and positive (settle may be zero), a growth above 1
+    /// and a largest force per weight of at least 1.
+    ///
+    /// # Errors
+    /// [`ExperimentError::InvalidOption`] naming the first bad setting.
+    pub fn validate(&self) -> Result<(), ExperimentError> {
+        let bad = |name: &'static str, reason: String| {
+            Err(ExperimentError::InvalidOption { name, reason })
+        };
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if self.directions == 0 || self.seeds == 0 {
+            return bad("pushes", "at least one direction and one seed".into());
+        }
+        if !(positive(self.duration) && positive(self.first_force) && positive(self.recovery)) {
+            return bad(
+                "pushes",
+                "duration, first force and recovery must be > 0".into(),
+            );
+        }
+        if !(self.settle.is_finite() && self.settle >= 0.0) {
+            return bad("pushes", format!("settle {} must be >= 0", self.settle));
+        }
+        if !(self.growth.is_finite() && self.growth > 1.0 && self.growth <= 10.0) {
+            return bad(
+                "pushes",
+                format!("growth {} must be in (1, 10]", self.growth),
+            );
+        }
+        if !(self.max_force_per_weight.is_finite()
+            && (1.0..=1e3).contains(&self.max_force_per_weight))
+        {
+            return bad(
+                "pushes",
+                "the largest force per weight must be in [1, 1000]".into(),
+            );
+        }
+        Ok(())
     }
 
     /// The force of level `n` (N).
@@ -221,6 +263,36 @@ mod tests {
                     "{runs} runs"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn bad_settings_are_refused() {
+        assert!(PushSettings::default().validate().is_ok());
+        assert!(PushSettings::quick().validate().is_ok());
+        for bad in [
+            PushSettings {
+                growth: 1.0,
+                ..PushSettings::default()
+            },
+            PushSettings {
+                growth: f64::NAN,
+                ..PushSettings::default()
+            },
+            PushSettings {
+                directions: 0,
+                ..PushSettings::default()
+            },
+            PushSettings {
+                duration: -0.1,
+                ..PushSettings::default()
+            },
+            PushSettings {
+                max_force_per_weight: f64::INFINITY,
+                ..PushSettings::default()
+            },
+        ] {
+            assert!(bad.validate().is_err(), "{bad:?}");
         }
     }
 

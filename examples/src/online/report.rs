@@ -12,12 +12,17 @@ pub fn render(md: &mut String, online: &OnlineSummary) {
         md,
         "The learned planner runs inside the 1 kHz loop: every 10 ms it plans the next step \
          from the measured state (the network's history takes it; the IK starts from the \
-         blend {:.2} of its own state and the measured one), footholds {}. The deviation is \
+         blend {} of its own state, 0, and the measured one, 1), footholds {}. The deviation is \
          the realized motion's from the optimizer's nominal plan; the offline optimizer's CoM \
          error is its plan's, tracked offline, against the same nominal; the controller's \
          error is against the online reference. Foothold errors are horizontal, each \
          touchdown against the planned and against the adapted foothold.\n",
-        online.blend,
+        online
+            .blend
+            .iter()
+            .map(|(f, b)| format!("{:.2} for the {}s", b, f.name()))
+            .collect::<Vec<_>>()
+            .join(" and "),
         if online.adaptive_footholds {
             "adapt by the capture-point rule"
         } else {

@@ -103,6 +103,7 @@ pub struct OnlineLoop<'a> {
     t0: f64,
     ticks: usize,
     detector: wbc::FallDetector,
+    ran: bool,
 }
 
 impl<'a> OnlineLoop<'a> {
@@ -144,6 +145,7 @@ impl<'a> OnlineLoop<'a> {
             t0,
             ticks,
             detector: setup.fall_detector(),
+            ran: false,
         })
     }
 
@@ -151,8 +153,16 @@ impl<'a> OnlineLoop<'a> {
     /// Allocates nothing after the simulator's start state is set, but for a fall's report.
     ///
     /// # Errors
-    /// [`ExperimentError::Stage`] for a planner, controller or simulator that rejects a tick.
+    /// [`ExperimentError::Stage`] for a planner, controller or simulator that rejects a tick;
+    /// [`ExperimentError::InvalidOption`] for a loop that has run already (its planner is at
+    /// the motion's end).
     pub fn run(&mut self) -> Result<TrackingOutcome, ExperimentError> {
+        if std::mem::replace(&mut self.ran, true) {
+            return Err(ExperimentError::InvalidOption {
+                name: "online loop",
+                reason: "it has run already: build another".into(),
+            });
+        }
         let run = LoopRun {
             q0: &self.q0,
             v0: &self.v0,
@@ -270,7 +280,8 @@ impl<'a> Observer<'a> {
     fn new(setup: &RobotSetup, nominal: &'a OptimizedMotion, ticks: usize, period: f64) -> Self {
         let robot = setup.robot();
         let decimation = ((SERIES_PERIOD / period).round() as usize).max(1);
-        let phases = (ticks as f64 * period / 0.05).ceil() as usize;
+        // Each foot lands at most once per `MIN_SWING`.
+        let phases = robot.feet.len() * ((ticks as f64 * period / MIN_SWING).ceil() as usize + 1);
         Self {
             nominal,
             model: robot.model.clone(),

@@ -8,8 +8,9 @@
 //! 1. the network's history takes `(q̂, v̂)` as its newest state
 //!    ([`LearnedPlanner::observe`]);
 //! 2. the kinematics step starts from the blend of the planner's own state `(q_p, v_p)` and
-//!    the measured one, `q_s = q_p ⊕ α (q̂ ⊖ q_p)`, `v_s = v_p + α (v̂ − v_p)`
-//!    ([`OnlineSettings::blend`] α; 1 starts from the measured state);
+//!    the measured one, `q_s = q_p ⊕ α (q̂ ⊖ q_p)`, `v_s = v_p + β (v̂ − v_p)`
+//!    ([`OnlineSettings::blend`] α, [`OnlineSettings::velocity_blend`] β; 1 starts from the
+//!    measured state);
 //! 3. the upcoming foothold of every foot in swing moves by the capture-point rule
 //!    ([`crate::online::footholds`]) from the measured CoM velocity against the nominal
 //!    one, in the planner's contact features, the IK's swing and the loop's contact plan;
@@ -24,6 +25,7 @@
 
 use std::time::Instant;
 
+use centroidal_dynamics::validate::check_dimension;
 use centroidal_dynamics::{
     CentroidalModel, CentroidalTrajectory, ContactPlan, GRID_TOLERANCE, TrackingReference,
 };
@@ -38,9 +40,11 @@ use crate::online::footholds::{ComMotion, Foothold, FootholdRule};
 /// How the online planner uses the measured state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OnlineSettings {
-    /// The blend α of the kinematics' start state between the planner's own state (0) and
+    /// The blend α of the kinematics' start configuration between the planner's own (0) and
     /// the measured one (1).
     pub blend: f64,
+    /// The blend of the kinematics' start velocity, likewise.
+    pub velocity_blend: f64,
     /// Whether the network's history takes the measured states (else the planner's own).
     pub measured_history: bool,
     /// The foothold rule; `None` keeps the contact plan's footholds.
@@ -52,9 +56,11 @@ pub struct OnlineSettings {
 pub struct StepRecord {
     /// Wall time of each planning step (s): measurement, footholds, prediction, IK, segment.
     pub seconds: Vec<f64>,
-    /// Footholds moved by more than 0.1 mm.
+    /// Moves of a foothold by more than 0.1 mm (a swinging foot's foothold moves at every
+    /// planning step its capture-point offset changes).
     pub footholds_moved: usize,
-    /// Footholds the rule found no reachable and holdable place for (the plan's kept).
+    /// Planning steps and feet for which the rule found no reachable and holdable foothold
+    /// (the plan's is then used).
     pub footholds_infeasible: usize,
 }
 
@@ -93,8 +99,10 @@ impl OnlinePlanner {
     /// `hips` the hip offsets per plan effector.
     ///
     /// # Errors
-    /// [`WbcError::DimensionMismatch`] if `hips` does not have one entry per effector;
-    /// [`WbcError::Centroidal`] for a non-positive mass.
+    /// [`WbcError::DimensionMismatch`] if `hips` does not have one entry per effector or
+    /// `nominal` one sample per planning instant; [`WbcError::OutOfRange`] if the segment's or
+    /// the nominal plan's step is not the planner's; [`WbcError::Centroidal`] for a
+    /// non-positive mass.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         planner: LearnedPlanner<f32>,
@@ -106,6 +114,21 @@ impl OnlinePlanner {
         settings: OnlineSettings,
     ) -> Result<Self, WbcError> {
         centroidal_dynamics::validate::check_dimension("hip offsets", contacts.len(), hips.len())?;
+        let encoder = planner.encoder();
+        check_dimension(
+            "nominal plan's samples",
+            encoder.n_steps() + 1,
+            nominal.len(),
+        )?;
+        if (segment.dt() - encoder.dt()).abs() > 1e-12
+            || (nominal.dt() - encoder.dt()).abs() > 1e-12
+        {
+            return Err(WbcError::OutOfRange {
+                what: "segment and nominal plan's step".into(),
+                value: segment.dt(),
+                valid: format!("the planner's step, {} s", encoder.dt()),
+            });
+        }
         let model = stepper.ik().model().clone();
         let dynamics = CentroidalModel::new(model.total_mass())?;
         let (nq, nv) = (model.nq(), model.nv());
@@ -190,13 +213,13 @@ impl OnlinePlanner {
 
     /// The kinematics' start state: the blend of the planner's state and the measured one.
     fn blend_start(&mut self, q: &[f64], v: &[f64]) -> Result<(), WbcError> {
-        let alpha = self.settings.blend;
+        let (alpha, beta) = (self.settings.blend, self.settings.velocity_blend);
         let (q_p, v_p) = self.planner.state();
         solo12_model::difference(&self.model, q_p, q, &mut self.tangent)?;
         self.tangent.iter_mut().for_each(|x| *x *= alpha);
         solo12_model::integrate(&self.model, q_p, &self.tangent, &mut self.q_start)?;
         for ((s, &p), &m) in self.v_start.iter_mut().zip(v_p).zip(v) {
-            *s = p + alpha * (m - p);
+            *s = p + beta * (m - p);
         }
         Ok(())
     }
@@ -216,12 +239,18 @@ impl OnlinePlanner {
             .centroidal_state(q, v)
             .map_err(source_error)?;
         let m = self.dynamics.mass();
-        let i = self.planner.steps_taken().min(self.nominal.len() - 1);
-        let com = ComMotion {
+        let nominal = |k: usize| {
+            let states = self.nominal.states();
+            states[k.min(states.len() - 1)]
+        };
+        let i = self.planner.steps_taken();
+        let dt = self.planner.encoder().dt();
+        let mut com = ComMotion {
             position: measured.com,
             velocity: measured.linear_momentum / m,
-            nominal_velocity: self.nominal.states()[i].linear_momentum / m,
+            nominal_velocity: nominal(i).linear_momentum / m,
             yaw: quaternion_to_rpy([q[3], q[4], q[5], q[6]])?.z,
+            touchdown_height: 0.0,
         };
         for e in 0..self.planned.len() {
             let Some(next) = self.planned.next_contact(e, t) else {
@@ -230,9 +259,16 @@ impl OnlinePlanner {
             if next.time_until <= rule.freeze_before_touchdown {
                 continue;
             }
+            let touchdown = i + (next.time_until / dt).round() as usize;
+            com.touchdown_height = self.nominal.states()[touchdown.min(self.nominal.len() - 1)]
+                .com
+                .z;
             match rule.foothold(&com, &self.hips[e], &next.position, next.time_until) {
                 Foothold::Moved(p) => self.move_foothold(e, next.phase, p)?,
-                Foothold::Infeasible => self.record.footholds_infeasible += 1,
+                Foothold::Infeasible => {
+                    self.record.footholds_infeasible += 1;
+                    self.move_foothold(e, next.phase, next.position)?;
+                }
             }
         }
         Ok(())

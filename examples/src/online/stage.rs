@@ -19,15 +19,28 @@ use crate::pipeline::Backend;
 use crate::robot_setup::RobotSetup;
 use crate::summary::{Family, HEADLINE_REFERENCE, Planner};
 
-/// The blend of the kinematics' start state (1: the measured state).
-pub const BLEND: f64 = 1.0;
+/// The blend of the kinematics' start state per family (1: the measured state, 0: the
+/// planner's own), chosen on held-out seeds: walks replan from the measured state; jumps keep
+/// the IK on its own state (from the measured one, the landings' impacts enter the IK's start
+/// and later landings fall), and the network's history still takes the measured states.
+pub fn blend(family: Family) -> f64 {
+    match family {
+        Family::Walk => 1.0,
+        Family::Jump => 0.0,
+    }
+}
 
-/// The online planner's settings for `setup`'s robot: [`BLEND`] and the capture-point
-/// footholds with the robot's leg length and friction.
-pub fn online_settings(setup: &RobotSetup, adaptive_footholds: bool) -> OnlineSettings {
+/// The online planner's settings for `setup`'s robot and `family`: [`blend`], the measured
+/// history, and the capture-point footholds with the robot's leg length and friction.
+pub fn online_settings(
+    setup: &RobotSetup,
+    family: Family,
+    adaptive_footholds: bool,
+) -> OnlineSettings {
     let robot = setup.robot();
     OnlineSettings {
-        blend: BLEND,
+        blend: blend(family),
+        velocity_blend: blend(family),
         measured_history: true,
         footholds: adaptive_footholds.then(|| FootholdRule {
             gain: 1.0,
@@ -63,7 +76,6 @@ pub fn run(
     nets: &[(Family, CentroidalNet<f32>)],
 ) -> Result<OnlineSummary, ExperimentError> {
     let planners = family_planners(setup, results, nets)?;
-    let settings = online_settings(setup, true);
     let planner_of = |f: Family| planners.iter().find(|(g, _)| *g == f).map(|(_, p)| p);
     let jobs: Vec<(&TestResult, bool)> = results
         .iter()
@@ -74,6 +86,7 @@ pub fn run(
         .par_iter()
         .filter_map(|&(r, noisy)| {
             let planner = planner_of(r.plans.motion.family)?;
+            let settings = online_settings(setup, r.plans.motion.family, true);
             Some(calm_run(setup, planner, options, r, settings, noisy).map(|run| (r, noisy, run)))
         })
         .collect::<Result<Vec<_>, ExperimentError>>()?;
@@ -109,7 +122,7 @@ pub fn run(
             planner,
             backend: options.backend,
             settings: options.pushes,
-            online: settings,
+            online: online_settings(setup, family, true),
             noise: StateNoise::default(),
         };
         let motions = pushed_motions(results, family);
@@ -117,8 +130,8 @@ pub fn run(
         pushes.push(summarize(family, options.pushes, outcomes));
     }
     Ok(OnlineSummary {
-        blend: settings.blend,
-        adaptive_footholds: settings.footholds.is_some(),
+        blend: Family::ALL.iter().map(|&f| (f, blend(f))).collect(),
+        adaptive_footholds: true,
         tasks,
         timing,
         pushes,

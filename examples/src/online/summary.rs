@@ -112,8 +112,8 @@ pub struct OnlineTiming {
 /// Everything the online stage reports.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct OnlineSummary {
-    /// The blend of the kinematics' start state (1: the measured state).
-    pub blend: f64,
+    /// Per family, the blend of the kinematics' start state (1: the measured state).
+    pub blend: Vec<(Family, f64)>,
     /// Whether footholds adapt.
     pub adaptive_footholds: bool,
     /// The runs without pushes, without and with noise.
