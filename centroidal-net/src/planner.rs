@@ -269,8 +269,8 @@ impl<T: Scalar> LearnedPlanner<T> {
     /// The measured state at the current step replaces the newest state of the network's
     /// history: the state the last step produced (or `q0` after a reset), which the next
     /// prediction encodes as the current step's (history slot 9 of the features); the older
-    /// states stay. `q` (`nq`) and `v` (`nv`) are world-frame, in Pinocchio's layout, as the
-    /// planner's own states. The state the next kinematics step starts from is
+    /// states stay. `q` (`nq`) and `v` (`nv`) follow Pinocchio's conventions (the base's
+    /// velocity in the base frame), as the planner's own states. The state the next kinematics step starts from is
     /// [`LearnedPlanner::set_state`]'s, and the recorded whole-body plan keeps the states the
     /// steps produced. The feature cache encodes the newest state at every step, so the next
     /// prediction sees `(q, v)`. Allocation-free.
@@ -289,7 +289,7 @@ impl<T: Scalar> LearnedPlanner<T> {
         Ok(())
     }
 
-    /// Sets the state `(q, v)` (world, Pinocchio's layout) the next kinematics step starts
+    /// Sets the state `(q, v)` (Pinocchio's conventions) the next kinematics step starts
     /// from, and that [`KinematicsStep::prescribed_target`] is asked about, without touching
     /// the network's history ([`LearnedPlanner::observe`] does that) or the recorded plan.
     /// Allocation-free.

@@ -38,7 +38,7 @@ use crate::error::WbcError;
 use crate::metrics::{Fall, FallDetector, TrackingMetrics, TrackingSummary};
 use crate::sampler::PlanSampler;
 
-/// What one tick of [`PlanTracker::run`] did, handed to its observer after the step.
+/// What one tick of [`run_loop`] did, handed to its observer after the step.
 #[derive(Clone, Copy, Debug)]
 pub struct TickRecord<'a> {
     /// Tick number, from 0.

@@ -232,7 +232,7 @@ pub fn summarize(
             SubjectSummary {
                 subject,
                 median: median(per_direction.clone()),
-                worst: per_direction.iter().copied().fold(f64::INFINITY, f64::min),
+                worst: worst(&per_direction),
                 per_direction,
             }
         })
@@ -243,6 +243,14 @@ pub fn summarize(
         subjects,
         outcomes,
     }
+}
+
+/// The smallest value, NaN if there is none or any is NaN.
+fn worst(values: &[f64]) -> f64 {
+    if values.is_empty() || values.iter().any(|x| x.is_nan()) {
+        return f64::NAN;
+    }
+    values.iter().copied().fold(f64::INFINITY, f64::min)
 }
 
 /// The median (the mean of the middle two for an even count); NaN for none.

@@ -19,11 +19,12 @@
 //! - **reach**: within the leg length `L` of the hip at touchdown, `c_td + R_z(ψ) o_hip` (the
 //!   optimizer's reach ball, [`kinodynamic_opt::reach_limits`]), shrunk by
 //!   [`FootholdRule::reach_margin`]: on the ground plane, a disc around the hip's projection;
-//! - **friction**: the step's offset within what the ground can push: stepping `δ` from the
-//!   plan's foothold takes, about the new foothold, the horizontal force `m g |δ| / h` of the
-//!   inverted pendulum (`m ω² δ`) against the weight `m g`, so `|δ| ≤ μ_s h`, with `μ_s` the
+//! - **friction**: a bound on the step's size from the friction cone, `|δ| ≤ μ_s h` (the
+//!   inverted pendulum's horizontal force `m ω² δ` for an offset `δ` against the weight
+//!   `m g`: the extra horizontal force the moved step asks of the ground), with `μ_s` the
 //!   friction coefficient times [`FootholdRule::friction_margin`]: a disc around the plan's
-//!   foothold.
+//!   foothold. It is a heuristic: the force the ground gives depends on the CoM's offset from
+//!   the foothold, which the plan sets.
 //!
 //! The foothold is the point of both discs nearest to `p + δ` (the Euclidean projection onto
 //! their intersection, exact: inside both, on one circle, or at a corner where the circles

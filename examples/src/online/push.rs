@@ -12,8 +12,8 @@
 //! [`PushSettings::recovery`] after the push ends (a fall shows within it) or at the motion's
 //! end; a push that no controller survives is a fall, never an error.
 //!
-//! The largest survived level is found on the grid `F_n = F_0 gⁿ` by doubling `n` until a
-//! fall, then bisecting between the last survived and the first fallen level: the same answer
+//! The largest survived level is found on the grid `F_n = F_0 gⁿ` by probing levels whose
+//! steps double (1, 3, 7, 15, …) until a fall, then bisecting between the last survived and the first fallen level: the same answer
 //! as growing the force one level at a time when survival is monotone in the force, in a
 //! logarithmic number of runs.
 
@@ -37,7 +37,8 @@ pub struct PushSettings {
     pub first_force: f64,
     /// The factor between consecutive forces.
     pub growth: f64,
-    /// The largest force tried, as a multiple of the robot's weight.
+    /// The force, as a multiple of the robot's weight, up to which levels are tried: the top
+    /// level is the first at or above it.
     pub max_force_per_weight: f64,
     /// Earliest push after the motion's start (s).
     pub settle: f64,

@@ -19,7 +19,6 @@ use crate::original::{self, OptimizedMotion};
 use crate::pipeline::Backend;
 use crate::robot_setup::RobotSetup;
 use crate::summary::Planner;
-use crate::track::SERIES_PERIOD;
 
 /// What one online run is asked to do.
 #[derive(Clone, Debug)]
@@ -57,9 +56,9 @@ pub struct Landing {
 pub struct OnlineRun {
     /// Falls, degraded ticks and the controller's errors against the online reference.
     pub outcome: TrackingOutcome,
-    /// Per planning period: the realized CoM's distance from the nominal plan's (m).
+    /// On the nominal plan's grid: the realized CoM's distance from the nominal plan's (m).
     pub com_deviation: Vec<f64>,
-    /// Per planning period: the angle between the realized and nominal base orientation (rad).
+    /// On the nominal plan's grid: the angle between the realized and nominal base orientation (rad).
     pub orientation_deviation: Vec<f64>,
     /// Touchdowns after swings.
     pub landings: Vec<Landing>,
@@ -122,8 +121,8 @@ impl<'a> OnlineLoop<'a> {
         let motion = trial.motion;
         let name = motion.name.as_str();
         let (q0, v0) = original::initial_robot_state(trial.nominal)?;
-        let source = online_planner(setup, planner, trial, q0, v0)?;
         let wbc = setup.controller(name)?;
+        let source = online_planner(setup, planner, trial, (q0, v0), &wbc)?;
         let sim = setup.simulator(backend, name)?;
         let estimate = NoisyEstimate::new(trial.noise, q0.len(), v0.len(), trial.noise_seed);
         let reference = source.empty_reference();
@@ -206,8 +205,8 @@ fn online_planner(
     setup: &RobotSetup,
     planner: &LearnedPlanner<f32>,
     trial: &OnlineTrial<'_>,
-    q0: &[f64],
-    v0: &[f64],
+    (q0, v0): (&[f64], &[f64]),
+    wbc: &wbc::WholeBodyController,
 ) -> Result<OnlinePlanner, ExperimentError> {
     let motion = trial.motion;
     let name = motion.name.as_str();
@@ -224,8 +223,7 @@ fn online_planner(
     let t0 = planner.encoder().time(0);
     let stepper = PlanStepper::new(ik, contacts.clone(), q0, t0)
         .map_err(|e| ExperimentError::stage("online", name, e))?;
-    let wbc = setup.controller(name)?;
-    let segment = SegmentSampler::new(&wbc, &contacts, planner.encoder().dt()).map_err(wbc_err)?;
+    let segment = SegmentSampler::new(wbc, &contacts, planner.encoder().dt()).map_err(wbc_err)?;
     let hips = plan_hips(setup, &contacts);
     OnlinePlanner::new(
         planner,
@@ -279,7 +277,8 @@ struct Observer<'a> {
 impl<'a> Observer<'a> {
     fn new(setup: &RobotSetup, nominal: &'a OptimizedMotion, ticks: usize, period: f64) -> Self {
         let robot = setup.robot();
-        let decimation = ((SERIES_PERIOD / period).round() as usize).max(1);
+        // The deviations are sampled on the nominal plan's grid.
+        let decimation = ((nominal.realized.dt() / period).round() as usize).max(1);
         // Each foot lands at most once per `MIN_SWING`.
         let phases = robot.feet.len() * ((ticks as f64 * period / MIN_SWING).ceil() as usize + 1);
         Self {

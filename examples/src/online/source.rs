@@ -13,7 +13,8 @@
 //!    measured state);
 //! 3. the upcoming foothold of every foot in swing moves by the capture-point rule
 //!    ([`crate::online::footholds`]) from the measured CoM velocity against the nominal
-//!    one, in the planner's contact features, the IK's swing and the loop's contact plan;
+//!    one, in the planner's contact features and the IK's swing (the controller's segment
+//!    reads only the plan's timing; [`OnlinePlanner::contacts`] reports the moved plan);
 //! 4. the network predicts and the IK steps from `(q_s, v_s)` to `(q_{i+1}, v_{i+1})`;
 //! 5. the reference until `t_{i+1}` is the segment from `(q_s, v_s)` to
 //!    `(q_{i+1}, v_{i+1})` ([`wbc::SegmentSampler`]) with their centroidal states and the

@@ -180,8 +180,8 @@ fn family_planners(
         .collect()
 }
 
-/// The family's test motions that both planners planned, the marathon aside (the benchmark
-/// pushes the 8 test walks and the 8 test jump sequences).
+/// The family's test motions that both planners planned, the marathon aside (with the
+/// paper's counts, the 8 test walks and the 8 test jump sequences).
 fn pushed_motions(results: &[TestResult], family: Family) -> Vec<PushedMotion<'_>> {
     results
         .iter()

@@ -135,7 +135,13 @@ pub fn task_summary(
     run: &OnlineRun,
     offline_com_mean_mm: f64,
 ) -> OnlineTaskSummary {
-    let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len().max(1) as f64;
+    let mean = |x: &[f64]| {
+        if x.is_empty() {
+            f64::NAN
+        } else {
+            x.iter().sum::<f64>() / x.len() as f64
+        }
+    };
     let max = |x: &[f64]| x.iter().copied().fold(0.0, f64::max);
     let (planned, adapted) = foothold_errors(setup, run);
     let com = mean(&run.com_deviation) * 1e3;
@@ -184,8 +190,10 @@ fn foothold_errors(setup: &RobotSetup, run: &OnlineRun) -> (f64, f64) {
         adapted += (landing.position.xy() - a.xy()).norm();
         n += 1;
     }
-    let n = n.max(1) as f64;
-    (planned / n, adapted / n)
+    if n == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    (planned / n as f64, adapted / n as f64)
 }
 
 /// The position of the phase of effector `name` whose start is nearest to the landing.
