@@ -100,8 +100,8 @@ pub use dynamics::{AppliedForce, CentroidalModel, contact_wrench};
 pub use error::CentroidalError;
 pub use forces::{ContactForce, ContactForces};
 pub use gait::{
-    ComViaPoint, Footholds, GaitKind, GaitPlan, GroundPose, Jump, JumpSettings, StaticWalk,
-    WalkSettings,
+    ComViaPoint, FootPairing, Footholds, Gait, GaitKind, GaitPlan, GaitSegment, GroundPose, Jump,
+    JumpSettings, StaticWalk, TwoBeatGait, TwoBeatSettings, WalkSettings, plan_sequence,
 };
 pub use kinematics::{
     CentroidalTarget, InitialFeet, KinematicsStatus, KinematicsStep, TrackedMotion,

@@ -103,6 +103,10 @@ pub(crate) struct Builder<'a> {
     phases: Vec<Vec<ContactPhase>>,
     patterns: Vec<(usize, PatternFrame)>,
     via: Vec<ComViaPoint>,
+    /// Grid step at which the appended motion ends (the last touchdown).
+    end: usize,
+    /// The CoM height of the first gait: the start CoM's.
+    start_com_height: f64,
 }
 
 impl<'a> Builder<'a> {
@@ -122,7 +126,32 @@ impl<'a> Builder<'a> {
             phases: vec![Vec::new(); n],
             patterns: Vec::new(),
             via: Vec::new(),
+            end: 0,
+            start_com_height: common.com_height,
         }
+    }
+
+    /// The settings of the gait appended next: its grid step must be the builder's.
+    pub fn set_common(&mut self, common: Common) -> Result<(), CentroidalError> {
+        if (common.dt - self.common.dt).abs() > f64::EPSILON * self.common.dt {
+            return Err(invalid(
+                "gait sequence, dt",
+                common.dt,
+                format!("the grid step of the first gait, {} s", self.common.dt),
+            ));
+        }
+        self.common = common;
+        Ok(())
+    }
+
+    /// The grid step at which the motion appended so far ends.
+    pub fn end(&self) -> usize {
+        self.end
+    }
+
+    /// Marks the end of the motion appended so far.
+    pub fn set_end(&mut self, step: usize) {
+        self.end = step;
     }
 
     fn time(&self, step: usize) -> f64 {
@@ -204,7 +233,7 @@ impl<'a> Builder<'a> {
                 })
                 .collect::<Result<Vec<_>, _>>()?,
         )?;
-        let com_start = start.position + Vector3::new(0.0, 0.0, self.common.com_height);
+        let com_start = start.position + Vector3::new(0.0, 0.0, self.start_com_height);
         Ok(GaitPlan::from_parts(GaitPlanParts {
             kind,
             contacts,

@@ -94,6 +94,11 @@ impl Jump {
         })
     }
 
+    /// The checked settings every gait shares.
+    pub(crate) fn common(&self) -> Common {
+        self.common
+    }
+
     /// The settings.
     #[must_use]
     pub fn settings(&self) -> &JumpSettings {
@@ -140,11 +145,40 @@ impl Jump {
     ) -> Result<GaitPlan, CentroidalError> {
         check_sequence(start, directions, "jumps")?;
         let mut b = Builder::new(&self.footholds, self.common, start);
+        let travelled = self.append(&mut b, 0, start, directions)?;
+        let total = b.end() + self.final_stance;
+        let height = Vector3::new(0.0, 0.0, self.common.com_height);
+        let goal = start.position + travelled + height;
+        b.finish(
+            GaitKind::Jump,
+            total,
+            *start,
+            goal,
+            self.settings.swing_height,
+        )
+    }
+
+    /// The final stance (grid steps).
+    pub(crate) fn final_stance_steps(&self) -> usize {
+        self.final_stance
+    }
+
+    /// Appends one jump per direction to `b` from grid step `from` (every foot on the ground
+    /// there), returning the distance travelled (world, m). The builder's end is the last
+    /// landing.
+    pub(crate) fn append(
+        &self,
+        b: &mut Builder<'_>,
+        from: usize,
+        start: &GroundPose,
+        directions: &[f64],
+    ) -> Result<Vector3<f64>, CentroidalError> {
+        b.set_common(self.common)?;
         let flight = self.settings.flight_duration;
         let rise = -GRAVITY.z * flight * flight / 8.0;
         let height = Vector3::new(0.0, 0.0, self.common.com_height);
         let mut travelled = Vector3::zeros();
-        let mut t = 0;
+        let mut t = from;
         for &direction in directions {
             b.begin_pattern(t)?;
             let hop = start.travel(direction) * self.settings.distance;
@@ -159,14 +193,7 @@ impl Jump {
             travelled += hop;
             t = landing;
         }
-        let total = t + self.final_stance;
-        let goal = start.position + travelled + height;
-        b.finish(
-            GaitKind::Jump,
-            total,
-            *start,
-            goal,
-            self.settings.swing_height,
-        )
+        b.set_end(t);
+        Ok(travelled)
     }
 }

@@ -1,6 +1,7 @@
 //! Gait generators: the motion descriptions of the paper's experiments (section IV) — static
-//! walks and jumps in any direction, in sequences of any length — as a contact plan, motion
-//! patterns and CoM hints on the planning grid.
+//! walks and jumps in any direction, in sequences of any length — and the two-beat gaits
+//! quadrupeds run (trot, pace, bound; [`TwoBeatGait`]), alone or chained into one motion
+//! ([`plan_sequence`]), as a contact plan, motion patterns and CoM hints on the planning grid.
 //!
 //! # Frames
 //! - The *robot's ground frame* at a [`GroundPose`]: origin on the ground under the CoM of the
@@ -37,6 +38,11 @@
 //! ([`solo12::jump_settings`], the defaults: ground 0.8 s, flight 0.2 s, final landing
 //! stance 1.0 s) `n` jumps last `n + 1` s: 11.0 s for the paper's 10-jump tests.
 //!
+//! A two-beat cycle ([`TwoBeatGait`]) is two beats, each a four-feet stance followed by one
+//! pair's swing; with Solo12's trot ([`solo12::trot_settings`]: stance 0.1 s, swing 0.1 s,
+//! strides of 0.2 m) a cycle lasts 0.4 s, 0.5 m/s. A gait sequence ([`plan_sequence`]) starts
+//! each gait at the last touchdown of the one before.
+//!
 //! Motion pattern `k` covers cycle or jump `k`, `[T_k, T_{k+1})`; the last one also covers the
 //! final stance and ends at the plan's duration, and only it has the last-pattern flag set.
 //!
@@ -58,12 +64,16 @@ mod build;
 mod footholds;
 mod jump;
 mod plan;
+mod sequence;
 pub mod solo12;
+mod two_beat;
 mod walk;
 
 pub use footholds::Footholds;
 pub use jump::{Jump, JumpSettings, MAX_JUMP_DISTANCE};
 pub use plan::{ComViaPoint, GaitKind, GaitPlan, GroundPose};
+pub use sequence::{Gait, GaitSegment, plan_sequence};
+pub use two_beat::{FootPairing, MAX_STRIDE_LENGTH, TwoBeatGait, TwoBeatSettings};
 pub use walk::{MAX_STEP_LENGTH, StaticWalk, WalkSettings};
 
 /// The planning grid step of the workspace (s): the default `dt` of every gait.

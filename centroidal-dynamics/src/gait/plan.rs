@@ -76,6 +76,14 @@ pub enum GaitKind {
     StaticWalk,
     /// A sequence of jumps ([`Jump`](super::Jump)).
     Jump,
+    /// A trot ([`TwoBeatGait`](super::TwoBeatGait) with diagonal pairs).
+    Trot,
+    /// A pace ([`TwoBeatGait`](super::TwoBeatGait) with lateral pairs).
+    Pace,
+    /// A bound ([`TwoBeatGait`](super::TwoBeatGait) with fore and aft pairs).
+    Bound,
+    /// Consecutive gaits in one motion ([`plan_sequence`](super::plan_sequence)).
+    Sequence,
 }
 
 /// A CoM via point: a hint of where the CoM should be at `time` (world, m), for an optimizer

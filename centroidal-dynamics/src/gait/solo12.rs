@@ -19,7 +19,7 @@
 
 use nalgebra::Vector3;
 
-use super::{Footholds, JumpSettings, PLAN_DT, WalkSettings};
+use super::{FootPairing, Footholds, JumpSettings, PLAN_DT, TwoBeatSettings, WalkSettings};
 
 /// Solo12's foot frames, in the workspace's foot order (the order of the contact plans built
 /// from [`footholds`]).
@@ -82,5 +82,60 @@ pub fn jump_settings() -> JumpSettings {
         com_height: COM_HEIGHT,
         friction: 0.5,
         dt: PLAN_DT,
+    }
+}
+
+/// Solo12's trot at 0.5 m/s: strides of 0.2 m in cycles of 0.4 s (a 0.1 s four-feet stance,
+/// then a 0.1 s swing of one diagonal pair, twice), swing apex 0.05 m, 0.2 s of stance
+/// before the first cycle and 0.3 s after the last, at [`COM_HEIGHT`], friction 0.5, on the
+/// 0.01 s grid. Ten cycles last 4.5 s.
+#[must_use]
+pub fn trot_settings() -> TwoBeatSettings {
+    TwoBeatSettings {
+        pairing: FootPairing::Trot,
+        stride_length: 0.2,
+        swing_height: 0.05,
+        stance_duration: 0.1,
+        swing_duration: 0.1,
+        initial_stance: 0.2,
+        final_stance: 0.3,
+        com_height: COM_HEIGHT,
+        friction: 0.5,
+        dt: PLAN_DT,
+    }
+}
+
+/// Solo12's pace at 0.375 m/s: lateral pairs, strides of 0.12 m in cycles of 0.32 s (0.1 s
+/// stance, 0.06 s swing): a pair balances on a side's support line only briefly.
+#[must_use]
+pub fn pace_settings() -> TwoBeatSettings {
+    TwoBeatSettings {
+        pairing: FootPairing::Pace,
+        stride_length: 0.12,
+        swing_duration: 0.06,
+        ..trot_settings()
+    }
+}
+
+/// Solo12's bound at 0.5 m/s: fore and aft pairs, strides of 0.16 m in cycles of 0.32 s
+/// (0.1 s stance, 0.06 s swing).
+#[must_use]
+pub fn bound_settings() -> TwoBeatSettings {
+    TwoBeatSettings {
+        pairing: FootPairing::Bound,
+        stride_length: 0.16,
+        swing_duration: 0.06,
+        ..trot_settings()
+    }
+}
+
+/// The two-beat preset of `pairing`: [`trot_settings`], [`pace_settings`] or
+/// [`bound_settings`].
+#[must_use]
+pub fn two_beat_settings(pairing: FootPairing) -> TwoBeatSettings {
+    match pairing {
+        FootPairing::Trot => trot_settings(),
+        FootPairing::Pace => pace_settings(),
+        FootPairing::Bound => bound_settings(),
     }
 }

@@ -96,6 +96,11 @@ impl StaticWalk {
         })
     }
 
+    /// The checked settings every gait shares.
+    pub(crate) fn common(&self) -> Common {
+        self.common
+    }
+
     /// The settings.
     #[must_use]
     pub fn settings(&self) -> &WalkSettings {
@@ -145,10 +150,39 @@ impl StaticWalk {
     ) -> Result<GaitPlan, CentroidalError> {
         check_sequence(start, directions, "walk cycles")?;
         let mut b = Builder::new(&self.footholds, self.common, start);
+        let travelled = self.append(&mut b, 0, start, directions)?;
+        let total = b.end() + self.final_stance;
+        let lift_height = Vector3::new(0.0, 0.0, self.common.com_height);
+        let goal = start.position + travelled + lift_height;
+        b.finish(
+            GaitKind::StaticWalk,
+            total,
+            *start,
+            goal,
+            self.settings.swing_height,
+        )
+    }
+
+    /// The final stance (grid steps).
+    pub(crate) fn final_stance_steps(&self) -> usize {
+        self.final_stance
+    }
+
+    /// Appends one cycle per direction to `b` from grid step `from` (every foot on the
+    /// ground there), returning the distance travelled (world, m). The builder's end is the
+    /// last touchdown.
+    pub(crate) fn append(
+        &self,
+        b: &mut Builder<'_>,
+        from: usize,
+        start: &GroundPose,
+        directions: &[f64],
+    ) -> Result<Vector3<f64>, CentroidalError> {
+        b.set_common(self.common)?;
         let lift_height = Vector3::new(0.0, 0.0, self.common.com_height);
         let n = self.footholds.len();
         let mut travelled = Vector3::zeros();
-        let mut t = 0;
+        let mut t = from;
         for &direction in directions {
             b.begin_pattern(t)?;
             let step = start.travel(direction) * self.settings.step_length;
@@ -166,14 +200,7 @@ impl StaticWalk {
             }
             travelled += step;
         }
-        let total = t + self.final_stance;
-        let goal = start.position + travelled + lift_height;
-        b.finish(
-            GaitKind::StaticWalk,
-            total,
-            *start,
-            goal,
-            self.settings.swing_height,
-        )
+        b.set_end(t);
+        Ok(travelled)
     }
 }

@@ -1,0 +1,164 @@
+//! Gait transitions: one motion that chains gaits, e.g. walk → trot → bound → jump → trot.
+
+use nalgebra::Vector3;
+
+use super::build::{Builder, check_sequence};
+use super::plan::{GaitKind, GaitPlan, GroundPose};
+use super::{Footholds, Jump, StaticWalk, TwoBeatGait};
+use crate::CentroidalError;
+
+/// Any of the gait generators.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Gait {
+    /// A static walk.
+    StaticWalk(StaticWalk),
+    /// Jumps.
+    Jump(Jump),
+    /// A trot, pace or bound.
+    TwoBeat(TwoBeatGait),
+}
+
+impl Gait {
+    /// The plan kind this generator builds alone.
+    #[must_use]
+    pub fn kind(&self) -> GaitKind {
+        match self {
+            Gait::StaticWalk(_) => GaitKind::StaticWalk,
+            Gait::Jump(_) => GaitKind::Jump,
+            Gait::TwoBeat(g) => g.settings().pairing.kind(),
+        }
+    }
+
+    /// The footholds.
+    #[must_use]
+    pub fn footholds(&self) -> &Footholds {
+        match self {
+            Gait::StaticWalk(g) => g.footholds(),
+            Gait::Jump(g) => g.footholds(),
+            Gait::TwoBeat(g) => g.footholds(),
+        }
+    }
+
+    /// A plan of this gait alone, one cycle or jump per entry of `directions` (as the
+    /// generator's own `plan`).
+    ///
+    /// # Errors
+    /// As the generator's `plan`.
+    pub fn plan(
+        &self,
+        start: &GroundPose,
+        directions: &[f64],
+    ) -> Result<GaitPlan, CentroidalError> {
+        match self {
+            Gait::StaticWalk(g) => g.plan(start, directions),
+            Gait::Jump(g) => g.plan(start, directions),
+            Gait::TwoBeat(g) => g.plan(start, directions),
+        }
+    }
+
+    fn swing_height(&self) -> f64 {
+        match self {
+            Gait::StaticWalk(g) => g.settings().swing_height,
+            Gait::Jump(g) => g.settings().swing_height,
+            Gait::TwoBeat(g) => g.settings().swing_height,
+        }
+    }
+
+    fn com_height(&self) -> f64 {
+        match self {
+            Gait::StaticWalk(g) => g.settings().com_height,
+            Gait::Jump(g) => g.settings().com_height,
+            Gait::TwoBeat(g) => g.settings().com_height,
+        }
+    }
+
+    fn final_stance_steps(&self) -> usize {
+        match self {
+            Gait::StaticWalk(g) => g.final_stance_steps(),
+            Gait::Jump(g) => g.final_stance_steps(),
+            Gait::TwoBeat(g) => g.final_stance_steps(),
+        }
+    }
+
+    fn append(
+        &self,
+        b: &mut Builder<'_>,
+        from: usize,
+        start: &GroundPose,
+        directions: &[f64],
+    ) -> Result<Vector3<f64>, CentroidalError> {
+        match self {
+            Gait::StaticWalk(g) => g.append(b, from, start, directions),
+            Gait::Jump(g) => g.append(b, from, start, directions),
+            Gait::TwoBeat(g) => g.append(b, from, start, directions),
+        }
+    }
+}
+
+/// One part of a gait sequence: a gait and the direction of each of its cycles or jumps
+/// (rad, in the heading frame of the sequence's start).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GaitSegment {
+    /// The generator.
+    pub gait: Gait,
+    /// One direction per cycle or jump.
+    pub directions: Vec<f64>,
+}
+
+/// One motion of consecutive gaits from `start`: segment `s + 1` begins at the last
+/// touchdown of segment `s` (every foot on the ground; its own leading stance, if it has one,
+/// comes first), the last segment's final stance ends the motion. Each cycle or jump keeps
+/// its own motion pattern and CoM via points, as in a plan of its gait alone, and a
+/// sequence of one segment is that gait's plan except for its kind,
+/// [`GaitKind::Sequence`]. The plan's swing apex height is the highest of the segments'.
+///
+/// # Errors
+/// [`CentroidalError::Empty`] without segments or a segment without directions,
+/// [`CentroidalError::NonFinite`] for a non-finite direction or start pose,
+/// [`CentroidalError::OutOfRange`] for segments on other footholds or another grid step than
+/// the first one's.
+pub fn plan_sequence(
+    start: &GroundPose,
+    segments: &[GaitSegment],
+) -> Result<GaitPlan, CentroidalError> {
+    let (Some(first), Some(last)) = (segments.first(), segments.last()) else {
+        return Err(CentroidalError::Empty {
+            what: "gait sequence".to_owned(),
+        });
+    };
+    let footholds = first.gait.footholds();
+    let mut swing_height: f64 = 0.0;
+    for (k, s) in segments.iter().enumerate() {
+        check_sequence(start, &s.directions, &format!("gait sequence, segment {k}"))?;
+        if s.gait.footholds() != footholds {
+            return Err(CentroidalError::OutOfRange {
+                what: format!("gait sequence, segment {k}, footholds"),
+                value: k as f64,
+                valid: "the footholds of the first segment".to_owned(),
+            });
+        }
+        swing_height = swing_height.max(s.gait.swing_height());
+    }
+    let mut b = Builder::for_gait(&first.gait, start);
+    let mut travelled = Vector3::zeros();
+    for s in segments {
+        let from = b.end();
+        travelled += s.gait.append(&mut b, from, start, &s.directions)?;
+    }
+    let total = b.end() + last.gait.final_stance_steps();
+    let goal = start.position + travelled + Vector3::new(0.0, 0.0, last.gait.com_height());
+    b.finish(GaitKind::Sequence, total, *start, goal, swing_height)
+}
+
+impl<'a> Builder<'a> {
+    /// A builder on the footholds and settings of `gait`, every foot on its foothold at
+    /// `start`.
+    fn for_gait(gait: &'a Gait, start: &GroundPose) -> Self {
+        let common = match gait {
+            Gait::StaticWalk(g) => g.common(),
+            Gait::Jump(g) => g.common(),
+            Gait::TwoBeat(g) => g.common(),
+        };
+        Builder::new(gait.footholds(), common, start)
+    }
+}
