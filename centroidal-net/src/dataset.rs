@@ -79,6 +79,19 @@ impl Dataset {
         Ok(d)
     }
 
+    /// Appends every sample of `other` (a mixed dataset from the datasets of several motion
+    /// families).
+    ///
+    /// # Errors
+    /// `DimensionMismatch` if the widths differ; the dataset is then unchanged.
+    pub fn append(&mut self, other: &Dataset) -> Result<(), NetError> {
+        check_dimension("appended dataset, input width", self.input_dim, other.input_dim)?;
+        check_dimension("appended dataset, target width", self.output_dim, other.output_dim)?;
+        self.inputs.extend_from_slice(&other.inputs);
+        self.targets.extend_from_slice(&other.targets);
+        Ok(())
+    }
+
     /// Appends one sample (converted to `f32`, rounding to nearest).
     ///
     /// Errors, leaving the dataset unchanged: wrong widths (`DimensionMismatch`), a NaN or an

@@ -166,13 +166,17 @@ fn optimality(tasks: &[&TaskSummary]) -> Option<FamilyOptimality> {
 /// Which tasks a row of Table I averages over.
 type TaskFilter = fn(&TaskSummary) -> bool;
 
-/// Table I rows: the test walks, the marathon, the test jumps (the tasks whose optimization
-/// converged).
+/// Table I rows: the test walks, the marathon, the test jumps, then the gaits run's families
+/// (the tasks whose optimization converged; a family without tasks has no row).
 pub fn timing_table(tasks: &[TaskSummary]) -> Vec<TimingRow> {
-    let groups: [(&str, TaskFilter); 3] = [
+    let groups: [(&str, TaskFilter); 7] = [
         ("walk", |t| t.family == Family::Walk && t.name != "marathon"),
         ("marathon", |t| t.name == "marathon"),
         ("jump", |t| t.family == Family::Jump),
+        ("trot", |t| t.family == Family::Trot),
+        ("pace", |t| t.family == Family::Pace),
+        ("bound", |t| t.family == Family::Bound),
+        ("transition", |t| t.family == Family::Transition),
     ];
     groups
         .iter()
@@ -198,11 +202,7 @@ fn timing_row(name: &str, of: &[&TaskSummary]) -> Option<TimingRow> {
     let speedup_range = speedups.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
         (lo.min(s), hi.max(s))
     });
-    let unit = if first.family == Family::Walk {
-        "cycles"
-    } else {
-        "jumps"
-    };
+    let unit = first.family.unit();
     Some(TimingRow {
         task: format!("{name}, {} {unit}", first.cycles),
         duration_s: first.duration_s,

@@ -53,6 +53,14 @@ pub struct Args {
     /// seed with --quick, else 12 and 5).
     #[arg(long)]
     pub online: bool,
+    /// Run the gaits users run instead of the paper's families: trot, pace, bound and gait
+    /// sequences (walk, trot, pace, bound and jump in random order), planned by one network
+    /// trained on all of them.
+    #[arg(long)]
+    pub gaits: bool,
+    /// With --gaits: one network per family instead of the mixed one.
+    #[arg(long)]
+    pub per_family_networks: bool,
     /// No progress bars.
     #[arg(long)]
     pub no_progress: bool,
@@ -80,6 +88,8 @@ impl Args {
             counts: None,
             timing_runs: self.timing_runs,
             online: self.online,
+            gaits: self.gaits,
+            per_family_networks: self.per_family_networks,
             progress: !self.no_progress,
             replace: self.replace,
         }

@@ -98,6 +98,7 @@ pub fn train_family(
     let validation = (config.validation_fraction * dataset.len() as f64).round() as usize;
     let summary = TrainingSummary {
         family,
+        mixed: Vec::new(),
         motions,
         failed_optimizations: 0,
         train_samples: dataset.len().saturating_sub(validation),

@@ -7,7 +7,8 @@
 use std::f64::consts::PI;
 
 use centroidal_dynamics::gait::{
-    GaitPlan, GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings,
+    FootPairing, Gait, GaitPlan, GaitSegment, GroundPose, Jump, JumpSettings, MAX_STRIDE_LENGTH,
+    StaticWalk, TwoBeatGait, TwoBeatSettings, WalkSettings, plan_sequence, solo12,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -76,11 +77,40 @@ impl MotionCounts {
     }
 }
 
-/// The gait generators of both families, on a robot's nominal footholds.
+/// The gait generators of every family, on a robot's nominal footholds.
 #[derive(Clone, Debug)]
 pub struct Generators {
     walk: StaticWalk,
     jump: Jump,
+    /// Trot, pace and bound, in [`FootPairing::ALL`]'s order.
+    two_beat: [TwoBeatGait; 3],
+}
+
+/// Solo12's two-beat preset of `pairing` for a robot of standing CoM height `com_height` (m),
+/// scaled by dynamic similarity (equal Froude numbers, Alexander's scaling of legged gaits):
+/// lengths by `λ = com_height / solo12::COM_HEIGHT`, durations by `√λ` on the grid `dt`
+/// (at least one step), strides at most [`MAX_STRIDE_LENGTH`]. Solo12 (`λ = 1`) gets its
+/// presets.
+pub fn two_beat_settings(pairing: FootPairing, com_height: f64) -> TwoBeatSettings {
+    let preset = solo12::two_beat_settings(pairing);
+    let scale = com_height / solo12::COM_HEIGHT;
+    if scale == 1.0 {
+        return preset;
+    }
+    let time = |t: f64| {
+        let steps = (t * scale.sqrt() / preset.dt).round();
+        if t == 0.0 { 0.0 } else { steps.max(1.0) * preset.dt }
+    };
+    TwoBeatSettings {
+        stride_length: (preset.stride_length * scale).min(MAX_STRIDE_LENGTH),
+        swing_height: (preset.swing_height * scale).min(0.2),
+        stance_duration: time(preset.stance_duration),
+        swing_duration: time(preset.swing_duration),
+        initial_stance: time(preset.initial_stance),
+        final_stance: time(preset.final_stance),
+        com_height,
+        ..preset
+    }
 }
 
 impl Generators {
@@ -106,9 +136,42 @@ impl Generators {
         let footholds = robot
             .footholds()
             .map_err(|e| ExperimentError::stage("generating", "footholds", e))?;
+        let two_beat = |pairing| {
+            TwoBeatGait::new(
+                two_beat_settings(pairing, walk.com_height),
+                footholds.clone(),
+            )
+            .map_err(gen_err)
+        };
         Ok(Self {
+            two_beat: [
+                two_beat(FootPairing::Trot)?,
+                two_beat(FootPairing::Pace)?,
+                two_beat(FootPairing::Bound)?,
+            ],
             walk: StaticWalk::new(walk, footholds.clone()).map_err(gen_err)?,
             jump: Jump::new(jump, footholds).map_err(gen_err)?,
+        })
+    }
+
+    /// The two-beat generator of `pairing`.
+    pub fn two_beat(&self, pairing: FootPairing) -> &TwoBeatGait {
+        match pairing {
+            FootPairing::Trot => &self.two_beat[0],
+            FootPairing::Pace => &self.two_beat[1],
+            FootPairing::Bound => &self.two_beat[2],
+        }
+    }
+
+    /// The generator of a single-gait family (`None` for [`Family::Transition`]).
+    pub fn gait(&self, family: Family) -> Option<Gait> {
+        Some(match family {
+            Family::Walk => Gait::StaticWalk(self.walk.clone()),
+            Family::Jump => Gait::Jump(self.jump.clone()),
+            Family::Trot => Gait::TwoBeat(self.two_beat(FootPairing::Trot).clone()),
+            Family::Pace => Gait::TwoBeat(self.two_beat(FootPairing::Pace).clone()),
+            Family::Bound => Gait::TwoBeat(self.two_beat(FootPairing::Bound).clone()),
+            Family::Transition => return None,
         })
     }
 
@@ -140,6 +203,17 @@ impl Generators {
         let gait = match family {
             Family::Walk => self.walk.plan(start, &directions),
             Family::Jump => self.jump.plan(start, &directions),
+            Family::Trot => self.two_beat(FootPairing::Trot).plan(start, &directions),
+            Family::Pace => self.two_beat(FootPairing::Pace).plan(start, &directions),
+            Family::Bound => self.two_beat(FootPairing::Bound).plan(start, &directions),
+            Family::Transition => {
+                return Err(ExperimentError::InvalidOption {
+                    name: "family",
+                    reason: format!(
+                        "{name}: a transition is a sequence of gaits (Generators::transition)"
+                    ),
+                });
+            }
         }
         .map_err(|e| ExperimentError::stage("generating", name.clone(), e))?;
         Ok(Motion {
@@ -150,7 +224,9 @@ impl Generators {
         })
     }
 
-    /// `count` motions of `cycles` random directions each, named `<prefix>-NN`.
+    /// `count` motions of `cycles` random directions each, named `<prefix>-NN` (for
+    /// [`Family::Transition`], sequences of [`TRANSITION_GAITS`] in random order, see
+    /// [`Generators::transition`]).
     ///
     /// # Errors
     /// As [`Generators::motion`].
@@ -165,10 +241,51 @@ impl Generators {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         (0..count)
             .map(|i| {
+                let name = format!("{prefix}-{i:02}");
+                if family == Family::Transition {
+                    return self.transition(name, &mut rng);
+                }
                 let directions = (0..cycles).map(|_| rng.random_range(-PI..PI)).collect();
-                self.motion(format!("{prefix}-{i:02}"), family, directions)
+                self.motion(name, family, directions)
             })
             .collect()
+    }
+
+    /// A gait sequence of every family of [`TRANSITION_GAITS`] once, in an order drawn from
+    /// `rng`: [`TRANSITION_TWO_BEAT_CYCLES`] cycles of a two-beat gait, one walk cycle, one
+    /// jump, each cycle or jump in its own random direction.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Stage`] if the generators reject the sequence.
+    pub fn transition(&self, name: String, rng: &mut ChaCha8Rng) -> Result<Motion, ExperimentError> {
+        let mut order = TRANSITION_GAITS;
+        for k in (1..order.len()).rev() {
+            order.swap(k, rng.random_range(0..=k));
+        }
+        let mut segments = Vec::with_capacity(order.len());
+        let mut directions = Vec::new();
+        for family in order {
+            let cycles = match family {
+                Family::Walk | Family::Jump => 1,
+                _ => TRANSITION_TWO_BEAT_CYCLES,
+            };
+            let of: Vec<f64> = (0..cycles).map(|_| rng.random_range(-PI..PI)).collect();
+            directions.extend_from_slice(&of);
+            if let Some(gait) = self.gait(family) {
+                segments.push(GaitSegment {
+                    gait,
+                    directions: of,
+                });
+            }
+        }
+        let gait = plan_sequence(&GroundPose::origin(), &segments)
+            .map_err(|e| ExperimentError::stage("generating", name.clone(), e))?;
+        Ok(Motion {
+            name,
+            family: Family::Transition,
+            directions,
+            gait,
+        })
     }
 
     /// The training motions of `family`.
@@ -182,33 +299,37 @@ impl Generators {
         seed: u64,
     ) -> Result<Vec<Motion>, ExperimentError> {
         let prefix = format!("train-{}", family.name());
-        let stream = seed.wrapping_mul(4).wrapping_add(family_index(family));
         self.random_set(
             &prefix,
             family,
             counts.training,
             counts.training_cycles,
-            stream,
+            stream(family, false, seed),
         )
     }
 
-    /// The held-out test motions: `counts.test` of each family, and the marathon walk.
+    /// The held-out test motions: `counts.test` of each of `families`, and the marathon walk
+    /// if walks are among them.
     ///
     /// # Errors
     /// As [`Generators::motion`].
-    pub fn test(&self, counts: &MotionCounts, seed: u64) -> Result<Vec<Motion>, ExperimentError> {
+    pub fn test(
+        &self,
+        counts: &MotionCounts,
+        seed: u64,
+        families: &[Family],
+    ) -> Result<Vec<Motion>, ExperimentError> {
         let mut motions = Vec::new();
-        for family in Family::ALL {
-            let stream = seed.wrapping_mul(4).wrapping_add(2 + family_index(family));
+        for &family in families {
             motions.extend(self.random_set(
                 family.name(),
                 family,
                 counts.test,
                 counts.test_cycles,
-                stream,
+                stream(family, true, seed),
             )?);
         }
-        if counts.marathon_cycles > 0 {
+        if counts.marathon_cycles > 0 && families.contains(&Family::Walk) {
             let marathon = self.random_set(
                 "marathon",
                 Family::Walk,
@@ -225,9 +346,30 @@ impl Generators {
     }
 }
 
-fn family_index(family: Family) -> u64 {
+/// The gaits of a transition sequence ([`Generators::transition`]), each once.
+pub const TRANSITION_GAITS: [Family; 5] = [
+    Family::Walk,
+    Family::Trot,
+    Family::Pace,
+    Family::Bound,
+    Family::Jump,
+];
+
+/// Cycles of each two-beat segment of a transition sequence.
+pub const TRANSITION_TWO_BEAT_CYCLES: usize = 3;
+
+/// The seed of the random stream of `family`'s training or test set for `seed`; the paper's
+/// families keep streams apart from those of the gaits run.
+fn stream(family: Family, test: bool, seed: u64) -> u64 {
+    let set = u64::from(test);
     match family {
-        Family::Walk => 0,
-        Family::Jump => 1,
+        Family::Walk => seed.wrapping_mul(4).wrapping_add(2 * set),
+        Family::Jump => seed.wrapping_mul(4).wrapping_add(1 + 2 * set),
+        _ => {
+            let index = Family::GAITS.iter().position(|&f| f == family).unwrap_or(0) as u64;
+            seed.wrapping_mul(16)
+                .wrapping_add(1 << 44)
+                .wrapping_add(2 * index + set)
+        }
     }
 }

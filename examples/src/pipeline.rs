@@ -72,6 +72,11 @@ pub struct Options {
     /// Also run the online stage ([`crate::online::stage`]): the test motions online and the
     /// push benchmark.
     pub online: bool,
+    /// Run the gaits' families ([`Family::GAITS`]: trot, pace, bound and gait sequences)
+    /// instead of the paper's, planned by one network trained on every family's dataset.
+    pub gaits: bool,
+    /// With `gaits`: one network per family instead of the mixed one (the comparison).
+    pub per_family_networks: bool,
     /// Progress bars on stderr.
     pub progress: bool,
     /// Replace `out` even if it is a non-empty folder that holds no complete report (an
@@ -108,9 +113,32 @@ impl Options {
                 "training motions, training cycles and test cycles must be at least 1".into(),
             );
         }
+        if self.gaits && self.online {
+            return invalid("online", "the online stage runs the paper's families, not --gaits".into());
+        }
+        if self.per_family_networks && !self.gaits {
+            return invalid(
+                "per-family-networks",
+                "compares networks of the gaits run; give --gaits too".into(),
+            );
+        }
         let setup = RobotSetup::load(&self.robot)?;
         setup.simulator(self.backend, "validation")?;
         Ok(setup)
+    }
+
+    /// The motion families of the run: [`Family::GAITS`] with `gaits`, else [`Family::PAPER`].
+    pub fn families(&self) -> &'static [Family] {
+        if self.gaits {
+            &Family::GAITS
+        } else {
+            &Family::PAPER
+        }
+    }
+
+    /// Whether one network plans every family: the gaits run, unless `per_family_networks`.
+    pub fn mixed_network(&self) -> bool {
+        self.gaits && !self.per_family_networks
     }
 
     /// The options as the manifest records them.
@@ -131,6 +159,8 @@ impl Options {
             })),
             "timing_runs": self.timing_runs,
             "online": self.online,
+            "gaits": self.gaits,
+            "per_family_networks": self.per_family_networks,
         })
     }
 }
@@ -167,7 +197,7 @@ fn run_into(setup: &RobotSetup, options: &Options, out: &Path) -> Result<Summary
     });
     let generators = setup.generators();
     let networks = train_networks(setup, options, out, &counts)?;
-    let tests = generators.test(&counts, options.seed)?;
+    let tests = generators.test(&counts, options.seed, options.families())?;
     let timing_runs = options
         .timing_runs
         .unwrap_or(if options.quick { 1 } else { TIMING_RUNS })
@@ -177,7 +207,8 @@ fn run_into(setup: &RobotSetup, options: &Options, out: &Path) -> Result<Summary
     let online = online_stage(setup, options, &results, &networks.nets)?;
 
     let tasks: Vec<TaskSummary> = results.iter().map(evaluation::task_summary).collect();
-    let families = Family::ALL
+    let families = options
+        .families()
         .iter()
         .map(|&f| family_summary(f, &tasks))
         .collect();
@@ -246,7 +277,8 @@ struct TrainedNetworks {
 }
 
 /// Records each family's dataset from the optimizer's plans of its training motions (saved as
-/// npy), trains one network per family on it and saves the weights.
+/// npy), trains one network per family on it, or one on all of them
+/// ([`Options::mixed_network`]), and saves the weights.
 fn train_networks(
     setup: &RobotSetup,
     options: &Options,
@@ -255,24 +287,32 @@ fn train_networks(
 ) -> Result<TrainedNetworks, ExperimentError> {
     let datasets_started = Instant::now();
     let mut datasets = Vec::new();
-    for family in Family::ALL {
+    for &family in options.families() {
         let motions = setup.generators().training(family, counts, options.seed)?;
         let (dataset, failed) = record_dataset(setup, options, out, family, &motions)?;
-        datasets.push((family, motions.len(), failed, dataset));
+        datasets.push(FamilyData {
+            families: vec![family],
+            motions: motions.len(),
+            failed,
+            dataset,
+        });
+    }
+    if options.mixed_network() {
+        datasets = vec![mixed(datasets)?];
     }
     let datasets_s = datasets_started.elapsed().as_secs_f64();
-    // The families train side by side, each on one thread (its products are single-threaded
+    // The networks train side by side, each on one thread (its products are single-threaded
     // and seeded, so the networks do not depend on the threads).
     let training_started = Instant::now();
     let epochs = options.epochs.or(options.quick.then_some(16));
     let progress = bar(options.progress, datasets.len(), "training the networks");
     let trained = datasets
         .par_iter()
-        .map(|(family, motions, failed, dataset)| {
+        .map(|data| {
             let trained = learned::train_family(
-                *family,
-                dataset,
-                *motions,
+                data.families[0],
+                &data.dataset,
+                data.motions,
                 options.seed,
                 epochs,
                 options.noise_std,
@@ -281,10 +321,15 @@ fn train_networks(
             progress.inc(1);
             trained.map(|(net, summary)| {
                 let summary = TrainingSummary {
-                    failed_optimizations: *failed,
+                    failed_optimizations: data.failed,
+                    mixed: if data.families.len() > 1 {
+                        data.families.clone()
+                    } else {
+                        Vec::new()
+                    },
                     ..summary
                 };
-                (*family, net, summary)
+                (data.families.clone(), net, summary)
             })
         })
         .collect::<Result<Vec<_>, ExperimentError>>()?;
@@ -293,12 +338,16 @@ fn train_networks(
     let mut training = Vec::new();
     let folder = out.join("weights");
     create_dir(&folder)?;
-    for (family, net, summary) in trained {
-        let path = folder.join(format!("{}.safetensors", family.name()));
-        net.save(&path)
-            .map_err(|e| ExperimentError::stage("saving", family.name(), e))?;
+    for (families, net, summary) in trained {
+        let name = if families.len() > 1 {
+            "mixed"
+        } else {
+            families[0].name()
+        };
+        net.save(folder.join(format!("{name}.safetensors")))
+            .map_err(|e| ExperimentError::stage("saving", name, e))?;
         training.push(summary);
-        nets.push((family, net));
+        nets.extend(families.iter().map(|&f| (f, net.clone())));
     }
     Ok(TrainedNetworks {
         nets,
@@ -306,6 +355,35 @@ fn train_networks(
         datasets_s,
         training_s: training_started.elapsed().as_secs_f64(),
     })
+}
+
+/// A network's training data: the families it covers, their training motions, the
+/// optimizations left out, the samples.
+struct FamilyData {
+    families: Vec<Family>,
+    motions: usize,
+    failed: usize,
+    dataset: Dataset,
+}
+
+/// One dataset of every family's samples.
+fn mixed(parts: Vec<FamilyData>) -> Result<FamilyData, ExperimentError> {
+    let mut parts = parts.into_iter();
+    let Some(mut all) = parts.next() else {
+        return Err(ExperimentError::InvalidOption {
+            name: "gaits",
+            reason: "no family to train a mixed network on".into(),
+        });
+    };
+    for part in parts {
+        all.dataset
+            .append(&part.dataset)
+            .map_err(|e| ExperimentError::stage("recording", "mixed dataset", e))?;
+        all.families.extend(part.families);
+        all.motions += part.motions;
+        all.failed += part.failed;
+    }
+    Ok(all)
 }
 
 /// The dataset of one family: its training motions optimized, recorded (those whose

@@ -135,7 +135,7 @@ pub fn check_robot(setup: &RobotSetup, backend: Backend) -> Result<RobotCheck, E
     let mut plans = Vec::new();
     let mut dataset = learned::empty_dataset(setup)?;
     let mut motions = 0;
-    for family in Family::ALL {
+    for family in Family::PAPER {
         let motion = setup.generators().motion(
             format!("check-{}", family.name()),
             family,

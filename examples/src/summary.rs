@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 pub use wbc::DegradedTicks;
 
-/// The two motion families of the paper.
+/// The motion families: the paper's two, the two-beat gaits, and sequences that chain gaits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Family {
@@ -16,17 +16,57 @@ pub enum Family {
     Walk,
     /// Jumps: all four feet take off and land together.
     Jump,
+    /// Trots: diagonal pairs of feet swing in turn.
+    Trot,
+    /// Paces: the left feet, then the right feet.
+    Pace,
+    /// Bounds: the front feet, then the hind feet.
+    Bound,
+    /// Gait sequences: walk, trot, pace, bound and jump segments chained in one motion.
+    Transition,
 }
 
 impl Family {
-    /// Both families, walks first.
-    pub const ALL: [Family; 2] = [Family::Walk, Family::Jump];
+    /// The paper's families, walks first: the default run's.
+    pub const PAPER: [Family; 2] = [Family::Walk, Family::Jump];
+
+    /// The gaits run's families (`reproduce --gaits`).
+    pub const GAITS: [Family; 4] = [
+        Family::Trot,
+        Family::Pace,
+        Family::Bound,
+        Family::Transition,
+    ];
+
+    /// Every family, in the order of the report's tables.
+    pub const ALL: [Family; 6] = [
+        Family::Walk,
+        Family::Jump,
+        Family::Trot,
+        Family::Pace,
+        Family::Bound,
+        Family::Transition,
+    ];
 
     /// Lower-case name, as in file names.
     pub fn name(self) -> &'static str {
         match self {
             Family::Walk => "walk",
             Family::Jump => "jump",
+            Family::Trot => "trot",
+            Family::Pace => "pace",
+            Family::Bound => "bound",
+            Family::Transition => "transition",
+        }
+    }
+
+    /// What one entry of a motion's directions is: `cycles` for walks and two-beat gaits,
+    /// `jumps`, or `cycles and jumps` for a sequence.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Family::Jump => "jumps",
+            Family::Transition => "cycles and jumps",
+            _ => "cycles",
         }
     }
 }
@@ -304,11 +344,14 @@ impl TaskSummary {
     }
 }
 
-/// Training of one family's network.
+/// Training of one network: a family's own, or a mixed one of several families.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrainingSummary {
-    /// Motion family.
+    /// Motion family (of a mixed network: its first family).
     pub family: Family,
+    /// The families of a mixed network's dataset (empty for a family's own network).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub mixed: Vec<Family>,
     /// Training motions optimized.
     pub motions: usize,
     /// Training motions whose optimization did not converge, left out of the dataset.

@@ -25,6 +25,8 @@ fn options(out: std::path::PathBuf) -> Options {
         }),
         timing_runs: Some(2),
         online: false,
+        gaits: false,
+        per_family_networks: false,
         progress: false,
         replace: false,
     }

@@ -35,6 +35,8 @@ fn options(out: PathBuf) -> Options {
         }),
         timing_runs: Some(1),
         online: false,
+        gaits: false,
+        per_family_networks: false,
         progress: false,
         replace: false,
     }

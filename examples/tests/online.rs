@@ -29,6 +29,8 @@ fn the_online_stage_runs_and_is_reported() {
         }),
         timing_runs: Some(1),
         online: true,
+        gaits: false,
+        per_family_networks: false,
         progress: false,
         replace: false,
     };

@@ -42,7 +42,7 @@ fn the_online_loop_allocates_nothing_per_cycle() {
     }
     let (net, _) =
         learned::train_family(Family::Walk, &dataset, 3, 1, Some(4), None, false).unwrap();
-    let test: Vec<Motion> = gens.test(&counts(), 1).unwrap();
+    let test: Vec<Motion> = gens.test(&counts(), 1, &Family::PAPER).unwrap();
     let motion = test.iter().find(|m| m.family == Family::Walk).unwrap();
     let nominal = original::optimize(&setup, motion).unwrap();
     let planner = learned::planner(&setup, &net, motion).unwrap();

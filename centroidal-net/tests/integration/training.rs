@@ -81,3 +81,20 @@ fn training_noise_goes_on_the_history_of_the_robots_layout() {
     assert_eq!(solo, TrainConfig::default());
     assert_eq!(solo.noise.unwrap().columns, vec![0..10 * (18 + 18)]);
 }
+
+#[test]
+fn an_appended_dataset_holds_both_sets_of_samples_in_order() {
+    let mut a = Dataset::from_rows(2, 1, vec![1.0, 2.0, 3.0, 4.0], vec![5.0, 6.0]).unwrap();
+    let b = Dataset::from_rows(2, 1, vec![7.0, 8.0], vec![9.0]).unwrap();
+    a.append(&b).unwrap();
+    assert_eq!(a.len(), 3);
+    assert_eq!(a.input(2).unwrap(), &[7.0, 8.0]);
+    assert_eq!(a.target(2).unwrap(), &[9.0]);
+    let wide = Dataset::from_rows(3, 1, vec![0.0; 3], vec![0.0]).unwrap();
+    let before = a.clone();
+    assert!(matches!(
+        a.append(&wide),
+        Err(centroidal_net::NetError::DimensionMismatch { expected: 2, actual: 3, .. })
+    ));
+    assert_eq!(a, before);
+}

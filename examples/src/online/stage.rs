@@ -22,11 +22,12 @@ use crate::summary::{Family, HEADLINE_REFERENCE, Planner};
 /// The blend of the kinematics' start state per family (1: the measured state, 0: the
 /// planner's own), chosen on held-out seeds: walks replan from the measured state; jumps keep
 /// the IK on its own state (from the measured one, the landings' impacts enter the IK's start
-/// and later landings fall), and the network's history still takes the measured states.
+/// and later landings fall), and the network's history still takes the measured states. The
+/// online stage runs the paper's families; the other families take the walks' blend.
 pub fn blend(family: Family) -> f64 {
     match family {
-        Family::Walk => 1.0,
         Family::Jump => 0.0,
+        _ => 1.0,
     }
 }
 
@@ -113,7 +114,7 @@ pub fn run(
         ),
     };
     let mut pushes = Vec::new();
-    for family in Family::ALL {
+    for family in Family::PAPER {
         let Some(planner) = planner_of(family) else {
             continue;
         };
@@ -130,7 +131,7 @@ pub fn run(
         pushes.push(summarize(family, options.pushes, outcomes));
     }
     Ok(OnlineSummary {
-        blend: Family::ALL.iter().map(|&f| (f, blend(f))).collect(),
+        blend: Family::PAPER.iter().map(|&f| (f, blend(f))).collect(),
         adaptive_footholds: true,
         tasks,
         timing,
