@@ -93,7 +93,7 @@ pub struct TwoBeatSettings {
     /// less time but need larger foot accelerations.
     pub swing_duration: f64,
     /// Four-feet stance before the first cycle (s). Default 0.2: time to set the body in motion
-    /// from rest or from another gait.
+    /// from rest or from another gait. It may be 0 when `stance_duration` is not.
     pub initial_stance: f64,
     /// Four-feet stance after the last cycle (s). Default 0.3: time to come to rest.
     pub final_stance: f64,
@@ -179,6 +179,14 @@ impl TwoBeatGait {
         in_range("swing_height", s.swing_height, 0.0, 0.2)?;
         in_range("stance_duration", s.stance_duration, 0.0, f64::MAX)?;
         in_range("initial_stance", s.initial_stance, 0.0, f64::MAX)?;
+        if s.initial_stance == 0.0 && s.stance_duration == 0.0 {
+            // The first pair would lift off at the step its stance begins.
+            return Err(CentroidalError::OutOfRange {
+                what: "initial_stance".to_owned(),
+                value: 0.0,
+                valid: "> 0 when stance_duration is 0 (a stance before the first swing)".to_owned(),
+            });
+        }
         Ok(Self {
             beats: pairs(&footholds, s.pairing)?,
             stance: grid_steps_or_zero("stance_duration", s.stance_duration, s.dt)?,

@@ -383,19 +383,19 @@ fn zero_initial_stance_starts_the_first_stance_at_once() {
 }
 
 #[test]
-#[ignore = "bug in TwoBeatGait::plan: with stance_duration = initial_stance = 0, new accepts the \
-            settings but plan fails with an empty contact phase [0, 0) for the first pair"]
-fn zero_stance_and_zero_initial_stance_lift_off_at_time_zero() {
+fn no_stance_before_the_first_swing_is_rejected() {
+    // With neither stance, the first pair would lift off at the step its stance begins.
     for pairing in FootPairing::ALL {
         let s = TwoBeatSettings {
             stance_duration: 0.0,
             initial_stance: 0.0,
             ..solo12::two_beat_settings(pairing)
         };
-        let plan = gait(s).plan(&GroundPose::origin(), &[0.0, 0.0]);
-        let plan = plan.unwrap_or_else(|e| panic!("{pairing:?}: {e}"));
-        assert!((plan.duration() - (2.0 * 2.0 * s.swing_duration + 0.3)).abs() < 1e-9);
-        assert_beats_as_documented(&plan, &s, 2);
+        let e = TwoBeatGait::new(s, solo12::footholds()).unwrap_err();
+        assert!(
+            matches!(&e, CentroidalError::OutOfRange { what, .. } if what == "initial_stance"),
+            "{pairing:?}: {e:?}"
+        );
     }
 }
 
