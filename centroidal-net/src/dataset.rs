@@ -85,8 +85,16 @@ impl Dataset {
     /// # Errors
     /// `DimensionMismatch` if the widths differ; the dataset is then unchanged.
     pub fn append(&mut self, other: &Dataset) -> Result<(), NetError> {
-        check_dimension("appended dataset, input width", self.input_dim, other.input_dim)?;
-        check_dimension("appended dataset, target width", self.output_dim, other.output_dim)?;
+        check_dimension(
+            "appended dataset, input width",
+            self.input_dim,
+            other.input_dim,
+        )?;
+        check_dimension(
+            "appended dataset, target width",
+            self.output_dim,
+            other.output_dim,
+        )?;
         self.inputs.extend_from_slice(&other.inputs);
         self.targets.extend_from_slice(&other.targets);
         Ok(())

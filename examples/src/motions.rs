@@ -99,7 +99,11 @@ pub fn two_beat_settings(pairing: FootPairing, com_height: f64) -> TwoBeatSettin
     }
     let time = |t: f64| {
         let steps = (t * scale.sqrt() / preset.dt).round();
-        if t == 0.0 { 0.0 } else { steps.max(1.0) * preset.dt }
+        if t == 0.0 {
+            0.0
+        } else {
+            steps.max(1.0) * preset.dt
+        }
     };
     TwoBeatSettings {
         stride_length: (preset.stride_length * scale).min(MAX_STRIDE_LENGTH),
@@ -257,7 +261,11 @@ impl Generators {
     ///
     /// # Errors
     /// [`ExperimentError::Stage`] if the generators reject the sequence.
-    pub fn transition(&self, name: String, rng: &mut ChaCha8Rng) -> Result<Motion, ExperimentError> {
+    pub fn transition(
+        &self,
+        name: String,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Motion, ExperimentError> {
         let mut order = TRANSITION_GAITS;
         for k in (1..order.len()).rev() {
             order.swap(k, rng.random_range(0..=k));

@@ -114,7 +114,10 @@ impl Options {
             );
         }
         if self.gaits && self.online {
-            return invalid("online", "the online stage runs the paper's families, not --gaits".into());
+            return invalid(
+                "online",
+                "the online stage runs the paper's families, not --gaits".into(),
+            );
         }
         if self.per_family_networks && !self.gaits {
             return invalid(

@@ -30,11 +30,25 @@ pub struct RunTrace {
     /// Per sample and foot (the simulator's foot order), the mean force of the ground on the
     /// foot over the step before the sample (N, world axes), end to end.
     pub foot_forces: Vec<f64>,
+    /// The number of samples.
+    pub frames: usize,
 }
 
 impl RunTrace {
+    /// Keeps the first `frames` samples.
+    fn truncate(&mut self, frames: usize) {
+        if frames < self.frames {
+            let nq = self.q.len() / self.frames;
+            let forces = self.foot_forces.len() / self.frames;
+            self.q.truncate(frames * nq);
+            self.foot_forces.truncate(frames * forces);
+            self.frames = frames;
+        }
+    }
+
     /// Appends a configuration and the foot forces that came with it.
     fn record(&mut self, q: &[f64], contacts: &[FootContact]) {
+        self.frames += 1;
         self.q.extend_from_slice(q);
         for contact in contacts {
             self.foot_forces.extend(contact.force.iter());
@@ -86,6 +100,9 @@ pub fn track_plan(
             }
         })
         .map_err(err)?;
+    // A run that ends early (a diverged simulation) records the state after its last tick,
+    // which has no series sample: the trace keeps the series' times.
+    trace.truncate(series.len());
     let s = outcome.errors;
     Ok(TrackedRun {
         summary: TrackingSummary {

@@ -8,6 +8,7 @@ use clap::Parser;
 use experiments::ExperimentError;
 use experiments::cli::Args;
 use experiments::pipeline::run;
+use experiments::summary::Family;
 
 fn parse(args: &[&str]) -> Args {
     Args::try_parse_from(std::iter::once("reproduce").chain(args.iter().copied())).unwrap()
@@ -82,4 +83,25 @@ fn an_unwritable_folder_is_refused_before_any_work() {
 fn online_is_off_unless_asked_for() {
     assert!(!parse(&[]).options().online);
     assert!(parse(&["--online", "--quick"]).options().online);
+}
+
+#[test]
+fn the_gaits_run_takes_the_gaits_families_and_one_network() {
+    let paper = parse(&[]).options();
+    assert_eq!(paper.families(), &Family::PAPER);
+    assert!(!paper.mixed_network());
+    let gaits = parse(&["--gaits"]).options();
+    assert_eq!(gaits.families(), &Family::GAITS);
+    assert!(gaits.mixed_network());
+    assert!(
+        !parse(&["--gaits", "--per-family-networks"])
+            .options()
+            .mixed_network()
+    );
+}
+
+#[test]
+fn gaits_options_that_do_not_fit_are_refused_at_once() {
+    assert_invalid(&refused(&["--gaits", "--online"]), "online");
+    assert_invalid(&refused(&["--per-family-networks"]), "per-family-networks");
 }

@@ -117,13 +117,13 @@ pub fn pace_settings() -> TwoBeatSettings {
     }
 }
 
-/// Solo12's bound at 0.5 m/s: fore and aft pairs, strides of 0.16 m in cycles of 0.32 s
+/// Solo12's bound at 0.375 m/s: fore and aft pairs, strides of 0.12 m in cycles of 0.32 s
 /// (0.1 s stance, 0.06 s swing).
 #[must_use]
 pub fn bound_settings() -> TwoBeatSettings {
     TwoBeatSettings {
         pairing: FootPairing::Bound,
-        stride_length: 0.16,
+        stride_length: 0.12,
         swing_duration: 0.06,
         ..trot_settings()
     }

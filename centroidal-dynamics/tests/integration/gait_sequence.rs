@@ -253,7 +253,10 @@ fn a_two_beat_gait_without_stance_between_beats_may_follow_a_jump() {
     assert!((plan.duration() - expected).abs() < 1e-9);
     // Four feet down from the landing through the initial stance, then two.
     assert_eq!(plan.contacts().contact_count(1.0), 4);
-    assert_eq!(plan.contacts().contact_count(1.0 + trot_s.initial_stance), 2);
+    assert_eq!(
+        plan.contacts().contact_count(1.0 + trot_s.initial_stance),
+        2
+    );
 }
 
 #[test]

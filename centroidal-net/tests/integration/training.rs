@@ -94,7 +94,11 @@ fn an_appended_dataset_holds_both_sets_of_samples_in_order() {
     let before = a.clone();
     assert!(matches!(
         a.append(&wide),
-        Err(centroidal_net::NetError::DimensionMismatch { expected: 2, actual: 3, .. })
+        Err(centroidal_net::NetError::DimensionMismatch {
+            expected: 2,
+            actual: 3,
+            ..
+        })
     ));
     assert_eq!(a, before);
 }

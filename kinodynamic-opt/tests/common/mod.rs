@@ -3,7 +3,8 @@
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use centroidal_dynamics::gait::{
-    GroundPose, Jump, JumpSettings, StaticWalk, WalkSettings, solo12 as gait_solo12,
+    FootPairing, Gait, GaitSegment, GroundPose, Jump, JumpSettings, StaticWalk, TwoBeatGait,
+    WalkSettings, plan_sequence, solo12 as gait_solo12,
 };
 use centroidal_dynamics::{
     CentroidalState, CentroidalTrajectory, ContactPhase, ContactPlan, EffectorContacts, GaitPlan,
@@ -74,6 +75,42 @@ pub fn jump(directions: &[f64]) -> GaitPlan {
         .unwrap()
         .plan(&GroundPose::origin(), directions)
         .unwrap()
+}
+
+pub fn two_beat(pairing: FootPairing, directions: &[f64]) -> GaitPlan {
+    TwoBeatGait::new(
+        gait_solo12::two_beat_settings(pairing),
+        gait_solo12::footholds(),
+    )
+    .unwrap()
+    .plan(&GroundPose::origin(), directions)
+    .unwrap()
+}
+
+/// A chain of every gait, walk → trot → pace → bound → jump, one direction each.
+pub fn every_gait(directions: &[f64; 5]) -> GaitPlan {
+    let footholds = gait_solo12::footholds();
+    let two_beat = |p| {
+        Gait::TwoBeat(
+            TwoBeatGait::new(gait_solo12::two_beat_settings(p), footholds.clone()).unwrap(),
+        )
+    };
+    let gaits = [
+        Gait::StaticWalk(StaticWalk::new(WalkSettings::default(), footholds.clone()).unwrap()),
+        two_beat(FootPairing::Trot),
+        two_beat(FootPairing::Pace),
+        two_beat(FootPairing::Bound),
+        Gait::Jump(Jump::new(JumpSettings::default(), footholds.clone()).unwrap()),
+    ];
+    let segments: Vec<GaitSegment> = gaits
+        .into_iter()
+        .zip(directions)
+        .map(|(gait, &d)| GaitSegment {
+            directions: vec![d; 2],
+            gait,
+        })
+        .collect();
+    plan_sequence(&GroundPose::origin(), &segments).unwrap()
 }
 
 /// `n` directions (rad) drawn uniformly from a seeded generator.

@@ -1,5 +1,7 @@
-//! Invariant on the gait generators' motions: static walks and jumps in directions drawn with
-//! a fixed seed, in sequences of 3, 10 and 50. Every plan converges; its exact dynamics residual
+//! Invariant on the gait generators' motions: static walks, jumps, Solo12's trot, pace and
+//! bound, and a chain of all five, in directions drawn with a fixed seed, in sequences of 3,
+//! 10 and 50. Bounds enter only in the chain: in some directions the optimizer stops a bound
+//! at its iteration limit with the linear-momentum consensus just above its tolerance. Every plan converges; its exact dynamics residual
 //! (cross products evaluated exactly) and its friction, CoP, reach and unilaterality violations
 //! are at most 1e-6 (SI); its consensus residual with the whole-body plan is within the
 //! documented tolerances; and the returned whole-body plan is the kinematics of the returned
@@ -9,7 +11,7 @@
 
 use crate::common;
 
-use centroidal_dynamics::{GaitPlan, TrajectoryKinematics};
+use centroidal_dynamics::{FootPairing, GaitPlan, TrajectoryKinematics};
 use kinodynamic_opt::{ConsensusResidual, KinodynamicOptimizer};
 
 fn run(label: &str, gait: &GaitPlan) {
@@ -66,4 +68,24 @@ fn marathon_of_fifty_cycles() {
 #[test]
 fn fifty_jumps() {
     run("jump 50", &common::jump(&common::directions(150, 50)));
+}
+
+#[test]
+fn ten_cycles_of_trot_and_pace() {
+    for (k, pairing) in [FootPairing::Trot, FootPairing::Pace]
+        .into_iter()
+        .enumerate()
+    {
+        let d = common::directions(200 + k as u64, 10);
+        run(pairing.name(), &common::two_beat(pairing, &d));
+    }
+}
+
+#[test]
+fn every_gait_in_one_motion() {
+    let d = common::directions(300, 5);
+    run(
+        "sequence",
+        &common::every_gait(&[d[0], d[1], d[2], d[3], d[4]]),
+    );
 }

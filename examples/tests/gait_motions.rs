@@ -1,0 +1,126 @@
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+//! The gaits run's motions: the test and training sets of every family, the transition
+//! sequences (every gait once, in random order), the paper's sets left on their own random
+//! streams, and the two-beat presets scaled to another robot by dynamic similarity.
+
+use std::f64::consts::PI;
+
+use centroidal_dynamics::gait::{FootPairing, GaitKind, solo12};
+use experiments::motions::{
+    MotionCounts, TRANSITION_GAITS, TRANSITION_TWO_BEAT_CYCLES, two_beat_settings,
+};
+use experiments::robot_setup::RobotSetup;
+use experiments::summary::Family;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn counts() -> MotionCounts {
+    MotionCounts {
+        training: 3,
+        training_cycles: 2,
+        test: 8,
+        test_cycles: 4,
+        marathon_cycles: 5,
+    }
+}
+
+#[test]
+fn every_gaits_family_has_its_test_motions_and_no_marathon() {
+    let setup = RobotSetup::load("solo12").unwrap();
+    let tests = setup
+        .generators()
+        .test(&counts(), 1, &Family::GAITS)
+        .unwrap();
+    assert_eq!(tests.len(), 4 * 8);
+    for family in Family::GAITS {
+        let of: Vec<_> = tests.iter().filter(|m| m.family == family).collect();
+        assert_eq!(of.len(), 8, "{family:?}");
+        assert_eq!(of[0].name, format!("{}-00", family.name()));
+        let kind = match family {
+            Family::Trot => GaitKind::Trot,
+            Family::Pace => GaitKind::Pace,
+            Family::Bound => GaitKind::Bound,
+            _ => GaitKind::Sequence,
+        };
+        assert!(of.iter().all(|m| m.gait.kind() == kind), "{family:?}");
+    }
+    assert!(tests.iter().all(|m| m.name != "marathon"));
+}
+
+#[test]
+fn a_transition_runs_every_gait_once_in_a_random_order() {
+    let setup = RobotSetup::load("solo12").unwrap();
+    let tests = setup
+        .generators()
+        .test(&counts(), 1, &[Family::Transition])
+        .unwrap();
+    let cycles = 2 + 3 * TRANSITION_TWO_BEAT_CYCLES;
+    let mut orders = Vec::new();
+    for m in &tests {
+        assert_eq!(m.directions.len(), cycles, "{}", m.name);
+        // One motion pattern per cycle or jump.
+        assert_eq!(m.gait.patterns().len(), cycles, "{}", m.name);
+        // The pattern durations tell the gaits apart: walk 1.4 s, jump 1.0 s, two-beat
+        // cycles 0.4 s (trot) or 0.32 s (pace, bound).
+        let lengths: Vec<f64> = m
+            .gait
+            .patterns()
+            .patterns()
+            .iter()
+            .map(|p| p.end() - p.start())
+            .collect();
+        orders.push(
+            lengths
+                .iter()
+                .map(|l| (l * 100.0).round() as i64)
+                .collect::<Vec<_>>(),
+        );
+    }
+    orders.sort();
+    orders.dedup();
+    assert!(orders.len() > 1, "every transition has the same order");
+    assert_eq!(TRANSITION_GAITS.len(), 5);
+}
+
+#[test]
+fn the_papers_sets_keep_their_streams() {
+    let setup = RobotSetup::load("solo12").unwrap();
+    let seed = 5;
+    let tests = setup
+        .generators()
+        .test(&counts(), seed, &Family::PAPER)
+        .unwrap();
+    for (family, stream) in [(Family::Walk, seed * 4 + 2), (Family::Jump, seed * 4 + 3)] {
+        let mut rng = ChaCha8Rng::seed_from_u64(stream);
+        let expected: Vec<f64> = (0..4).map(|_| rng.random_range(-PI..PI)).collect();
+        let first = tests.iter().find(|m| m.family == family).unwrap();
+        assert_eq!(first.directions, expected, "{family:?}");
+    }
+    assert!(tests.iter().any(|m| m.name == "marathon"));
+    let training = setup
+        .generators()
+        .training(Family::Jump, &counts(), seed)
+        .unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed * 4 + 1);
+    let expected: Vec<f64> = (0..2).map(|_| rng.random_range(-PI..PI)).collect();
+    assert_eq!(training[0].directions, expected);
+}
+
+#[test]
+fn two_beat_presets_scale_by_dynamic_similarity() {
+    for pairing in FootPairing::ALL {
+        let preset = solo12::two_beat_settings(pairing);
+        assert_eq!(two_beat_settings(pairing, solo12::COM_HEIGHT), preset);
+        let s = two_beat_settings(pairing, 2.0 * solo12::COM_HEIGHT);
+        let steps = |t: f64| (t / preset.dt).round();
+        assert_eq!(s.com_height, 2.0 * solo12::COM_HEIGHT);
+        assert!((s.stride_length - (2.0 * preset.stride_length).min(0.3)).abs() < 1e-12);
+        for (scaled, original) in [
+            (s.swing_duration, preset.swing_duration),
+            (s.stance_duration, preset.stance_duration),
+            (s.final_stance, preset.final_stance),
+        ] {
+            assert_eq!(steps(scaled), (steps(original) * 2f64.sqrt()).round());
+        }
+    }
+}
