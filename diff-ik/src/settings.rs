@@ -91,6 +91,15 @@ pub struct IkSettings {
     /// Offset (world, m) added to the plan's contact positions to get the foot frame targets
     /// (e.g. `+FOOT_RADIUS` in z if the plan gives ground points). Default 0.
     pub contact_height_offset: f64,
+    /// Fixed-point iterations of the implicit (end-point) step. Default 0: the explicit step,
+    /// whose velocity `v` meets the tasks with their Jacobians at the configuration `q_i` the
+    /// step starts from, so the momentum it achieves where it ends, `A_g(q_{i+1}) v`, is off
+    /// the target by `(A_g(q_{i+1}) − A_g(q_i)) v`: much when legs swing fast. Each iteration
+    /// solves the step again with the Jacobians at the configuration the last solution
+    /// reaches, `q_{i+1} = q_i ⊕ v dt` (backward Euler on the task Jacobians), at the cost of
+    /// one more linearization and solve.
+    #[serde(default)]
+    pub end_point_iterations: usize,
 }
 
 impl Default for IkSettings {
@@ -119,6 +128,7 @@ impl Default for IkSettings {
             ballistic_flight: false,
             swing_apex_height: 0.05,
             contact_height_offset: 0.0,
+            end_point_iterations: 0,
         }
     }
 }

@@ -76,6 +76,10 @@ pub struct DiffIk {
     sol: Vec<f64>,
     v_dt: Vec<f64>,
     q_next: Vec<f64>,
+    /// The configuration a step starts from, kept for its end-point iterations.
+    q_start: Vec<f64>,
+    /// The last end-point iteration's `(q, v)`, restored if the next one fails.
+    kept: (Vec<f64>, Vec<f64>),
 }
 
 /// The Euclidean norm `‖x‖ = s ‖x / s‖` with `s = max_i |x_i|`: finite for every finite `x`
@@ -254,6 +258,8 @@ impl DiffIk {
             sol: vec![0.0; nv],
             v_dt: vec![0.0; nv],
             q_next: vec![0.0; nq],
+            q_start: vec![0.0; nq],
+            kept: (vec![0.0; nq], vec![0.0; nv]),
             model,
         };
         ik.length_scale = ik.standing_height(default_posture)?;
@@ -488,8 +494,12 @@ impl DiffIk {
             targets.centroidal
         };
         let tasks = self.task_velocities(&centroidal, targets, q);
-        let solution = self.solve_damped(&tasks, q);
+        let mut solution = self.solve_damped(&tasks, q);
+        self.q_start.copy_from_slice(q);
         let stayed = self.integrate_step(q, v)?;
+        if self.settings.end_point_iterations > 0 && !stayed {
+            solution = self.end_point_iterations(&tasks, solution, q, v);
+        }
         let s = &self.settings;
         let clamped = tasks.clamped || solution.clamped || stayed;
         let damped = clamped
@@ -659,6 +669,46 @@ impl DiffIk {
         for a in &mut self.sol {
             *a *= f;
         }
+    }
+
+    /// The implicit step's fixed-point iterations (see [`IkSettings::end_point_iterations`]):
+    /// from the end `(q, v)` of the step from `q_start`, the tasks' Jacobians at `q`, the
+    /// step solved again with them and integrated from `q_start`, as many times as set. The
+    /// tasks' desired velocities stay those of the step's start, and so does the centroidal
+    /// state it reports. An iteration that fails (unreachable with the finite configuration
+    /// of a step: a guard) keeps the last step that did not.
+    fn end_point_iterations(
+        &mut self,
+        tasks: &TaskVelocities,
+        mut solution: Solution,
+        q: &mut [f64],
+        v: &mut [f64],
+    ) -> Solution {
+        let start = self.start;
+        let q_start = std::mem::take(&mut self.q_start);
+        let (mut q_kept, mut v_kept) = std::mem::take(&mut self.kept);
+        for _ in 0..self.settings.end_point_iterations {
+            q_kept.copy_from_slice(q);
+            v_kept.copy_from_slice(v);
+            if self.linearize_into(q, v).is_err() {
+                break;
+            }
+            let next = self.solve_damped(tasks, &q_start);
+            q.copy_from_slice(&q_start);
+            if let Ok(false) = self.integrate_step(q, v) {
+                solution = next;
+            } else {
+                q.copy_from_slice(&q_kept);
+                v.copy_from_slice(&v_kept);
+                break;
+            }
+        }
+        self.q_start = q_start;
+        self.kept = (q_kept, v_kept);
+        self.start = start;
+        // The workspace holds the Jacobians of an intermediate configuration.
+        self.linearized = false;
+        solution
     }
 
     /// Integrates the solution on the configuration manifold, `q ← integrate(q, v dt)` and

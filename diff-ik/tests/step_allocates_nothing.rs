@@ -111,5 +111,25 @@ fn steps_allocate_nothing() {
         "and 80 steps of a jump with ballistic flight, each asked for its prescribed target: \
          total allocations {total}"
     );
+    // The walk again with two end-point iterations per step.
+    let end_point = IkSettings {
+        end_point_iterations: 2,
+        ..IkSettings::default()
+    };
+    let mut stepper =
+        PlanStepper::new(DiffIk::solo12(end_point).unwrap(), walk.plan, &q0, 0.0).unwrap();
+    let (mut q, mut v) = (q0.clone(), vec![0.0; q0.len() - 1]);
+    for (i, s) in walk.reference.states().iter().enumerate().skip(1) {
+        let target = CentroidalTarget {
+            time: walk.reference.time(i),
+            com: s.com,
+            linear_momentum: s.linear_momentum,
+            angular_momentum: s.angular_momentum,
+        };
+        let (r, n) = counted(|| stepper.step(&target, &mut q, &mut v));
+        r.unwrap();
+        total += n;
+    }
+    println!("and the walk with two end-point iterations per step: total allocations {total}");
     assert_eq!(total, 0);
 }

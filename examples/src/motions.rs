@@ -64,6 +64,17 @@ impl MotionCounts {
         }
     }
 
+    /// The gaits run's counts: as the paper's, with training motions of
+    /// [`GAITS_TRAINING_CYCLES`] cycles (a two-beat cycle lasts a fifth of a walk cycle) and no
+    /// marathon. A transition's composition is fixed ([`Generators::transition`]).
+    pub fn gaits() -> Self {
+        Self {
+            training_cycles: GAITS_TRAINING_CYCLES,
+            marathon_cycles: 0,
+            ..Self::paper()
+        }
+    }
+
     /// A reduced set for a quick look: 12 training motions, 2 test motions of 4 cycles, a
     /// 10-cycle marathon.
     pub fn quick() -> Self {
@@ -353,6 +364,9 @@ impl Generators {
         Ok(motions)
     }
 }
+
+/// Cycles of a gaits run's training motion ([`MotionCounts::gaits`]).
+pub const GAITS_TRAINING_CYCLES: usize = 6;
 
 /// The gaits of a transition sequence ([`Generators::transition`]), each once.
 pub const TRANSITION_GAITS: [Family; 5] = [

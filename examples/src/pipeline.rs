@@ -193,11 +193,13 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
 /// [`run`] into the folder `out`.
 fn run_into(setup: &RobotSetup, options: &Options, out: &Path) -> Result<Summary, ExperimentError> {
     let started = Instant::now();
-    let counts = options.counts.unwrap_or(if options.quick {
-        MotionCounts::quick()
-    } else {
-        MotionCounts::paper()
-    });
+    let counts = options
+        .counts
+        .unwrap_or(match (options.quick, options.gaits) {
+            (true, _) => MotionCounts::quick(),
+            (false, true) => MotionCounts::gaits(),
+            (false, false) => MotionCounts::paper(),
+        });
     let generators = setup.generators();
     let networks = train_networks(setup, options, out, &counts)?;
     let tests = generators.test(&counts, options.seed, options.families())?;

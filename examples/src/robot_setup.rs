@@ -20,7 +20,7 @@ use wbc::{FallDetector, WbcSettings, WholeBodyController};
 use crate::error::ExperimentError;
 use crate::motions::{Generators, Motion};
 use crate::pipeline::Backend;
-use crate::summary::Planner;
+use crate::summary::{Family, Planner};
 use crate::viewer::RobotView;
 
 /// The base height, as a fraction of the standing pose's, below which the robot has fallen:
@@ -111,12 +111,19 @@ impl RobotSetup {
 
     /// The settings of the optimizer's kinematic half on `motion`:
     /// [`IkSettings::momentum_first`] with the feet at their ball centres (the gait's contact
-    /// positions are ground points) and the gait's swing apex.
+    /// positions are ground points) and the gait's swing apex; on the gaits run's families
+    /// ([`Family::GAITS`]), whose pairs of legs swing fast, one end-point iteration
+    /// ([`IkSettings::end_point_iterations`]), so that the momentum the kinematics achieves
+    /// where a step ends is the target (without it, the optimizer stops most bounds at its
+    /// iteration limit, the linear-momentum consensus just above its tolerance).
     pub fn consensus_ik_settings(&self, motion: &Motion) -> IkSettings {
-        self.with_robot_bounds(IkSettings::momentum_first(
-            self.robot.foot_radius(),
-            motion.gait.swing_height(),
-        ))
+        IkSettings {
+            end_point_iterations: usize::from(Family::GAITS.contains(&motion.family)),
+            ..self.with_robot_bounds(IkSettings::momentum_first(
+                self.robot.foot_radius(),
+                motion.gait.swing_height(),
+            ))
+        }
     }
 
     /// The settings of `planner`'s kinematics step on `motion`, with the feet at their ball

@@ -7,6 +7,7 @@
 mod common;
 
 mod ballistic_flight;
+mod end_point_step;
 mod feasible_reference;
 mod jacobians_fd;
 mod momentum_normalization;

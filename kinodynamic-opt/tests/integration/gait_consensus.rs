@@ -1,7 +1,6 @@
 //! Invariant on the gait generators' motions: static walks, jumps, Solo12's trot, pace and
 //! bound, and a chain of all five, in directions drawn with a fixed seed, in sequences of 3,
-//! 10 and 50. Bounds enter only in the chain: in some directions the optimizer stops a bound
-//! at its iteration limit with the linear-momentum consensus just above its tolerance. Every plan converges; its exact dynamics residual
+//! 10 and 50; the two-beat gaits and the chain with the kinematics' end-point iterations. Every plan converges; its exact dynamics residual
 //! (cross products evaluated exactly) and its friction, CoP, reach and unilaterality violations
 //! are at most 1e-6 (SI); its consensus residual with the whole-body plan is within the
 //! documented tolerances; and the returned whole-body plan is the kinematics of the returned
@@ -15,7 +14,17 @@ use centroidal_dynamics::{FootPairing, GaitPlan, TrajectoryKinematics};
 use kinodynamic_opt::{ConsensusResidual, KinodynamicOptimizer};
 
 fn run(label: &str, gait: &GaitPlan) {
+    run_with(label, gait, 0);
+}
+
+/// [`run`] with the kinematics' end-point iterations (`IkSettings::end_point_iterations`).
+fn run_with(label: &str, gait: &GaitPlan, end_point_iterations: usize) {
     let mut s = common::setup(gait);
+    s.ik = diff_ik::DiffIk::solo12(diff_ik::IkSettings {
+        end_point_iterations,
+        ..common::ik_settings(gait)
+    })
+    .unwrap();
     let mut opt = KinodynamicOptimizer::new(&s.description).unwrap();
     let plan = opt.optimize(&mut s.ik, &s.q0, &s.v0).unwrap();
     common::check_plan(label, &plan, &s.description.settings);
@@ -71,21 +80,20 @@ fn fifty_jumps() {
 }
 
 #[test]
-fn ten_cycles_of_trot_and_pace() {
-    for (k, pairing) in [FootPairing::Trot, FootPairing::Pace]
-        .into_iter()
-        .enumerate()
-    {
+fn ten_cycles_of_each_two_beat_gait() {
+    // The legs swing fast: the kinematics meets the momentum where its steps end.
+    for (k, pairing) in FootPairing::ALL.into_iter().enumerate() {
         let d = common::directions(200 + k as u64, 10);
-        run(pairing.name(), &common::two_beat(pairing, &d));
+        run_with(pairing.name(), &common::two_beat(pairing, &d), 1);
     }
 }
 
 #[test]
 fn every_gait_in_one_motion() {
     let d = common::directions(300, 5);
-    run(
+    run_with(
         "sequence",
         &common::every_gait(&[d[0], d[1], d[2], d[3], d[4]]),
+        1,
     );
 }
