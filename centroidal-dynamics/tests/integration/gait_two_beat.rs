@@ -150,7 +150,7 @@ fn solo12_presets_last_and_travel_as_documented() {
         (
             FootPairing::Bound,
             0.32,
-            0.5,
+            0.375,
             0.2 + 3.2 + 0.3,
             GaitKind::Bound,
         ),
