@@ -11,7 +11,11 @@
 //! q_{i+1} = integrate(q_i, v* dt),   v_{i+1} = v*
 //! ```
 //! `v` is Pinocchio's free-flyer velocity (base linear and angular velocity in the base frame,
-//! then joint rates). Each desired velocity is a feedforward term plus proportional feedback on
+//! then joint rates). With [`IkSettings::end_point_iterations`] `n > 0` the step is implicit:
+//! `n` fixed-point iterations `v ← argmin_v Σ w ‖J(q_i ⊕ v dt) v − ẋ_des‖² + λ ‖v‖²` (the
+//! same desired velocities, the Jacobians where the step ends), so that the momentum the step
+//! achieves at `q_{i+1}`, `A_g(q_{i+1}) v_{i+1}`, is the target even when legs swing fast.
+//! Each desired velocity is a feedforward term plus proportional feedback on
 //! the error at `t_i` (the reference at `t_i` is recovered from the `t_{i+1}` target and its
 //! feedforward), so a consistent reference is reproduced without lag. The tasks:
 //!

@@ -27,6 +27,13 @@ use crate::viewer::RobotView;
 /// a body on the ground is far lower, and a jump's crouch stays far above it.
 pub const FALL_HEIGHT_FRACTION: f64 = 0.45;
 
+/// The learned planner's IK CoM gain (1/s) on the gaits run's families ([`Family::GAITS`]),
+/// in place of [`IkSettings::LEARNED_PLANNER_K_COM`]: the network's CoM predictions wander
+/// more across the short beats of a trot, pace or bound, and a weaker pull towards them
+/// leaves a whole-body plan the controller tracks more closely. Chosen on the held-out seed 1
+/// among 12, 5, 2.5 and 1.5 /s.
+pub const GAITS_NETWORK_K_COM: f64 = 1.5;
+
 /// The robot of a run and the settings of each stage made from its robot file.
 #[derive(Clone, Debug)]
 pub struct RobotSetup {
@@ -129,18 +136,28 @@ impl RobotSetup {
     /// The settings of `planner`'s kinematics step on `motion`, with the feet at their ball
     /// centres and the gait's swing apex:
     /// - [`Planner::Network`]: [`IkSettings::learned_planner`] (CoM gain 5 /s, ballistic
-    ///   flight);
+    ///   flight), with the end-point iterations of [`RobotSetup::consensus_ik_settings`] and,
+    ///   on the gaits run's families, the CoM gain [`GAITS_NETWORK_K_COM`];
     /// - [`Planner::NetworkPaper`] (and the optimizer's own planners): the optimizer's
     ///   kinematic half, [`RobotSetup::consensus_ik_settings`] (CoM gain 20 /s, the network on
     ///   every step).
     pub fn planner_ik_settings(&self, planner: Planner, motion: &Motion) -> IkSettings {
+        let consensus = self.consensus_ik_settings(motion);
         match planner {
-            Planner::Network => self.with_robot_bounds(IkSettings::learned_planner(
-                self.robot.foot_radius(),
-                motion.gait.swing_height(),
-            )),
+            Planner::Network => IkSettings {
+                end_point_iterations: consensus.end_point_iterations,
+                k_com: if Family::GAITS.contains(&motion.family) {
+                    GAITS_NETWORK_K_COM
+                } else {
+                    IkSettings::LEARNED_PLANNER_K_COM
+                },
+                ..self.with_robot_bounds(IkSettings::learned_planner(
+                    self.robot.foot_radius(),
+                    motion.gait.swing_height(),
+                ))
+            },
             Planner::NetworkPaper | Planner::Optimizer | Planner::OptimizerLocalOptimum => {
-                self.consensus_ik_settings(motion)
+                consensus
             }
         }
     }

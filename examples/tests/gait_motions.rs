@@ -6,11 +6,12 @@
 use std::f64::consts::PI;
 
 use centroidal_dynamics::gait::{FootPairing, GaitKind, solo12};
+use diff_ik::IkSettings;
 use experiments::motions::{
     MotionCounts, TRANSITION_GAITS, TRANSITION_TWO_BEAT_CYCLES, two_beat_settings,
 };
-use experiments::robot_setup::RobotSetup;
-use experiments::summary::Family;
+use experiments::robot_setup::{GAITS_NETWORK_K_COM, RobotSetup};
+use experiments::summary::{Family, Planner};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -122,5 +123,35 @@ fn two_beat_presets_scale_by_dynamic_similarity() {
         ] {
             assert_eq!(steps(scaled), (steps(original) * 2f64.sqrt()).round());
         }
+    }
+}
+
+#[test]
+fn the_gaits_families_take_the_end_point_kinematics_and_the_papers_do_not() {
+    let setup = RobotSetup::load("solo12").unwrap();
+    let tests = setup.generators().test(&counts(), 1, &Family::ALL).unwrap();
+    for m in &tests {
+        let gaits = Family::GAITS.contains(&m.family);
+        let consensus = setup.consensus_ik_settings(m);
+        assert_eq!(
+            consensus.end_point_iterations,
+            usize::from(gaits),
+            "{}",
+            m.name
+        );
+        let network = setup.planner_ik_settings(Planner::Network, m);
+        assert_eq!(
+            network.end_point_iterations,
+            usize::from(gaits),
+            "{}",
+            m.name
+        );
+        let k_com = if gaits {
+            GAITS_NETWORK_K_COM
+        } else {
+            IkSettings::LEARNED_PLANNER_K_COM
+        };
+        assert_eq!(network.k_com, k_com, "{}", m.name);
+        assert!(network.ballistic_flight);
     }
 }
