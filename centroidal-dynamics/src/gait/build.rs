@@ -91,6 +91,48 @@ pub(crate) fn check_sequence(
     Ok(())
 }
 
+/// What a gait generator gives the assembly of plans, alone ([`plan_alone`]) or in a
+/// sequence ([`plan_sequence`](super::plan_sequence)).
+pub(crate) trait Generator {
+    /// The footholds.
+    fn footholds(&self) -> &Footholds;
+    /// The checked settings every gait shares.
+    fn common(&self) -> Common;
+    /// The kind of a plan of this gait alone.
+    fn kind(&self) -> GaitKind;
+    /// What the directions count, as errors name them (`walk cycles`, `jumps`, …).
+    fn directions_name(&self) -> &'static str;
+    /// The swing apex height (m).
+    fn swing_height(&self) -> f64;
+    /// The stance after the last cycle (grid steps).
+    fn final_stance_steps(&self) -> usize;
+    /// Appends one cycle or jump per direction to `b` from grid step `from` (every foot on
+    /// the ground there), returning the distance travelled (world, m); the builder's end is
+    /// the last touchdown.
+    fn append(
+        &self,
+        b: &mut Builder<'_>,
+        from: usize,
+        start: &GroundPose,
+        directions: &[f64],
+    ) -> Result<Vector3<f64>, CentroidalError>;
+}
+
+/// The plan of `gait` alone from `start`: its cycles appended from step 0, then its final
+/// stance; the goal is the start CoM moved by every cycle's displacement.
+pub(crate) fn plan_alone(
+    gait: &impl Generator,
+    start: &GroundPose,
+    directions: &[f64],
+) -> Result<GaitPlan, CentroidalError> {
+    check_sequence(start, directions, gait.directions_name())?;
+    let mut b = Builder::new(gait.footholds(), gait.common(), start);
+    let travelled = gait.append(&mut b, 0, start, directions)?;
+    let total = b.end() + gait.final_stance_steps();
+    let goal = start.position + travelled + Vector3::new(0.0, 0.0, gait.common().com_height);
+    b.finish(gait.kind(), total, *start, goal, gait.swing_height())
+}
+
 /// Accumulates contact phases and motion patterns, with times as integer grid steps.
 pub(crate) struct Builder<'a> {
     footholds: &'a Footholds,

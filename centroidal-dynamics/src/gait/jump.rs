@@ -4,7 +4,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::Footholds;
-use super::build::{Builder, Common, check_sequence, grid_steps, in_range};
+use super::build::{Builder, Common, Generator, grid_steps, in_range, plan_alone};
 use super::plan::{GaitKind, GaitPlan, GroundPose};
 use crate::{CentroidalError, GRAVITY};
 
@@ -94,11 +94,6 @@ impl Jump {
         })
     }
 
-    /// The checked settings every gait shares.
-    pub(crate) fn common(&self) -> Common {
-        self.common
-    }
-
     /// The settings.
     #[must_use]
     pub fn settings(&self) -> &JumpSettings {
@@ -143,30 +138,39 @@ impl Jump {
         start: &GroundPose,
         directions: &[f64],
     ) -> Result<GaitPlan, CentroidalError> {
-        check_sequence(start, directions, "jumps")?;
-        let mut b = Builder::new(&self.footholds, self.common, start);
-        let travelled = self.append(&mut b, 0, start, directions)?;
-        let total = b.end() + self.final_stance;
-        let height = Vector3::new(0.0, 0.0, self.common.com_height);
-        let goal = start.position + travelled + height;
-        b.finish(
-            GaitKind::Jump,
-            total,
-            *start,
-            goal,
-            self.settings.swing_height,
-        )
+        plan_alone(self, start, directions)
+    }
+}
+
+impl Generator for Jump {
+    fn footholds(&self) -> &Footholds {
+        &self.footholds
     }
 
-    /// The final stance (grid steps).
-    pub(crate) fn final_stance_steps(&self) -> usize {
+    fn common(&self) -> Common {
+        self.common
+    }
+
+    fn kind(&self) -> GaitKind {
+        GaitKind::Jump
+    }
+
+    fn directions_name(&self) -> &'static str {
+        "jumps"
+    }
+
+    fn swing_height(&self) -> f64 {
+        self.settings.swing_height
+    }
+
+    fn final_stance_steps(&self) -> usize {
         self.final_stance
     }
 
     /// Appends one jump per direction to `b` from grid step `from` (every foot on the ground
     /// there), returning the distance travelled (world, m). The builder's end is the last
     /// landing.
-    pub(crate) fn append(
+    fn append(
         &self,
         b: &mut Builder<'_>,
         from: usize,

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use super::build::{Builder, check_sequence};
+use super::build::{Builder, Generator, check_sequence, plan_alone};
 use super::plan::{GaitKind, GaitPlan, GroundPose};
 use super::{Footholds, Jump, StaticWalk, TwoBeatGait};
 use crate::CentroidalError;
@@ -19,24 +19,25 @@ pub enum Gait {
 }
 
 impl Gait {
+    /// The generator behind the variant.
+    fn generator(&self) -> &dyn Generator {
+        match self {
+            Gait::StaticWalk(g) => g,
+            Gait::Jump(g) => g,
+            Gait::TwoBeat(g) => g,
+        }
+    }
+
     /// The plan kind this generator builds alone.
     #[must_use]
     pub fn kind(&self) -> GaitKind {
-        match self {
-            Gait::StaticWalk(_) => GaitKind::StaticWalk,
-            Gait::Jump(_) => GaitKind::Jump,
-            Gait::TwoBeat(g) => g.settings().pairing.kind(),
-        }
+        self.generator().kind()
     }
 
     /// The footholds.
     #[must_use]
     pub fn footholds(&self) -> &Footholds {
-        match self {
-            Gait::StaticWalk(g) => g.footholds(),
-            Gait::Jump(g) => g.footholds(),
-            Gait::TwoBeat(g) => g.footholds(),
-        }
+        self.generator().footholds()
     }
 
     /// A plan of this gait alone, one cycle or jump per entry of `directions` (as the
@@ -50,47 +51,9 @@ impl Gait {
         directions: &[f64],
     ) -> Result<GaitPlan, CentroidalError> {
         match self {
-            Gait::StaticWalk(g) => g.plan(start, directions),
-            Gait::Jump(g) => g.plan(start, directions),
-            Gait::TwoBeat(g) => g.plan(start, directions),
-        }
-    }
-
-    fn swing_height(&self) -> f64 {
-        match self {
-            Gait::StaticWalk(g) => g.settings().swing_height,
-            Gait::Jump(g) => g.settings().swing_height,
-            Gait::TwoBeat(g) => g.settings().swing_height,
-        }
-    }
-
-    fn com_height(&self) -> f64 {
-        match self {
-            Gait::StaticWalk(g) => g.settings().com_height,
-            Gait::Jump(g) => g.settings().com_height,
-            Gait::TwoBeat(g) => g.settings().com_height,
-        }
-    }
-
-    fn final_stance_steps(&self) -> usize {
-        match self {
-            Gait::StaticWalk(g) => g.final_stance_steps(),
-            Gait::Jump(g) => g.final_stance_steps(),
-            Gait::TwoBeat(g) => g.final_stance_steps(),
-        }
-    }
-
-    fn append(
-        &self,
-        b: &mut Builder<'_>,
-        from: usize,
-        start: &GroundPose,
-        directions: &[f64],
-    ) -> Result<Vector3<f64>, CentroidalError> {
-        match self {
-            Gait::StaticWalk(g) => g.append(b, from, start, directions),
-            Gait::Jump(g) => g.append(b, from, start, directions),
-            Gait::TwoBeat(g) => g.append(b, from, start, directions),
+            Gait::StaticWalk(g) => plan_alone(g, start, directions),
+            Gait::Jump(g) => plan_alone(g, start, directions),
+            Gait::TwoBeat(g) => plan_alone(g, start, directions),
         }
     }
 }
@@ -137,28 +100,20 @@ pub fn plan_sequence(
                 valid: "the footholds of the first segment".to_owned(),
             });
         }
-        swing_height = swing_height.max(s.gait.swing_height());
+        swing_height = swing_height.max(s.gait.generator().swing_height());
     }
-    let mut b = Builder::for_gait(&first.gait, start);
+    let first = first.gait.generator();
+    let mut b = Builder::new(first.footholds(), first.common(), start);
     let mut travelled = Vector3::zeros();
     for s in segments {
         let from = b.end();
-        travelled += s.gait.append(&mut b, from, start, &s.directions)?;
+        travelled += s
+            .gait
+            .generator()
+            .append(&mut b, from, start, &s.directions)?;
     }
-    let total = b.end() + last.gait.final_stance_steps();
-    let goal = start.position + travelled + Vector3::new(0.0, 0.0, last.gait.com_height());
+    let last = last.gait.generator();
+    let total = b.end() + last.final_stance_steps();
+    let goal = start.position + travelled + Vector3::new(0.0, 0.0, last.common().com_height);
     b.finish(GaitKind::Sequence, total, *start, goal, swing_height)
-}
-
-impl<'a> Builder<'a> {
-    /// A builder on the footholds and settings of `gait`, every foot on its foothold at
-    /// `start`.
-    fn for_gait(gait: &'a Gait, start: &GroundPose) -> Self {
-        let common = match gait {
-            Gait::StaticWalk(g) => g.common(),
-            Gait::Jump(g) => g.common(),
-            Gait::TwoBeat(g) => g.common(),
-        };
-        Builder::new(gait.footholds(), common, start)
-    }
 }

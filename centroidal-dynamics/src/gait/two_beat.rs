@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::Footholds;
-use super::build::{Builder, Common, check_sequence, grid_steps, in_range, positive};
+use super::build::{Builder, Common, Generator, grid_steps, in_range, plan_alone, positive};
 use super::plan::{GaitKind, GaitPlan, GroundPose};
 use crate::CentroidalError;
 
@@ -199,16 +199,6 @@ impl TwoBeatGait {
         })
     }
 
-    /// The checked settings every gait shares.
-    pub(crate) fn common(&self) -> Common {
-        self.common
-    }
-
-    /// The final stance (grid steps).
-    pub(crate) fn final_stance_steps(&self) -> usize {
-        self.final_stance
-    }
-
     /// The settings.
     #[must_use]
     pub fn settings(&self) -> &TwoBeatSettings {
@@ -271,24 +261,39 @@ impl TwoBeatGait {
         start: &GroundPose,
         directions: &[f64],
     ) -> Result<GaitPlan, CentroidalError> {
-        check_sequence(start, directions, "two-beat cycles")?;
-        let mut b = Builder::new(&self.footholds, self.common, start);
-        let travelled = self.append(&mut b, 0, start, directions)?;
-        let total = b.end() + self.final_stance;
-        let goal = start.position + travelled + Vector3::new(0.0, 0.0, self.common.com_height);
-        b.finish(
-            self.settings.pairing.kind(),
-            total,
-            *start,
-            goal,
-            self.settings.swing_height,
-        )
+        plan_alone(self, start, directions)
+    }
+}
+
+impl Generator for TwoBeatGait {
+    fn footholds(&self) -> &Footholds {
+        &self.footholds
+    }
+
+    fn common(&self) -> Common {
+        self.common
+    }
+
+    fn kind(&self) -> GaitKind {
+        self.settings.pairing.kind()
+    }
+
+    fn directions_name(&self) -> &'static str {
+        "two-beat cycles"
+    }
+
+    fn swing_height(&self) -> f64 {
+        self.settings.swing_height
+    }
+
+    fn final_stance_steps(&self) -> usize {
+        self.final_stance
     }
 
     /// Appends the initial stance and one cycle per direction to `b` from grid step `from`
     /// (every foot on the ground there), returning the distance travelled (world, m). The
     /// builder's end is the last touchdown.
-    pub(crate) fn append(
+    fn append(
         &self,
         b: &mut Builder<'_>,
         from: usize,

@@ -4,7 +4,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::Footholds;
-use super::build::{Builder, Common, check_sequence, grid_steps, in_range, positive};
+use super::build::{Builder, Common, Generator, grid_steps, in_range, plan_alone, positive};
 use super::plan::{GaitKind, GaitPlan, GroundPose};
 use crate::CentroidalError;
 
@@ -96,11 +96,6 @@ impl StaticWalk {
         })
     }
 
-    /// The checked settings every gait shares.
-    pub(crate) fn common(&self) -> Common {
-        self.common
-    }
-
     /// The settings.
     #[must_use]
     pub fn settings(&self) -> &WalkSettings {
@@ -148,30 +143,39 @@ impl StaticWalk {
         start: &GroundPose,
         directions: &[f64],
     ) -> Result<GaitPlan, CentroidalError> {
-        check_sequence(start, directions, "walk cycles")?;
-        let mut b = Builder::new(&self.footholds, self.common, start);
-        let travelled = self.append(&mut b, 0, start, directions)?;
-        let total = b.end() + self.final_stance;
-        let lift_height = Vector3::new(0.0, 0.0, self.common.com_height);
-        let goal = start.position + travelled + lift_height;
-        b.finish(
-            GaitKind::StaticWalk,
-            total,
-            *start,
-            goal,
-            self.settings.swing_height,
-        )
+        plan_alone(self, start, directions)
+    }
+}
+
+impl Generator for StaticWalk {
+    fn footholds(&self) -> &Footholds {
+        &self.footholds
     }
 
-    /// The final stance (grid steps).
-    pub(crate) fn final_stance_steps(&self) -> usize {
+    fn common(&self) -> Common {
+        self.common
+    }
+
+    fn kind(&self) -> GaitKind {
+        GaitKind::StaticWalk
+    }
+
+    fn directions_name(&self) -> &'static str {
+        "walk cycles"
+    }
+
+    fn swing_height(&self) -> f64 {
+        self.settings.swing_height
+    }
+
+    fn final_stance_steps(&self) -> usize {
         self.final_stance
     }
 
     /// Appends one cycle per direction to `b` from grid step `from` (every foot on the
     /// ground there), returning the distance travelled (world, m). The builder's end is the
     /// last touchdown.
-    pub(crate) fn append(
+    fn append(
         &self,
         b: &mut Builder<'_>,
         from: usize,
