@@ -31,8 +31,17 @@ pub const FALL_HEIGHT_FRACTION: f64 = 0.45;
 /// in place of [`IkSettings::LEARNED_PLANNER_K_COM`]: the network's CoM predictions wander
 /// more across the short beats of a trot, pace or bound, and a weaker pull towards them
 /// leaves a whole-body plan the controller tracks more closely. Chosen on the held-out seed 1
-/// among 12, 5, 2.5 and 1.5 /s.
-pub const GAITS_NETWORK_K_COM: f64 = 1.5;
+/// among 12, 5, 2.5 and 1.5 /s, then on the held-out seeds 1 and 2 between 1.5 and 0.75 /s.
+pub const GAITS_NETWORK_K_COM: f64 = 0.75;
+
+/// The families on which the learned planner's kinematics takes the optimizer's end-point
+/// iteration ([`RobotSetup::consensus_ik_settings`]): the pace, the bound and the gait
+/// sequences, whose pairs of legs swing in 0.06 s. The trot's legs swing in 0.1 s, and its
+/// explicit steps plan it as closely for about half the planning time: on the held-out
+/// seeds 1 and 2, the trot's CoM ratio is 1.05 and 1.04 with explicit steps, 1.02 and 1.05
+/// with the iteration.
+pub const NETWORK_END_POINT_FAMILIES: [Family; 3] =
+    [Family::Pace, Family::Bound, Family::Transition];
 
 /// The robot of a run and the settings of each stage made from its robot file.
 #[derive(Clone, Debug)]
@@ -136,8 +145,9 @@ impl RobotSetup {
     /// The settings of `planner`'s kinematics step on `motion`, with the feet at their ball
     /// centres and the gait's swing apex:
     /// - [`Planner::Network`]: [`IkSettings::learned_planner`] (CoM gain 5 /s, ballistic
-    ///   flight), with the end-point iterations of [`RobotSetup::consensus_ik_settings`] and,
-    ///   on the gaits run's families, the CoM gain [`GAITS_NETWORK_K_COM`];
+    ///   flight), with the end-point iterations of [`RobotSetup::consensus_ik_settings`] on
+    ///   [`NETWORK_END_POINT_FAMILIES`] and, on the gaits run's families, the CoM gain
+    ///   [`GAITS_NETWORK_K_COM`];
     /// - [`Planner::NetworkPaper`] (and the optimizer's own planners): the optimizer's
     ///   kinematic half, [`RobotSetup::consensus_ik_settings`] (CoM gain 20 /s, the network on
     ///   every step).
@@ -145,7 +155,11 @@ impl RobotSetup {
         let consensus = self.consensus_ik_settings(motion);
         match planner {
             Planner::Network => IkSettings {
-                end_point_iterations: consensus.end_point_iterations,
+                end_point_iterations: if NETWORK_END_POINT_FAMILIES.contains(&motion.family) {
+                    consensus.end_point_iterations
+                } else {
+                    0
+                },
                 k_com: if Family::GAITS.contains(&motion.family) {
                     GAITS_NETWORK_K_COM
                 } else {

@@ -10,7 +10,7 @@ use diff_ik::IkSettings;
 use experiments::motions::{
     MotionCounts, TRANSITION_GAITS, TRANSITION_TWO_BEAT_CYCLES, two_beat_settings,
 };
-use experiments::robot_setup::{GAITS_NETWORK_K_COM, RobotSetup};
+use experiments::robot_setup::{GAITS_NETWORK_K_COM, NETWORK_END_POINT_FAMILIES, RobotSetup};
 use experiments::summary::{Family, Planner};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -127,7 +127,7 @@ fn two_beat_presets_scale_by_dynamic_similarity() {
 }
 
 #[test]
-fn the_gaits_families_take_the_end_point_kinematics_and_the_papers_do_not() {
+fn the_gaits_families_take_the_end_point_kinematics_where_they_need_it() {
     let setup = RobotSetup::load("solo12").unwrap();
     let tests = setup.generators().test(&counts(), 1, &Family::ALL).unwrap();
     for m in &tests {
@@ -140,9 +140,11 @@ fn the_gaits_families_take_the_end_point_kinematics_and_the_papers_do_not() {
             m.name
         );
         let network = setup.planner_ik_settings(Planner::Network, m);
+        let fast_swings = matches!(m.family, Family::Pace | Family::Bound | Family::Transition);
+        assert_eq!(fast_swings, NETWORK_END_POINT_FAMILIES.contains(&m.family));
         assert_eq!(
             network.end_point_iterations,
-            usize::from(gaits),
+            usize::from(fast_swings),
             "{}",
             m.name
         );
