@@ -22,19 +22,33 @@ pub struct TrackedRun {
     pub trace: RunTrace,
 }
 
-/// The simulated robot every [`SERIES_PERIOD`]: what the viewer draws.
+/// The simulated robot every [`SERIES_PERIOD`]: what the viewer draws. Its samples are only
+/// appended or cut as a whole, so the configurations and the forces always hold the same
+/// number of them.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RunTrace {
-    /// Configurations, `nq` per sample, end to end.
-    pub q: Vec<f64>,
-    /// Per sample and foot (the simulator's foot order), the mean force of the ground on the
-    /// foot over the step before the sample (N, world axes), end to end.
-    pub foot_forces: Vec<f64>,
-    /// The number of samples.
-    pub frames: usize,
+    q: Vec<f64>,
+    foot_forces: Vec<f64>,
+    frames: usize,
 }
 
 impl RunTrace {
+    /// Configurations, `nq` per sample, end to end.
+    pub fn q(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// Per sample and foot (the simulator's foot order), the mean force of the ground on the
+    /// foot over the step before the sample (N, world axes), end to end.
+    pub fn foot_forces(&self) -> &[f64] {
+        &self.foot_forces
+    }
+
+    /// The number of samples.
+    pub fn frames(&self) -> usize {
+        self.frames
+    }
+
     /// Keeps the first `frames` samples.
     fn truncate(&mut self, frames: usize) {
         if frames < self.frames {

@@ -141,8 +141,8 @@ fn run_track(run: &TrackedRun) -> TrackView {
     );
     TrackView {
         kind: TrackKind::Simulated,
-        q: run.trace.q.clone(),
-        foot_forces: Some(run.trace.foot_forces.clone()),
+        q: run.trace.q().to_vec(),
+        foot_forces: Some(run.trace.foot_forces().to_vec()),
         errors: Some(run.series.iter().flat_map(|s| [s.1, s.2]).collect()),
         metrics: vec![
             (
