@@ -7,8 +7,8 @@
 use std::f64::consts::PI;
 
 use centroidal_dynamics::gait::{
-    FootPairing, Gait, GaitPlan, GaitSegment, GroundPose, Jump, JumpSettings, MAX_STRIDE_LENGTH,
-    StaticWalk, TwoBeatGait, TwoBeatSettings, WalkSettings, plan_sequence, solo12,
+    FootPairing, Gait, GaitPlan, GaitSegment, GroundPose, Jump, JumpSettings, StaticWalk,
+    TwoBeatGait, WalkSettings, plan_sequence,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -97,40 +97,9 @@ pub struct Generators {
     two_beat: [TwoBeatGait; 3],
 }
 
-/// Solo12's two-beat preset of `pairing` for a robot of standing CoM height `com_height` (m),
-/// scaled by dynamic similarity (equal Froude numbers, Alexander's scaling of legged gaits):
-/// lengths by `λ = com_height / solo12::COM_HEIGHT`, durations by `√λ` on the grid `dt`
-/// (at least one step), strides at most [`MAX_STRIDE_LENGTH`]. Solo12 (`λ = 1`) gets its
-/// presets.
-pub fn two_beat_settings(pairing: FootPairing, com_height: f64) -> TwoBeatSettings {
-    let preset = solo12::two_beat_settings(pairing);
-    let scale = com_height / solo12::COM_HEIGHT;
-    if scale == 1.0 {
-        return preset;
-    }
-    let time = |t: f64| {
-        let steps = (t * scale.sqrt() / preset.dt).round();
-        if t == 0.0 {
-            0.0
-        } else {
-            steps.max(1.0) * preset.dt
-        }
-    };
-    TwoBeatSettings {
-        stride_length: (preset.stride_length * scale).min(MAX_STRIDE_LENGTH),
-        swing_height: (preset.swing_height * scale).min(0.2),
-        stance_duration: time(preset.stance_duration),
-        swing_duration: time(preset.swing_duration),
-        initial_stance: time(preset.initial_stance),
-        final_stance: time(preset.final_stance),
-        com_height,
-        ..preset
-    }
-}
-
 impl Generators {
-    /// The static walk and jump of `robot`: its robot file's `[walk]` and `[jump]` on its
-    /// nominal footholds ([`Robot::footholds`]).
+    /// The gaits of `robot`: its robot file's `[walk]`, `[jump]`, `[trot]`, `[pace]` and
+    /// `[bound]` on its nominal footholds ([`Robot::footholds`]).
     ///
     /// # Errors
     /// [`ExperimentError::Stage`] if the footholds or the settings are rejected.
@@ -138,7 +107,8 @@ impl Generators {
         Self::new(robot, robot.walk_settings(), robot.jump_settings())
     }
 
-    /// The static walk and jump of `robot` on its nominal footholds with `walk` and `jump`.
+    /// The gaits of `robot` on its nominal footholds, with `walk` and `jump` for its static
+    /// walk and jump (the two-beat gaits are its robot file's).
     ///
     /// # Errors
     /// [`ExperimentError::Stage`] if the footholds or the settings are rejected.
@@ -152,11 +122,7 @@ impl Generators {
             .footholds()
             .map_err(|e| ExperimentError::stage("generating", "footholds", e))?;
         let two_beat = |pairing| {
-            TwoBeatGait::new(
-                two_beat_settings(pairing, walk.com_height),
-                footholds.clone(),
-            )
-            .map_err(gen_err)
+            TwoBeatGait::new(robot.two_beat_settings(pairing), footholds.clone()).map_err(gen_err)
         };
         Ok(Self {
             two_beat: [

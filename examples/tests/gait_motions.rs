@@ -1,15 +1,13 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 //! The gaits run's motions: the test and training sets of every family, the transition
 //! sequences (every gait once, in random order), the paper's sets left on their own random
-//! streams, and the two-beat presets scaled to another robot by dynamic similarity.
+//! streams, and the two-beat gaits of a robot file.
 
 use std::f64::consts::PI;
 
 use centroidal_dynamics::gait::{FootPairing, GaitKind, solo12};
 use diff_ik::IkSettings;
-use experiments::motions::{
-    MotionCounts, TRANSITION_GAITS, TRANSITION_TWO_BEAT_CYCLES, two_beat_settings,
-};
+use experiments::motions::{MotionCounts, TRANSITION_GAITS, TRANSITION_TWO_BEAT_CYCLES};
 use experiments::robot_setup::{GAITS_NETWORK_K_COM, NETWORK_END_POINT_FAMILIES, RobotSetup};
 use experiments::summary::{Family, Planner};
 use rand::{RngExt, SeedableRng};
@@ -108,21 +106,21 @@ fn the_papers_sets_keep_their_streams() {
 }
 
 #[test]
-fn two_beat_presets_scale_by_dynamic_similarity() {
+fn the_two_beat_generators_take_the_robot_files_sections() {
+    let solo = RobotSetup::load("solo12").unwrap();
     for pairing in FootPairing::ALL {
-        let preset = solo12::two_beat_settings(pairing);
-        assert_eq!(two_beat_settings(pairing, solo12::COM_HEIGHT), preset);
-        let s = two_beat_settings(pairing, 2.0 * solo12::COM_HEIGHT);
-        let steps = |t: f64| (t / preset.dt).round();
-        assert_eq!(s.com_height, 2.0 * solo12::COM_HEIGHT);
-        assert!((s.stride_length - (2.0 * preset.stride_length).min(0.3)).abs() < 1e-12);
-        for (scaled, original) in [
-            (s.swing_duration, preset.swing_duration),
-            (s.stance_duration, preset.stance_duration),
-            (s.final_stance, preset.final_stance),
-        ] {
-            assert_eq!(steps(scaled), (steps(original) * 2f64.sqrt()).round());
-        }
+        let presets = solo12::two_beat_settings(pairing);
+        assert_eq!(solo.generators().two_beat(pairing).settings(), &presets);
+    }
+    let setup = RobotSetup::load("go2").unwrap();
+    let robot = setup.robot();
+    for pairing in FootPairing::ALL {
+        let file = robot.file.two_beat(pairing);
+        let generator = *setup.generators().two_beat(pairing).settings();
+        assert_eq!(generator, robot.two_beat_settings(pairing));
+        assert_eq!(Some(generator.stride_length), file.stride_length);
+        let scaled = solo12::scaled_two_beat_settings(pairing, robot.walk_settings().com_height);
+        assert_eq!(generator.swing_duration, scaled.swing_duration);
     }
 }
 

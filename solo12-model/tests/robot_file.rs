@@ -286,6 +286,22 @@ fn non_finite_jump_distance() {
 }
 
 #[test]
+fn two_beat_strides_the_gait_generator_refuses() {
+    for (section, value) in [("trot", "0.5"), ("pace", "-0.1"), ("bound", "0.31")] {
+        let toml = format!("{}\n[{section}]\nstride_length = {value}\n", file(FEET, ""));
+        let e = error_naming(&toml, &format!("{section}.stride_length"));
+        assert!(matches!(e, ModelError::OutOfRange { .. }), "{section}: {e}");
+    }
+}
+
+#[test]
+fn non_finite_trot_swing() {
+    let toml = format!("{}\n[trot]\nswing_duration = inf\n", file(FEET, ""));
+    let e = error_naming(&toml, "trot.swing_duration");
+    assert!(matches!(e, ModelError::NonFinite { .. }));
+}
+
+#[test]
 fn unknown_builtin_robot() {
     let e = Robot::builtin("spot").expect_err("not built in");
     assert!(e.to_string().contains("built-in robot"), "{e}");

@@ -19,7 +19,9 @@
 
 use nalgebra::Vector3;
 
-use super::{FootPairing, Footholds, JumpSettings, PLAN_DT, TwoBeatSettings, WalkSettings};
+use super::{
+    FootPairing, Footholds, JumpSettings, MAX_STRIDE_LENGTH, PLAN_DT, TwoBeatSettings, WalkSettings,
+};
 
 /// Solo12's foot frames, in the workspace's foot order (the order of the contact plans built
 /// from [`footholds`]).
@@ -137,5 +139,37 @@ pub fn two_beat_settings(pairing: FootPairing) -> TwoBeatSettings {
         FootPairing::Trot => trot_settings(),
         FootPairing::Pace => pace_settings(),
         FootPairing::Bound => bound_settings(),
+    }
+}
+
+/// The two-beat preset of `pairing` for a robot of standing CoM height `com_height` (m),
+/// scaled by dynamic similarity (equal Froude numbers, Alexander's scaling of legged gaits):
+/// lengths by `λ = com_height / COM_HEIGHT`, durations by `√λ` on the grid `dt` (at least one
+/// step), strides at most [`MAX_STRIDE_LENGTH`], swing apexes at most 0.2 m. Solo12
+/// (`λ = 1`) gets its presets.
+#[must_use]
+pub fn scaled_two_beat_settings(pairing: FootPairing, com_height: f64) -> TwoBeatSettings {
+    let preset = two_beat_settings(pairing);
+    let scale = com_height / COM_HEIGHT;
+    if scale == 1.0 {
+        return preset;
+    }
+    let time = |t: f64| {
+        let steps = (t * scale.sqrt() / preset.dt).round();
+        if t == 0.0 {
+            0.0
+        } else {
+            steps.max(1.0) * preset.dt
+        }
+    };
+    TwoBeatSettings {
+        stride_length: (preset.stride_length * scale).min(MAX_STRIDE_LENGTH),
+        swing_height: (preset.swing_height * scale).min(0.2),
+        stance_duration: time(preset.stance_duration),
+        swing_duration: time(preset.swing_duration),
+        initial_stance: time(preset.initial_stance),
+        final_stance: time(preset.final_stance),
+        com_height,
+        ..preset
     }
 }

@@ -603,3 +603,25 @@ fn settings_round_trip_through_json() {
     assert!(e.to_string().contains("stride"), "{e}");
     assert!(serde_json::from_str::<TwoBeatSettings>(r#"{ "pairing": "gallop" }"#).is_err());
 }
+
+#[test]
+fn two_beat_presets_scale_by_dynamic_similarity() {
+    for pairing in FootPairing::ALL {
+        let preset = solo12::two_beat_settings(pairing);
+        assert_eq!(
+            solo12::scaled_two_beat_settings(pairing, solo12::COM_HEIGHT),
+            preset
+        );
+        let s = solo12::scaled_two_beat_settings(pairing, 2.0 * solo12::COM_HEIGHT);
+        let steps = |t: f64| (t / preset.dt).round();
+        assert_eq!(s.com_height, 2.0 * solo12::COM_HEIGHT);
+        assert!((s.stride_length - (2.0 * preset.stride_length).min(0.3)).abs() < 1e-12);
+        for (scaled, original) in [
+            (s.swing_duration, preset.swing_duration),
+            (s.stance_duration, preset.stance_duration),
+            (s.final_stance, preset.final_stance),
+        ] {
+            assert_eq!(steps(scaled), (steps(original) * 2f64.sqrt()).round());
+        }
+    }
+}

@@ -1,6 +1,7 @@
 //! Checks of a robot file's numbers before the model is built: each error names the field by
 //! its path in the file (`feet.radius`, `limits.torque_overrides.FL_calf_joint`).
 
+use centroidal_dynamics::gait::FootPairing;
 use centroidal_dynamics::validate::{check_dimension, check_finite, check_positive, check_range};
 
 use super::file::{ControllerSection, LimitsSection, ReachSection, RobotFile};
@@ -29,6 +30,11 @@ impl RobotFile {
         }
         for (name, value) in self.jump.fields() {
             check_optional(&format!("jump.{name}"), value)?;
+        }
+        for pairing in FootPairing::ALL {
+            for (name, value) in self.two_beat(pairing).fields() {
+                check_optional(&format!("{}.{name}", pairing.name()), value)?;
+            }
         }
         check_controller(&self.controller)?;
         if let Some(rate) = self.ik.max_joint_rate {

@@ -14,6 +14,8 @@
 //! | `ik.max_joint_rate` | the smallest URDF velocity limit of the actuated joints |
 //! | `body.link_radius` | the foot radius |
 
+use centroidal_dynamics::gait::FootPairing;
+
 use super::derive::Derived;
 use super::file::{ControllerSection, RobotFile};
 use crate::model::Model;
@@ -67,6 +69,10 @@ impl Derived {
     pub(crate) fn fill_defaults(&self, model: &Model, file: &mut RobotFile) {
         file.walk = file.walk.filled(self.com_height);
         file.jump = file.jump.filled(self.com_height);
+        let walk_com_height = file.walk.settings(self.com_height).com_height;
+        file.trot = file.trot.filled(FootPairing::Trot, walk_com_height);
+        file.pace = file.pace.filled(FootPairing::Pace, walk_com_height);
+        file.bound = file.bound.filled(FootPairing::Bound, walk_com_height);
         file.reach.max_leg_length = Some(self.max_leg_length);
         file.controller = controller(&file.controller, model.total_mass(), self);
         let slowest = model

@@ -7,6 +7,7 @@
 
 use std::collections::BTreeMap;
 
+use centroidal_dynamics::gait::{FootPairing, TwoBeatSettings, solo12};
 use centroidal_dynamics::{JumpSettings, WalkSettings};
 use serde::{Deserialize, Serialize};
 
@@ -55,6 +56,15 @@ pub struct RobotFile {
     /// The jump (centroidal_dynamics `JumpSettings`).
     #[serde(default)]
     pub jump: JumpSection,
+    /// The trot (centroidal_dynamics `TwoBeatSettings`).
+    #[serde(default)]
+    pub trot: TwoBeatSection,
+    /// The pace (centroidal_dynamics `TwoBeatSettings`).
+    #[serde(default)]
+    pub pace: TwoBeatSection,
+    /// The bound (centroidal_dynamics `TwoBeatSettings`).
+    #[serde(default)]
+    pub bound: TwoBeatSection,
     /// Gains of the whole-body controller.
     #[serde(default)]
     pub controller: ControllerSection,
@@ -199,6 +209,25 @@ pub struct JumpSection {
     pub dt: Option<f64>,
 }
 
+/// `[trot]`, `[pace]` and `[bound]`: fields of centroidal_dynamics `TwoBeatSettings` (the
+/// pairing is the section's); a field left out takes the value of Solo12's preset scaled to
+/// the robot's CoM height by dynamic similarity (`gait::solo12::scaled_two_beat_settings`),
+/// `com_height` defaulting to the static walk's (`[walk]`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+#[allow(missing_docs)]
+pub struct TwoBeatSection {
+    pub stride_length: Option<f64>,
+    pub swing_height: Option<f64>,
+    pub stance_duration: Option<f64>,
+    pub swing_duration: Option<f64>,
+    pub initial_stance: Option<f64>,
+    pub final_stance: Option<f64>,
+    pub com_height: Option<f64>,
+    pub friction: Option<f64>,
+    pub dt: Option<f64>,
+}
+
 /// `[controller]`: gains of the whole-body controller as plain numbers (the wbc crate turns
 /// them into its settings). Defaults scale with the robot: `m` is its mass, `I` the diagonal of
 /// its composite rotational inertia about the CoM at the standing pose (base axes), ω the
@@ -288,6 +317,70 @@ impl WalkSection {
             ("friction", self.friction),
             ("dt", self.dt),
         ]
+    }
+}
+
+impl TwoBeatSection {
+    /// The scaled preset of `pairing` with the fields this section gives; `com_height`
+    /// defaults to `walk_com_height` (m), and the preset is scaled to the CoM height.
+    pub fn settings(&self, pairing: FootPairing, walk_com_height: f64) -> TwoBeatSettings {
+        let com_height = self.com_height.unwrap_or(walk_com_height);
+        let d = solo12::scaled_two_beat_settings(pairing, com_height);
+        TwoBeatSettings {
+            pairing,
+            stride_length: self.stride_length.unwrap_or(d.stride_length),
+            swing_height: self.swing_height.unwrap_or(d.swing_height),
+            stance_duration: self.stance_duration.unwrap_or(d.stance_duration),
+            swing_duration: self.swing_duration.unwrap_or(d.swing_duration),
+            initial_stance: self.initial_stance.unwrap_or(d.initial_stance),
+            final_stance: self.final_stance.unwrap_or(d.final_stance),
+            com_height,
+            friction: self.friction.unwrap_or(d.friction),
+            dt: self.dt.unwrap_or(d.dt),
+        }
+    }
+
+    /// This section with every field given: the values of [`TwoBeatSection::settings`].
+    #[must_use]
+    pub fn filled(&self, pairing: FootPairing, walk_com_height: f64) -> Self {
+        let s = self.settings(pairing, walk_com_height);
+        Self {
+            stride_length: Some(s.stride_length),
+            swing_height: Some(s.swing_height),
+            stance_duration: Some(s.stance_duration),
+            swing_duration: Some(s.swing_duration),
+            initial_stance: Some(s.initial_stance),
+            final_stance: Some(s.final_stance),
+            com_height: Some(s.com_height),
+            friction: Some(s.friction),
+            dt: Some(s.dt),
+        }
+    }
+
+    /// The fields as `(name, value)` pairs, for validation.
+    pub(crate) fn fields(&self) -> [(&'static str, Option<f64>); 9] {
+        [
+            ("stride_length", self.stride_length),
+            ("swing_height", self.swing_height),
+            ("stance_duration", self.stance_duration),
+            ("swing_duration", self.swing_duration),
+            ("initial_stance", self.initial_stance),
+            ("final_stance", self.final_stance),
+            ("com_height", self.com_height),
+            ("friction", self.friction),
+            ("dt", self.dt),
+        ]
+    }
+}
+
+impl RobotFile {
+    /// The `[trot]`, `[pace]` or `[bound]` section of `pairing`.
+    pub fn two_beat(&self, pairing: FootPairing) -> &TwoBeatSection {
+        match pairing {
+            FootPairing::Trot => &self.trot,
+            FootPairing::Pace => &self.pace,
+            FootPairing::Bound => &self.bound,
+        }
     }
 }
 

@@ -24,6 +24,7 @@ mod semantics;
 
 use std::path::Path;
 
+use centroidal_dynamics::gait::{FootPairing, TwoBeatGait, TwoBeatSettings};
 use centroidal_dynamics::{
     CentroidalError, Footholds, Jump, JumpSettings, StaticWalk, WalkSettings,
 };
@@ -33,7 +34,8 @@ pub use builtin::BUILTIN_ROBOTS;
 pub use defaults::{ControllerGains, DEFAULT_COM_FREQUENCY};
 pub use file::{
     BodySection, ContactSection, ControllerSection, DEFAULT_LEG_EXTENSION, DEFAULT_STANDING_MARGIN,
-    FeetSection, IkSection, JumpSection, LimitsSection, ReachSection, RobotFile, WalkSection,
+    FeetSection, IkSection, JumpSection, LimitsSection, ReachSection, RobotFile, TwoBeatSection,
+    WalkSection,
 };
 
 use crate::error::ModelError;
@@ -147,7 +149,8 @@ impl Robot {
         Ok(robot)
     }
 
-    /// Checks `[walk]` and `[jump]` with the gait generators of centroidal-dynamics.
+    /// Checks `[walk]`, `[jump]`, `[trot]`, `[pace]` and `[bound]` with the gait generators of
+    /// centroidal-dynamics.
     ///
     /// # Errors
     /// Their [`ModelError::OutOfRange`] / [`ModelError::NonFinite`], the field prefixed by its
@@ -172,6 +175,10 @@ impl Robot {
             }
         };
         StaticWalk::new(self.walk_settings(), footholds.clone()).map_err(in_section("walk"))?;
+        for pairing in FootPairing::ALL {
+            TwoBeatGait::new(self.two_beat_settings(pairing), footholds.clone())
+                .map_err(in_section(pairing.name()))?;
+        }
         Jump::new(self.jump_settings(), footholds).map_err(in_section("jump"))?;
         Ok(())
     }
@@ -276,6 +283,15 @@ impl Robot {
     /// defaulting to [`Robot::standing_com_height`].
     pub fn jump_settings(&self) -> JumpSettings {
         self.file.jump.settings(self.standing_com_height())
+    }
+
+    /// The trot, pace or bound of `[trot]`, `[pace]` or `[bound]`: Solo12's preset of
+    /// `pairing` scaled to the CoM height by dynamic similarity, with the file's fields, the CoM
+    /// height defaulting to the static walk's.
+    pub fn two_beat_settings(&self, pairing: FootPairing) -> TwoBeatSettings {
+        self.file
+            .two_beat(pairing)
+            .settings(pairing, self.walk_settings().com_height)
     }
 }
 
