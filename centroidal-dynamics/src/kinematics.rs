@@ -14,7 +14,9 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::{CentroidalState, CentroidalTrajectory, ContactPlan, WholeBodyTrajectory};
+use crate::{
+    CentroidalState, CentroidalTrajectory, ContactPlan, HeadingProfile, WholeBodyTrajectory,
+};
 
 /// The centroidal quantities a kinematics step tracks at one instant of the planning grid.
 ///
@@ -126,6 +128,26 @@ pub trait TrajectoryKinematics {
         q0: &[f64],
         v0: &[f64],
     ) -> Result<TrackedMotion, Self::Error>;
+
+    /// [`TrajectoryKinematics::track`] of a motion whose base turns with `heading` (rad about
+    /// world z over time; see [`HeadingProfile`]): the solver's base orientation reference
+    /// follows it. The default ignores the heading and calls
+    /// [`track`](TrajectoryKinematics::track), which suits a solver without a base
+    /// orientation reference.
+    ///
+    /// # Errors
+    /// As [`TrajectoryKinematics::track`].
+    fn track_turning(
+        &mut self,
+        reference: &CentroidalTrajectory,
+        contacts: &ContactPlan,
+        heading: &HeadingProfile,
+        q0: &[f64],
+        v0: &[f64],
+    ) -> Result<TrackedMotion, Self::Error> {
+        let _ = heading;
+        self.track(reference, contacts, q0, v0)
+    }
 
     /// The solver's feet at `q`, for checking them against a plan's first contacts before
     /// tracking it: each foot's effector name and position (world, m), and the height its

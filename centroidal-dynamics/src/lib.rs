@@ -83,6 +83,7 @@ pub mod dynamics;
 mod error;
 pub mod forces;
 pub mod gait;
+pub mod heading;
 mod json;
 pub mod kinematics;
 pub mod pattern;
@@ -103,6 +104,7 @@ pub use gait::{
     ComViaPoint, FootPairing, Footholds, Gait, GaitKind, GaitPlan, GaitSegment, GroundPose, Jump,
     JumpSettings, StaticWalk, TwoBeatGait, TwoBeatSettings, WalkSettings, plan_sequence,
 };
+pub use heading::{HeadingKnot, HeadingProfile};
 pub use kinematics::{
     CentroidalTarget, InitialFeet, KinematicsStatus, KinematicsStep, TrackedMotion,
     TrajectoryKinematics,

@@ -30,7 +30,9 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::dynamics::{applied_forces, contact_wrench, plan_columns};
-use crate::{CentroidalError, CentroidalModel, CentroidalTrajectory, ContactPlan, check};
+use crate::{
+    CentroidalError, CentroidalModel, CentroidalTrajectory, ContactPlan, HeadingProfile, check,
+};
 
 /// A per-effector reach limit: `‖p_e - (x + offset)‖ <= max_length`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -185,6 +187,23 @@ impl CentroidalModel {
         plan: &ContactPlan,
         reach: &[ReachLimit],
     ) -> Result<DynamicsResidual, CentroidalError> {
+        self.residual_with_heading(trajectory, plan, reach, None)
+    }
+
+    /// [`CentroidalModel::residual`] of a motion that turns with `heading`: at `t` each reach
+    /// limit's hip offset `o_e` (world axes, at the heading's start) is turned by
+    /// `R_z(ψ(t) − ψ(t_0))` ([`HeadingProfile::turn_vector`]); `None` is
+    /// [`CentroidalModel::residual`].
+    ///
+    /// # Errors
+    /// As [`CentroidalModel::residual`].
+    pub fn residual_with_heading(
+        &self,
+        trajectory: &CentroidalTrajectory,
+        plan: &ContactPlan,
+        reach: &[ReachLimit],
+        heading: Option<&HeadingProfile>,
+    ) -> Result<DynamicsResidual, CentroidalError> {
         let forces = trajectory
             .forces()
             .ok_or(CentroidalError::MissingContactForces)?;
@@ -228,7 +247,8 @@ impl CentroidalModel {
             }
             for (e, limit) in &reach_index {
                 if let Some(phase) = plan.active_phase(*e, t) {
-                    let d = (phase.position() - (s.com + limit.offset)).norm();
+                    let offset = heading.map_or(limit.offset, |h| h.turn_vector(t, &limit.offset));
+                    let d = (phase.position() - (s.com + offset)).norm();
                     r.reach.record((d - limit.max_length).max(0.0), i);
                 }
             }

@@ -119,6 +119,21 @@ impl DiffIk {
         Ok(self.last_centroidal_state())
     }
 
+    /// The composite yaw inertia at `q` (kg·m²): the vertical angular momentum about the CoM
+    /// of the whole robot turning rigidly at 1 rad/s about world z (base angular velocity
+    /// `R(q)ᵀ e_z` in the base frame, joints still), `e_zᵀ A_g(q) v`. A turning motion's base
+    /// at yaw rate `ψ̇` carries about `I_z ψ̇` of it. Allocates.
+    ///
+    /// # Errors
+    /// As [`DiffIk::linearize`].
+    pub fn yaw_inertia(&mut self, q: &[f64]) -> Result<f64, IkError> {
+        let mut v = vec![0.0; self.nv];
+        check_dimension("configuration q", self.nq, q.len())?;
+        let local_z = base_rotation(q).inverse() * Vector3::z();
+        v[3..6].copy_from_slice(local_z.as_slice());
+        Ok(self.centroidal_state(q, &v)?.angular_momentum.z)
+    }
+
     /// `c(q)` and `A_g(q) v` of the last CCRBA, read from the workspace.
     pub(crate) fn last_centroidal_state(&self) -> CentroidalState {
         let h = self.data.centroidal_momentum();

@@ -18,7 +18,7 @@
 
 use centroidal_dynamics::validate::{check_dimension, check_finite};
 use centroidal_dynamics::{
-    CentroidalTarget, CentroidalTrajectory, ContactPhase, ContactPlan, InitialFeet,
+    CentroidalTarget, CentroidalTrajectory, ContactPhase, ContactPlan, HeadingProfile, InitialFeet,
     KinematicsStatus, KinematicsStep, TrackedMotion, TrajectoryKinematics, WholeBodyTrajectory,
 };
 use nalgebra::{UnitQuaternion, Vector3};
@@ -281,13 +281,15 @@ fn yaw_of(q: &[f64]) -> Result<UnitQuaternion<f64>, solo12_model::ModelError> {
 }
 
 /// The learned planner's stepper: a [`DiffIk`] with the foot references of a contact plan and a
-/// base orientation reference (by default the initial yaw, zero roll and pitch). Its
+/// base orientation reference (by default the initial yaw, zero roll and pitch), which turns
+/// with the plan's heading if it has one ([`PlanStepper::set_heading`]). Its
 /// [`step`](KinematicsStep::step) allocates nothing.
 #[derive(Clone, Debug)]
 pub struct PlanStepper {
     ik: DiffIk,
     feet: FootPlan,
     orientation: UnitQuaternion<f64>,
+    heading: Option<HeadingProfile>,
     targets: Vec<FootTarget>,
     /// The foot references at `references_at` (the last step's end), and a buffer for the
     /// next step's: consecutive steps on a grid share an instant.
@@ -334,6 +336,7 @@ impl PlanStepper {
         let targets = vec![FootTarget::stance(Vector3::zeros()); initial.len()];
         Ok(Self {
             orientation: yaw_of(q0)?,
+            heading: None,
             ik,
             feet,
             targets,
@@ -378,6 +381,26 @@ impl PlanStepper {
     /// Sets the base orientation reference (e.g. the active motion pattern's yaw).
     pub fn set_base_orientation(&mut self, orientation: UnitQuaternion<f64>) {
         self.orientation = orientation;
+    }
+
+    /// Turns the base orientation reference with `heading` (`None`: no turn): the step to `t`
+    /// targets `R_z(ψ(t) − ψ(t_0)) R_ref` at `t` and the yaw rate `(ψ(t) − ψ(t − Δt))/Δt`,
+    /// where `R_ref` is the [base orientation](Self::base_orientation) reference and `ψ(t_0)`
+    /// the heading's initial yaw.
+    pub fn set_heading(&mut self, heading: Option<HeadingProfile>) {
+        self.heading = heading;
+    }
+
+    /// The base orientation and angular velocity references of the step to `time` (world).
+    fn base_references(&self, time: f64, dt: f64) -> (UnitQuaternion<f64>, Vector3<f64>) {
+        match &self.heading {
+            None => (self.orientation, Vector3::zeros()),
+            Some(h) => {
+                let turn = UnitQuaternion::from_euler_angles(0.0, 0.0, h.turn_at(time));
+                let rate = (h.yaw_at(time) - h.yaw_at(time - dt)) / dt;
+                (turn * self.orientation, Vector3::new(0.0, 0.0, rate))
+            }
+        }
     }
 
     /// Moves phase `phase` of plan effector `effector` to `position` (world, m)
@@ -430,11 +453,12 @@ impl PlanStepper {
         std::mem::swap(&mut self.references, &mut self.next_references);
         self.references_at = target.time;
         let ballistic = self.ik.settings().ballistic_flight && airborne;
+        let (base_orientation, base_angular_velocity) = self.base_references(target.time, dt);
         let report = self.ik.step_with(
             &StepTargets {
                 centroidal: *target,
-                base_orientation: self.orientation,
-                base_angular_velocity: Vector3::zeros(),
+                base_orientation,
+                base_angular_velocity,
                 feet: &self.targets,
             },
             ballistic,
@@ -562,7 +586,20 @@ impl TrajectoryKinematics for DiffIk {
         q0: &[f64],
         v0: &[f64],
     ) -> Result<TrackedMotion, IkError> {
-        track_plan(self, reference, contacts, q0, v0)
+        track_plan(self, reference, contacts, None, q0, v0)
+    }
+
+    /// [`DiffIk::track`](TrajectoryKinematics::track) with the stepper's base orientation
+    /// reference turning with `heading` ([`PlanStepper::set_heading`]).
+    fn track_turning(
+        &mut self,
+        reference: &CentroidalTrajectory,
+        contacts: &ContactPlan,
+        heading: &HeadingProfile,
+        q0: &[f64],
+        v0: &[f64],
+    ) -> Result<TrackedMotion, IkError> {
+        track_plan(self, reference, contacts, Some(heading), q0, v0)
     }
 
     /// The foot frames at `q` ([`DiffIk::foot_positions`]) with their names, and the settings'
@@ -577,8 +614,9 @@ impl TrajectoryKinematics for DiffIk {
     }
 }
 
-/// Runs a whole centroidal plan into a whole-body plan: [`PlanStepper::track`] with `contacts`,
-/// starting from `(q0, v0)` at `reference.t0()`. It does not check that the feet of `q0` are
+/// Runs a whole centroidal plan into a whole-body plan: [`PlanStepper::track`] with `contacts`
+/// and the base turning with `heading` (if any), starting from `(q0, v0)` at
+/// `reference.t0()`. It does not check that the feet of `q0` are
 /// on the first contacts (as [`PlanStepper::new`] does): the kino-dynamic optimizer that calls
 /// it through [`TrajectoryKinematics`] checks the centroidal state of `q0` against its own
 /// initial state first, and the robot's feet with its own check.
@@ -589,10 +627,12 @@ pub fn track_plan(
     ik: &DiffIk,
     reference: &CentroidalTrajectory,
     contacts: &ContactPlan,
+    heading: Option<&HeadingProfile>,
     q0: &[f64],
     v0: &[f64],
 ) -> Result<TrackedMotion, IkError> {
     let mut stepper = PlanStepper::unchecked(ik.clone(), contacts.clone(), q0, reference.t0())?;
+    stepper.set_heading(heading.cloned());
     stepper.track(reference, q0, v0)
 }
 
@@ -638,6 +678,44 @@ mod tests {
             linear_momentum: Vector3::zeros(),
             angular_momentum: Vector3::zeros(),
         }
+    }
+
+    /// A heading turns the base orientation reference by `ψ(t) − ψ(t_0)` at the step's end,
+    /// with the heading's rate over the step; a constant heading changes nothing.
+    #[test]
+    fn the_base_orientation_reference_turns_with_the_heading() {
+        use centroidal_dynamics::HeadingKnot;
+        let (mut stepper, q0) = stepper();
+        let dt = stepper.ik().settings().dt;
+        let run = |stepper: &mut PlanStepper| {
+            let (mut q, mut v) = (q0.clone(), vec![0.0; stepper.ik().nv()]);
+            for i in 1..=20 {
+                stepper
+                    .step(&hold(i as f64 * dt, &q0), &mut q, &mut v)
+                    .unwrap();
+            }
+            q
+        };
+        let straight = run(&mut stepper.clone());
+        let mut constant = stepper.clone();
+        constant.set_heading(Some(HeadingProfile::constant(0.7).unwrap()));
+        assert_eq!(run(&mut constant), straight);
+        let knots = vec![
+            HeadingKnot {
+                time: 0.0,
+                yaw: 0.7,
+            },
+            HeadingKnot {
+                time: 1.0,
+                yaw: 0.8,
+            },
+        ];
+        stepper.set_heading(Some(HeadingProfile::new(knots).unwrap()));
+        let (orientation, rate) = stepper.base_references(0.5, dt);
+        let expected = UnitQuaternion::from_euler_angles(0.0, 0.0, 0.05) * yaw_of(&q0).unwrap();
+        assert!(orientation.angle_to(&expected) < 1e-12);
+        assert!((rate - Vector3::new(0.0, 0.0, 0.1)).norm() < 1e-9);
+        assert_eq!(stepper.base_references(1.5, dt).1, Vector3::zeros());
     }
 
     /// Mid-swing, the touchdown moves: the next step's foot target and velocity are those of

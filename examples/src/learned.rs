@@ -174,8 +174,9 @@ pub fn plan_with_network(
         |e: centroidal_net::NetError| ExperimentError::stage("planning", motion.name.clone(), e);
     let start = Instant::now();
     planner.retarget(encoder(setup, motion)?).map_err(err)?;
-    let stepper = PlanStepper::new(ik, motion.gait.contacts().clone(), q0, 0.0)
+    let mut stepper = PlanStepper::new(ik, motion.gait.contacts().clone(), q0, 0.0)
         .map_err(|e| ExperimentError::stage("planning", motion.name.clone(), e))?;
+    stepper.set_heading(motion.gait.heading().cloned());
     let mut stepper = RecordingStepper::new(stepper, planner.encoder().n_steps() + 1);
     let plan = planner.plan(q0, v0, initial, &mut stepper).map_err(err)?;
     let reference = stepper

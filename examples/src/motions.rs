@@ -1,8 +1,13 @@
 //! The motion descriptions of the paper's §IV: training and test sets of static walks and
-//! jumps, each cycle or jump in its own random direction.
+//! jumps, each cycle or jump in its own random direction; and those of the gaits run: trots,
+//! paces, bounds and gait sequences that also turn.
 //!
 //! Directions are drawn uniformly in `[-π, π)` from a ChaCha8 stream seeded per set, so the
 //! training and test sets never share a motion and every set is the same for the same seed.
+//! The gaits run's families ([`Family::GAITS`]) turn by a angle drawn uniformly in
+//! `[-GAITS_MAX_TURN, GAITS_MAX_TURN]` over each cycle or jump, from a second stream of the
+//! same seed, so their directions are those of straight motions; the paper's walks and jumps
+//! keep their heading, as in the paper.
 
 use std::f64::consts::PI;
 
@@ -24,8 +29,10 @@ pub struct Motion {
     pub name: String,
     /// Motion family.
     pub family: Family,
-    /// Travel direction of each cycle or jump, in the start heading frame (rad).
+    /// Travel direction of each cycle or jump, in the heading frame at its start (rad).
     pub directions: Vec<f64>,
+    /// Turn of each cycle or jump (rad, counter-clockwise), or none (empty): straight.
+    pub turns: Vec<f64>,
     /// The contact plan, motion patterns and CoM hints.
     pub gait: GaitPlan,
 }
@@ -181,26 +188,39 @@ impl Generators {
         directions: Vec<f64>,
         start: &GroundPose,
     ) -> Result<Motion, ExperimentError> {
-        let gait = match family {
-            Family::Walk => self.walk.plan(start, &directions),
-            Family::Jump => self.jump.plan(start, &directions),
-            Family::Trot => self.two_beat(FootPairing::Trot).plan(start, &directions),
-            Family::Pace => self.two_beat(FootPairing::Pace).plan(start, &directions),
-            Family::Bound => self.two_beat(FootPairing::Bound).plan(start, &directions),
-            Family::Transition => {
-                return Err(ExperimentError::InvalidOption {
-                    name: "family",
-                    reason: format!(
-                        "{name}: a transition is a sequence of gaits (Generators::transition)"
-                    ),
-                });
-            }
-        }
-        .map_err(|e| ExperimentError::stage("generating", name.clone(), e))?;
+        self.turning_motion_at(name, family, directions, Vec::new(), start)
+    }
+
+    /// [`Generators::motion_at`] turning by `turns[k]` (rad) over cycle or jump `k` (none if
+    /// empty).
+    ///
+    /// # Errors
+    /// [`ExperimentError::Stage`] if the generator rejects the directions, the turns or the
+    /// pose.
+    pub fn turning_motion_at(
+        &self,
+        name: String,
+        family: Family,
+        directions: Vec<f64>,
+        turns: Vec<f64>,
+        start: &GroundPose,
+    ) -> Result<Motion, ExperimentError> {
+        let Some(generator) = self.gait(family) else {
+            return Err(ExperimentError::InvalidOption {
+                name: "family",
+                reason: format!(
+                    "{name}: a transition is a sequence of gaits (Generators::transition)"
+                ),
+            });
+        };
+        let gait = generator
+            .plan_turning(start, &directions, &turns)
+            .map_err(|e| ExperimentError::stage("generating", name.clone(), e))?;
         Ok(Motion {
             name,
             family,
             directions,
+            turns,
             gait,
         })
     }
@@ -220,21 +240,25 @@ impl Generators {
         seed: u64,
     ) -> Result<Vec<Motion>, ExperimentError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut turning = turn_stream(family, seed);
         (0..count)
             .map(|i| {
                 let name = format!("{prefix}-{i:02}");
                 if family == Family::Transition {
-                    return self.transition(name, &mut rng);
+                    return self.transition(name, &mut rng, turning.as_mut());
                 }
                 let directions = (0..cycles).map(|_| rng.random_range(-PI..PI)).collect();
-                self.motion(name, family, directions)
+                let turns = turns(turning.as_mut(), cycles);
+                let start = GroundPose::origin();
+                self.turning_motion_at(name, family, directions, turns, &start)
             })
             .collect()
     }
 
     /// A gait sequence of every family of [`TRANSITION_GAITS`] once, in an order drawn from
     /// `rng`: [`TRANSITION_TWO_BEAT_CYCLES`] cycles of a two-beat gait, one walk cycle, one
-    /// jump, each cycle or jump in its own random direction.
+    /// jump, each cycle or jump in its own random direction and, with a `turning` stream, its
+    /// own random turn.
     ///
     /// # Errors
     /// [`ExperimentError::Stage`] if the generators reject the sequence.
@@ -242,6 +266,7 @@ impl Generators {
         &self,
         name: String,
         rng: &mut ChaCha8Rng,
+        mut turning: Option<&mut ChaCha8Rng>,
     ) -> Result<Motion, ExperimentError> {
         let mut order = TRANSITION_GAITS;
         for k in (1..order.len()).rev() {
@@ -249,6 +274,7 @@ impl Generators {
         }
         let mut segments = Vec::with_capacity(order.len());
         let mut directions = Vec::new();
+        let mut all_turns = Vec::new();
         for family in order {
             let cycles = match family {
                 Family::Walk | Family::Jump => 1,
@@ -256,10 +282,12 @@ impl Generators {
             };
             let of: Vec<f64> = (0..cycles).map(|_| rng.random_range(-PI..PI)).collect();
             directions.extend_from_slice(&of);
+            let turns = turns(turning.as_deref_mut(), cycles);
+            all_turns.extend_from_slice(&turns);
             if let Some(gait) = self.gait(family) {
                 segments.push(GaitSegment {
-                    gait,
-                    directions: of,
+                    turns,
+                    ..GaitSegment::straight(gait, of)
                 });
             }
         }
@@ -269,6 +297,7 @@ impl Generators {
             name,
             family: Family::Transition,
             directions,
+            turns: all_turns,
             gait,
         })
     }
@@ -345,6 +374,29 @@ pub const TRANSITION_GAITS: [Family; 5] = [
 
 /// Cycles of each two-beat segment of a transition sequence.
 pub const TRANSITION_TWO_BEAT_CYCLES: usize = 3;
+
+/// The largest turn of a cycle or jump of the gaits run's motions (rad): 10°.
+pub const GAITS_MAX_TURN: f64 = 10.0 * PI / 180.0;
+
+/// The stream of turns of a set of `family` drawn with `seed` (the directions' seed): its
+/// second ChaCha8 stream, `None` for the paper's families, which do not turn.
+fn turn_stream(family: Family, seed: u64) -> Option<ChaCha8Rng> {
+    Family::GAITS.contains(&family).then(|| {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(1);
+        rng
+    })
+}
+
+/// `cycles` turns drawn uniformly in `[-GAITS_MAX_TURN, GAITS_MAX_TURN]` from `stream`, none
+/// without a stream.
+fn turns(stream: Option<&mut ChaCha8Rng>, cycles: usize) -> Vec<f64> {
+    stream.map_or_else(Vec::new, |rng| {
+        (0..cycles)
+            .map(|_| rng.random_range(-GAITS_MAX_TURN..=GAITS_MAX_TURN))
+            .collect()
+    })
+}
 
 /// The seed of the random stream of `family`'s training or test set for `seed`; the paper's
 /// families keep streams apart from those of the gaits run.

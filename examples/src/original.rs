@@ -113,6 +113,9 @@ pub fn optimize_from(
     let mut description =
         MotionDescription::from_gait(&motion.gait, ik.model().total_mass(), reach, start.offset);
     description.settings = *settings;
+    description.yaw_inertia = ik
+        .yaw_inertia(&start.q0)
+        .map_err(|e| ExperimentError::stage("optimizing", motion.name.clone(), e))?;
     let mut optimizer = KinodynamicOptimizer::new(&description).map_err(err)?;
     let plan = optimizer.optimize(ik, &start.q0, &start.v0).map_err(err)?;
     let realized = ik

@@ -329,7 +329,8 @@ fn state_terms(
         let target = inputs.tracking.and_then(|t| t.get(i));
         let x_ref = target.map_or(zero, |t| t.com - p.origin);
         let v_ref = target.map_or(zero, |t| t.linear_momentum / m);
-        let k_ref = target.map_or(zero, |t| t.angular_momentum / m);
+        let first_pass_k = Vector3::new(0.0, 0.0, p.yaw_momentum[i] / m);
+        let k_ref = target.map_or(first_pass_k, |t| t.angular_momentum / m);
         let xbar = v3(inputs.center, s);
         let last = i == p.steps;
         for a in 0..3 {

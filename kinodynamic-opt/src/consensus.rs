@@ -36,8 +36,9 @@ use std::time::Instant;
 
 use centroidal_dynamics::validate::{check_dimension, check_finite};
 use centroidal_dynamics::{
-    CentroidalState, CentroidalTrajectory, ContactPlan, DynamicsResidual, KinematicsStatus,
-    MotionPatterns, TrackedMotion, TrajectoryKinematics, WholeBodyTrajectory, Worst, Wrench,
+    CentroidalState, CentroidalTrajectory, ContactPlan, DynamicsResidual, HeadingProfile,
+    KinematicsStatus, MotionPatterns, TrackedMotion, TrajectoryKinematics, WholeBodyTrajectory,
+    Worst, Wrench,
 };
 use serde::{Deserialize, Serialize};
 
@@ -242,9 +243,11 @@ impl Pair {
     }
 }
 
-/// Where every kinematics pass starts: the contact plan and the initial configuration.
+/// Where every kinematics pass starts: the contact plan, the heading and the initial
+/// configuration.
 struct Start<'a> {
     plan: &'a ContactPlan,
+    heading: Option<&'a HeadingProfile>,
     q0: &'a [f64],
     v0: &'a [f64],
 }
@@ -256,7 +259,14 @@ impl Start<'_> {
         kinematics: &mut K,
         reference: &CentroidalTrajectory,
     ) -> Result<TrackedMotion, KinoError> {
-        track(kinematics, reference, self.plan, self.q0, self.v0)
+        track(
+            kinematics,
+            reference,
+            self.plan,
+            self.heading,
+            self.q0,
+            self.v0,
+        )
     }
 }
 
@@ -380,8 +390,10 @@ impl KinodynamicOptimizer {
         self.check_initial(kinematics, q0, v0)?;
         let settings = *self.dynamics.settings();
         let plan = self.dynamics.contact_plan().clone();
+        let heading = self.dynamics.heading().cloned();
         let from = Start {
             plan: &plan,
+            heading: heading.as_ref(),
             q0,
             v0,
         };
@@ -559,7 +571,7 @@ impl KinodynamicOptimizer {
             vec![Wrench::zero()],
             None,
         )?;
-        let motion = track(kinematics, &one, self.dynamics.contact_plan(), q0, v0)?;
+        let motion = track(kinematics, &one, self.dynamics.contact_plan(), None, q0, v0)?;
         let consensus = ConsensusResidual::between(&[self.initial], &motion.achieved);
         if consensus.relative(self.dynamics.settings()) > 1.0 {
             return Err(KinoError::InitialStateMismatch {
@@ -630,18 +642,21 @@ impl<K: TrajectoryKinematics> Judge for ConsensusJudge<'_, '_, K> {
     }
 }
 
-/// Tracks `reference` and checks the [`TrajectoryKinematics`] contract: one whole-body sample
-/// and one finite achieved state per reference sample.
+/// Tracks `reference` (turning with `heading`, if any) and checks the [`TrajectoryKinematics`]
+/// contract: one whole-body sample and one finite achieved state per reference sample.
 fn track<K: TrajectoryKinematics>(
     kinematics: &mut K,
     reference: &CentroidalTrajectory,
     plan: &ContactPlan,
+    heading: Option<&HeadingProfile>,
     q0: &[f64],
     v0: &[f64],
 ) -> Result<TrackedMotion, KinoError> {
-    let motion = kinematics
-        .track(reference, plan, q0, v0)
-        .map_err(kinematics_error)?;
+    let motion = match heading {
+        None => kinematics.track(reference, plan, q0, v0),
+        Some(h) => kinematics.track_turning(reference, plan, h, q0, v0),
+    }
+    .map_err(kinematics_error)?;
     check_dimension(
         "whole-body samples returned by the kinematics",
         reference.len(),

@@ -1,7 +1,8 @@
 //! The motion description: everything the optimizer needs, readable from TOML or JSON.
 
 use centroidal_dynamics::{
-    CentroidalError, CentroidalState, ContactPlan, CopBox, MotionPatterns, ReachLimit,
+    CentroidalError, CentroidalState, ContactPlan, CopBox, HeadingProfile, MotionPatterns,
+    ReachLimit,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -114,6 +115,20 @@ pub struct MotionDescription {
     /// one are not limited). Default none.
     #[serde(default)]
     pub reach: Vec<ReachLimit>,
+    /// The heading of a motion that turns (rad about world z over time, e.g. a turning gait
+    /// plan's [`GaitPlan::heading`](centroidal_dynamics::GaitPlan::heading)): the reach
+    /// limits' hip offsets, given at the heading's start, turn by `R_z(ψ(t) − ψ(t_0))` at each
+    /// step, and the kinematics' base orientation follows it
+    /// ([`TrajectoryKinematics::track_turning`](centroidal_dynamics::TrajectoryKinematics::track_turning)).
+    /// Default `None`: the offsets stay as given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading: Option<HeadingProfile>,
+    /// The robot's composite yaw inertia about its CoM (kg·m², non-negative): with a
+    /// [`heading`](Self::heading), the first dynamics pass pulls the angular momentum's z
+    /// towards `I_z ψ̇(t)` rather than 0, so that the first kinematics pass is asked for a
+    /// base that turns. Default 0.
+    #[serde(default)]
+    pub yaw_inertia: f64,
     /// Cost weights, normalized by the mass and by [`Self::length_scale`]. Default
     /// [`CostWeights::default`] (tuned on Solo12).
     #[serde(default)]
@@ -151,6 +166,8 @@ impl MotionDescription {
             cop_box: None,
             yaw_torque_limit: 0.0,
             reach: Vec::new(),
+            heading: None,
+            yaw_inertia: 0.0,
             weights: CostWeights::default(),
             settings: SolverSettings::default(),
         }

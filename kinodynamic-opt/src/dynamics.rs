@@ -51,7 +51,7 @@ use std::time::Instant;
 use centroidal_dynamics::validate::check_dimension;
 use centroidal_dynamics::{
     CentroidalModel, CentroidalState, CentroidalTrajectory, ContactPlan, DynamicsResidual,
-    ReachLimit, TimeGrid,
+    HeadingProfile, ReachLimit, TimeGrid,
 };
 use serde::{Deserialize, Serialize};
 
@@ -216,6 +216,11 @@ impl DynamicsOptimizer {
     #[must_use]
     pub fn contact_plan(&self) -> &ContactPlan {
         &self.problem.plan
+    }
+
+    /// The heading the reach offsets turn with ([`MotionDescription::heading`](crate::MotionDescription::heading)).
+    pub fn heading(&self) -> Option<&HeadingProfile> {
+        self.problem.heading.as_ref()
     }
 
     /// The reach limits.
@@ -414,10 +419,12 @@ impl DynamicsOptimizer {
     ) -> Result<(CentroidalTrajectory, DynamicsResidual, f64), KinoError> {
         let t = Instant::now();
         let trajectory = to_trajectory(&self.problem, &self.conic.layout, &self.lin)?;
-        let residual =
-            self.problem
-                .model
-                .residual(&trajectory, &self.problem.plan, &self.problem.reach)?;
+        let residual = self.problem.model.residual_with_heading(
+            &trajectory,
+            &self.problem.plan,
+            &self.problem.reach,
+            self.problem.heading.as_ref(),
+        )?;
         let exact = dynamics_residual(&self.problem, &self.conic.layout, &self.lin);
         self.timings.residual += t.elapsed().as_secs_f64();
         Ok((trajectory, residual, exact))

@@ -48,7 +48,9 @@ pub fn reach_limits<S: AsRef<str>>(
 impl MotionDescription {
     /// The description of a gait plan for a robot of total mass `mass` (kg, the robot
     /// model's, e.g. `solo12_model::Model::total_mass`): its contacts, patterns,
-    /// grid, CoM start (at rest), goal and via points (weight [`DEFAULT_VIA_WEIGHT`]), with the
+    /// grid, CoM start (at rest), goal, via points (weight [`DEFAULT_VIA_WEIGHT`]) and heading
+    /// (its reach offsets turn with it; set [`yaw_inertia`](Self::yaw_inertia) for a plan that
+    /// turns), with the
     /// reach limits `reach`, the default weights and the settings of
     /// [`SolverSettings::for_robot`] for `mass` and the description's
     /// [`length_scale`](Self::length_scale). `com_offset` (world, m) is added
@@ -74,6 +76,7 @@ impl MotionDescription {
         d.dt = gait.dt();
         d.start_time = gait.grid().t0();
         d.reach = reach;
+        d.heading = gait.heading().cloned();
         d.settings = SolverSettings::for_robot(mass, d.length_scale());
         d.via_points = gait
             .com_via()

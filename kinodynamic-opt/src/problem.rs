@@ -3,7 +3,7 @@
 
 use centroidal_dynamics::{
     CentroidalModel, CentroidalState, ContactForce, ContactPhase, ContactPlan, CopBox,
-    EffectorContacts, GRAVITY, GRID_TOLERANCE, ReachLimit, TimeGrid,
+    EffectorContacts, GRAVITY, GRID_TOLERANCE, HeadingProfile, ReachLimit, TimeGrid,
 };
 use nalgebra::{Matrix3, Vector2, Vector3};
 
@@ -87,6 +87,11 @@ pub(crate) struct Problem {
     /// The contact plan with the description's friction and CoP overrides applied.
     pub plan: ContactPlan,
     pub reach: Vec<ReachLimit>,
+    /// The heading the reach offsets turn with (see [`MotionDescription::heading`]).
+    pub heading: Option<HeadingProfile>,
+    /// The first dynamics pass's reference of the angular momentum's z at each step `0..=N`
+    /// (kg·m²/s): `I_z (ψ(t_i) − ψ(t_{i−1}))/Δt`, zero without a heading.
+    pub yaw_momentum: Vec<f64>,
     /// Active contacts of every step `1..=N`, in plan order: `contacts[offsets[i]..offsets[i+1]]`
     /// (step 0's range is empty: its forces are not decision variables, see
     /// [`crate::start`]).
@@ -115,7 +120,8 @@ impl Problem {
             MAX_EFFECTOR_STEPS,
         )?;
         let reach_of = reach_by_effector(&plan, &d.reach)?;
-        let active_at = |i| active_contacts(&plan, &reach_of, grid.time(i), origin);
+        let heading = d.heading.as_ref();
+        let active_at = |i| active_contacts(&plan, &reach_of, heading, grid.time(i), origin);
         let start_contacts = active_at(0);
         let (contacts, offsets) = contacts_by_step(steps, active_at);
         let initial = CentroidalState {
@@ -136,6 +142,8 @@ impl Problem {
             settings: d.settings,
             plan,
             reach: d.reach.clone(),
+            heading: d.heading.clone(),
+            yaw_momentum: yaw_momentum(d, &grid, steps),
             contacts,
             offsets,
             start_contacts,
@@ -351,6 +359,7 @@ fn check_boundary_and_limits(d: &MotionDescription) -> Result<(), KinoError> {
         check_positive("friction override", mu)?;
     }
     check_range("yaw torque limit", d.yaw_torque_limit, 0.0, f64::INFINITY)?;
+    check_range("yaw inertia", d.yaw_inertia, 0.0, f64::INFINITY)?;
     if d.contact_plan.is_empty() {
         return Err(KinoError::NoEffector);
     }
@@ -423,10 +432,27 @@ type Reach = (f64, Vector3<f64>);
 /// What a reach limit's effector name is called in errors.
 const REACH_EFFECTOR: &str = "reach-limit effector";
 
-/// The contacts active at `t`, in plan order, in problem coordinates.
+/// The first dynamics pass's yaw-momentum reference at each step `0..=steps`:
+/// `I_z (ψ(t_i) − ψ(t_{i−1}))/Δt` (kg·m²/s), the rate the kinematics' base orientation
+/// reference turns at over the step to `t_i`; zero without a heading.
+fn yaw_momentum(d: &MotionDescription, grid: &TimeGrid, steps: usize) -> Vec<f64> {
+    let dt = grid.dt();
+    (0..=steps)
+        .map(|i| {
+            d.heading.as_ref().map_or(0.0, |h| {
+                let t = grid.time(i);
+                d.yaw_inertia * (h.yaw_at(t) - h.yaw_at(t - dt)) / dt
+            })
+        })
+        .collect()
+}
+
+/// The contacts active at `t`, in plan order, in problem coordinates, with their reach
+/// offsets turned with `heading` to `t`.
 fn active_contacts(
     plan: &ContactPlan,
     reach_of: &[Option<Reach>],
+    heading: Option<&HeadingProfile>,
     t: f64,
     origin: Vector3<f64>,
 ) -> Vec<ActiveContact> {
@@ -443,7 +469,12 @@ fn active_contacts(
                     friction: phase.friction(),
                     cop,
                     cop_free: cop.min() != cop.max(),
-                    reach: *reach,
+                    reach: reach.map(|(length, offset)| {
+                        (
+                            length,
+                            heading.map_or(offset, |h| h.turn_vector(t, &offset)),
+                        )
+                    }),
                 }
             })
         })

@@ -7,8 +7,8 @@ use super::plan::{ComViaPoint, GaitKind, GaitPlan, GaitPlanParts, GroundPose};
 use super::{Footholds, MAX_DURATION_STEPS};
 use crate::validate::{check_positive, check_range};
 use crate::{
-    CentroidalError, ContactPhase, ContactPlan, EffectorContacts, GRID_TOLERANCE, MotionPattern,
-    MotionPatterns, PatternFrame, TimeGrid, check,
+    CentroidalError, ContactPhase, ContactPlan, EffectorContacts, GRID_TOLERANCE, HeadingKnot,
+    HeadingProfile, MotionPattern, MotionPatterns, PatternFrame, TimeGrid, check,
 };
 
 fn invalid(what: &str, value: f64, valid: impl Into<String>) -> CentroidalError {
@@ -73,10 +73,15 @@ impl Common {
     }
 }
 
-/// Checks a sequence's inputs: a start pose and at least one finite direction.
+/// The largest turn of one cycle or jump (rad): 30°.
+pub const MAX_TURN: f64 = std::f64::consts::FRAC_PI_6;
+
+/// Checks a sequence's inputs: a start pose, at least one finite direction, and either no
+/// turns or one turn per direction, each within `±`[`MAX_TURN`].
 pub(crate) fn check_sequence(
     start: &GroundPose,
     directions: &[f64],
+    turns: &[f64],
     what: &str,
 ) -> Result<(), CentroidalError> {
     start.check()?;
@@ -87,6 +92,16 @@ pub(crate) fn check_sequence(
     }
     for (k, d) in directions.iter().enumerate() {
         check::finite(*d, || format!("{what}, direction {k}"))?;
+    }
+    if !turns.is_empty() && turns.len() != directions.len() {
+        return Err(CentroidalError::DimensionMismatch {
+            what: format!("{what}, turns"),
+            expected: directions.len(),
+            actual: turns.len(),
+        });
+    }
+    for (k, turn) in turns.iter().enumerate() {
+        in_range(&format!("{what}, turn {k}"), *turn, -MAX_TURN, MAX_TURN)?;
     }
     Ok(())
 }
@@ -107,27 +122,30 @@ pub(crate) trait Generator {
     /// The stance after the last cycle (grid steps).
     fn final_stance_steps(&self) -> usize;
     /// Appends one cycle or jump per direction to `b` from grid step `from` (every foot on
-    /// the ground there), returning the distance travelled (world, m); the builder's end is
-    /// the last touchdown.
+    /// the ground there), from the builder's pose, turning by `turns[k]` over cycle `k` (no
+    /// turn for an empty `turns`), returning the distance travelled (world, m); the builder's
+    /// end is the last touchdown.
     fn append(
         &self,
         b: &mut Builder<'_>,
         from: usize,
-        start: &GroundPose,
         directions: &[f64],
+        turns: &[f64],
     ) -> Result<Vector3<f64>, CentroidalError>;
 }
 
-/// The plan of `gait` alone from `start`: its cycles appended from step 0, then its final
-/// stance; the goal is the start CoM moved by every cycle's displacement.
+/// The plan of `gait` alone from `start`: its cycles appended from step 0, turning by `turns`
+/// (none if empty), then its final stance; the goal is the start CoM moved by every cycle's
+/// displacement.
 pub(crate) fn plan_alone(
     gait: &impl Generator,
     start: &GroundPose,
     directions: &[f64],
+    turns: &[f64],
 ) -> Result<GaitPlan, CentroidalError> {
-    check_sequence(start, directions, gait.directions_name())?;
+    check_sequence(start, directions, turns, gait.directions_name())?;
     let mut b = Builder::new(gait.footholds(), gait.common(), start);
-    let travelled = gait.append(&mut b, 0, start, directions)?;
+    let travelled = gait.append(&mut b, 0, directions, turns)?;
     let total = b.end() + gait.final_stance_steps();
     let goal = start.position + travelled + Vector3::new(0.0, 0.0, gait.common().com_height);
     b.finish(gait.kind(), total, *start, goal, gait.swing_height())
@@ -137,7 +155,16 @@ pub(crate) fn plan_alone(
 pub(crate) struct Builder<'a> {
     footholds: &'a Footholds,
     common: Common,
-    yaw: f64,
+    /// The robot's ground pose at the start of the current cycle or jump (before
+    /// [`Builder::begin_cycle`]) or at its end (after it).
+    pose: GroundPose,
+    /// How each effector's foothold moves over the current cycle (world, m):
+    /// `chord + (R_z(ψ_{k+1}) − R_z(ψ_k)) f_e`, exactly the chord without a turn.
+    shifts: Vec<Vector3<f64>>,
+    /// How the centroid of the footholds moves over the current cycle (world, m).
+    centroid_shift: Vector3<f64>,
+    /// The heading knots `(step, ψ)`, in increasing steps.
+    heading: Vec<(usize, f64)>,
     /// Current contact position of each effector (world, ground point).
     feet: Vec<Vector3<f64>>,
     /// Grid step at which each effector's current stance began.
@@ -158,7 +185,10 @@ impl<'a> Builder<'a> {
         Self {
             footholds,
             common,
-            yaw: start.yaw,
+            pose: *start,
+            shifts: vec![Vector3::zeros(); n],
+            centroid_shift: Vector3::zeros(),
+            heading: Vec::new(),
             feet: footholds
                 .positions()
                 .iter()
@@ -191,9 +221,63 @@ impl<'a> Builder<'a> {
         self.end
     }
 
-    /// Marks the end of the motion appended so far.
+    /// Marks the end of the motion appended so far, with a heading knot there.
     pub fn set_end(&mut self, step: usize) {
         self.end = step;
+        self.heading_knot(step);
+    }
+
+    /// A heading knot at `step` with the current heading, unless one is there already.
+    fn heading_knot(&mut self, step: usize) {
+        if self.heading.last().is_none_or(|(s, _)| *s < step) {
+            self.heading.push((step, self.pose.yaw));
+        }
+    }
+
+    /// Begins a cycle or jump that travels `length` (m) along `direction` (rad, in the
+    /// heading frame) while turning by `turn` (rad, counter-clockwise about world z): its
+    /// motion pattern from `pattern_step` (frame at the centroid of the footholds, yaw `ψ_k`),
+    /// a heading knot `(heading_step, ψ_k)`, and the pose its feet land on,
+    /// `o_{k+1} = o_k + c`, `ψ_{k+1} = ψ_k + Δψ`, with the chord
+    /// `c = length · (cos(ψ_k + Δψ/2 + direction), sin(…), 0)`. Each foot then lands
+    /// ([`Builder::land`]) on its foothold at the new pose. Returns the chord (world, m).
+    pub fn begin_cycle(
+        &mut self,
+        pattern_step: usize,
+        heading_step: usize,
+        direction: f64,
+        turn: f64,
+        length: f64,
+    ) -> Result<Vector3<f64>, CentroidalError> {
+        self.begin_pattern(pattern_step)?;
+        self.heading_knot(heading_step);
+        let chord = self.pose.travel(turn * 0.5 + direction) * length;
+        let next = GroundPose {
+            position: self.pose.position + chord,
+            yaw: self.pose.yaw + turn,
+        };
+        let before = self.pose.rotation();
+        let after = next.rotation();
+        let shift = |p: &Vector3<f64>| {
+            if turn == 0.0 {
+                chord
+            } else {
+                chord + (after * p - before * p)
+            }
+        };
+        let positions = self.footholds.positions();
+        for (s, p) in self.shifts.iter_mut().zip(positions) {
+            *s = shift(p);
+        }
+        let centroid = positions.iter().sum::<Vector3<f64>>() / positions.len() as f64;
+        self.centroid_shift = shift(&centroid);
+        self.pose = next;
+        Ok(chord)
+    }
+
+    /// How the centroid of the footholds moves over the current cycle (world, m).
+    pub fn centroid_shift(&self) -> Vector3<f64> {
+        self.centroid_shift
     }
 
     fn time(&self, step: usize) -> f64 {
@@ -222,15 +306,16 @@ impl<'a> Builder<'a> {
         Ok(())
     }
 
-    /// Effector `e` touches down at `step`, moved by `displacement` (world, m).
-    pub fn land(&mut self, e: usize, step: usize, displacement: &Vector3<f64>) {
-        self.feet[e] += displacement;
+    /// Effector `e` touches down at `step` on its foothold at the pose of the current
+    /// cycle's end ([`Builder::begin_cycle`]).
+    pub fn land(&mut self, e: usize, step: usize) {
+        self.feet[e] += self.shifts[e];
         self.stance_start[e] = step;
     }
 
     /// A motion pattern starts at `step`: frame at the current centroid, yaw = heading.
-    pub fn begin_pattern(&mut self, step: usize) -> Result<(), CentroidalError> {
-        let frame = PatternFrame::from_yaw(self.centroid(), self.yaw)?;
+    fn begin_pattern(&mut self, step: usize) -> Result<(), CentroidalError> {
+        let frame = PatternFrame::from_yaw(self.centroid(), self.pose.yaw)?;
         self.patterns.push((step, frame));
         Ok(())
     }
@@ -276,6 +361,7 @@ impl<'a> Builder<'a> {
                 .collect::<Result<Vec<_>, _>>()?,
         )?;
         let com_start = start.position + Vector3::new(0.0, 0.0, self.start_com_height);
+        let heading = self.heading_profile()?;
         Ok(GaitPlan::from_parts(GaitPlanParts {
             kind,
             contacts,
@@ -287,6 +373,27 @@ impl<'a> Builder<'a> {
             com_goal,
             com_via: self.via,
             swing_height,
+            heading,
         }))
+    }
+
+    /// The heading through the knots, `None` if it never turns.
+    fn heading_profile(&self) -> Result<Option<HeadingProfile>, CentroidalError> {
+        if self
+            .heading
+            .iter()
+            .all(|(_, yaw)| *yaw == self.heading[0].1)
+        {
+            return Ok(None);
+        }
+        let knots = self
+            .heading
+            .iter()
+            .map(|&(step, yaw)| HeadingKnot {
+                time: self.time(step),
+                yaw,
+            })
+            .collect();
+        HeadingProfile::new(knots).map(Some)
     }
 }

@@ -138,7 +138,23 @@ impl Jump {
         start: &GroundPose,
         directions: &[f64],
     ) -> Result<GaitPlan, CentroidalError> {
-        plan_alone(self, start, directions)
+        plan_alone(self, start, directions, &[])
+    }
+
+    /// As [`Self::plan`], turning by `turns[k]` (rad, counter-clockwise) over cycle `k`, one
+    /// turn per direction or none (see [Turning](crate::gait#turning)).
+    ///
+    /// # Errors
+    /// As [`Self::plan`]; [`CentroidalError::DimensionMismatch`] for a number of turns other
+    /// than 0 or the number of directions, [`CentroidalError::OutOfRange`] for a turn beyond
+    /// `±`[`MAX_TURN`](crate::gait::MAX_TURN).
+    pub fn plan_turning(
+        &self,
+        start: &GroundPose,
+        directions: &[f64],
+        turns: &[f64],
+    ) -> Result<GaitPlan, CentroidalError> {
+        plan_alone(self, start, directions, turns)
     }
 }
 
@@ -174,8 +190,8 @@ impl Generator for Jump {
         &self,
         b: &mut Builder<'_>,
         from: usize,
-        start: &GroundPose,
         directions: &[f64],
+        turns: &[f64],
     ) -> Result<Vector3<f64>, CentroidalError> {
         b.set_common(self.common)?;
         let flight = self.settings.flight_duration;
@@ -183,16 +199,17 @@ impl Generator for Jump {
         let height = Vector3::new(0.0, 0.0, self.common.com_height);
         let mut travelled = Vector3::zeros();
         let mut t = from;
-        for &direction in directions {
-            b.begin_pattern(t)?;
-            let hop = start.travel(direction) * self.settings.distance;
+        for (k, &direction) in directions.iter().enumerate() {
+            let turn = turns.get(k).copied().unwrap_or(0.0);
+            let hop = b.begin_cycle(t, t, direction, turn, self.settings.distance)?;
             let takeoff = t + self.ground;
             let landing = takeoff + self.flight;
             for e in 0..self.footholds.len() {
                 b.lift(e, takeoff)?;
-                b.land(e, landing, &hop);
+                b.land(e, landing);
             }
-            let apex = b.centroid() - hop * 0.5 + height + Vector3::new(0.0, 0.0, rise);
+            let apex =
+                b.centroid() - b.centroid_shift() * 0.5 + height + Vector3::new(0.0, 0.0, rise);
             b.via(takeoff + self.flight / 2, apex);
             travelled += hop;
             t = landing;

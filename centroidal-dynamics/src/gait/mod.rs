@@ -12,13 +12,25 @@
 //!   ground, `z` = ground height), the point where contact forces act and CoPs are measured.
 //!   The foot frame (the ball centre) sits one foot radius above it: a kinematics solver
 //!   that targets foot frames adds that offset (diff-ik's `contact_height_offset`).
-//! - A travel *direction* is an angle (rad) in the heading frame: 0 forward, `π/2` left, `π`
-//!   backward, `-π/2` right. The heading stays fixed over a sequence.
+//! - A travel *direction* is an angle (rad) in the heading frame at the start of its cycle or
+//!   jump: 0 forward, `π/2` left, `π` backward, `-π/2` right.
 //! - Each motion pattern's [`PatternFrame`](crate::PatternFrame) is placed at the start of its
 //!   cycle or jump, when every foot is on the ground: origin at the **centroid of the
-//!   footholds** of that instant (world, on the ground), yaw = the heading. Consecutive cycles
-//!   in the same direction have frames that differ by a pure translation (the step vector), so
-//!   the local motion is the same.
+//!   footholds** of that instant (world, on the ground), yaw = the heading then. Consecutive
+//!   cycles with the same direction and turn have frames that differ by a rigid motion of the
+//!   ground, so the local motion is the same.
+//!
+//! # Turning
+//! Without turns (`plan`) the heading stays the start pose's over the whole motion. With
+//! turns (`plan_turning`, [`GaitSegment::turns`]) cycle or jump `k` turns the robot's ground
+//! pose `(o_k, ψ_k)` by `Δψ_k` (rad, counter-clockwise about world z, at most
+//! [`MAX_TURN`]): `ψ_{k+1} = ψ_k + Δψ_k`, and `o_{k+1} = o_k + c_k` with the chord
+//! `c_k = L (cos(ψ_k + Δψ_k/2 + d_k), sin(ψ_k + Δψ_k/2 + d_k), 0)` of length `L` (the step,
+//! stride or jump distance) in direction `d_k`. Every foot lands on its foothold at the new
+//! pose, `o_{k+1} + R_z(ψ_{k+1}) f_e`; a plan without turns is exactly the plan of `plan`.
+//! The plan records the heading ([`GaitPlan::heading`]) as a continuous piecewise-linear
+//! [`HeadingProfile`](crate::HeadingProfile): `ψ_k` at the start of cycle `k` and
+//! `ψ_{k+1}` at its end, so the base turns at a constant rate over each cycle.
 //!
 //! # Timing (all on the planning grid)
 //! Every duration of the settings must be a whole multiple of the grid step `dt` (default
@@ -69,6 +81,7 @@ pub mod solo12;
 mod two_beat;
 mod walk;
 
+pub use build::MAX_TURN;
 pub use footholds::Footholds;
 pub use jump::{Jump, JumpSettings, MAX_JUMP_DISTANCE};
 pub use plan::{ComViaPoint, GaitKind, GaitPlan, GroundPose};

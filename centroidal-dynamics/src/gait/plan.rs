@@ -4,7 +4,8 @@ use nalgebra::{Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::{
-    CentroidalError, CentroidalState, ContactPlan, MotionPatterns, TIME_TOLERANCE, TimeGrid, check,
+    CentroidalError, CentroidalState, ContactPlan, HeadingProfile, MotionPatterns, TIME_TOLERANCE,
+    TimeGrid, check,
 };
 
 /// The pose of the robot's ground frame in the world: origin on the ground under the CoM of
@@ -114,6 +115,8 @@ pub struct GaitPlan {
     com_goal: Vector3<f64>,
     com_via: Vec<ComViaPoint>,
     swing_height: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    heading: Option<HeadingProfile>,
 }
 
 #[derive(Deserialize)]
@@ -129,6 +132,8 @@ pub(crate) struct GaitPlanData {
     com_goal: Vector3<f64>,
     com_via: Vec<ComViaPoint>,
     swing_height: f64,
+    #[serde(default)]
+    heading: Option<HeadingProfile>,
 }
 
 impl TryFrom<GaitPlanData> for GaitPlan {
@@ -144,6 +149,17 @@ impl TryFrom<GaitPlanData> for GaitPlan {
                 what: "gait plan, duration".to_owned(),
                 value: d.duration,
                 valid: "a time of the plan's grid".to_owned(),
+            });
+        }
+        if let Some(h) = d
+            .heading
+            .as_ref()
+            .filter(|h| h.initial_yaw() != d.start.yaw)
+        {
+            return Err(CentroidalError::OutOfRange {
+                what: "gait plan, initial heading".to_owned(),
+                value: h.initial_yaw(),
+                valid: format!("the start pose's yaw, {}", d.start.yaw),
             });
         }
         if d.patterns.is_empty() {
@@ -173,6 +189,7 @@ impl TryFrom<GaitPlanData> for GaitPlan {
             com_goal: d.com_goal,
             com_via: d.com_via,
             swing_height: d.swing_height,
+            heading: d.heading,
         })
     }
 }
@@ -191,6 +208,7 @@ pub(crate) struct GaitPlanParts {
     pub com_goal: Vector3<f64>,
     pub com_via: Vec<ComViaPoint>,
     pub swing_height: f64,
+    pub heading: Option<HeadingProfile>,
 }
 
 impl GaitPlan {
@@ -206,6 +224,7 @@ impl GaitPlan {
             com_goal: p.com_goal,
             com_via: p.com_via,
             swing_height: p.swing_height,
+            heading: p.heading,
         }
     }
 
@@ -251,7 +270,14 @@ impl GaitPlan {
         self.grid.steps_in(self.duration).unwrap_or(0)
     }
 
-    /// The robot's ground-frame pose at the start (its heading is kept throughout).
+    /// The robot's heading over the plan when it turns (see [Turning](crate::gait#turning));
+    /// `None`: the start pose's heading throughout.
+    #[must_use]
+    pub fn heading(&self) -> Option<&HeadingProfile> {
+        self.heading.as_ref()
+    }
+
+    /// The robot's ground-frame pose at the start.
     #[must_use]
     pub fn start_pose(&self) -> GroundPose {
         self.start

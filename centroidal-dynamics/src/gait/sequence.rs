@@ -51,21 +51,53 @@ impl Gait {
         directions: &[f64],
     ) -> Result<GaitPlan, CentroidalError> {
         match self {
-            Gait::StaticWalk(g) => plan_alone(g, start, directions),
-            Gait::Jump(g) => plan_alone(g, start, directions),
-            Gait::TwoBeat(g) => plan_alone(g, start, directions),
+            Gait::StaticWalk(g) => g.plan(start, directions),
+            Gait::Jump(g) => g.plan(start, directions),
+            Gait::TwoBeat(g) => g.plan(start, directions),
+        }
+    }
+
+    /// As [`Gait::plan`], turning by `turns[k]` over cycle or jump `k` (as the generator's own
+    /// `plan_turning`).
+    ///
+    /// # Errors
+    /// As the generator's `plan_turning`.
+    pub fn plan_turning(
+        &self,
+        start: &GroundPose,
+        directions: &[f64],
+        turns: &[f64],
+    ) -> Result<GaitPlan, CentroidalError> {
+        match self {
+            Gait::StaticWalk(g) => plan_alone(g, start, directions, turns),
+            Gait::Jump(g) => plan_alone(g, start, directions, turns),
+            Gait::TwoBeat(g) => plan_alone(g, start, directions, turns),
         }
     }
 }
 
-/// One part of a gait sequence: a gait and the direction of each of its cycles or jumps
-/// (rad, in the heading frame of the sequence's start).
+/// One part of a gait sequence: a gait, the direction of each of its cycles or jumps (rad, in
+/// the heading frame at the cycle's start) and their turns.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GaitSegment {
     /// The generator.
     pub gait: Gait,
     /// One direction per cycle or jump.
     pub directions: Vec<f64>,
+    /// One turn per cycle or jump (rad, counter-clockwise), or none (empty): straight.
+    pub turns: Vec<f64>,
+}
+
+impl GaitSegment {
+    /// A segment of `gait` that does not turn.
+    #[must_use]
+    pub fn straight(gait: Gait, directions: Vec<f64>) -> Self {
+        Self {
+            gait,
+            directions,
+            turns: Vec::new(),
+        }
+    }
 }
 
 /// One motion of consecutive gaits from `start`: segment `s + 1` begins at the last
@@ -92,7 +124,8 @@ pub fn plan_sequence(
     let footholds = first.gait.footholds();
     let mut swing_height: f64 = 0.0;
     for (k, s) in segments.iter().enumerate() {
-        check_sequence(start, &s.directions, &format!("gait sequence, segment {k}"))?;
+        let what = format!("gait sequence, segment {k}");
+        check_sequence(start, &s.directions, &s.turns, &what)?;
         if s.gait.footholds() != footholds {
             return Err(CentroidalError::OutOfRange {
                 what: format!("gait sequence, segment {k}, footholds"),
@@ -110,7 +143,7 @@ pub fn plan_sequence(
         travelled += s
             .gait
             .generator()
-            .append(&mut b, from, start, &s.directions)?;
+            .append(&mut b, from, &s.directions, &s.turns)?;
     }
     let last = last.gait.generator();
     let total = b.end() + last.final_stance_steps();

@@ -261,7 +261,23 @@ impl TwoBeatGait {
         start: &GroundPose,
         directions: &[f64],
     ) -> Result<GaitPlan, CentroidalError> {
-        plan_alone(self, start, directions)
+        plan_alone(self, start, directions, &[])
+    }
+
+    /// As [`Self::plan`], turning by `turns[k]` (rad, counter-clockwise) over cycle `k`, one
+    /// turn per direction or none (see [Turning](crate::gait#turning)).
+    ///
+    /// # Errors
+    /// As [`Self::plan`]; [`CentroidalError::DimensionMismatch`] for a number of turns other
+    /// than 0 or the number of directions, [`CentroidalError::OutOfRange`] for a turn beyond
+    /// `±`[`MAX_TURN`](crate::gait::MAX_TURN).
+    pub fn plan_turning(
+        &self,
+        start: &GroundPose,
+        directions: &[f64],
+        turns: &[f64],
+    ) -> Result<GaitPlan, CentroidalError> {
+        plan_alone(self, start, directions, turns)
     }
 }
 
@@ -297,23 +313,30 @@ impl Generator for TwoBeatGait {
         &self,
         b: &mut Builder<'_>,
         from: usize,
-        start: &GroundPose,
         directions: &[f64],
+        turns: &[f64],
     ) -> Result<Vector3<f64>, CentroidalError> {
         b.set_common(self.common)?;
         let height = Vector3::new(0.0, 0.0, self.common.com_height);
         let mut travelled = Vector3::zeros();
         let mut t = from + self.initial_stance;
         for (k, &direction) in directions.iter().enumerate() {
-            b.begin_pattern(if k == 0 { from } else { t })?;
-            let stride = start.travel(direction) * self.settings.stride_length;
+            let turn = turns.get(k).copied().unwrap_or(0.0);
+            let pattern_start = if k == 0 { from } else { t };
+            let stride = b.begin_cycle(
+                pattern_start,
+                t,
+                direction,
+                turn,
+                self.settings.stride_length,
+            )?;
             for beat in &self.beats {
                 let lift = t + self.stance;
                 let touchdown = lift + self.swing;
                 let before = b.centroid();
                 for &e in beat {
                     b.lift(e, lift)?;
-                    b.land(e, touchdown, &stride);
+                    b.land(e, touchdown);
                 }
                 b.via(
                     lift + self.swing / 2,

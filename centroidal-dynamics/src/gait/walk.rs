@@ -143,7 +143,23 @@ impl StaticWalk {
         start: &GroundPose,
         directions: &[f64],
     ) -> Result<GaitPlan, CentroidalError> {
-        plan_alone(self, start, directions)
+        plan_alone(self, start, directions, &[])
+    }
+
+    /// As [`Self::plan`], turning by `turns[k]` (rad, counter-clockwise) over cycle `k`, one
+    /// turn per direction or none (see [Turning](crate::gait#turning)).
+    ///
+    /// # Errors
+    /// As [`Self::plan`]; [`CentroidalError::DimensionMismatch`] for a number of turns other
+    /// than 0 or the number of directions, [`CentroidalError::OutOfRange`] for a turn beyond
+    /// `±`[`MAX_TURN`](crate::gait::MAX_TURN).
+    pub fn plan_turning(
+        &self,
+        start: &GroundPose,
+        directions: &[f64],
+        turns: &[f64],
+    ) -> Result<GaitPlan, CentroidalError> {
+        plan_alone(self, start, directions, turns)
     }
 }
 
@@ -179,17 +195,17 @@ impl Generator for StaticWalk {
         &self,
         b: &mut Builder<'_>,
         from: usize,
-        start: &GroundPose,
         directions: &[f64],
+        turns: &[f64],
     ) -> Result<Vector3<f64>, CentroidalError> {
         b.set_common(self.common)?;
         let lift_height = Vector3::new(0.0, 0.0, self.common.com_height);
         let n = self.footholds.len();
         let mut travelled = Vector3::zeros();
         let mut t = from;
-        for &direction in directions {
-            b.begin_pattern(t)?;
-            let step = start.travel(direction) * self.settings.step_length;
+        for (k, &direction) in directions.iter().enumerate() {
+            let turn = turns.get(k).copied().unwrap_or(0.0);
+            let step = b.begin_cycle(t, t, direction, turn, self.settings.step_length)?;
             for &e in self.footholds.swing_order() {
                 let lift = t + self.stance;
                 let touchdown = lift + self.swing;
@@ -199,7 +215,7 @@ impl Generator for StaticWalk {
                     let support = (all * n as f64 - b.feet()[e]) / (n - 1) as f64;
                     b.via(lift + self.swing / 2, (all + support) * 0.5 + lift_height);
                 }
-                b.land(e, touchdown, &step);
+                b.land(e, touchdown);
                 t = touchdown;
             }
             travelled += step;

@@ -8,7 +8,8 @@ use crate::common;
 
 use centroidal_dynamics::nalgebra::{UnitQuaternion, Vector2, Vector3};
 use centroidal_dynamics::{
-    ContactForce, ContactPhase, ContactPlan, DynamicsResidual, EffectorContacts, ReachLimit, Worst,
+    ContactForce, ContactPhase, ContactPlan, DynamicsResidual, EffectorContacts, HeadingKnot,
+    HeadingProfile, ReachLimit, Worst,
 };
 use common::{MASS, MU};
 
@@ -176,4 +177,55 @@ fn reach() {
     let expected = (0..4).map(|j| to_hip(j) - limit).fold(0.0, f64::max);
     assert!(expected > 1e-4);
     only(&r, "reach", expected);
+}
+
+#[test]
+fn reach_offsets_turn_with_the_heading() {
+    let plan = common::stance_plan(10.0);
+    let limit = 0.25 + 1e-9;
+    let hips: Vec<ReachLimit> = (0..4)
+        .map(|j| ReachLimit::new(common::FEET[j], limit, common::foot(j)).unwrap())
+        .collect();
+    let traj = common::rollout(&plan, common::static_rows(6));
+    let model = common::model();
+    let straight = model.residual(&traj, &plan, &hips).unwrap();
+    let constant = HeadingProfile::constant(0.4).unwrap();
+    assert_eq!(
+        model
+            .residual_with_heading(&traj, &plan, &hips, Some(&constant))
+            .unwrap(),
+        straight
+    );
+    // Turning about the CoM, the hips leave the feet they stood above.
+    let end = traj.time(traj.len() - 1);
+    let knots = vec![
+        HeadingKnot {
+            time: 0.0,
+            yaw: 0.0,
+        },
+        HeadingKnot {
+            time: end,
+            yaw: 0.3,
+        },
+    ];
+    let turning = HeadingProfile::new(knots).unwrap();
+    let r = model
+        .residual_with_heading(&traj, &plan, &hips, Some(&turning))
+        .unwrap();
+    let mut expected: f64 = 0.0;
+    for (i, s) in traj.states().iter().enumerate() {
+        for j in 0..4 {
+            let hip = s.com + turning.turn_vector(traj.time(i), &common::foot(j));
+            let foot = plan.active_phase(j, traj.time(i)).unwrap().position();
+            expected = expected.max((foot - hip).norm() - limit);
+        }
+    }
+    assert!(expected > 1e-3);
+    assert!((r.reach.value - expected).abs() < 1e-12, "{r:?}");
+    assert_eq!(
+        r.reach.step,
+        Some(traj.len() - 1),
+        "the hips turn furthest at the end"
+    );
+    assert_eq!(r.max_violation(), r.reach.value);
 }

@@ -32,10 +32,7 @@ fn two_beat(s: TwoBeatSettings) -> TwoBeatGait {
 }
 
 fn segment(gait: Gait, directions: &[f64]) -> GaitSegment {
-    GaitSegment {
-        gait,
-        directions: directions.to_vec(),
-    }
+    GaitSegment::straight(gait, directions.to_vec())
 }
 
 #[test]

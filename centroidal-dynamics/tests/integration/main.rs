@@ -17,6 +17,7 @@ mod gait_jump;
 mod gait_presets;
 mod gait_sequence;
 mod gait_serde;
+mod gait_turning;
 mod gait_two_beat;
 mod gait_validation;
 mod gait_walk;

@@ -221,8 +221,9 @@ fn online_planner(
     planner.reset(q0, v0, &initial).map_err(net)?;
     let ik = learned::ik_for_network(setup, Planner::Network, motion)?;
     let t0 = planner.encoder().time(0);
-    let stepper = PlanStepper::new(ik, contacts.clone(), q0, t0)
+    let mut stepper = PlanStepper::new(ik, contacts.clone(), q0, t0)
         .map_err(|e| ExperimentError::stage("online", name, e))?;
+    stepper.set_heading(motion.gait.heading().cloned());
     let segment = SegmentSampler::new(wbc, &contacts, planner.encoder().dt()).map_err(wbc_err)?;
     let hips = plan_hips(setup, &contacts);
     OnlinePlanner::new(

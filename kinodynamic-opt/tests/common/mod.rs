@@ -64,31 +64,51 @@ pub fn setup(gait: &GaitPlan) -> Setup {
 }
 
 pub fn walk(directions: &[f64]) -> GaitPlan {
+    walk_turning(directions, &[])
+}
+
+/// A walk turning by `turns[k]` (rad) over cycle `k`.
+pub fn walk_turning(directions: &[f64], turns: &[f64]) -> GaitPlan {
     StaticWalk::new(WalkSettings::default(), gait_solo12::footholds())
         .unwrap()
-        .plan(&GroundPose::origin(), directions)
+        .plan_turning(&GroundPose::origin(), directions, turns)
         .unwrap()
 }
 
 pub fn jump(directions: &[f64]) -> GaitPlan {
+    jump_turning(directions, &[])
+}
+
+/// Jumps turning by `turns[k]` (rad) over jump `k`.
+pub fn jump_turning(directions: &[f64], turns: &[f64]) -> GaitPlan {
     Jump::new(JumpSettings::default(), gait_solo12::footholds())
         .unwrap()
-        .plan(&GroundPose::origin(), directions)
+        .plan_turning(&GroundPose::origin(), directions, turns)
         .unwrap()
 }
 
 pub fn two_beat(pairing: FootPairing, directions: &[f64]) -> GaitPlan {
+    two_beat_turning(pairing, directions, &[])
+}
+
+/// Solo12's trot, pace or bound turning by `turns[k]` (rad) over cycle `k`.
+pub fn two_beat_turning(pairing: FootPairing, directions: &[f64], turns: &[f64]) -> GaitPlan {
     TwoBeatGait::new(
         gait_solo12::two_beat_settings(pairing),
         gait_solo12::footholds(),
     )
     .unwrap()
-    .plan(&GroundPose::origin(), directions)
+    .plan_turning(&GroundPose::origin(), directions, turns)
     .unwrap()
 }
 
 /// A chain of every gait, walk → trot → pace → bound → jump, one direction each.
 pub fn every_gait(directions: &[f64; 5]) -> GaitPlan {
+    every_gait_turning(directions, 0.0)
+}
+
+/// [`every_gait`] turning by `turn` (rad) over every cycle or jump.
+pub fn every_gait_turning(directions: &[f64; 5], turn: f64) -> GaitPlan {
     let footholds = gait_solo12::footholds();
     let two_beat = |p| {
         Gait::TwoBeat(
@@ -106,8 +126,12 @@ pub fn every_gait(directions: &[f64; 5]) -> GaitPlan {
         .into_iter()
         .zip(directions)
         .map(|(gait, &d)| GaitSegment {
-            directions: vec![d; 2],
-            gait,
+            turns: if turn == 0.0 {
+                Vec::new()
+            } else {
+                vec![turn; 2]
+            },
+            ..GaitSegment::straight(gait, vec![d; 2])
         })
         .collect();
     plan_sequence(&GroundPose::origin(), &segments).unwrap()
