@@ -61,6 +61,10 @@ pub struct Args {
     /// With --gaits: one network per family instead of the mixed one.
     #[arg(long)]
     pub per_family_networks: bool,
+    /// With --gaits: the largest turn of a cycle or jump, in degrees (default 10; 0: straight;
+    /// at most 30). Each turns by an angle drawn uniformly up to it, either way.
+    #[arg(long)]
+    pub max_turn: Option<f64>,
     /// No progress bars.
     #[arg(long)]
     pub no_progress: bool,
@@ -90,6 +94,7 @@ impl Args {
             online: self.online,
             gaits: self.gaits,
             per_family_networks: self.per_family_networks,
+            max_turn_deg: self.max_turn,
             progress: !self.no_progress,
             replace: self.replace,
         }

@@ -4,10 +4,10 @@
 //!
 //! Directions are drawn uniformly in `[-π, π)` from a ChaCha8 stream seeded per set, so the
 //! training and test sets never share a motion and every set is the same for the same seed.
-//! The gaits run's families ([`Family::GAITS`]) turn by a angle drawn uniformly in
-//! `[-GAITS_MAX_TURN, GAITS_MAX_TURN]` over each cycle or jump, from a second stream of the
-//! same seed, so their directions are those of straight motions; the paper's walks and jumps
-//! keep their heading, as in the paper.
+//! The gaits run's families ([`Family::GAITS`]) turn by an angle drawn uniformly in
+//! `[-max_turn, max_turn]` ([`MotionCounts::max_turn`]) over each cycle or jump, from a second
+//! stream of the same seed, so their directions are those of straight motions; the paper's
+//! walks and jumps keep their heading, as in the paper.
 
 use std::f64::consts::PI;
 
@@ -45,7 +45,7 @@ impl Motion {
 }
 
 /// How many motions of which length; the paper's values are [`MotionCounts::paper`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MotionCounts {
     /// Training motions per family.
     pub training: usize,
@@ -57,6 +57,11 @@ pub struct MotionCounts {
     pub test_cycles: usize,
     /// Cycles of the marathon walk (0: no marathon).
     pub marathon_cycles: usize,
+    /// The largest turn of a cycle or jump of the gaits families ([`Family::GAITS`]; rad, at
+    /// most [`MAX_TURN`](centroidal_dynamics::gait::MAX_TURN)): each turns by an angle drawn
+    /// uniformly in `[-max_turn, max_turn]`. 0: straight. The paper's walks and jumps never
+    /// turn.
+    pub max_turn: f64,
 }
 
 impl MotionCounts {
@@ -68,16 +73,19 @@ impl MotionCounts {
             test: 8,
             test_cycles: 10,
             marathon_cycles: 50,
+            max_turn: 0.0,
         }
     }
 
     /// The gaits run's counts: as the paper's, with training motions of
-    /// [`GAITS_TRAINING_CYCLES`] cycles (a two-beat cycle lasts a fifth of a walk cycle) and no
-    /// marathon. A transition's composition is fixed ([`Generators::transition`]).
+    /// [`GAITS_TRAINING_CYCLES`] cycles (a two-beat cycle lasts a fifth of a walk cycle), no
+    /// marathon and turns up to [`GAITS_MAX_TURN`]. A transition's composition is fixed
+    /// ([`Generators::transition`]).
     pub fn gaits() -> Self {
         Self {
             training_cycles: GAITS_TRAINING_CYCLES,
             marathon_cycles: 0,
+            max_turn: GAITS_MAX_TURN,
             ..Self::paper()
         }
     }
@@ -91,6 +99,7 @@ impl MotionCounts {
             test: 2,
             test_cycles: 4,
             marathon_cycles: 10,
+            max_turn: 0.0,
         }
     }
 }
@@ -239,8 +248,27 @@ impl Generators {
         cycles: usize,
         seed: u64,
     ) -> Result<Vec<Motion>, ExperimentError> {
+        self.turning_set(prefix, family, count, cycles, seed, 0.0)
+    }
+
+    /// [`Generators::random_set`] whose motions of the gaits families ([`Family::GAITS`]) turn
+    /// by an angle drawn uniformly in `[-max_turn, max_turn]` (rad) over each cycle or jump,
+    /// from the second stream of `seed` (so their directions are those of straight motions).
+    ///
+    /// # Errors
+    /// As [`Generators::motion`]; [`ExperimentError::Stage`] for a `max_turn` beyond
+    /// [`MAX_TURN`](centroidal_dynamics::gait::MAX_TURN).
+    pub fn turning_set(
+        &self,
+        prefix: &str,
+        family: Family,
+        count: usize,
+        cycles: usize,
+        seed: u64,
+        max_turn: f64,
+    ) -> Result<Vec<Motion>, ExperimentError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let mut turning = turn_stream(family, seed);
+        let mut turning = turn_stream(family, seed, max_turn);
         (0..count)
             .map(|i| {
                 let name = format!("{prefix}-{i:02}");
@@ -248,7 +276,7 @@ impl Generators {
                     return self.transition(name, &mut rng, turning.as_mut());
                 }
                 let directions = (0..cycles).map(|_| rng.random_range(-PI..PI)).collect();
-                let turns = turns(turning.as_mut(), cycles);
+                let turns = draw_turns(turning.as_mut(), cycles);
                 let start = GroundPose::origin();
                 self.turning_motion_at(name, family, directions, turns, &start)
             })
@@ -266,7 +294,7 @@ impl Generators {
         &self,
         name: String,
         rng: &mut ChaCha8Rng,
-        mut turning: Option<&mut ChaCha8Rng>,
+        mut turning: Option<&mut TurnStream>,
     ) -> Result<Motion, ExperimentError> {
         let mut order = TRANSITION_GAITS;
         for k in (1..order.len()).rev() {
@@ -282,7 +310,7 @@ impl Generators {
             };
             let of: Vec<f64> = (0..cycles).map(|_| rng.random_range(-PI..PI)).collect();
             directions.extend_from_slice(&of);
-            let turns = turns(turning.as_deref_mut(), cycles);
+            let turns = draw_turns(turning.as_deref_mut(), cycles);
             all_turns.extend_from_slice(&turns);
             if let Some(gait) = self.gait(family) {
                 segments.push(GaitSegment {
@@ -313,12 +341,13 @@ impl Generators {
         seed: u64,
     ) -> Result<Vec<Motion>, ExperimentError> {
         let prefix = format!("train-{}", family.name());
-        self.random_set(
+        self.turning_set(
             &prefix,
             family,
             counts.training,
             counts.training_cycles,
             stream(family, false, seed),
+            counts.max_turn,
         )
     }
 
@@ -335,12 +364,13 @@ impl Generators {
     ) -> Result<Vec<Motion>, ExperimentError> {
         let mut motions = Vec::new();
         for &family in families {
-            motions.extend(self.random_set(
+            motions.extend(self.turning_set(
                 family.name(),
                 family,
                 counts.test,
                 counts.test_cycles,
                 stream(family, true, seed),
+                counts.max_turn,
             )?);
         }
         if counts.marathon_cycles > 0 && families.contains(&Family::Walk) {
@@ -375,25 +405,33 @@ pub const TRANSITION_GAITS: [Family; 5] = [
 /// Cycles of each two-beat segment of a transition sequence.
 pub const TRANSITION_TWO_BEAT_CYCLES: usize = 3;
 
-/// The largest turn of a cycle or jump of the gaits run's motions (rad): 10°.
+/// The largest turn of a cycle or jump of the gaits run's motions ([`MotionCounts::gaits`];
+/// rad): 10°.
 pub const GAITS_MAX_TURN: f64 = 10.0 * PI / 180.0;
 
+/// A stream of turns: its generator and the largest turn (rad).
+pub struct TurnStream {
+    rng: ChaCha8Rng,
+    max_turn: f64,
+}
+
 /// The stream of turns of a set of `family` drawn with `seed` (the directions' seed): its
-/// second ChaCha8 stream, `None` for the paper's families, which do not turn.
-fn turn_stream(family: Family, seed: u64) -> Option<ChaCha8Rng> {
-    Family::GAITS.contains(&family).then(|| {
+/// second ChaCha8 stream; `None` for the paper's families, which do not turn, and for
+/// `max_turn = 0`.
+fn turn_stream(family: Family, seed: u64, max_turn: f64) -> Option<TurnStream> {
+    (Family::GAITS.contains(&family) && max_turn != 0.0).then(|| {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(1);
-        rng
+        TurnStream { rng, max_turn }
     })
 }
 
-/// `cycles` turns drawn uniformly in `[-GAITS_MAX_TURN, GAITS_MAX_TURN]` from `stream`, none
-/// without a stream.
-fn turns(stream: Option<&mut ChaCha8Rng>, cycles: usize) -> Vec<f64> {
-    stream.map_or_else(Vec::new, |rng| {
+/// `cycles` turns drawn uniformly in `[-max_turn, max_turn]` from `stream`, none without a
+/// stream.
+fn draw_turns(stream: Option<&mut TurnStream>, cycles: usize) -> Vec<f64> {
+    stream.map_or_else(Vec::new, |s| {
         (0..cycles)
-            .map(|_| rng.random_range(-GAITS_MAX_TURN..=GAITS_MAX_TURN))
+            .map(|_| s.rng.random_range(-s.max_turn..=s.max_turn))
             .collect()
     })
 }

@@ -24,6 +24,7 @@ use crate::summary::{
 use crate::track::TrackedRun;
 use crate::viewer;
 use crate::viewer::experiment::{TestMotion, motion_view};
+use centroidal_dynamics::gait::MAX_TURN;
 
 /// Simulator used for tracking.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -77,6 +78,9 @@ pub struct Options {
     pub gaits: bool,
     /// With `gaits`: one network per family instead of the mixed one (the comparison).
     pub per_family_networks: bool,
+    /// With `gaits`: the largest turn of a cycle or jump (degrees, at most 30), replacing
+    /// that of the counts ([`MotionCounts::max_turn`]).
+    pub max_turn_deg: Option<f64>,
     /// Progress bars on stderr.
     pub progress: bool,
     /// Replace `out` even if it is a non-empty folder that holds no complete report (an
@@ -111,6 +115,26 @@ impl Options {
             return invalid(
                 "counts",
                 "training motions, training cycles and test cycles must be at least 1".into(),
+            );
+        }
+        if let Some(deg) = self.max_turn_deg {
+            if !self.gaits {
+                return invalid("max-turn", "turns are drawn for --gaits only".into());
+            }
+            let limit = MAX_TURN.to_degrees();
+            if !(0.0..=limit + 1e-9).contains(&deg) {
+                return invalid(
+                    "max-turn",
+                    format!("{deg} is not within [0, {limit}] degrees"),
+                );
+            }
+        }
+        if let Some(c) = &self.counts
+            && !(0.0..=MAX_TURN).contains(&c.max_turn)
+        {
+            return invalid(
+                "counts",
+                format!("max_turn {} is not within [0, {MAX_TURN}] rad", c.max_turn),
             );
         }
         if self.gaits && self.online {
@@ -159,11 +183,13 @@ impl Options {
                 "test": c.test,
                 "test_cycles": c.test_cycles,
                 "marathon_cycles": c.marathon_cycles,
+                "max_turn": c.max_turn,
             })),
             "timing_runs": self.timing_runs,
             "online": self.online,
             "gaits": self.gaits,
             "per_family_networks": self.per_family_networks,
+            "max_turn_deg": self.max_turn_deg,
         })
     }
 }
@@ -193,13 +219,16 @@ pub fn run(options: &Options) -> Result<Summary, ExperimentError> {
 /// [`run`] into the folder `out`.
 fn run_into(setup: &RobotSetup, options: &Options, out: &Path) -> Result<Summary, ExperimentError> {
     let started = Instant::now();
-    let counts = options
+    let mut counts = options
         .counts
         .unwrap_or(match (options.quick, options.gaits) {
             (true, _) => MotionCounts::quick(),
             (false, true) => MotionCounts::gaits(),
             (false, false) => MotionCounts::paper(),
         });
+    if let Some(deg) = options.max_turn_deg {
+        counts.max_turn = deg.to_radians().min(MAX_TURN);
+    }
     let generators = setup.generators();
     let networks = train_networks(setup, options, out, &counts)?;
     let tests = generators.test(&counts, options.seed, options.families())?;

@@ -22,11 +22,13 @@ fn options(out: std::path::PathBuf) -> Options {
             test: 1,
             test_cycles: 1,
             marathon_cycles: 0,
+            max_turn: 0.0,
         }),
         timing_runs: Some(2),
         online: false,
         gaits: false,
         per_family_networks: false,
+        max_turn_deg: None,
         progress: false,
         replace: false,
     }

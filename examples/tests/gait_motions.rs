@@ -7,7 +7,9 @@ use std::f64::consts::PI;
 
 use centroidal_dynamics::gait::{FootPairing, GaitKind, solo12};
 use diff_ik::IkSettings;
-use experiments::motions::{MotionCounts, TRANSITION_GAITS, TRANSITION_TWO_BEAT_CYCLES};
+use experiments::motions::{
+    GAITS_MAX_TURN, MotionCounts, TRANSITION_GAITS, TRANSITION_TWO_BEAT_CYCLES,
+};
 use experiments::robot_setup::{GAITS_NETWORK_K_COM, NETWORK_END_POINT_FAMILIES, RobotSetup};
 use experiments::summary::{Family, Planner};
 use rand::{RngExt, SeedableRng};
@@ -20,6 +22,7 @@ fn counts() -> MotionCounts {
         test: 8,
         test_cycles: 4,
         marathon_cycles: 5,
+        max_turn: GAITS_MAX_TURN,
     }
 }
 
@@ -153,5 +156,45 @@ fn the_gaits_families_take_the_end_point_kinematics_where_they_need_it() {
         };
         assert_eq!(network.k_com, k_com, "{}", m.name);
         assert!(network.ballistic_flight);
+    }
+}
+
+#[test]
+fn the_gaits_families_turn_and_the_paper_families_do_not() {
+    let setup = RobotSetup::load("solo12").unwrap();
+    let generators = setup.generators();
+    let mut families = Family::GAITS.to_vec();
+    families.extend([Family::Walk, Family::Jump]);
+    for motion in generators.test(&counts(), 3, &families).unwrap() {
+        let heading = motion.gait.heading();
+        if Family::GAITS.contains(&motion.family) {
+            assert_eq!(
+                motion.turns.len(),
+                motion.directions.len(),
+                "{}",
+                motion.name
+            );
+            assert!(motion.turns.iter().all(|t| t.abs() <= GAITS_MAX_TURN));
+            assert!(motion.turns.iter().any(|t| t.abs() > 0.1 * GAITS_MAX_TURN));
+            let total: f64 = motion.turns.iter().sum();
+            assert!(
+                (heading.unwrap().final_yaw() - total).abs() < 1e-12,
+                "{}",
+                motion.name
+            );
+        } else {
+            assert!(
+                motion.turns.is_empty() && heading.is_none(),
+                "{}",
+                motion.name
+            );
+        }
+    }
+    // A motion is the plan of its recorded directions and turns.
+    let trot = generators.two_beat(FootPairing::Trot);
+    for motion in generators.training(Family::Trot, &counts(), 5).unwrap() {
+        let start = Default::default();
+        let plan = trot.plan_turning(&start, &motion.directions, &motion.turns);
+        assert_eq!(plan.unwrap(), motion.gait);
     }
 }

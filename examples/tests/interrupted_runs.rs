@@ -32,11 +32,13 @@ fn options(out: PathBuf) -> Options {
             test: 1,
             test_cycles: 1,
             marathon_cycles: 0,
+            max_turn: 0.0,
         }),
         timing_runs: Some(1),
         online: false,
         gaits: false,
         per_family_networks: false,
+        max_turn_deg: None,
         progress: false,
         replace: false,
     }

@@ -26,11 +26,13 @@ fn the_online_stage_runs_and_is_reported() {
             test: 1,
             test_cycles: 2,
             marathon_cycles: 0,
+            max_turn: 0.0,
         }),
         timing_runs: Some(1),
         online: true,
         gaits: false,
         per_family_networks: false,
+        max_turn_deg: None,
         progress: false,
         replace: false,
     };

@@ -27,6 +27,7 @@ fn counts() -> MotionCounts {
         test: 1,
         test_cycles: 2,
         marathon_cycles: 0,
+        max_turn: 0.0,
     }
 }
 

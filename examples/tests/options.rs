@@ -104,4 +104,9 @@ fn the_gaits_run_takes_the_gaits_families_and_one_network() {
 fn gaits_options_that_do_not_fit_are_refused_at_once() {
     assert_invalid(&refused(&["--gaits", "--online"]), "online");
     assert_invalid(&refused(&["--per-family-networks"]), "per-family-networks");
+    assert_invalid(&refused(&["--max-turn", "5"]), "max-turn");
+    assert_invalid(&refused(&["--gaits", "--max-turn", "31"]), "max-turn");
+    assert_invalid(&refused(&["--gaits", "--max-turn", "-1"]), "max-turn");
+    assert_invalid(&refused(&["--gaits", "--max-turn", "NaN"]), "max-turn");
+    assert_eq!(parse(&["--gaits", "--max-turn", "5"]).options().max_turn_deg, Some(5.0));
 }
