@@ -108,5 +108,10 @@ fn gaits_options_that_do_not_fit_are_refused_at_once() {
     assert_invalid(&refused(&["--gaits", "--max-turn", "31"]), "max-turn");
     assert_invalid(&refused(&["--gaits", "--max-turn", "-1"]), "max-turn");
     assert_invalid(&refused(&["--gaits", "--max-turn", "NaN"]), "max-turn");
-    assert_eq!(parse(&["--gaits", "--max-turn", "5"]).options().max_turn_deg, Some(5.0));
+    assert_eq!(
+        parse(&["--gaits", "--max-turn", "5"])
+            .options()
+            .max_turn_deg,
+        Some(5.0)
+    );
 }

@@ -271,6 +271,12 @@ fn iteration_counts_above_the_limit_are_rejected_at_set_up() {
 #[test]
 fn negative_weights_and_other_values() {
     let mut d = standing();
+    d.yaw_inertia = -0.1;
+    assert!(matches!(
+        rejected(&d),
+        KinoError::OutOfRange { ref what, .. } if what == "yaw inertia"
+    ));
+    let mut d = standing();
     d.weights.angular_momentum.y = -1.0;
     assert!(matches!(
         rejected(&d),

@@ -8,8 +8,10 @@ use kinodynamic_opt::{KinoError, KinodynamicOptimizer, KinodynamicPlan, MotionDe
 
 #[test]
 fn descriptions_round_trip_through_toml_and_json() {
-    for gait in [common::walk(&[0.3, -1.0]), common::jump(&[2.0])] {
+    let turning = common::two_beat_turning(centroidal_dynamics::FootPairing::Trot, &[0.0], &[0.1]);
+    for gait in [common::walk(&[0.3, -1.0]), common::jump(&[2.0]), turning] {
         let mut d = common::setup(&gait).description;
+        d.yaw_inertia = 0.05;
         d.friction = Some(0.7);
         d.yaw_torque_limit = 0.05;
         let toml_text = d.to_toml().unwrap();
