@@ -61,8 +61,8 @@ pub struct Args {
     /// With --gaits: one network per family instead of the mixed one.
     #[arg(long)]
     pub per_family_networks: bool,
-    /// With --gaits: the largest turn of a cycle or jump, in degrees (default 10; 0: straight;
-    /// at most 30). Each turns by an angle drawn uniformly up to it, either way.
+    /// With --gaits: the largest turn of a cycle or jump, in degrees (at most 30; default 0:
+    /// straight). Each turns by an angle drawn uniformly up to it, either way.
     #[arg(long)]
     pub max_turn: Option<f64>,
     /// No progress bars.

@@ -78,14 +78,13 @@ impl MotionCounts {
     }
 
     /// The gaits run's counts: as the paper's, with training motions of
-    /// [`GAITS_TRAINING_CYCLES`] cycles (a two-beat cycle lasts a fifth of a walk cycle), no
-    /// marathon and turns up to [`GAITS_MAX_TURN`]. A transition's composition is fixed
-    /// ([`Generators::transition`]).
+    /// [`GAITS_TRAINING_CYCLES`] cycles (a two-beat cycle lasts a fifth of a walk cycle) and no
+    /// marathon; straight (`reproduce --gaits --max-turn` sets the turns). A transition's
+    /// composition is fixed ([`Generators::transition`]).
     pub fn gaits() -> Self {
         Self {
             training_cycles: GAITS_TRAINING_CYCLES,
             marathon_cycles: 0,
-            max_turn: GAITS_MAX_TURN,
             ..Self::paper()
         }
     }
@@ -404,10 +403,6 @@ pub const TRANSITION_GAITS: [Family; 5] = [
 
 /// Cycles of each two-beat segment of a transition sequence.
 pub const TRANSITION_TWO_BEAT_CYCLES: usize = 3;
-
-/// The largest turn of a cycle or jump of the gaits run's motions ([`MotionCounts::gaits`];
-/// rad): 10°.
-pub const GAITS_MAX_TURN: f64 = 10.0 * PI / 180.0;
 
 /// A stream of turns: its generator and the largest turn (rad).
 pub struct TurnStream {

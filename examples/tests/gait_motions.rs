@@ -7,13 +7,14 @@ use std::f64::consts::PI;
 
 use centroidal_dynamics::gait::{FootPairing, GaitKind, solo12};
 use diff_ik::IkSettings;
-use experiments::motions::{
-    GAITS_MAX_TURN, MotionCounts, TRANSITION_GAITS, TRANSITION_TWO_BEAT_CYCLES,
-};
+use experiments::motions::{MotionCounts, TRANSITION_GAITS, TRANSITION_TWO_BEAT_CYCLES};
 use experiments::robot_setup::{GAITS_NETWORK_K_COM, NETWORK_END_POINT_FAMILIES, RobotSetup};
 use experiments::summary::{Family, Planner};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+
+/// The largest turn of the test sets' cycles (rad): 10°.
+const MAX_TURN_IN_TESTS: f64 = 10.0 * PI / 180.0;
 
 fn counts() -> MotionCounts {
     MotionCounts {
@@ -22,7 +23,7 @@ fn counts() -> MotionCounts {
         test: 8,
         test_cycles: 4,
         marathon_cycles: 5,
-        max_turn: GAITS_MAX_TURN,
+        max_turn: MAX_TURN_IN_TESTS,
     }
 }
 
@@ -174,8 +175,13 @@ fn the_gaits_families_turn_and_the_paper_families_do_not() {
                 "{}",
                 motion.name
             );
-            assert!(motion.turns.iter().all(|t| t.abs() <= GAITS_MAX_TURN));
-            assert!(motion.turns.iter().any(|t| t.abs() > 0.1 * GAITS_MAX_TURN));
+            assert!(motion.turns.iter().all(|t| t.abs() <= MAX_TURN_IN_TESTS));
+            assert!(
+                motion
+                    .turns
+                    .iter()
+                    .any(|t| t.abs() > 0.1 * MAX_TURN_IN_TESTS)
+            );
             let total: f64 = motion.turns.iter().sum();
             assert!(
                 (heading.unwrap().final_yaw() - total).abs() < 1e-12,
