@@ -236,7 +236,8 @@ impl<'a> Builder<'a> {
 
     /// Begins a cycle or jump that travels `length` (m) along `direction` (rad, in the
     /// heading frame) while turning by `turn` (rad, counter-clockwise about world z): its
-    /// motion pattern from `pattern_step` (frame at the centroid of the footholds, yaw `ψ_k`),
+    /// motion pattern from `pattern_step` (frame at the centroid of the footholds, yaw
+    /// `ψ_k + Δψ/2`, the chord's heading),
     /// a heading knot `(heading_step, ψ_k)`, and the pose its feet land on,
     /// `o_{k+1} = o_k + c`, `ψ_{k+1} = ψ_k + Δψ`, with the chord
     /// `c = length · (cos(ψ_k + Δψ/2 + direction), sin(…), 0)`. Each foot then lands
@@ -249,7 +250,7 @@ impl<'a> Builder<'a> {
         turn: f64,
         length: f64,
     ) -> Result<Vector3<f64>, CentroidalError> {
-        self.begin_pattern(pattern_step)?;
+        self.begin_pattern(pattern_step, self.pose.yaw + turn * 0.5)?;
         self.heading_knot(heading_step);
         let chord = self.pose.travel(turn * 0.5 + direction) * length;
         let next = GroundPose {
@@ -313,9 +314,9 @@ impl<'a> Builder<'a> {
         self.stance_start[e] = step;
     }
 
-    /// A motion pattern starts at `step`: frame at the current centroid, yaw = heading.
-    fn begin_pattern(&mut self, step: usize) -> Result<(), CentroidalError> {
-        let frame = PatternFrame::from_yaw(self.centroid(), self.pose.yaw)?;
+    /// A motion pattern starts at `step`: frame at the current centroid, with yaw `yaw`.
+    fn begin_pattern(&mut self, step: usize, yaw: f64) -> Result<(), CentroidalError> {
+        let frame = PatternFrame::from_yaw(self.centroid(), yaw)?;
         self.patterns.push((step, frame));
         Ok(())
     }

@@ -16,9 +16,11 @@
 //!   jump: 0 forward, `π/2` left, `π` backward, `-π/2` right.
 //! - Each motion pattern's [`PatternFrame`](crate::PatternFrame) is placed at the start of its
 //!   cycle or jump, when every foot is on the ground: origin at the **centroid of the
-//!   footholds** of that instant (world, on the ground), yaw = the heading then. Consecutive
+//!   footholds** of that instant (world, on the ground), yaw = the heading of the cycle's chord
+//!   (the heading at its start plus half its turn; see [Turning](#turning)). Consecutive
 //!   cycles with the same direction and turn have frames that differ by a rigid motion of the
-//!   ground, so the local motion is the same.
+//!   ground, so the local motion is the same; in its frame a cycle travels along its direction
+//!   whatever its turn, and the base turns from `−Δψ/2` to `Δψ/2`.
 //!
 //! # Turning
 //! Without turns (`plan`) the heading stays the start pose's over the whole motion. With

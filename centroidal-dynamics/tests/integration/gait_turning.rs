@@ -1,6 +1,6 @@
 //! Turning gaits: without turns a plan is exactly the straight plan; with turns every foot
 //! lands on its foothold at the turned ground pose, each motion pattern's yaw is the heading
-//! at its cycle's start, the plan's heading is `ψ_k` at each cycle's start and its end, 36
+//! of its cycle's chord, the plan's heading is `ψ_k` at each cycle's start and its end, 36
 //! trot cycles of 10° close a circle, and bad turns are refused.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -101,7 +101,8 @@ fn every_foot_lands_on_its_foothold_at_the_turned_pose() {
         assert!((plan.com_goal() - goal).norm() < 1e-12, "{:?}", gait.kind());
         let mut yaw = start.yaw;
         for (k, pattern) in plan.patterns().patterns().iter().enumerate() {
-            assert!(angle_diff(pattern.frame().yaw(), yaw).abs() < 1e-12);
+            let chord = yaw + turns[k] / 2.0;
+            assert!(angle_diff(pattern.frame().yaw(), chord).abs() < 1e-12);
             let heading = plan.heading().unwrap();
             let cycle_start = if k == 0 {
                 heading.knots()[0].time
@@ -167,7 +168,8 @@ fn a_turning_sequence_carries_its_heading_from_segment_to_segment() {
     let heading = plan.heading().unwrap();
     assert!((heading.final_yaw() - 0.3 * segments.len() as f64).abs() < 1e-12);
     for (k, pattern) in plan.patterns().patterns().iter().enumerate() {
-        let expected = 0.3 * (k / 2) as f64 + if k % 2 == 1 { 0.2 } else { 0.0 };
+        let start = 0.3 * (k / 2) as f64 + if k % 2 == 1 { 0.2 } else { 0.0 };
+        let expected = start + if k % 2 == 1 { 0.05 } else { 0.1 };
         assert!(
             angle_diff(pattern.frame().yaw(), expected).abs() < 1e-12,
             "{k}"
