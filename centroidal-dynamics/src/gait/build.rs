@@ -235,13 +235,13 @@ impl<'a> Builder<'a> {
     }
 
     /// Begins a cycle or jump that travels `length` (m) along `direction` (rad, in the
-    /// heading frame) while turning by `turn` (rad, counter-clockwise about world z): its
-    /// motion pattern from `pattern_step` (frame at the centroid of the footholds, yaw
-    /// `ψ_k + Δψ/2`, the chord's heading),
-    /// a heading knot `(heading_step, ψ_k)`, and the pose its feet land on,
-    /// `o_{k+1} = o_k + c`, `ψ_{k+1} = ψ_k + Δψ`, with the chord
-    /// `c = length · (cos(ψ_k + Δψ/2 + direction), sin(…), 0)`. Each foot then lands
-    /// ([`Builder::land`]) on its foothold at the new pose. Returns the chord (world, m).
+    /// heading frame, from the chord's heading) while turning by `turn` (rad,
+    /// counter-clockwise about world z): its motion pattern from `pattern_step` (frame at the
+    /// centroid of the footholds, yaw `ψ_k + Δψ/2`, the chord's heading), a heading knot
+    /// `(heading_step, ψ_k)`, and the pose its feet land on, `o_{k+1} = o_k + c`,
+    /// `ψ_{k+1} = ψ_k + Δψ`, with the chord `c = length · (cos(ψ_k + Δψ/2 + direction),
+    /// sin(…), 0)`. Each foot then lands ([`Builder::land`]) on its foothold at the new pose.
+    /// Returns the chord (world, m).
     pub fn begin_cycle(
         &mut self,
         pattern_step: usize,

@@ -12,8 +12,9 @@
 //!   ground, `z` = ground height), the point where contact forces act and CoPs are measured.
 //!   The foot frame (the ball centre) sits one foot radius above it: a kinematics solver
 //!   that targets foot frames adds that offset (diff-ik's `contact_height_offset`).
-//! - A travel *direction* is an angle (rad) in the heading frame at the start of its cycle or
-//!   jump: 0 forward, `π/2` left, `π` backward, `-π/2` right.
+//! - A travel *direction* is an angle (rad) in the heading frame: 0 forward, `π/2` left, `π`
+//!   backward, `-π/2` right. A cycle or jump that turns measures it from its chord's heading,
+//!   the heading at its start plus half its turn (see [Turning](#turning)).
 //! - Each motion pattern's [`PatternFrame`](crate::PatternFrame) is placed at the start of its
 //!   cycle or jump, when every foot is on the ground: origin at the **centroid of the
 //!   footholds** of that instant (world, on the ground), yaw = the heading of the cycle's chord

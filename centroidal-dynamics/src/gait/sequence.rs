@@ -77,7 +77,7 @@ impl Gait {
 }
 
 /// One part of a gait sequence: a gait, the direction of each of its cycles or jumps (rad, in
-/// the heading frame at the cycle's start) and their turns.
+/// the heading frame; see [`crate::gait`]) and their turns.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GaitSegment {
     /// The generator.
