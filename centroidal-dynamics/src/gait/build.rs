@@ -380,13 +380,6 @@ impl<'a> Builder<'a> {
 
     /// The heading through the knots, `None` if it never turns.
     fn heading_profile(&self) -> Result<Option<HeadingProfile>, CentroidalError> {
-        if self
-            .heading
-            .iter()
-            .all(|(_, yaw)| *yaw == self.heading[0].1)
-        {
-            return Ok(None);
-        }
         let knots = self
             .heading
             .iter()
@@ -395,6 +388,7 @@ impl<'a> Builder<'a> {
                 yaw,
             })
             .collect();
-        HeadingProfile::new(knots).map(Some)
+        let profile = HeadingProfile::new(knots)?;
+        Ok((!profile.is_constant()).then_some(profile))
     }
 }
