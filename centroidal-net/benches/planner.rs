@@ -126,9 +126,11 @@ fn benches(c: &mut Criterion) {
     });
 }
 
-/// Online use on a 4 s horizon: the cost of re-reading an effector's contacts
-/// (`update_contacts`, the rows from the current step to the horizon's end), and of the
-/// prediction after it, which encodes its features afresh, against the incremental one.
+/// Online use on a 4 s horizon: the cost of moving an effector's upcoming foothold
+/// (`update_contacts`, which rewrites the rows of the moved phase and patches the feature
+/// cache), and of the prediction after it, against the incremental prediction. The benches
+/// alternate between the plan and one with effector 0's next foothold 2 cm further, so every
+/// update moves a foothold.
 fn online_benches(c: &mut Criterion) {
     let Some((mut planner, q, v, s, plan)) = setup(400) else {
         return;
@@ -140,18 +142,40 @@ fn online_benches(c: &mut Criterion) {
     for _ in 0..40 {
         let _ = planner.step(&mut kin);
     }
+    let Some(moved) = moved_next_foothold(&plan, planner.encoder().time(40)) else {
+        return;
+    };
+    let plans = [&moved, &plan];
     c.bench_function("planner_online_predict_incremental", |b| {
         b.iter(|| black_box(planner.predict().map(|p| p[0])))
     });
+    let mut k = 0;
     c.bench_function("planner_online_update_contacts", |b| {
-        b.iter(|| black_box(planner.update_contacts(&plan, 0)))
+        b.iter(|| {
+            k += 1;
+            black_box(planner.update_contacts(plans[k % 2], 0))
+        })
     });
     c.bench_function("planner_online_update_contacts_then_predict", |b| {
         b.iter(|| {
-            let _ = black_box(planner.update_contacts(&plan, 0));
+            k += 1;
+            let _ = black_box(planner.update_contacts(plans[k % 2], 0));
             black_box(planner.predict().map(|p| p[0]))
         })
     });
+}
+
+/// `plan` with effector 0's next foothold after `t` (the one after the stance it may stand
+/// on) moved 2 cm along x.
+fn moved_next_foothold(plan: &ContactPlan, t: f64) -> Option<ContactPlan> {
+    let next = plan.effector(0)?.next_contact(t)?;
+    let phase = next.phase + usize::from(next.time_until == 0.0);
+    let position = plan.effector(0)?.phases().get(phase)?.position();
+    let mut moved = plan.clone();
+    moved
+        .move_contact(0, phase, position + Vector3::new(0.02, 0.0, 0.0))
+        .ok()?;
+    Some(moved)
 }
 
 criterion_group!(name = group; config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(3)); targets = benches, online_benches);

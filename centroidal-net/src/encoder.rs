@@ -29,9 +29,16 @@
 //! plan, and the effector's runs are found again from there on. The plan's phase timing must
 //! be the one the encoder was built with (it keeps the intervals to check): the patterns, the
 //! grid and the runs' swing states depend on it.
+//!
+//! A row looks at one phase, the first unfinished at its instant: phase `k` is read by the
+//! instants in `[end_{k−1}, end_k)` (and the last phase by every instant after its start, a
+//! foot that stays up). The encoder keeps the position each phase's rows hold, so an update
+//! rewrites the rows of the phases that moved only (with a row's margin either side): a
+//! replanning step that moves one foothold costs the rows of one phase, not the rest of the
+//! horizon.
 
 use centroidal_dynamics::validate::check_dimension;
-use centroidal_dynamics::{ContactPlan, EffectorContacts, MotionPatterns};
+use centroidal_dynamics::{ContactPhase, ContactPlan, EffectorContacts, MotionPatterns};
 use nalgebra::{Isometry3, Vector3};
 use std::ops::Range;
 
@@ -40,7 +47,7 @@ use crate::features::{
     CONTACT_ENTRIES, FeatureLayout, HISTORY_STEPS, LAST_PATTERN_FLAG, WINDOW_AHEAD, WINDOW_BACK,
     WINDOW_SAMPLES, encode_state,
 };
-use crate::windowed::{Run, contact_runs_from};
+use crate::windowed::{Run, update_runs};
 
 /// Encodes the network input of §III-B for one contact plan and its motion patterns on a
 /// fixed grid `t_i = t0 + i·dt`, `i = 0..=n_steps`.
@@ -57,6 +64,8 @@ pub struct FeatureEncoder {
     runs: Vec<Vec<Run>>,
     /// Per effector, the `(start, end)` of each phase of the plan the encoder was built from.
     timing: Vec<Vec<(f64, f64)>>,
+    /// Per effector, per phase: the position its rows hold.
+    held: Vec<Vec<HeldPhase>>,
     /// Per grid instant `0..=n_steps`: (pattern frame, last flag).
     frames: Vec<(Isometry3<f64>, bool)>,
 }
@@ -93,7 +102,7 @@ impl FeatureEncoder {
             .enumerate()
             .map(|(e, c)| {
                 let mut runs = Vec::with_capacity(run_capacity(c, rows));
-                contact_runs_from(&contacts, layout.n_effectors, e, 0, &mut runs);
+                update_runs(&contacts, layout.n_effectors, e, 0..rows, &mut runs);
                 runs
             })
             .collect();
@@ -101,6 +110,17 @@ impl FeatureEncoder {
             .effectors()
             .iter()
             .map(|c| c.phases().iter().map(|p| (p.start(), p.end())).collect())
+            .collect();
+        let held = plan
+            .effectors()
+            .iter()
+            .map(|c| {
+                let held = |p: &ContactPhase| HeldPhase {
+                    position: p.position(),
+                    from_row: 0,
+                };
+                c.phases().iter().map(held).collect()
+            })
             .collect();
         Ok(FeatureEncoder {
             layout,
@@ -110,6 +130,7 @@ impl FeatureEncoder {
             contacts,
             runs,
             timing,
+            held,
             frames,
         })
     }
@@ -121,8 +142,10 @@ impl FeatureEncoder {
     /// the positions may differ, as after [`ContactPlan::move_contact`]). The rows are written
     /// by the function that builds the table, so they equal, bit for bit, those of an encoder
     /// built afresh on `plan`, and [`FeatureEncoder::encode`] at every instant `>= from_step`
-    /// gives that encoder's features. The effector's runs of equal samples are found again
-    /// from `from_step` on. A `from_step` past the grid changes nothing. Allocates nothing.
+    /// gives that encoder's features. Only the rows of phases whose position differs from the
+    /// one their rows hold are written (module docs), and the effector's runs of equal samples
+    /// are found again from the first of them on. A `from_step` past the grid changes nothing.
+    /// Allocates nothing.
     ///
     /// # Errors
     /// [`NetError::DimensionMismatch`] if `plan` has another number of effectors,
@@ -135,11 +158,24 @@ impl FeatureEncoder {
         effector: usize,
         from_step: usize,
     ) -> Result<(), NetError> {
+        self.update_contact_rows(plan, effector, from_step)
+            .map(|_| ())
+    }
+
+    /// [`FeatureEncoder::update_contacts`], returning the table rows it rewrote (empty if
+    /// none): the rows outside it are unchanged.
+    pub(crate) fn update_contact_rows(
+        &mut self,
+        plan: &ContactPlan,
+        effector: usize,
+        from_step: usize,
+    ) -> Result<Range<usize>, NetError> {
         let n_e = self.layout.n_effectors;
         check_dimension("contact plan effectors", n_e, plan.len())?;
-        let (Some(contacts), Some(timing), Some(runs)) = (
+        let (Some(contacts), Some(timing), Some(held), Some(runs)) = (
             plan.effector(effector),
             self.timing.get(effector),
+            self.held.get_mut(effector),
             self.runs.get_mut(effector),
         ) else {
             return Err(NetError::OutOfRange {
@@ -152,16 +188,28 @@ impl FeatureEncoder {
         let rows = table_rows(self.n_steps);
         let first = from_step.min(rows);
         let grid = (self.t0, self.dt);
-        fill_contact_rows(
-            &mut self.contacts,
-            n_e,
-            effector,
-            contacts,
-            grid,
-            first..rows,
-        );
-        contact_runs_from(&self.contacts, n_e, effector, first, runs);
-        Ok(())
+        let mut rewritten = rows..first;
+        for (k, (phase, held)) in contacts.phases().iter().zip(held.iter_mut()).enumerate() {
+            if phase.position() == held.position && held.from_row <= first {
+                continue;
+            }
+            *held = HeldPhase {
+                position: phase.position(),
+                from_row: first,
+            };
+            let read = phase_rows(timing, k, grid, rows);
+            let range = read.start.max(first)..read.end;
+            if range.is_empty() {
+                continue;
+            }
+            rewritten = rewritten.start.min(range.start)..rewritten.end.max(range.end);
+            fill_contact_rows(&mut self.contacts, n_e, effector, contacts, grid, range);
+        }
+        if rewritten.is_empty() {
+            return Ok(first..first);
+        }
+        update_runs(&self.contacts, n_e, effector, rewritten.clone(), runs);
+        Ok(rewritten)
     }
 
     /// The layout.
@@ -264,6 +312,39 @@ impl FeatureEncoder {
         }
         Ok(())
     }
+}
+
+/// The position a phase's rows of the contact table hold, from row `from_row` on (rows before
+/// keep what an update from a later step left there).
+#[derive(Clone, Copy, Debug)]
+struct HeldPhase {
+    position: Vector3<f64>,
+    from_row: usize,
+}
+
+/// The table rows (of `rows`, on the grid `(t0, dt)`) that read phase `k` of an effector with
+/// the phase intervals `timing`, with a row's margin either side: the instants in
+/// `[end_{k−1}, end_k)`, from row 0 for the first phase or one whose instants start at `t0`
+/// (the rows before `t0` repeat it), to the end for the last phase (after its lift-off a foot
+/// stays up at its position).
+fn phase_rows(timing: &[(f64, f64)], k: usize, (t0, dt): (f64, f64), rows: usize) -> Range<usize> {
+    // Row of instant t (real-valued): row WINDOW_BACK is t0.
+    let row = |t: f64| WINDOW_BACK as f64 + (t - t0) / dt;
+    let start = match k.checked_sub(1).map(|p| row(timing[p].1)) {
+        Some(r) if r > WINDOW_BACK as f64 + 1.0 => (r.floor() as usize).saturating_sub(1),
+        _ => 0,
+    };
+    let end = if k + 1 >= timing.len() {
+        rows
+    } else {
+        let r = row(timing[k].1).ceil().max(0.0);
+        if r.is_finite() {
+            (r as usize + 2).min(rows)
+        } else {
+            rows
+        }
+    };
+    start.min(end)..end
 }
 
 /// Rows of the contact table of a grid of `n_steps` steps: the instants `−WINDOW_BACK` to
@@ -439,6 +520,73 @@ mod tests {
         // Moving it back from step 0 gives the runs of the original plan.
         encoder.update_contacts(&plan, 0, 0).unwrap();
         assert_eq!(encoder.runs[0], before);
+    }
+
+    /// Random moves of random phases from random steps (forward and back, some putting a
+    /// foothold back where it was): after each, the table's rows from the update's step on
+    /// are those of an encoder built on the moved plan, bit for bit, and the runs are the scan
+    /// of the whole table.
+    #[test]
+    fn updates_rewrite_the_rows_of_a_fresh_encoder() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let layout = FeatureLayout::new(7, 6, 1).unwrap();
+        let n_steps = 200;
+        let rows = table_rows(n_steps);
+        for case in 0..100 {
+            // Half the cases on the grid's instants (t0 = 0 then), where a row reads the
+            // phase that starts as the previous one ends.
+            let on_grid = case % 2 == 0;
+            let snap = |t: f64| {
+                if on_grid {
+                    (t * 100.0).round() / 100.0
+                } else {
+                    t
+                }
+            };
+            let mut phases = Vec::new();
+            let mut start = snap(rng.random_range(-0.3..0.2));
+            while start < 2.5 {
+                let end = snap(start + rng.random_range(0.01..0.5));
+                let p = Vector3::new(start, 0.1, 0.0);
+                phases.push(ContactPhase::flat(start, end, p, 0.7).unwrap());
+                start = snap(end + [0.0, 0.005, 0.1, 0.2][rng.random_range(0..4)]);
+            }
+            let original = single_effector(phases);
+            let t0 = if on_grid {
+                0.0
+            } else {
+                rng.random_range(0.0..0.3)
+            };
+            let mut encoder =
+                FeatureEncoder::new(layout, &original, &one_pattern(), t0, 0.01, n_steps).unwrap();
+            let mut moved = original.clone();
+            let n_phases = original.effector(0).unwrap().phases().len();
+            for m in 0..10 {
+                let k = rng.random_range(0..n_phases);
+                let p = if m % 4 == 3 {
+                    original.effector(0).unwrap().phases()[k].position()
+                } else {
+                    Vector3::new(
+                        rng.random_range(-1.0..1.0),
+                        rng.random_range(-1.0..1.0),
+                        0.0,
+                    )
+                };
+                moved.move_contact(0, k, p).unwrap();
+                let from_step = rng.random_range(0..rows + 5);
+                encoder.update_contacts(&moved, 0, from_step).unwrap();
+                let fresh =
+                    FeatureEncoder::new(layout, &moved, &one_pattern(), t0, 0.01, n_steps).unwrap();
+                let first = from_step.min(rows) * CONTACT_ENTRIES;
+                let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(&encoder.contacts[first..]),
+                    bits(&fresh.contacts[first..]),
+                    "case {case}, move {m}: phase {k} from step {from_step}"
+                );
+                assert_eq!(encoder.runs[0], contact_runs(&encoder.contacts, 1, 0));
+            }
+        }
     }
 
     /// The bound of `run_capacity` holds for random plans: stances and swings of random

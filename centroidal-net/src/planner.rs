@@ -20,9 +20,9 @@
 //! kinematics step from it; both only copy, and the cache encodes the newest state at every
 //! step anyway. Footholds moved in the contact plan enter the features through
 //! [`LearnedPlanner::update_contacts`], which rewrites the encoder's contact rows of the
-//! effector from the current step on; the next step then encodes all its features afresh (ten
-//! states and 101 contact rows instead of one of each; the bench
-//! `planner_online_update_contacts_then_predict` times it).
+//! phases that moved and the cached contact rows among them, so the next step stays
+//! incremental (the bench `planner_online_update_contacts_then_predict` times a move and the
+//! prediction after it).
 //!
 //! # The network's evaluation
 //!
@@ -307,16 +307,33 @@ impl<T: Scalar> LearnedPlanner<T> {
     /// Re-reads effector `effector`'s contacts from `plan`, a plan with the encoder's phase
     /// timing whose footholds may have moved ([`centroidal_dynamics::ContactPlan::move_contact`]),
     /// from the current step on: [`FeatureEncoder::update_contacts`]`(plan, effector,
-    /// self.steps_taken())`. The feature cache then encodes the next step's features afresh
-    /// (the ten states and the 101 contact rows), so the prediction equals that of a planner
-    /// built on `plan` with the same history, to the rounding of the network's type.
-    /// Allocation-free.
+    /// self.steps_taken())`. The feature cache's contact rows that the update rewrote are
+    /// moved into the cache's frame again, so the prediction equals that of a planner built on
+    /// `plan` with the same history, to the rounding of the network's type. Allocation-free.
     ///
     /// # Errors
     /// As [`FeatureEncoder::update_contacts`]; the planner is unchanged on error.
     pub fn update_contacts(&mut self, plan: &ContactPlan, effector: usize) -> Result<(), NetError> {
-        self.encoder.update_contacts(plan, effector, self.step)?;
-        self.cache.valid_for = None;
+        let rewritten = self
+            .encoder
+            .update_contact_rows(plan, effector, self.step)?;
+        let Some(((frame, _), at)) = self.cache.valid_for else {
+            return Ok(());
+        };
+        // The cache holds rows `at..at + WINDOW_SAMPLES`, row `r` in slot `r mod WINDOW_SAMPLES`:
+        // the rewritten ones among them are at most two runs of consecutive slots.
+        let re = self.encoder.row_len();
+        let mut rows = rewritten.start.max(at)..rewritten.end.min(at + WINDOW_SAMPLES);
+        while !rows.is_empty() {
+            let slot = rows.start % WINDOW_SAMPLES;
+            let n = rows.len().min(WINDOW_SAMPLES - slot);
+            let dst = &mut self.cache.window[slot * re..(slot + n) * re];
+            if let Err(e) = self.encoder.contact_rows_local(&frame, rows.start, dst) {
+                self.cache.valid_for = None;
+                return Err(e);
+            }
+            rows.start += n;
+        }
         Ok(())
     }
 

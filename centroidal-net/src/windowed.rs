@@ -44,6 +44,7 @@
 
 use centroidal_dynamics::validate::check_dimension;
 use std::mem::size_of;
+use std::ops::Range;
 use std::sync::Arc;
 
 use faer::traits::pulp::{Simd, WithSimd};
@@ -76,50 +77,108 @@ const SLOPE_TOLERANCE: f64 = 1e-9;
 #[cfg(test)]
 pub(crate) fn contact_runs(contacts: &[f64], n_effectors: usize, e: usize) -> Vec<Run> {
     let mut runs = Vec::new();
-    contact_runs_from(contacts, n_effectors, e, 0, &mut runs);
+    let rows = contacts.len() / (n_effectors * CONTACT_ENTRIES);
+    update_runs(contacts, n_effectors, e, 0..rows, &mut runs);
     runs
 }
 
 /// Brings `runs`, the runs of effector `e` in `contacts` (see [`contact_runs`]) of a table
-/// whose rows before `from_row` have not changed since, up to date with the table: the runs
-/// before the last one that starts before `from_row` stay, and the rows from that run's start
-/// `a` on are scanned again. Whether a run starts at a row depends on that row and the rows
-/// before it only, so the scan of the whole table starts a run at `a` as well, and the result
-/// is the scan of the whole table; an empty `runs` (or `from_row` 0) scans all. Allocates
-/// nothing while `runs` has the capacity.
-pub(crate) fn contact_runs_from(
+/// whose rows outside `changed` have not changed since, up to date with the table. The runs
+/// before the last one that starts before `changed.start` stay, and the rows from that run's
+/// start `a` on are scanned again: whether a run starts at a row depends on that row and the
+/// rows before it back to the run's start only, so the scan of the whole table starts a run
+/// at `a` as well. The scan stops at the first run it starts at or after `changed.end` where
+/// an old run starts with the same swing state: from there on both scans read the same rows
+/// from the same state, so the old runs stand. The result is the scan of the whole table; an
+/// empty `runs` scans all. Allocates nothing while `runs` has the capacity.
+pub(crate) fn update_runs(
     contacts: &[f64],
     n_effectors: usize,
     e: usize,
-    from_row: usize,
+    changed: Range<usize>,
     runs: &mut Vec<Run>,
 ) {
-    let row_len = n_effectors * CONTACT_ENTRIES;
     let kept = runs
-        .partition_point(|r| r.start < from_row)
+        .partition_point(|r| r.start < changed.start)
         .saturating_sub(1);
-    let first_row = runs.get(kept).map_or(0, |r| r.start);
-    runs.truncate(kept);
-    // The previous entry, and the run's time increment once it has two rows.
-    let mut last: Option<&[f64]> = None;
-    let mut slope: Option<f64> = None;
-    let rows = contacts.chunks_exact(row_len).enumerate().skip(first_row);
-    for (r, row) in rows {
-        let entry = &row[e * CONTACT_ENTRIES..(e + 1) * CONTACT_ENTRIES];
-        let swing = entry[3] != 0.0;
-        let continues = last.is_some_and(|l| {
-            let step = entry[3] - l[3];
-            l[..3] == entry[..3]
-                && (l[3] != 0.0) == swing
-                && slope.is_none_or(|s| (step - s).abs() <= SLOPE_TOLERANCE)
-        });
-        if continues {
-            slope = slope.or(last.map(|l| entry[3] - l[3]));
-        } else {
-            runs.push(Run { start: r, swing });
-            slope = None;
+    let from = runs.get(kept).map_or(0, |r| r.start);
+    let scan = || RunScan::new(contacts, n_effectors, e, from);
+    // `fresh` new runs replace the `stale` old ones from `kept` on.
+    let old = &runs[kept..];
+    let (mut fresh, mut stale) = (0, old.len());
+    for run in scan() {
+        let same = old.binary_search_by_key(&run.start, |r| r.start);
+        if let Some(j) = same
+            .ok()
+            .filter(|&j| run.start >= changed.end && old[j] == run)
+        {
+            stale = j;
+            break;
         }
-        last = Some(entry);
+        fresh += 1;
+    }
+    let (len, end) = (runs.len(), kept + stale);
+    if fresh > stale {
+        let placeholder = Run {
+            start: 0,
+            swing: false,
+        };
+        runs.resize(len + fresh - stale, placeholder);
+        runs.copy_within(end..len, kept + fresh);
+    } else {
+        runs.drain(kept + fresh..end);
+    }
+    for (slot, run) in runs[kept..kept + fresh].iter_mut().zip(scan()) {
+        *slot = run;
+    }
+}
+
+/// The runs of one effector's entries of a contact table, scanned from a row on (that row
+/// starts a run).
+struct RunScan<'a> {
+    rows: std::iter::Skip<std::iter::Enumerate<std::slice::ChunksExact<'a, f64>>>,
+    e: usize,
+    /// The previous entry, and the run's time increment once it has two rows.
+    last: Option<&'a [f64]>,
+    slope: Option<f64>,
+}
+
+impl<'a> RunScan<'a> {
+    fn new(contacts: &'a [f64], n_effectors: usize, e: usize, from: usize) -> Self {
+        let row_len = n_effectors * CONTACT_ENTRIES;
+        RunScan {
+            rows: contacts.chunks_exact(row_len).enumerate().skip(from),
+            e,
+            last: None,
+            slope: None,
+        }
+    }
+}
+
+impl Iterator for RunScan<'_> {
+    type Item = Run;
+
+    fn next(&mut self) -> Option<Run> {
+        for (r, row) in self.rows.by_ref() {
+            let entry = &row[self.e * CONTACT_ENTRIES..(self.e + 1) * CONTACT_ENTRIES];
+            let swing = entry[3] != 0.0;
+            let continues = self.last.is_some_and(|l| {
+                let step = entry[3] - l[3];
+                l[..3] == entry[..3]
+                    && (l[3] != 0.0) == swing
+                    && self
+                        .slope
+                        .is_none_or(|s| (step - s).abs() <= SLOPE_TOLERANCE)
+            });
+            let previous = self.last.replace(entry);
+            if continues {
+                self.slope = self.slope.or(previous.map(|l| entry[3] - l[3]));
+            } else {
+                self.slope = None;
+                return Some(Run { start: r, swing });
+            }
+        }
+        None
     }
 }
 

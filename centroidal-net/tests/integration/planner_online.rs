@@ -317,21 +317,48 @@ fn bad_online_input_is_a_typed_error_and_changes_nothing() {
     assert_eq!(planner.finish().unwrap(), reference.finish().unwrap());
 }
 
-/// After an update the next step encodes its features afresh (ten states, 101 contact rows)
-/// instead of one state and one row: the same features, so the same prediction bit for bit.
-/// Prints the cost of the incremental step, of the update and of a step after it.
+/// An update that moves nothing leaves the cached features as they were: the same prediction,
+/// bit for bit. A move patches the cached contact rows it rewrote: after moving FL's and FR's
+/// footholds at step 120 with the cache filled for that step, the prediction is `predict` on
+/// the features an encoder built on the moved plan writes from the same history. Prints the
+/// cost of the incremental step, of a move and of a move and the prediction after it.
 #[test]
-fn a_step_after_an_update_encodes_afresh_to_the_same_prediction() {
-    let (plan, _) = walk(&world());
+fn an_update_patches_the_cached_rows() {
+    let (plan, patterns) = walk(&world());
+    let moved = moved_walk();
     let mut planner = planner::<f32>(3, &plan);
     let mut kin = DummyKinematics { dt: 0.01 };
-    for _ in 0..150 {
+    let mut states = Vec::new();
+    for _ in 0..120 {
         planner.step(&mut kin).unwrap();
+        let (q, v) = planner.state();
+        states.push((q.to_vec(), v.to_vec()));
     }
     let incremental = *planner.predict().unwrap();
     planner.update_contacts(&plan, 0).unwrap();
-    let afresh = *planner.predict().unwrap();
-    assert_eq!(incremental.map(f64::to_bits), afresh.map(f64::to_bits));
+    let unmoved = *planner.predict().unwrap();
+    assert_eq!(incremental.map(f64::to_bits), unmoved.map(f64::to_bits));
+
+    let mut warm = planner.clone();
+    warm.update_contacts(&moved, 0).unwrap();
+    warm.update_contacts(&moved, 1).unwrap();
+    let patched = *warm.predict().unwrap();
+    let layout = FeatureLayout::solo12();
+    let encoder = FeatureEncoder::new(layout, &moved, &patterns, 0.0, 0.01, STEPS).unwrap();
+    let net = untrained_net::<f32>(3);
+    let (mut ws, mut x, mut y) = (net.workspace(), vec![0.0; layout.width()], [0.0; 15]);
+    // The history of step 120: the states at instants 111..=120 (`states[k]` is instant k + 1).
+    let history = |s: usize| (&states[110 + s].0[..], &states[110 + s].1[..]);
+    encoder.encode(120, history, &mut x).unwrap();
+    net.predict(&mut ws, &x, &mut y).unwrap();
+    let std = output_std();
+    let error = relative_difference(&std, &y, &patched);
+    let seen = relative_difference(&std, &incremental, &patched);
+    println!(
+        "a move at step 120: {seen:.2e} of the spread from the unmoved prediction, {error:.2e} from predict on the moved features"
+    );
+    assert!(seen > 1e-4, "the move is not seen: {seen:e}");
+    assert!(error <= 1e-5, "{error:e}");
 
     let reps = 2000;
     let time = |f: &mut dyn FnMut()| {
@@ -344,15 +371,19 @@ fn a_step_after_an_update_encodes_afresh_to_the_same_prediction() {
     let predict = time(&mut || {
         black_box(planner.predict().unwrap());
     });
-    let update = time(&mut || planner.update_contacts(&plan, 0).unwrap());
+    let plans = [&moved, &plan];
+    let mut k = 0;
+    let update = time(&mut || {
+        k += 1;
+        planner.update_contacts(plans[k % 2], 0).unwrap();
+    });
     let update_and_predict = time(&mut || {
-        planner.update_contacts(&plan, 0).unwrap();
+        k += 1;
+        planner.update_contacts(plans[k % 2], 0).unwrap();
         black_box(planner.predict().unwrap());
     });
     println!(
-        "at step 150 of {STEPS}: incremental prediction {predict:.2} µs, update_contacts \
-         {update:.2} µs, update_contacts + prediction encoded afresh {update_and_predict:.2} µs \
-         (afresh, the prediction costs {:.2} µs)",
-        update_and_predict - update
+        "at step 120 of {STEPS}: incremental prediction {predict:.2} µs, a move \
+         {update:.2} µs, a move and the prediction after it {update_and_predict:.2} µs"
     );
 }
