@@ -35,7 +35,9 @@
 //! foot that stays up). The encoder keeps the position each phase's rows hold, so an update
 //! rewrites the rows of the phases that moved only (with a row's margin either side): a
 //! replanning step that moves one foothold costs the rows of one phase, not the rest of the
-//! horizon.
+//! horizon. The runs depend on the locations only through whether neighbouring rows share
+//! one, so they are found again only where a move changes that (a foothold moved onto, or
+//! off, its neighbour's).
 
 use centroidal_dynamics::validate::check_dimension;
 use centroidal_dynamics::{ContactPhase, ContactPlan, EffectorContacts, MotionPatterns};
@@ -144,7 +146,8 @@ impl FeatureEncoder {
     /// built afresh on `plan`, and [`FeatureEncoder::encode`] at every instant `>= from_step`
     /// gives that encoder's features. Only the rows of phases whose position differs from the
     /// one their rows hold are written (module docs), and the effector's runs of equal samples
-    /// are found again from the first of them on. A `from_step` past the grid changes nothing.
+    /// are found again from the first of them on if the move can change them (a foothold moved
+    /// onto, or off, its neighbour's place). A `from_step` past the grid changes nothing.
     /// Allocates nothing.
     ///
     /// # Errors
@@ -189,6 +192,7 @@ impl FeatureEncoder {
         let first = from_step.min(rows);
         let grid = (self.t0, self.dt);
         let mut rewritten = rows..first;
+        let mut runs_may_change = false;
         for (k, (phase, held)) in contacts.phases().iter().zip(held.iter_mut()).enumerate() {
             if phase.position() == held.position && held.from_row <= first {
                 continue;
@@ -203,12 +207,15 @@ impl FeatureEncoder {
                 continue;
             }
             rewritten = rewritten.start.min(range.start)..rewritten.end.max(range.end);
-            fill_contact_rows(&mut self.contacts, n_e, effector, contacts, grid, range);
+            runs_may_change |=
+                fill_contact_rows(&mut self.contacts, n_e, effector, contacts, grid, range);
         }
         if rewritten.is_empty() {
             return Ok(first..first);
         }
-        update_runs(&self.contacts, n_e, effector, rewritten.clone(), runs);
+        if runs_may_change {
+            update_runs(&self.contacts, n_e, effector, rewritten.clone(), runs);
+        }
         Ok(rewritten)
     }
 
@@ -366,6 +373,7 @@ fn contact_table(
     let rows = table_rows(n_steps);
     let mut contacts = vec![0.0; rows * e_n * CONTACT_ENTRIES];
     for (e, c) in plan.effectors().iter().enumerate().take(e_n) {
+        // The runs of a new table are found from scratch (`FeatureEncoder::new`).
         fill_contact_rows(&mut contacts, e_n, e, c, (t0, dt), 0..rows);
     }
     contacts
@@ -373,7 +381,11 @@ fn contact_table(
 
 /// Writes effector `e`'s entries of the table rows `rows` (of `n_effectors` effectors, on the
 /// grid `(t0, dt)`) from its contacts: the one implementation of a table row, for the table's
-/// construction and its updates. Allocation-free.
+/// construction and its updates. Returns whether the rows' runs (module `windowed`) may have
+/// changed: whether any time changed, or whether any row's location, against the row before
+/// it, became equal or unequal (the rows `rows.start − 1` and `rows.end` included, which stay).
+/// The runs depend on nothing else, so moving a foothold to a new place keeps them.
+/// Allocation-free.
 fn fill_contact_rows(
     table: &mut [f64],
     n_effectors: usize,
@@ -381,18 +393,38 @@ fn fill_contact_rows(
     contacts: &EffectorContacts,
     (t0, dt): (f64, f64),
     rows: Range<usize>,
-) {
+) -> bool {
+    let stride = n_effectors * CONTACT_ENTRIES;
+    let entry_at = |r: usize| (r * n_effectors + e) * CONTACT_ENTRIES;
+    let location = |table: &[f64], r: usize| -> [f64; 3] {
+        let at = entry_at(r);
+        [table[at], table[at + 1], table[at + 2]]
+    };
+    // The locations of the row before, as it was and as it is now.
+    let before = rows.start.checked_sub(1).map(|r| location(table, r));
+    let (mut old_prev, mut new_prev) = (before, before);
+    let mut changed = false;
     // The rows' times only grow: the phases are searched from the last row's.
     let mut cursor = 0;
-    for r in rows {
+    for r in rows.clone() {
         // Before t0 the robot is taken to have been standing as at t0.
         let t = t0 + (r as f64 - WINDOW_BACK as f64).max(0.0) * dt;
         let (p, time_until) = contact_entry(contacts, t, &mut cursor);
-        let at = (r * n_effectors + e) * CONTACT_ENTRIES;
+        let old = location(table, r);
+        let new = [p.x, p.y, p.z];
+        let at = entry_at(r);
         let entry = &mut table[at..at + CONTACT_ENTRIES];
-        entry[..3].copy_from_slice(p.as_slice());
+        changed |= entry[3].to_bits() != time_until.to_bits()
+            || old_prev.is_some_and(|o| o == old) != new_prev.is_some_and(|n| n == new);
+        entry[..3].copy_from_slice(&new);
         entry[3] = time_until;
+        (old_prev, new_prev) = (Some(old), Some(new));
     }
+    if rows.end * stride < table.len() {
+        let after = location(table, rows.end);
+        changed |= old_prev.is_some_and(|o| o == after) != new_prev.is_some_and(|n| n == after);
+    }
+    changed
 }
 
 /// The contact feature of an effector at `t` (world): the current or next contact's position
@@ -523,7 +555,7 @@ mod tests {
     }
 
     /// Random moves of random phases from random steps (forward and back, some putting a
-    /// foothold back where it was): after each, the table's rows from the update's step on
+    /// foothold back where it was, some onto a neighbouring phase's foothold): after each, the table's rows from the update's step on
     /// are those of an encoder built on the moved plan, bit for bit, and the runs are the scan
     /// of the whole table.
     #[test]
@@ -563,8 +595,16 @@ mod tests {
             let n_phases = original.effector(0).unwrap().phases().len();
             for m in 0..10 {
                 let k = rng.random_range(0..n_phases);
+                let neighbour = if k > 0 {
+                    k - 1
+                } else {
+                    (k + 1).min(n_phases - 1)
+                };
                 let p = if m % 4 == 3 {
                     original.effector(0).unwrap().phases()[k].position()
+                } else if m % 4 == 1 {
+                    // Onto the neighbouring foothold: runs merge (and split when it moves on).
+                    moved.effector(0).unwrap().phases()[neighbour].position()
                 } else {
                     Vector3::new(
                         rng.random_range(-1.0..1.0),
