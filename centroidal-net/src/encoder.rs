@@ -64,10 +64,9 @@ pub struct FeatureEncoder {
     /// Per effector, the runs of rows of `contacts` with the same location and swing state
     /// (capacity for any positions of the effector's phases: [`run_capacity`]).
     runs: Vec<Vec<Run>>,
-    /// Per effector, the `(start, end)` of each phase of the plan the encoder was built from.
-    timing: Vec<Vec<(f64, f64)>>,
-    /// Per effector, per phase: the position its rows hold.
-    held: Vec<Vec<HeldPhase>>,
+    /// Per effector, each phase of the plan the encoder was built from: its interval and the
+    /// position its rows hold.
+    phases: Vec<Vec<HeldPhase>>,
     /// Per grid instant `0..=n_steps`: (pattern frame, last flag).
     frames: Vec<(Isometry3<f64>, bool)>,
 }
@@ -108,16 +107,13 @@ impl FeatureEncoder {
                 runs
             })
             .collect();
-        let timing = plan
-            .effectors()
-            .iter()
-            .map(|c| c.phases().iter().map(|p| (p.start(), p.end())).collect())
-            .collect();
-        let held = plan
+        let phases = plan
             .effectors()
             .iter()
             .map(|c| {
                 let held = |p: &ContactPhase| HeldPhase {
+                    start: p.start(),
+                    end: p.end(),
                     position: p.position(),
                     from_row: 0,
                 };
@@ -131,8 +127,7 @@ impl FeatureEncoder {
             n_steps,
             contacts,
             runs,
-            timing,
-            held,
+            phases,
             frames,
         })
     }
@@ -175,10 +170,9 @@ impl FeatureEncoder {
     ) -> Result<Range<usize>, NetError> {
         let n_e = self.layout.n_effectors;
         check_dimension("contact plan effectors", n_e, plan.len())?;
-        let (Some(contacts), Some(timing), Some(held), Some(runs)) = (
+        let (Some(contacts), Some(held), Some(runs)) = (
             plan.effector(effector),
-            self.timing.get(effector),
-            self.held.get_mut(effector),
+            self.phases.get_mut(effector),
             self.runs.get_mut(effector),
         ) else {
             return Err(NetError::OutOfRange {
@@ -187,21 +181,20 @@ impl FeatureEncoder {
                 valid: format!("< {n_e} (the encoder's effectors)"),
             });
         };
-        check_same_timing(contacts, timing)?;
+        check_same_timing(contacts, held)?;
         let rows = table_rows(self.n_steps);
         let first = from_step.min(rows);
         let grid = (self.t0, self.dt);
         let mut rewritten = rows..first;
         let mut runs_may_change = false;
-        for (k, (phase, held)) in contacts.phases().iter().zip(held.iter_mut()).enumerate() {
-            if phase.position() == held.position && held.from_row <= first {
+        for (k, phase) in contacts.phases().iter().enumerate() {
+            let kept = &mut held[k];
+            if phase.position() == kept.position && kept.from_row <= first {
                 continue;
             }
-            *held = HeldPhase {
-                position: phase.position(),
-                from_row: first,
-            };
-            let read = phase_rows(timing, k, grid, rows);
+            kept.position = phase.position();
+            kept.from_row = first;
+            let read = phase_rows(held, k, grid, rows);
             let range = read.start.max(first)..read.end;
             if range.is_empty() {
                 continue;
@@ -321,30 +314,33 @@ impl FeatureEncoder {
     }
 }
 
-/// The position a phase's rows of the contact table hold, from row `from_row` on (rows before
-/// keep what an update from a later step left there).
+/// A phase of the plan an encoder was built from: its interval (s), and the position its rows
+/// of the contact table hold from row `from_row` on (rows before keep what an update from a
+/// later step left there).
 #[derive(Clone, Copy, Debug)]
 struct HeldPhase {
+    start: f64,
+    end: f64,
     position: Vector3<f64>,
     from_row: usize,
 }
 
-/// The table rows (of `rows`, on the grid `(t0, dt)`) that read phase `k` of an effector with
-/// the phase intervals `timing`, with a row's margin either side: the instants in
+/// The table rows (of `rows`, on the grid `(t0, dt)`) that read phase `k` of an effector's
+/// `phases`, with a row's margin either side: the instants in
 /// `[end_{k−1}, end_k)`, from row 0 for the first phase or one whose instants start at `t0`
 /// (the rows before `t0` repeat it), to the end for the last phase (after its lift-off a foot
 /// stays up at its position).
-fn phase_rows(timing: &[(f64, f64)], k: usize, (t0, dt): (f64, f64), rows: usize) -> Range<usize> {
+fn phase_rows(phases: &[HeldPhase], k: usize, (t0, dt): (f64, f64), rows: usize) -> Range<usize> {
     // Row of instant t (real-valued): row WINDOW_BACK is t0.
     let row = |t: f64| WINDOW_BACK as f64 + (t - t0) / dt;
-    let start = match k.checked_sub(1).map(|p| row(timing[p].1)) {
+    let start = match k.checked_sub(1).map(|p| row(phases[p].end)) {
         Some(r) if r > WINDOW_BACK as f64 + 1.0 => (r.floor() as usize).saturating_sub(1),
         _ => 0,
     };
-    let end = if k + 1 >= timing.len() {
+    let end = if k + 1 >= phases.len() {
         rows
     } else {
-        let r = row(timing[k].1).ceil().max(0.0);
+        let r = row(phases[k].end).ceil().max(0.0);
         if r.is_finite() {
             (r as usize + 2).min(rows)
         } else {
@@ -452,21 +448,21 @@ fn run_capacity(contacts: &EffectorContacts, rows: usize) -> usize {
     (2 * contacts.phases().len() + 2).min(rows)
 }
 
-/// Errors unless `contacts` has the phase intervals `timing`, exactly.
-fn check_same_timing(contacts: &EffectorContacts, timing: &[(f64, f64)]) -> Result<(), NetError> {
+/// Errors unless `contacts` has the phase intervals of `timing`, exactly.
+fn check_same_timing(contacts: &EffectorContacts, timing: &[HeldPhase]) -> Result<(), NetError> {
     let phases = contacts.phases();
     let same = phases.len() == timing.len()
         && phases
             .iter()
             .zip(timing)
-            .all(|(p, &(start, end))| p.start() == start && p.end() == end);
+            .all(|(p, h)| p.start() == h.start && p.end() == h.end);
     if same {
         return Ok(());
     }
     let differs = phases
         .iter()
         .zip(timing)
-        .position(|(p, &(start, end))| p.start() != start || p.end() != end);
+        .position(|(p, h)| p.start() != h.start || p.end() != h.end);
     Err(NetError::Incompatible {
         reason: match differs {
             Some(k) => format!(
@@ -474,8 +470,8 @@ fn check_same_timing(contacts: &EffectorContacts, timing: &[(f64, f64)]) -> Resu
                 contacts.name(),
                 phases[k].start(),
                 phases[k].end(),
-                timing[k].0,
-                timing[k].1
+                timing[k].start,
+                timing[k].end
             ),
             None => format!(
                 "effector {} has {} phases, the encoder's plan {} (only positions may change)",
