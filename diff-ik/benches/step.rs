@@ -1,5 +1,6 @@
 //! One differential-IK step on Solo12 (target: ≤ 10 µs): [`DiffIk::step`] with explicit
-//! targets (four planted feet, and FL swinging), the plan stepper's `KinematicsStep::step`
+//! targets (four planted feet, FL swinging, and a momentum whose velocity leaves the bounds, so
+//! that the damping grows), the plan stepper's `KinematicsStep::step`
 //! during a static walk, and the CCRBA pass a step linearizes with (its share of the step).
 //! Models and inputs are built outside the timed closure.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
@@ -35,9 +36,16 @@ fn bench_step(c: &mut Criterion) {
         feet[0] + Vector3::new(0.001, 0.0, 0.002),
         Vector3::new(0.1, 0.0, 0.2),
     );
-    for (name, targets) in [
-        ("diff_ik_step_stance", &stance),
-        ("diff_ik_step_swing", &swing),
+    // A momentum far past what the velocity bounds allow: the damping grows to its largest
+    // value, a factorization for each.
+    let unreachable = CentroidalTarget {
+        linear_momentum: Vector3::new(40.0, 0.0, 20.0),
+        ..centroidal
+    };
+    for (name, centroidal, targets) in [
+        ("diff_ik_step_stance", centroidal, &stance),
+        ("diff_ik_step_swing", centroidal, &swing),
+        ("diff_ik_step_damping_retries", unreachable, &stance),
     ] {
         let step = StepTargets {
             centroidal,
@@ -46,6 +54,13 @@ fn bench_step(c: &mut Criterion) {
             feet: targets,
         };
         let (mut q, mut v) = (q0.clone(), v0.clone());
+        let report = ik.step(&step, &mut q, &mut v).unwrap();
+        assert_eq!(
+            report.damping > IkSettings::default().damping,
+            name == "diff_ik_step_damping_retries",
+            "{name}: damping {}",
+            report.damping
+        );
         let mut k = 0;
         c.bench_function(name, |b| {
             b.iter(|| {

@@ -156,14 +156,17 @@ impl TaskRows {
     }
 }
 
-/// The normal equations `H x = g` of an `n×n` symmetric positive-definite `H`, assembled in
-/// place from task terms, then factored and solved in place (`H` by rows, lower triangle used;
-/// `g` in row `n`, as [`cholesky::factor`] takes it).
+/// The normal equations `(H + λI) x = g` of an `n×n` symmetric positive-definite `H`,
+/// assembled in place from task terms, then factored and solved with a damping `λ` (`H` by
+/// rows, lower triangle used; `g` in row `n`, as [`cholesky::factor_damped`] takes them). The
+/// factor has its own buffer, so `H` and `g` outlive a solve: another `λ` solves them again.
 #[derive(Clone, Debug)]
 pub(crate) struct NormalEquations {
     n: usize,
     ld: usize,
     buf: AlignedBuffer,
+    /// `L` and `y` of the last factorization, laid out as `buf`.
+    factor: AlignedBuffer,
     inv_diag: Vec<f64>,
     /// The SIMD instruction set of the kernels, detected once.
     arch: Arch,
@@ -177,6 +180,7 @@ impl NormalEquations {
             n,
             ld,
             buf: AlignedBuffer::zeros((n + 1) * ld),
+            factor: AlignedBuffer::zeros((n + 1) * ld),
             inv_diag: vec![0.0; n],
             arch: Arch::new(),
         }
@@ -243,26 +247,17 @@ impl NormalEquations {
         g[i] += rhs;
     }
 
-    /// Adds `λ I` to `H`.
-    pub(crate) fn add_damping(&mut self, lambda: f64) {
+    /// Factors `H + λI = L Lᵀ` (`λ` = `damping`) and solves `(H + λI) x = g` into `x`
+    /// ([`cholesky::factor_damped`], [`cholesky::solve_upper`]); `false` (and `x` untouched)
+    /// if `H + λI` is not numerically positive definite. `H` and `g` are left as assembled.
+    pub(crate) fn factor_and_solve(&mut self, damping: f64, x: &mut [f64]) -> bool {
         let (n, ld) = (self.n, self.ld);
-        let (h, _) = self.h_and_g();
-        for i in 0..n {
-            h[i * ld + i] += lambda;
-        }
-    }
-
-    /// Factors `H = L Lᵀ` and solves `H x = g` into `x` ([`cholesky::factor`],
-    /// [`cholesky::solve_upper`]); `false` (and `x` untouched) if `H` is not numerically
-    /// positive definite. Overwrites `H` and `g`: the next solve assembles them again.
-    pub(crate) fn factor_and_solve(&mut self, x: &mut [f64]) -> bool {
-        let (n, ld) = (self.n, self.ld);
-        let a = self.buf.as_mut_slice();
-        if !cholesky::factor(a, n, ld, &mut self.inv_diag) {
+        let l = self.factor.as_mut_slice();
+        if !cholesky::factor_damped(self.buf.as_slice(), damping, l, n, ld, &mut self.inv_diag) {
             return false;
         }
-        x.copy_from_slice(&a[n * ld..n * ld + n]);
-        cholesky::solve_upper(a, n, ld, &self.inv_diag, x);
+        x.copy_from_slice(&l[n * ld..n * ld + n]);
+        cholesky::solve_upper(l, n, ld, &self.inv_diag, x);
         true
     }
 }
@@ -373,7 +368,6 @@ mod tests {
         for i in 0..n {
             eq.add_diagonal(i, 0.5, 0.5);
         }
-        eq.add_damping(0.5);
         let wm = nalgebra::Matrix6::from_diagonal(&w.into());
         let dv = nalgebra::Vector6::from(d);
         let h = ag.transpose() * wm * &ag
@@ -383,9 +377,15 @@ mod tests {
             + foot.transpose() * df * wf
             + nalgebra::DVector::from_element(n, 0.5);
         let mut x = vec![0.0; n];
-        assert!(eq.factor_and_solve(&mut x));
+        assert!(eq.factor_and_solve(0.5, &mut x));
         let x = nalgebra::DVector::from_vec(x);
-        assert!((h * x - g).norm() < 1e-10);
+        assert!((&h * x - &g).norm() < 1e-10);
+        // The equations outlive the solve: a second damping solves them again.
+        let mut x = vec![0.0; n];
+        assert!(eq.factor_and_solve(2.5, &mut x));
+        let x = nalgebra::DVector::from_vec(x);
+        let shifted = h + nalgebra::DMatrix::identity(n, n) * 2.0;
+        assert!((shifted * x - g).norm() < 1e-10);
         let mut back = Matrix6xX::zeros(n);
         rows.momentum_into(&mut back);
         assert_eq!(back, ag);

@@ -574,15 +574,16 @@ impl DiffIk {
         }
     }
 
-    /// Writes the damped normal equations of the weighted least-squares problem
-    /// `min_v Σ_i w_i ‖J_i v − ẋ_i‖² + λ ‖v‖²`:
+    /// Writes the normal equations `(H + λI) v = g` of the damped weighted least-squares
+    /// problem `min_v Σ_i w_i ‖J_i v − ẋ_i‖² + λ ‖v‖²`, but for the damping `λ` (the solve adds
+    /// it, see [`DiffIk::solve_damped`]):
     /// ```text
-    /// H = Σ_i w_i J_iᵀ J_i + λ I,   g = Σ_i w_i J_iᵀ ẋ_i
+    /// H = Σ_i w_i J_iᵀ J_i,   g = Σ_i w_i J_iᵀ ẋ_i
     /// ```
     /// with the tasks' terms `A_gᵀ W A_g` (momentum), `w_f J_fᵀ J_f` (each foot), `w_R I` on
     /// the base angular block (`J_R = [0 R 0]`, so `J_Rᵀ J_R = I` and `J_Rᵀ ω = Rᵀ ω`) and
     /// `w_q I` on the joints (posture, `q̇_j = K_q (q_default − q)`).
-    fn normal_equations(&mut self, tasks: &TaskVelocities, damping: f64, q: &[f64]) {
+    fn normal_equations(&mut self, tasks: &TaskVelocities, q: &[f64]) {
         let s = &self.settings;
         let eq = &mut self.equations;
         eq.set_momentum_task(&self.rows, self.momentum_weights, tasks.momentum);
@@ -598,20 +599,18 @@ impl DiffIk {
             let rhs = s.w_posture * s.k_posture * (self.posture[iq] - q[iq]);
             eq.add_diagonal(iv, s.w_posture, rhs);
         }
-        eq.add_damping(damping);
     }
 
     /// Solves the damped normal equations into `sol`, the damping `λ` grown from `damping`
     /// ×10 (at least to 1e-4) up to `max_damping` until the solution is within the velocity
     /// bounds; at `max_damping`, the solution is scaled into them (zero if the equations
-    /// cannot be factored). The factorization overwrites `H`, so a retry (rare) assembles it
-    /// again: cheaper over a plan than a copy of `H` for every factorization.
+    /// cannot be factored). The equations are assembled once: each `λ` factors them anew.
     fn solve_damped(&mut self, tasks: &TaskVelocities, q: &[f64]) -> Solution {
         let s = self.settings;
         let mut damping = s.damping;
+        self.normal_equations(tasks, q);
         loop {
-            self.normal_equations(tasks, damping, q);
-            let solved = self.equations.factor_and_solve(&mut self.sol);
+            let solved = self.equations.factor_and_solve(damping, &mut self.sol);
             if solved && self.within_bounds() {
                 return Solution {
                     damping,
