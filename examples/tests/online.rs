@@ -70,6 +70,13 @@ fn the_online_stage_runs_and_is_reported() {
     }
     assert!(online.timing.planner_step.samples > 0);
     assert!(online.timing.planner_step.p50_us <= online.timing.planner_step.p99_us);
+    let cpu = &online.timing.planner_step_cpu;
+    if cfg!(target_os = "linux") {
+        // One CPU time per step; a thread runs no longer than the wall clock it took.
+        assert_eq!(cpu.samples, online.timing.planner_step.samples);
+        assert!(cpu.p50_us > 0.0 && cpu.p50_us <= cpu.p99_us && cpu.p99_us <= cpu.max_us);
+        assert!(cpu.p50_us <= online.timing.planner_step.p50_us * 1.1 + 1.0);
+    }
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("## Online"), "{report}");
     assert!(report.contains("### Pushes during the test walks"));

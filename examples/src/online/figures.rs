@@ -27,17 +27,26 @@ pub fn write(out: &Path, online: &OnlineSummary) -> Result<Vec<(String, String)>
         .write(&out.join(stem))?;
         plots.push(("Push recovery".into(), format!("{stem}.png")));
     }
+    let t = &online.timing;
     let latency = [
-        ("planner step", &online.timing.planner_step),
-        ("controller tick", &online.timing.controller_tick),
+        ("planner step", &t.planner_step),
+        ("planner step, thread CPU time", &t.planner_step_cpu),
+        ("controller tick", &t.controller_tick),
     ];
-    if latency.iter().all(|(_, l)| l.samples > 0) {
+    if t.planner_step.samples > 0 && t.controller_tick.samples > 0 {
         let stem = "loop_latency";
+        let panels: Vec<Panel> = latency
+            .iter()
+            .filter(|(_, l)| l.samples > 0)
+            .map(|(n, l)| histogram_panel(n, l))
+            .collect();
         Figure {
-            caption: "Time of the online loop's steps".into(),
-            columns: 2,
+            caption: "Time of the online loop's steps (wall clock, and the planner thread's CPU \
+                      time)"
+                .into(),
+            columns: panels.len(),
             panel_size: (520, 360),
-            panels: latency.iter().map(|(n, l)| histogram_panel(n, l)).collect(),
+            panels,
         }
         .write(&out.join(stem))?;
         plots.push(("The online loop's latency".into(), format!("{stem}.png")));

@@ -3,6 +3,7 @@
 //! benchmark that measures what it buys against the plans made offline.
 
 pub mod benchmark;
+pub mod cpu_clock;
 pub mod estimate;
 pub mod figures;
 pub mod footholds;

@@ -41,6 +41,13 @@ pub fn render(md: &mut String, online: &OnlineSummary) {
     }
     let _ = writeln!(md);
     latency_lines(md, "planner step", &online.timing.planner_step);
+    if online.timing.planner_step_cpu.samples > 0 {
+        latency_lines(
+            md,
+            "planner step, thread CPU time",
+            &online.timing.planner_step_cpu,
+        );
+    }
     latency_lines(md, "controller tick", &online.timing.controller_tick);
     let _ = writeln!(md);
     for family in &online.pushes {

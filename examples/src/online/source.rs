@@ -36,6 +36,7 @@ use nalgebra::Vector3;
 use solo12_model::{Model, quaternion_to_rpy};
 use wbc::{ReferenceSource, SegmentSampler, WbcError};
 
+use crate::online::cpu_clock::thread_cpu_seconds;
 use crate::online::footholds::{ComMotion, Foothold, FootholdRule};
 
 /// How the online planner uses the measured state.
@@ -57,6 +58,10 @@ pub struct OnlineSettings {
 pub struct StepRecord {
     /// Wall time of each planning step (s): measurement, footholds, prediction, IK, segment.
     pub seconds: Vec<f64>,
+    /// The planning thread's CPU time of each step (s), where the platform has a thread clock
+    /// ([`thread_cpu_seconds`]; else empty): the step's wall time less the time the thread
+    /// was preempted.
+    pub cpu_seconds: Vec<f64>,
     /// Moves of a foothold by more than 0.1 mm (a swinging foot's foothold moves at every
     /// planning step its capture-point offset changes).
     pub footholds_moved: usize,
@@ -151,6 +156,7 @@ impl OnlinePlanner {
             tangent: vec![0.0; nv],
             record: StepRecord {
                 seconds: Vec::with_capacity(steps),
+                cpu_seconds: Vec::with_capacity(steps),
                 ..StepRecord::default()
             },
         })
@@ -177,6 +183,7 @@ impl OnlinePlanner {
     /// One planning step at `t_i` from the measured `(q, v)` (steps 1–5 of the module docs).
     fn replan(&mut self, q: &[f64], v: &[f64]) -> Result<(), WbcError> {
         let started = Instant::now();
+        let cpu_started = thread_cpu_seconds();
         let i = self.planner.steps_taken();
         let t_i = self.planner.encoder().time(i);
         if self.settings.measured_history {
@@ -206,8 +213,14 @@ impl OnlinePlanner {
         self.segment
             .set_segment(t_i, &self.q_start, &a, q_next, &b, &wrench)?;
         self.next_step_time = self.planner.encoder().time(i + 1);
-        if self.record.seconds.len() < self.record.seconds.capacity() {
-            self.record.seconds.push(started.elapsed().as_secs_f64());
+        let r = &mut self.record;
+        if r.seconds.len() < r.seconds.capacity() {
+            r.seconds.push(started.elapsed().as_secs_f64());
+        }
+        if let (Some(from), Some(to)) = (cpu_started, thread_cpu_seconds())
+            && r.cpu_seconds.len() < r.cpu_seconds.capacity()
+        {
+            r.cpu_seconds.push(to - from);
         }
         Ok(())
     }

@@ -20,13 +20,20 @@ use crate::robot_setup::RobotSetup;
 use crate::summary::{Family, HEADLINE_REFERENCE, Planner};
 
 /// The blend of the kinematics' start state per family (1: the measured state, 0: the
-/// planner's own), chosen on held-out seeds: walks replan from the measured state; jumps keep
-/// the IK on its own state (from the measured one, the landings' impacts enter the IK's start
-/// and later landings fall), and the network's history still takes the measured states. The
-/// online stage runs the paper's families; the other families take the walks' blend.
+/// planner's own), chosen on the held-out seeds 1, 2 and 3: walks replan from the measured
+/// state; jumps from the planner's own state corrected by 2 % of its difference from the
+/// measured one at every step, and the network's history still takes the measured states.
+///
+/// For the jumps the blend is a fixed-gain observer: the IK's own step predicts the state and
+/// the measurement corrects it with the gain `α`. The estimate's white noise reaches the IK's
+/// start attenuated to about `σ √(α / (2 − α))` (0.1 σ at 0.02), and the planner's drift from
+/// the robot decays with a time constant of `dt / α` (0.5 s). From the measured state itself (`α` = 1)
+/// the landings' impacts and the noise enter the IK's start and later landings fall; from
+/// the planner's own (`α` = 0) the plan's flights drift from the robot's and landings fall.
+/// The online stage runs the paper's families; the other families take the walks' blend.
 pub fn blend(family: Family) -> f64 {
     match family {
-        Family::Jump => 0.0,
+        Family::Jump => 0.02,
         _ => 1.0,
     }
 }
@@ -105,6 +112,11 @@ pub fn run(
         planner_step: Latency::of(
             runs.iter()
                 .flat_map(|(_, _, r)| r.steps.seconds.clone())
+                .collect(),
+        ),
+        planner_step_cpu: Latency::of(
+            runs.iter()
+                .flat_map(|(_, _, r)| r.steps.cpu_seconds.clone())
                 .collect(),
         ),
         controller_tick: Latency::of(

@@ -105,6 +105,9 @@ impl Latency {
 pub struct OnlineTiming {
     /// The planner's step inside the loop.
     pub planner_step: Latency,
+    /// The same steps' thread CPU time (no samples where the platform has no thread clock).
+    #[serde(default)]
+    pub planner_step_cpu: Latency,
     /// The controller's tick inside the loop.
     pub controller_tick: Latency,
 }
