@@ -3,7 +3,6 @@
 //! and the jumps.
 
 use centroidal_net::{CentroidalNet, LearnedPlanner};
-use rayon::prelude::*;
 
 use crate::error::ExperimentError;
 use crate::evaluation::TestResult;
@@ -90,8 +89,11 @@ pub fn run(
         .filter(|r| r.plans.learned.is_some() && r.plans.optimized.summary.converged)
         .flat_map(|r| [(r, false), (r, true)])
         .collect();
+    // The timed runs run one at a time: the loop has a core of its own and the system's other
+    // work the other one, as on a robot's control computer. The push benchmark runs in
+    // parallel; its timing is not reported.
     let runs = jobs
-        .par_iter()
+        .iter()
         .filter_map(|&(r, noisy)| {
             let planner = planner_of(r.plans.motion.family)?;
             let settings = online_settings(setup, r.plans.motion.family, true);
