@@ -59,7 +59,7 @@ pub(crate) fn factor_damped(
 }
 
 /// Solves `Lᵀ x = y` in place (`y` becomes `x`) with the factor and the reciprocals of its
-/// diagonal written by [`factor`]: with [`factor`]'s `y`, `x` solves `L Lᵀ x = b`.
+/// diagonal written by [`factor_damped`]: with [`factor_damped`]'s `y`, `x` solves `L Lᵀ x = b`.
 ///
 /// Column by column: once `x_j = y_j / L_jj` is known, it is removed from every earlier entry
 /// (`y_i −= L_ji x_j`, `i < j`). Each unknown then waits on one update after the previous

@@ -213,11 +213,13 @@ impl OnlinePlanner {
         self.segment
             .set_segment(t_i, &self.q_start, &a, q_next, &b, &wrench)?;
         self.next_step_time = self.planner.encoder().time(i + 1);
+        let cpu_ended = thread_cpu_seconds();
+        let seconds = started.elapsed().as_secs_f64();
         let r = &mut self.record;
         if r.seconds.len() < r.seconds.capacity() {
-            r.seconds.push(started.elapsed().as_secs_f64());
+            r.seconds.push(seconds);
         }
-        if let (Some(from), Some(to)) = (cpu_started, thread_cpu_seconds())
+        if let (Some(from), Some(to)) = (cpu_started, cpu_ended)
             && r.cpu_seconds.len() < r.cpu_seconds.capacity()
         {
             r.cpu_seconds.push(to - from);

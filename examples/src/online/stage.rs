@@ -90,7 +90,7 @@ pub fn run(
         .flat_map(|r| [(r, false), (r, true)])
         .collect();
     // The timed runs run one at a time: the loop has a core of its own and the system's other
-    // work the other one, as on a robot's control computer. The push benchmark runs in
+    // work the rest of the machine, as on a robot's control computer. The push benchmark runs in
     // parallel; its timing is not reported.
     let runs = jobs
         .iter()

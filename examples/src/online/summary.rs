@@ -100,7 +100,8 @@ impl Latency {
     }
 }
 
-/// The loop's timing (wall clock: the only part of the stage that differs between runs).
+/// The loop's timing (wall clock and the planner thread's CPU time: the only part of the stage
+/// that differs between runs).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct OnlineTiming {
     /// The planner's step inside the loop.
