@@ -22,20 +22,31 @@ pub fn thread_cpu_seconds() -> Option<f64> {
 mod tests {
     use super::*;
 
-    /// The clock advances with the thread's work and not while it sleeps.
+    /// The clock stands still while the thread sleeps, advances while it works, and never
+    /// faster than the wall clock.
     #[test]
     #[cfg(target_os = "linux")]
     fn counts_work_and_not_sleep() {
-        let start = thread_cpu_seconds().unwrap_or_default();
+        let clock = || thread_cpu_seconds().unwrap_or(f64::NAN);
+        let start = clock();
         std::thread::sleep(std::time::Duration::from_millis(50));
-        let slept = thread_cpu_seconds().unwrap_or_default() - start;
+        let slept = clock() - start;
+        assert!(slept < 0.02, "slept 50 ms, the clock moved {slept} s");
+        // Work until the clock has moved 20 ms (a minute of wall clock at most, however
+        // loaded the machine).
+        let (wall, from) = (std::time::Instant::now(), clock());
         let mut x = 1.0_f64;
-        let busy_from = std::time::Instant::now();
-        while busy_from.elapsed().as_millis() < 50 {
+        while clock() - from < 0.02 && wall.elapsed().as_secs() < 60 {
             x = std::hint::black_box(x * 1.000_000_1);
         }
-        let worked = thread_cpu_seconds().unwrap_or_default() - start - slept;
-        assert!(slept < 0.02, "slept 50 ms, the clock moved {slept} s");
-        assert!(worked > 0.01, "worked 50 ms, the clock moved {worked} s");
+        let worked = clock() - from;
+        assert!(
+            worked >= 0.02,
+            "worked a minute, the clock moved {worked} s"
+        );
+        assert!(
+            worked <= wall.elapsed().as_secs_f64() + 1e-3,
+            "{worked} s of CPU time"
+        );
     }
 }

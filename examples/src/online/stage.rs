@@ -26,10 +26,10 @@ use crate::summary::{Family, HEADLINE_REFERENCE, Planner};
 /// For the jumps the blend is a fixed-gain observer: the IK's own step predicts the state and
 /// the measurement corrects it with the gain `α`. The estimate's white noise reaches the IK's
 /// start attenuated to about `σ √(α / (2 − α))` (0.1 σ at 0.02), and the planner's drift from
-/// the robot decays with a time constant of `dt / α` (0.5 s). From the measured state itself (`α` = 1)
-/// the landings' impacts and the noise enter the IK's start and later landings fall; from
-/// the planner's own (`α` = 0) the plan's flights drift from the robot's and landings fall.
-/// The online stage runs the paper's families; the other families take the walks' blend.
+/// the robot decays with a time constant of `dt / α` (0.5 s). From the measured state itself
+/// (`α` = 1) the landings' impacts and the noise enter the IK's start and later landings fall;
+/// from the planner's own (`α` = 0) the plan's flights drift from the robot's and landings
+/// fall. The online stage runs the paper's families; the other families take the walks' blend.
 pub fn blend(family: Family) -> f64 {
     match family {
         Family::Jump => 0.02,
@@ -90,8 +90,8 @@ pub fn run(
         .flat_map(|r| [(r, false), (r, true)])
         .collect();
     // The timed runs run one at a time: the loop has a core of its own and the system's other
-    // work the rest of the machine, as on a robot's control computer. The push benchmark runs in
-    // parallel; its timing is not reported.
+    // work the rest of the machine, as on a robot's control computer. The push benchmark runs
+    // in parallel; its timing is not reported.
     let runs = jobs
         .iter()
         .filter_map(|&(r, noisy)| {
@@ -110,22 +110,18 @@ pub fn run(
             task_summary(setup, &m.name, m.family, *noisy, run, offline)
         })
         .collect();
+    let pooled = |samples: fn(&OnlineRun) -> &[f64]| {
+        Latency::of(
+            runs.iter()
+                .flat_map(|(_, _, r)| samples(r))
+                .copied()
+                .collect(),
+        )
+    };
     let timing = OnlineTiming {
-        planner_step: Latency::of(
-            runs.iter()
-                .flat_map(|(_, _, r)| r.steps.seconds.clone())
-                .collect(),
-        ),
-        planner_step_cpu: Latency::of(
-            runs.iter()
-                .flat_map(|(_, _, r)| r.steps.cpu_seconds.clone())
-                .collect(),
-        ),
-        controller_tick: Latency::of(
-            runs.iter()
-                .flat_map(|(_, _, r)| r.controller_seconds.clone())
-                .collect(),
-        ),
+        planner_step: pooled(|r| &r.steps.seconds),
+        planner_step_cpu: pooled(|r| &r.steps.cpu_seconds),
+        controller_tick: pooled(|r| &r.controller_seconds),
     };
     let mut pushes = Vec::new();
     for family in Family::PAPER {
