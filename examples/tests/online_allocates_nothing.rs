@@ -54,7 +54,7 @@ fn the_online_loop_allocates_nothing_per_cycle() {
     let trial = OnlineTrial {
         motion,
         nominal: &nominal,
-        settings: online_settings(&setup, Family::Walk, true),
+        settings: online_settings(&setup, true),
         noise: StateNoise::estimator(),
         noise_seed: 3,
         pushes: &[push],

@@ -18,36 +18,29 @@ use crate::pipeline::Backend;
 use crate::robot_setup::RobotSetup;
 use crate::summary::{Family, HEADLINE_REFERENCE, Planner};
 
-/// The blend of the kinematics' start state per family (1: the measured state, 0: the
-/// planner's own), chosen on the held-out seeds 1, 2 and 3: walks replan from the measured
-/// state; jumps from the planner's own state corrected by 2 % of its difference from the
-/// measured one at every step, and the network's history still takes the measured states.
+/// The blend `α` of the kinematics' start state (1: the measured state, 0: the planner's
+/// own), for every family: the IK starts from its own state corrected by 2 % of its
+/// difference from the measured one at every step, and the network's history still takes the
+/// measured states. Chosen on the held-out seeds 1, 2 and 3, for the walks and for the jumps
+/// apart, with and without the estimate's noise; both families give 0.02.
 ///
-/// For the jumps the blend is a fixed-gain observer: the IK's own step predicts the state and
-/// the measurement corrects it with the gain `α`. The estimate's white noise reaches the IK's
+/// The blend is a fixed-gain observer: the IK's own step predicts the state and the
+/// measurement corrects it with the gain `α`. The estimate's white noise reaches the IK's
 /// start attenuated to about `σ √(α / (2 − α))` (0.1 σ at 0.02), and the planner's drift from
 /// the robot decays with a time constant of `dt / α` (0.5 s). From the measured state itself
-/// (`α` = 1) the landings' impacts and the noise enter the IK's start and later landings fall;
-/// from the planner's own (`α` = 0) the plan's flights drift from the robot's and landings
-/// fall. The online stage runs the paper's families; the other families take the walks' blend.
-pub fn blend(family: Family) -> f64 {
-    match family {
-        Family::Jump => 0.02,
-        _ => 1.0,
-    }
-}
+/// (`α` = 1) the noise enters the IK's start and the reference's wrench, the walks' deviation
+/// from the nominal plan grows, and the jumps' landings fall; from the planner's own
+/// (`α` = 0) the jumps' flights drift from the robot's and landings fall.
+pub const BLEND: f64 = 0.02;
 
-/// The online planner's settings for `setup`'s robot and `family`: [`blend`], the measured
-/// history, and the capture-point footholds with the robot's leg length and friction.
-pub fn online_settings(
-    setup: &RobotSetup,
-    family: Family,
-    adaptive_footholds: bool,
-) -> OnlineSettings {
+/// The online planner's settings for `setup`'s robot: [`BLEND`], the measured history, and
+/// the capture-point footholds with the robot's leg length and friction.
+#[must_use]
+pub fn online_settings(setup: &RobotSetup, adaptive_footholds: bool) -> OnlineSettings {
     let robot = setup.robot();
     OnlineSettings {
-        blend: blend(family),
-        velocity_blend: blend(family),
+        blend: BLEND,
+        velocity_blend: BLEND,
         measured_history: true,
         footholds: adaptive_footholds.then(|| FootholdRule {
             gain: 1.0,
@@ -96,7 +89,7 @@ pub fn run(
         .iter()
         .filter_map(|&(r, noisy)| {
             let planner = planner_of(r.plans.motion.family)?;
-            let settings = online_settings(setup, r.plans.motion.family, true);
+            let settings = online_settings(setup, true);
             Some(calm_run(setup, planner, options, r, settings, noisy).map(|run| (r, noisy, run)))
         })
         .collect::<Result<Vec<_>, ExperimentError>>()?;
@@ -133,7 +126,7 @@ pub fn run(
             planner,
             backend: options.backend,
             settings: options.pushes,
-            online: online_settings(setup, family, true),
+            online: online_settings(setup, true),
             noise: StateNoise::default(),
         };
         let motions = pushed_motions(results, family);
@@ -141,7 +134,7 @@ pub fn run(
         pushes.push(summarize(family, options.pushes, outcomes));
     }
     Ok(OnlineSummary {
-        blend: Family::PAPER.iter().map(|&f| (f, blend(f))).collect(),
+        blend: Family::PAPER.iter().map(|&f| (f, BLEND)).collect(),
         adaptive_footholds: true,
         tasks,
         timing,
