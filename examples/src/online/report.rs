@@ -4,6 +4,19 @@ use std::fmt::Write as _;
 
 use crate::online::benchmark::Subject;
 use crate::online::summary::{Latency, OnlineSummary, OnlineTaskSummary};
+use crate::summary::Family;
+
+/// The blends of the families: one number if they agree, else each family's.
+fn blends(blend: &[(Family, f64)]) -> String {
+    match blend.split_first() {
+        Some(((_, first), rest)) if rest.iter().all(|(_, b)| b == first) => format!("{first:.2}"),
+        _ => blend
+            .iter()
+            .map(|(f, b)| format!("{:.2} for the {}s", b, f.name()))
+            .collect::<Vec<_>>()
+            .join(" and "),
+    }
+}
 
 /// Renders the section.
 pub fn render(md: &mut String, online: &OnlineSummary) {
@@ -17,12 +30,7 @@ pub fn render(md: &mut String, online: &OnlineSummary) {
          error is its plan's, tracked offline, against the same nominal; the controller's \
          error is against the online reference. Foothold errors are horizontal, each \
          touchdown against the planned and against the adapted foothold.\n",
-        online
-            .blend
-            .iter()
-            .map(|(f, b)| format!("{:.2} for the {}s", b, f.name()))
-            .collect::<Vec<_>>()
-            .join(" and "),
+        blends(&online.blend),
         if online.adaptive_footholds {
             "adapt by the capture-point rule"
         } else {
@@ -128,4 +136,18 @@ fn latency_lines(md: &mut String, name: &str, l: &Latency) {
         "- {name} inside the loop: p50 {:.1} µs, p99 {:.1} µs, max {:.1} µs ({} samples)",
         l.p50_us, l.p99_us, l.max_us, l.samples
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn families_that_agree_share_one_blend() {
+        let same = [(Family::Walk, 0.02), (Family::Jump, 0.02)];
+        assert_eq!(blends(&same), "0.02");
+        let apart = [(Family::Walk, 1.0), (Family::Jump, 0.02)];
+        assert_eq!(blends(&apart), "1.00 for the walks and 0.02 for the jumps");
+        assert_eq!(blends(&[]), "");
+    }
 }

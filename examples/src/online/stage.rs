@@ -20,9 +20,11 @@ use crate::summary::{Family, HEADLINE_REFERENCE, Planner};
 
 /// The blend `α` of the kinematics' start state (1: the measured state, 0: the planner's
 /// own), for every family: the IK starts from its own state corrected by 2 % of its
-/// difference from the measured one at every step, and the network's history still takes the
+/// difference from the measured one at every step, and the network's history takes the
 /// measured states. Chosen on the held-out seeds 1, 2 and 3, for the walks and for the jumps
-/// apart, with and without the estimate's noise; both families give 0.02.
+/// apart, with and without the estimate's noise: the jumps fall least at 0.02, and the walks,
+/// which fall at no gain, deviate least from the nominal plan at gains from 0 to 0.03 (equal
+/// within a few per cent), so the jumps' gain serves both.
 ///
 /// The blend is a fixed-gain observer: the IK's own step predicts the state and the
 /// measurement corrects it with the gain `α`. The estimate's white noise reaches the IK's
