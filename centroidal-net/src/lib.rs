@@ -204,7 +204,7 @@ pub use normalization::{MIN_STD, Standardization};
 #[cfg(feature = "npy")]
 pub use npy::{MAX_NPY_HEADER_BYTES, MAX_NPY_HEADER_NESTING, parse_npy, read_npy, write_npy};
 pub use planner::{LearnedPlan, LearnedPlanner, RolloutStatus};
-pub use recording::append_samples;
+pub use recording::{append_samples, append_samples_from};
 pub use scalar::Scalar;
 pub use train::{EpochLoss, InputNoise, TrainConfig, TrainOutcome, train};
 pub use weights::{MAX_WEIGHTS_FILE_BYTES, WEIGHTS_FORMAT_NAME, WEIGHTS_FORMAT_VERSION};

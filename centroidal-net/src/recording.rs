@@ -19,12 +19,26 @@ pub fn append_samples(
     whole_body: &WholeBodyTrajectory,
     centroidal: &CentroidalTrajectory,
 ) -> Result<(), NetError> {
+    append_samples_from(dataset, encoder, whole_body, centroidal, 0)
+}
+
+/// [`append_samples`] for the instants `i >= first` only, their history still read from the
+/// whole plan: the samples of a plan whose part before `first` is already recorded (a plan
+/// that leaves the nominal one at `first`, for instance after a push). A `first` at or beyond
+/// the last instant appends nothing.
+pub fn append_samples_from(
+    dataset: &mut Dataset,
+    encoder: &FeatureEncoder,
+    whole_body: &WholeBodyTrajectory,
+    centroidal: &CentroidalTrajectory,
+    first: usize,
+) -> Result<(), NetError> {
     let n = whole_body
         .len()
         .min(centroidal.len())
         .min(encoder.n_steps() + 1);
     let mut x = vec![0.0; encoder.layout().width()];
-    for i in 0..n.saturating_sub(1) {
+    for i in first..n.saturating_sub(1) {
         let hist = |s: usize| {
             let k = (i + s).saturating_sub(HISTORY_STEPS - 1);
             (

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::{Parser, ValueEnum};
 
 use crate::pipeline::{Backend, Options};
+use crate::recovery::RecoverySettings;
 
 /// The tracking simulator, as the command line names it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -65,6 +66,14 @@ pub struct Args {
     /// straight). Each turns by an angle drawn uniformly up to it, either way.
     #[arg(long)]
     pub max_turn: Option<f64>,
+    /// Also train each network on the optimizer's plans from pushed states along the training
+    /// motions (see `experiments::recovery`).
+    #[arg(long)]
+    pub recovery_data: bool,
+    /// With --recovery-data: the largest horizontal velocity a push gives the base (m/s;
+    /// default 0.2).
+    #[arg(long)]
+    pub recovery_speed: Option<f64>,
     /// No progress bars.
     #[arg(long)]
     pub no_progress: bool,
@@ -94,6 +103,13 @@ impl Args {
             online: self.online,
             gaits: self.gaits,
             per_family_networks: self.per_family_networks,
+            recovery: (self.recovery_data || self.recovery_speed.is_some()).then(|| {
+                let defaults = RecoverySettings::default();
+                RecoverySettings {
+                    max_speed: self.recovery_speed.unwrap_or(defaults.max_speed),
+                    ..defaults
+                }
+            }),
             max_turn_deg: self.max_turn,
             progress: !self.no_progress,
             replace: self.replace,

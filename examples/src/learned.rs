@@ -101,6 +101,7 @@ pub fn train_family(
         mixed: Vec::new(),
         motions,
         failed_optimizations: 0,
+        recovery: None,
         train_samples: dataset.len().saturating_sub(validation),
         validation_samples: validation,
         epochs: config.epochs,

@@ -13,6 +13,7 @@ pub mod online;
 pub mod original;
 pub mod pipeline;
 pub mod plot;
+pub mod recovery;
 pub mod report;
 pub mod report_folder;
 pub mod robot_check;

@@ -106,6 +106,21 @@ pub fn optimize_from(
     settings: &SolverSettings,
     start: &mut OptimizerStart,
 ) -> Result<OptimizedMotion, ExperimentError> {
+    optimize_adjusted(setup, motion, settings, start, |_| {})
+}
+
+/// [`optimize_from`] with the motion's description changed by `adjust` before the optimizer
+/// is built (for instance to start it later, from another state: [`crate::recovery`]).
+///
+/// # Errors
+/// As [`optimize_with`].
+pub fn optimize_adjusted(
+    setup: &RobotSetup,
+    motion: &Motion,
+    settings: &SolverSettings,
+    start: &mut OptimizerStart,
+    adjust: impl FnOnce(&mut MotionDescription),
+) -> Result<OptimizedMotion, ExperimentError> {
     let err = |e| ExperimentError::stage("optimizing", motion.name.clone(), e);
     let started = Instant::now();
     let ik = &mut start.ik;
@@ -116,6 +131,7 @@ pub fn optimize_from(
     description.yaw_inertia = ik
         .yaw_inertia(&start.q0)
         .map_err(|e| ExperimentError::stage("optimizing", motion.name.clone(), e))?;
+    adjust(&mut description);
     let mut optimizer = KinodynamicOptimizer::new(&description).map_err(err)?;
     let plan = optimizer.optimize(ik, &start.q0, &start.v0).map_err(err)?;
     let realized = ik

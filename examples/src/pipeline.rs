@@ -15,6 +15,7 @@ use crate::figures::{ErrorSeries, joint_figure, prediction_figure, tracking_figu
 use crate::learned::{self, TimedLearnedPlan};
 use crate::motions::{Motion, MotionCounts};
 use crate::original::{self, OptimizedMotion};
+use crate::recovery::{self, RecoveryCounts, RecoverySettings};
 use crate::report;
 use crate::report_folder::ReportFolder;
 use crate::robot_setup::RobotSetup;
@@ -81,6 +82,8 @@ pub struct Options {
     /// With `gaits`: the largest turn of a cycle or jump (degrees, at most 30), replacing
     /// that of the counts ([`MotionCounts::max_turn`]).
     pub max_turn_deg: Option<f64>,
+    /// Also train on the optimizer's plans from pushed states ([`crate::recovery`]).
+    pub recovery: Option<RecoverySettings>,
     /// Progress bars on stderr.
     pub progress: bool,
     /// Replace `out` even if it is a non-empty folder that holds no complete report (an
@@ -105,6 +108,9 @@ impl Options {
             && !(std.is_finite() && std >= 0.0)
         {
             return invalid("noise-std", format!("{std} is not a finite value >= 0"));
+        }
+        if let Some(recovery) = &self.recovery {
+            recovery.validate()?;
         }
         if self.timing_runs == Some(0) {
             return invalid("timing-runs", "must be at least 1".into());
@@ -190,6 +196,7 @@ impl Options {
             "gaits": self.gaits,
             "per_family_networks": self.per_family_networks,
             "max_turn_deg": self.max_turn_deg,
+            "recovery": self.recovery,
         })
     }
 }
@@ -323,11 +330,12 @@ fn train_networks(
     let mut datasets = Vec::new();
     for &family in options.families() {
         let motions = setup.generators().training(family, counts, options.seed)?;
-        let (dataset, failed) = record_dataset(setup, options, out, family, &motions)?;
+        let (dataset, failed, recovery) = record_dataset(setup, options, out, family, &motions)?;
         datasets.push(FamilyData {
             families: vec![family],
             motions: motions.len(),
             failed,
+            recovery,
             dataset,
         });
     }
@@ -356,6 +364,7 @@ fn train_networks(
             trained.map(|(net, summary)| {
                 let summary = TrainingSummary {
                     failed_optimizations: data.failed,
+                    recovery: data.recovery,
                     mixed: if data.families.len() > 1 {
                         data.families.clone()
                     } else {
@@ -397,6 +406,7 @@ struct FamilyData {
     families: Vec<Family>,
     motions: usize,
     failed: usize,
+    recovery: Option<RecoveryCounts>,
     dataset: Dataset,
 }
 
@@ -416,19 +426,28 @@ fn mixed(parts: Vec<FamilyData>) -> Result<FamilyData, ExperimentError> {
         all.families.extend(part.families);
         all.motions += part.motions;
         all.failed += part.failed;
+        all.recovery = match (all.recovery, part.recovery) {
+            (Some(a), Some(b)) => Some(RecoveryCounts {
+                starts: a.starts + b.starts,
+                recorded: a.recorded + b.recorded,
+                samples: a.samples + b.samples,
+            }),
+            (a, b) => a.or(b),
+        };
     }
     Ok(all)
 }
 
 /// The dataset of one family: its training motions optimized, recorded (those whose
-/// optimization converged), saved as npy; and the number left out.
+/// optimization converged), with the options' pushed starts ([`recovery::record_pushed`]),
+/// saved as npy; the number left out, and what the pushed starts gave.
 fn record_dataset(
     setup: &RobotSetup,
     options: &Options,
     out: &Path,
     family: Family,
     motions: &[Motion],
-) -> Result<(Dataset, usize), ExperimentError> {
+) -> Result<(Dataset, usize, Option<RecoveryCounts>), ExperimentError> {
     let optimized = optimize_all(
         setup,
         motions,
@@ -450,12 +469,61 @@ fn record_dataset(
             failed += 1;
         }
     }
+    let recovery = match &options.recovery {
+        Some(settings) => Some(record_recovery(
+            setup,
+            options,
+            settings,
+            &mut dataset,
+            motions,
+            &optimized,
+        )?),
+        None => None,
+    };
     let folder = out.join("datasets").join(family.name());
     create_dir(&folder)?;
     dataset
         .save_npy(&folder)
         .map_err(|e| ExperimentError::stage("saving", family.name(), e))?;
-    Ok((dataset, failed))
+    Ok((dataset, failed, recovery))
+}
+
+/// Appends the pushed starts' samples of every converged training motion to `dataset`; the
+/// plans are optimized in parallel and recorded in the motions' order, each motion's pushes
+/// drawn from its own stream of the run's seed.
+fn record_recovery(
+    setup: &RobotSetup,
+    options: &Options,
+    settings: &RecoverySettings,
+    dataset: &mut Dataset,
+    motions: &[Motion],
+    optimized: &[OptimizedMotion],
+) -> Result<RecoveryCounts, ExperimentError> {
+    let progress = bar(options.progress, motions.len(), "optimizing pushed starts");
+    let parts = motions
+        .par_iter()
+        .zip(optimized)
+        .enumerate()
+        .filter(|(_, (_, plan))| plan.summary.converged)
+        .map(|(i, (motion, plan))| {
+            let mut part = learned::empty_dataset(setup)?;
+            let seed = options.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ i as u64;
+            let counts = recovery::record_pushed(setup, &mut part, motion, plan, settings, seed)?;
+            progress.inc(1);
+            Ok((part, counts))
+        })
+        .collect::<Result<Vec<_>, ExperimentError>>()?;
+    progress.finish_and_clear();
+    let mut total = RecoveryCounts::default();
+    for (part, counts) in parts {
+        dataset
+            .append(&part)
+            .map_err(|e| ExperimentError::stage("recording", "recovery dataset", e))?;
+        total.starts += counts.starts;
+        total.recorded += counts.recorded;
+        total.samples += counts.samples;
+    }
+    Ok(total)
 }
 
 /// Each test motion planned by every planner ([`evaluation::plan_test`]), one at a time so

@@ -356,6 +356,9 @@ pub struct TrainingSummary {
     pub motions: usize,
     /// Training motions whose optimization did not converge, left out of the dataset.
     pub failed_optimizations: usize,
+    /// The pushed starts' plans in the dataset ([`crate::recovery`]), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub recovery: Option<crate::recovery::RecoveryCounts>,
     /// Samples (10 ms steps) in the training split.
     pub train_samples: usize,
     /// Samples in the validation split.

@@ -28,6 +28,7 @@ fn options(out: std::path::PathBuf) -> Options {
         online: false,
         gaits: false,
         per_family_networks: false,
+        recovery: None,
         max_turn_deg: None,
         progress: false,
         replace: false,

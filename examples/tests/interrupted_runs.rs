@@ -38,6 +38,7 @@ fn options(out: PathBuf) -> Options {
         online: false,
         gaits: false,
         per_family_networks: false,
+        recovery: None,
         max_turn_deg: None,
         progress: false,
         replace: false,

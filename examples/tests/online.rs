@@ -32,6 +32,7 @@ fn the_online_stage_runs_and_is_reported() {
         online: true,
         gaits: false,
         per_family_networks: false,
+        recovery: None,
         max_turn_deg: None,
         progress: false,
         replace: false,

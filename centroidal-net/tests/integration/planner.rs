@@ -9,6 +9,7 @@ use crate::common;
 
 use centroidal_net::{
     Dataset, FeatureEncoder, FeatureLayout, LearnedPlanner, NetError, append_samples,
+    append_samples_from,
 };
 use common::*;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
@@ -195,6 +196,33 @@ fn samples_from_a_rollout_reproduce_the_planner_inputs_and_targets() {
             assert!((f64::from(*a) - b).abs() <= 1e-5 * b.abs().max(1.0));
         }
     }
+}
+
+#[test]
+fn samples_from_an_instant_are_the_tail_of_the_whole_plans_samples() {
+    // The instants from `first` on, with the history before `first` read from the plan.
+    let world = Isometry3::identity();
+    let (plan, patterns) = walk(&world);
+    let n = 40;
+    let enc = FeatureEncoder::new(FeatureLayout::solo12(), &plan, &patterns, 0.0, 0.01, n).unwrap();
+    let mut planner = LearnedPlanner::new(untrained_net::<f64>(9), enc.clone()).unwrap();
+    let (q0, v0, s0) = initial_state(&world);
+    let out = planner
+        .plan(&q0, &v0, &s0, &mut DummyKinematics { dt: 0.01 })
+        .unwrap();
+    let mut all = Dataset::new(1977, 15).unwrap();
+    append_samples(&mut all, &enc, &out.whole_body, &out.centroidal).unwrap();
+    let first = 13;
+    let mut tail = Dataset::new(1977, 15).unwrap();
+    append_samples_from(&mut tail, &enc, &out.whole_body, &out.centroidal, first).unwrap();
+    assert_eq!(tail.len(), n - first);
+    for i in 0..tail.len() {
+        assert_eq!(tail.input(i), all.input(first + i));
+        assert_eq!(tail.target(i), all.target(first + i));
+    }
+    let mut none = Dataset::new(1977, 15).unwrap();
+    append_samples_from(&mut none, &enc, &out.whole_body, &out.centroidal, n + 5).unwrap();
+    assert!(none.is_empty());
 }
 
 /// The planner updates its features incrementally within a motion pattern, and takes the
