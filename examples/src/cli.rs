@@ -6,6 +6,7 @@ use clap::{Parser, ValueEnum};
 
 use crate::pipeline::{Backend, Options};
 use crate::recovery::RecoverySettings;
+use crate::summary::Family;
 
 /// The tracking simulator, as the command line names it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -66,12 +67,13 @@ pub struct Args {
     /// straight). Each turns by an angle drawn uniformly up to it, either way.
     #[arg(long)]
     pub max_turn: Option<f64>,
-    /// Also train each network on the optimizer's plans from pushed states along the training
+    /// Also train the networks of these families (comma-separated: walk, jump, trot, pace,
+    /// bound, transition) on the optimizer's plans from pushed states along their training
     /// motions (see `experiments::recovery`).
-    #[arg(long)]
-    pub recovery_data: bool,
+    #[arg(long, value_delimiter = ',', value_parser = parse_family)]
+    pub recovery_data: Vec<Family>,
     /// With --recovery-data: the largest horizontal velocity a push gives the base (m/s;
-    /// default 0.2).
+    /// default 0.1).
     #[arg(long)]
     pub recovery_speed: Option<f64>,
     /// No progress bars.
@@ -103,16 +105,27 @@ impl Args {
             online: self.online,
             gaits: self.gaits,
             per_family_networks: self.per_family_networks,
-            recovery: (self.recovery_data || self.recovery_speed.is_some()).then(|| {
-                let defaults = RecoverySettings::default();
-                RecoverySettings {
-                    max_speed: self.recovery_speed.unwrap_or(defaults.max_speed),
-                    ..defaults
-                }
-            }),
+            recovery: (!self.recovery_data.is_empty() || self.recovery_speed.is_some()).then(
+                || {
+                    let defaults = RecoverySettings::default();
+                    RecoverySettings {
+                        families: self.recovery_data.clone(),
+                        max_speed: self.recovery_speed.unwrap_or(defaults.max_speed),
+                        ..defaults
+                    }
+                },
+            ),
             max_turn_deg: self.max_turn,
             progress: !self.no_progress,
             replace: self.replace,
         }
     }
+}
+
+/// A family by its name ([`Family::name`]).
+fn parse_family(name: &str) -> Result<Family, String> {
+    Family::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = Family::ALL.iter().map(|f| f.name()).collect();
+        format!("{name} is not a family ({})", names.join(", "))
+    })
 }

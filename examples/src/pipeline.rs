@@ -469,8 +469,8 @@ fn record_dataset(
             failed += 1;
         }
     }
-    let recovery = match &options.recovery {
-        Some(settings) => Some(record_recovery(
+    let recovery = match options.recovery.as_ref() {
+        Some(settings) if settings.families.contains(&family) => Some(record_recovery(
             setup,
             options,
             settings,
@@ -478,7 +478,7 @@ fn record_dataset(
             motions,
             &optimized,
         )?),
-        None => None,
+        _ => None,
     };
     let folder = out.join("datasets").join(family.name());
     create_dir(&folder)?;

@@ -27,10 +27,14 @@ use crate::learned;
 use crate::motions::Motion;
 use crate::original::{OptimizedMotion, optimize_adjusted, optimizer_start};
 use crate::robot_setup::RobotSetup;
+use crate::summary::Family;
 
-/// Where and how hard the training motions are pushed.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// Which training motions are pushed, where and how hard.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RecoverySettings {
+    /// The families whose training motions are pushed (the others' datasets are their
+    /// nominal plans only).
+    pub families: Vec<Family>,
     /// Pushed starts per training motion.
     pub starts: usize,
     /// Largest horizontal velocity a push gives the base (m/s).
@@ -43,8 +47,9 @@ pub struct RecoverySettings {
 impl Default for RecoverySettings {
     fn default() -> Self {
         Self {
+            families: vec![Family::Walk],
             starts: 2,
-            max_speed: 0.2,
+            max_speed: 0.1,
             window: (0.1, 0.9),
         }
     }
@@ -64,7 +69,9 @@ impl RecoverySettings {
             })
         };
         let (from, to) = self.window;
-        if self.starts == 0 {
+        if self.families.is_empty() {
+            invalid("no family to push".into())
+        } else if self.starts == 0 {
             invalid("at least one pushed start per motion".into())
         } else if !(self.max_speed.is_finite() && self.max_speed > 0.0) {
             invalid(format!(

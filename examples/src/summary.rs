@@ -60,6 +60,11 @@ impl Family {
         }
     }
 
+    /// The family of a [`Family::name`].
+    pub fn from_name(name: &str) -> Option<Family> {
+        Family::ALL.into_iter().find(|f| f.name() == name)
+    }
+
     /// What one entry of a motion's directions is: `cycles` for walks and two-beat gaits,
     /// `jumps`, or `cycles and jumps` for a sequence.
     pub fn unit(self) -> &'static str {

@@ -115,3 +115,24 @@ fn gaits_options_that_do_not_fit_are_refused_at_once() {
         Some(5.0)
     );
 }
+
+#[test]
+fn recovery_data_names_families_and_bad_settings_are_refused_at_once() {
+    let args = parse(&["--recovery-data", "walk,jump", "--recovery-speed", "0.05"]);
+    let recovery = args.options().recovery.unwrap();
+    assert_eq!(recovery.families, vec![Family::Walk, Family::Jump]);
+    assert_eq!(recovery.max_speed, 0.05);
+    assert!(parse(&[]).options().recovery.is_none());
+    let unknown = Args::try_parse_from(["reproduce", "--recovery-data", "gallop"]).unwrap_err();
+    assert!(
+        unknown.to_string().contains("gallop is not a family"),
+        "{unknown}"
+    );
+    for bad in [
+        &["--recovery-data", "walk", "--recovery-speed", "-1"][..],
+        &["--recovery-data", "walk", "--recovery-speed", "NaN"][..],
+        &["--recovery-speed", "0.1"][..],
+    ] {
+        assert_invalid(&refused(bad), "recovery-data");
+    }
+}

@@ -140,6 +140,7 @@ fn the_optimizer_plans_the_rest_of_a_walk_from_a_pushed_state() {
 #[test]
 fn pushes_are_drawn_within_their_settings() {
     let settings = RecoverySettings {
+        families: vec![Family::Walk],
         starts: 500,
         max_speed: 0.3,
         window: (0.2, 0.6),
@@ -167,26 +168,33 @@ fn settings_that_cannot_be_drawn_are_rejected() {
     let ok = RecoverySettings::default();
     assert!(ok.validate().is_ok());
     for bad in [
-        RecoverySettings { starts: 0, ..ok },
+        RecoverySettings {
+            families: Vec::new(),
+            ..ok.clone()
+        },
+        RecoverySettings {
+            starts: 0,
+            ..ok.clone()
+        },
         RecoverySettings {
             max_speed: 0.0,
-            ..ok
+            ..ok.clone()
         },
         RecoverySettings {
             max_speed: f64::NAN,
-            ..ok
+            ..ok.clone()
         },
         RecoverySettings {
             window: (0.5, 0.5),
-            ..ok
+            ..ok.clone()
         },
         RecoverySettings {
             window: (-0.1, 0.5),
-            ..ok
+            ..ok.clone()
         },
         RecoverySettings {
             window: (0.1, 1.5),
-            ..ok
+            ..ok.clone()
         },
     ] {
         let err = bad.validate().unwrap_err();
