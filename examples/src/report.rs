@@ -364,13 +364,17 @@ fn training_table(md: &mut String, summary: &Summary) {
     let _ = writeln!(md, "## Training\n");
     let _ = writeln!(
         md,
-        "| family | motions (failed optimizations) | train / validation samples | epochs | input noise σ | train L1 (first → last) | validation L1 (first → last) |"
+        "| family | motions (failed optimizations) | pushed starts recorded / tried (samples) | train / validation samples | epochs | input noise σ | train L1 (first → last) | validation L1 (first → last) |"
     );
-    let _ = writeln!(md, "|---|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(md, "|---|---:|---:|---:|---:|---:|---:|---:|");
     for t in &summary.training {
+        let pushed = t.recovery.map_or_else(
+            || "none".to_owned(),
+            |r| format!("{} / {} ({})", r.recorded, r.starts, r.samples),
+        );
         let _ = writeln!(
             md,
-            "| {} | {} ({}) | {} / {} | {} | {} | {:.4} → {:.4} | {:.4} → {:.4} |",
+            "| {} | {} ({}) | {pushed} | {} / {} | {} | {} | {:.4} → {:.4} | {:.4} → {:.4} |",
             t.family.name(),
             t.motions,
             t.failed_optimizations,
@@ -384,7 +388,11 @@ fn training_table(md: &mut String, summary: &Summary) {
             t.validation_loss.1
         );
     }
-    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "\nPushed starts: the optimizer's plans from pushed states along the training motions \
+         (`experiments::recovery`, `--recovery-data`).\n"
+    );
 }
 
 fn yes_no(b: bool) -> &'static str {
