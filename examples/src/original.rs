@@ -106,20 +106,24 @@ pub fn optimize_from(
     settings: &SolverSettings,
     start: &mut OptimizerStart,
 ) -> Result<OptimizedMotion, ExperimentError> {
-    optimize_adjusted(setup, motion, settings, start, |_| {})
+    optimize_adjusted(setup, motion, settings, start, |_| {}, None)
 }
 
 /// [`optimize_from`] with the motion's description changed by `adjust` before the optimizer
-/// is built (for instance to start it later, from another state: [`crate::recovery`]).
+/// is built, and its first subproblem linearized around `warm_start` if given
+/// ([`KinodynamicOptimizer::warm_start`]): for instance to continue a plan later, from
+/// another state ([`crate::recovery`]).
 ///
 /// # Errors
-/// As [`optimize_with`].
+/// As [`optimize_with`], and [`ExperimentError::Stage`] for a warm start off the
+/// description's grid.
 pub fn optimize_adjusted(
     setup: &RobotSetup,
     motion: &Motion,
     settings: &SolverSettings,
     start: &mut OptimizerStart,
     adjust: impl FnOnce(&mut MotionDescription),
+    warm_start: Option<&CentroidalTrajectory>,
 ) -> Result<OptimizedMotion, ExperimentError> {
     let err = |e| ExperimentError::stage("optimizing", motion.name.clone(), e);
     let started = Instant::now();
@@ -133,6 +137,9 @@ pub fn optimize_adjusted(
         .map_err(|e| ExperimentError::stage("optimizing", motion.name.clone(), e))?;
     adjust(&mut description);
     let mut optimizer = KinodynamicOptimizer::new(&description).map_err(err)?;
+    if let Some(plan) = warm_start {
+        optimizer.warm_start(plan).map_err(err)?;
+    }
     let plan = optimizer.optimize(ik, &start.q0, &start.v0).map_err(err)?;
     let realized = ik
         .realized_centroidal(&plan.whole_body)

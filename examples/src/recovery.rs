@@ -8,12 +8,15 @@
 //! ([`pushed_velocity`]): the base gains a horizontal velocity `Δv` (world axes; direction
 //! uniform, magnitude uniform in `[0, max_speed]`) and every foot keeps its velocity, the leg's
 //! joint rates absorbing the push as a foot held by friction does. The optimizer then plans the
-//! rest of the motion from `(q_k, v')` with the same contact plan, via points and goal
-//! ([`optimize_pushed`]). The samples are the nominal plan's before instant `k` (recorded with
+//! rest of the motion from `(q_k, v')` with the same contact plan, via points and goal,
+//! warm-started with the nominal plan's tail ([`optimize_pushed`],
+//! [`kinodynamic_opt::KinodynamicOptimizer::warm_start`]): from the default heuristic guess a
+//! jump's plan restarted with no push misses its own tail by centimetres, and the network
+//! would learn two answers to one state. The samples are the nominal plan's before instant `k` (recorded with
 //! it) and the new plan's from `k` on, their history read across the push, so the network
 //! sees the push in its history and the optimizer's answer to it as its target.
 
-use centroidal_dynamics::{CentroidalTrajectory, WholeBodyTrajectory};
+use centroidal_dynamics::{CentroidalTrajectory, ContactForces, WholeBodyTrajectory};
 use centroidal_net::{Dataset, append_samples_from};
 use diff_ik::DiffIk;
 use kinodynamic_opt::{MotionDescription, SolverSettings};
@@ -169,8 +172,8 @@ pub fn pushed_velocity(
 
 /// The optimizer's plan of the rest of `motion` from its nominal plan's state at `push.step`,
 /// pushed ([`pushed_velocity`]); `None` if no leg configuration absorbs the push. The plan
-/// starts at the push's instant and keeps the contact plan, the via points still ahead and
-/// the goal.
+/// starts at the push's instant, keeps the contact plan, the via points still ahead and the
+/// goal, and its first subproblem is linearized around the nominal plan's tail.
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if the IK cannot be built or the optimization fails outright.
@@ -203,7 +206,9 @@ pub fn optimize_pushed(
         d.initial_state = initial;
         d.via_points.retain(|p| p.time >= t - tol);
     };
-    optimize_adjusted(setup, motion, settings, &mut start, tail).map(Some)
+    let warm = tail_of(&nominal.centroidal, push.step)
+        .map_err(|e| ExperimentError::stage("recovery", motion.name.clone(), e))?;
+    optimize_adjusted(setup, motion, settings, &mut start, tail, Some(&warm)).map(Some)
 }
 
 /// Appends to `dataset` the samples of the pushed starts of `motion` (drawn with `seed`) whose
@@ -263,4 +268,27 @@ fn joined(
     wrenches.extend_from_slice(d.wrenches());
     let centroidal = CentroidalTrajectory::new(c.t0(), c.dt(), states, wrenches, None)?;
     Ok((whole_body, centroidal))
+}
+
+/// The samples of `plan` from `step` on (with their contact forces), starting at its time.
+fn tail_of(
+    plan: &CentroidalTrajectory,
+    step: usize,
+) -> Result<CentroidalTrajectory, centroidal_dynamics::CentroidalError> {
+    let forces = plan
+        .forces()
+        .map(|f| {
+            ContactForces::new(
+                f.effectors().to_vec(),
+                f.samples().get(step..).unwrap_or_default().to_vec(),
+            )
+        })
+        .transpose()?;
+    CentroidalTrajectory::new(
+        plan.time(step),
+        plan.dt(),
+        plan.states().get(step..).unwrap_or_default().to_vec(),
+        plan.wrenches().get(step..).unwrap_or_default().to_vec(),
+        forces,
+    )
 }

@@ -201,3 +201,45 @@ fn settings_that_cannot_be_drawn_are_rejected() {
         assert!(err.to_string().contains("recovery-data"), "{err}");
     }
 }
+
+#[test]
+fn a_jump_restarted_without_a_push_continues_its_plan() {
+    // Warm-started with the nominal plan's tail, the optimizer's plan from a state on the plan
+    // stays near that tail (from the heuristic guess it misses it by centimetres).
+    let setup = RobotSetup::load("solo12").unwrap();
+    let motion = setup
+        .generators()
+        .motion_at(
+            "recovery-jump".into(),
+            Family::Jump,
+            vec![0.4, -1.0, 2.0],
+            &GroundPose::new(0.0, 0.0, 0.0),
+        )
+        .unwrap();
+    let plan = optimized(&setup, &motion);
+    let n = plan.whole_body.len();
+    for step in [n / 5, n / 2, 4 * n / 5] {
+        let push = Push {
+            step,
+            velocity: Vector3::zeros(),
+        };
+        let tail = optimize_pushed(&setup, &motion, &plan, &push, &setup.solver_settings())
+            .unwrap()
+            .unwrap();
+        assert!(tail.summary.converged, "{step}: {:?}", tail.summary);
+        let (mut com, mut momentum) = (0.0_f64, 0.0_f64);
+        for (a, b) in tail
+            .centroidal
+            .states()
+            .iter()
+            .zip(&plan.centroidal.states()[step..])
+        {
+            com = com.max((a.com - b.com).norm());
+            momentum = momentum.max((a.linear_momentum - b.linear_momentum).norm());
+        }
+        assert!(
+            com < 0.015 && momentum < 0.35,
+            "{step}: {com} m, {momentum} kg m/s"
+        );
+    }
+}

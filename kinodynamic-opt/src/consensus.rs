@@ -359,6 +359,15 @@ impl KinodynamicOptimizer {
         &self.dynamics
     }
 
+    /// [`DynamicsOptimizer::warm_start`]: the consensus's first dynamics subproblem is
+    /// linearized around `plan`.
+    ///
+    /// # Errors
+    /// As [`DynamicsOptimizer::warm_start`].
+    pub fn warm_start(&mut self, plan: &CentroidalTrajectory) -> Result<(), KinoError> {
+        self.dynamics.warm_start(plan)
+    }
+
     /// Runs the consensus loop with `kinematics` from the configuration `q0`, `v0` (whose
     /// centroidal state must be the description's initial state, within the consensus
     /// tolerances): one dynamics subproblem, then the kinematics of its plan, until the two

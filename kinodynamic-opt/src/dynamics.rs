@@ -56,7 +56,7 @@ use centroidal_dynamics::{
 use serde::{Deserialize, Serialize};
 
 use crate::conic::Conic;
-use crate::iterate::{dynamics_residual, initial_guess, objective, to_trajectory};
+use crate::iterate::{dynamics_residual, guess_from, initial_guess, objective, to_trajectory};
 use crate::local_optimum::{Judge, LocalOptimumReport, refine};
 use crate::problem::Problem;
 use crate::{ConicStatus, DynamicsStatus, KinoError, MotionDescription, Timings};
@@ -169,6 +169,8 @@ pub struct DynamicsOptimizer {
     solved: bool,
     /// A copy of `lin` that a rejected trust-region step goes back to.
     saved: Vec<f64>,
+    /// The warm start that replaces the initial guess ([`DynamicsOptimizer::warm_start`]).
+    warm: Option<Vec<f64>>,
     timings: Timings,
 }
 
@@ -203,6 +205,7 @@ impl DynamicsOptimizer {
             reach_set,
             saved: lin.clone(),
             lin,
+            warm: None,
             solved: false,
             timings: Timings {
                 setup: start.elapsed().as_secs_f64(),
@@ -298,9 +301,27 @@ impl DynamicsOptimizer {
         Ok(())
     }
 
-    /// Back to the initial guess as the linearization point.
+    /// Linearizes the first subproblem of every later run around `plan` instead of the initial
+    /// guess: a plan being continued from this problem's start (world coordinates, SI, on this
+    /// problem's grid, with the contact forces of every effector), for instance the tail of
+    /// an earlier plan when replanning from a pushed state. The CoM, angular momentum, forces,
+    /// CoPs and torques come from `plan`; the first subproblem stays the coarse one with the
+    /// CoM free under the trust region around it.
+    ///
+    /// # Errors
+    /// [`KinoError::OutOfRange`] for another grid, [`KinoError::DimensionMismatch`] for
+    /// another number of samples or no forces, [`KinoError::UnknownName`] for other effectors.
+    pub fn warm_start(&mut self, plan: &CentroidalTrajectory) -> Result<(), KinoError> {
+        self.warm = Some(guess_from(&self.problem, &self.conic.layout, plan)?);
+        Ok(())
+    }
+
+    /// Back to the initial guess (or the warm start) as the linearization point.
     pub(crate) fn reset(&mut self) -> Result<(), KinoError> {
-        self.lin = initial_guess(&self.problem, &self.conic.layout);
+        self.lin = match &self.warm {
+            Some(warm) => warm.clone(),
+            None => initial_guess(&self.problem, &self.conic.layout),
+        };
         self.solved = false;
         let mut initial = vec![false; self.reach_set.len()];
         mark(

@@ -1,6 +1,7 @@
 //! Iterates in the solver's scaled variables: the initial guess, the exact dynamics residual
 //! (cross products evaluated exactly), and the conversion to a [`CentroidalTrajectory`].
 
+use centroidal_dynamics::validate::check_dimension;
 use centroidal_dynamics::{
     AppliedForce, CentroidalState, CentroidalTrajectory, ContactForce, ContactForces,
     contact_wrench,
@@ -232,4 +233,73 @@ pub(crate) fn to_trajectory(
         wrenches,
         Some(forces),
     )?)
+}
+
+/// The iterate of `plan` (world coordinates, SI, with contact forces), a guess to linearize
+/// the first subproblem around: the default guess ([`initial_guess`]) with the CoM, the
+/// angular momentum and each contact's force, CoP and torque replaced by the plan's. A plan
+/// continued from a later start (a receding horizon, a replan after a push) starts near its
+/// own tail instead of the heuristic guess, so a replan of an undisturbed state returns about
+/// the plan it continues. `plan` must be on the problem's grid (its `t0`, `dt` and `N + 1`
+/// samples) with a force row of every effector of the contact plan in its order; an effector
+/// in contact with no force in the row keeps the default guess.
+pub(crate) fn guess_from(
+    p: &Problem,
+    l: &Layout,
+    plan: &CentroidalTrajectory,
+) -> Result<Vec<f64>, KinoError> {
+    let grid = p.grid;
+    let tol = 1e-9 * grid.dt().max(1.0);
+    if (plan.t0() - grid.t0()).abs() > tol || (plan.dt() - grid.dt()).abs() > tol {
+        return Err(KinoError::OutOfRange {
+            what: "warm start's grid start".to_owned(),
+            value: plan.t0(),
+            valid: format!("the problem's grid: t0 {} s, dt {} s", grid.t0(), grid.dt()),
+        });
+    }
+    check_dimension("warm start's samples", p.steps + 1, plan.len())?;
+    let Some(forces) = plan.forces() else {
+        return Err(KinoError::DimensionMismatch {
+            what: "warm start's contact force rows".to_owned(),
+            expected: p.steps + 1,
+            actual: 0,
+        });
+    };
+    let names: Vec<&str> = p.plan.names().collect();
+    if forces
+        .effectors()
+        .iter()
+        .map(String::as_str)
+        .ne(names.iter().copied())
+    {
+        return Err(KinoError::UnknownName {
+            kind: "warm start's effectors".to_owned(),
+            name: forces.effectors().join(", "),
+        });
+    }
+    let mut y = initial_guess(p, l);
+    let m = p.mass;
+    let fs = m * G;
+    for (i, s) in plan.states().iter().enumerate().skip(1) {
+        let at = l.state[i];
+        y[at..at + 3].copy_from_slice((s.com - p.origin).as_slice());
+        y[at + 3..at + 6].copy_from_slice((s.angular_momentum / m).as_slice());
+    }
+    for i in 0..=p.steps {
+        for c in p.offsets[i]..p.offsets[i + 1] {
+            let Some(force) = forces.get(i, p.contacts[c].effector) else {
+                continue;
+            };
+            let vars = &l.vars[c];
+            y[vars.force..vars.force + 3].copy_from_slice((force.force / fs).as_slice());
+            if let Some(z) = vars.cop {
+                y[z] = force.cop.x;
+                y[z + 1] = force.cop.y;
+            }
+            if let Some(t) = vars.torque {
+                y[t] = force.torque / fs;
+            }
+        }
+    }
+    Ok(y)
 }

@@ -16,3 +16,4 @@ mod initial_feet;
 mod initial_forces;
 mod local_optimum;
 mod serde_round_trip;
+mod warm_start;
