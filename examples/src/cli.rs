@@ -76,6 +76,10 @@ pub struct Args {
     /// default 0.1).
     #[arg(long)]
     pub recovery_speed: Option<f64>,
+    /// With --recovery-data: start each pushed plan's optimization from the nominal plan's
+    /// tail instead of the optimizer's default guess.
+    #[arg(long)]
+    pub recovery_warm_start: bool,
     /// No progress bars.
     #[arg(long)]
     pub no_progress: bool,

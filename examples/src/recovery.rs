@@ -8,11 +8,10 @@
 //! ([`pushed_velocity`]): the base gains a horizontal velocity `Δv` (world axes; direction
 //! uniform, magnitude uniform in `[0, max_speed]`) and every foot keeps its velocity, the leg's
 //! joint rates absorbing the push as a foot held by friction does. The optimizer then plans the
-//! rest of the motion from `(q_k, v')` with the same contact plan, via points and goal,
-//! warm-started with the nominal plan's tail ([`optimize_pushed`],
-//! [`kinodynamic_opt::KinodynamicOptimizer::warm_start`]): from the default heuristic guess a
-//! jump's plan restarted with no push misses its own tail by centimetres, and the network
-//! would learn two answers to one state. The samples are the nominal plan's before instant `k` (recorded with
+//! rest of the motion from `(q_k, v')` with the same contact plan, via points and goal
+//! ([`optimize_pushed`]), from the optimizer's default guess or, with
+//! [`RecoverySettings::warm_start`], from the nominal plan's tail
+//! ([`kinodynamic_opt::KinodynamicOptimizer::warm_start`]). The samples are the nominal plan's before instant `k` (recorded with
 //! it) and the new plan's from `k` on, their history read across the push, so the network
 //! sees the push in its history and the optimizer's answer to it as its target.
 
@@ -45,6 +44,13 @@ pub struct RecoverySettings {
     /// The part of each motion the push instants are drawn from, as fractions of its
     /// duration `(from, to)`, `0 <= from < to <= 1`.
     pub window: (f64, f64),
+    /// Linearize each pushed plan's first subproblem around the nominal plan's tail instead
+    /// of the optimizer's default guess. From the default guess a jump restarted with no
+    /// push misses its own plan's tail by centimetres; warm-started it stays within about a
+    /// centimetre, but a walk's restart then lands about 6 mm from its tail, where from the
+    /// default guess it keeps to it within about a millimetre.
+    #[serde(default)]
+    pub warm_start: bool,
 }
 
 impl Default for RecoverySettings {
@@ -54,6 +60,7 @@ impl Default for RecoverySettings {
             starts: 2,
             max_speed: 0.1,
             window: (0.1, 0.9),
+            warm_start: false,
         }
     }
 }
@@ -172,8 +179,9 @@ pub fn pushed_velocity(
 
 /// The optimizer's plan of the rest of `motion` from its nominal plan's state at `push.step`,
 /// pushed ([`pushed_velocity`]); `None` if no leg configuration absorbs the push. The plan
-/// starts at the push's instant, keeps the contact plan, the via points still ahead and the
-/// goal, and its first subproblem is linearized around the nominal plan's tail.
+/// starts at the push's instant and keeps the contact plan, the via points still ahead and
+/// the goal; with `warm_start`, its first subproblem is linearized around the nominal plan's
+/// tail.
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if the IK cannot be built or the optimization fails outright.
@@ -183,6 +191,7 @@ pub fn optimize_pushed(
     nominal: &OptimizedMotion,
     push: &Push,
     settings: &SolverSettings,
+    warm_start: bool,
 ) -> Result<Option<OptimizedMotion>, ExperimentError> {
     let err = |e| ExperimentError::stage("recovery", motion.name.clone(), e);
     let mut start = optimizer_start(setup, motion)?;
@@ -206,9 +215,14 @@ pub fn optimize_pushed(
         d.initial_state = initial;
         d.via_points.retain(|p| p.time >= t - tol);
     };
-    let warm = tail_of(&nominal.centroidal, push.step)
-        .map_err(|e| ExperimentError::stage("recovery", motion.name.clone(), e))?;
-    optimize_adjusted(setup, motion, settings, &mut start, tail, Some(&warm)).map(Some)
+    let warm = match warm_start {
+        true => Some(
+            tail_of(&nominal.centroidal, push.step)
+                .map_err(|e| ExperimentError::stage("recovery", motion.name.clone(), e))?,
+        ),
+        false => None,
+    };
+    optimize_adjusted(setup, motion, settings, &mut start, tail, warm.as_ref()).map(Some)
 }
 
 /// Appends to `dataset` the samples of the pushed starts of `motion` (drawn with `seed`) whose
@@ -233,7 +247,14 @@ pub fn record_pushed(
     };
     let encoder = learned::encoder(setup, motion)?;
     for push in &pushes {
-        let plan = optimize_pushed(setup, motion, nominal, push, &setup.solver_settings())?;
+        let plan = optimize_pushed(
+            setup,
+            motion,
+            nominal,
+            push,
+            &setup.solver_settings(),
+            settings.warm_start,
+        )?;
         let Some(plan) = plan.filter(|p| p.summary.converged) else {
             continue;
         };

@@ -100,9 +100,16 @@ fn the_optimizer_plans_the_rest_of_a_walk_from_a_pushed_state() {
         step: 120,
         velocity: Vector3::new(-0.1, 0.15, 0.0),
     };
-    let pushed = optimize_pushed(&setup, &motion, &plan, &push, &setup.solver_settings())
-        .unwrap()
-        .unwrap();
+    let pushed = optimize_pushed(
+        &setup,
+        &motion,
+        &plan,
+        &push,
+        &setup.solver_settings(),
+        false,
+    )
+    .unwrap()
+    .unwrap();
     assert!(pushed.summary.converged, "{:?}", pushed.summary);
     let dt = plan.whole_body.dt();
     assert!((pushed.whole_body.t0() - push.step as f64 * dt).abs() < 1e-9);
@@ -144,6 +151,7 @@ fn pushes_are_drawn_within_their_settings() {
         starts: 500,
         max_speed: 0.3,
         window: (0.2, 0.6),
+        warm_start: false,
     };
     let draw = |seed| draw_pushes(&settings, 1000, &mut ChaCha8Rng::seed_from_u64(seed));
     let pushes = draw(3);
@@ -203,9 +211,9 @@ fn settings_that_cannot_be_drawn_are_rejected() {
 }
 
 #[test]
-fn a_jump_restarted_without_a_push_continues_its_plan() {
+fn a_jump_restarted_without_a_push_continues_its_plan_when_warm_started() {
     // Warm-started with the nominal plan's tail, the optimizer's plan from a state on the plan
-    // stays near that tail (from the heuristic guess it misses it by centimetres).
+    // stays near that tail; from the default guess it misses it by centimetres.
     let setup = RobotSetup::load("solo12").unwrap();
     let motion = setup
         .generators()
@@ -218,28 +226,32 @@ fn a_jump_restarted_without_a_push_continues_its_plan() {
         .unwrap();
     let plan = optimized(&setup, &motion);
     let n = plan.whole_body.len();
+    let settings = setup.solver_settings();
+    let mut worst_cold = 0.0_f64;
     for step in [n / 5, n / 2, 4 * n / 5] {
         let push = Push {
             step,
             velocity: Vector3::zeros(),
         };
-        let tail = optimize_pushed(&setup, &motion, &plan, &push, &setup.solver_settings())
-            .unwrap()
-            .unwrap();
-        assert!(tail.summary.converged, "{step}: {:?}", tail.summary);
-        let (mut com, mut momentum) = (0.0_f64, 0.0_f64);
-        for (a, b) in tail
-            .centroidal
-            .states()
-            .iter()
-            .zip(&plan.centroidal.states()[step..])
-        {
-            com = com.max((a.com - b.com).norm());
-            momentum = momentum.max((a.linear_momentum - b.linear_momentum).norm());
-        }
+        let gap = |warm_start| {
+            let tail = optimize_pushed(&setup, &motion, &plan, &push, &settings, warm_start)
+                .unwrap()
+                .unwrap();
+            assert!(tail.summary.converged, "{step}: {:?}", tail.summary);
+            let nominal = &plan.centroidal.states()[step..];
+            let (mut com, mut momentum) = (0.0_f64, 0.0_f64);
+            for (a, b) in tail.centroidal.states().iter().zip(nominal) {
+                com = com.max((a.com - b.com).norm());
+                momentum = momentum.max((a.linear_momentum - b.linear_momentum).norm());
+            }
+            (com, momentum)
+        };
+        let (com, momentum) = gap(true);
         assert!(
             com < 0.015 && momentum < 0.35,
             "{step}: {com} m, {momentum} kg m/s"
         );
+        worst_cold = worst_cold.max(gap(false).0);
     }
+    assert!(worst_cold > 0.03, "from the default guess: {worst_cold} m");
 }
