@@ -169,19 +169,24 @@ fn planner_rejects_bad_input_with_typed_errors() {
     );
 }
 
-#[test]
-fn samples_from_a_rollout_reproduce_the_planner_inputs_and_targets() {
-    // A dataset built from a plan with append_samples sees exactly what the planner saw.
+/// A walk of `n` steps rolled out by an untrained planner, with its encoder.
+fn rolled_out_walk(n: usize) -> (FeatureEncoder, centroidal_net::LearnedPlan) {
     let world = Isometry3::identity();
     let (plan, patterns) = walk(&world);
-    let n = 40;
     let enc = FeatureEncoder::new(FeatureLayout::solo12(), &plan, &patterns, 0.0, 0.01, n).unwrap();
-    let net = untrained_net::<f64>(9);
-    let mut planner = LearnedPlanner::new(net.clone(), enc.clone()).unwrap();
+    let mut planner = LearnedPlanner::new(untrained_net::<f64>(9), enc.clone()).unwrap();
     let (q0, v0, s0) = initial_state(&world);
     let out = planner
         .plan(&q0, &v0, &s0, &mut DummyKinematics { dt: 0.01 })
         .unwrap();
+    (enc, out)
+}
+
+#[test]
+fn samples_from_a_rollout_reproduce_the_planner_inputs_and_targets() {
+    // A dataset built from a plan with append_samples sees exactly what the planner saw.
+    let n = 40;
+    let (enc, out) = rolled_out_walk(n);
     let mut data = Dataset::new(1977, 15).unwrap();
     append_samples(&mut data, &enc, &out.whole_body, &out.centroidal).unwrap();
     assert_eq!(data.len(), n);
@@ -201,15 +206,8 @@ fn samples_from_a_rollout_reproduce_the_planner_inputs_and_targets() {
 #[test]
 fn samples_from_an_instant_are_the_tail_of_the_whole_plans_samples() {
     // The instants from `first` on, with the history before `first` read from the plan.
-    let world = Isometry3::identity();
-    let (plan, patterns) = walk(&world);
     let n = 40;
-    let enc = FeatureEncoder::new(FeatureLayout::solo12(), &plan, &patterns, 0.0, 0.01, n).unwrap();
-    let mut planner = LearnedPlanner::new(untrained_net::<f64>(9), enc.clone()).unwrap();
-    let (q0, v0, s0) = initial_state(&world);
-    let out = planner
-        .plan(&q0, &v0, &s0, &mut DummyKinematics { dt: 0.01 })
-        .unwrap();
+    let (enc, out) = rolled_out_walk(n);
     let mut all = Dataset::new(1977, 15).unwrap();
     append_samples(&mut all, &enc, &out.whole_body, &out.centroidal).unwrap();
     let first = 13;
