@@ -109,20 +109,30 @@ impl Args {
             online: self.online,
             gaits: self.gaits,
             per_family_networks: self.per_family_networks,
-            recovery: (!self.recovery_data.is_empty() || self.recovery_speed.is_some()).then(
-                || {
-                    let defaults = RecoverySettings::default();
-                    RecoverySettings {
-                        families: self.recovery_data.clone(),
-                        max_speed: self.recovery_speed.unwrap_or(defaults.max_speed),
-                        ..defaults
-                    }
-                },
-            ),
+            recovery: self.recovery(),
             max_turn_deg: self.max_turn,
             progress: !self.no_progress,
             replace: self.replace,
         }
+    }
+}
+
+impl Args {
+    /// The recovery data's settings, if any of its flags is given (validation refuses the
+    /// flags without families).
+    fn recovery(&self) -> Option<RecoverySettings> {
+        let given = !self.recovery_data.is_empty()
+            || self.recovery_speed.is_some()
+            || self.recovery_warm_start;
+        given.then(|| {
+            let defaults = RecoverySettings::default();
+            RecoverySettings {
+                families: self.recovery_data.clone(),
+                max_speed: self.recovery_speed.unwrap_or(defaults.max_speed),
+                warm_start: self.recovery_warm_start,
+                ..defaults
+            }
+        })
     }
 }
 

@@ -115,8 +115,8 @@ pub fn optimize_from(
 /// another state ([`crate::recovery`]).
 ///
 /// # Errors
-/// As [`optimize_with`], and [`ExperimentError::Stage`] for a warm start off the
-/// description's grid.
+/// As [`optimize_with`], and [`ExperimentError::Stage`] for a warm start that does not fit
+/// the description ([`KinodynamicOptimizer::warm_start`]).
 pub fn optimize_adjusted(
     setup: &RobotSetup,
     motion: &Motion,

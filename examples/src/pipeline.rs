@@ -111,6 +111,16 @@ impl Options {
         }
         if let Some(recovery) = &self.recovery {
             recovery.validate()?;
+            if let Some(f) = recovery
+                .families
+                .iter()
+                .find(|f| !self.families().contains(f))
+            {
+                return invalid(
+                    "recovery-data",
+                    format!("this run trains no {} network", f.name()),
+                );
+            }
         }
         if self.timing_runs == Some(0) {
             return invalid("timing-runs", "must be at least 1".into());

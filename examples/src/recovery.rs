@@ -7,7 +7,8 @@
 //! [`RecoverySettings::window`] of the motion, the nominal plan's state `(q_k, v_k)` is pushed
 //! ([`pushed_velocity`]): the base gains a horizontal velocity `Δv` (world axes; direction
 //! uniform, magnitude uniform in `[0, max_speed]`) and every foot keeps its velocity, the leg's
-//! joint rates absorbing the push as a foot held by friction does. The optimizer then plans the
+//! joint rates absorbing the push: a stance foot stays where friction holds it, and a foot in
+//! swing keeps to its swing (the pushed plan retargets nothing). The optimizer then plans the
 //! rest of the motion from `(q_k, v')` with the same contact plan, via points and goal
 //! ([`optimize_pushed`]), from the optimizer's default guess or, with
 //! [`RecoverySettings::warm_start`], from the nominal plan's tail
@@ -118,11 +119,13 @@ pub struct RecoveryCounts {
     pub samples: usize,
 }
 
-/// The pushes of a motion of `steps` grid steps, drawn from `rng` (see [`RecoverySettings`]).
-pub fn draw_pushes(settings: &RecoverySettings, steps: usize, rng: &mut ChaCha8Rng) -> Vec<Push> {
+/// The pushes of a motion of `samples` grid samples, drawn from `rng` (see
+/// [`RecoverySettings`]): at samples from 1 to `samples − 2`, so that each pushed plan has a
+/// step to plan.
+pub fn draw_pushes(settings: &RecoverySettings, samples: usize, rng: &mut ChaCha8Rng) -> Vec<Push> {
     let (from, to) = settings.window;
-    let first = ((from * steps as f64).ceil() as usize).max(1);
-    let last = ((to * steps as f64).floor() as usize).min(steps.saturating_sub(1));
+    let first = ((from * samples as f64).ceil() as usize).max(1);
+    let last = ((to * samples as f64).floor() as usize).min(samples.saturating_sub(2));
     (0..settings.starts)
         .filter_map(|_| {
             let step = (first <= last).then(|| rng.random_range(first..=last))?;
@@ -162,6 +165,9 @@ pub fn pushed_velocity(
         let columns: Vec<usize> = (6..jac.ncols())
             .filter(|&c| jac.column(c).norm() > 1e-12)
             .collect();
+        if columns.is_empty() {
+            return Ok(None);
+        }
         let leg = DMatrix::from_fn(3, columns.len(), |r, c| jac[(r, columns[c])]);
         let rhs = DVector::from_column_slice((-dv).as_slice());
         let Ok(rates) = leg.clone().svd(true, true).solve(&rhs, 1e-9) else {
@@ -209,11 +215,11 @@ pub fn optimize_pushed(
     start.q0 = q.to_vec();
     start.v0 = v;
     let tail = move |d: &mut MotionDescription| {
-        let tol = 1e-9 + 0.5 * d.dt;
         d.horizon -= t - d.start_time;
         d.start_time = t;
         d.initial_state = initial;
-        d.via_points.retain(|p| p.time >= t - tol);
+        // A via point at the start would only weigh the fixed initial state.
+        d.via_points.retain(|p| p.time > t);
     };
     let warm = match warm_start {
         true => Some(
@@ -227,10 +233,12 @@ pub fn optimize_pushed(
 
 /// Appends to `dataset` the samples of the pushed starts of `motion` (drawn with `seed`) whose
 /// plans converge: the instants from each push on, their history read from the nominal plan
-/// before the push and from the pushed plan after it.
+/// before the push and from the pushed plan after it. A pushed start the optimizer does not
+/// solve (it fails outright or does not converge) is counted as tried and not recorded.
 ///
 /// # Errors
-/// [`ExperimentError::Stage`] if an IK cannot be built or an optimization fails outright.
+/// [`ExperimentError::Stage`] if the motion's IK or encoder cannot be built, or the samples do
+/// not fit the motion's grid.
 pub fn record_pushed(
     setup: &RobotSetup,
     dataset: &mut Dataset,
@@ -254,8 +262,8 @@ pub fn record_pushed(
             push,
             &setup.solver_settings(),
             settings.warm_start,
-        )?;
-        let Some(plan) = plan.filter(|p| p.summary.converged) else {
+        );
+        let Ok(Some(plan)) = plan.map(|p| p.filter(|p| p.summary.converged)) else {
             continue;
         };
         let (whole_body, centroidal) = joined(nominal, &plan, push.step)

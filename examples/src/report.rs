@@ -388,11 +388,14 @@ fn training_table(md: &mut String, summary: &Summary) {
             t.validation_loss.1
         );
     }
-    let _ = writeln!(
-        md,
-        "\nPushed starts: the optimizer's plans from pushed states along the training motions \
-         (`experiments::recovery`, `--recovery-data`).\n"
-    );
+    let _ = writeln!(md);
+    if summary.training.iter().any(|t| t.recovery.is_some()) {
+        let _ = writeln!(
+            md,
+            "Pushed starts: the optimizer's plans from pushed states along the training motions \
+             (`experiments::recovery`, `--recovery-data`).\n"
+        );
+    }
 }
 
 fn yes_no(b: bool) -> &'static str {

@@ -122,6 +122,9 @@ fn recovery_data_names_families_and_bad_settings_are_refused_at_once() {
     let recovery = args.options().recovery.unwrap();
     assert_eq!(recovery.families, vec![Family::Walk, Family::Jump]);
     assert_eq!(recovery.max_speed, 0.05);
+    assert!(!recovery.warm_start);
+    let warm = parse(&["--recovery-data", "jump", "--recovery-warm-start"]).options();
+    assert!(warm.recovery.unwrap().warm_start);
     assert!(parse(&[]).options().recovery.is_none());
     let unknown = Args::try_parse_from(["reproduce", "--recovery-data", "gallop"]).unwrap_err();
     assert!(
@@ -132,6 +135,8 @@ fn recovery_data_names_families_and_bad_settings_are_refused_at_once() {
         &["--recovery-data", "walk", "--recovery-speed", "-1"][..],
         &["--recovery-data", "walk", "--recovery-speed", "NaN"][..],
         &["--recovery-speed", "0.1"][..],
+        &["--recovery-warm-start"][..],
+        &["--recovery-data", "trot"][..],
     ] {
         assert_invalid(&refused(bad), "recovery-data");
     }

@@ -10,8 +10,8 @@
 //! schedule of a pass:
 //!
 //! ```text
-//! 1. from the initial guess, ρ = ρ₀ (100): the CoM moves freely; coarse conic tolerances,
-//!    since the solution is only the next linearization point;
+//! 1. from the initial guess (or the warm start), ρ = ρ₀ (100): the CoM moves freely; coarse
+//!    conic tolerances, since the solution is only the next linearization point;
 //! 2. ρ = ρ_frozen (1e9): the CoM is held at the first solution (to ~1e-9 m), the cross
 //!    products are linear in the forces, and the subproblem re-optimizes forces, CoPs,
 //!    torques and momenta with exact dynamics;
@@ -262,8 +262,8 @@ impl DynamicsOptimizer {
         (self.conic.layout.n, self.conic.layout.m)
     }
 
-    /// The first pass: no tracking terms, linearized first around the initial guess, until the
-    /// exact dynamics residual meets the tolerance.
+    /// The first pass: no tracking terms, linearized first around the initial guess (or the
+    /// warm start, [`Self::warm_start`]), until the exact dynamics residual meets the tolerance.
     ///
     /// # Errors
     /// [`KinoError::Solver`] if the solver rejects a data update, [`KinoError::Centroidal`] if
