@@ -437,11 +437,10 @@ fn mixed(parts: Vec<FamilyData>) -> Result<FamilyData, ExperimentError> {
         all.motions += part.motions;
         all.failed += part.failed;
         all.recovery = match (all.recovery, part.recovery) {
-            (Some(a), Some(b)) => Some(RecoveryCounts {
-                starts: a.starts + b.starts,
-                recorded: a.recorded + b.recorded,
-                samples: a.samples + b.samples,
-            }),
+            (Some(mut a), Some(b)) => {
+                a += b;
+                Some(a)
+            }
             (a, b) => a.or(b),
         };
     }
@@ -529,9 +528,7 @@ fn record_recovery(
         dataset
             .append(&part)
             .map_err(|e| ExperimentError::stage("recording", "recovery dataset", e))?;
-        total.starts += counts.starts;
-        total.recorded += counts.recorded;
-        total.samples += counts.samples;
+        total += counts;
     }
     Ok(total)
 }

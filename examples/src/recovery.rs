@@ -119,6 +119,14 @@ pub struct RecoveryCounts {
     pub samples: usize,
 }
 
+impl std::ops::AddAssign for RecoveryCounts {
+    fn add_assign(&mut self, other: Self) {
+        self.starts += other.starts;
+        self.recorded += other.recorded;
+        self.samples += other.samples;
+    }
+}
+
 /// The pushes of a motion of `samples` grid samples, drawn from `rng` (see
 /// [`RecoverySettings`]): at samples from 1 to `samples − 2`, so that each pushed plan has a
 /// step to plan.
