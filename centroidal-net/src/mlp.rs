@@ -56,14 +56,24 @@ impl MlpConfig {
     /// The paper's architecture (§III-B) for `input_dim` inputs:
     /// 32 softsign → 128 softsign → 128 ReLU → 15 linear.
     pub fn paper(input_dim: usize) -> Self {
+        Self::paper_with_widths(input_dim, Self::PAPER_WIDTHS)
+    }
+
+    /// The paper's hidden widths: 32, 128, 128.
+    pub const PAPER_WIDTHS: [usize; 3] = [32, 128, 128];
+
+    /// The paper's layers and activations with other hidden widths `[w₁, w₂, w₃]`:
+    /// `w₁` softsign → `w₂` softsign → `w₃` ReLU → 15 linear. A zero width is refused by
+    /// [`MlpConfig::validate`].
+    pub fn paper_with_widths(input_dim: usize, widths: [usize; 3]) -> Self {
         let l = |width, activation| LayerSpec { width, activation };
         MlpConfig {
             input_dim,
             layers: vec![
-                l(32, Activation::Softsign),
-                l(128, Activation::Softsign),
-                l(128, Activation::Relu),
-                l(15, Activation::Linear),
+                l(widths[0], Activation::Softsign),
+                l(widths[1], Activation::Softsign),
+                l(widths[2], Activation::Relu),
+                l(crate::features::OUTPUT_DIM, Activation::Linear),
             ],
         }
     }

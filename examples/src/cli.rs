@@ -46,6 +46,10 @@ pub struct Args {
     /// (default centroidal-net's).
     #[arg(long)]
     pub noise_std: Option<f64>,
+    /// The widths of the networks' three hidden layers, comma-separated (default the
+    /// paper's 32,128,128); the layers keep the paper's activations.
+    #[arg(long, value_parser = parse_widths)]
+    pub widths: Option<[usize; 3]>,
     /// Times each test motion is planned by each planner for the timing table (default 3, or
     /// 1 with --quick).
     #[arg(long)]
@@ -104,6 +108,7 @@ impl Args {
             },
             epochs: self.epochs,
             noise_std: self.noise_std,
+            widths: self.widths,
             counts: None,
             timing_runs: self.timing_runs,
             online: self.online,
@@ -142,4 +147,18 @@ fn parse_family(name: &str) -> Result<Family, String> {
         let names: Vec<&str> = Family::ALL.iter().map(|f| f.name()).collect();
         format!("{name} is not a family ({})", names.join(", "))
     })
+}
+
+/// Three comma-separated positive widths.
+fn parse_widths(text: &str) -> Result<[usize; 3], String> {
+    let widths: Vec<usize> = text
+        .split(',')
+        .map(|w| match w.trim().parse::<usize>() {
+            Ok(0) | Err(_) => Err(format!("{w:?} is not a positive width")),
+            Ok(w) => Ok(w),
+        })
+        .collect::<Result<_, _>>()?;
+    widths
+        .try_into()
+        .map_err(|w: Vec<usize>| format!("{} widths given, 3 needed", w.len()))
 }

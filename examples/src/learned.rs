@@ -60,9 +60,20 @@ pub fn record(
         .map_err(|e| ExperimentError::stage("recording", motion.name.clone(), e))
 }
 
+/// What a run changes of centroidal-net's training defaults (the paper's architecture and
+/// training settings); `None` keeps the default.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TrainingChoices {
+    /// Training epochs.
+    pub epochs: Option<usize>,
+    /// The input noise's standard deviation.
+    pub noise_std: Option<f64>,
+    /// The hidden widths of the paper's layers ([`MlpConfig::paper_with_widths`]).
+    pub widths: Option<[usize; 3]>,
+}
+
 /// Trains the network of `family` on `dataset` with centroidal-net's defaults (the paper's
-/// architecture and training settings) apart from the seed and, where given, the epochs and
-/// the input noise's standard deviation.
+/// architecture and training settings) apart from the seed and `choices`.
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] if training fails.
@@ -71,23 +82,23 @@ pub fn train_family(
     dataset: &Dataset,
     motions: usize,
     seed: u64,
-    epochs: Option<usize>,
-    noise_std: Option<f64>,
+    choices: TrainingChoices,
     show_progress: bool,
 ) -> Result<(CentroidalNet<f32>, TrainingSummary), ExperimentError> {
     let defaults = TrainConfig::default();
-    let noise = match (defaults.noise.clone(), noise_std) {
+    let noise = match (defaults.noise.clone(), choices.noise_std) {
         (Some(noise), Some(std)) => Some(centroidal_net::InputNoise { std, ..noise }),
         (noise, _) => noise,
     };
     let config = TrainConfig {
         seed,
-        epochs: epochs.unwrap_or(defaults.epochs),
+        epochs: choices.epochs.unwrap_or(defaults.epochs),
         noise,
         show_progress,
         ..defaults
     };
-    let arch = MlpConfig::paper(dataset.input_dim());
+    let widths = choices.widths.unwrap_or(MlpConfig::PAPER_WIDTHS);
+    let arch = MlpConfig::paper_with_widths(dataset.input_dim(), widths);
     let outcome = train::<f32>(dataset, &arch, &config)
         .map_err(|e| ExperimentError::stage("training", family.name(), e))?;
     let first = outcome.history.first();
@@ -105,6 +116,7 @@ pub fn train_family(
         train_samples: dataset.len().saturating_sub(validation),
         validation_samples: validation,
         epochs: config.epochs,
+        widths: widths.to_vec(),
         input_noise_std: config.noise.as_ref().map_or(0.0, |n| n.std),
         train_loss: pair(|e| e.train),
         validation_loss: pair(|e| e.validation.unwrap_or(f64::NAN)),

@@ -65,6 +65,9 @@ pub struct Options {
     /// Standard deviation of the training noise on the history inputs (default:
     /// centroidal-net's).
     pub noise_std: Option<f64>,
+    /// The hidden widths of the networks' three hidden layers, with the paper's activations
+    /// (default: the paper's 32, 128, 128; [`centroidal_net::MlpConfig::paper_with_widths`]).
+    pub widths: Option<[usize; 3]>,
     /// Motion counts replacing those of the paper (or of `quick`).
     pub counts: Option<MotionCounts>,
     /// How many times each test motion is planned by each planner, alternating, for its
@@ -103,6 +106,11 @@ impl Options {
         let invalid = |name, reason: String| Err(ExperimentError::InvalidOption { name, reason });
         if self.epochs == Some(0) {
             return invalid("epochs", "must be at least 1".into());
+        }
+        if let Some(w) = self.widths
+            && w.contains(&0)
+        {
+            return invalid("widths", format!("{w:?} holds a zero width"));
         }
         if let Some(std) = self.noise_std
             && !(std.is_finite() && std >= 0.0)
@@ -193,6 +201,7 @@ impl Options {
             "backend": self.backend.name(),
             "epochs": self.epochs,
             "noise_std": self.noise_std,
+            "widths": self.widths,
             "counts": self.counts.map(|c| serde_json::json!({
                 "training": c.training,
                 "training_cycles": c.training_cycles,
@@ -366,8 +375,11 @@ fn train_networks(
                 &data.dataset,
                 data.motions,
                 options.seed,
-                epochs,
-                options.noise_std,
+                learned::TrainingChoices {
+                    epochs,
+                    noise_std: options.noise_std,
+                    widths: options.widths,
+                },
                 false,
             );
             progress.inc(1);

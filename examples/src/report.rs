@@ -364,22 +364,24 @@ fn training_table(md: &mut String, summary: &Summary) {
     let _ = writeln!(md, "## Training\n");
     let _ = writeln!(
         md,
-        "| family | motions (failed optimizations) | pushed starts recorded / tried (samples) | train / validation samples | epochs | input noise σ | train L1 (first → last) | validation L1 (first → last) |"
+        "| family | motions (failed optimizations) | pushed starts recorded / tried (samples) | train / validation samples | hidden widths | epochs | input noise σ | train L1 (first → last) | validation L1 (first → last) |"
     );
-    let _ = writeln!(md, "|---|---:|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(md, "|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     for t in &summary.training {
+        let widths: Vec<String> = t.widths.iter().map(usize::to_string).collect();
         let pushed = t.recovery.map_or_else(
             || "none".to_owned(),
             |r| format!("{} / {} ({})", r.recorded, r.starts, r.samples),
         );
         let _ = writeln!(
             md,
-            "| {} | {} ({}) | {pushed} | {} / {} | {} | {} | {:.4} → {:.4} | {:.4} → {:.4} |",
+            "| {} | {} ({}) | {pushed} | {} / {} | {} | {} | {} | {:.4} → {:.4} | {:.4} → {:.4} |",
             t.family.name(),
             t.motions,
             t.failed_optimizations,
             t.train_samples,
             t.validation_samples,
+            widths.join(", "),
             t.epochs,
             t.input_noise_std,
             t.train_loss.0,

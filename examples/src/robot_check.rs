@@ -167,8 +167,10 @@ pub fn check_robot(setup: &RobotSetup, backend: Backend) -> Result<RobotCheck, E
             &dataset,
             motions,
             0,
-            Some(epochs),
-            None,
+            learned::TrainingChoices {
+                epochs: Some(epochs),
+                ..learned::TrainingChoices::default()
+            },
             false,
         )?;
         TrainingCheck {

@@ -370,6 +370,8 @@ pub struct TrainingSummary {
     pub validation_samples: usize,
     /// Epochs.
     pub epochs: usize,
+    /// The hidden layers' widths (the paper's: 32, 128, 128).
+    pub widths: Vec<usize>,
     /// Standard deviation of the Gaussian noise on the history inputs (0 for none).
     pub input_noise_std: f64,
     /// Training L1 loss after the first and the last epoch.

@@ -16,6 +16,7 @@ fn options(out: std::path::PathBuf) -> Options {
         backend: Backend::Rust,
         epochs: Some(2),
         noise_std: None,
+        widths: None,
         counts: Some(MotionCounts {
             training: 2,
             training_cycles: 1,

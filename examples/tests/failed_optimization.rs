@@ -33,8 +33,18 @@ fn a_non_converged_optimization_is_reported_as_failed_and_excluded_from_the_rati
         &optimized.centroidal,
     )
     .unwrap();
-    let (net, _) =
-        learned::train_family(Family::Walk, &dataset, 1, 0, Some(2), None, false).unwrap();
+    let (net, _) = learned::train_family(
+        Family::Walk,
+        &dataset,
+        1,
+        0,
+        learned::TrainingChoices {
+            epochs: Some(2),
+            ..Default::default()
+        },
+        false,
+    )
+    .unwrap();
     let mut planner = learned::planner(&setup, &net, &motion).unwrap();
 
     let converged = plan_test(

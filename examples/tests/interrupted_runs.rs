@@ -26,6 +26,7 @@ fn options(out: PathBuf) -> Options {
         backend: Backend::Rust,
         epochs: Some(1),
         noise_std: None,
+        widths: None,
         counts: Some(MotionCounts {
             training: 2,
             training_cycles: 1,

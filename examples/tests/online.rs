@@ -20,6 +20,7 @@ fn the_online_stage_runs_and_is_reported() {
         backend: Backend::Rust,
         epochs: Some(4),
         noise_std: None,
+        widths: None,
         counts: Some(MotionCounts {
             training: 3,
             training_cycles: 2,

@@ -41,8 +41,18 @@ fn the_online_loop_allocates_nothing_per_cycle() {
         let o = original::optimize(&setup, motion).unwrap();
         learned::record(&setup, &mut dataset, motion, &o.whole_body, &o.centroidal).unwrap();
     }
-    let (net, _) =
-        learned::train_family(Family::Walk, &dataset, 3, 1, Some(4), None, false).unwrap();
+    let (net, _) = learned::train_family(
+        Family::Walk,
+        &dataset,
+        3,
+        1,
+        learned::TrainingChoices {
+            epochs: Some(4),
+            ..Default::default()
+        },
+        false,
+    )
+    .unwrap();
     let test: Vec<Motion> = gens.test(&counts(), 1, &Family::PAPER).unwrap();
     let motion = test.iter().find(|m| m.family == Family::Walk).unwrap();
     let nominal = original::optimize(&setup, motion).unwrap();

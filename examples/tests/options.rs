@@ -141,3 +141,22 @@ fn recovery_data_names_families_and_bad_settings_are_refused_at_once() {
         assert_invalid(&refused(bad), "recovery-data");
     }
 }
+
+#[test]
+fn widths_are_three_positive_numbers_and_a_zero_is_refused_at_once() {
+    assert_eq!(parse(&[]).options().widths, None);
+    assert_eq!(
+        parse(&["--widths", "64,256,128"]).options().widths,
+        Some([64, 256, 128])
+    );
+    for bad in ["64,128", "64,128,128,15", "64,x,128", "64,0,128", "-1,2,3"] {
+        let parsed =
+            Args::try_parse_from(["reproduce", "--widths", bad]).map(|a| a.options().widths);
+        assert!(parsed.is_err(), "{bad}: {parsed:?}");
+    }
+    let mut options = parse(&[]).options();
+    options.widths = Some([32, 0, 128]);
+    let err = options.validate().unwrap_err();
+    assert_invalid(&err, "widths");
+    println!("{err}");
+}

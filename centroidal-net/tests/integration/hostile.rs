@@ -434,3 +434,37 @@ fn npy_headers_nested_deeper_than_the_limit_fail_before_parsing() {
     let (r, c, d) = parse_npy(&npy(1, at_limit, &values), "at limit").unwrap();
     assert_eq!((r, c, d), (1, 2, vec![1.0, 2.0]));
 }
+
+#[test]
+fn the_paper_shape_with_other_widths_keeps_its_activations_and_refuses_a_zero_width() {
+    use centroidal_net::Activation;
+    assert_eq!(
+        MlpConfig::paper_with_widths(1977, MlpConfig::PAPER_WIDTHS),
+        MlpConfig::paper(1977)
+    );
+    // The paper's network for Solo12 has 85 967 parameters.
+    assert_eq!(MlpConfig::paper(1977).num_params(), 85_967);
+    let wide = MlpConfig::paper_with_widths(1977, [128, 256, 64]);
+    let shape: Vec<(usize, Activation)> = wide
+        .layers
+        .iter()
+        .map(|l| (l.width, l.activation))
+        .collect();
+    assert_eq!(
+        shape,
+        [
+            (128, Activation::Softsign),
+            (256, Activation::Softsign),
+            (64, Activation::Relu),
+            (15, Activation::Linear)
+        ]
+    );
+    let n = 1977 * 128 + 128 + 128 * 256 + 256 + 256 * 64 + 64 + 64 * 15 + 15;
+    assert_eq!(wide.num_params(), n);
+    assert!(Mlp::<f32>::new(&wide, 0).is_ok());
+    let err = MlpConfig::paper_with_widths(1977, [32, 0, 128])
+        .validate()
+        .unwrap_err();
+    println!("zero width: {err}");
+    assert!(matches!(err, NetError::InvalidSetting { .. }), "{err:?}");
+}
