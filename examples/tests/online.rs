@@ -48,16 +48,41 @@ fn the_online_stage_runs_and_is_reported() {
     assert_eq!(online.tasks.len(), 2 * tested);
     for t in &online.tasks {
         println!(
-            "{} noise {}: fall {:?}, CoM dev {:.1} mm (offline {:.1}), footholds {:.1}/{:.1} mm",
+            "{} noise {}: fall {:?}, CoM dev {:.1} mm (offline {:.2}, same estimate {:.2}), \
+             footholds {:.1}/{:.1} mm",
             t.name,
             t.noisy,
             t.fall,
             t.com_deviation_mean_mm,
             t.offline_optimizer_com_mean_mm,
+            t.offline_same_estimate_com_mean_mm,
             t.foothold_error_planned_mm,
             t.foothold_error_adapted_mm
         );
         assert!(t.com_deviation_mean_mm.is_finite() && t.com_deviation_mean_mm >= 0.0);
+        assert!(t.offline_same_estimate_com_mean_mm.is_finite());
+        if !t.noisy && !t.offline_same_estimate_fell {
+            // The same exact-state tracking, measured on the plan's grid against the nominal
+            // plan and tick by tick against the controller's reference.
+            let (a, b) = (
+                t.offline_same_estimate_com_mean_mm,
+                t.offline_optimizer_com_mean_mm,
+            );
+            assert!((a - b).abs() <= 0.25 * b + 0.2, "{}: {a} vs {b} mm", t.name);
+        }
+    }
+    // The estimate's noise costs the offline plan's tracking too.
+    for exact in online.tasks.iter().filter(|t| !t.noisy) {
+        let noisy = online
+            .tasks
+            .iter()
+            .find(|t| t.noisy && t.name == exact.name)
+            .unwrap();
+        assert!(
+            noisy.offline_same_estimate_com_mean_mm > exact.offline_same_estimate_com_mean_mm,
+            "{}",
+            exact.name
+        );
     }
     assert_eq!(online.pushes.len(), 2, "walks and jumps");
     for family in &online.pushes {

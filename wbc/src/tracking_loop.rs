@@ -448,6 +448,21 @@ impl PlanTracker {
         controller: &mut WholeBodyController,
         observe: impl FnMut(&TickRecord<'_>),
     ) -> Result<TrackingOutcome, WbcError> {
+        self.run_with_estimate(sim, controller, &mut ExactState, observe)
+    }
+
+    /// [`PlanTracker::run`] with the controller fed by `estimator` instead of the exact
+    /// state: the plan tracked as a robot with that state estimator would track it.
+    ///
+    /// # Errors
+    /// As [`run_loop`].
+    pub fn run_with_estimate<E: StateEstimate + ?Sized>(
+        &mut self,
+        sim: &mut dyn Simulator,
+        controller: &mut WholeBodyController,
+        estimator: &mut E,
+        observe: impl FnMut(&TickRecord<'_>),
+    ) -> Result<TrackingOutcome, WbcError> {
         let run = LoopRun {
             q0: &self.q0,
             v0: &self.v0,
@@ -460,7 +475,7 @@ impl PlanTracker {
             sim,
             controller,
             &mut self.sampler,
-            &mut ExactState,
+            estimator,
             &mut self.reference,
             &run,
             observe,

@@ -27,9 +27,10 @@ pub fn render(md: &mut String, online: &OnlineSummary) {
          from the measured state (the network's history takes it; the IK starts from the \
          blend {} of its own state, 0, and the measured one, 1), footholds {}. The deviation is \
          the realized motion's from the optimizer's nominal plan; the offline optimizer's CoM \
-         error is its plan's, tracked offline, against the same nominal; the controller's \
-         error is against the online reference. Foothold errors are horizontal, each \
-         touchdown against the planned and against the adapted foothold.\n",
+         error is its plan's, tracked offline, against the same nominal, with the exact state \
+         and with the online run's state estimate (the same controller fed the same noise); \
+         the controller's error is against the online reference. Foothold errors are \
+         horizontal, each touchdown against the planned and against the adapted foothold.\n",
         blends(&online.blend),
         if online.adaptive_footholds {
             "adapt by the capture-point rule"
@@ -40,10 +41,11 @@ pub fn render(md: &mut String, online: &OnlineSummary) {
     let _ = writeln!(
         md,
         "| motion | noise | fall | CoM dev. mean / max (mm) | offline optimizer (mm) | ratio \
-         | orient. dev. mean / max (°) | controller CoM / orient. | footholds: landings, error \
+         | offline optimizer, same estimate (mm) | ratio | orient. dev. mean / max (°) \
+         | controller CoM / orient. | footholds: landings, error \
          planned / adapted (mm), moved | degraded |"
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     for t in &online.tasks {
         task_row(md, t);
     }
@@ -106,8 +108,8 @@ pub fn render(md: &mut String, online: &OnlineSummary) {
 fn task_row(md: &mut String, t: &OnlineTaskSummary) {
     let _ = writeln!(
         md,
-        "| {} | {} | {} | {:.1} / {:.1} | {:.1} | {:.2} | {:.2} / {:.2} | {:.1} mm / {:.2}° | \
-         {}, {:.1} / {:.1}, {} | {} |",
+        "| {} | {} | {} | {:.1} / {:.1} | {:.1} | {:.2} | {:.1}{} | {:.2} | {:.2} / {:.2} | \
+         {:.1} mm / {:.2}° | {}, {:.1} / {:.1}, {} | {} |",
         t.name,
         if t.noisy { "yes" } else { "no" },
         t.fall.as_ref().map_or("no".to_owned(), |f| format!(
@@ -118,6 +120,13 @@ fn task_row(md: &mut String, t: &OnlineTaskSummary) {
         t.com_deviation_max_mm,
         t.offline_optimizer_com_mean_mm,
         t.com_ratio,
+        t.offline_same_estimate_com_mean_mm,
+        if t.offline_same_estimate_fell {
+            " (fell)"
+        } else {
+            ""
+        },
+        t.com_ratio_same_estimate,
         t.orientation_deviation_mean_deg,
         t.orientation_deviation_max_deg,
         t.controller_com_mean_mm,

@@ -8,7 +8,7 @@ use centroidal_net::LearnedPlanner;
 use diff_ik::PlanStepper;
 use nalgebra::{UnitQuaternion, Vector3};
 use solo12_model::{Data, center_of_mass};
-use wbc::{LoopRun, Push, SegmentSampler, TrackingOutcome, run_loop};
+use wbc::{LoopRun, PlanTracker, Push, SegmentSampler, TrackingOutcome, run_loop};
 
 use crate::error::ExperimentError;
 use crate::learned;
@@ -86,6 +86,47 @@ pub fn run_online(
     let mut online = OnlineLoop::new(setup, planner, backend, trial)?;
     let outcome = online.run()?;
     Ok(online.into_run(outcome))
+}
+
+/// The optimizer's nominal plan of `trial` tracked offline, as a robot with the trial's state
+/// estimate tracks it (the trial's settings and pushes aside): the outcome, and on the plan's
+/// grid the realized CoM's distance from the nominal plan's (m), measured as the online runs'
+/// is. It is the online runs' like-for-like baseline: the same controller fed the same
+/// estimate, tracking the fixed plan.
+///
+/// # Errors
+/// [`ExperimentError::Stage`] for a plan, controller or simulator that rejects its input.
+pub fn track_nominal(
+    setup: &RobotSetup,
+    backend: Backend,
+    trial: &OnlineTrial<'_>,
+) -> Result<(TrackingOutcome, Vec<f64>), ExperimentError> {
+    let name = trial.motion.name.as_str();
+    let stage = |e: wbc::WbcError| ExperimentError::stage("online", name, e);
+    let nominal = trial.nominal;
+    let mut wbc = setup.controller(name)?;
+    let mut sim = setup.simulator(backend, name)?;
+    let mut tracker = PlanTracker::new(
+        &wbc,
+        &nominal.realized,
+        &nominal.whole_body,
+        trial.motion.gait.contacts(),
+    )
+    .map_err(stage)?
+    .with_fall_detector(setup.fall_detector());
+    if let Some(end) = trial.end_time {
+        tracker = tracker.with_end_time(end);
+    }
+    let ticks = tracker.ticks(sim.period());
+    let mut observer = Observer::new(setup, nominal, ticks, sim.period());
+    let (nq, nv) = (setup.robot().model.nq(), setup.robot().model.nv());
+    let mut estimate = NoisyEstimate::new(trial.noise, nq, nv, trial.noise_seed);
+    let outcome = tracker
+        .run_with_estimate(sim.as_mut(), &mut wbc, &mut estimate, |tick| {
+            observer.observe(tick);
+        })
+        .map_err(stage)?;
+    Ok((outcome, observer.com_deviation))
 }
 
 /// Everything one online run uses, built before it runs: its loop allocates nothing.

@@ -3,6 +3,7 @@
 //! and the jumps.
 
 use centroidal_net::{CentroidalNet, LearnedPlanner};
+use rayon::prelude::*;
 
 use crate::error::ExperimentError;
 use crate::evaluation::TestResult;
@@ -11,9 +12,9 @@ use crate::online::benchmark::{Bench, PushedMotion, run_family, summarize};
 use crate::online::estimate::StateNoise;
 use crate::online::footholds::FootholdRule;
 use crate::online::push::PushSettings;
-use crate::online::run::{OnlineRun, OnlineTrial, run_online};
+use crate::online::run::{OnlineRun, OnlineTrial, run_online, track_nominal};
 use crate::online::source::OnlineSettings;
-use crate::online::summary::{Latency, OnlineSummary, OnlineTiming, task_summary};
+use crate::online::summary::{Latency, OfflineBaseline, OnlineSummary, OnlineTiming, task_summary};
 use crate::pipeline::Backend;
 use crate::robot_setup::RobotSetup;
 use crate::summary::{Family, HEADLINE_REFERENCE, Planner};
@@ -96,15 +97,13 @@ pub fn run(
         })
         .collect::<Result<Vec<_>, ExperimentError>>()?;
     let tasks = runs
-        .iter()
+        .par_iter()
         .map(|(r, noisy, run)| {
-            let offline = r
-                .run(Planner::Optimizer, HEADLINE_REFERENCE)
-                .map_or(f64::NAN, |t| t.summary.com_mean_mm);
+            let offline = offline_baseline(setup, options, r, *noisy)?;
             let m = &r.plans.motion;
-            task_summary(setup, &m.name, m.family, *noisy, run, offline)
+            Ok(task_summary(setup, &m.name, m.family, *noisy, run, offline))
         })
-        .collect();
+        .collect::<Result<Vec<_>, ExperimentError>>()?;
     let pooled = |samples: fn(&OnlineRun) -> &[f64]| {
         Latency::of(
             runs.iter()
@@ -153,7 +152,18 @@ fn calm_run(
     settings: OnlineSettings,
     noisy: bool,
 ) -> Result<OnlineRun, ExperimentError> {
-    let trial = OnlineTrial {
+    let trial = calm_trial(options, r, settings, noisy);
+    run_online(setup, planner, options.backend, &trial)
+}
+
+/// The trial of one motion without pushes, with the estimator's noise or the exact state.
+fn calm_trial<'a>(
+    options: &StageOptions,
+    r: &'a TestResult,
+    settings: OnlineSettings,
+    noisy: bool,
+) -> OnlineTrial<'a> {
+    OnlineTrial {
         motion: &r.plans.motion,
         nominal: &r.plans.optimized,
         settings,
@@ -165,8 +175,32 @@ fn calm_run(
         noise_seed: options.seed,
         pushes: &[],
         end_time: None,
+    }
+}
+
+/// The optimizer's plan of `r` tracked offline: the tracking table's CoM error, and the same
+/// plan tracked with the calm run's state estimate ([`track_nominal`]).
+fn offline_baseline(
+    setup: &RobotSetup,
+    options: &StageOptions,
+    r: &TestResult,
+    noisy: bool,
+) -> Result<OfflineBaseline, ExperimentError> {
+    let com_mean_mm = r
+        .run(Planner::Optimizer, HEADLINE_REFERENCE)
+        .map_or(f64::NAN, |t| t.summary.com_mean_mm);
+    let trial = calm_trial(options, r, online_settings(setup, true), noisy);
+    let (outcome, deviation) = track_nominal(setup, options.backend, &trial)?;
+    let same_estimate_com_mean_mm = if deviation.is_empty() {
+        f64::NAN
+    } else {
+        1e3 * deviation.iter().sum::<f64>() / deviation.len() as f64
     };
-    run_online(setup, planner, options.backend, &trial)
+    Ok(OfflineBaseline {
+        com_mean_mm,
+        same_estimate_com_mean_mm,
+        same_estimate_fell: outcome.fell(),
+    })
 }
 
 /// Each family's learned planner.

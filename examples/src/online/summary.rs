@@ -30,6 +30,14 @@ pub struct OnlineTaskSummary {
     pub offline_optimizer_com_mean_mm: f64,
     /// `com_deviation_mean_mm / offline_optimizer_com_mean_mm`.
     pub com_ratio: f64,
+    /// The optimizer's plan tracked offline by the controller fed this run's state estimate
+    /// (exact or noisy, [`crate::online::run::track_nominal`]): its mean CoM deviation from
+    /// the nominal plan, measured as this run's (mm).
+    pub offline_same_estimate_com_mean_mm: f64,
+    /// Whether that offline run fell.
+    pub offline_same_estimate_fell: bool,
+    /// `com_deviation_mean_mm / offline_same_estimate_com_mean_mm`.
+    pub com_ratio_same_estimate: f64,
     /// Mean and max angle of the base from the nominal orientation (deg).
     pub orientation_deviation_mean_deg: f64,
     /// See `orientation_deviation_mean_deg`.
@@ -128,8 +136,21 @@ pub struct OnlineSummary {
     pub pushes: Vec<PushSummary>,
 }
 
-/// The summary of `run` of motion `name`, against the optimizer's offline mean CoM error
-/// `offline_com_mean_mm` on the same motion.
+/// The optimizer's plan of a motion tracked offline, the online runs' baselines.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OfflineBaseline {
+    /// Its mean CoM error against the plan, tracked with the exact state (the tracking
+    /// table's, mm).
+    pub com_mean_mm: f64,
+    /// Its mean CoM deviation from the nominal plan, tracked with the online run's state
+    /// estimate (mm).
+    pub same_estimate_com_mean_mm: f64,
+    /// Whether the run with the online run's estimate fell.
+    pub same_estimate_fell: bool,
+}
+
+/// The summary of `run` of motion `name`, against the optimizer's plan of the same motion
+/// tracked offline (`offline`).
 #[must_use]
 pub fn task_summary(
     setup: &RobotSetup,
@@ -137,7 +158,7 @@ pub fn task_summary(
     family: Family,
     noisy: bool,
     run: &OnlineRun,
-    offline_com_mean_mm: f64,
+    offline: OfflineBaseline,
 ) -> OnlineTaskSummary {
     let mean = |x: &[f64]| {
         if x.is_empty() {
@@ -160,8 +181,11 @@ pub fn task_summary(
         }),
         com_deviation_mean_mm: com,
         com_deviation_max_mm: max(&run.com_deviation) * 1e3,
-        offline_optimizer_com_mean_mm: offline_com_mean_mm,
-        com_ratio: com / offline_com_mean_mm,
+        offline_optimizer_com_mean_mm: offline.com_mean_mm,
+        com_ratio: com / offline.com_mean_mm,
+        offline_same_estimate_com_mean_mm: offline.same_estimate_com_mean_mm,
+        offline_same_estimate_fell: offline.same_estimate_fell,
+        com_ratio_same_estimate: com / offline.same_estimate_com_mean_mm,
         orientation_deviation_mean_deg: mean(&run.orientation_deviation).to_degrees(),
         orientation_deviation_max_deg: max(&run.orientation_deviation).to_degrees(),
         controller_com_mean_mm: o.errors.mean_com_error * 1e3,

@@ -108,3 +108,49 @@ fn the_loop_on_the_plans_sampler_is_the_trackers_run() {
     assert_eq!(looped, tracked);
     assert!(sim.time() > 1.9);
 }
+
+/// An estimate that reports the base `offset` metres higher than it is.
+struct RaisedBase {
+    offset: f64,
+    q: Vec<f64>,
+}
+
+impl legged_wbc::StateEstimate for RaisedBase {
+    fn estimate<'a>(&'a mut self, q: &'a [f64], v: &'a [f64]) -> (&'a [f64], &'a [f64]) {
+        self.q.clear();
+        self.q.extend_from_slice(q);
+        self.q[2] += self.offset;
+        (&self.q, v)
+    }
+}
+
+#[test]
+fn a_tracker_run_with_an_estimate_feeds_the_controller_that_estimate() {
+    let plan = walk();
+    let run = |estimate: &mut dyn legged_wbc::StateEstimate| {
+        let mut wbc = common::controller();
+        let mut tracker =
+            PlanTracker::new(&wbc, &plan.centroidal, &plan.whole_body, &plan.contacts).unwrap();
+        let mut sim = RustSim::solo12(RustSettings::default()).unwrap();
+        let mut z = Vec::new();
+        let outcome = tracker
+            .run_with_estimate(&mut sim, &mut wbc, estimate, |tick| z.push(tick.q[2]))
+            .unwrap();
+        (outcome, z)
+    };
+    let (exact, _) = track(Vec::new(), None);
+    let (same, z_exact) = run(&mut ExactState);
+    assert_eq!(same, exact);
+    // Told the base is 1 cm higher than it is, the controller lowers the real base.
+    let (raised, z_raised) = run(&mut RaisedBase {
+        offset: 0.01,
+        q: Vec::new(),
+    });
+    assert!(!raised.fell(), "{raised:?}");
+    let late = z_exact.len() - 1;
+    println!(
+        "base height at the end: {:.4} m exact, {:.4} m with the raised estimate",
+        z_exact[late], z_raised[late]
+    );
+    assert!(z_raised[late] < z_exact[late] - 0.005);
+}
