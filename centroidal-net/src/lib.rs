@@ -6,7 +6,8 @@
 //!
 //! A feedforward network ([`Mlp`], configurable through [`MlpConfig`]); the default,
 //! [`MlpConfig::paper`], is the paper's: input (1977 for Solo12) → 32 softsign → 128
-//! softsign → 128 ReLU → 15 linear. [`CentroidalNet`] wraps it with the input and output
+//! softsign → 128 ReLU → 15 linear; [`MlpConfig::paper_with_widths`] keeps its layers and
+//! activations with other hidden widths. [`CentroidalNet`] wraps it with the input and output
 //! standardisations fitted on the training split, so it maps physical features to physical
 //! targets: `y = σ_out ⊙ f((x − μ_in) / σ_in) + μ_out`.
 //!
