@@ -62,8 +62,18 @@ fn setup() -> Setup {
         let plan = original::optimize(&robot, m).unwrap();
         learned::record(&robot, &mut dataset, m, &plan.whole_body, &plan.centroidal).unwrap();
     }
-    let (net, _) =
-        learned::train_family(Family::Walk, &dataset, 3, 0, Some(4), None, false).unwrap();
+    let (net, _) = learned::train_family(
+        Family::Walk,
+        &dataset,
+        3,
+        0,
+        learned::TrainingChoices {
+            epochs: Some(4),
+            ..Default::default()
+        },
+        false,
+    )
+    .unwrap();
     let walk = generators
         .random_set("walk", Family::Walk, 1, 10, 12)
         .unwrap()

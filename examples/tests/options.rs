@@ -149,7 +149,7 @@ fn widths_are_three_positive_numbers_and_a_zero_is_refused_at_once() {
         parse(&["--widths", "64,256,128"]).options().widths,
         Some([64, 256, 128])
     );
-    for bad in ["64,128", "64,128,128,15", "64,x,128", "64,0,128", "-1,2,3"] {
+    for bad in ["64,128", "64,128,128,15", "64,x,128", "64,0,128", "1,-2,3"] {
         let parsed =
             Args::try_parse_from(["reproduce", "--widths", bad]).map(|a| a.options().widths);
         assert!(parsed.is_err(), "{bad}: {parsed:?}");

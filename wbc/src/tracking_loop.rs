@@ -452,7 +452,8 @@ impl PlanTracker {
     }
 
     /// [`PlanTracker::run`] with the controller fed by `estimator` instead of the exact
-    /// state: the plan tracked as a robot with that state estimator would track it.
+    /// state: the plan tracked as a robot with that state estimator would track it. Allocates
+    /// nothing in its loop if the estimator and the observer allocate nothing.
     ///
     /// # Errors
     /// As [`run_loop`].

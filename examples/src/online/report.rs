@@ -108,7 +108,7 @@ pub fn render(md: &mut String, online: &OnlineSummary) {
 fn task_row(md: &mut String, t: &OnlineTaskSummary) {
     let _ = writeln!(
         md,
-        "| {} | {} | {} | {:.1} / {:.1} | {:.1} | {:.2} | {:.1}{} | {:.2} | {:.2} / {:.2} | \
+        "| {} | {} | {} | {:.1} / {:.1} | {:.2} | {:.2} | {:.2}{} | {:.2} | {:.2} / {:.2} | \
          {:.1} mm / {:.2}° | {}, {:.1} / {:.1}, {} | {} |",
         t.name,
         if t.noisy { "yes" } else { "no" },

@@ -89,10 +89,10 @@ pub fn run_online(
 }
 
 /// The optimizer's nominal plan of `trial` tracked offline, as a robot with the trial's state
-/// estimate tracks it (the trial's settings and pushes aside): the outcome, and on the plan's
-/// grid the realized CoM's distance from the nominal plan's (m), measured as the online runs'
-/// is. It is the online runs' like-for-like baseline: the same controller fed the same
-/// estimate, tracking the fixed plan.
+/// estimate tracks it, with the trial's pushes and end time (its settings are the online
+/// planner's, unused here): the outcome, and on the plan's grid the realized CoM's distance
+/// from the nominal plan's (m), measured as the online runs' is. It is the online runs'
+/// like-for-like baseline: the same controller fed the same estimate, tracking the fixed plan.
 ///
 /// # Errors
 /// [`ExperimentError::Stage`] for a plan, controller or simulator that rejects its input.
@@ -113,7 +113,9 @@ pub fn track_nominal(
         trial.motion.gait.contacts(),
     )
     .map_err(stage)?
-    .with_fall_detector(setup.fall_detector());
+    .with_fall_detector(setup.fall_detector())
+    .with_pushes(trial.pushes.to_vec())
+    .map_err(stage)?;
     if let Some(end) = trial.end_time {
         tracker = tracker.with_end_time(end);
     }

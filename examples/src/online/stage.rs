@@ -71,7 +71,7 @@ pub struct StageOptions {
 /// Runs the stage on the tested motions `results` with each family's network `nets`.
 ///
 /// # Errors
-/// The first run that a planner, controller or simulator rejects.
+/// The error of a run that a planner, controller or simulator rejects.
 pub fn run(
     setup: &RobotSetup,
     options: &StageOptions,

@@ -3,7 +3,7 @@
 //! Invariants: a push changes the base's velocity at the tick it starts, not before; a small
 //! push is survived and a large one is a fall, reported as a fall (not an error); an end time
 //! shortens the run; the loop with the exact state and the plan's sampler as the source is
-//! `PlanTracker::run`.
+//! `PlanTracker::run`; `PlanTracker::run_with_estimate` feeds the controller the estimate.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use crate::common;
