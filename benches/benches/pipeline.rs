@@ -67,10 +67,7 @@ fn setup() -> Setup {
         &dataset,
         3,
         0,
-        learned::TrainingChoices {
-            epochs: Some(4),
-            ..Default::default()
-        },
+        learned::TrainingChoices::epochs(4),
         false,
     )
     .unwrap();

@@ -72,6 +72,17 @@ pub struct TrainingChoices {
     pub widths: Option<[usize; 3]>,
 }
 
+impl TrainingChoices {
+    /// The defaults with `epochs` training epochs.
+    #[must_use]
+    pub fn epochs(epochs: usize) -> Self {
+        Self {
+            epochs: Some(epochs),
+            ..Self::default()
+        }
+    }
+}
+
 /// Trains the network of `family` on `dataset` with centroidal-net's defaults (the paper's
 /// architecture and training settings) apart from the seed and `choices`.
 ///

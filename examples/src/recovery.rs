@@ -12,9 +12,10 @@
 //! rest of the motion from `(q_k, v')` with the same contact plan, via points and goal
 //! ([`optimize_pushed`]), from the optimizer's default guess or, with
 //! [`RecoverySettings::warm_start`], from the nominal plan's tail
-//! ([`kinodynamic_opt::KinodynamicOptimizer::warm_start`]). The samples are the nominal plan's before instant `k` (recorded with
-//! it) and the new plan's from `k` on, their history read across the push, so the network
-//! sees the push in its history and the optimizer's answer to it as its target.
+//! ([`kinodynamic_opt::KinodynamicOptimizer::warm_start`]). The samples are the nominal
+//! plan's before instant `k` (recorded with it) and the new plan's from `k` on, their history
+//! read across the push, so the network sees the push in its history and the optimizer's
+//! answer to it as its target.
 
 use centroidal_dynamics::{CentroidalTrajectory, ContactForces, WholeBodyTrajectory};
 use centroidal_net::{Dataset, append_samples_from};
@@ -46,10 +47,9 @@ pub struct RecoverySettings {
     /// duration `(from, to)`, `0 <= from < to <= 1`.
     pub window: (f64, f64),
     /// Linearize each pushed plan's first subproblem around the nominal plan's tail instead
-    /// of the optimizer's default guess. From the default guess a jump restarted with no
-    /// push misses its own plan's tail by centimetres; warm-started it stays within about a
-    /// centimetre, but a walk's restart then lands about 6 mm from its tail, where from the
-    /// default guess it keeps to it within about a millimetre.
+    /// of the optimizer's default guess. Warm-started, a restarted jump continues its own
+    /// plan, which from the default guess it does not; a restarted walk, though, keeps closer
+    /// to its plan from the default guess (the README's online section has the numbers).
     #[serde(default)]
     pub warm_start: bool,
 }
@@ -229,13 +229,10 @@ pub fn optimize_pushed(
         // A via point at the start would only weigh the fixed initial state.
         d.via_points.retain(|p| p.time > t);
     };
-    let warm = match warm_start {
-        true => Some(
-            tail_of(&nominal.centroidal, push.step)
-                .map_err(|e| ExperimentError::stage("recovery", motion.name.clone(), e))?,
-        ),
-        false => None,
-    };
+    let warm = warm_start
+        .then(|| tail_of(&nominal.centroidal, push.step))
+        .transpose()
+        .map_err(|e| ExperimentError::stage("recovery", motion.name.clone(), e))?;
     optimize_adjusted(setup, motion, settings, &mut start, tail, warm.as_ref()).map(Some)
 }
 

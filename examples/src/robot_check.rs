@@ -167,10 +167,7 @@ pub fn check_robot(setup: &RobotSetup, backend: Backend) -> Result<RobotCheck, E
             &dataset,
             motions,
             0,
-            learned::TrainingChoices {
-                epochs: Some(epochs),
-                ..learned::TrainingChoices::default()
-            },
+            learned::TrainingChoices::epochs(epochs),
             false,
         )?;
         TrainingCheck {

@@ -38,10 +38,7 @@ fn a_non_converged_optimization_is_reported_as_failed_and_excluded_from_the_rati
         &dataset,
         1,
         0,
-        learned::TrainingChoices {
-            epochs: Some(2),
-            ..Default::default()
-        },
+        learned::TrainingChoices::epochs(2),
         false,
     )
     .unwrap();

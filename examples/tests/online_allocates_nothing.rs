@@ -46,10 +46,7 @@ fn the_online_loop_allocates_nothing_per_cycle() {
         &dataset,
         3,
         1,
-        learned::TrainingChoices {
-            epochs: Some(4),
-            ..Default::default()
-        },
+        learned::TrainingChoices::epochs(4),
         false,
     )
     .unwrap();

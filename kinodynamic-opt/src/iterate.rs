@@ -239,9 +239,10 @@ pub(crate) fn to_trajectory(
 /// the first subproblem around: the default guess ([`initial_guess`]) with the CoM, the
 /// angular momentum and each contact's force, CoP and torque replaced by the plan's: a plan
 /// continued from a later start (a replan after a push, over the rest of the same horizon)
-/// starts from the plan it continues instead of the heuristic guess. `plan` must be on the problem's grid (its `t0`, `dt` and `N + 1`
-/// samples) with a force row of every effector of the contact plan in its order; an effector
-/// in contact with no force in the row keeps the default guess.
+/// starts from the plan it continues instead of the heuristic guess. `plan` must be on the
+/// problem's grid (its `t0`, `dt` and `N + 1` samples) with a force row of every effector of
+/// the contact plan in its order; an effector in contact with no force in the row keeps the
+/// default guess.
 pub(crate) fn guess_from(
     p: &Problem,
     l: &Layout,
